@@ -1,0 +1,10 @@
+add_library(sjacert_cli
+  common.cpp
+  cmd_scenario.cpp
+  cmd_simulate.cpp)
+add_library(sjacert::cli ALIAS sjacert_cli)
+target_include_directories(sjacert_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sjacert_cli PUBLIC sjacert::reports CLI11::CLI11 PRIVATE fmt::fmt)
+
+add_executable(sjacert main.cpp)
+target_link_libraries(sjacert PRIVATE sjacert::cli)

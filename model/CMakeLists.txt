@@ -1,0 +1,20 @@
+# Embed every preset TOML file as a string constant.
+set(SJACERT_PRESETS bantam bantam-b33)
+set(_preset_entries "")
+foreach(preset IN LISTS SJACERT_PRESETS)
+  set(_file ${CMAKE_CURRENT_SOURCE_DIR}/presets/${preset}.toml)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_file})
+  file(READ ${_file} _text)
+  string(APPEND _preset_entries "    {\"${preset}\", R\"sjacert_preset(${_text})sjacert_preset\"},\n")
+endforeach()
+configure_file(presets_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp @ONLY)
+
+add_library(sjacert_model
+  gust.cpp
+  reference.cpp
+  allocation.cpp
+  scenario_io.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp)
+add_library(sjacert::model ALIAS sjacert_model)
+target_include_directories(sjacert_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)

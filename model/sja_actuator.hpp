@@ -1,0 +1,24 @@
+#pragma once
+/// The SJA actuator model (2), the robust inverse (5) and the singularity guard (6).
+
+#include <Eigen/Dense>
+
+namespace sjacert {
+
+/// Virtual deflection of one array, eq. (2): u = θ2 − θ1 / v  (v > 0).
+inline double sja_deflection(double theta1, double theta2, double v) { return theta2 - theta1 / v; }
+
+/// Guard (6): u_d is clipped from above at θ̂2 − ε_sat so that the denominator of (5) stays
+/// at least ε_sat.  Returns the (possibly clipped) value; `clipped` tells whether it was.
+inline double sja_guard(double u_d, double theta2_hat, double epsilon_sat, bool& clipped) {
+  const double ceiling = theta2_hat - epsilon_sat;
+  clipped = u_d >= ceiling;
+  return clipped ? ceiling : u_d;
+}
+
+/// Robust inverse (5): v = θ̂1 / (θ̂2 − u_d), for a guarded u_d (θ̂2 − u_d ≥ ε_sat > 0).
+inline double sja_inverse(double theta1_hat, double theta2_hat, double u_d) {
+  return theta1_hat / (theta2_hat - u_d);
+}
+
+}  // namespace sjacert

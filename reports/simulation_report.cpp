@@ -1,0 +1,176 @@
+#include "reports/simulation_report.hpp"
+
+#include <fmt/format.h>
+
+#include "reports/json_util.hpp"
+
+namespace sjacert {
+
+namespace {
+
+const char* status_name(SimulationStatus s) {
+  return s == SimulationStatus::Completed ? "completed" : "diverged";
+}
+
+nlohmann::json summary_json(const SimulationSummary& s) {
+  return {{"final_error", number_or_null(s.final_error)},
+          {"tail_max_error", number_or_null(s.tail_max_error)},
+          {"rms_error", number_or_null(s.rms_error)},
+          {"max_error", number_or_null(s.max_error)},
+          {"peak_u", number_or_null(s.peak_u)},
+          {"peak_v", number_or_null(s.peak_v)},
+          {"clipped_time", s.clipped_time},
+          {"end_time", s.end_time},
+          {"steps", s.steps},
+          {"rejected_steps", s.rejected_steps},
+          {"forced_steps", s.forced_steps}};
+}
+
+std::string integrator_text(const Scenario& sc) {
+  const SimulationSettings& s = sc.simulation;
+  if (s.integrator == Integrator::Rk4) return fmt::format("RK4, fixed step {:g} s", s.step);
+  return fmt::format("Dormand-Prince 5(4), atol {:g}, rtol {:g}, min step {:g} s", s.abs_tol,
+                     s.rel_tol, s.min_step);
+}
+
+}  // namespace
+
+std::string monte_carlo_guarantee(const MonteCarloResult& r) {
+  return fmt::format(
+      "sampled: {} cases, seed {}, theta drawn uniformly within +/-{:.4g} % (theta1) and "
+      "+/-{:.4g} % (theta2) of the estimates; a case converges when the simulation completes and "
+      "max ||e|| over the last {:.4g} % of the horizon is below {:g}. A sample is evidence, not a "
+      "guarantee.",
+      r.total, r.seed, 100.0 * r.theta1_deviation.maxCoeff(), 100.0 * r.theta2_deviation.maxCoeff(),
+      100.0 * r.tail_fraction, r.converged_tolerance);
+}
+
+nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
+  return {{"scenario", sc.name},
+          {"status", status_name(r.status)},
+          {"message", r.message},
+          {"integrator", integrator_text(sc)},
+          {"horizon", sc.simulation.horizon},
+          {"theta1", to_json(r.theta.theta1)},
+          {"theta2", to_json(r.theta.theta2)},
+          {"summary", summary_json(r.summary)},
+          {"guarantee", "sampled: one simulation of one parameter point"}};
+}
+
+std::string simulation_text(const Scenario& sc, const SimulationResult& r) {
+  const SimulationSummary& s = r.summary;
+  std::string out = fmt::format("Simulation of '{}' ({}), horizon {:g} s\n", sc.name,
+                                integrator_text(sc), sc.simulation.horizon);
+  out += fmt::format("  status              {}{}\n", status_name(r.status),
+                     r.message.empty() ? "" : " - " + r.message);
+  out += fmt::format("  final ||e||         {:.4e}\n", s.final_error);
+  out += fmt::format("  max ||e|| (tail)    {:.4e}\n", s.tail_max_error);
+  out += fmt::format("  RMS ||e||           {:.4e}\n", s.rms_error);
+  out += fmt::format("  peak |u|            {:.4g} deg\n", s.peak_u);
+  out += fmt::format("  peak v              {:.4g}\n", s.peak_v);
+  out += fmt::format("  guard (6) clipped   {:.4g} s\n", s.clipped_time);
+  out += fmt::format("  steps               {} (rejected {}, forced {})\n", s.steps, s.rejected_steps,
+                     s.forced_steps);
+  return out;
+}
+
+nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const MonteCarloCase& c : r.cases) {
+    const SimulationSummary& s = c.simulation.summary;
+    cases.push_back({{"index", c.index},
+                     {"seed", r.seed},
+                     {"theta1", to_json(c.simulation.theta.theta1)},
+                     {"theta2", to_json(c.simulation.theta.theta2)},
+                     {"theta1_ratio", to_json(c.theta1_ratio)},
+                     {"theta2_ratio", to_json(c.theta2_ratio)},
+                     {"max_relative_deviation", c.max_relative_deviation},
+                     {"status", status_name(c.simulation.status)},
+                     {"final_error", number_or_null(s.final_error)},
+                     {"tail_max_error", number_or_null(s.tail_max_error)},
+                     {"rms_error", number_or_null(s.rms_error)},
+                     {"peak_u", number_or_null(s.peak_u)},
+                     {"peak_v", number_or_null(s.peak_v)},
+                     {"clipped_time", s.clipped_time},
+                     {"converged", c.converged}});
+  }
+  nlohmann::json worst = nullptr;
+  if (r.worst_index >= 0) worst = {{"index", r.worst_index}, {"seed", r.seed},
+                                   {"tail_max_error", number_or_null(r.cases[static_cast<std::size_t>(r.worst_index)].simulation.summary.tail_max_error)}};
+  return {{"scenario", sc.name},
+          {"cases", cases},
+          {"converged", r.converged},
+          {"diverged", r.diverged},
+          {"total", r.total},
+          {"seed", r.seed},
+          {"threads", r.threads_used},
+          {"theta1_deviation", to_json(r.theta1_deviation)},
+          {"theta2_deviation", to_json(r.theta2_deviation)},
+          {"criterion", {{"tail_fraction", r.tail_fraction},
+                         {"converged_tolerance", r.converged_tolerance}}},
+          {"integrator", integrator_text(sc)},
+          {"horizon", sc.simulation.horizon},
+          {"worst", worst},
+          {"guarantee", monte_carlo_guarantee(r)}};
+}
+
+std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
+  std::string out = fmt::format("Monte Carlo of '{}': {} cases, seed {}, {} thread(s), {}, horizon {:g} s\n",
+                                sc.name, r.total, r.seed, r.threads_used, integrator_text(sc),
+                                sc.simulation.horizon);
+  out += fmt::format("{:>5} {:>9} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>10}\n", "case", "max dev",
+                     "final|e|", "tail max|e|", "RMS |e|", "peak|u|", "peak v", "clipped", "verdict");
+  for (const MonteCarloCase& c : r.cases) {
+    const SimulationSummary& s = c.simulation.summary;
+    const char* verdict = c.simulation.status == SimulationStatus::Diverged ? "DIVERGED"
+                          : c.converged ? "converged" : "NOT conv.";
+    out += fmt::format("{:>5} {:>8.1f}% {:>11.3e} {:>11.3e} {:>11.3e} {:>9.3g} {:>9.3g} {:>8.3g}s {:>10}\n",
+                       c.index, 100.0 * c.max_relative_deviation, s.final_error, s.tail_max_error,
+                       s.rms_error, s.peak_u, s.peak_v, s.clipped_time, verdict);
+  }
+  out += fmt::format("converged {}/{}, diverged {}", r.converged, r.total, r.diverged);
+  if (r.worst_index >= 0)
+    out += fmt::format("; worst case {} (replay: --seed {} and case index {})", r.worst_index, r.seed,
+                       r.worst_index);
+  out += "\n" + monte_carlo_guarantee(r) + "\n";
+  return out;
+}
+
+std::string time_series_csv(const TimeSeries& ts) {
+  const Eigen::Index n = ts.x.cols(), m = ts.u.cols();
+  std::string out = "t";
+  auto header = [&](const char* name, Eigen::Index count) {
+    for (Eigen::Index i = 0; i < count; ++i) out += fmt::format(",{}{}", name, i + 1);
+  };
+  header("x", n); header("xm", n); header("e", n); header("u_d", m); header("u", m);
+  header("v", m); header("f", n); header("clipped", m);
+  out += "\n";
+  for (Eigen::Index k = 0; k < ts.samples(); ++k) {
+    out += fmt::format("{:.17g}", ts.t(k));
+    for (const Eigen::MatrixXd* M : {&ts.x, &ts.xm, &ts.e, &ts.u_d, &ts.u, &ts.v, &ts.f})
+      for (Eigen::Index i = 0; i < M->cols(); ++i) out += fmt::format(",{:.17g}", (*M)(k, i));
+    for (Eigen::Index i = 0; i < ts.clipped.cols(); ++i) out += fmt::format(",{}", int(ts.clipped(k, i)));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
+  const Eigen::Index m = r.theta1_deviation.size();
+  std::string out = "index,seed";
+  for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta1_{}", i + 1);
+  for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta2_{}", i + 1);
+  out += ",status,final_error,tail_max_error,rms_error,peak_u,peak_v,clipped_time,converged\n";
+  for (const MonteCarloCase& c : r.cases) {
+    const SimulationSummary& s = c.simulation.summary;
+    out += fmt::format("{},{}", c.index, r.seed);
+    for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta1(i));
+    for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta2(i));
+    out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", status_name(c.simulation.status),
+                       s.final_error, s.tail_max_error, s.rms_error, s.peak_u, s.peak_v, s.clipped_time,
+                       c.converged ? 1 : 0);
+  }
+  return out;
+}
+
+}  // namespace sjacert

@@ -1,0 +1,30 @@
+#pragma once
+/// Renderings of simulation and Monte Carlo results: text tables, JSON and CSV.
+/// Nothing here prints or writes files; the command line does.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/monte_carlo.hpp"
+#include "analysis/simulation.hpp"
+#include "model/scenario.hpp"
+
+namespace sjacert {
+
+nlohmann::json simulation_json(const Scenario& scenario, const SimulationResult& result);
+std::string simulation_text(const Scenario& scenario, const SimulationResult& result);
+
+nlohmann::json monte_carlo_json(const Scenario& scenario, const MonteCarloResult& result);
+std::string monte_carlo_text(const Scenario& scenario, const MonteCarloResult& result);
+
+/// One CSV table of a time series: t, x_i, xm_i, e_i, u_d_j, u_j, v_j, f_i, clipped_j.
+std::string time_series_csv(const TimeSeries& series);
+
+/// One row per Monte Carlo case with its drawn parameters and summary.
+std::string monte_carlo_cases_csv(const MonteCarloResult& result);
+
+/// A sentence stating the convergence criterion and the kind of guarantee (sampled).
+std::string monte_carlo_guarantee(const MonteCarloResult& result);
+
+}  // namespace sjacert
