@@ -5,6 +5,7 @@
 #include "analysis/simulation.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "reports/simulation_figures.hpp"
 #include "reports/simulation_report.hpp"
 
 namespace sjacert::cli {
@@ -40,6 +41,7 @@ void register_simulate(CLI::App& app) {
     const SimulationResult r = simulate(s, s.theta_true, so);
     if (!o->out.empty()) {
       OutputFiles files{{"simulation.csv", time_series_csv(r.series)}};
+      for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
     if (o->json) fmt::print("{}\n", simulation_json(s, r).dump(2));
@@ -82,6 +84,7 @@ void register_montecarlo(CLI::App& app) {
       OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}};
       for (const MonteCarloCase& c : r.cases)
         files.emplace_back(fmt::format("case_{:03d}.csv", c.index), time_series_csv(c.simulation.series));
+      for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
     if (o->json) fmt::print("{}\n", monte_carlo_json(s, r).dump(2));

@@ -1,5 +1,7 @@
 add_library(sjacert_reports
   json_util.cpp
+  plot.cpp
+  simulation_figures.cpp
   simulation_report.cpp)
 add_library(sjacert::reports ALIAS sjacert_reports)
 target_include_directories(sjacert_reports PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,29 @@
+include(Catch)
+
+# One Catch2 main shared by every test executable.
+add_library(sjacert_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(sjacert_catch_main PUBLIC Catch2::Catch2)
+
+add_library(sjacert_test_support INTERFACE)
+target_include_directories(sjacert_test_support INTERFACE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+
+# sjacert_add_test(NAME source... [LIBS lib...]): a Catch2 executable registered with ctest,
+# test by test (catch_discover_tests); a test case without assertions fails (--warn NoAssertions).
+function(sjacert_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:sjacert_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 sjacert_test_support ${ARG_LIBS})
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions)
+endfunction()
+
+# --- model ---
+sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp model/test_reference.cpp
+  model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
+# --- solvers ---
+sjacert_add_test(test_solvers solvers/test_ode.cpp LIBS sjacert::solvers)
+# --- analysis ---
+sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
+  LIBS sjacert::analysis)
+sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp LIBS sjacert::analysis)
+# --- command line (exit codes and messages of the real binary) ---
+add_subdirectory(cli)
