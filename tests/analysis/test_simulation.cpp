@@ -1,0 +1,90 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "analysis/closed_loop.hpp"
+#include "analysis/simulation.hpp"
+#include "support/scenarios.hpp"
+
+using namespace sjacert;
+
+// Documented bound for "tracks": after the gust has passed and the transient decayed, max ||e||
+// over the last 10 % of a 20 s run stays below 1e-3 (the residual is the chattering of the
+// integrated sign term, of order beta*h).
+constexpr double kTracksBound = 1e-3;
+
+TEST_CASE("the nominal bantam loop tracks with the convergent mu1 sign", "[analysis][simulation]") {
+  const Scenario s = testing::bantam();
+  const SimulationResult r = simulate(s, s.theta_hat);
+  REQUIRE(r.status == SimulationStatus::Completed);
+  CHECK(r.summary.tail_max_error < kTracksBound);
+  CHECK(r.summary.end_time == Approx(s.simulation.horizon));
+  // The series is sampled on the recording grid, ends at the horizon and is consistent.
+  const TimeSeries& ts = r.series;
+  REQUIRE(ts.samples() == std::lround(s.simulation.horizon / s.simulation.record_interval) + 1);
+  CHECK(ts.t(ts.samples() - 1) == Approx(s.simulation.horizon));
+  CHECK(((ts.x - ts.xm) - ts.e).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(ts.e.row(0).norm() == Approx((s.x0 - s.xm0).norm()));
+}
+
+TEST_CASE("the mu1 sign printed in (16) does not track", "[analysis][simulation]") {
+  const Scenario s = testing::bantam(Mu1Sign::Paper);
+  const SimulationResult r = simulate(s, s.theta_hat);
+  // Either it diverges or the error stays large: the sign term pushes e away from zero.
+  const bool fails = r.status == SimulationStatus::Diverged || r.summary.tail_max_error > 100.0 * kTracksBound;
+  CHECK(fails);
+}
+
+TEST_CASE("RK4 and Dormand-Prince 5(4) agree on the nominal loop", "[analysis][simulation]") {
+  Scenario rk = testing::bantam(Mu1Sign::Convergent, 10.0);
+  Scenario dp = rk;
+  dp.simulation.integrator = Integrator::DormandPrince54;
+  dp.simulation.abs_tol = 1e-9;
+  dp.simulation.rel_tol = 1e-7;
+  dp.simulation.min_step = 1e-6;
+  const SimulationResult a = simulate(rk, rk.theta_hat), b = simulate(dp, dp.theta_hat);
+  REQUIRE(a.status == SimulationStatus::Completed);
+  REQUIRE(b.status == SimulationStatus::Completed);
+  REQUIRE(a.series.samples() == b.series.samples());
+  const double scale = a.series.x.cwiseAbs().maxCoeff();
+  CHECK((a.series.x - b.series.x).cwiseAbs().maxCoeff() < 2e-3 * scale);
+  CHECK((a.series.t - b.series.t).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("a diverging trajectory is a result, not a crash", "[analysis][simulation]") {
+  const Scenario s = testing::unstable_scalar();
+  const SimulationResult r = simulate(s, s.theta_hat);
+  CHECK(r.status == SimulationStatus::Diverged);
+  CHECK_FALSE(r.message.empty());
+  CHECK(r.summary.end_time < s.simulation.horizon);
+  // Open loop, x grows like e^{8t} from 1 and passes the bound 1e4 at ln(1e4)/8 ≈ 1.15 s; the
+  // controller opposes the growth, so divergence comes no earlier than that, and soon after.
+  CHECK(r.summary.end_time > std::log(1e4) / 8.0);
+  CHECK(r.summary.end_time < 3.0);
+  CHECK(std::isinf(r.summary.final_error));
+}
+
+TEST_CASE("the closed-loop derivative is the model's right-hand side", "[analysis][closed_loop]") {
+  // With θ* = θ̂, no clipping and no gust, u = u_d exactly (inverse identity), so
+  // x' = A x + B K (μ0 − μ1).
+  Scenario s = testing::bantam();
+  s.gust.enabled = false;
+  ClosedLoop loop(s, s.theta_hat);
+  Eigen::VectorXd y = loop.initial_state();
+  y.segment(2 * s.n(), s.n()) << 0.01, -0.02, 0.03;
+  y.segment(3 * s.n(), s.n()) << 0.1, 0.05, -0.1;
+  Eigen::VectorXd dy(y.size());
+  loop.derivative(0.3, y, dy);
+  REQUIRE_FALSE(loop.signals().clipped.any());
+  const Eigen::VectorXd x = y.head(s.n()), xm = y.segment(s.n(), s.n());
+  const Eigen::VectorXd e = x - xm;
+  const Eigen::VectorXd mu0 = -((s.gains.k_s.array() + 1.0) *
+                                (e - (s.x0 - s.xm0) + s.gains.gamma * y.segment(2 * s.n(), s.n())).array()).matrix();
+  const Eigen::MatrixXd K = s.B_hat.completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::VectorXd ud = K * (mu0 - y.segment(3 * s.n(), s.n()));
+  CHECK((loop.signals().u - ud).norm() < 1e-10);
+  CHECK((dy.head(s.n()) - (s.A * x + s.B * ud)).norm() < 1e-9);
+  // μ1' = +β sgn(e).
+  for (int i = 0; i < s.n(); ++i)
+    CHECK(dy(3 * s.n() + i) == Approx(s.gains.beta(i) * ((e(i) > 0) - (e(i) < 0))));
+}

@@ -1,0 +1,64 @@
+# Command-line behaviour of the real binary: exit codes, one-line errors naming the key,
+# no partial output files.
+set(SJACERT_EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+set(SJACERT_CLI_DATA ${CMAKE_CURRENT_BINARY_DIR}/data)
+
+# Bad-input files are the bantam preset with one line edited, generated at configure time so
+# that no copy of the paper's numbers lives in the tests.
+file(READ ${PROJECT_SOURCE_DIR}/model/presets/bantam.toml SJACERT_BANTAM)
+function(sjacert_edited_preset file regex replacement)
+  string(REGEX REPLACE "${regex}" "${replacement}" text "${SJACERT_BANTAM}")
+  if(text STREQUAL SJACERT_BANTAM)
+    message(FATAL_ERROR "edit '${regex}' for ${file} matched nothing")
+  endif()
+  file(WRITE ${SJACERT_CLI_DATA}/${file} "${text}")
+endfunction()
+sjacert_edited_preset(malformed.toml "\ngamma = [^\n]*" "\ngamma = = 0.3")
+sjacert_edited_preset(missing_gamma.toml "\ngamma = [^\n]*" "\n")
+sjacert_edited_preset(wrong_size.toml "\nk_s = [^\n]*" "\nk_s = [0.1, 0.2]")
+sjacert_edited_preset(nan.toml "\ngamma = [^\n]*" "\ngamma = nan")
+sjacert_edited_preset(negative_theta.toml "\ntheta1_hat = \\[([^,]*), ([^,]*), [^,]*," "\ntheta1_hat = [\\1, \\2, 0.0,")
+sjacert_edited_preset(theta2_guard.toml "\nepsilon_sat = [^\n]*" "\nepsilon_sat = 100.0")
+sjacert_edited_preset(negative_gain.toml "\nbeta = \\[([^,]*), [^,]*," "\nbeta = [\\1, -0.3,")
+sjacert_edited_preset(singular_B.toml "\nB = \\[\\[[^]]*\\]" "\nB = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]")
+
+# sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...])
+function(sjacert_cli_test name)
+  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR" "ARGS;HAS_FILES" ${ARGN})
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" "-DCODE=${ARG_CODE}"
+            "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}"
+            "-DHAS_FILES=${ARG_HAS_FILES}" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -P ${SJACERT_EXPECT})
+endfunction()
+
+set(D ${SJACERT_CLI_DATA})
+set(O ${CMAKE_CURRENT_BINARY_DIR})
+
+sjacert_cli_test(presets CODE 0 ARGS presets STDOUT "bantam-b33")
+sjacert_cli_test(help CODE 0 ARGS montecarlo --help STDOUT "--seed")
+sjacert_cli_test(no_command CODE 2 ARGS "" STDERR "subcommand")
+sjacert_cli_test(unknown_option CODE 2 ARGS simulate --frobnicate STDERR "frobnicate")
+sjacert_cli_test(unknown_preset CODE 2 ARGS simulate --preset nope STDERR "--preset: unknown preset 'nope'")
+sjacert_cli_test(unreadable_file CODE 2 ARGS simulate --config ${D}/does-not-exist.toml
+  STDERR "does-not-exist.toml: cannot open")
+sjacert_cli_test(malformed_toml CODE 2 ARGS simulate --config ${D}/malformed.toml --out ${O}/out_malformed
+  STDERR "malformed.toml:[0-9]+:[0-9]+: malformed TOML" NO_DIR ${O}/out_malformed)
+sjacert_cli_test(missing_key CODE 2 ARGS montecarlo --config ${D}/missing_gamma.toml --out ${O}/out_missing
+  STDERR "missing_gamma.toml: gains.gamma: missing key" NO_DIR ${O}/out_missing)
+sjacert_cli_test(wrong_size CODE 2 ARGS simulate --config ${D}/wrong_size.toml
+  STDERR "wrong_size.toml: gains.k_s: expected 3 entries")
+sjacert_cli_test(nan_value CODE 2 ARGS simulate --config ${D}/nan.toml STDERR "nan.toml: gains.gamma: value is not finite")
+sjacert_cli_test(nonpositive_theta CODE 2 ARGS simulate --config ${D}/negative_theta.toml
+  STDERR "negative_theta.toml: sja.theta1_hat\\[2\\]: .* must be positive")
+sjacert_cli_test(theta2_below_guard CODE 2 ARGS simulate --config ${D}/theta2_guard.toml
+  STDERR "theta2_guard.toml: sja.theta2_hat\\[0\\]: .* must exceed controller.epsilon_sat")
+sjacert_cli_test(negative_gain CODE 2 ARGS simulate --config ${D}/negative_gain.toml
+  STDERR "negative_gain.toml: gains.beta\\[1\\]: .* must be non-negative")
+sjacert_cli_test(singular_B CODE 2 ARGS simulate --config ${D}/singular_B.toml
+  STDERR "singular_B.toml: plant.B_hat: rank-deficient")
+sjacert_cli_test(bad_deviation CODE 2 ARGS montecarlo --deviation 1.5 STDERR "--deviation")
+sjacert_cli_test(bad_cases CODE 2 ARGS montecarlo --cases 0 --out ${O}/out_cases STDERR "--cases" NO_DIR ${O}/out_cases)
+sjacert_cli_test(simulate_outputs CODE 0 ARGS simulate --out out_sim
+  HAS_FILES out_sim/simulation.csv out_sim/fig4_error_norm.svg out_sim/fig9_state_x1.svg)
+sjacert_cli_test(montecarlo_json CODE 0 ARGS montecarlo --cases 4 --json
+  STDOUT "\"converged\": 4,.*\"total\": 4")
