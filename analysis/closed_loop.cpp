@@ -1,6 +1,8 @@
 #include "analysis/closed_loop.hpp"
 
 #include "model/allocation.hpp"
+#include <limits>
+
 #include "model/gust.hpp"
 #include "model/reference.hpp"
 #include "model/sja_actuator.hpp"
@@ -34,39 +36,81 @@ Eigen::VectorXd ClosedLoop::initial_state() const {
 }
 
 void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd& dydt) {
-  const auto x = y.segment(0, n_);
-  const auto xm = y.segment(n_, n_);
-  const auto int_e = y.segment(2 * n_, n_);
-  const auto mu1 = y.segment(3 * n_, n_);
-  ClosedLoopSignals& s = signals_;
+  // Written as plain loops over the column-major storage: for these tiny dynamic sizes each
+  // Eigen expression costs more in size and aliasing bookkeeping than in arithmetic, and this
+  // function is the whole cost of a simulation.
+  const int n = n_, m = m_;
   const Scenario& sc = scenario_;
+  const double* __restrict x = y.data();
+  const double* xm = x + n;
+  const double* int_e = x + 2 * n;
+  const double* mu1 = x + 3 * n;
+  double* __restrict dx = dydt.data();
+  double* dxm = dx + n;
+  double* d_int_e = dx + 2 * n;
+  double* dmu1 = dx + 3 * n;
+  ClosedLoopSignals& s = signals_;
 
-  s.e = x - xm;
-  // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (PAPER-NOTES §2)
-  mu_ = -(ks_plus_one_.array() * (s.e - e0_ + sc.gains.gamma * int_e).array()).matrix() - mu1;
-  s.u_d.noalias() = K_ * mu_;  // (15)
-  for (int i = 0; i < m_; ++i) {
-    bool clipped = false;
-    const double ud = sja_guard(s.u_d(i), sc.theta_hat.theta2(i), sc.controller.epsilon_sat, clipped);
-    s.clipped(i) = clipped;
-    s.u_d(i) = ud;
-    s.v(i) = sja_inverse(sc.theta_hat.theta1(i), sc.theta_hat.theta2(i), ud);   // (5)
-    s.u(i) = sja_deflection(theta1_true_(i), theta2_true_(i), s.v(i));        // (2)
+  // δ(t) and the gust profile: RK4 evaluates each time twice (stages 2–3, stage 4 and the next
+  // step's stage 1), so the last time's values are reused.
+  if (t != cached_t_) {
+    cached_t_ = t;
+    cached_delta_ = reference_signal(sc.reference.input, t).value;
+    cached_gust_ = sc.gust.enabled ? gust_profile(sc.gust, t).value : 0.0;
   }
-  gust_force(sc.gust, t, s.f);  // (4)
 
-  auto dx = dydt.segment(0, n_);
-  dx.noalias() = sc.A * x;
-  dx.noalias() += sc.B * s.u;
-  dx += s.f;  // (1)
-  auto dxm = dydt.segment(n_, n_);
-  dxm.noalias() = sc.reference.A_m * xm;
-  dxm += sc.reference.B_m * reference_signal(sc.reference.input, t).value;  // (7)
-  dydt.segment(2 * n_, n_) = s.e;
-  // μ1' = ±β sgn(e), (16); sgn(0) = 0.
-  for (int i = 0; i < n_; ++i) {
-    const double sgn = (s.e(i) > 0.0) - (s.e(i) < 0.0);
-    dydt(3 * n_ + i) = mu1_sign_ * sc.gains.beta(i) * sgn;
+  // Local restrict-qualified pointers: the stores below cannot alias the inputs, which lets the
+  // compiler keep the loop operands in registers.
+  const double gamma = sc.gains.gamma, eps_sat = sc.controller.epsilon_sat, sign = mu1_sign_;
+  const double* __restrict ks1 = ks_plus_one_.data();
+  const double* __restrict e0 = e0_.data();
+  const double* __restrict K = K_.data();
+  const double* __restrict th1_hat = sc.theta_hat.theta1.data();
+  const double* __restrict th2_hat = sc.theta_hat.theta2.data();
+  const double* __restrict th1 = theta1_true_.data();
+  const double* __restrict th2 = theta2_true_.data();
+  const double* __restrict A = sc.A.data();
+  const double* __restrict B = sc.B.data();
+  const double* __restrict Am = sc.reference.A_m.data();
+  const double* __restrict Bm = sc.reference.B_m.data();
+  const double* __restrict beta = sc.gains.beta.data();
+  const double* __restrict g = sc.gust.enabled ? sc.gust.direction.data() : nullptr;
+  double* __restrict e = s.e.data();
+  double* __restrict mu = mu_.data();
+  double* __restrict ud_out = s.u_d.data();
+  double* __restrict v_out = s.v.data();
+  double* __restrict u_out = s.u.data();
+  double* __restrict f_out = s.f.data();
+  bool* __restrict clipped_out = s.clipped.data();
+
+  for (int i = 0; i < n; ++i) {
+    e[i] = x[i] - xm[i];
+    // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (PAPER-NOTES §2)
+    mu[i] = -ks1[i] * (e[i] - e0[i] + gamma * int_e[i]) - mu1[i];
+  }
+  for (int j = 0; j < m; ++j) {
+    double ud = 0.0;
+    for (int i = 0; i < n; ++i) ud += K[j + i * m] * mu[i];  // (15)
+    bool clipped = false;
+    ud = sja_guard(ud, th2_hat[j], eps_sat, clipped);  // (6)
+    clipped_out[j] = clipped;
+    ud_out[j] = ud;
+    v_out[j] = sja_inverse(th1_hat[j], th2_hat[j], ud);  // (5)
+    u_out[j] = sja_deflection(th1[j], th2[j], v_out[j]);  // (2)
+  }
+  for (int i = 0; i < n; ++i) {
+    f_out[i] = g ? g[i] * cached_gust_ : 0.0;  // (4)
+    double ax = f_out[i], am = Bm[i] * cached_delta_;
+    for (int k = 0; k < n; ++k) {
+      ax += A[i + k * n] * x[k];
+      am += Am[i + k * n] * xm[k];
+    }
+    for (int j = 0; j < m; ++j) ax += B[i + j * n] * u_out[j];
+    dx[i] = ax;    // (1)
+    dxm[i] = am;   // (7)
+    d_int_e[i] = e[i];
+    // μ1' = ±β sgn(e), (16); sgn(0) = 0.
+    dmu1[i] = sign * beta[i] * static_cast<double>((e[i] > 0.0) - (e[i] < 0.0));
   }
 }
 

@@ -6,6 +6,8 @@
 /// μ0(t) = −(k_s + I)[e(t) − e(0) + γ ∫₀ᵗ e dτ].  The plant uses the full SJA model (2) with
 /// the true parameters; the controller sees only the estimates.
 
+#include <limits>
+
 #include <Eigen/Dense>
 
 #include "model/scenario.hpp"
@@ -52,6 +54,8 @@ class ClosedLoop final : public OdeSystem {
   // workspace
   ClosedLoopSignals signals_;
   Eigen::VectorXd mu_;  // μ0 − μ1 (n)
+  double cached_t_ = std::numeric_limits<double>::quiet_NaN();
+  double cached_delta_ = 0.0, cached_gust_ = 0.0;
 };
 
 }  // namespace sjacert

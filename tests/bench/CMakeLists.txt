@@ -1,4 +1,4 @@
-# Google Benchmark targets; run e.g. build/tests/bench/sjacert_bench --benchmark_filter=Simulation
+# Google Benchmark targets; run e.g. build/sjacert_bench --benchmark_filter=Simulation
 add_executable(sjacert_bench
   bench_simulation.cpp)
 target_link_libraries(sjacert_bench PRIVATE sjacert::analysis benchmark::benchmark)
