@@ -117,9 +117,9 @@ std::string render_svg(const PlotSpec& spec) {
     plwind(0.0, 1.0, 0.0, 1.0);
     plschr(0.0, 0.7);
     const double row = 0.045;
-    const double top = 0.97;
+    const double top = spec.legend_bottom ? 0.03 + row * labelled.size() : 0.97;
     plcol0(0);
-    const double bx[5] = {0.72, 0.995, 0.995, 0.72, 0.72};
+    const double bx[5] = {0.64, 0.995, 0.995, 0.64, 0.64};
     const double by[5] = {top + 0.02, top + 0.02, top - row * labelled.size() - 0.005,
                           top - row * labelled.size() - 0.005, top + 0.02};
     plfill(4, bx, by);
@@ -133,11 +133,11 @@ std::string render_svg(const PlotSpec& spec) {
       const double y = top - row * (static_cast<double>(k) + 0.5);
       plcol0(color);
       pllsty(s.dashed ? 2 : 1);
-      const double lx[2] = {0.73, 0.79}, ly[2] = {y, y};
+      const double lx[2] = {0.65, 0.71}, ly[2] = {y, y};
       if (s.points) plpoin(1, &lx[0], &ly[0], 17); else plline(2, lx, ly);
       pllsty(1);
       plcol0(1);
-      plptex(0.80, y, 1.0, 0.0, 0.0, s.label.c_str());
+      plptex(0.72, y, 1.0, 0.0, 0.0, s.label.c_str());
     }
   }
   plend1();  // closes `mem` (PLplot fcloses its output file), which finalizes buffer and size

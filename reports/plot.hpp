@@ -28,6 +28,7 @@ struct PlotSpec {
   std::vector<PlotSeries> series;
   std::vector<PlotMarker> markers;
   bool log_y = false;
+  bool legend_bottom = false;  ///< legend in the lower right corner instead of the upper right
   int width = 900, height = 600;  ///< pixels
 };
 

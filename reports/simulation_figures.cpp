@@ -136,6 +136,7 @@ std::string sja_curve_figure(const Scenario& sc, int array) {
   spec.title = fmt::format("Fig. 2: SJA curve u = theta2 - theta1/v, array {} ({})", array + 1, sc.name);
   spec.x_label = "v [V^2]";
   spec.y_label = "u [deg]";
+  spec.legend_bottom = true;
   const double factors[] = {1.0, 1.0 - d, 1.0 + d, 1.0 - 0.5 * d};
   for (double factor : factors) {
     PlotSeries s;
