@@ -88,3 +88,30 @@ TEST_CASE("the closed-loop derivative is the model's right-hand side", "[analysi
   for (int i = 0; i < s.n(); ++i)
     CHECK(dy(3 * s.n() + i) == Approx(s.gains.beta(i) * ((e(i) > 0) - (e(i) < 0))));
 }
+
+TEST_CASE("other dimensions: a 2-state, 4-array loop tracks off-nominal parameters", "[analysis][simulation]") {
+  const Scenario s = testing::small_2x4();
+  SjaParameters theta = s.theta_hat;
+  theta.theta1 = theta.theta1.cwiseProduct(Eigen::Vector4d(1.3, 0.7, 1.2, 0.8));
+  theta.theta2 = theta.theta2.cwiseProduct(Eigen::Vector4d(0.75, 1.25, 1.1, 0.9));
+  const SimulationResult r = simulate(s, theta);
+  REQUIRE(r.status == SimulationStatus::Completed);
+  CHECK(r.summary.tail_max_error < kTracksBound);
+  CHECK(r.series.u.cols() == 4);
+  CHECK(r.series.x.cols() == 2);
+}
+
+TEST_CASE("a configured allocation K replaces the pseudoinverse", "[analysis][closed_loop]") {
+  // K = B̂⁺ + N Z with N spanning the null space of B̂ is another right inverse: the loop with
+  // θ* = θ̂ then has the same X = I, but different array commands.
+  Scenario s = testing::small_2x4();
+  const Eigen::MatrixXd pinv = s.B_hat.completeOrthogonalDecomposition().pseudoInverse();
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(s.B_hat);
+  const Eigen::MatrixXd N = lu.kernel();
+  Scenario other = s;
+  other.controller.allocation = pinv + N * Eigen::MatrixXd::Constant(N.cols(), s.n(), 0.3);
+  CHECK((s.B_hat * *other.controller.allocation - Eigen::MatrixXd::Identity(2, 2)).norm() < 1e-12);
+  const SimulationResult a = simulate(s, s.theta_hat), b = simulate(other, other.theta_hat);
+  CHECK(b.summary.tail_max_error < kTracksBound);
+  CHECK((a.series.u - b.series.u).cwiseAbs().maxCoeff() > 1e-3);
+}

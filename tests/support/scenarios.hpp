@@ -44,4 +44,32 @@ divergence_bound = 1e4
   return parse_scenario(text, "unstable.toml");
 }
 
+/// A 2-state, 4-array loop (other n and m than the paper's) that the controller tracks.
+inline Scenario small_2x4() {
+  const std::string text = R"(
+[scenario]
+name = "small"
+[plant]
+A = [[-1.0, 0.5], [0.0, -2.0]]
+B = [[1.0, 0.0, 0.5, 0.2], [0.0, 1.0, -0.5, 0.1]]
+[sja]
+theta1_hat = [10, 11, 12, 13]
+theta2_hat = [5, 5, 5, 5]
+[reference]
+A_m = [[-2.0, 0.0], [0.0, -3.0]]
+B_m = [1.0, 1.0]
+input = { kind = "sine", amplitude = 1.0, frequency = 0.5 }
+[gains]
+k_s = 1.5
+beta = [0.5, 0.5]
+gamma = 1.0
+[uncertainty]
+theta1_deviation = 0.3
+theta2_deviation = 0.3
+[initial]
+x0 = [0.5, -0.5]
+)";
+  return parse_scenario(text, "small.toml");
+}
+
 }  // namespace sjacert::testing
