@@ -15,7 +15,19 @@ struct SimulateOptions {
   ScenarioOptions scenario;
   std::string out;
   bool json = false;
+  long long replay_case = -1;
+  long long seed = -1;
+  double deviation = -1.0;
 };
+
+/// A relative deviation bound from --deviation, or the scenario's box.
+void apply_deviation(const Scenario& s, double deviation, Eigen::VectorXd& d1, Eigen::VectorXd& d2) {
+  if (deviation == -1.0) return;
+  if (!(deviation >= 0.0 && deviation < 1.0))
+    throw InputError("--deviation", "must lie in [0, 1) (a fraction, 0.357 = 35.7 %)");
+  d1 = Eigen::VectorXd::Constant(s.m(), deviation);
+  d2 = d1;
+}
 
 struct MonteCarloCliOptions {
   ScenarioOptions scenario;
@@ -34,11 +46,26 @@ void register_simulate(CLI::App& app) {
   add_scenario_options(*cmd, o->scenario);
   cmd->add_option("--out", o->out, "Directory for the CSV time series and SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  cmd->add_option("--case", o->replay_case,
+                  "Replay Monte Carlo case K (with the same --seed and --deviation as the study)");
+  cmd->add_option("--seed", o->seed, "Seed of the study to replay (default: the scenario's)");
+  cmd->add_option("--deviation", o->deviation, "Deviation bound of the study to replay (default: the scenario's box)");
   cmd->callback([o] {
     const Scenario s = load_scenario(o->scenario);
     SimulationOptions so;
     so.tail_fraction = s.montecarlo.tail_fraction;
-    const SimulationResult r = simulate(s, s.theta_true, so);
+    SjaParameters theta = s.theta_true;
+    if (o->replay_case != -1) {
+      if (o->replay_case < 0) throw InputError("--case", "must be non-negative");
+      if (o->seed < -1) throw InputError("--seed", "must be non-negative");
+      Eigen::VectorXd d1 = s.uncertainty.theta1_deviation, d2 = s.uncertainty.theta2_deviation;
+      apply_deviation(s, o->deviation, d1, d2);
+      const std::uint64_t seed = o->seed == -1 ? s.montecarlo.seed : static_cast<std::uint64_t>(o->seed);
+      theta = draw_case(s, d1, d2, seed, static_cast<std::uint64_t>(o->replay_case));
+    } else if (o->seed != -1 || o->deviation != -1.0) {
+      throw InputError("--seed/--deviation", "only meaningful with --case");
+    }
+    const SimulationResult r = simulate(s, theta, so);
     if (!o->out.empty()) {
       OutputFiles files{{"simulation.csv", time_series_csv(r.series)}};
       for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));
@@ -69,12 +96,7 @@ void register_montecarlo(CLI::App& app) {
       if (o->seed < 0) throw InputError("--seed", "must be non-negative");
       mo.seed = static_cast<std::uint64_t>(o->seed);
     }
-    if (o->deviation != -1.0) {
-      if (!(o->deviation >= 0.0 && o->deviation < 1.0))
-        throw InputError("--deviation", "must lie in [0, 1) (a fraction, 0.357 = 35.7 %)");
-      mo.theta1_deviation = Eigen::VectorXd::Constant(s.m(), o->deviation);
-      mo.theta2_deviation = mo.theta1_deviation;
-    }
+    apply_deviation(s, o->deviation, mo.theta1_deviation, mo.theta2_deviation);
     mo.threads = o->threads;
     mo.keep_series = !o->out.empty();
     Progress progress("montecarlo", !o->json);

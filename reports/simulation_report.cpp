@@ -130,8 +130,10 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
   }
   out += fmt::format("converged {}/{}, diverged {}", r.converged, r.total, r.diverged);
   if (r.worst_index >= 0)
-    out += fmt::format("; worst case {} (replay: --seed {} and case index {})", r.worst_index, r.seed,
-                       r.worst_index);
+    out += fmt::format("; worst case {} (replay: sjacert simulate --case {} --seed {}{})", r.worst_index,
+                       r.worst_index, r.seed,
+                       r.theta1_deviation == r.theta2_deviation && (r.theta1_deviation.array() == r.theta1_deviation(0)).all()
+                           ? fmt::format(" --deviation {:g}", r.theta1_deviation(0)) : std::string());
   out += "\n" + monte_carlo_guarantee(r) + "\n";
   return out;
 }

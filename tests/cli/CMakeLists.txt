@@ -62,3 +62,5 @@ sjacert_cli_test(simulate_outputs CODE 0 ARGS simulate --out out_sim
   HAS_FILES out_sim/simulation.csv out_sim/fig4_error_norm.svg out_sim/fig9_state_x1.svg)
 sjacert_cli_test(montecarlo_json CODE 0 ARGS montecarlo --cases 4 --json
   STDOUT "\"converged\": 4,.*\"total\": 4")
+sjacert_cli_test(replay_case CODE 0 ARGS simulate --case 3 --seed 5 --json STDOUT "\"status\": \"completed\"")
+sjacert_cli_test(seed_without_case CODE 2 ARGS simulate --seed 5 STDERR "only meaningful with --case")
