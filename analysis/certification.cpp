@@ -1,0 +1,122 @@
+#include "analysis/certification.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "analysis/parameter_point.hpp"
+#include "model/allocation.hpp"
+
+namespace sjacert {
+
+namespace {
+
+DisturbanceSamplingOptions with_gust(DisturbanceSamplingOptions o, bool gust) {
+  o.include_gust = gust;
+  return o;
+}
+
+}  // namespace
+
+Certifier::Certifier(const Scenario& scenario, const CertificationOptions& options)
+    : scenario_(scenario),
+      options_(options),
+      K_(allocation_matrix(scenario)),
+      samples_(sample_disturbances(scenario, with_gust(options.sampling, true))),
+      samples_no_gust_(sample_disturbances(scenario, with_gust(options.sampling, false))) {}
+
+CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
+  const Scenario& sc = scenario_;
+  validate_point(sc, theta_star, "theta1*", "theta2*");
+  CertificationResult r;
+  r.theta = theta_star;
+  r.lambda = parameter_ratios(sc, theta_star);
+  r.Omega = omega_matrix(sc, theta_star);
+  r.K = K_;
+  r.X = r.Omega * r.K;
+  r.horizon = samples_.horizon;
+  r.samples = samples_.samples();
+  r.sampling_message = samples_.message;
+  r.sampling_message_no_gust = samples_no_gust_.message;
+  r.chord_tolerance = options_.sampling.relative_tolerance;
+  r.tail_tolerance = options_.sampling.tail_tolerance;
+
+  // Lemma 1 / (20).
+  r.decomposition = st_decompose(r.X, options_.decomposition);
+
+  // Assumption 3, both readings.
+  Assumption3Result& a3 = r.assumption3;
+  a3.minors_positive = r.decomposition.exists;
+  const Eigen::MatrixXd sym = 0.5 * (r.X + r.X.transpose());
+  a3.symmetric_part_min_eig =
+      sym.size() ? Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues()(0) : 0.0;
+  a3.symmetric_part_positive_definite = a3.symmetric_part_min_eig > 0.0;
+  a3.message = fmt::format(
+      "leading minors {}; symmetric part {} (lambda_min = {:.6g}); the certificate uses the minors test, the "
+      "exact condition for the S*T factorization (symmetric-part PD implies it, not conversely)",
+      a3.minors_positive ? "all positive" : "NOT all positive",
+      a3.symmetric_part_positive_definite ? "positive definite" : "NOT positive definite", a3.symmetric_part_min_eig);
+
+  if (!r.decomposition.exists) {
+    r.failing.push_back("decomposition");
+    r.status = CertificationStatus::NotCertified;
+    r.message = "not certified: " + r.decomposition.message;
+    return r;
+  }
+  r.conditions_evaluated = true;
+  const Eigen::MatrixXd& S_inv = r.decomposition.S_inv;
+
+  // (21).
+  r.dominance = diagonal_dominance(r.decomposition.T);
+
+  // (24), (33).
+  BetaConditionResult& b = r.beta;
+  b.zeta = zeta_bounds(samples_, S_inv);
+  b.zeta_no_gust = zeta_bounds(samples_no_gust_, S_inv);
+  const double gamma = sc.gains.gamma;
+  b.required = beta_required(b.zeta.Nd1.value, b.zeta.Nd1_dot.value, gamma, r.dominance.epsilon);
+  b.required_no_gust =
+      beta_required(b.zeta_no_gust.Nd1.value, b.zeta_no_gust.Nd1_dot.value, gamma, r.dominance.epsilon);
+  b.given = sc.gains.beta;
+  b.margins = b.given / b.required;
+  b.passed = std::isfinite(b.required) && b.given.size() > 0 && (b.given.array() > b.required).all();
+  if (!std::isfinite(b.required))
+    b.message = r.dominance.passed ? "beta bound infinite: " + samples_.message
+                                   : "beta bound undefined: the dominance margin epsilon is not positive";
+  else {
+    Eigen::Index worst = 0;
+    b.margins.minCoeff(&worst);
+    b.message = fmt::format("beta_ii > {:.6g} needed (zeta_Nd1 = {:.6g}, zeta_dNd1 = {:.6g}, gamma = {:g}, "
+                            "epsilon = {:.6g}); smallest margin beta_{}{} / required = {:.4g}",
+                            b.required, b.zeta.Nd1.value, b.zeta.Nd1_dot.value, gamma, r.dominance.epsilon,
+                            worst + 1, worst + 1, b.margins(worst));
+  }
+
+  // (46) and W.
+  r.ks = ks_condition(sc.A, gamma, sc.gains.k_s, S_inv, r.decomposition.T, options_.ks);
+
+  if (!r.dominance.passed) r.failing.push_back("dominance");
+  if (!b.passed) r.failing.push_back("beta");
+  if (!r.ks.passed) r.failing.push_back("ks");
+  r.certified = r.failing.empty();
+  r.certified_with_W = r.dominance.passed && b.passed && r.ks.W_passed;
+  r.status = r.certified ? CertificationStatus::Certified : CertificationStatus::NotCertified;
+  if (r.certified)
+    r.message = "certified: every sufficient condition of the paper holds at this parameter point";
+  else {
+    std::string list;
+    for (const std::string& f : r.failing) list += (list.empty() ? "" : ", ") + f;
+    r.message = "not certified: failing conditions: " + list;
+    if (!r.ks.passed && r.ks.W_passed && r.certified_with_W)
+      r.message += " (W > 0 holds: certified by the less conservative quadratic-form test)";
+  }
+  return r;
+}
+
+CertificationResult certify(const Scenario& scenario, const SjaParameters& theta_star,
+                            const CertificationOptions& options) {
+  return Certifier(scenario, options).certify(theta_star);
+}
+
+}  // namespace sjacert

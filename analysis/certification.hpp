@@ -1,0 +1,111 @@
+#pragma once
+/// Certification of one parameter point θ*: the paper's sufficient conditions, computed
+/// exactly where they are algebraic and with stated guarantees where they are suprema in time.
+///
+///   Ω = B·diag(θ1*/θ̂1), K (allocation (15)), X = Ω·K                       (18)
+///   X = S·T (unpivoted LDU)                                                  Lemma 1, (20)
+///   Assumption 3: the leading-minors test (used) and PD of the symmetric part (reported)
+///   diagonal dominance of T: ε, Q                                            (21)
+///   ζ_Nd1, ζ_Ṅd1 along the reference trajectory with the gust                (24)
+///   β_ii > (ζ_Nd1 + ζ_Ṅd1/γ)/ε for every diagonal entry of β                 (33)
+///   λ0 > ρ2²/(4λ_min(k_s)) with ρ2 = ‖M‖₂, and W ≻ 0                        (46)
+///
+/// certified = decomposition exists ∧ ε > 0 ∧ β bound ∧ (46).  W ≻ 0 is reported as the less
+/// conservative alternative (certified_with_W).  A failing condition is a result, never an
+/// exception; only bad input (sizes, non-positive θ*, rank-deficient B̂) throws InputError.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "analysis/disturbance_bounds.hpp"
+#include "analysis/dominance.hpp"
+#include "analysis/gain_conditions.hpp"
+#include "model/scenario.hpp"
+#include "solvers/st_decomposition.hpp"
+
+namespace sjacert {
+
+struct CertificationOptions {
+  StDecompositionOptions decomposition;
+  DisturbanceSamplingOptions sampling;  ///< include_gust is ignored: both are computed
+  KsConditionOptions ks;
+};
+
+/// Assumption 3 in its two readings.
+struct Assumption3Result {
+  bool minors_positive = false;            ///< every leading principal minor of X > 0 (used)
+  double symmetric_part_min_eig = 0.0;     ///< λ_min(½(X + Xᵀ))
+  bool symmetric_part_positive_definite = false;  ///< xᵀXx > 0 ∀x ≠ 0 (implies the minors test)
+  std::string used = "leading principal minors";  ///< what the certificate uses, and why below
+  std::string message;
+};
+
+struct BetaConditionResult {
+  ZetaBounds zeta;          ///< with the gust (the scenario's disturbance)
+  ZetaBounds zeta_no_gust;  ///< the same with the gust switched off
+  double required = 0.0;          ///< (ζ_Nd1 + ζ_Ṅd1/γ)/ε, eq. (33)
+  double required_no_gust = 0.0;
+  Eigen::VectorXd given;          ///< diagonal of β
+  Eigen::VectorXd margins;        ///< β_ii / required
+  bool passed = false;            ///< every β_ii > required
+  std::string message;
+};
+
+enum class CertificationStatus { Certified, NotCertified };
+
+struct CertificationResult {
+  CertificationStatus status = CertificationStatus::NotCertified;
+  bool certified = false;          ///< decomposition ∧ dominance ∧ β (33) ∧ k_s (46)
+  bool certified_with_W = false;   ///< the same with W ≻ 0 in place of (46)
+  std::string message;
+  std::vector<std::string> failing;  ///< names of the failing conditions
+
+  SjaParameters theta;       ///< θ*
+  Eigen::VectorXd lambda;    ///< θ1*/θ̂1
+  Eigen::MatrixXd Omega, K, X;
+
+  StDecomposition decomposition;
+  Assumption3Result assumption3;
+  DominanceResult dominance;       ///< valid when decomposition.exists
+  BetaConditionResult beta;        ///< valid when decomposition.exists
+  KsConditionResult ks;            ///< valid when decomposition.exists
+  bool conditions_evaluated = false;  ///< false when no S·T exists (the rest is not defined)
+
+  // The disturbance sampling used (same for every point of the scenario).
+  double horizon = 0.0;
+  Eigen::Index samples = 0;
+  std::string sampling_message;
+  std::string sampling_message_no_gust;
+  double chord_tolerance = 0.0;
+  double tail_tolerance = 0.0;
+};
+
+/// The scenario-constant part of the certification (K and the N_d samples with the gust on and
+/// off), built once; certify() can then be called for many θ* (thread-safe: const).
+class Certifier {
+ public:
+  /// Throws InputError for a rank-deficient B̂ (through allocation_matrix).
+  explicit Certifier(const Scenario& scenario, const CertificationOptions& options = {});
+
+  CertificationResult certify(const SjaParameters& theta_star) const;
+
+  const Scenario& scenario() const { return scenario_; }
+  const Eigen::MatrixXd& K() const { return K_; }
+  const DisturbanceSamples& samples() const { return samples_; }
+  const DisturbanceSamples& samples_no_gust() const { return samples_no_gust_; }
+  const CertificationOptions& options() const { return options_; }
+
+ private:
+  Scenario scenario_;
+  CertificationOptions options_;
+  Eigen::MatrixXd K_;
+  DisturbanceSamples samples_, samples_no_gust_;
+};
+
+/// One-shot form: Certifier(scenario, options).certify(theta_star).
+CertificationResult certify(const Scenario& scenario, const SjaParameters& theta_star,
+                            const CertificationOptions& options = {});
+
+}  // namespace sjacert

@@ -1,0 +1,64 @@
+#include "analysis/point_evaluator.hpp"
+
+#include <cassert>
+#include <limits>
+
+#include "analysis/dominance.hpp"
+#include "model/allocation.hpp"
+
+namespace sjacert {
+
+PointEvaluator::PointEvaluator(const Scenario& scenario, const StDecompositionOptions& options)
+    : gamma_(scenario.gains.gamma),
+      options_(options),
+      B_(scenario.B),
+      K_(allocation_matrix(scenario)),
+      B_scaled_(scenario.n(), scenario.m()),
+      X_(scenario.n(), scenario.n()),
+      theta1_hat_inv_(scenario.theta_hat.theta1.cwiseInverse()),
+      lambda_(scenario.m()),
+      margins_(scenario.n() > 0 ? scenario.n() - 1 : 0),
+      st_(scenario.n()),
+      zeta_(empty_samples_) {}
+
+const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda) {
+  assert(lambda.size() == B_.cols());
+  // X = Ω·K = B·diag(λ)·K.
+  B_scaled_.noalias() = B_ * lambda.asDiagonal();
+  X_.noalias() = B_scaled_ * K_;
+  PointAnalysis& r = result_;
+  r.status = st_.factor(X_, options_);
+  r.exists = r.status == StStatus::Exists;
+  r.failed_minor = st_.failed_minor();
+  if (!r.exists) {
+    r.epsilon = -std::numeric_limits<double>::infinity();
+    r.Q = r.epsilon;
+    r.dominance_passed = false;
+    return r;
+  }
+  r.epsilon = dominance_margins(st_.T(), margins_, r.Q);
+  r.dominance_passed = r.epsilon > 0.0;
+  return r;
+}
+
+const PointAnalysis& PointEvaluator::evaluate_theta1(const Eigen::Ref<const Eigen::VectorXd>& theta1_star) {
+  lambda_ = theta1_star.cwiseProduct(theta1_hat_inv_);
+  return evaluate(lambda_);
+}
+
+ZetaEvaluator::Values PointEvaluator::zeta(const DisturbanceSamples& samples) {
+  assert(result_.exists);
+  if (zeta_samples_ != &samples) {
+    zeta_ = ZetaEvaluator(samples);
+    zeta_samples_ = &samples;
+  }
+  return zeta_(st_.S_inv());
+}
+
+double PointEvaluator::beta_required(const DisturbanceSamples& samples) {
+  if (!result_.exists || !(result_.epsilon > 0.0)) return std::numeric_limits<double>::infinity();
+  const ZetaEvaluator::Values z = zeta(samples);
+  return sjacert::beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, gamma_, result_.epsilon);
+}
+
+}  // namespace sjacert

@@ -1,0 +1,68 @@
+#pragma once
+/// The fast point path for the box analysis: at a parameter point, the algebraic part of the
+/// certificate — X = Ω·K, its S·T factorization (Lemma 1, (20)), the dominance margins (21),
+/// ε and Q — without the ζ bounds, and without allocating.
+///
+/// Usage (one evaluator per thread; the Scenario and the DisturbanceSamples must outlive it):
+///     PointEvaluator ev(scenario);                     // allocates once
+///     const PointAnalysis& p = ev.evaluate(lambda);    // λ_j = θ1*_j/θ̂1_j; no allocation
+///     if (p.exists && p.epsilon > 0) {
+///       double beta = ev.beta_required(samples);       // O(#samples), no allocation
+///     }
+/// The numbers are the same as those of certify() at the same point (same code paths).
+
+#include <Eigen/Dense>
+
+#include "analysis/disturbance_bounds.hpp"
+#include "model/scenario.hpp"
+#include "solvers/st_decomposition.hpp"
+
+namespace sjacert {
+
+/// The result of one evaluation; references into the evaluator's workspace, valid until the
+/// next evaluate().
+struct PointAnalysis {
+  StStatus status = StStatus::NonPositiveMinor;
+  bool exists = false;      ///< all leading minors of X positive
+  int failed_minor = -1;    ///< 0-based index of the first non-positive pivot
+  double epsilon = 0.0;     ///< min dominance margin (21); −∞ when !exists
+  double Q = 0.0;           ///< max dominance margin
+  bool dominance_passed = false;  ///< exists && ε > 0
+};
+
+class PointEvaluator {
+ public:
+  /// Precomputes K = allocation_matrix(scenario) (throws InputError for a rank-deficient B̂).
+  explicit PointEvaluator(const Scenario& scenario, const StDecompositionOptions& options = {});
+
+  /// Analysis at λ = θ1*/θ̂1 (size m).  No allocation.
+  const PointAnalysis& evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda);
+  /// The same with θ1* given directly (size m).
+  const PointAnalysis& evaluate_theta1(const Eigen::Ref<const Eigen::VectorXd>& theta1_star);
+
+  /// β bound (33) at the last evaluated point, from precomputed samples: (ζ_Nd1 + ζ_Ṅd1/γ)/ε,
+  /// +∞ when the factorization does not exist or ε ≤ 0.  No allocation after the first call
+  /// with a given `samples` (its ZetaEvaluator buffer is kept).
+  double beta_required(const DisturbanceSamples& samples);
+  /// ζ_Nd1, ζ_Ṅd1 at the last evaluated point (requires exists).
+  ZetaEvaluator::Values zeta(const DisturbanceSamples& samples);
+
+  const PointAnalysis& last() const { return result_; }
+  const Eigen::MatrixXd& X() const { return X_; }
+  const Eigen::MatrixXd& K() const { return K_; }
+  const StWorkspace& st() const { return st_; }   ///< L, D, U, S, T, S⁻¹, minors
+  const Eigen::VectorXd& margins() const { return margins_; }
+
+ private:
+  double gamma_;
+  StDecompositionOptions options_;
+  Eigen::MatrixXd B_, K_, B_scaled_, X_;
+  Eigen::VectorXd theta1_hat_inv_, lambda_, margins_;
+  StWorkspace st_;
+  PointAnalysis result_;
+  DisturbanceSamples empty_samples_;  // placeholder target of zeta_ before the first use
+  const DisturbanceSamples* zeta_samples_ = nullptr;
+  ZetaEvaluator zeta_;
+};
+
+}  // namespace sjacert

@@ -1,0 +1,126 @@
+#include "solvers/st_decomposition.hpp"
+
+#include <cassert>
+#include <cstdio>
+#include <limits>
+
+namespace sjacert {
+
+double st_pivot_threshold(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                          const StDecompositionOptions& options) {
+  const double norm_inf = X.size() == 0 ? 0.0 : X.cwiseAbs().rowwise().sum().maxCoeff();
+  return options.pivot_tolerance_factor * static_cast<double>(X.rows()) *
+         std::numeric_limits<double>::epsilon() * norm_inf;
+}
+
+std::string st_failure_message(int failed_minor, double pivot, double minor, double threshold) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "leading principal minor %d is not positive (pivot %.6g, minor %.6g, pivot "
+                "threshold %.3g): no S*T factorization exists",
+                failed_minor + 1, pivot, minor, threshold);
+  return buffer;
+}
+
+StWorkspace::StWorkspace(Eigen::Index n)
+    : n_(n),
+      work_(n, n),
+      L_(n, n),
+      U_(n, n),
+      L_inv_(n, n),
+      S_(n, n),
+      T_(n, n),
+      S_inv_(n, n),
+      tmp_(n, n),
+      d_(n),
+      minors_(n) {}
+
+StStatus StWorkspace::factor(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                             const StDecompositionOptions& options) {
+  assert(X.rows() == n_ && X.cols() == n_);
+  const Eigen::Index n = n_;
+  tau_ = st_pivot_threshold(X, options);
+  work_ = X;
+  L_.setIdentity();
+  U_.setIdentity();
+  d_.setZero();
+  minors_.setZero();
+  failed_ = -1;
+  // Doolittle elimination without pivoting: X = L·D·U.
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double pivot = work_(k, k);
+    d_(k) = pivot;
+    minors_(k) = k == 0 ? pivot : minors_(k - 1) * pivot;
+    if (!(pivot > tau_)) {  // also catches NaN
+      failed_ = static_cast<int>(k);
+      status_ = StStatus::NonPositiveMinor;
+      return status_;
+    }
+    const double inv = 1.0 / pivot;
+    for (Eigen::Index i = k + 1; i < n; ++i) {
+      L_(i, k) = work_(i, k) * inv;
+      U_(k, i) = work_(k, i) * inv;
+    }
+    for (Eigen::Index j = k + 1; j < n; ++j)
+      for (Eigen::Index i = k + 1; i < n; ++i) work_(i, j) -= L_(i, k) * work_(k, j);
+  }
+  // L⁻¹ by forward substitution (unit lower triangular).
+  L_inv_.setIdentity();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double s = 0.0;
+      for (Eigen::Index k = j; k < i; ++k) s += L_(i, k) * L_inv_(k, j);
+      L_inv_(i, j) = -s;
+    }
+  // S = L·D·Lᵀ, T = L⁻ᵀ·U, S⁻¹ = L⁻ᵀ·D⁻¹·L⁻¹.
+  tmp_.noalias() = L_ * d_.asDiagonal();
+  S_.noalias() = tmp_ * L_.transpose();
+  T_.noalias() = L_inv_.transpose() * U_;
+  tmp_.noalias() = L_inv_.transpose() * d_.cwiseInverse().asDiagonal();
+  S_inv_.noalias() = tmp_ * L_inv_;
+  // Exact symmetry (the products above are symmetric up to rounding).
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      S_(j, i) = S_(i, j) = 0.5 * (S_(i, j) + S_(j, i));
+      S_inv_(j, i) = S_inv_(i, j) = 0.5 * (S_inv_(i, j) + S_inv_(j, i));
+    }
+  status_ = StStatus::Exists;
+  return status_;
+}
+
+StDecomposition st_decompose(const Eigen::MatrixXd& X, const StDecompositionOptions& options) {
+  assert(X.rows() == X.cols());
+  const Eigen::Index n = X.rows();
+  StDecomposition r;
+  StWorkspace ws(n);
+  r.status = ws.factor(X, options);
+  r.exists = r.status == StStatus::Exists;
+  r.failed_minor = ws.failed_minor();
+  r.pivot_threshold = ws.pivot_threshold();
+  r.minors.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) r.minors(k) = X.topLeftCorner(k + 1, k + 1).determinant();
+  r.D = ws.D();
+  r.L = ws.L();
+  r.U = ws.U();
+  if (!r.exists) {
+    const int k = r.failed_minor;
+    r.message = st_failure_message(k, ws.D()(k), r.minors(k), r.pivot_threshold);
+    return r;
+  }
+  r.S = ws.S();
+  r.T = ws.T();
+  r.S_inv = ws.S_inv();
+  r.S_eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r.S, Eigen::EigenvaluesOnly)
+                        .eigenvalues();
+  r.residual = (X - r.S * r.T).norm();
+  const double x_norm = X.norm();
+  r.relative_residual = x_norm > 0.0 ? r.residual / x_norm : r.residual;
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer,
+                "all %d leading principal minors positive; ||X - S*T||_F = %.3g", static_cast<int>(n),
+                r.residual);
+  r.message = buffer;
+  return r;
+}
+
+}  // namespace sjacert

@@ -1,0 +1,168 @@
+// ζ_Nd1, ζ_Ṅd1 (24) against closed forms derived by hand for scalar reference models and for
+// the gust alone.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "analysis/disturbance_bounds.hpp"
+
+using namespace sjacert;
+
+namespace {
+
+Eigen::MatrixXd mat1(double v) { return Eigen::MatrixXd::Constant(1, 1, v); }
+
+/// ẋ = αx + …, reference ẋ_m = −a x_m + b δ, δ = sin t, no gust.
+Scenario scalar_sine(double alpha, double a, double b, double xm0) {
+  Scenario s;
+  s.name = "scalar";
+  s.A = mat1(alpha);
+  s.B = s.B_hat = mat1(1.0);
+  s.reference.A_m = mat1(-a);
+  s.reference.B_m = Eigen::VectorXd::Constant(1, b);
+  s.reference.input = ReferenceInput{ReferenceInput::Kind::Sine, 1.0, 1.0, 0.0, 0.0};
+  s.gust.enabled = false;
+  s.xm0 = Eigen::VectorXd::Constant(1, xm0);
+  return s;
+}
+
+/// Closed form for scalar_sine (derived by hand):
+///   x_m(t) = b/(a²+1)·(a sin t − cos t) + (x_m0 + b/(a²+1)) e^{−at}
+///   N_d = α ẋ_m − ẍ_m,  Ṅ_d = α ẍ_m − x⃛_m.
+struct ScalarClosedForm {
+  double alpha, a, b, xm0;
+  double c() const { return xm0 + b / (a * a + 1.0); }
+  double k() const { return b / (a * a + 1.0); }
+  double x1(double t) const { return k() * (a * std::cos(t) + std::sin(t)) - a * c() * std::exp(-a * t); }
+  double x2(double t) const { return k() * (-a * std::sin(t) + std::cos(t)) + a * a * c() * std::exp(-a * t); }
+  double x3(double t) const { return k() * (-a * std::cos(t) - std::sin(t)) - a * a * a * c() * std::exp(-a * t); }
+  double N(double t) const { return alpha * x1(t) - x2(t); }
+  double dN(double t) const { return alpha * x2(t) - x3(t); }
+};
+
+/// sup_{t ∈ [0, T]} |f| by a dense grid and golden-section refinement of the best cell.
+template <class F>
+double brute_sup(F f, double T, int points) {
+  double best = 0.0, tb = 0.0;
+  for (int k = 0; k <= points; ++k) {
+    const double t = T * k / points, v = std::abs(f(t));
+    if (v > best) best = v, tb = t;
+  }
+  double lo = std::max(0.0, tb - T / points), hi = std::min(T, tb + T / points);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 100; ++it) {
+    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    if (std::abs(f(x1)) > std::abs(f(x2))) hi = x2;
+    else lo = x1;
+  }
+  return std::max(best, std::abs(f(0.5 * (lo + hi))));
+}
+
+}  // namespace
+
+TEST_CASE("zeta of a pure sinusoidal steady state is the closed-form amplitude", "[analysis][zeta]") {
+  // Steady state from x_m(0) = x_ss(0) = −b/(a²+1): |N_d| has amplitude |b|√(α²+1)/√(a²+1)
+  // (and so has |Ṅ_d| since ω = 1).
+  const double alpha = -0.7, a = 2.5, b = 1.3;
+  const Scenario s = scalar_sine(alpha, a, b, -b / (a * a + 1.0));
+  const DisturbanceSamples samples = sample_disturbances(s);
+  REQUIRE(samples.status == DisturbanceStatus::Bounded);
+  const double amplitude = std::abs(b) * std::sqrt(alpha * alpha + 1.0) / std::sqrt(a * a + 1.0);
+  for (double s_value : {1.0, 0.37, 4.0}) {
+    const ZetaBounds z = zeta_bounds(samples, mat1(1.0 / s_value));
+    CHECK(z.Nd1.steady_state_amplitude == Approx(amplitude / s_value).epsilon(1e-12));
+    CHECK(z.Nd1.value == Approx(amplitude / s_value).epsilon(1e-9));
+    CHECK(z.Nd1_dot.value == Approx(amplitude / s_value).epsilon(1e-9));
+    CHECK(z.Nd1.sampled <= z.Nd1.value);
+  }
+}
+
+TEST_CASE("zeta with a transient matches the closed form sup over time", "[analysis][zeta]") {
+  const ScalarClosedForm cf{-1.0, 2.0, 3.0, 0.0};
+  const Scenario s = scalar_sine(cf.alpha, cf.a, cf.b, cf.xm0);
+  const DisturbanceSamples samples = sample_disturbances(s);
+  REQUIRE(samples.status == DisturbanceStatus::Bounded);
+  // The samples lie on the exact solution.
+  for (Eigen::Index k = 0; k < samples.samples(); k += 97) {
+    CHECK(samples.Nd(0, k) == Approx(cf.N(samples.t(k))).margin(1e-12));
+    CHECK(samples.Nd_dot(0, k) == Approx(cf.dN(samples.t(k))).margin(1e-12));
+  }
+  // The transient is gone long before 80 s (e^{−160}); the periodic part repeats inside [0, 80].
+  const double sup_N = brute_sup([&](double t) { return cf.N(t); }, 80.0, 400000);
+  const double sup_dN = brute_sup([&](double t) { return cf.dN(t); }, 80.0, 400000);
+  const ZetaBounds z = zeta_bounds(samples, mat1(1.0));
+  CHECK(z.Nd1.value == Approx(sup_N).epsilon(1e-6));
+  CHECK(z.Nd1_dot.value == Approx(sup_dN).epsilon(1e-6));
+  CHECK(z.Nd1.value >= sup_N * (1.0 - 1e-6));
+  CHECK(samples.horizon > 0.0);
+  CHECK(samples.tail_bound_Nd <= 1e-6 * sup_N);
+}
+
+TEST_CASE("zeta after a step includes the one-sided limit at the step", "[analysis][zeta]") {
+  // x_m = x_ss(1 − e^{−a(t−t_s)}), x_ss = b h/a: N_d = x_ss a(α + a) e^{−a(t−t_s)} for t > t_s,
+  // Ṅ_d = −a N_d; the sups are at t_s⁺.
+  const double alpha = 0.4, a = 3.0, b = 2.0, h = 1.5, ts = 0.8;
+  Scenario s = scalar_sine(alpha, a, b, 0.0);
+  s.reference.input = ReferenceInput{ReferenceInput::Kind::Step, h, 1.0, 0.0, ts};
+  const DisturbanceSamples samples = sample_disturbances(s);
+  const ZetaBounds z = zeta_bounds(samples, mat1(1.0));
+  const double sup_N = std::abs(b * h * (alpha + a));
+  CHECK(z.Nd1.value == Approx(sup_N).epsilon(1e-12));
+  CHECK(z.Nd1_dot.value == Approx(a * sup_N).epsilon(1e-12));
+  CHECK(z.Nd1.attained_at == Approx(ts));
+  CHECK(z.Nd1.steady_state_amplitude == 0.0);
+}
+
+TEST_CASE("zeta of the gust alone is the closed-form peak of its derivatives", "[analysis][zeta][gust]") {
+  // Zero reference from x_m(0) = 0: N_d = g φ̇(t), Ṅ_d = g φ̈(t) with φ̇ ≤ (U/2V0)(πV0/H) and
+  // φ̈ ≤ (U/2V0)(πV0/H)², the latter attained at onset and end.
+  Scenario s;
+  s.A = (Eigen::MatrixXd(2, 2) << -1.0, 0.3, 0.2, -2.0).finished();
+  s.B = s.B_hat = Eigen::MatrixXd::Identity(2, 2);
+  s.reference.A_m = (Eigen::MatrixXd(2, 2) << -3.0, 1.0, 0.0, -0.5).finished();
+  s.reference.B_m = Eigen::VectorXd::Ones(2);
+  s.reference.input.kind = ReferenceInput::Kind::Zero;
+  s.xm0 = Eigen::VectorXd::Zero(2);
+  s.gust = Gust{true, 7.0, 11.0, 20.0, 0.5, (Eigen::VectorXd(2) << 2.0, -1.5).finished()};
+  const Eigen::MatrixXd S = (Eigen::MatrixXd(2, 2) << 2.0, 0.4, 0.4, 0.8).finished();
+  const Eigen::MatrixXd S_inv = S.inverse();
+  const double amp = s.gust.U_ds / (2.0 * s.gust.V0), w = std::numbers::pi * s.gust.V0 / s.gust.H;
+  const double g = (S_inv * s.gust.direction).norm();
+
+  const DisturbanceSamples samples = sample_disturbances(s);
+  const ZetaBounds z = zeta_bounds(samples, S_inv);
+  CHECK(z.Nd1.value <= g * amp * w * (1.0 + 1e-12));
+  CHECK(z.Nd1.value >= g * amp * w * (1.0 - 1e-5));
+  CHECK(z.Nd1_dot.value == Approx(g * amp * w * w).epsilon(1e-12));
+  CHECK(samples.horizon >= s.gust.onset + 2.0 * s.gust.H / s.gust.V0);
+
+  DisturbanceSamplingOptions off;
+  off.include_gust = false;
+  const ZetaBounds z0 = zeta_bounds(sample_disturbances(s, off), S_inv);
+  CHECK(z0.Nd1.value == 0.0);
+  CHECK(z0.Nd1_dot.value == 0.0);
+}
+
+TEST_CASE("the allocation-free evaluator gives the same zeta as the full evaluation", "[analysis][zeta]") {
+  const ScalarClosedForm cf{-1.0, 2.0, 3.0, 0.5};
+  Scenario s = scalar_sine(cf.alpha, cf.a, cf.b, cf.xm0);
+  s.gust = Gust{true, 5.0, 10.0, 25.0, 1.0, Eigen::VectorXd::Constant(1, 3.0)};
+  const DisturbanceSamples samples = sample_disturbances(s);
+  ZetaEvaluator ev(samples);
+  for (double sv : {0.5, 1.0, 3.0}) {
+    const ZetaBounds z = zeta_bounds(samples, mat1(1.0 / sv));
+    const ZetaEvaluator::Values v = ev(mat1(1.0 / sv));
+    CHECK(v.zeta_Nd1 == z.Nd1.value);
+    CHECK(v.zeta_Nd1_dot == z.Nd1_dot.value);
+  }
+}
+
+TEST_CASE("an unstable reference model gives infinite zeta, not an exception", "[analysis][zeta]") {
+  const Scenario s = scalar_sine(-1.0, -0.5, 1.0, 0.0);  // A_m = +0.5
+  const DisturbanceSamples samples = sample_disturbances(s);
+  CHECK(samples.status == DisturbanceStatus::ReferenceUnstable);
+  const ZetaBounds z = zeta_bounds(samples, mat1(1.0));
+  CHECK(std::isinf(z.Nd1.value));
+  CHECK(std::isinf(beta_required(z.Nd1.value, z.Nd1_dot.value, 1.0, 1.0)));
+}
