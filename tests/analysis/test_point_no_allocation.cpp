@@ -1,28 +1,16 @@
 // Counts heap allocations in the fast point path used by the box analysis: PointEvaluator's
 // evaluate() and beta_required() must not allocate once constructed (and warmed up with the
-// samples).  This executable replaces the global operator new, so it is kept apart.
+// samples).  Allocations are counted by tests/support/allocation_counter.cpp.
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "support/allocation_counter.hpp"
+
 #include <random>
 
 #include "analysis/certification.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "model/scenario_io.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace sjacert;
 
@@ -36,13 +24,13 @@ TEST_CASE("the point evaluator and its beta bound do not allocate", "[analysis][
   ev.evaluate(lambda);
   ev.beta_required(samples);  // first use with these samples sizes the buffer
   double sink = 0.0;
-  const long before = g_allocations.load();
+  const long before = heap_allocations();
   for (int k = 0; k < 1000; ++k) {
     for (Eigen::Index j = 0; j < lambda.size(); ++j) lambda(j) = d(rng);
     const PointAnalysis& p = ev.evaluate(lambda);
     sink += p.epsilon;
     if (k % 10 == 0) sink += ev.beta_required(samples);
   }
-  CHECK(g_allocations.load() - before == 0);
+  CHECK(heap_allocations() - before == 0);
   CHECK(std::isfinite(sink));
 }

@@ -5,6 +5,7 @@
 
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
+#include "support/scenarios.hpp"
 
 using namespace sjacert;
 
@@ -69,30 +70,18 @@ TEST_CASE("show-config output parses back to the same scenario", "[model][config
   CHECK(r.montecarlo.seed == s.montecarlo.seed);
 }
 
-TEST_CASE("a small custom scenario with other n and m parses", "[model][config]") {
-  const std::string text = R"(
-[plant]
-A = [[-1.0, 0.5], [0.0, -2.0]]
-B = [[1.0, 0.0, 0.5, 0.2], [0.0, 1.0, -0.5, 0.1]]
-[sja]
-theta1_hat = [10, 11, 12, 13]
-theta2_hat = [5, 5, 5, 5]
-[reference]
-A_m = [[-2.0, 0.0], [0.0, -3.0]]
-B_m = [1.0, 1.0]
-input = { kind = "step", amplitude = 2.0 }
-[gains]
-k_s = 1.5
-beta = [0.5, 0.5]
-gamma = 1.0
-)";
-  const Scenario s = parse_scenario(text, "small.toml");
+TEST_CASE("a small custom scenario with other n and m parses, with defaults filled in", "[model][config]") {
+  const Scenario s = testing::small_2x4();
   CHECK(s.n() == 2);
   CHECK(s.m() == 4);
-  CHECK(s.gains.k_s == Eigen::VectorXd::Constant(2, 1.5));
-  CHECK_FALSE(s.gust.enabled);
-  CHECK(s.reference.input.kind == ReferenceInput::Kind::Step);
-  CHECK(s.B_hat == s.B);
+  CHECK(s.gains.k_s == Eigen::VectorXd::Constant(2, 1.5));  // one number broadcast to n
+  CHECK_FALSE(s.gust.enabled);                             // no [gust] section
+  CHECK(s.B_hat == s.B);                                   // B_hat defaults to B
+  CHECK(s.theta_true.theta1 == s.theta_hat.theta1);        // true parameters default to θ̂
+  CHECK(s.xm0 == Eigen::VectorXd::Zero(2));
+  CHECK(s.uncertainty.theta1_deviation == Eigen::VectorXd::Constant(4, 0.3));
+  CHECK(s.controller.mu1_sign == Mu1Sign::Convergent);
+  CHECK_FALSE(s.controller.allocation.has_value());
 }
 
 TEST_CASE("bad input is rejected with the file and key named", "[model][config]") {
