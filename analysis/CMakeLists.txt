@@ -1,5 +1,13 @@
 add_library(sjacert_analysis
+  envelope.cpp
+  design.cpp
   closed_loop.cpp
+  dominance.cpp
+  parameter_point.cpp
+  disturbance_bounds.cpp
+  gain_conditions.cpp
+  point_evaluator.cpp
+  certification.cpp
   simulation.cpp
   monte_carlo.cpp)
 add_library(sjacert::analysis ALIAS sjacert_analysis)

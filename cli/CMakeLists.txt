@@ -1,5 +1,9 @@
 add_library(sjacert_cli
+  cmd_certify.cpp
+  cmd_envelope.cpp
+  cmd_design.cpp
   common.cpp
+  cmd_analyze.cpp
   cmd_scenario.cpp
   cmd_simulate.cpp)
 add_library(sjacert::cli ALIAS sjacert_cli)

@@ -39,10 +39,22 @@ class Progress {
   double start_;
 };
 
+/// Thrown by a command, after it has printed its output, to end the program with a nonzero
+/// exit code that is a result rather than an error (e.g. `certify`: 1 = not certified).
+/// main() returns `code` and prints nothing.
+struct CommandExit {
+  int code = 1;
+};
+
 /// Each command registers itself; the functions live in cli/cmd_*.cpp.
 void register_presets(CLI::App& app);
 void register_show_config(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_montecarlo(CLI::App& app);
+void register_analyze(CLI::App& app);
+
+void register_certify(CLI::App& app);
+void register_envelope(CLI::App& app);
+void register_design(CLI::App& app);
 
 }  // namespace sjacert::cli

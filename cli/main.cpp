@@ -15,8 +15,14 @@ int main(int argc, char** argv) {
   sjacert::cli::register_show_config(app);
   sjacert::cli::register_simulate(app);
   sjacert::cli::register_montecarlo(app);
+  sjacert::cli::register_analyze(app);
+  sjacert::cli::register_certify(app);
+  sjacert::cli::register_envelope(app);
+  sjacert::cli::register_design(app);
   try {
     app.parse(argc, argv);
+  } catch (const sjacert::cli::CommandExit& e) {
+    return e.code;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

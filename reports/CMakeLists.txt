@@ -1,5 +1,7 @@
 add_library(sjacert_reports
+  envelope_report.cpp
   json_util.cpp
+  certification_report.cpp
   plot.cpp
   simulation_figures.cpp
   simulation_report.cpp)

@@ -21,9 +21,20 @@ sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp mode
   model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp LIBS sjacert::solvers)
+sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
+sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
+  solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
   LIBS sjacert::analysis)
-sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp LIBS sjacert::analysis)
+# Allocation counting replaces the global operator new: a separate executable.
+sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
+  support/allocation_counter.cpp LIBS sjacert::analysis)
+sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_disturbance_bounds.cpp
+  analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
+sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
+  LIBS sjacert::analysis)
+sjacert_add_test(test_envelope_no_allocation analysis/test_envelope_no_allocation.cpp
+  support/allocation_counter.cpp LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)

@@ -64,3 +64,19 @@ sjacert_cli_test(montecarlo_json CODE 0 ARGS montecarlo --cases 4 --json
   STDOUT "\"converged\": 4,.*\"total\": 4")
 sjacert_cli_test(replay_case CODE 0 ARGS simulate --case 3 --seed 5 --json STDOUT "\"status\": \"completed\"")
 sjacert_cli_test(seed_without_case CODE 2 ARGS simulate --seed 5 STDERR "only meaningful with --case")
+include(${CMAKE_CURRENT_SOURCE_DIR}/analyze_tests.cmake)
+
+add_test(NAME cli.readme_examples
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md "-DEXE=$<TARGET_FILE:sjacert>"
+          -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/readme_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.cmake)
+# --- certify / envelope / design (issue 4): exit 0 certified, 1 not certified, 2 bad input
+sjacert_edited_preset(large_beta.toml "\nbeta = [^\n]*" "\nbeta = [1.0e5, 1.0e5, 1.0e5]")
+sjacert_cli_test(certify_certified CODE 0 ARGS certify --config ${D}/large_beta.toml --deviation 0.1
+  STDOUT "CERTIFIED over the whole box")
+sjacert_cli_test(certify_not_certified CODE 1 ARGS certify STDOUT "counterexample \\(dominance\\)")
+sjacert_cli_test(certify_bad_deviation CODE 2 ARGS certify --deviation 1.5 STDERR "--deviation")
+sjacert_cli_test(envelope_bad_steps CODE 2 ARGS envelope --steps 0 --out ${O}/out_env_bad STDERR "--steps"
+  NO_DIR ${O}/out_env_bad)
+sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out ${O}/out_env
+  HAS_FILES out_env/envelope.json out_env/envelope.csv out_env/envelope_epsilon.svg out_env/envelope_fractions.svg)
+sjacert_cli_test(design_orderings CODE 0 ARGS design --orderings --no-validate --json STDOUT "best_p_star")

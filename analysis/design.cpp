@@ -1,0 +1,249 @@
+#include "analysis/design.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "model/allocation.hpp"
+#include "model/input_error.hpp"
+#include "solvers/interval_ldu.hpp"
+
+namespace sjacert {
+
+namespace {
+
+int resolve_threads(int requested) {
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return requested > 0 ? requested : hw;
+}
+
+/// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices.
+/// Floating point; the workspace is reused, nothing allocates per vertex.
+bool vertex_test(IntervalLdu& ldu, int m, double p, std::vector<double>& x) {
+  const std::uint64_t count = 1ull << m;
+  for (std::uint64_t v = 0; v < count; ++v) {
+    for (int j = 0; j < m; ++j) x[static_cast<std::size_t>(j)] = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
+    const LduPointValues& r = ldu.evaluate(x.data(), false);
+    if (r.first_bad_pivot >= 0 || !(r.epsilon > 0.0)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(DesignStatus s) {
+  switch (s) {
+    case DesignStatus::Improved: return "improved";
+    case DesignStatus::NoImprovement: return "no_improvement";
+    case DesignStatus::NotCertifiable: return "not_certifiable";
+  }
+  return "?";
+}
+
+Eigen::MatrixXd permutation_matrix(const std::vector<int>& order) {
+  const int n = static_cast<int>(order.size());
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < n; ++i)
+    if (sorted[static_cast<std::size_t>(i)] != i)
+      throw InputError("ordering", fmt::format("'{}' is not a permutation of 0..{}", fmt::join(order, ","), n - 1));
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) P(i, order[static_cast<std::size_t>(i)]) = 1.0;
+  return P;
+}
+
+Scenario permute_scenario(const Scenario& s, const std::vector<int>& order) {
+  if (static_cast<int>(order.size()) != s.n())
+    throw InputError("ordering", fmt::format("expected {} entries (one per state)", s.n()));
+  const Eigen::MatrixXd P = permutation_matrix(order);
+  Scenario t = s;
+  t.A = P * s.A * P.transpose();
+  t.B = P * s.B;
+  t.B_hat = P * s.B_hat;
+  t.reference.A_m = P * s.reference.A_m * P.transpose();
+  t.reference.B_m = P * s.reference.B_m;
+  if (s.gust.direction.size() == s.n()) t.gust.direction = P * s.gust.direction;
+  t.gains.k_s = P * s.gains.k_s;
+  t.gains.beta = P * s.gains.beta;
+  if (s.x0.size() == s.n()) t.x0 = P * s.x0;
+  if (s.xm0.size() == s.n()) t.xm0 = P * s.xm0;
+  if (s.controller.allocation) t.controller.allocation = *s.controller.allocation * P.transpose();
+  t.name = s.name + fmt::format("[order {}]", fmt::join(order, ","));
+  return t;
+}
+
+Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat) {
+  const Eigen::Index n = B_hat.rows(), m = B_hat.cols();
+  const int r = numerical_rank(B_hat);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(B_hat, Eigen::ComputeFullV);
+  (void)n;
+  return svd.matrixV().rightCols(m - r);
+}
+
+double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance) {
+  IntervalLdu ldu(B, K);
+  const int m = static_cast<int>(B.cols());
+  std::vector<double> x(static_cast<std::size_t>(m));
+  if (!vertex_test(ldu, m, 0.0, x)) return 0.0;
+  if (vertex_test(ldu, m, max_deviation, x)) return max_deviation;
+  double lo = 0.0, hi = max_deviation;
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (vertex_test(ldu, m, mid, x) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+DesignResult design(const Scenario& s, const DesignOptions& options) {
+  DesignResult res;
+  const int n = s.n();
+  const int threads = resolve_threads(options.threads);
+  const Eigen::MatrixXd K0 = allocation_matrix(s);
+  PStarOptions po = options.p_star;
+  po.progress = nullptr;
+  // Steps for progress: orderings, allocation search + verification, validation.
+  int factorial = 1;
+  for (int i = 2; i <= n; ++i) factorial *= i;
+  const int steps = 1 + (options.orderings ? factorial : 0) + (options.allocation ? 2 : 0) + (options.validate ? 1 : 0);
+  int done = 0;
+  auto tick = [&] {
+    ++done;
+    if (options.progress) options.progress(done, steps);
+  };
+
+  const PStarResult nominal = p_star_dominance(s.B, K0, po);
+  res.nominal_p_star = nominal.status == PStarStatus::FailsAtNominal ? 0.0 : nominal.p_star;
+  res.best_p_star = res.nominal_p_star;
+  res.best_kind = "as given";
+  res.best_order.resize(static_cast<std::size_t>(n));
+  std::iota(res.best_order.begin(), res.best_order.end(), 0);
+  res.best_K = K0;
+  tick();
+
+  // --- orderings: X' = P X Pᵀ, i.e. B' = P B, K' = K Pᵀ.
+  if (options.orderings) {
+    std::vector<std::vector<int>> orders;
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    do orders.push_back(order);
+    while (std::next_permutation(order.begin(), order.end()));
+    res.orderings.resize(orders.size());
+    std::atomic<int> next{0};
+    auto worker = [&] {
+      for (int k; (k = next.fetch_add(1)) < static_cast<int>(orders.size());) {
+        const Eigen::MatrixXd P = permutation_matrix(orders[static_cast<std::size_t>(k)]);
+        OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
+        o.order = orders[static_cast<std::size_t>(k)];
+        o.p_star = p_star_dominance(P * s.B, K0 * P.transpose(), po);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < std::min<int>(threads, static_cast<int>(orders.size())); ++i) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    for (std::size_t k = 0; k < orders.size(); ++k) tick();
+    double best = -1.0;
+    for (std::size_t k = 0; k < res.orderings.size(); ++k) {
+      const PStarResult& p = res.orderings[k].p_star;
+      const double v = p.status == PStarStatus::FailsAtNominal ? 0.0 : p.p_star;
+      if (v > best) {  // first best in lexicographic order wins ties
+        best = v;
+        res.best_ordering = static_cast<int>(k);
+      }
+    }
+    if (best > res.best_p_star) {
+      res.best_p_star = best;
+      res.best_kind = "ordering";
+      res.best_order = res.orderings[static_cast<std::size_t>(res.best_ordering)].order;
+    }
+  }
+
+  // --- allocation: K' = B̂'⁺ + N Z in the best ordering so far.
+  if (options.allocation) {
+    AllocationResult a;
+    a.order = res.best_order;
+    const Eigen::MatrixXd P = permutation_matrix(a.order);
+    const Eigen::MatrixXd Bp = P * s.B, Bhp = P * s.B_hat;
+    const Eigen::MatrixXd Kp0 = K0 * P.transpose();
+    const Eigen::MatrixXd N = null_space_basis(Bhp);
+    const Eigen::Index dz = N.cols() * n;
+    a.nominal_p_star = p_star_dominance(Bp, Kp0, po).p_star;
+    if (dz == 0) {
+      a.K = K0;
+      a.Z = Eigen::MatrixXd::Zero(0, n);
+      a.p_star = p_star_dominance(Bp, Kp0, po);
+      a.p_star_estimate = vertex_p_star(Bp, Kp0, po.max_deviation, options.search_tolerance);
+      tick();
+    } else {
+      const double scale = options.z_bound * std::max(1e-300, K0.cwiseAbs().maxCoeff());
+      auto K_of = [&](const Eigen::Ref<const Eigen::VectorXd>& z) {
+        const Eigen::Map<const Eigen::MatrixXd> Z(z.data(), N.cols(), n);
+        return Eigen::MatrixXd(Kp0 + N * Z);
+      };
+      Objective f = [&](const Eigen::Ref<const Eigen::VectorXd>& z) {
+        return -vertex_p_star(Bp, K_of(z), po.max_deviation, options.search_tolerance);
+      };
+      GlobalMinimizeOptions go = options.optimizer;
+      go.seed = options.seed;
+      go.extra_starts.push_back(Eigen::VectorXd::Zero(dz));  // the pseudoinverse
+      a.search = global_minimize(f, Eigen::VectorXd::Constant(dz, -scale), Eigen::VectorXd::Constant(dz, scale), go);
+      tick();
+      const Eigen::MatrixXd Kp = K_of(a.search.x);
+      a.Z = Eigen::Map<const Eigen::MatrixXd>(a.search.x.data(), N.cols(), n);
+      a.p_star_estimate = -a.search.f;
+      a.p_star = p_star_dominance(Bp, Kp, po);
+      a.K = Kp * P;  // back to the original state order: K = K' P
+    }
+    tick();
+    const double v = a.p_star.status == PStarStatus::FailsAtNominal ? 0.0 : a.p_star.p_star;
+    if (v > res.best_p_star) {
+      res.best_p_star = v;
+      res.best_kind = "allocation";
+      res.best_K = a.K;
+    }
+    res.allocation = a;
+  }
+
+  // --- validation of the best design by simulation at its p*.
+  if (options.validate && res.best_p_star > 0.0) {
+    Scenario sim = s;  // the ordering does not change the controller: simulate in the original order
+    sim.controller.allocation = res.best_K;
+    MonteCarloOptions mo = monte_carlo_options(sim);
+    mo.cases = options.validation_cases;
+    mo.seed = options.seed;
+    mo.threads = options.threads;
+    mo.keep_series = false;
+    const double d = std::min(res.best_p_star, 0.999);
+    mo.theta1_deviation = Eigen::VectorXd::Constant(s.m(), d);
+    mo.theta2_deviation = Eigen::VectorXd::Constant(s.m(), d);
+    const MonteCarloResult mc = run_monte_carlo(sim, mo);
+    DesignValidation v;
+    v.deviation = d;
+    v.cases = mc.total;
+    v.converged = mc.converged;
+    v.diverged = mc.diverged;
+    v.seed = mc.seed;
+    if (mc.worst_index >= 0) v.worst_tail_error = mc.cases[static_cast<std::size_t>(mc.worst_index)].simulation.summary.tail_max_error;
+    v.message = fmt::format("{}/{} simulations converged at deviation {:.4f} (seed {})", v.converged, v.cases, d, v.seed);
+    res.validation = v;
+    tick();
+  }
+  if (res.best_p_star <= 0.0) {
+    res.status = DesignStatus::NotCertifiable;
+    res.message = "no design is certified even at the nominal point";
+  } else if (res.best_p_star > res.nominal_p_star) {
+    res.status = DesignStatus::Improved;
+    res.message = fmt::format("best p* = {:.5f} ({}) vs {:.5f} as given", res.best_p_star, res.best_kind,
+                              res.nominal_p_star);
+  } else {
+    res.status = DesignStatus::NoImprovement;
+    res.message = fmt::format("no design beats the scenario as given (p* = {:.5f})", res.nominal_p_star);
+  }
+  return res;
+}
+
+}  // namespace sjacert

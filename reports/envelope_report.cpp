@@ -1,0 +1,370 @@
+#include "reports/envelope_report.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "reports/json_util.hpp"
+#include "reports/plot.hpp"
+
+namespace sjacert {
+
+namespace {
+
+std::string num(double v) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
+  return fmt::format("{:.6g}", v);
+}
+
+std::string order_text(const std::vector<int>& order) { return fmt::format("{}", fmt::join(order, ",")); }
+
+const char* verdict(const BoxWorstCase& w) {
+  if (w.method == BoxMethod::Verified) return w.holds ? "PROVEN" : w.counterexample ? "REFUTED" : "undecided";
+  return w.holds ? "holds at evaluated points" : "fails at a point";
+}
+
+std::string p_star_line(const char* name, const PStarResult& p) {
+  switch (p.status) {
+    case PStarStatus::FailsAtNominal:
+      return fmt::format("{}: none (fails at p = 0: {})", name, p.message);
+    case PStarStatus::BeyondMaximum:
+      return fmt::format("{} >= {:.6f} (proven up to the search limit)", name, p.p_star);
+    case PStarStatus::Bracketed:
+      return fmt::format("{} = {:.6f}  (proven; {} at p = {:.6f} by {}; bisection tolerance {}; {} rigorous tests)",
+                         name, p.p_star, p.p_fail_refuted ? "refuted" : "undecided", p.p_fail, p.failing, p.tolerance,
+                         p.tests);
+  }
+  return "";
+}
+
+}  // namespace
+
+nlohmann::json p_star_json(const PStarResult& p) {
+  nlohmann::json j;
+  j["condition"] = to_string(p.condition);
+  j["status"] = to_string(p.status);
+  j["p_star"] = p.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(p.p_star);
+  j["p_fail"] = p.status == PStarStatus::BeyondMaximum ? nlohmann::json(nullptr) : nlohmann::json(p.p_fail);
+  j["p_fail_refuted"] = p.p_fail_refuted;
+  j["failing"] = p.failing;
+  j["counterexample_lambda"] = p.counterexample.size() ? to_json(p.counterexample) : nlohmann::json(nullptr);
+  j["tolerance"] = p.tolerance;
+  j["tests"] = p.tests;
+  j["boxes"] = p.boxes;
+  j["guarantee"] = "verified (interval branch and bound at every bisection step)";
+  j["message"] = p.message;
+  return j;
+}
+
+nlohmann::json worst_case_json(const Scenario& s, const BoxWorstCase& w) {
+  nlohmann::json j;
+  j["name"] = condition_name(w.quantity);
+  j["quantity"] = to_string(w.quantity);
+  j["method"] = to_string(w.method);
+  j["guarantee"] = w.guarantee;
+  j["worst"] = number_or_null(w.worst);
+  j["worst_text"] = num(w.worst);
+  j["attained"] = number_or_null(w.attained);
+  nlohmann::json at;
+  if (w.at.size() == s.m()) {
+    at["lambda"] = to_json(w.at);
+    at["theta1"] = to_json(Eigen::VectorXd(w.at.cwiseProduct(s.theta_hat.theta1)));
+  }
+  j["at"] = at;
+  // "verified" means proven over the whole box; corners and optimized prove nothing.
+  j["verified"] = w.method == BoxMethod::Verified && w.holds;
+  j["holds"] = w.holds;
+  j["counterexample"] = w.counterexample;
+  j["undecided"] = w.undecided;
+  j["evaluations"] = w.evaluations;
+  j["message"] = w.message;
+  return j;
+}
+
+nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["deviation"] = r.box.box.p;
+  j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)}};
+  nlohmann::json conds = nlohmann::json::array();
+  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
+    for (const BoxWorstCase& w : *list) conds.push_back(worst_case_json(s, w));
+  j["conditions"] = conds;
+  j["beta_given"] = r.box.beta_given;
+  j["beta_given_meaning"] = "min_i beta_ii: (33) must hold for every diagonal entry";
+  j["p_star"] = r.p_star.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(r.p_star.p_star);
+  j["p_star_beta"] =
+      r.p_star_beta.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(r.p_star_beta.p_star);
+  j["p_star_detail"] = p_star_json(r.p_star);
+  j["p_star_beta_detail"] = p_star_json(r.p_star_beta);
+  j["certified"] = r.box.certified;
+  j["verified"] = {{"minors", r.box.verified_minors}, {"dominance", r.box.verified_dominance}, {"beta", r.box.verified_beta}};
+  j["disturbance_time_samples"] = r.disturbance_samples;
+  j["not_covered"] = "the k_s condition (46) is not part of the box analysis";
+  j["message"] = r.box.message;
+  return j;
+}
+
+std::string certify_text(const Scenario& s, const CertifyReport& r) {
+  std::string out;
+  out += fmt::format("Box certification of '{}' at deviation p = {:.4g} (theta1*/theta1_hat in [1-p, 1+p] per array)\n\n",
+                     s.name, r.box.box.p);
+  out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", "quantity", "method", "worst", "attained", "verdict",
+                     "guarantee");
+  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
+    for (const BoxWorstCase& w : *list)
+      out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", to_string(w.quantity), to_string(w.method),
+                         num(w.worst), num(w.attained), verdict(w), w.guarantee);
+  out += "\nworst = proven bound for 'verified' (lower for minors/epsilon, upper for beta_required), "
+         "the worst value found otherwise.\n";
+  out += fmt::format("beta condition: beta_min = min_i beta_ii = {} must exceed beta_required (33); zeta from {} "
+                     "time samples of N_d (sampled in time).\n",
+                     num(r.box.beta_given), r.disturbance_samples);
+  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
+    for (const BoxWorstCase& w : *list)
+      if (w.method == BoxMethod::Verified && w.counterexample && w.at.size())
+        out += fmt::format("counterexample ({}): lambda = [{}]\n", condition_name(w.quantity),
+                           fmt::join(std::vector<double>(w.at.data(), w.at.data() + w.at.size()), ", "));
+  out += "\n" + p_star_line("p*   (minors and epsilon > 0)", r.p_star) + "\n";
+  out += p_star_line("p*_beta (beta bound (33))", r.p_star_beta) + "\n";
+  out += fmt::format("\nverdict: {} (the k_s condition (46) is not part of the box analysis)\n",
+                     r.box.certified ? "CERTIFIED over the whole box" : "NOT CERTIFIED over the box");
+  return out;
+}
+
+nlohmann::json envelope_json(const Scenario& s, const EnvelopeResult& r) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["seed"] = r.seed;
+  j["threads"] = r.threads_used;
+  j["preset_deviation"] = r.preset_deviation;
+  j["beta_given"] = r.beta_given;
+  j["disturbance_time_samples"] = r.disturbance_samples;
+  nlohmann::json levels = nlohmann::json::array();
+  for (const EnvelopeLevel& l : r.levels) {
+    nlohmann::json v;
+    v["p"] = l.p;
+    auto wc = [&](const std::optional<BoxWorstCase>& w) { return w ? worst_case_json(s, *w) : nlohmann::json(nullptr); };
+    v["minors_corners"] = wc(l.minors_corners);
+    v["minors_verified"] = l.minors_verified;
+    v["minors_verified_bound"] = number_or_null(l.minors_verified_bound);
+    v["epsilon_corners"] = wc(l.epsilon_corners);
+    v["epsilon_verified"] = wc(l.epsilon_verified);
+    v["beta_corners"] = wc(l.beta_corners);
+    v["beta_verified"] = wc(l.beta_verified);
+    v["sampled"] = {{"samples", l.samples},
+                    {"seed", r.seed},
+                    {"fraction_minors", l.fraction_minors},
+                    {"fraction_dominance", l.fraction_dominance},
+                    {"fraction_beta", l.fraction_beta},
+                    {"min_epsilon", number_or_null(l.sampled_min_epsilon)},
+                    {"max_beta_required", number_or_null(l.sampled_max_beta)},
+                    {"guarantee", fmt::format("sampled ({} uniform samples, seed {})", l.samples, r.seed)}};
+    if (l.simulated > 0)
+      v["simulation"] = {{"cases", l.simulated},
+                         {"converged", l.simulated_converged},
+                         {"fraction_converged", l.fraction_converged},
+                         {"guarantee", fmt::format("sampled ({} Monte Carlo simulations, seed {})", l.simulated, r.seed)}};
+    levels.push_back(v);
+  }
+  j["levels"] = levels;
+  j["p_star"] = r.p_star ? p_star_json(*r.p_star) : nlohmann::json(nullptr);
+  j["p_star_beta"] = r.p_star_beta ? p_star_json(*r.p_star_beta) : nlohmann::json(nullptr);
+  j["message"] = r.message;
+  return j;
+}
+
+std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
+  std::string out = fmt::format("Uncertainty envelope of '{}' ({}).\n", s.name, r.message);
+  out += "columns: eps C = worst epsilon at the corners (estimate), eps V = proven lower bound (verified), "
+         "beta V = proven upper bound of beta_required (verified over the box, zeta sampled in time), "
+         "f_* = sampled fractions";
+  const bool sim = !r.levels.empty() && r.levels.front().simulated > 0;
+  out += sim ? ", f_sim = converged simulations.\n\n" : ".\n\n";
+  out += fmt::format("{:>6} {:>11} {:>11} {:>11} {:>12} {:>12} {:>8} {:>8} {:>8}{}\n", "p", "minor V", "eps C", "eps V",
+                     "beta C", "beta V", "f_minor", "f_eps", "f_beta", sim ? "    f_sim" : "");
+  for (const EnvelopeLevel& l : r.levels) {
+    out += fmt::format("{:>6.3f} {:>11} {:>11} {:>11} {:>12} {:>12} {:>8.4f} {:>8.4f} {:>8.4f}", l.p,
+                       num(l.minors_verified_bound), l.epsilon_corners ? num(l.epsilon_corners->worst) : "-",
+                       l.epsilon_verified ? num(l.epsilon_verified->worst) : "-",
+                       l.beta_corners ? num(l.beta_corners->worst) : "-",
+                       l.beta_verified ? num(l.beta_verified->worst) : "-", l.fraction_minors, l.fraction_dominance,
+                       l.fraction_beta);
+    if (sim) out += fmt::format(" {:>8.3f}", l.fraction_converged);
+    out += "\n";
+  }
+  out += fmt::format("\nsampled: {} uniform samples per level, seed {}; beta_min = {}; preset box p = {}\n",
+                     r.levels.empty() ? 0 : r.levels.front().samples, r.seed, num(r.beta_given), num(r.preset_deviation));
+  if (r.p_star) out += p_star_line("p*", *r.p_star) + "\n";
+  if (r.p_star_beta) out += p_star_line("p*_beta", *r.p_star_beta) + "\n";
+  return out;
+}
+
+std::string envelope_csv(const EnvelopeResult& r) {
+  std::string out =
+      "p,minors_verified_bound,epsilon_corners,epsilon_verified,beta_corners,beta_verified,fraction_minors,"
+      "fraction_dominance,fraction_beta,sampled_min_epsilon,sampled_max_beta,samples,simulated,fraction_converged\n";
+  auto opt = [](const std::optional<BoxWorstCase>& w) { return w ? num(w->worst) : std::string(); };
+  for (const EnvelopeLevel& l : r.levels)
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", l.p, num(l.minors_verified_bound),
+                       opt(l.epsilon_corners), opt(l.epsilon_verified), opt(l.beta_corners), opt(l.beta_verified),
+                       l.fraction_minors, l.fraction_dominance, l.fraction_beta, num(l.sampled_min_epsilon),
+                       num(l.sampled_max_beta), l.samples, l.simulated, l.fraction_converged);
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario& s, const EnvelopeResult& r) {
+  (void)s;
+  std::vector<PlotMarker> markers;
+  if (r.p_star && r.p_star->status != PStarStatus::FailsAtNominal)
+    markers.push_back({r.p_star->p_star, fmt::format("p* = {:.4f} (verified)", r.p_star->p_star)});
+  if (r.p_star_beta && r.p_star_beta->status != PStarStatus::FailsAtNominal)
+    markers.push_back({r.p_star_beta->p_star, fmt::format("p*_beta = {:.4f}", r.p_star_beta->p_star)});
+  markers.push_back({r.preset_deviation, fmt::format("preset box {:.3f}", r.preset_deviation)});
+  auto series = [&](const char* label, auto get, bool dashed = false) {
+    PlotSeries ps;
+    ps.label = label;
+    ps.dashed = dashed;
+    for (const EnvelopeLevel& l : r.levels) {
+      const double v = get(l);
+      if (std::isfinite(v)) {
+        ps.x.push_back(l.p);
+        ps.y.push_back(v);
+      }
+    }
+    return ps;
+  };
+  std::vector<std::pair<std::string, std::string>> figs;
+  {
+    PlotSpec p;
+    p.title = "Worst dominance margin epsilon (21) over the box";
+    p.x_label = "deviation p";
+    p.y_label = "epsilon";
+    p.series.push_back(series("verified lower bound", [](const EnvelopeLevel& l) {
+      return l.epsilon_verified ? l.epsilon_verified->worst : NAN;
+    }));
+    p.series.push_back(series("corners", [](const EnvelopeLevel& l) {
+      return l.epsilon_corners ? l.epsilon_corners->worst : NAN;
+    }, true));
+    p.series.push_back(series("sampled min", [](const EnvelopeLevel& l) { return l.sampled_min_epsilon; }, true));
+    p.markers = markers;
+    figs.emplace_back("envelope_epsilon.svg", render_svg(p));
+  }
+  {
+    PlotSpec p;
+    p.title = "Worst beta_required (33) over the box (zeta sampled in time)";
+    p.x_label = "deviation p";
+    p.y_label = "beta_required";
+    p.log_y = true;
+    p.series.push_back(series("verified upper bound", [](const EnvelopeLevel& l) {
+      return l.beta_verified ? l.beta_verified->worst : NAN;
+    }));
+    p.series.push_back(series("corners", [](const EnvelopeLevel& l) {
+      return l.beta_corners ? l.beta_corners->worst : NAN;
+    }, true));
+    p.series.push_back(series("sampled max", [](const EnvelopeLevel& l) { return l.sampled_max_beta; }, true));
+    p.series.push_back(series("beta_min (given)", [&](const EnvelopeLevel&) { return r.beta_given > 0 ? r.beta_given : NAN; }, true));
+    p.markers = markers;
+    // A log axis needs at least one positive finite value in some series.
+    bool any = false;
+    for (const PlotSeries& ps : p.series) any = any || !ps.x.empty();
+    if (any) figs.emplace_back("envelope_beta.svg", render_svg(p));
+  }
+  {
+    PlotSpec p;
+    p.title = "Fractions of sampled parameters satisfying each condition";
+    p.x_label = "deviation p";
+    p.y_label = "fraction";
+    p.series.push_back(series("minors > 0", [](const EnvelopeLevel& l) { return l.fraction_minors; }));
+    p.series.push_back(series("minors and epsilon > 0", [](const EnvelopeLevel& l) { return l.fraction_dominance; }));
+    p.series.push_back(series("beta bound (33)", [](const EnvelopeLevel& l) { return l.fraction_beta; }));
+    if (!r.levels.empty() && r.levels.front().simulated > 0)
+      p.series.push_back(series("simulations converged", [](const EnvelopeLevel& l) { return l.fraction_converged; }, true));
+    p.markers = markers;
+    figs.emplace_back("envelope_fractions.svg", render_svg(p));
+  }
+  return figs;
+}
+
+nlohmann::json design_json(const Scenario& s, const DesignResult& r) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["status"] = to_string(r.status);
+  j["message"] = r.message;
+  j["nominal_p_star"] = r.nominal_p_star;
+  nlohmann::json ords = nlohmann::json::array();
+  for (const OrderingResult& o : r.orderings)
+    ords.push_back({{"order", o.order},
+                    {"p_star", o.p_star.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr)
+                                                                              : nlohmann::json(o.p_star.p_star)},
+                    {"detail", p_star_json(o.p_star)}});
+  j["orderings"] = ords;
+  if (r.allocation) {
+    const AllocationResult& a = *r.allocation;
+    j["allocation"] = {{"K", to_json(a.K)},
+                       {"Z", to_json(a.Z)},
+                       {"order", a.order},
+                       {"p_star", a.p_star.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr)
+                                                                                 : nlohmann::json(a.p_star.p_star)},
+                       {"p_star_estimate", a.p_star_estimate},
+                       {"p_star_estimate_guarantee", "optimized (vertex test inside NLopt; not a proof)"},
+                       {"p_star_detail", p_star_json(a.p_star)},
+                       {"p_star_pseudoinverse_same_order", a.nominal_p_star},
+                       {"search", {{"status", to_string(a.search.status)},
+                                   {"evaluations", a.search.evaluations},
+                                   {"message", a.search.message}}}};
+  } else {
+    j["allocation"] = nullptr;
+  }
+  j["best_p_star"] = r.best_p_star;
+  j["best"] = {{"kind", r.best_kind}, {"order", r.best_order}, {"K", to_json(r.best_K)}, {"p_star", r.best_p_star},
+               {"guarantee", "verified (interval branch and bound)"}};
+  if (r.validation)
+    j["validation"] = {{"deviation", r.validation->deviation},
+                       {"cases", r.validation->cases},
+                       {"converged", r.validation->converged},
+                       {"diverged", r.validation->diverged},
+                       {"seed", r.validation->seed},
+                       {"worst_tail_error", r.validation->worst_tail_error},
+                       {"guarantee", fmt::format("sampled ({} Monte Carlo simulations, seed {})", r.validation->cases,
+                                                 r.validation->seed)},
+                       {"message", r.validation->message}};
+  else
+    j["validation"] = nullptr;
+  return j;
+}
+
+std::string design_text(const Scenario& s, const DesignResult& r) {
+  std::string out = fmt::format("Designs for '{}': {}\n\n", s.name, r.message);
+  out += fmt::format("as given: p* = {:.6f} (verified)\n", r.nominal_p_star);
+  if (!r.orderings.empty()) {
+    out += "\nstate orderings (the same controller analysed in another coordinate order; verified p*):\n";
+    for (std::size_t k = 0; k < r.orderings.size(); ++k) {
+      const PStarResult& p = r.orderings[k].p_star;
+      out += fmt::format("  order {:<10} p* = {}{}\n", order_text(r.orderings[k].order),
+                         p.status == PStarStatus::FailsAtNominal ? "none" : fmt::format("{:.6f}", p.p_star),
+                         static_cast<int>(k) == r.best_ordering ? "   <- best" : "");
+    }
+  }
+  if (r.allocation) {
+    const AllocationResult& a = *r.allocation;
+    out += fmt::format("\nallocation K = pinv(B_hat) + N Z in order {} (NLopt, {} evaluations, {}):\n", order_text(a.order),
+                       a.search.evaluations, to_string(a.search.status));
+    out += fmt::format("  p* estimate (vertex test, optimized) = {:.6f}; verified p* = {:.6f} (pseudoinverse in the same "
+                       "order: {:.6f})\n",
+                       a.p_star_estimate, a.p_star.p_star, a.nominal_p_star);
+    std::stringstream K;
+    K << a.K.format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]"));
+    out += "  K =\n" + K.str() + "\n";
+  }
+  out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", r.best_kind, r.best_p_star,
+                     order_text(r.best_order));
+  if (r.validation) out += fmt::format("validation (sampled): {}\n", r.validation->message);
+  return out;
+}
+
+}  // namespace sjacert

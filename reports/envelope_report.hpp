@@ -1,0 +1,47 @@
+#pragma once
+/// Renderings of the uncertainty-envelope results (analysis/envelope.hpp, analysis/design.hpp):
+/// text tables, JSON and SVG figures.  Every number carries its guarantee label: "corners"
+/// (exact for the minors), "optimized", "verified" (interval branch and bound; for β_required
+/// rigorous over the parameter box, sampled in time), "sampled" (count, seed).
+/// Nothing here prints or writes files; the command line does.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/design.hpp"
+#include "analysis/envelope.hpp"
+#include "model/scenario.hpp"
+
+namespace sjacert {
+
+/// The box verdict of `sjacert certify`.
+struct CertifyReport {
+  BoxAnalysis box;
+  PStarResult p_star;       ///< minors and dominance
+  PStarResult p_star_beta;  ///< with the configured β
+  long disturbance_samples = 0;
+};
+
+nlohmann::json certify_json(const Scenario& scenario, const CertifyReport& report);
+std::string certify_text(const Scenario& scenario, const CertifyReport& report);
+
+nlohmann::json envelope_json(const Scenario& scenario, const EnvelopeResult& result);
+std::string envelope_text(const Scenario& scenario, const EnvelopeResult& result);
+/// (file name, SVG) pairs: worst ε vs p, β_required vs p, fractions vs p; p* and the preset's
+/// box marked.
+std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario& scenario,
+                                                                  const EnvelopeResult& result);
+/// One row per level.
+std::string envelope_csv(const EnvelopeResult& result);
+
+nlohmann::json design_json(const Scenario& scenario, const DesignResult& result);
+std::string design_text(const Scenario& scenario, const DesignResult& result);
+
+/// JSON of one p* result and of one worst case (shared by the three reports).
+nlohmann::json p_star_json(const PStarResult& result);
+nlohmann::json worst_case_json(const Scenario& scenario, const BoxWorstCase& worst);
+
+}  // namespace sjacert

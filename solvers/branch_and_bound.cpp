@@ -1,0 +1,205 @@
+#include "solvers/branch_and_bound.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace sjacert {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Entry {
+  double lower;
+  long id;  // insertion order: ties are broken deterministically
+  std::size_t slot;
+  bool operator>(const Entry& o) const { return lower > o.lower || (lower == o.lower && id > o.id); }
+};
+
+}  // namespace
+
+const char* to_string(BranchAndBoundStatus status) {
+  switch (status) {
+    case BranchAndBoundStatus::Converged: return "converged";
+    case BranchAndBoundStatus::Proved: return "proved";
+    case BranchAndBoundStatus::Counterexample: return "counterexample";
+    case BranchAndBoundStatus::BudgetExhausted: return "budget_exhausted";
+    case BranchAndBoundStatus::Unresolved: return "unresolved";
+  }
+  return "?";
+}
+
+BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo0,
+                                               const Eigen::VectorXd& hi0,
+                                               const BranchAndBoundOptions& options) {
+  const int d = static_cast<int>(lo0.size());
+  if (d < 1 || d > kMaxBranchDimension || hi0.size() != d)
+    throw std::invalid_argument("branch_and_bound_minimize: dimension must be in [1, 16] and lo, hi agree");
+  for (int j = 0; j < d; ++j)
+    if (!(std::isfinite(lo0(j)) && std::isfinite(hi0(j)) && lo0(j) <= hi0(j)))
+      throw std::invalid_argument(fmt::format("branch_and_bound_minimize: bad box side {}: [{}, {}]", j, lo0(j), hi0(j)));
+  const bool decision = std::isfinite(options.threshold);
+  const auto ud = static_cast<std::size_t>(d);
+
+  // Arena of boxes: slot s holds lo at [2 d s, 2 d s + d) and hi after it; freed slots reused.
+  std::vector<double> arena;
+  std::vector<std::size_t> free_slots;
+  auto alloc = [&]() -> std::size_t {
+    if (!free_slots.empty()) {
+      const std::size_t s = free_slots.back();
+      free_slots.pop_back();
+      return s;
+    }
+    arena.resize(arena.size() + 2 * ud);
+    return arena.size() / (2 * ud) - 1;
+  };
+  auto lo_of = [&](std::size_t s) { return &arena[2 * ud * s]; };
+  auto hi_of = [&](std::size_t s) { return &arena[2 * ud * s + ud]; };
+
+  std::array<double, kMaxBranchDimension> root_width{};
+  for (int j = 0; j < d; ++j) root_width[static_cast<std::size_t>(j)] = hi0(j) - lo0(j);
+
+  BranchAndBoundResult result;
+  result.point = 0.5 * (lo0 + hi0);
+  double discarded_lower = kInf;  // min lower bound of boxes dropped as proved or pruned
+  double unsplittable_lower = kInf;
+  bool unsplittable = false;
+  BoxBound bb;
+
+  // Bound box s (with face reduction by monotonicity); returns its lower bound.
+  auto evaluate = [&](std::size_t s) {
+    double* lo = lo_of(s);
+    double* hi = hi_of(s);
+    for (int pass = 0; pass <= d; ++pass) {
+      bb.lower = -kInf;
+      bb.upper = kInf;
+      for (int j = 0; j < d; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        bb.point[uj] = lo[j] == hi[j] ? lo[j] : std::clamp(0.5 * lo[j] + 0.5 * hi[j], lo[j], hi[j]);
+        bb.monotone[uj] = 0;
+      }
+      bound(lo, hi, bb);
+      ++result.boxes;
+      if (bb.upper < result.upper) {
+        result.upper = bb.upper;
+        result.point = Eigen::Map<const Eigen::VectorXd>(bb.point.data(), d);
+      }
+      if (!options.use_monotonicity) break;
+      bool reduced = false;
+      for (int j = 0; j < d; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (lo[j] == hi[j]) continue;
+        if (bb.monotone[uj] > 0) { hi[j] = lo[j]; reduced = true; }
+        else if (bb.monotone[uj] < 0) { lo[j] = hi[j]; reduced = true; }
+      }
+      if (!reduced) break;
+    }
+    return bb.lower;
+  };
+
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  long next_id = 0;
+  auto finish = [&](BranchAndBoundStatus status, double live_lower) {
+    result.status = status;
+    result.lower = std::min({live_lower, discarded_lower, unsplittable_lower});
+    if (status == BranchAndBoundStatus::Counterexample) result.lower = std::min(result.lower, result.upper);
+    result.lower = std::min(result.lower, result.upper);
+    return result;
+  };
+  auto tolerance = [&] { return options.abs_tolerance + options.rel_tolerance * std::fabs(result.upper); };
+
+  // Offer a freshly bounded box to the queue (or drop it).
+  auto offer = [&](std::size_t s, double lower) -> bool {  // true: stop (counterexample)
+    if (decision && result.upper <= options.threshold) return true;
+    if (decision ? lower > options.threshold : lower >= result.upper - tolerance()) {
+      discarded_lower = std::min(discarded_lower, lower);
+      free_slots.push_back(s);
+      return false;
+    }
+    queue.push({lower, next_id++, s});
+    result.max_queue = std::max<long>(result.max_queue, static_cast<long>(queue.size()));
+    return false;
+  };
+
+  {
+    const std::size_t s = alloc();
+    std::copy(lo0.data(), lo0.data() + d, lo_of(s));
+    std::copy(hi0.data(), hi0.data() + d, hi_of(s));
+    const double lower = evaluate(s);
+    if (offer(s, lower)) {
+      result.message = "counterexample at the first point";
+      return finish(BranchAndBoundStatus::Counterexample, lower);
+    }
+  }
+  long last_progress = 0;
+  while (!queue.empty()) {
+    const Entry top = queue.top();
+    const double live_lower = std::min(top.lower, unsplittable_lower);
+    if (!decision && result.upper == -kInf) {  // f = −∞ attained: nothing lower exists
+      result.message = fmt::format("f = -inf attained after {} boxes", result.boxes);
+      return finish(BranchAndBoundStatus::Converged, -kInf);
+    }
+    if (!decision && result.upper - std::min(live_lower, discarded_lower) <= tolerance()) {
+      result.message = fmt::format("converged after {} boxes", result.boxes);
+      return finish(BranchAndBoundStatus::Converged, live_lower);
+    }
+    if (decision && top.lower > options.threshold) break;  // cannot happen (dropped on offer)
+    if (result.boxes >= options.max_boxes) {
+      result.message = fmt::format("box budget of {} exhausted", options.max_boxes);
+      return finish(BranchAndBoundStatus::BudgetExhausted, live_lower);
+    }
+    if (options.progress && result.boxes - last_progress >= options.progress_interval) {
+      last_progress = result.boxes;
+      options.progress(result.boxes, options.max_boxes);
+    }
+    queue.pop();
+    const std::size_t s = top.slot;
+    // Widest side relative to the root box.
+    int split = -1;
+    double widest = 0.0;
+    for (int j = 0; j < d; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      if (root_width[uj] == 0.0) continue;
+      const double rel = (hi_of(s)[j] - lo_of(s)[j]) / root_width[uj];
+      if (rel > widest) { widest = rel; split = j; }
+    }
+    if (split < 0 || widest < options.min_relative_width) {
+      unsplittable = true;
+      unsplittable_lower = std::min(unsplittable_lower, top.lower);
+      free_slots.push_back(s);
+      continue;
+    }
+    const std::size_t t = alloc();  // may reallocate the arena: take pointers afterwards
+    std::copy(lo_of(s), lo_of(s) + d, lo_of(t));
+    std::copy(hi_of(s), hi_of(s) + d, hi_of(t));
+    const double cut = 0.5 * lo_of(s)[split] + 0.5 * hi_of(s)[split];
+    hi_of(s)[split] = cut;
+    lo_of(t)[split] = cut;
+    for (const std::size_t child : {s, t}) {
+      const double lower = evaluate(child);
+      if (offer(child, lower)) {
+        result.message = fmt::format("counterexample found after {} boxes", result.boxes);
+        return finish(BranchAndBoundStatus::Counterexample, std::min(lower, queue.empty() ? kInf : queue.top().lower));
+      }
+    }
+  }
+  if (unsplittable) {
+    result.message = fmt::format(
+        "boxes at the rounding limit remain undecided (lower bound {:.3e}) after {} boxes", unsplittable_lower,
+        result.boxes);
+    return finish(decision ? BranchAndBoundStatus::Unresolved : BranchAndBoundStatus::Converged, kInf);
+  }
+  if (decision) {
+    result.message = fmt::format("proved f > {} on the whole box with {} boxes", options.threshold, result.boxes);
+    return finish(BranchAndBoundStatus::Proved, kInf);
+  }
+  result.message = fmt::format("converged after {} boxes (all boxes pruned)", result.boxes);
+  return finish(BranchAndBoundStatus::Converged, kInf);
+}
+
+}  // namespace sjacert

@@ -1,0 +1,86 @@
+#pragma once
+/// Rigorous branch and bound for the minimum of a function over a box, given a rigorous box
+/// bounder.  Generic: it knows nothing of LDU or of the paper.
+///
+/// The caller's `bound` callback must return, for a box, a lower bound of f valid on the
+/// whole box and a rigorous upper bound of f at one point of the box (it also reports the
+/// point).  Optionally it reports monotonicity: `monotone[j] = +1` when f is nondecreasing in
+/// x_j on the box (then the minimum over the box is attained on the face x_j = lo_j, and the
+/// box is replaced by that face), −1 when nonincreasing.  With those guarantees the result is
+/// rigorous: the true minimum lies in [lower, upper], and `point` is a point with
+/// f(point) ≤ upper.
+///
+/// Two modes.  Minimisation (threshold = −∞): refine until upper − lower ≤ abs_tolerance +
+/// rel_tolerance·|upper|.  Decision (finite threshold): stop as soon as either every box has a
+/// lower bound > threshold (Proved: f > threshold on the whole box) or a point has
+/// upper ≤ threshold (Counterexample: f(point) ≤ threshold, proven).  Best-first order (the
+/// box with the smallest lower bound is split next, at the midpoint of its widest side
+/// relative to the root box), so the work is deterministic: it depends on the box count
+/// budget, never on time or threads.
+
+#include <array>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace sjacert {
+
+inline constexpr int kMaxBranchDimension = 16;
+
+struct BoxBound {
+  double lower = -std::numeric_limits<double>::infinity();  ///< f ≥ lower on the box
+  double upper = std::numeric_limits<double>::infinity();   ///< f(point) ≤ upper
+  std::array<double, kMaxBranchDimension> point{};          ///< a point of the box
+  std::array<signed char, kMaxBranchDimension> monotone{};  ///< +1 / −1 / 0 per coordinate
+};
+
+/// bound(lo, hi, out): fill `out` for the box lo ≤ x ≤ hi (arrays of the dimension).  `out`
+/// arrives with monotone = 0 and point = the box centre.
+using BoxBounder = std::function<void(const double* lo, const double* hi, BoxBound& out)>;
+
+struct BranchAndBoundOptions {
+  /// Decision mode when finite; see the header comment.
+  double threshold = -std::numeric_limits<double>::infinity();
+  double abs_tolerance = 1e-6;  ///< minimisation mode
+  double rel_tolerance = 1e-6;  ///< minimisation mode
+  /// Budget of bounded boxes.  Deterministic, unlike a time limit.
+  long max_boxes = 2'000'000;
+  /// A box whose every side is below this fraction of the root side is not split (its lower
+  /// bound then stays in the result); 2⁻⁴⁰ is far below any tolerance of interest and far
+  /// above the ulp of the coordinates.
+  double min_relative_width = 0x1.0p-40;
+  bool use_monotonicity = true;
+  /// (boxes bounded so far, budget); called every `progress_interval` boxes.
+  std::function<void(long, long)> progress;
+  long progress_interval = 10'000;
+};
+
+enum class BranchAndBoundStatus {
+  Converged,       ///< minimisation: upper − lower within tolerance
+  Proved,          ///< decision: f > threshold on the whole box
+  Counterexample,  ///< decision: f(point) ≤ threshold (upper is rigorous)
+  BudgetExhausted, ///< max_boxes reached; [lower, upper] is still a valid bracket
+  Unresolved       ///< boxes too small to split remain undecided (rounding limit)
+};
+
+struct BranchAndBoundResult {
+  BranchAndBoundStatus status = BranchAndBoundStatus::BudgetExhausted;
+  std::string message;
+  double lower = -std::numeric_limits<double>::infinity();  ///< min f ≥ lower (rigorous)
+  double upper = std::numeric_limits<double>::infinity();   ///< min f ≤ f(point) ≤ upper
+  Eigen::VectorXd point;  ///< where the best upper bound was found
+  long boxes = 0;         ///< boxes bounded
+  long max_queue = 0;     ///< peak number of live boxes
+};
+
+/// Throws std::invalid_argument for a bad box (dimension 0 or > kMaxBranchDimension,
+/// lo > hi, non-finite bounds).
+BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo,
+                                               const Eigen::VectorXd& hi,
+                                               const BranchAndBoundOptions& options = {});
+
+const char* to_string(BranchAndBoundStatus status);
+
+}  // namespace sjacert

@@ -1,0 +1,129 @@
+#pragma once
+/// Rigorous enclosures, over a box of actuator effectiveness ratios λ, of the quantities the
+/// certification computes from X(λ) = B·diag(λ)·K (PAPER-NOTES §1, §3): the unpivoted LDU
+/// pivots D, the leading principal minors, T = L⁻ᵀU (Lemma 1, (20)), the dominance margins
+/// m_i = |T_ii| − Σ_{k>i}|T_ik| of (21), their minimum ε, and S⁻¹ = L⁻ᵀD⁻¹L⁻¹.
+///
+/// Method.  Every intermediate quantity q(λ) of the Doolittle recurrence is carried as a
+/// "centred form" node: an interval enclosure of q over the box, an interval enclosure of q at
+/// the box centre c, and interval enclosures of ∂q/∂λ_j over the box (forward-mode
+/// differentiation in interval arithmetic).  After each operation the box enclosure is
+/// intersected with the mean-value form q(c) + Σ_j ∂q/∂λ_j(Λ) (Λ_j − c_j), which is valid by
+/// the mean-value theorem (and for |·| by Lebourg's mean-value theorem with the Clarke
+/// gradient, enclosed by [−1, 1]·∂q when q's enclosure contains 0).  Intersections of valid
+/// enclosures are valid, so every reported interval contains the exact value at every λ in the
+/// box; arithmetic is outward rounded (solvers/interval.hpp).  Enclosures shrink
+/// quadratically with the box width, which is what makes branch and bound practical.
+///
+/// When an enclosure of a pivot D_k contains 0 the recurrence stops (nothing after it is
+/// defined on the whole box); `pivots` says whether the pivots are proven positive, proven
+/// to fail (D_0..D_{k−1} > 0 and D_k ≤ 0 on the whole box, i.e. minor k ≤ 0 there), or unknown.
+///
+/// Also: the exact lower bound of the leading minors over a box by Cauchy–Binet (every
+/// leading minor of B·diag(λ)·K is multilinear in λ, so its minimum over a box is attained at
+/// a vertex), evaluated in interval arithmetic.
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "solvers/interval.hpp"
+
+namespace sjacert {
+
+/// Capacity of the fixed-size (allocation-free) workspaces.
+inline constexpr int kMaxIntervalStates = 6;       ///< n
+inline constexpr int kMaxIntervalParameters = 16;  ///< m (number of λ's)
+
+enum class PivotStatus {
+  Positive,     ///< every pivot D_k > 0 on the whole box: all leading minors positive
+  NotPositive,  ///< D_0..D_{k−1} > 0 and D_k ≤ 0 on the whole box (k = first_bad_pivot)
+  Unknown       ///< the enclosure of D_k (k = first_bad_pivot) contains 0
+};
+
+/// Enclosures over one box; entries beyond the valid pivots are left unset.
+struct LduBoxEnclosure {
+  int n = 0, m = 0;
+  PivotStatus pivots = PivotStatus::Unknown;
+  int first_bad_pivot = -1;
+  std::array<Interval, kMaxIntervalStates> D{};       ///< pivots of X = L D U
+  std::array<Interval, kMaxIntervalStates> minors{};  ///< det X_{1:k,1:k}, k = 1..n
+  /// T(i, k), row-major, i ≤ k (only when pivots == Positive).
+  std::array<Interval, kMaxIntervalStates * kMaxIntervalStates> T{};
+  /// m_i of (21), i = 0..n−2 (only when pivots == Positive).
+  std::array<Interval, kMaxIntervalStates> margins{};
+  /// ∂m_i/∂λ_j over the box (Clarke gradient enclosure), row i.
+  std::array<std::array<Interval, kMaxIntervalParameters>, kMaxIntervalStates> margin_gradient{};
+  Interval epsilon;  ///< min_i m_i (only when pivots == Positive; n = 1: [+∞, +∞])
+  /// S⁻¹(a, b), row-major (only when pivots == Positive and requested).
+  std::array<Interval, kMaxIntervalStates * kMaxIntervalStates> S_inv{};
+
+  const Interval& T_at(int i, int k) const { return T[static_cast<std::size_t>(i * kMaxIntervalStates + k)]; }
+  const Interval& S_inv_at(int a, int b) const {
+    return S_inv[static_cast<std::size_t>(a * kMaxIntervalStates + b)];
+  }
+};
+
+/// Plain floating-point values at one λ (same recurrence, no guarantee); for sampling and
+/// optimisation objectives where speed matters and rigour does not.
+struct LduPointValues {
+  int n = 0;
+  int first_bad_pivot = -1;  ///< first k with D_k ≤ 0, or −1
+  std::array<double, kMaxIntervalStates> D{};
+  std::array<double, kMaxIntervalStates> minors{};
+  std::array<double, kMaxIntervalStates * kMaxIntervalStates> T{};
+  std::array<double, kMaxIntervalStates> margins{};
+  double epsilon = 0.0;
+  std::array<double, kMaxIntervalStates * kMaxIntervalStates> S_inv{};
+};
+
+/// Evaluator for one parametric product X(λ) = B·diag(λ)·K, B n×m, K m×n.  Holds a workspace,
+/// so use one instance per thread; enclose() and evaluate() do not allocate.
+class IntervalLdu {
+ public:
+  /// Throws std::invalid_argument when the sizes exceed the capacities above or disagree.
+  IntervalLdu(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K);
+  ~IntervalLdu();
+  IntervalLdu(const IntervalLdu&);
+  IntervalLdu& operator=(const IntervalLdu&) = delete;
+
+  int n() const { return n_; }
+  int m() const { return m_; }
+
+  /// Rigorous enclosures over the box lo ≤ λ ≤ hi (arrays of m; lo == hi is a point and
+  /// gives a thin rigorous enclosure of the point values).  `with_S_inv` adds S⁻¹.
+  const LduBoxEnclosure& enclose(const double* lo, const double* hi, bool with_S_inv);
+
+  /// Floating-point values at λ (array of m).
+  const LduPointValues& evaluate(const double* lambda, bool with_S_inv);
+
+ private:
+  struct Workspace;
+  int n_ = 0, m_ = 0;
+  std::vector<Interval> coef_;  ///< B(a,j)·K(j,b) enclosed, index (a*n + b)*m + j
+  std::vector<double> coef_point_;
+  Workspace* work_ = nullptr;
+  LduBoxEnclosure box_;
+  LduPointValues point_;
+};
+
+/// Rigorous bounds on min over the box of each leading principal minor of B·diag(λ)·K.
+struct MinorBoxMinimum {
+  /// k = 1..n: an interval containing min_{λ ∈ box} det X_{1:k,1:k}(λ) (exact up to rounding).
+  std::vector<Interval> minimum;
+  /// k = 1..n: the vertex where the floating-point value is smallest.
+  std::vector<Eigen::VectorXd> argmin;
+};
+
+/// Cauchy–Binet: det X_{1:k,1:k} = Σ_{|J|=k} det B_{1:k,J} det K_{J,1:k} Π_{j∈J} λ_j, a
+/// multilinear polynomial in λ, whose minimum over a box is attained at one of its 2^m
+/// vertices; the coefficients and all vertex values are evaluated in interval arithmetic.
+/// Throws std::invalid_argument for m > 20 (2^m vertices) or mismatched sizes.
+MinorBoxMinimum leading_minor_box_minimum(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K,
+                                          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
+
+/// Enclosure of det A by the Leibniz expansion (k ≤ 8) in interval arithmetic.
+Interval interval_determinant(const std::vector<Interval>& A, int k);
+
+}  // namespace sjacert

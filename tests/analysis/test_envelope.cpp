@@ -1,0 +1,244 @@
+// The uncertainty envelope: closed-form worst cases, soundness of the verified bounds against
+// dense sampling, p* with known answers, the fast ζ against the reference evaluator, thread
+// independence of the sweep.
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "analysis/envelope.hpp"
+#include "analysis/point_evaluator.hpp"
+#include "model/input_error.hpp"
+#include "support/scenarios.hpp"
+
+using namespace sjacert;
+
+namespace {
+
+/// A 2-state, 2-array scenario with X(λ) = B·diag(λ)·K for the given B and K.
+Scenario two_by_two(const Eigen::Matrix2d& B, const Eigen::Matrix2d& K, double deviation) {
+  Scenario s = testing::small_2x4();
+  s.B = B;
+  s.B_hat = B;
+  s.theta_hat.theta1 = Eigen::Vector2d(10.0, 11.0);
+  s.theta_hat.theta2 = Eigen::Vector2d(5.0, 5.0);
+  s.theta_true = s.theta_hat;
+  s.uncertainty.theta1_deviation = Eigen::Vector2d::Constant(deviation);
+  s.uncertainty.theta2_deviation = Eigen::Vector2d::Constant(deviation);
+  s.controller.allocation = Eigen::MatrixXd(K);
+  validate_scenario(s);
+  return s;
+}
+
+const BoxWorstCase& by_method(const std::vector<BoxWorstCase>& list, BoxMethod m) {
+  for (const BoxWorstCase& w : list)
+    if (w.method == m) return w;
+  FAIL("method missing");
+  return list.front();
+}
+
+/// A random scenario near the bantam or small one with a random B (B̂ = B, K = B⁺).
+Scenario random_scenario(std::mt19937_64& gen, bool three_states) {
+  Scenario s = three_states ? load_preset("bantam") : testing::small_2x4();
+  std::normal_distribution<double> z(0.0, 1.0);
+  const Eigen::Index n = s.n(), m = s.m();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) s.B(i, j) = (j % n == i ? 1.0 : 0.0) + 0.35 * z(gen);
+  s.B_hat = s.B;
+  validate_scenario(s);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("2x2 closed form: corners, optimized and verified agree", "[envelope]") {
+  // X = B diag(λ) with B = [[1, c], [b, 1]]: D = (λ1, λ2(1 − bc)), T12 = c λ2/λ1 − b, so
+  // ε = 1 − |c r − b| with r = λ2/λ1 ∈ [(1−p)/(1+p), (1+p)/(1−p)], worst at an end of r; the
+  // minors are λ1 and λ1 λ2 (1 − bc).
+  const double b = 0.2, c = 0.3, p = 0.25;
+  Eigen::Matrix2d B;
+  B << 1.0, c, b, 1.0;
+  const Scenario s = two_by_two(B, Eigen::Matrix2d::Identity(), p);
+  const EnvelopeAnalyzer an(s);
+  BoxAnalysisOptions o;
+  o.beta = false;
+  const BoxAnalysis a = an.analyze(scenario_box(s), o);
+  const double r_lo = (1 - p) / (1 + p), r_hi = (1 + p) / (1 - p);
+  const double eps = 1.0 - std::max(std::fabs(c * r_lo - b), std::fabs(c * r_hi - b));
+  const double minor = std::min(1 - p, (1 - p) * (1 - p) * (1 - b * c));
+  for (BoxMethod m : {BoxMethod::Corners, BoxMethod::Optimized, BoxMethod::Verified}) {
+    CHECK(by_method(a.epsilon, m).worst == Approx(eps).margin(2e-6));
+    CHECK(by_method(a.minors, m).worst == Approx(minor).margin(1e-9));
+  }
+  // The verified bound is a bound: never above the truth (up to its rounding-level slack).
+  CHECK(by_method(a.epsilon, BoxMethod::Verified).worst <= eps + 1e-12);
+  CHECK(by_method(a.epsilon, BoxMethod::Verified).attained >= eps - 1e-12);
+  CHECK(a.verified_dominance);
+  // p*: 1 − c (1+p)/(1−p) + b = 0 on the side where c r − b > 0.
+  const double p_star = (1 + b - c) / (1 + b + c);
+  PStarOptions po;
+  po.tolerance = 1e-5;
+  const PStarResult ps = an.p_star(BoxCondition::Dominance, po);
+  REQUIRE(ps.status == PStarStatus::Bracketed);
+  CHECK(ps.p_star <= p_star + 1e-12);
+  CHECK(ps.p_fail >= p_star - 1e-12);
+  CHECK(ps.p_fail - ps.p_star <= po.tolerance);
+  CHECK(ps.p_fail_refuted);
+}
+
+TEST_CASE("p* with a known answer: diagonal B keeps X diagonal; a lower-triangular K gives (1-c)/(1+c)",
+          "[envelope]") {
+  PStarOptions po;
+  po.tolerance = 1e-5;
+  po.max_deviation = 0.9;
+  // Diagonal B, K = B⁻¹: X = diag(λ), T = I, ε = 1 for every p: p* reaches the search limit.
+  const Eigen::Matrix3d B = Eigen::Vector3d(2.0, -0.5, 3.0).asDiagonal();
+  const PStarResult diag = p_star_dominance(B, B.inverse(), po);
+  CHECK(diag.status == PStarStatus::BeyondMaximum);
+  CHECK(diag.p_star == 0.9);
+  // X = diag(λ) [[1, 0], [c, 1]]: T12 = −c λ2/λ1, ε = 1 − |c| (1+p)/(1−p), zero at (1−|c|)/(1+|c|).
+  const double c = 0.5;
+  Eigen::Matrix2d K;
+  K << 1.0, 0.0, c, 1.0;
+  const PStarResult lower = p_star_dominance(Eigen::Matrix2d::Identity(), K, po);
+  const double exact = (1 - c) / (1 + c);
+  REQUIRE(lower.status == PStarStatus::Bracketed);
+  CHECK(lower.p_star <= exact);
+  CHECK(lower.p_fail >= exact);
+  CHECK(lower.p_fail - lower.p_star <= po.tolerance);
+}
+
+TEST_CASE("soundness: the verified bound is never above dense sampling's minimum", "[envelope]") {
+  std::mt19937_64 gen(2024);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const Scenario s = random_scenario(gen, trial % 2 == 1);
+    const EnvelopeAnalyzer an(s);
+    const double p = 0.05 + 0.2 * u(gen);
+    const ParameterBox box = deviation_box(s, p);
+    BoxAnalysisOptions o;
+    o.beta = trial % 2 == 1 && trial < 4;  // β on two of the bantam-sized problems
+    o.optimized = false;
+    const BoxAnalysis a = an.analyze(box, o);
+    const BoxWorstCase& ve = by_method(a.epsilon, BoxMethod::Verified);
+    const BoxWorstCase& vm = by_method(a.minors, BoxMethod::Verified);
+    PointEvaluator ev(s);
+    double min_eps = INFINITY, min_minor = INFINITY, max_beta = -INFINITY;
+    Eigen::VectorXd x(s.m());
+    for (int k = 0; k < 20000; ++k) {
+      for (Eigen::Index j = 0; j < s.m(); ++j) x(j) = box.lambda_lo(j) + u(gen) * (box.lambda_hi(j) - box.lambda_lo(j));
+      const PointAnalysis& pa = ev.evaluate(x);
+      min_eps = std::min(min_eps, pa.epsilon);
+      const auto& mn = ev.st().minors();
+      for (Eigen::Index i = 0; i < (pa.exists ? s.n() : pa.failed_minor + 1); ++i) min_minor = std::min(min_minor, mn(i));
+      if (o.beta && pa.exists && pa.epsilon > 0) max_beta = std::max(max_beta, ev.beta_required(an.samples()));
+    }
+    // Rounding of the floating-point samples is ~1e-15; the bounds must not exceed them.
+    CHECK(ve.worst <= min_eps + 1e-12);
+    CHECK(ve.worst <= by_method(a.epsilon, BoxMethod::Corners).worst + 1e-12);
+    CHECK(vm.worst <= min_minor + 1e-12);
+    CHECK(vm.worst <= by_method(a.minors, BoxMethod::Corners).worst + 1e-12);
+    if (o.beta && std::isfinite(max_beta)) {
+      const BoxWorstCase& vb = by_method(a.beta, BoxMethod::Verified);
+      CHECK(vb.worst >= max_beta * (1 - 1e-12));
+      CHECK(vb.worst >= by_method(a.beta, BoxMethod::Corners).worst * (1 - 1e-12));
+    }
+    ++compared;
+  }
+  CHECK(compared == 8);
+}
+
+TEST_CASE("p* bracket: proven below, a real counterexample above", "[envelope]") {
+  const Scenario s = load_preset("bantam");
+  const EnvelopeAnalyzer an(s);
+  const PStarResult p = an.p_star(BoxCondition::Dominance);
+  REQUIRE(p.status == PStarStatus::Bracketed);
+  CHECK(an.verify(deviation_box(s, p.p_star), BoxCondition::Dominance).status == VerifyStatus::Proved);
+  REQUIRE(p.p_fail_refuted);
+  // The counterexample lies in Θ(p_fail) and fails there in plain floating point too.
+  const ParameterBox fail_box = deviation_box(s, p.p_fail);
+  CHECK((p.counterexample.array() >= fail_box.lambda_lo.array()).all());
+  CHECK((p.counterexample.array() <= fail_box.lambda_hi.array()).all());
+  PointEvaluator ev(s);
+  CHECK_FALSE(ev.evaluate(p.counterexample).dominance_passed);
+}
+
+TEST_CASE("FastZeta gives the numbers of the reference ZetaEvaluator", "[envelope]") {
+  const Scenario s = load_preset("bantam");
+  const EnvelopeAnalyzer an(s);
+  ZetaEvaluator ref(an.samples());
+  FastZeta fast(an.sorted_samples());
+  std::mt19937_64 gen(9);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + 0.4 * Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
+    const Eigen::MatrixXd M = G * G.transpose();  // symmetric positive definite like S⁻¹
+    const double sigma = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().maxCoeff() * (1 + 1e-12);
+    const auto a = ref(M);
+    const auto b = fast(M, sigma);
+    CHECK(b.zeta_Nd1 == Approx(a.zeta_Nd1).epsilon(1e-13));
+    CHECK(b.zeta_Nd1_dot == Approx(a.zeta_Nd1_dot).epsilon(1e-13));
+    CHECK(b.visited <= an.samples().samples());
+  }
+}
+
+TEST_CASE("the sweep does not depend on the thread count", "[envelope]") {
+  const Scenario s = load_preset("bantam");
+  const EnvelopeAnalyzer an(s);
+  EnvelopeOptions o;
+  o.max_deviation = 0.4;
+  o.steps = 4;
+  o.samples = 3000;
+  o.verified = false;
+  o.seed = 17;
+  o.threads = 1;
+  const EnvelopeResult one = an.sweep(o);
+  o.threads = 3;
+  const EnvelopeResult three = an.sweep(o);
+  REQUIRE(one.levels.size() == three.levels.size());
+  for (std::size_t k = 0; k < one.levels.size(); ++k) {
+    CHECK(one.levels[k].fraction_dominance == three.levels[k].fraction_dominance);
+    CHECK(one.levels[k].sampled_min_epsilon == three.levels[k].sampled_min_epsilon);
+    CHECK(one.levels[k].sampled_max_beta == three.levels[k].sampled_max_beta);
+  }
+  // Fractions are fractions, and the sampled worst ε is never below the corner-free bound of
+  // the verified method at the same level... (checked in the soundness test); here: monotone
+  // fractions for nested boxes with common random numbers are not guaranteed, so only ranges.
+  for (const EnvelopeLevel& l : one.levels) {
+    CHECK(l.fraction_minors >= l.fraction_dominance);
+    CHECK(l.fraction_dominance >= l.fraction_beta);
+    CHECK(l.fraction_minors <= 1.0);
+  }
+}
+
+TEST_CASE("bad deviations are input errors", "[envelope]") {
+  const Scenario s = load_preset("bantam");
+  CHECK_THROWS_AS(deviation_box(s, -0.1), InputError);
+  CHECK_THROWS_AS(deviation_box(s, 1.0), InputError);
+  BoxShape shape;
+  shape.minus = Eigen::VectorXd::Ones(2);
+  CHECK_THROWS_AS(deviation_box(s, 0.1, shape), InputError);
+}
+
+TEST_CASE("p*_beta with a large beta: below p*, and the counterexample really violates (33)", "[envelope]") {
+  Scenario s = load_preset("bantam");
+  // A β large enough to hold near the nominal point: 3× the nominal β_required.
+  PointEvaluator ev0(s);
+  {
+    const EnvelopeAnalyzer an0(s);
+    ev0.evaluate(Eigen::VectorXd::Ones(s.m()));
+    s.gains.beta = Eigen::VectorXd::Constant(s.n(), 3.0 * ev0.beta_required(an0.samples()));
+  }
+  const EnvelopeAnalyzer an(s);
+  PStarOptions po;
+  po.tolerance = 1e-3;
+  const PStarResult pd = an.p_star(BoxCondition::Dominance, po);
+  const PStarResult pb = an.p_star(BoxCondition::Beta, po);
+  REQUIRE(pb.status == PStarStatus::Bracketed);
+  CHECK(pb.p_star > 0.0);
+  CHECK(pb.p_star <= pd.p_fail);
+  REQUIRE(pb.p_fail_refuted);
+  PointEvaluator ev(s);
+  const PointAnalysis& p = ev.evaluate(pb.counterexample);
+  CHECK((!p.dominance_passed || ev.beta_required(an.samples()) >= an.beta_given() * (1 - 1e-9)));
+}
