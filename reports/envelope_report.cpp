@@ -359,7 +359,7 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
                        a.p_star_estimate, a.p_star.p_star, a.nominal_p_star);
     std::stringstream K;
     K << a.K.format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]"));
-    out += "  K =\n" + K.str() + "\n";
+    out += "  K (in the original state order, usable as controller.allocation) =\n" + K.str() + "\n";
   }
   out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", r.best_kind, r.best_p_star,
                      order_text(r.best_order));
