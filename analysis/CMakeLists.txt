@@ -1,5 +1,6 @@
 add_library(sjacert_analysis
   envelope.cpp
+  fast_zeta.cpp
   design.cpp
   closed_loop.cpp
   dominance.cpp
