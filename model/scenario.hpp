@@ -95,6 +95,7 @@ struct MonteCarloSettings {
 struct Scenario {
   std::string name;
   std::string description;
+  std::string state_units = "state units";  ///< unit of x for labels, e.g. "rad/s"
   std::string source;  ///< file name or "preset:NAME"; used in messages
 
   Eigen::MatrixXd A;      ///< n×n, eq. (1)

@@ -308,6 +308,7 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
   s.source = source;
   s.name = r.string("scenario.name", "unnamed");
   s.description = r.string("scenario.description", "");
+  s.state_units = r.string("scenario.state_units", s.state_units);
 
   s.A = r.matrix("plant.A", -1, -1);
   const Eigen::Index n = s.A.rows();
@@ -420,7 +421,8 @@ Scenario load_preset(std::string_view name) {
 
 std::string scenario_to_toml(const Scenario& s) {
   toml::table root;
-  root.insert("scenario", toml::table{{"name", s.name}, {"description", s.description}});
+  root.insert("scenario", toml::table{{"name", s.name}, {"description", s.description},
+                                      {"state_units", s.state_units}});
   toml::table plant{{"A", to_toml_matrix(s.A)}, {"B", to_toml_matrix(s.B)},
                     {"B_hat", to_toml_matrix(s.B_hat)}};
   root.insert("plant", std::move(plant));

@@ -73,7 +73,7 @@ Figures figures_for(const Scenario& sc, const std::vector<Run>& runs) {
     PlotSpec spec;
     spec.title = fmt::format("Fig. 4: tracking error ||e|| ({})", subtitle(sc, runs.size()));
     spec.x_label = "t [s]";
-    spec.y_label = "||e|| [state units]";
+    spec.y_label = fmt::format("||e|| [{}]", sc.state_units);
     spec.log_y = true;
     for (const Run& run : runs) {
       PlotSeries s;
@@ -87,7 +87,7 @@ Figures figures_for(const Scenario& sc, const std::vector<Run>& runs) {
       PlotSpec c;
       c.title = fmt::format("Fig. 4: tracking error e{} ({})", i + 1, subtitle(sc, runs.size()));
       c.x_label = "t [s]";
-      c.y_label = fmt::format("e{} [state units]", i + 1);
+      c.y_label = fmt::format("e{} [{}]", i + 1, sc.state_units);
       for (const Run& run : runs) {
         PlotSeries s;
         s.x = to_std(run.result->series.t);
@@ -113,7 +113,7 @@ Figures figures_for(const Scenario& sc, const std::vector<Run>& runs) {
       PlotSpec spec;
       spec.title = fmt::format("Fig. 9: state x{} and reference x_m{} ({})", i + 1, i + 1, runs.front().name);
       spec.x_label = "t [s]";
-      spec.y_label = fmt::format("x{} [state units]", i + 1);
+      spec.y_label = fmt::format("x{} [{}]", i + 1, sc.state_units);
       PlotSeries ref{to_std(ts.t), column(ts.xm, i), fmt::format("x_m{} (reference)", i + 1), 5, true};
       PlotSeries act{to_std(ts.t), column(ts.x, i), fmt::format("x{} (actual)", i + 1), 2, false};
       spec.series.push_back(std::move(ref));

@@ -67,6 +67,7 @@ TEST_CASE("show-config output parses back to the same scenario", "[model][config
   CHECK(r.uncertainty.theta1_deviation == s.uncertainty.theta1_deviation);
   CHECK(r.x0 == s.x0);
   CHECK(r.simulation.step == s.simulation.step);
+  CHECK(r.state_units == s.state_units);
   CHECK(r.montecarlo.seed == s.montecarlo.seed);
 }
 
