@@ -14,15 +14,17 @@
 
 namespace sjacert {
 
+/// Defaults are the scenario file's defaults (MonteCarloSettings); monte_carlo_options()
+/// fills the options from a scenario.
 struct MonteCarloOptions {
-  int cases = 20;
-  std::uint64_t seed = 1;
+  int cases = MonteCarloSettings{}.cases;
+  std::uint64_t seed = MonteCarloSettings{}.seed;
   Eigen::VectorXd theta1_deviation;  ///< per array; empty: the scenario's uncertainty box
   Eigen::VectorXd theta2_deviation;
   int threads = 0;                   ///< 0: every hardware thread
   bool keep_series = true;           ///< keep each case's time series (for figures and CSV)
-  double tail_fraction = 0.1;
-  double converged_tolerance = 1e-2;
+  double tail_fraction = MonteCarloSettings{}.tail_fraction;
+  double converged_tolerance = MonteCarloSettings{}.converged_tolerance;
   /// Called after each finished case with (finished, total); may be called from any worker
   /// thread, but never concurrently.
   std::function<void(int, int)> progress;
@@ -54,8 +56,8 @@ struct MonteCarloResult {
   std::uint64_t seed = 0;
   int threads_used = 0;
   Eigen::VectorXd theta1_deviation, theta2_deviation;
-  double tail_fraction = 0.1;
-  double converged_tolerance = 1e-2;
+  double tail_fraction = MonteCarloSettings{}.tail_fraction;
+  double converged_tolerance = MonteCarloSettings{}.converged_tolerance;
 };
 
 /// Runs the study in parallel.  Throws InputError for invalid options (cases < 1,

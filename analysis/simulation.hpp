@@ -11,7 +11,8 @@ namespace sjacert {
 
 struct SimulationOptions {
   bool record_series = true;   ///< keep the time series (the summary is always computed)
-  double tail_fraction = 0.1;  ///< summary.tail_max_error is over the last fraction of the horizon
+  /// summary.tail_max_error is over the last fraction of the horizon (default: the scenario file's)
+  double tail_fraction = MonteCarloSettings{}.tail_fraction;
 };
 
 enum class SimulationStatus { Completed, Diverged };
