@@ -7,15 +7,28 @@ namespace sjacert {
 
 double gust_duration(const Gust& gust) { return 2.0 * gust.H / gust.V0; }
 
+namespace {
+/// Where the gust acts: s = V0 (t − onset) ∈ [0, 2H].
+bool in_gust(const Gust& gust, double t) {
+  const double s = gust.V0 * (t - gust.onset);
+  return gust.enabled && !(s < 0.0 || s > 2.0 * gust.H);
+}
+double angular_rate(const Gust& gust) { return std::numbers::pi * gust.V0 / gust.H; }  // rad/s
+double amplitude(const Gust& gust) { return gust.U_ds / (2.0 * gust.V0); }
+}  // namespace
+
+double gust_value(const Gust& gust, double t) {
+  if (!in_gust(gust, t)) return 0.0;
+  return amplitude(gust) * (1.0 - std::cos(angular_rate(gust) * (t - gust.onset)));
+}
+
 GustProfile gust_profile(const Gust& gust, double t) {
   GustProfile p;
-  if (!gust.enabled) return p;
-  const double s = gust.V0 * (t - gust.onset);
-  if (s < 0.0 || s > 2.0 * gust.H) return p;
-  const double w = std::numbers::pi * gust.V0 / gust.H;  // angular rate of the cosine, rad/s
-  const double a = gust.U_ds / (2.0 * gust.V0);
+  if (!in_gust(gust, t)) return p;
+  const double w = angular_rate(gust);
+  const double a = amplitude(gust);
   const double phase = w * (t - gust.onset);
-  p.value = a * (1.0 - std::cos(phase));
+  p.value = gust_value(gust, t);
   p.rate = a * w * std::sin(phase);
   p.acceleration = a * w * w * std::cos(phase);
   return p;

@@ -17,6 +17,9 @@ struct GustProfile {
 
 GustProfile gust_profile(const Gust& gust, double t);
 
+/// φ(t) alone: the same value as gust_profile(gust, t).value, without the derivatives.
+double gust_value(const Gust& gust, double t);
+
 /// Duration of the gust, 2H/V0 (s).
 double gust_duration(const Gust& gust);
 

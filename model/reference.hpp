@@ -17,6 +17,9 @@ struct ReferenceSignal {
 
 ReferenceSignal reference_signal(const ReferenceInput& input, double t);
 
+/// δ(t) alone: the same value as reference_signal(input, t).value, without the derivatives.
+double reference_value(const ReferenceInput& input, double t);
+
 /// x_m', x_m'', x_m''' from the model: x_m'' = A_m x_m' + B_m δ', x_m''' = A_m x_m'' + B_m δ''.
 struct ReferenceDerivatives {
   Eigen::VectorXd xm_dot, xm_ddot, xm_dddot;
