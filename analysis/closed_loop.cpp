@@ -15,7 +15,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const SjaParameters& theta_true
       m_(scenario.m()),
       K_(allocation_matrix(scenario)),
       ks_plus_one_(scenario.gains.k_s.array() + 1.0),
-      theta1_true_(theta_true.theta1),
+      lambda_(theta_true.theta1.cwiseQuotient(scenario.theta_hat.theta1)),
       theta2_true_(theta_true.theta2),
       e0_(scenario.x0 - scenario.xm0),
       mu1_sign_(scenario.controller.mu1_sign == Mu1Sign::Convergent ? 1.0 : -1.0),
@@ -55,8 +55,8 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
   // step's stage 1), so the last time's values are reused.
   if (t != cached_t_) {
     cached_t_ = t;
-    cached_delta_ = reference_signal(sc.reference.input, t).value;
-    cached_gust_ = sc.gust.enabled ? gust_profile(sc.gust, t).value : 0.0;
+    cached_delta_ = reference_value(sc.reference.input, t);
+    cached_gust_ = gust_value(sc.gust, t);
   }
 
   // Local restrict-qualified pointers: the stores below cannot alias the inputs, which lets the
@@ -67,7 +67,7 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
   const double* __restrict K = K_.data();
   const double* __restrict th1_hat = sc.theta_hat.theta1.data();
   const double* __restrict th2_hat = sc.theta_hat.theta2.data();
-  const double* __restrict th1 = theta1_true_.data();
+  const double* __restrict lambda = lambda_.data();
   const double* __restrict th2 = theta2_true_.data();
   const double* __restrict A = sc.A.data();
   const double* __restrict B = sc.B.data();
@@ -95,8 +95,11 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
     ud = sja_guard(ud, th2_hat[j], eps_sat, clipped);  // (6)
     clipped_out[j] = clipped;
     ud_out[j] = ud;
-    v_out[j] = sja_inverse(th1_hat[j], th2_hat[j], ud);  // (5)
-    u_out[j] = sja_deflection(th1[j], th2[j], v_out[j]);  // (2)
+    v_out[j] = sja_inverse(th1_hat[j], th2_hat[j], ud);  // (5), reported
+    // (2) with v from (5), in the division-free form u = θ2* − (θ1*/θ̂1)(θ̂2 − u_d): the same
+    // value in exact arithmetic, and the form of the batched kernel, so that both paths
+    // follow the same trajectory bit for bit.
+    u_out[j] = sja_deflection_through_inverse(lambda[j], th2[j], th2_hat[j], ud);
   }
   for (int i = 0; i < n; ++i) {
     f_out[i] = g ? g[i] * cached_gust_ : 0.0;  // (4)

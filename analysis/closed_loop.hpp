@@ -48,7 +48,8 @@ class ClosedLoop final : public OdeSystem {
   int n_, m_;
   Eigen::MatrixXd K_;
   Eigen::VectorXd ks_plus_one_;
-  Eigen::VectorXd theta1_true_, theta2_true_;
+  Eigen::VectorXd lambda_;  // θ1*/θ̂1 per array
+  Eigen::VectorXd theta2_true_;
   Eigen::VectorXd e0_;
   double mu1_sign_;
   // workspace

@@ -11,3 +11,6 @@ add_library(sjacert::solvers ALIAS sjacert_solvers)
 target_include_directories(sjacert_solvers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads)
 target_link_libraries(sjacert_solvers PRIVATE NLopt::nlopt fmt::fmt)
+# The RK4 stepper is the reference for the batched kernel (analysis/batch_kernel_impl.hpp),
+# which does not fuse multiply-adds; neither may the stepper.
+set_source_files_properties(ode.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

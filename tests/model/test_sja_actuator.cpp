@@ -40,3 +40,19 @@ TEST_CASE("the inverse with wrong theta1 scales the deflection change by lambda 
     CHECK(sja_deflection(th1, th2, v) == Approx(c + lambda * ud).margin(1e-12));
   }
 }
+
+TEST_CASE("the division-free deflection equals (2) driven through the inverse (5)", "[model][sja]") {
+  // u = θ2* − θ1*/v with v = θ̂1/(θ̂2 − u_d) is θ2* − (θ1*/θ̂1)(θ̂2 − u_d); the two roundings
+  // differ, so agreement is to a few ulps of the terms, not to the bit.
+  const double theta1_hat[] = {30.0, 17.0, 4.0}, theta2_hat[] = {14.0, 9.0, 3.0};
+  for (int i = 0; i < 3; ++i)
+    for (double ratio1 : {0.6, 1.0, 1.4})
+      for (double ratio2 : {0.7, 1.2})
+        for (double ud : {-40.0, -1.0, 0.0, theta2_hat[i] - 1.0}) {
+          const double th1 = ratio1 * theta1_hat[i], th2 = ratio2 * theta2_hat[i];
+          const double v = sja_inverse(theta1_hat[i], theta2_hat[i], ud);
+          const double scale = th2 + th1 / v;  // the size of the terms that cancel
+          CHECK(sja_deflection_through_inverse(th1 / theta1_hat[i], th2, theta2_hat[i], ud) ==
+                Approx(sja_deflection(th1, th2, v)).margin(4e-16 * scale).epsilon(0));
+        }
+}
