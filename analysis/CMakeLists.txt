@@ -10,13 +10,37 @@ add_library(sjacert_analysis
   point_evaluator.cpp
   certification.cpp
   simulation.cpp
+  batch_closed_loop.cpp
+  batch_simulation.cpp
+  batch_kernel_generic.cpp
   monte_carlo.cpp)
 add_library(sjacert::analysis ALIAS sjacert_analysis)
 target_include_directories(sjacert_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt Threads::Threads)
 
-# simulate() is the reference of the batched kernel, which never fuses multiply-adds (GCC
-# contracts a*b + c into an FMA whenever the target has one, -std=c++20 or not): neither may
-# the scalar path, so that both perform exactly the same operations.
+# The batched simulation kernel (batch_kernel_impl.hpp) is compiled once per instruction set and
+# chosen at run time (batch_simulation.cpp).  No file of the kernel or of the scalar path it
+# reproduces (simulate()) may fuse multiply-adds, or the variants and the two paths would not
+# perform exactly the same operations (GCC contracts a*b + c into an FMA whenever the target has
+# one, -std=c++20 or not).  -fno-math-errno changes no value; it lets sqrt be the vector
+# instruction.
 set(SJACERT_NO_CONTRACT -ffp-contract=off)
-set_source_files_properties(closed_loop.cpp simulation.cpp PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT}")
+set_source_files_properties(closed_loop.cpp simulation.cpp batch_closed_loop.cpp batch_simulation.cpp
+  PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT}")
+set_source_files_properties(batch_kernel_generic.cpp
+  PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno")
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mavx512f SJACERT_CXX_HAS_AVX512F)
+check_cxx_compiler_flag(-mavx2 SJACERT_CXX_HAS_AVX2)
+if(SJACERT_CXX_HAS_AVX512F)
+  target_sources(sjacert_analysis PRIVATE batch_kernel_avx512.cpp)
+  set_source_files_properties(batch_kernel_avx512.cpp
+    PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno;-mavx512f")
+  target_compile_definitions(sjacert_analysis PRIVATE SJACERT_BATCH_AVX512)
+endif()
+if(SJACERT_CXX_HAS_AVX2)
+  target_sources(sjacert_analysis PRIVATE batch_kernel_avx2.cpp)
+  set_source_files_properties(batch_kernel_avx2.cpp
+    PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno;-mavx2")
+  target_compile_definitions(sjacert_analysis PRIVATE SJACERT_BATCH_AVX2)
+endif()

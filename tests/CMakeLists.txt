@@ -27,6 +27,7 @@ sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_l
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
   LIBS sjacert::analysis)
+sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)

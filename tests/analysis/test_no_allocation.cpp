@@ -5,6 +5,7 @@
 
 #include "support/allocation_counter.hpp"
 
+#include "analysis/batch_simulation.hpp"
 #include "analysis/closed_loop.hpp"
 #include "solvers/ode.hpp"
 #include "support/scenarios.hpp"
@@ -27,4 +28,26 @@ TEST_CASE("the closed-loop right-hand side and the steppers do not allocate", "[
   }
   CHECK(heap_allocations() - before == 0);
   CHECK(y.allFinite());
+}
+
+TEST_CASE("the batched kernel does not allocate per step", "[analysis][alloc][batch]") {
+  // A run allocates its inputs, results and threads, a fixed number for a given case count; the
+  // stepping itself allocates nothing, so doubling the horizon leaves the count unchanged.  For
+  // the sizes without compile-time specialization each group of lanes allocates its workspace
+  // once, which the same comparison covers.
+  for (const Scenario& s : {testing::bantam(), testing::unstable_scalar()}) {
+    const std::vector<SjaParameters> cases(10, s.theta_hat);
+    auto allocations = [&](double horizon) {
+      BatchSimulationOptions o = batch_simulation_options(s.simulation, s.montecarlo.tail_fraction);
+      o.horizon = horizon;
+      o.threads = 1;
+      const BatchSimulator sim(s, o);
+      const long before = heap_allocations();
+      const BatchSimulationResult r = sim.run(cases);
+      const long count = heap_allocations() - before;
+      CHECK(r.cases.size() == cases.size());
+      return count;
+    };
+    CHECK(allocations(0.5) == allocations(1.0));
+  }
 }

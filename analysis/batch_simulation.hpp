@@ -1,0 +1,115 @@
+#pragma once
+/// Fixed-step RK4 simulation of many cases of one scenario at once: one case per SIMD lane,
+/// structure of arrays (analysis/batch_kernel_impl.hpp), groups of lanes spread over threads.
+///
+/// A case differs from the others only by its true SJA parameters θ1*, θ2* (a Monte Carlo
+/// draw); everything else (plant, reference, gust, gains, allocation, initial state) is the
+/// scenario's.  Each case's summary is the one simulate() reports with the RK4 integrator and
+/// the same horizon, step, divergence bound and tail fraction, to the bit: both paths perform the
+/// same floating-point operations in the same order (u of (2) in the division-free form of
+/// sja_deflection_through_inverse, no fused multiply-adds).  Only the summary is computed; for a
+/// time series use simulate().
+///
+/// Guarantees: a case's numbers depend on the case alone, not on the batch size, its position
+/// in the batch, the thread count or the instruction set used (AVX-512, AVX2 or the baseline);
+/// a batch of one (simulate_batched) reproduces any case of a larger batch.
+
+#include <array>
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "analysis/batch_closed_loop.hpp"
+#include "analysis/simulation.hpp"
+#include "model/scenario.hpp"
+
+namespace sjacert {
+
+/// Instruction set of the batched kernel.  All give the same numbers; Auto picks the widest the
+/// processor supports (8 lanes per register with AVX-512, 4 with AVX2, 2 otherwise).
+enum class BatchKernel { Auto, Avx512, Avx2, Generic };
+inline constexpr std::array<std::pair<BatchKernel, std::string_view>, 4> kBatchKernelNames{
+    {{BatchKernel::Auto, "auto"},
+     {BatchKernel::Avx512, "avx512"},
+     {BatchKernel::Avx2, "avx2"},
+     {BatchKernel::Generic, "generic"}}};
+constexpr const auto& enum_names(BatchKernel) { return kBatchKernelNames; }
+
+/// Whether this processor (and this build) can run `kernel` (Auto: always).
+bool batch_kernel_supported(BatchKernel kernel);
+
+/// The run settings of a batch; the defaults are the scenario file's defaults.
+struct BatchSimulationOptions {
+  double horizon = SimulationSettings{}.horizon;  ///< T, s
+  /// RK4 step, s; shortened, as in simulate(), so that a whole number of steps spans T.
+  double step = SimulationSettings{}.step;
+  /// A case diverges when a state component turns non-finite or |x_i| or |x_m,i| exceeds this.
+  double divergence_bound = SimulationSettings{}.divergence_bound;
+  /// summary.tail_max_error is over t ≥ (1 − tail_fraction)·T.
+  double tail_fraction = MonteCarloSettings{}.tail_fraction;
+  int threads = 0;  ///< 0: every hardware thread
+  BatchKernel kernel = BatchKernel::Auto;
+  /// Called with (finished cases, total) after each group of lanes; from any worker, never
+  /// concurrently.
+  std::function<void(int, int)> progress;
+};
+
+/// Options for the RK4 run that `settings` describes (its horizon, step and divergence bound).
+BatchSimulationOptions batch_simulation_options(const SimulationSettings& settings, double tail_fraction);
+
+struct BatchCaseResult {
+  SimulationStatus status = SimulationStatus::Completed;
+  SimulationSummary summary;  ///< as SimulationResult::summary
+};
+
+struct BatchSimulationResult {
+  std::vector<BatchCaseResult> cases;  ///< in the order of the input cases
+  int diverged = 0;
+  BatchKernel kernel = BatchKernel::Auto;  ///< the instruction set used (never Auto)
+  int threads_used = 0;
+  std::string message;  ///< e.g. "20 cases, 0 diverged (RK4, 20000 steps of 0.001 s, avx512)"
+};
+
+/// The constant part of a batched run: the closed loop in the kernel's layout and δ(t), φ(t)
+/// sampled on the step grid (6 doubles per step, built once; 20 s at 1 ms: 0.96 MB).  Build
+/// it once and run() it on any number of case sets, from any number of threads.
+class BatchSimulator {
+ public:
+  /// Throws InputError for invalid options (horizon, step or divergence bound not positive,
+  /// tail fraction outside [0, 1], a kernel this processor cannot run).
+  BatchSimulator(const Scenario& scenario, const BatchSimulationOptions& options);
+
+  /// Simulates every case.  Throws InputError when a case's parameter vectors do not have
+  /// one entry per SJA array.
+  BatchSimulationResult run(std::span<const SjaParameters> cases) const;
+
+  BatchKernel kernel() const { return kernel_; }
+  long steps() const { return steps_; }
+  double step() const { return h_; }  ///< the step actually used, T/steps
+
+ private:
+  BatchClosedLoop loop_;
+  BatchSimulationOptions options_;
+  BatchKernel kernel_;
+  long steps_;
+  double h_;
+  std::vector<double> inputs_;  // δ, φ at t_k, t_k + h/2, t_k + h, for every step k
+};
+
+/// BatchSimulator(scenario, options).run(cases).
+BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const SjaParameters> cases,
+                                     const BatchSimulationOptions& options);
+
+/// One case as a SimulationResult (status, simulate()'s message, theta, summary; no series).
+SimulationResult to_simulation_result(const BatchCaseResult& result, const SjaParameters& theta,
+                                      double divergence_bound);
+
+/// Replays one case through the batched kernel (a batch of one): the same numbers as that case
+/// in any batch, e.g. case K of a Monte Carlo study for `simulate --case K`.
+SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters& theta,
+                                  const BatchSimulationOptions& options);
+
+}  // namespace sjacert
