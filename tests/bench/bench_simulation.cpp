@@ -1,52 +1,250 @@
-// Cost of one 10 s simulation of bantam at the default step and of the 20-case study.
+// Cost of the closed-loop simulation of bantam (RK4, the preset's 20 s horizon and 1 ms step):
+// the scalar simulate(), the batched kernel (one case per SIMD lane), the 20-case study both
+// ways, and the reference kernel (a bare fixed-size Eigen RK4 loop of the same equations, the
+// yardstick of ../shared/bench/kernel.cpp) measured in the same run.
+//
+// `case_step` is the time per case and RK4 step (4 right-hand sides); per case = case_step ×
+// 20000.  Single-threaded benchmarks count CPU time; the threaded ones real time.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <numbers>
+#include <random>
 #include <thread>
+#include <vector>
 
+#include <Eigen/Dense>
+
+#include "analysis/batch_simulation.hpp"
 #include "analysis/monte_carlo.hpp"
 #include "analysis/simulation.hpp"
+#include "model/allocation.hpp"
+#include "model/enum_names.hpp"
 #include "model/scenario_io.hpp"
+#include "solvers/parallel_for.hpp"
 
 using namespace sjacert;
 
 namespace {
 
-Scenario bantam_10s() {
-  Scenario s = load_preset("bantam");
-  s.simulation.horizon = 10.0;
+const Scenario& bantam() {
+  static const Scenario s = load_preset("bantam");
   return s;
 }
 
-void BM_Simulation10s(benchmark::State& state) {
-  const Scenario s = bantam_10s();
+long steps_of(const Scenario& s) { return std::lround(s.simulation.horizon / s.simulation.step); }
+
+std::vector<SjaParameters> draws(const Scenario& s, int count) {
+  std::vector<SjaParameters> cases;
+  for (int k = 0; k < count; ++k)
+    cases.push_back(draw_case(s, s.uncertainty.theta1_deviation, s.uncertainty.theta2_deviation,
+                              s.montecarlo.seed, static_cast<std::uint64_t>(k)));
+  return cases;
+}
+
+void count_case_steps(benchmark::State& state, const Scenario& s, int cases) {
+  const double case_steps = static_cast<double>(cases) * static_cast<double>(steps_of(s));
+  state.counters["case_step"] =
+      benchmark::Counter(case_steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+BatchSimulationOptions batch_options(const Scenario& s) {
+  return batch_simulation_options(s.simulation, s.montecarlo.tail_fraction);
+}
+
+// --- The reference kernel: ../shared/bench/kernel.cpp's loop, its matrices filled from the
+// preset instead of typed in.  Fixed-size Eigen, RK4, std::sin and std::cos in every evaluation,
+// the division form of (5) and (2).
+using M3 = Eigen::Matrix3d;
+using V3 = Eigen::Vector3d;
+using V6 = Eigen::Matrix<double, 6, 1>;
+using M36 = Eigen::Matrix<double, 3, 6>;
+using M63 = Eigen::Matrix<double, 6, 3>;
+using S12 = Eigen::Matrix<double, 12, 1>;
+
+struct ReferenceKernel {
+  M3 A, Am;
+  M36 B;
+  M63 K;
+  V3 Bm, ks, beta, g, x0, xm0;
+  V6 th1n, th2n;
+  double gam, epsat, Uds, H, V0, tg, T, dt, deviation;
+
+  explicit ReferenceKernel(const Scenario& s)
+      : A(s.A), Am(s.reference.A_m), B(s.B), K(allocation_matrix(s)), Bm(s.reference.B_m), ks(s.gains.k_s),
+        beta(s.gains.beta), g(s.gust.direction), x0(s.x0), xm0(s.xm0), th1n(s.theta_hat.theta1),
+        th2n(s.theta_hat.theta2), gam(s.gains.gamma), epsat(s.controller.epsilon_sat), Uds(s.gust.U_ds),
+        H(s.gust.H), V0(s.gust.V0), tg(s.gust.onset), T(s.simulation.horizon), dt(s.simulation.step),
+        deviation(s.uncertainty.theta1_deviation(0)) {}
+
+  /// One case; returns ‖e(T)‖.
+  double simulate(const V6& th1, const V6& th2) const {
+    S12 st;
+    st << x0, xm0, V3::Zero(), V3::Zero();
+    const V3 e0 = x0 - xm0;
+    auto rhs = [&](double t, const S12& y) {
+      V3 x = y.segment<3>(0), xm = y.segment<3>(3), ie = y.segment<3>(6), mu1 = y.segment<3>(9);
+      V3 e = x - xm;
+      V3 mu0 = -((ks.array() + 1.0) * (e - e0 + gam * ie).array()).matrix();
+      V6 ud = (K * (mu0 - mu1)).cwiseMin(th2n - V6::Constant(epsat));
+      V6 v = th1n.cwiseQuotient(th2n - ud);
+      V6 u = th2 - th1.cwiseQuotient(v);
+      double sg = V0 * (t - tg);
+      V3 f = V3::Zero();
+      if (sg >= 0 && sg <= 2 * H) f = g / V0 * (Uds / 2) * (1 - std::cos(std::numbers::pi * sg / H));
+      S12 d;
+      d.segment<3>(0) = A * x + B * u + f;
+      d.segment<3>(3) = Am * xm + Bm * std::sin(t);
+      d.segment<3>(6) = e;
+      d.segment<3>(9) = (beta.array() * e.array().sign()).matrix();
+      return d;
+    };
+    const int n = int(T / dt + 0.5);
+    for (int k = 0; k < n; ++k) {
+      double t = k * dt;
+      S12 k1 = rhs(t, st), k2 = rhs(t + dt / 2, st + dt / 2 * k1), k3 = rhs(t + dt / 2, st + dt / 2 * k2),
+          k4 = rhs(t + dt, st + dt * k3);
+      st += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    return (st.segment<3>(0) - st.segment<3>(3)).norm();
+  }
+};
+
+void BM_ReferenceKernel(benchmark::State& state) {
+  const ReferenceKernel ref(bantam());
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> U(-ref.deviation, ref.deviation);
+  for (auto _ : state) {
+    V6 th1, th2;
+    for (int i = 0; i < 6; ++i) {
+      th1[i] = ref.th1n[i] * (1 + U(rng));
+      th2[i] = ref.th2n[i] * (1 + U(rng));
+    }
+    benchmark::DoNotOptimize(ref.simulate(th1, th2));
+  }
+  count_case_steps(state, bantam(), 1);
+}
+BENCHMARK(BM_ReferenceKernel)->Unit(benchmark::kMillisecond);
+
+// --- sjacert, scalar: simulate() for one case, with and without the time series.
+void BM_ScalarOneCase(benchmark::State& state) {
+  const Scenario& s = bantam();
+  const SjaParameters theta = draws(s, 1).front();
   SimulationOptions o;
   o.record_series = state.range(0) != 0;
+  o.tail_fraction = s.montecarlo.tail_fraction;
   for (auto _ : state) {
-    SimulationResult r = simulate(s, s.theta_hat, o);
+    SimulationResult r = simulate(s, theta, o);
     benchmark::DoNotOptimize(r.summary.final_error);
   }
-  const double steps = s.simulation.horizon / s.simulation.step;
-  state.counters["steps"] = steps;
-  state.counters["time_per_step"] = benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate |
-                                                                     benchmark::Counter::kInvert);
+  count_case_steps(state, s, 1);
 }
-BENCHMARK(BM_Simulation10s)->Arg(0)->Arg(1)->ArgName("record")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScalarOneCase)->Arg(0)->Arg(1)->ArgName("record")->Unit(benchmark::kMillisecond);
 
-void BM_MonteCarlo20Cases(benchmark::State& state) {
-  const Scenario s = load_preset("bantam");  // the preset's 20 s horizon
-  MonteCarloOptions o = monte_carlo_options(s);
-  o.cases = 20;
+// --- sjacert, batched: one case replayed alone (simulate_batched: the simulator, its input
+// table and a group of lanes for one case), and a batch of `cases` on one thread with the
+// simulator built once (the kernel alone), for each instruction set.
+void BM_BatchedOneCase(benchmark::State& state) {
+  const Scenario& s = bantam();
+  const SjaParameters theta = draws(s, 1).front();
+  for (auto _ : state) {
+    SimulationResult r = simulate_batched(s, theta, batch_options(s));
+    benchmark::DoNotOptimize(r.summary.final_error);
+  }
+  count_case_steps(state, s, 1);
+}
+BENCHMARK(BM_BatchedOneCase)->Unit(benchmark::kMillisecond);
+
+void BM_BatchedKernel(benchmark::State& state) {
+  const Scenario& s = bantam();
+  const auto kernel = static_cast<BatchKernel>(state.range(0));
+  const int cases = static_cast<int>(state.range(1));
+  if (!batch_kernel_supported(kernel)) {
+    state.SkipWithError("instruction set not supported here");
+    return;
+  }
+  BatchSimulationOptions o = batch_options(s);
+  o.kernel = kernel;
+  o.threads = 1;
+  const BatchSimulator sim(s, o);
+  const std::vector<SjaParameters> thetas = draws(s, cases);
+  for (auto _ : state) {
+    BatchSimulationResult r = sim.run(thetas);
+    benchmark::DoNotOptimize(r.cases.front().summary.final_error);
+  }
+  state.SetLabel(std::string(to_string(kernel)));
+  count_case_steps(state, s, cases);
+}
+BENCHMARK(BM_BatchedKernel)
+    ->ArgsProduct({{static_cast<int>(BatchKernel::Avx512), static_cast<int>(BatchKernel::Avx2),
+                    static_cast<int>(BatchKernel::Generic)},
+                   {8, 64}})
+    ->ArgNames({"kernel", "cases"})
+    ->Unit(benchmark::kMillisecond);
+
+// The input table alone (built by every BatchSimulator, once).
+void BM_BatchedInputTable(benchmark::State& state) {
+  const Scenario& s = bantam();
+  BatchSimulationOptions o = batch_options(s);
+  o.threads = 1;
+  for (auto _ : state) {
+    BatchSimulator sim(s, o);
+    benchmark::DoNotOptimize(sim.steps());
+  }
+}
+BENCHMARK(BM_BatchedInputTable)->Unit(benchmark::kMillisecond);
+
+// --- The 20-case study (the paper's Monte Carlo), scalar and batched, on 1 and every thread.
+// Draws included.  Scalar: one simulate() per case, cases over threads; batched: simulate_batch.
+int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+void BM_Study20Scalar(benchmark::State& state) {
+  const Scenario& s = bantam();
+  SimulationOptions o;
+  o.record_series = false;
+  o.tail_fraction = s.montecarlo.tail_fraction;
+  for (auto _ : state) {
+    std::vector<double> final_error(20);
+    parallel_for(
+        20,
+        [&](std::int64_t k, int) {
+          const SjaParameters theta = draw_case(s, s.uncertainty.theta1_deviation, s.uncertainty.theta2_deviation,
+                                                s.montecarlo.seed, static_cast<std::uint64_t>(k));
+          final_error[static_cast<std::size_t>(k)] = simulate(s, theta, o).summary.final_error;
+        },
+        {.threads = static_cast<int>(state.range(0)), .progress = {}});
+    benchmark::DoNotOptimize(final_error.data());
+  }
+}
+BENCHMARK(BM_Study20Scalar)->Arg(1)->Arg(hardware_threads())->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Study20Batched(benchmark::State& state) {
+  const Scenario& s = bantam();
+  BatchSimulationOptions o = batch_options(s);
   o.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    BatchSimulationResult r = simulate_batch(s, draws(s, 20), o);
+    benchmark::DoNotOptimize(r.cases.front().summary.final_error);
+  }
+}
+BENCHMARK(BM_Study20Batched)->Arg(1)->Arg(hardware_threads())->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// --- run_monte_carlo as the montecarlo command runs it (no series), and a larger study where
+// the 8-lane groups divide evenly among the threads.
+void BM_MonteCarlo(benchmark::State& state) {
+  const Scenario& s = bantam();
+  MonteCarloOptions o = monte_carlo_options(s);
+  o.cases = static_cast<int>(state.range(0));
+  o.threads = static_cast<int>(state.range(1));
   o.keep_series = false;
   for (auto _ : state) {
     MonteCarloResult r = run_monte_carlo(s, o);
     benchmark::DoNotOptimize(r.converged);
   }
 }
-BENCHMARK(BM_MonteCarlo20Cases)
-    ->Arg(1)
-    ->Arg(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))
-    ->ArgName("threads")
+BENCHMARK(BM_MonteCarlo)
+    ->ArgsProduct({{20, 160}, {1, hardware_threads()}})
+    ->ArgNames({"cases", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
