@@ -91,9 +91,9 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
   for (int j = 0; j < m; ++j) {
     double ud = 0.0;
     for (int i = 0; i < n; ++i) ud += K[j + i * m] * mu[i];  // (15)
-    bool clipped = false;
-    ud = sja_guard(ud, th2_hat[j], eps_sat, clipped);  // (6)
-    clipped_out[j] = clipped;
+    const GuardedCommand guarded = sja_guard(ud, th2_hat[j], eps_sat);  // (6)
+    ud = guarded.u_d;
+    clipped_out[j] = guarded.clipped;
     ud_out[j] = ud;
     v_out[j] = sja_inverse(th1_hat[j], th2_hat[j], ud);  // (5)
     u_out[j] = sja_deflection(th1[j], th2[j], v_out[j]);  // (2)

@@ -212,14 +212,13 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   if (options.validate && res.best_p_star > 0.0) {
     Scenario sim = s;  // the ordering does not change the controller: simulate in the original order
     sim.controller.allocation = res.best_K;
-    MonteCarloOptions mo = monte_carlo_options(sim);
-    mo.cases = options.validation_cases;
-    mo.seed = options.seed;
+    MonteCarloOptions mo = monte_carlo_options(options.run);
+    mo.settings.cases = options.validation_cases;
+    mo.settings.seed = options.seed;
     mo.threads = options.threads;
-    mo.keep_series = false;
     const double d = std::min(res.best_p_star, 0.999);
-    mo.theta1_deviation = Eigen::VectorXd::Constant(s.m(), d);
-    mo.theta2_deviation = Eigen::VectorXd::Constant(s.m(), d);
+    const RelativeBounds bounds = RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), d));
+    mo.box = DeviationBox{bounds, bounds};
     const MonteCarloResult mc = run_monte_carlo(sim, mo);
     DesignValidation v;
     v.deviation = d;

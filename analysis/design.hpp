@@ -79,6 +79,7 @@ struct DesignOptions {
   double search_tolerance = 1e-3;
   bool validate = true;       ///< Monte Carlo of the best design at its p*
   int validation_cases = 20;
+  RunSettings run;            ///< integration and convergence criterion of the validation
   std::uint64_t seed = 1;
   int threads = 0;            ///< orderings and Monte Carlo; 0: every hardware thread
   std::function<void(int, int)> progress;  ///< (step, steps), from the calling thread

@@ -325,17 +325,17 @@ ParameterBox deviation_box(const Scenario& s, double p, const BoxShape& shape) {
   ParameterBox b;
   b.p = p;
   std::tie(b.lambda_lo, b.lambda_hi) = lambda_box(s.m(), p, shape);
-  b.theta2_deviation = Eigen::VectorXd::Constant(s.m(), std::min(p, 0.999));
+  b.theta2_deviation = RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), std::min(p, 0.999)));
   return b;
 }
 
 ParameterBox scenario_box(const Scenario& s) {
-  const Eigen::VectorXd& d = s.uncertainty.theta1_deviation;
+  const RelativeBounds& d = s.uncertainty.theta1;
   ParameterBox b;
-  b.p = d.size() ? d.maxCoeff() : 0.0;
-  b.lambda_lo = Eigen::VectorXd::Ones(s.m()) - d;
-  b.lambda_hi = Eigen::VectorXd::Ones(s.m()) + d;
-  b.theta2_deviation = s.uncertainty.theta2_deviation;
+  b.p = d.max_deviation();
+  b.lambda_lo = Eigen::VectorXd::Ones(s.m()) - d.minus;
+  b.lambda_hi = Eigen::VectorXd::Ones(s.m()) + d.plus;
+  b.theta2_deviation = s.uncertainty.theta2;
   return b;
 }
 
@@ -664,7 +664,7 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
   res.seed = options.seed;
   res.threads_used = resolve_threads(options.threads);
   res.beta_given = beta_min_;
-  res.preset_deviation = scenario_.uncertainty.theta1_deviation.size() ? scenario_.uncertainty.theta1_deviation.maxCoeff() : 0.0;
+  res.preset_deviation = scenario_.uncertainty.theta1.max_deviation();
   res.disturbance_samples = samples_.samples();
   res.sampling_message = samples_.message;
   const int L = options.steps + 1;
@@ -783,17 +783,19 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
   for (int k = 0; k < mc_levels; ++k) {
     EnvelopeLevel& lv = res.levels[static_cast<std::size_t>(k)];
     const ParameterBox& box = boxes[static_cast<std::size_t>(k)];
-    MonteCarloOptions mo = monte_carlo_options(scenario_);
-    mo.cases = options.simulation_cases;
-    mo.seed = options.seed;
+    MonteCarloOptions mo = monte_carlo_options(options.run);
+    mo.settings.cases = options.simulation_cases;
+    mo.settings.seed = options.seed;
     mo.threads = options.threads;
-    mo.keep_series = false;
-    // The Monte Carlo draws symmetric deviations: use the larger side of each array.
-    Eigen::VectorXd d1(m);
-    for (Eigen::Index j = 0; j < m; ++j)
-      d1(j) = std::min(0.999, std::max(1.0 - box.lambda_lo(j), box.lambda_hi(j) - 1.0));
-    mo.theta1_deviation = d1;
-    mo.theta2_deviation = box.theta2_deviation;
+    // The box in deviations; a symmetric box (its two sides equal up to the rounding of
+    // 1 ± p) is drawn symmetrically with the larger side.
+    Eigen::VectorXd minus(m), plus(m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      minus(j) = std::min(0.999, 1.0 - box.lambda_lo(j));
+      plus(j) = box.lambda_hi(j) - 1.0;
+      if (std::abs(plus(j) - minus(j)) <= 1e-12) minus(j) = plus(j) = std::min(0.999, std::max(minus(j), plus(j)));
+    }
+    mo.box = DeviationBox{{minus, plus}, box.theta2_deviation};
     const MonteCarloResult mc = run_monte_carlo(scenario_, mo);
     lv.simulated = mc.total;
     lv.simulated_converged = mc.converged;

@@ -37,6 +37,7 @@
 
 #include "analysis/disturbance_bounds.hpp"
 #include "analysis/fast_zeta.hpp"
+#include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 #include "solvers/global_minimize.hpp"
 
@@ -47,7 +48,7 @@ struct ParameterBox {
   double p = 0.0;                   ///< the common deviation
   Eigen::VectorXd lambda_lo;        ///< 1 − p w⁻ (m)
   Eigen::VectorXd lambda_hi;        ///< 1 + p w⁺ (m)
-  Eigen::VectorXd theta2_deviation; ///< θ2*/θ̂2 ∈ [1 − d, 1 + d] (simulation only)
+  RelativeBounds theta2_deviation;  ///< θ2*/θ̂2 bounds (simulation only)
 };
 
 /// Shape of the box: relative weights of the lower and upper deviation per array; empty means
@@ -184,6 +185,7 @@ struct EnvelopeOptions {
   bool beta = true;
   bool simulate = false;        ///< Monte Carlo simulation fraction per level
   int simulation_cases = 20;
+  RunSettings run;              ///< integration and convergence criterion of those simulations
   BoxShape shape;
   PStarOptions p_star;          ///< for p* and p*_β (computed when verified)
   BoxAnalysisOptions box;       ///< per-level verified settings (optimized is ignored)

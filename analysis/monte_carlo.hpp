@@ -1,45 +1,52 @@
 #pragma once
 /// Monte Carlo over the uncertain SJA parameters (the paper's 20-case study, section 4).
 ///
-/// Case k draws θ1_i* = θ̂1_i (1 + d1_i U), θ2_i* = θ̂2_i (1 + d2_i U), U uniform on [−1, 1],
-/// from a generator seeded by (seed, k) only: results are bit-identical for any thread count
-/// and scheduling, and any case can be replayed alone.
+/// Case k draws, per array i, θ1_i* = θ̂1_i·r1_i and θ2_i* = θ̂2_i·r2_i with each ratio r
+/// uniform on its relative bounds [1 − minus_i, 1 + plus_i] (the box of the scenario, or the
+/// one given), from RandomStream(seed, k) alone: results are bit-identical for any thread count
+/// and scheduling, and any case can be replayed alone (draw_case).
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "analysis/simulation.hpp"
+#include "model/configuration.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
 
-/// Defaults are the scenario file's defaults (MonteCarloSettings); monte_carlo_options()
-/// fills the options from a scenario.
-struct MonteCarloOptions {
-  int cases = MonteCarloSettings{}.cases;
-  std::uint64_t seed = MonteCarloSettings{}.seed;
-  Eigen::VectorXd theta1_deviation;  ///< per array; empty: the scenario's uncertainty box
-  Eigen::VectorXd theta2_deviation;
-  int threads = 0;                   ///< 0: every hardware thread
-  bool keep_series = true;           ///< keep each case's time series (for figures and CSV)
-  double tail_fraction = MonteCarloSettings{}.tail_fraction;
-  double converged_tolerance = MonteCarloSettings{}.converged_tolerance;
-  /// Called after each finished case with (finished, total); may be called from any worker
-  /// thread, but never concurrently.
-  std::function<void(int, int)> progress;
+/// The parameter box a study draws from.
+struct DeviationBox {
+  RelativeBounds theta1, theta2;
 };
 
-/// Options from the scenario's [montecarlo] and [uncertainty] sections.
-MonteCarloOptions monte_carlo_options(const Scenario& scenario);
+/// The box of a scenario's [uncertainty] section.
+DeviationBox scenario_deviation_box(const Scenario& scenario);
+
+struct MonteCarloOptions {
+  MonteCarloSettings settings;        ///< cases, seed, convergence criterion
+  SimulationSettings simulation;      ///< how each case is integrated
+  std::optional<DeviationBox> box;    ///< nullopt: the scenario's uncertainty box
+  int threads = 0;                    ///< 0: every hardware thread
+  SeriesRecording recording = SeriesRecording::Off;  ///< keep each case's time series (figures, CSV)
+  /// Called after each finished case with (finished, total); from any worker, never concurrently.
+  std::function<void(std::int64_t, std::int64_t)> progress;
+
+  /// Throws InputError naming the field for the first violated constraint.
+  void validate(const Scenario& scenario) const;
+};
+
+/// Options of the run settings of a configuration.
+MonteCarloOptions monte_carlo_options(const RunSettings& run);
 
 /// The true parameters of case `index` (the same draw the Monte Carlo makes).
-SjaParameters draw_case(const Scenario& scenario, const Eigen::VectorXd& theta1_deviation,
-                        const Eigen::VectorXd& theta2_deviation, std::uint64_t seed,
+SjaParameters draw_case(const Scenario& scenario, const DeviationBox& box, std::uint64_t seed,
                         std::uint64_t index);
 
 struct MonteCarloCase {
-  int index = 0;
+  std::int64_t index = 0;
   SimulationResult simulation;
   Eigen::VectorXd theta1_ratio;  ///< θ1*/θ̂1 per array
   Eigen::VectorXd theta2_ratio;  ///< θ2*/θ̂2 per array
@@ -49,19 +56,18 @@ struct MonteCarloCase {
 
 struct MonteCarloResult {
   std::vector<MonteCarloCase> cases;
-  int converged = 0;
-  int diverged = 0;  ///< simulations stopped by the divergence test
-  int total = 0;
-  int worst_index = -1;  ///< the case with the largest tail error
+  std::int64_t converged = 0;
+  std::int64_t diverged = 0;  ///< simulations stopped by the divergence test
+  std::int64_t total = 0;
+  std::int64_t worst_index = -1;  ///< the case with the largest tail error
   std::uint64_t seed = 0;
   int threads_used = 0;
-  Eigen::VectorXd theta1_deviation, theta2_deviation;
-  double tail_fraction = MonteCarloSettings{}.tail_fraction;
-  double converged_tolerance = MonteCarloSettings{}.converged_tolerance;
+  DeviationBox box;
+  ConvergenceCriterion criterion;
+  SimulationSettings simulation;  ///< how every case was integrated
 };
 
-/// Runs the study in parallel.  Throws InputError for invalid options (cases < 1,
-/// deviation sizes or values out of range).
+/// Runs the study in parallel.  Throws InputError for invalid options.
 MonteCarloResult run_monte_carlo(const Scenario& scenario, const MonteCarloOptions& options);
 
 }  // namespace sjacert

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "analysis/closed_loop.hpp"
+#include "model/validation.hpp"
 #include "solvers/ode.hpp"
 
 namespace sjacert {
@@ -13,8 +14,8 @@ namespace {
 
 class Recorder {
  public:
-  Recorder(bool enabled, Eigen::Index capacity, int n, int m, TimeSeries& series)
-      : enabled_(enabled), series_(series) {
+  Recorder(SeriesRecording recording, Eigen::Index capacity, int n, int m, TimeSeries& series)
+      : enabled_(recording == SeriesRecording::Record), series_(series) {
     if (!enabled_) return;
     series_.t.resize(capacity);
     series_.x.resize(capacity, n);
@@ -58,6 +59,7 @@ class Recorder {
 
 /// Per-step bookkeeping of the summary, from the signals at the start of each step.
 struct SummaryAccumulator {
+  explicit SummaryAccumulator(double tail_start_time) : tail_start(tail_start_time) {}
   double tail_start;
   double sum_sq = 0.0;
   SimulationSummary s;
@@ -80,24 +82,32 @@ bool diverged(const Eigen::VectorXd& y, int n, double bound) {
 
 }  // namespace
 
+void SimulationOptions::validate() const {
+  settings.validate("");
+  require_in("", "tail_fraction", tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
+}
+
 SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
                           const SimulationOptions& options) {
+  options.validate();
   SimulationResult result;
   result.theta = theta_true;
+  result.settings = options.settings;
   ClosedLoop loop(sc, theta_true);
   const int n = loop.n();
-  const SimulationSettings& cfg = sc.simulation;
+  const SimulationSettings& cfg = options.settings;
   const double T = cfg.horizon;
 
   Eigen::VectorXd y = loop.initial_state();
   Eigen::VectorXd k1(y.size());
+  // Both counts are bounded by cfg.max_steps (SimulationSettings::validate), so the casts are safe.
   const auto record_capacity = static_cast<Eigen::Index>(std::ceil(T / cfg.record_interval - 1e-9)) + 2;
-  Recorder recorder(options.record_series, record_capacity, n, loop.m(), result.series);
+  Recorder recorder(options.recording, record_capacity, n, loop.m(), result.series);
   SummaryAccumulator acc{T * (1.0 - options.tail_fraction)};
 
   double t = 0.0;
   double next_record = 0.0;
-  long record_index = 0;
+  std::int64_t record_index = 0;
   auto observe = [&](double time) {
     // Record on the grid k·record_interval (a tolerance of a millionth of the interval keeps
     // rounding in t from skipping a sample).
@@ -115,10 +125,10 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
 
   if (cfg.integrator == Integrator::Rk4) {
     // The step is shortened, if needed, so that a whole number of steps spans the horizon.
-    const long steps = static_cast<long>(std::ceil(T / cfg.step - 1e-9));
+    const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(T / cfg.step - 1e-9)));
     const double h = T / static_cast<double>(steps);
     Rk4Stepper stepper(y.size());
-    for (long k = 0; k < steps; ++k) {
+    for (std::int64_t k = 0; k < steps; ++k) {
       t = static_cast<double>(k) * h;
       loop.derivative(t, y, k1);
       observe(t);
@@ -140,6 +150,13 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
     DormandPrince54Stepper stepper(y.size(), ao);
     double h = cfg.step;
     while (t < T) {
+      if (acc.s.steps >= cfg.max_steps) {
+        result.status = SimulationStatus::StepBudgetExhausted;
+        result.message = fmt::format("stopped at t = {:.6g} s after the step budget simulation.max_steps = {} "
+                                     "(raise it, or the step / min_step)",
+                                     t, cfg.max_steps);
+        break;
+      }
       loop.derivative(t, y, k1);
       observe(t);
       // Steps end on the recording grid so that samples are exact, not interpolated.

@@ -1,21 +1,41 @@
 #pragma once
 /// Closed-loop simulation of one true parameter point.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
+#include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
 
+/// Whether a run keeps its time series (the summary is always computed).
+enum class SeriesRecording { Off, Record };
+inline constexpr std::array<std::pair<SeriesRecording, std::string_view>, 2> kSeriesRecordingNames{
+    {{SeriesRecording::Off, "off"}, {SeriesRecording::Record, "record"}}};
+constexpr const auto& enum_names(SeriesRecording) { return kSeriesRecordingNames; }
+
 struct SimulationOptions {
-  bool record_series = true;   ///< keep the time series (the summary is always computed)
-  /// summary.tail_max_error is over the last fraction of the horizon (default: the scenario file's)
-  double tail_fraction = MonteCarloSettings{}.tail_fraction;
+  SimulationSettings settings;
+  /// summary.tail_max_error is over this last fraction of the horizon.
+  double tail_fraction = ConvergenceCriterion{}.tail_fraction;
+  SeriesRecording recording = SeriesRecording::Record;
+
+  /// Throws InputError naming the field for the first violated constraint.
+  void validate() const;
 };
 
-enum class SimulationStatus { Completed, Diverged };
+/// Completed means the horizon was reached; every other status names what stopped the run.
+enum class SimulationStatus { Completed, Diverged, StepBudgetExhausted };
+inline constexpr std::array<std::pair<SimulationStatus, std::string_view>, 3> kSimulationStatusNames{
+    {{SimulationStatus::Completed, "completed"},
+     {SimulationStatus::Diverged, "diverged"},
+     {SimulationStatus::StepBudgetExhausted, "step_budget_exhausted"}}};
+constexpr const auto& enum_names(SimulationStatus) { return kSimulationStatusNames; }
 
 /// Samples every `simulation.record_interval` seconds (and at the end); rows are samples.
 struct TimeSeries {
@@ -37,22 +57,24 @@ struct SimulationSummary {
   double peak_v = 0.0;          ///< max_i,t v_i
   double clipped_time = 0.0;    ///< time during which the guard (6) clipped at least one array, s
   double end_time = 0.0;        ///< T, or the time of divergence
-  long steps = 0;               ///< accepted integration steps
-  long rejected_steps = 0;      ///< DP5(4) only
-  long forced_steps = 0;        ///< DP5(4) steps accepted at min_step with a failed error test
+  std::int64_t steps = 0;              ///< accepted integration steps
+  std::int64_t rejected_steps = 0;     ///< DP5(4) only
+  std::int64_t forced_steps = 0;       ///< DP5(4) steps accepted at min_step with a failed error test
 };
 
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::Completed;
   std::string message;
   SjaParameters theta;  ///< the true parameters simulated
+  SimulationSettings settings;  ///< how it was integrated
   SimulationSummary summary;
-  TimeSeries series;    ///< empty unless options.record_series
+  TimeSeries series;    ///< empty unless options.recording == Record
 };
 
-/// Simulates the closed loop with the scenario's integrator from t = 0 to the horizon.
+/// Simulates the closed loop with the configured integrator from t = 0 to the horizon.
 /// A trajectory that turns non-finite or leaves the divergence bound stops with status
-/// Diverged and a message; it never throws for a mathematical outcome.
+/// Diverged, one that uses up the step budget with StepBudgetExhausted, each with a message;
+/// it never throws for a mathematical outcome (only InputError for invalid options).
 SimulationResult simulate(const Scenario& scenario, const SjaParameters& theta_true,
                           const SimulationOptions& options = {});
 

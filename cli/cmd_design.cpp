@@ -11,13 +11,11 @@ namespace sjacert::cli {
 namespace {
 struct DesignCliOptions {
   ScenarioOptions scenario;
+  DesignOptions design;  ///< the flags bind to its fields
   bool orderings = false;
   bool allocation = false;
   bool no_validate = false;
-  int cases = 20;
-  long long seed = 1;
-  int evaluations = 600;
-  int threads = 0;
+  std::optional<int> cases;
   bool json = false;
 };
 }  // namespace
@@ -25,31 +23,31 @@ struct DesignCliOptions {
 void register_design(CLI::App& app) {
   auto* cmd = app.add_subcommand("design", "p* for every state ordering and for an optimized allocation K");
   auto o = std::make_shared<DesignCliOptions>();
+  DesignOptions& d = o->design;
   add_scenario_options(*cmd, o->scenario);
   cmd->add_flag("--orderings", o->orderings, "Analyse every ordering of the states (default: both searches)");
   cmd->add_flag("--allocation", o->allocation, "Optimize K = pinv(B_hat) + N Z (default: both searches)");
-  cmd->add_flag("--no-validate", o->no_validate, "Skip the Monte Carlo validation of the best design");
-  cmd->add_option("--cases", o->cases, "Monte Carlo cases of the validation")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the validation and of stochastic optimizers")->capture_default_str();
-  cmd->add_option("--evaluations", o->evaluations, "Global optimizer budget of the allocation search")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = every core)");
+  auto* no_validate = cmd->add_flag("--no-validate", o->no_validate, "Skip the Monte Carlo validation of the best design");
+  cmd->add_option("--cases", o->cases, fmt::format("Monte Carlo cases of the validation (default {})", d.validation_cases))
+      ->check(CLI::Range(1, 1'000'000))
+      ->excludes(no_validate);
+  cmd->add_option("--seed", d.seed, "Seed of the validation and of stochastic optimizers")->capture_default_str();
+  cmd->add_option("--evaluations", d.optimizer.global_max_evaluations, "Global optimizer budget of the allocation search")
+      ->check(CLI::Range(1, 10'000'000))
+      ->capture_default_str();
+  cmd->add_option("--threads", d.threads, "Worker threads (0 = every core)")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
-    const Scenario s = load_scenario(o->scenario);
-    if (o->cases < 1) throw InputError("--cases", "must be at least 1");
-    if (o->seed < 0) throw InputError("--seed", "must be non-negative");
-    if (o->evaluations < 1) throw InputError("--evaluations", "must be at least 1");
-    if (o->threads < 0) throw InputError("--threads", "must be non-negative");
-    DesignOptions d;
+    const Configuration c = load_configuration(o->scenario);
+    const Scenario& s = c.scenario;
+    DesignOptions d = o->design;
     const bool both = !o->orderings && !o->allocation;
     d.orderings = both || o->orderings;
     d.allocation = both || o->allocation;
     d.validate = !o->no_validate;
-    d.validation_cases = o->cases;
-    d.seed = static_cast<std::uint64_t>(o->seed);
-    d.optimizer.global_max_evaluations = o->evaluations;
-    d.threads = o->threads;
-    Progress progress("design", !o->json);
+    if (o->cases) d.validation_cases = *o->cases;
+    d.run = c.run;
+    Progress progress("design", progress_display(o->json));
     d.progress = [&progress](int done, int total) { progress(done, total); };
     const DesignResult r = design(s, d);
     if (o->json) fmt::print("{}\n", design_json(s, r).dump(2));

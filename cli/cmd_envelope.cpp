@@ -11,14 +11,9 @@ namespace sjacert::cli {
 namespace {
 struct EnvelopeCliOptions {
   ScenarioOptions scenario;
-  double max_deviation = 0.6;
-  int steps = 12;
-  long samples = 100'000;
-  long long seed = 1;
-  int threads = 0;
-  bool simulate = false;
-  int cases = 20;
-  std::string out;
+  EnvelopeOptions sweep;  ///< the flags bind to its fields
+  std::optional<int> cases;
+  OutputOptions out;
   bool json = false;
 };
 }  // namespace
@@ -27,39 +22,39 @@ void register_envelope(CLI::App& app) {
   auto* cmd = app.add_subcommand("envelope",
                                  "Sweep the deviation p: worst epsilon and beta_required, sampled fractions, p*");
   auto o = std::make_shared<EnvelopeCliOptions>();
+  EnvelopeOptions& e = o->sweep;
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--max-deviation", o->max_deviation, "Largest p of the sweep (< 1)")->capture_default_str();
-  cmd->add_option("--steps", o->steps, "Levels p = max*k/steps, k = 0..steps")->capture_default_str();
-  cmd->add_option("--samples", o->samples, "Uniform parameter samples per level")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed; sample i uses the stream of (seed, i)")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = every core); results do not depend on it");
-  cmd->add_flag("--simulate", o->simulate, "Also the fraction of converging Monte Carlo simulations per level");
-  cmd->add_option("--cases", o->cases, "Simulations per level with --simulate")->capture_default_str();
-  cmd->add_option("--out", o->out, "Directory for envelope.json, envelope.csv and the SVG figures");
+  cmd->add_option("--max-deviation", e.max_deviation, "Largest p of the sweep (< 1)")
+      ->check(kFinite)
+      ->check(CLI::Range(0.0, 0.999999))
+      ->capture_default_str();
+  cmd->add_option("--steps", e.steps, "Levels p = max*k/steps, k = 0..steps")->check(CLI::Range(1, 10'000))->capture_default_str();
+  cmd->add_option("--samples", e.samples, "Uniform parameter samples per level")
+      ->check(CLI::Range(0L, 1'000'000'000L))
+      ->capture_default_str();
+  cmd->add_option("--seed", e.seed, "Seed; sample block c uses the stream (seed, c)")->capture_default_str();
+  cmd->add_option("--threads", e.threads, "Worker threads (0 = every core); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  auto* simulate = cmd->add_flag("--simulate", e.simulate, "Also the fraction of converging Monte Carlo simulations per level");
+  cmd->add_option("--cases", o->cases, fmt::format("Simulations per level with --simulate (default {})", e.simulation_cases))
+      ->check(CLI::Range(1, 1'000'000))
+      ->needs(simulate);
+  add_output_options(*cmd, o->out, "envelope.json, envelope.csv and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
-    const Scenario s = load_scenario(o->scenario);
-    if (!(o->max_deviation >= 0.0 && o->max_deviation < 1.0))
-      throw InputError("--max-deviation", fmt::format("{} must lie in [0, 1)", o->max_deviation));
-    if (o->steps < 1) throw InputError("--steps", "must be at least 1");
-    if (o->samples < 0) throw InputError("--samples", "must be >= 0");
-    if (o->seed < 0) throw InputError("--seed", "must be non-negative");
-    if (o->threads < 0) throw InputError("--threads", "must be non-negative");
-    if (o->cases < 1) throw InputError("--cases", "must be at least 1");
+    check_output_target(o->out);
+    const Configuration c = load_configuration(o->scenario);
+    const Scenario& s = c.scenario;
     const EnvelopeAnalyzer analyzer(s);
-    EnvelopeOptions eo;
-    eo.max_deviation = o->max_deviation;
-    eo.steps = o->steps;
-    eo.samples = o->samples;
-    eo.seed = static_cast<std::uint64_t>(o->seed);
-    eo.threads = o->threads;
-    eo.simulate = o->simulate;
-    eo.simulation_cases = o->cases;
-    eo.p_star.max_deviation = std::max(0.95, o->max_deviation);
-    Progress progress("envelope", !o->json);
+    EnvelopeOptions eo = o->sweep;
+    if (o->cases) eo.simulation_cases = *o->cases;
+    eo.run = c.run;
+    eo.p_star.max_deviation = std::max(eo.p_star.max_deviation, eo.max_deviation);
+    Progress progress("envelope", progress_display(o->json));
     eo.progress = [&progress](int done, int total) { progress(done, total); };
     const EnvelopeResult r = analyzer.sweep(eo);
-    if (!o->out.empty()) {
+    if (o->out.requested()) {
       OutputFiles files{{"envelope.json", envelope_json(s, r).dump(2)}, {"envelope.csv", envelope_csv(r)}};
       for (auto& f : envelope_figures(s, r)) files.push_back(std::move(f));
       write_outputs(o->out, files);

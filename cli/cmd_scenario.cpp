@@ -1,6 +1,4 @@
 // sjacert presets | show-config
-#include <cstdio>
-
 #include <fmt/format.h>
 
 #include "cli/common.hpp"
@@ -17,13 +15,10 @@ void register_presets(CLI::App& app) {
 
 void register_show_config(CLI::App& app) {
   auto* cmd = app.add_subcommand("show-config",
-                                 "Print the fully resolved scenario as TOML (a starting point for a file)");
+                                 "Print the fully resolved configuration as TOML (a starting point for a file)");
   auto options = std::make_shared<ScenarioOptions>();
   add_scenario_options(*cmd, *options);
-  cmd->callback([options] {
-    const Scenario s = load_scenario(*options);
-    fmt::print("{}", scenario_to_toml(s));
-  });
+  cmd->callback([options] { fmt::print("{}", configuration_to_toml(load_configuration(*options))); });
 }
 
 }  // namespace sjacert::cli

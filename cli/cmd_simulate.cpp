@@ -11,62 +11,68 @@
 namespace sjacert::cli {
 
 namespace {
-struct SimulateOptions {
-  ScenarioOptions scenario;
-  std::string out;
-  bool json = false;
-  long long replay_case = -1;
-  long long seed = -1;
-  double deviation = -1.0;
-};
 
-/// A relative deviation bound from --deviation, or the scenario's box.
-void apply_deviation(const Scenario& s, double deviation, Eigen::VectorXd& d1, Eigen::VectorXd& d2) {
-  if (deviation == -1.0) return;
-  if (!(deviation >= 0.0 && deviation < 1.0))
-    throw InputError("--deviation", "must lie in [0, 1) (a fraction, 0.357 = 35.7 %)");
-  d1 = Eigen::VectorXd::Constant(s.m(), deviation);
-  d2 = d1;
-}
+struct SimulateCliOptions {
+  ScenarioOptions scenario;
+  OutputOptions out;
+  bool json = false;
+  std::optional<std::int64_t> replay_case;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> deviation;
+};
 
 struct MonteCarloCliOptions {
   ScenarioOptions scenario;
-  std::string out;
+  OutputOptions out;
   bool json = false;
-  int cases = -1;
-  double deviation = -1.0;
-  long long seed = -1;
-  int threads = 0;
+  bool per_case_csv = false;
+  bool fail_on_diverge = false;
+  std::optional<std::int64_t> cases;
+  std::optional<double> deviation;
+  std::optional<std::uint64_t> seed;
+  MonteCarloOptions run;  ///< threads bound directly
 };
+
+CLI::Option* add_deviation_option(CLI::App& cmd, std::optional<double>& deviation, const std::string& help) {
+  return cmd.add_option("--deviation", deviation, help)->check(CLI::Range(0.0, 1.0))->check(kFinite)->check(
+      [](const std::string& text) { return std::stod(text) < 1.0 ? std::string() : "must be below 1 (100 %)"; });
+}
+
+/// The symmetric box ±d for θ1 and θ2 of every array.
+DeviationBox symmetric_box(const Scenario& s, double d) {
+  const RelativeBounds b = RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), d));
+  return {b, b};
+}
+
 }  // namespace
 
 void register_simulate(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Simulate the closed loop for the scenario's true parameters");
-  auto o = std::make_shared<SimulateOptions>();
+  auto o = std::make_shared<SimulateCliOptions>();
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--out", o->out, "Directory for the CSV time series and SVG figures");
+  add_output_options(*cmd, o->out, "the CSV time series and SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
-  cmd->add_option("--case", o->replay_case,
-                  "Replay Monte Carlo case K (with the same --seed and --deviation as the study)");
-  cmd->add_option("--seed", o->seed, "Seed of the study to replay (default: the scenario's)");
-  cmd->add_option("--deviation", o->deviation, "Deviation bound of the study to replay (default: the scenario's box)");
+  auto* replay = cmd->add_option("--case", o->replay_case,
+                                 "Replay Monte Carlo case K (with the same --seed and --deviation as the study)")
+                     ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->seed, "Seed of the study to replay (default: the configuration's)")->needs(replay);
+  add_deviation_option(*cmd, o->deviation, "Deviation bound of the study to replay (default: the scenario's box)")
+      ->needs(replay);
   cmd->callback([o] {
-    const Scenario s = load_scenario(o->scenario);
+    check_output_target(o->out);
+    const Configuration c = load_configuration(o->scenario);
+    const Scenario& s = c.scenario;
     SimulationOptions so;
-    so.tail_fraction = s.montecarlo.tail_fraction;
+    so.settings = c.run.simulation;
+    so.tail_fraction = c.run.montecarlo.criterion.tail_fraction;
+    so.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
     SjaParameters theta = s.theta_true;
-    if (o->replay_case != -1) {
-      if (o->replay_case < 0) throw InputError("--case", "must be non-negative");
-      if (o->seed < -1) throw InputError("--seed", "must be non-negative");
-      Eigen::VectorXd d1 = s.uncertainty.theta1_deviation, d2 = s.uncertainty.theta2_deviation;
-      apply_deviation(s, o->deviation, d1, d2);
-      const std::uint64_t seed = o->seed == -1 ? s.montecarlo.seed : static_cast<std::uint64_t>(o->seed);
-      theta = draw_case(s, d1, d2, seed, static_cast<std::uint64_t>(o->replay_case));
-    } else if (o->seed != -1 || o->deviation != -1.0) {
-      throw InputError("--seed/--deviation", "only meaningful with --case");
+    if (o->replay_case) {
+      const DeviationBox box = o->deviation ? symmetric_box(s, *o->deviation) : scenario_deviation_box(s);
+      theta = draw_case(s, box, o->seed.value_or(c.run.montecarlo.seed), static_cast<std::uint64_t>(*o->replay_case));
     }
     const SimulationResult r = simulate(s, theta, so);
-    if (!o->out.empty()) {
+    if (o->out.requested()) {
       OutputFiles files{{"simulation.csv", time_series_csv(r.series)}};
       for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
@@ -81,36 +87,43 @@ void register_montecarlo(CLI::App& app) {
                                  "Monte Carlo over the uncertain SJA parameters (the paper's 20-case study)");
   auto o = std::make_shared<MonteCarloCliOptions>();
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--cases", o->cases, "Number of cases (default: the scenario's, 20 for bantam)");
-  cmd->add_option("--deviation", o->deviation,
-                  "Relative deviation bound for theta1 and theta2, e.g. 0.357 (default: the scenario's box)");
-  cmd->add_option("--seed", o->seed, "Seed; case k draws from (seed, k) only");
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = every core)");
-  cmd->add_option("--out", o->out, "Directory for CSV files and SVG figures");
+  cmd->add_option("--cases", o->cases, "Number of cases (default: the configuration's montecarlo.cases)")
+      ->check(CLI::Range(std::int64_t{1}, std::numeric_limits<std::int64_t>::max()));
+  add_deviation_option(*cmd, o->deviation,
+                       "Relative deviation bound for theta1 and theta2, e.g. 0.357 (default: the scenario's box)");
+  cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)");
+  cmd->add_option("--threads", o->run.threads, "Worker threads (0 = every core); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  add_output_options(*cmd, o->out, "montecarlo_cases.csv and the SVG figures");
+  cmd->add_flag("--per-case-csv", o->per_case_csv, "With --out, also one case_NNN.csv time series per case");
+  cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
-    const Scenario s = load_scenario(o->scenario);
-    MonteCarloOptions mo = monte_carlo_options(s);
-    if (o->cases != -1) mo.cases = o->cases;
-    if (o->seed != -1) {
-      if (o->seed < 0) throw InputError("--seed", "must be non-negative");
-      mo.seed = static_cast<std::uint64_t>(o->seed);
-    }
-    apply_deviation(s, o->deviation, mo.theta1_deviation, mo.theta2_deviation);
-    mo.threads = o->threads;
-    mo.keep_series = !o->out.empty();
-    Progress progress("montecarlo", !o->json);
-    mo.progress = [&progress](int done, int total) { progress(done, total); };
+    if (o->per_case_csv && !o->out.requested()) throw InputError("--per-case-csv", "needs --out");
+    check_output_target(o->out);
+    const Configuration c = load_configuration(o->scenario);
+    const Scenario& s = c.scenario;
+    MonteCarloOptions mo = monte_carlo_options(c.run);
+    mo.threads = o->run.threads;
+    if (o->cases) mo.settings.cases = *o->cases;
+    if (o->seed) mo.settings.seed = *o->seed;
+    if (o->deviation) mo.box = symmetric_box(s, *o->deviation);
+    mo.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
+    Progress progress("montecarlo", progress_display(o->json));
+    mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
     const MonteCarloResult r = run_monte_carlo(s, mo);
-    if (!o->out.empty()) {
+    if (o->out.requested()) {
       OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}};
-      for (const MonteCarloCase& c : r.cases)
-        files.emplace_back(fmt::format("case_{:03d}.csv", c.index), time_series_csv(c.simulation.series));
+      if (o->per_case_csv)
+        for (const MonteCarloCase& k : r.cases)
+          files.emplace_back(fmt::format("case_{:03d}.csv", k.index), time_series_csv(k.simulation.series));
       for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
     if (o->json) fmt::print("{}\n", monte_carlo_json(s, r).dump(2));
     else fmt::print("{}", monte_carlo_text(s, r));
+    if (o->fail_on_diverge && r.converged < r.total) throw CommandExit{kNegativeVerdict};
   });
 }
 

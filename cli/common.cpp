@@ -2,11 +2,15 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -15,58 +19,147 @@
 
 namespace sjacert::cli {
 
+namespace fs = std::filesystem;
+
 void add_scenario_options(CLI::App& command, ScenarioOptions& options) {
-  auto* preset = command.add_option("--preset", options.preset,
-                                    "Embedded scenario (see 'sjacert presets'); default bantam");
-  auto* config = command.add_option("--config", options.config, "Scenario TOML file");
-  preset->excludes(config);
+  command.add_option("--preset", options.preset,
+                     fmt::format("Embedded scenario (see 'sjacert presets'); default {} when no --config is given",
+                                 kDefaultPreset));
+  command.add_option("--config", options.configs,
+                     "Configuration TOML file; repeat to layer files (later keys override earlier ones; "
+                     "with --preset the files go on top of it); '-' reads standard input")
+      ->take_all();
 }
 
-Scenario load_scenario(const ScenarioOptions& options) {
-  if (!options.config.empty()) return load_scenario_file(options.config);
-  return load_preset(options.preset.empty() ? "bantam" : options.preset);
+Configuration load_configuration(const ScenarioOptions& options) {
+  return sjacert::load_configuration(options.preset, options.configs);
 }
 
-void write_outputs(const std::string& directory, const OutputFiles& files) {
-  namespace fs = std::filesystem;
+const CLI::Validator kFinite(
+    [](std::string& text) -> std::string {
+      double v = 0.0;
+      if (!CLI::detail::lexical_cast(text, v)) return "'" + text + "' is not a number";
+      return std::isfinite(v) ? std::string() : "'" + text + "' is not a finite number";
+    },
+    "FINITE");
+
+void add_output_options(CLI::App& command, OutputOptions& options, const std::string& what) {
+  command.add_option("--out", options.directory, "Directory for " + what + " (written all or nothing)")
+      ->check([](const std::string& d) { return d.empty() ? "an empty directory name" : std::string(); });
+  command.add_flag("--force", options.force, "Replace an existing non-empty --out directory");
+}
+
+void check_output_target(const OutputOptions& o) {
+  if (!o.requested()) return;
   std::error_code ec;
-  fs::create_directories(directory, ec);
-  if (ec) throw InputError("--out " + directory, "cannot create directory: " + ec.message());
-  std::vector<std::pair<fs::path, fs::path>> staged;
-  auto cleanup = [&] {
-    for (const auto& [tmp, final_path] : staged) fs::remove(tmp, ec);
-  };
+  const fs::path target(o.directory);
+  if (fs::exists(target, ec) && !fs::is_directory(target, ec))
+    throw InputError("--out " + o.directory, "exists and is not a directory");
+  if (!o.force && fs::is_directory(target, ec) && !fs::is_empty(target, ec))
+    throw InputError("--out " + o.directory, "is a non-empty directory; use --force to replace it");
+}
+
+namespace {
+
+// What a signal handler removes: the files and directories of the temporary output tree, as
+// C strings prepared before writing starts (unlink and rmdir are async-signal-safe).
+std::vector<std::string> g_cleanup_paths;  // files first, then directories deepest first
+std::atomic<bool> g_cleanup_armed{false};
+
+extern "C" void remove_partial_output(int signal_number) {
+  if (g_cleanup_armed.load()) {
+    for (const std::string& p : g_cleanup_paths) {
+      if (::unlink(p.c_str()) != 0) ::rmdir(p.c_str());
+    }
+  }
+  ::_exit(128 + signal_number);
+}
+
+class SignalGuard {
+ public:
+  explicit SignalGuard(std::vector<std::string> paths) {
+    g_cleanup_paths = std::move(paths);
+    g_cleanup_armed = true;
+    old_int_ = std::signal(SIGINT, remove_partial_output);
+    old_term_ = std::signal(SIGTERM, remove_partial_output);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+    g_cleanup_armed = false;
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+fs::path temporary_sibling(const fs::path& target) {
+  std::random_device rd;
+  for (int attempt = 0;; ++attempt) {
+    const fs::path p = target.parent_path() / fmt::format(".{}.partial-{:08x}", target.filename().string(), rd());
+    std::error_code ec;
+    if (!fs::exists(p, ec)) return p;
+    if (attempt > 100) throw OutputError(fmt::format("{}: cannot find a free temporary name", target.string()));
+  }
+}
+
+}  // namespace
+
+void write_outputs(const OutputOptions& options, const OutputFiles& files) {
+  check_output_target(options);
+  fs::path target = fs::path(options.directory);
+  if (target.filename().empty()) target = target.parent_path();  // "dir/" → "dir"
+  std::error_code ec;
+  if (!target.parent_path().empty()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw OutputError(fmt::format("{}: cannot create the parent directory: {}", options.directory, ec.message()));
+  }
+  const fs::path tmp = temporary_sibling(target);
+  // Cleanup list: every file, then every directory (deepest first), then the root.
+  std::vector<std::string> paths;
+  std::vector<fs::path> dirs{tmp};
   for (const auto& [name, content] : files) {
-    const fs::path final_path = fs::path(directory) / name;
-    const fs::path tmp = fs::path(directory) / ("." + name + ".partial");
-    std::ofstream out(tmp, std::ios::binary);
+    paths.push_back((tmp / name).string());
+    for (fs::path d = (tmp / name).parent_path(); d != tmp; d = d.parent_path()) dirs.push_back(d);
+  }
+  std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) { return a.string().size() > b.string().size(); });
+  dirs.erase(std::unique(dirs.begin(), dirs.end()), dirs.end());
+  for (const fs::path& d : dirs) paths.push_back(d.string());
+  const SignalGuard guard(paths);
+
+  auto fail = [&](const std::string& what) {
+    fs::remove_all(tmp, ec);
+    throw OutputError(fmt::format("{}: {}", options.directory, what));
+  };
+  fs::create_directories(tmp, ec);
+  if (ec) fail("cannot create directory: " + ec.message());
+  for (const auto& [name, content] : files) {
+    const fs::path file = tmp / name;
+    fs::create_directories(file.parent_path(), ec);
+    if (ec) fail(fmt::format("cannot create {}: {}", file.parent_path().lexically_relative(tmp).string(), ec.message()));
+    std::ofstream out(file, std::ios::binary);
     out << content;
     out.close();
-    staged.emplace_back(tmp, final_path);
-    if (!out) {
-      cleanup();
-      throw InputError("--out " + directory, "cannot write " + name);
-    }
+    if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
   }
-  for (const auto& [tmp, final_path] : staged) fs::rename(tmp, final_path);
-}
-
-std::vector<double> parse_list(const std::string& text, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(item, &used);
-      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
-      values.push_back(v);
-    } catch (const std::exception&) {
-      throw InputError(option, "'" + item + "' is not a finite number");
+  if (fs::exists(target, ec)) {
+    // --force (checked above): the old directory goes aside and is removed after the rename.
+    const fs::path old = temporary_sibling(target);
+    fs::rename(target, old, ec);
+    if (ec) fail("cannot replace the existing directory: " + ec.message());
+    fs::rename(tmp, target, ec);
+    if (ec) {
+      fs::rename(old, target, ec);
+      fail("cannot rename the output into place: " + ec.message());
     }
+    fs::remove_all(old, ec);
+  } else {
+    fs::rename(tmp, target, ec);
+    if (ec) fail("cannot rename the output into place: " + ec.message());
   }
-  if (values.empty()) throw InputError(option, "expected a comma-separated list of numbers");
-  return values;
 }
 
 namespace {
@@ -75,15 +168,19 @@ double now_seconds() {
 }
 }  // namespace
 
-Progress::Progress(std::string label, bool enabled)
-    : label_(std::move(label)), enabled_(enabled && isatty(STDERR_FILENO)), start_(now_seconds()) {}
+ProgressDisplay progress_display(bool json) { return json ? ProgressDisplay::Off : ProgressDisplay::Terminal; }
 
-void Progress::operator()(int done, int total) {
-  if (!enabled_) return;
+Progress::Progress(std::string label, ProgressDisplay display)
+    : label_(std::move(label)),
+      enabled_(display == ProgressDisplay::Terminal && isatty(STDERR_FILENO)),
+      start_(now_seconds()) {}
+
+void Progress::operator()(std::int64_t done, std::int64_t total) {
+  if (!enabled_ || total <= 0) return;
   const double elapsed = now_seconds() - start_;
-  const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
-  std::fprintf(stderr, "\r%s %d/%d  %3.0f %%  ~%.0f s left   ", label_.c_str(), done, total,
-               100.0 * done / total, left);
+  const double left = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+  std::fprintf(stderr, "\r%s %lld/%lld  %3.0f %%  ~%.0f s left   ", label_.c_str(), static_cast<long long>(done),
+               static_cast<long long>(total), 100.0 * static_cast<double>(done) / static_cast<double>(total), left);
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }

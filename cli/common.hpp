@@ -1,50 +1,88 @@
 #pragma once
-/// Options shared by the commands and the one place that writes outputs.
+/// What the commands share: the scenario options, validators, the one place that writes
+/// output directories, progress lines and the exit-code table.
+///
+/// Exit codes (every command):
+///   0  success, or certified
+///   1  a negative verdict (not certified; with --fail-on-diverge a diverged or unconverged case)
+///   2  bad input or usage (one line on stderr naming the file and key, or the option)
+///   3  cannot write output (the operating system's reason is printed)
+///   4  internal error
+///   130 / 143  interrupted by SIGINT / SIGTERM (no partial output is left)
 
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "model/scenario.hpp"
+#include "model/configuration.hpp"
 
 namespace sjacert::cli {
 
-/// --preset NAME | --config FILE (default: the bantam preset).
+enum ExitCode : int { kSuccess = 0, kNegativeVerdict = 1, kBadInput = 2, kCannotWrite = 3, kInternalError = 4 };
+
+/// --preset NAME and --config FILE... (repeatable; later files override keys of earlier ones;
+/// "-" reads standard input).  With neither, the default preset.
 struct ScenarioOptions {
   std::string preset;
-  std::string config;
+  std::vector<std::string> configs;
 };
 void add_scenario_options(CLI::App& command, ScenarioOptions& options);
-Scenario load_scenario(const ScenarioOptions& options);
+Configuration load_configuration(const ScenarioOptions& options);
 
-/// Files to write into an output directory, all or none: every file is written to a
-/// temporary name first and renamed only when all were written.
-using OutputFiles = std::vector<std::pair<std::string, std::string>>;  // (file name, content)
-void write_outputs(const std::string& directory, const OutputFiles& files);
+/// Finite numbers only (CLI11's ranges let NaN through).
+extern const CLI::Validator kFinite;
 
-/// Parses "a,b,c" into numbers; throws InputError naming `option`.
-std::vector<double> parse_list(const std::string& text, const std::string& option);
+/// --out DIR [--force]: where a command writes its files, all or nothing.
+struct OutputOptions {
+  std::string directory;
+  bool force = false;
+  bool requested() const { return !directory.empty(); }
+};
+void add_output_options(CLI::App& command, OutputOptions& options, const std::string& what);
+/// Rejects an unusable target before any work is done: an existing non-empty directory
+/// without --force (exit 2), a path that is a file.
+void check_output_target(const OutputOptions& options);
 
-/// A progress line on stderr ("label 7/20  35 %  ~3 s left"), silent when stderr is not a
-/// terminal or in JSON mode.
+/// Files to write into an output directory: (relative path, content).
+using OutputFiles = std::vector<std::pair<std::string, std::string>>;
+/// Writes every file into one temporary directory beside the target and renames that
+/// directory into place once; with --force an existing target is replaced whole.  On failure
+/// nothing is left behind and OutputError is thrown; on SIGINT/SIGTERM the temporary directory
+/// is removed and the process exits 130/143.
+void write_outputs(const OutputOptions& options, const OutputFiles& files);
+
+/// The output could not be written (exit 3).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Thrown by a command, after it has printed its output, to end the program with a nonzero
+/// exit code that is a result rather than an error (e.g. `certify`: 1 = not certified).
+struct CommandExit {
+  int code = kNegativeVerdict;
+};
+
+/// Whether a progress line is shown.
+enum class ProgressDisplay { Terminal, Off };
+
+/// A progress line on stderr ("label 7/20  35 %  ~3 s left"), shown only on a terminal.
 class Progress {
  public:
-  Progress(std::string label, bool enabled);
-  void operator()(int done, int total);
+  Progress(std::string label, ProgressDisplay display);
+  void operator()(std::int64_t done, std::int64_t total);
+
  private:
   std::string label_;
   bool enabled_;
   double start_;
 };
-
-/// Thrown by a command, after it has printed its output, to end the program with a nonzero
-/// exit code that is a result rather than an error (e.g. `certify`: 1 = not certified).
-/// main() returns `code` and prints nothing.
-struct CommandExit {
-  int code = 1;
-};
+/// Terminal unless JSON goes to stdout.
+ProgressDisplay progress_display(bool json);
 
 /// Each command registers itself; the functions live in cli/cmd_*.cpp.
 void register_presets(CLI::App& app);
@@ -52,7 +90,6 @@ void register_show_config(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_montecarlo(CLI::App& app);
 void register_analyze(CLI::App& app);
-
 void register_certify(CLI::App& app);
 void register_envelope(CLI::App& app);
 void register_design(CLI::App& app);

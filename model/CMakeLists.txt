@@ -13,8 +13,14 @@ add_library(sjacert_model
   gust.cpp
   reference.cpp
   allocation.cpp
-  scenario_io.cpp
+  presets.cpp
+  run_settings.cpp
+  scenario_reader.cpp
+  scenario_validation.cpp
+  scenario_writer.cpp
+  toml_reader.cpp
+  validation.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp)
 add_library(sjacert::model ALIAS sjacert_model)
 target_include_directories(sjacert_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

@@ -1,12 +1,15 @@
 #pragma once
-/// The complete description of one closed-loop study: plant (1), SJA arrays (2), robust
-/// inverse (5) with guard (6), reference model (7), FAR gust (4), gains (16), uncertainty box
-/// and simulation settings.  A Scenario is a constant model; nothing in it changes while a
-/// simulation runs (the mutable workspace lives in analysis/).
+/// The physical description of one closed-loop study: plant (1), SJA arrays (2), robust
+/// inverse (5) with guard (6), reference model (7), FAR gust (4), gains (16), the uncertainty
+/// box and the initial state.  How a study is run (integrator, step, Monte Carlo counts) is not
+/// part of it (model/run_settings.hpp).  A Scenario is a constant model; nothing in it changes
+/// while a simulation runs (the mutable workspace lives in analysis/).
 
-#include <cstdint>
+#include <array>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -14,7 +17,7 @@ namespace sjacert {
 
 /// Parameters of m SJA arrays, u_i = theta2_i - theta1_i / v_i, eq. (2).
 struct SjaParameters {
-  Eigen::VectorXd theta1;  ///< volt·deg (Table 1 row θ1; see PAPER-NOTES §5.3 for the units)
+  Eigen::VectorXd theta1;  ///< volt·deg (Table 1 row θ1; see docs/errata.md for the units)
   Eigen::VectorXd theta2;  ///< deg
 };
 
@@ -27,6 +30,9 @@ struct ReferenceInput {
   double phase = 0.0;      ///< rad (sine)
   double step_time = 0.0;  ///< s (step)
 };
+inline constexpr std::array<std::pair<ReferenceInput::Kind, std::string_view>, 3> kReferenceKindNames{
+    {{ReferenceInput::Kind::Sine, "sine"}, {ReferenceInput::Kind::Step, "step"}, {ReferenceInput::Kind::Zero, "zero"}}};
+constexpr const auto& enum_names(ReferenceInput::Kind) { return kReferenceKindNames; }
 
 /// Reference model x_m' = A_m x_m + B_m δ(t), eq. (7).
 struct ReferenceModel {
@@ -53,9 +59,12 @@ struct Gains {
   double gamma = 1.0;
 };
 
-/// Sign of μ1' in (16): the convergent one (+β sgn e with u_d = K(μ0 − μ1), PAPER-NOTES
-/// §5.1) or the one printed in the paper (−β sgn e).
+/// Sign of μ1' in (16): the convergent one (+β sgn e with u_d = K(μ0 − μ1), docs/errata.md)
+/// or the one printed in the paper (−β sgn e).
 enum class Mu1Sign { Convergent, Paper };
+inline constexpr std::array<std::pair<Mu1Sign, std::string_view>, 2> kMu1SignNames{
+    {{Mu1Sign::Convergent, "convergent"}, {Mu1Sign::Paper, "paper"}}};
+constexpr const auto& enum_names(Mu1Sign) { return kMu1SignNames; }
 
 struct ControllerSettings {
   double epsilon_sat = 1.0;  ///< guard margin ε of (6), deg; not the dominance ε of (21)
@@ -64,39 +73,35 @@ struct ControllerSettings {
   std::optional<Eigen::MatrixXd> allocation;
 };
 
-/// Relative deviation bounds of the true parameters from the estimates, per array:
-/// θ_j* / θ̂_j ∈ [1 − d_j, 1 + d_j].
+/// Relative bounds of a ratio r_j = θ_j*/θ̂_j per array: r_j ∈ [1 − minus_j, 1 + plus_j]
+/// (0 ≤ minus_j < 1 keeps θ* positive; plus_j ≥ 0).
+struct RelativeBounds {
+  Eigen::VectorXd minus;
+  Eigen::VectorXd plus;
+
+  /// The symmetric bounds ±d.
+  static RelativeBounds symmetric(const Eigen::VectorXd& d) { return {d, d}; }
+  bool is_symmetric() const { return minus == plus; }
+  /// max_j max(minus_j, plus_j): the largest relative deviation in the box (0 when empty).
+  double max_deviation() const {
+    return minus.size() == 0 ? 0.0 : std::max(minus.maxCoeff(), plus.maxCoeff());
+  }
+};
+
+/// The uncertainty box Θ of the true SJA parameters around the estimates.
 struct Uncertainty {
-  Eigen::VectorXd theta1_deviation;
-  Eigen::VectorXd theta2_deviation;
-};
-
-enum class Integrator { Rk4, DormandPrince54 };
-
-struct SimulationSettings {
-  double horizon = 20.0;           ///< s
-  Integrator integrator = Integrator::Rk4;
-  double step = 1e-3;              ///< s, RK4 step and DP5(4) initial step
-  double abs_tol = 1e-8;           ///< DP5(4)
-  double rel_tol = 1e-6;           ///< DP5(4)
-  double min_step = 1e-7;          ///< s, DP5(4): below this a step is forced (and counted)
-  double record_interval = 1e-2;   ///< s between recorded samples of the time series
-  double divergence_bound = 1e6;   ///< a state component beyond this counts as divergence
-};
-
-/// Monte Carlo settings and the convergence criterion of one case.
-struct MonteCarloSettings {
-  int cases = 20;
-  std::uint64_t seed = 1;
-  double tail_fraction = 0.1;        ///< the "tail" is the last fraction of the horizon
-  double converged_tolerance = 1e-2; ///< converged iff max ‖e‖ over the tail is below this
+  RelativeBounds theta1;  ///< θ1*/θ̂1 (enters Ω = B·diag(λ))
+  RelativeBounds theta2;  ///< θ2*/θ̂2 (enters only the constant offset and the guard)
+  /// Where the box came from (e.g. an identification and its confidence level); empty when it
+  /// was written in the configuration by hand.
+  std::string source;
 };
 
 struct Scenario {
   std::string name;
   std::string description;
   std::string state_units = "state units";  ///< unit of x for labels, e.g. "rad/s"
-  std::string source;  ///< file name or "preset:NAME"; used in messages
+  std::string source;  ///< file name(s) or "preset:NAME"; used in messages
 
   Eigen::MatrixXd A;      ///< n×n, eq. (1)
   Eigen::MatrixXd B;      ///< n×m, eq. (1)
@@ -113,9 +118,6 @@ struct Scenario {
 
   Eigen::VectorXd x0;   ///< initial plant state
   Eigen::VectorXd xm0;  ///< initial reference state
-
-  SimulationSettings simulation;
-  MonteCarloSettings montecarlo;
 
   int n() const { return static_cast<int>(A.rows()); }
   int m() const { return static_cast<int>(B.cols()); }

@@ -1,42 +1,65 @@
 #pragma once
-/// Loading scenarios from TOML (files or the embedded presets) and writing them back.
+/// Reading configurations (a scenario and its run settings) from TOML — embedded presets and
+/// files, layered in order — and writing them back.
 ///
-/// Every validation failure throws InputError naming the source and the TOML key, e.g.
-/// `bantam.toml: gains.k_s: expected 3 entries (one per state), got 2`.
+/// Every problem throws InputError naming the source, the line where there is one, and the
+/// TOML key, e.g. `my.toml:52: gains.k_s: expected 3 entries, got 2`.  Keys that are not part
+/// of the schema are errors too (with a suggestion when one is close): a mistyped key never
+/// falls back to a default silently.
 
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "model/configuration.hpp"
+#include "model/presets.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
 
-struct PresetInfo {
-  std::string name;
-  std::string description;
+/// One TOML document of a layered configuration.
+struct ConfigurationText {
+  std::string text;
+  std::string source;  ///< file name or "preset:NAME", used in messages
 };
 
-/// Names and one-line descriptions of the presets compiled into the binary.
-std::vector<PresetInfo> preset_list();
+/// Parses and validates the layers in order: a key in a later document overrides the same
+/// key of an earlier one (tables merge key by key).  At least one layer.
+Configuration parse_configuration(const std::vector<ConfigurationText>& layers);
+Configuration parse_configuration(std::string_view text, const std::string& source);
 
-/// The TOML text of an embedded preset; throws InputError for an unknown name.
-std::string_view preset_text(std::string_view name);
+/// The text of a file as a layer; throws InputError for a directory or an unreadable file.
+/// "-" reads standard input.
+ConfigurationText read_configuration_file(const std::string& path);
 
-/// Parse and validate a scenario from TOML text; `source` names it in messages.
-Scenario parse_scenario(std::string_view toml_text, const std::string& source);
+/// A preset as a layer.
+ConfigurationText preset_layer(std::string_view name);
 
-/// Load a scenario from a TOML file.
-Scenario load_scenario_file(const std::string& path);
+/// The preset (when not empty) followed by the files, or the default preset alone when both
+/// are empty.
+Configuration load_configuration(std::string_view preset, const std::vector<std::string>& files);
 
-/// Load an embedded preset.
+/// An embedded preset.
+Configuration load_preset_configuration(std::string_view name);
+/// The scenario of an embedded preset (its run settings dropped).
 Scenario load_preset(std::string_view name);
+/// The scenario of one TOML file.
+Scenario load_scenario_file(const std::string& path);
+/// The scenario of one TOML text.
+Scenario parse_scenario(std::string_view text, const std::string& source);
 
-/// The fully resolved scenario as TOML (every default made explicit); parse_scenario of the
-/// result gives the same scenario back.
+/// The first words of the line configuration_to_toml adds to the leading comment (a reader
+/// drops it, so that writing twice gives the same text).
+inline constexpr std::string_view kWriterHeader = "# Fully resolved configuration";
+
+/// The fully resolved configuration as TOML: every default explicit, each number as the
+/// shortest decimal that reads back to the same double, and the source comments of the input
+/// kept above their keys.  parse_configuration of the result gives the same configuration.
+std::string configuration_to_toml(const Configuration& configuration);
+/// The same for a scenario built in code, with default run settings.
 std::string scenario_to_toml(const Scenario& scenario);
 
-/// Re-validate a scenario built or modified in code (the same checks as parse_scenario).
+/// Re-validates a scenario built or modified in code (the checks of parse_configuration).
 void validate_scenario(const Scenario& scenario);
 
 }  // namespace sjacert

@@ -8,12 +8,18 @@ namespace sjacert {
 /// Virtual deflection of one array, eq. (2): u = θ2 − θ1 / v  (v > 0).
 inline double sja_deflection(double theta1, double theta2, double v) { return theta2 - theta1 / v; }
 
+/// The command after the guard (6), and whether the guard acted.
+struct GuardedCommand {
+  double u_d = 0.0;
+  bool clipped = false;
+};
+
 /// Guard (6): u_d is clipped from above at θ̂2 − ε_sat so that the denominator of (5) stays
-/// at least ε_sat.  Returns the (possibly clipped) value; `clipped` tells whether it was.
-inline double sja_guard(double u_d, double theta2_hat, double epsilon_sat, bool& clipped) {
+/// at least ε_sat.
+inline GuardedCommand sja_guard(double u_d, double theta2_hat, double epsilon_sat) {
   const double ceiling = theta2_hat - epsilon_sat;
-  clipped = u_d >= ceiling;
-  return clipped ? ceiling : u_d;
+  const bool clipped = u_d >= ceiling;
+  return {clipped ? ceiling : u_d, clipped};
 }
 
 /// Robust inverse (5): v = θ̂1 / (θ̂2 − u_d), for a guarded u_d (θ̂2 − u_d ≥ ε_sat > 0).

@@ -1,3 +1,16 @@
+# The version header: the project version and the commit of the checkout being built.
+find_package(Git QUIET)
+set(SJACERT_GIT_COMMIT unknown)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _commit
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_result)
+  if(_git_result EQUAL 0 AND _commit)
+    set(SJACERT_GIT_COMMIT ${_commit})
+  endif()
+endif()
+configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/reports/version.hpp @ONLY)
+
 add_library(sjacert_reports
   envelope_report.cpp
   json_util.cpp
@@ -6,7 +19,7 @@ add_library(sjacert_reports
   simulation_figures.cpp
   simulation_report.cpp)
 add_library(sjacert::reports ALIAS sjacert_reports)
-target_include_directories(sjacert_reports PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(sjacert_reports PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(sjacert_reports
   PUBLIC sjacert::analysis nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt PkgConfig::PLPLOT)

@@ -62,10 +62,10 @@ std::string array_signal_figure(const Scenario& sc, const std::vector<Run>& runs
   return render_svg(spec);
 }
 
-Figures figures_for(const Scenario& sc, const std::vector<Run>& runs) {
+Figures figures_for(const Scenario& sc, double horizon, const std::vector<Run>& runs) {
   Figures out;
   out.emplace_back("fig2_sja_curve.svg", sja_curve_figure(sc));
-  if (sc.gust.enabled) out.emplace_back("fig3_gust.svg", gust_figure(sc));
+  if (sc.gust.enabled) out.emplace_back("fig3_gust.svg", gust_figure(sc, horizon));
   if (runs.empty()) return out;
   const int n = sc.n(), m = sc.m();
 
@@ -128,7 +128,7 @@ Figures figures_for(const Scenario& sc, const std::vector<Run>& runs) {
 
 std::string sja_curve_figure(const Scenario& sc, int array) {
   const double th1 = sc.theta_hat.theta1(array), th2 = sc.theta_hat.theta2(array);
-  const double d = sc.uncertainty.theta1_deviation(array);
+  const double d_minus = sc.uncertainty.theta1.minus(array), d_plus = sc.uncertainty.theta1.plus(array);
   // v from where u = −θ2 (twice the deflection range below zero) to the guard's largest v.
   const double v_min = th1 / (2.0 * th2);
   const double v_max = th1 / sc.controller.epsilon_sat;
@@ -137,7 +137,7 @@ std::string sja_curve_figure(const Scenario& sc, int array) {
   spec.x_label = "v [V^2]";
   spec.y_label = "u [deg]";
   spec.legend_bottom = true;
-  const double factors[] = {1.0, 1.0 - d, 1.0 + d, 1.0 - 0.5 * d};
+  const double factors[] = {1.0, 1.0 - d_minus, 1.0 + d_plus, 1.0 - 0.5 * d_minus};
   for (double factor : factors) {
     PlotSeries s;
     s.label = factor == 1.0 ? fmt::format("nominal theta1 = {:.4g}", th1)
@@ -154,14 +154,14 @@ std::string sja_curve_figure(const Scenario& sc, int array) {
   return render_svg(spec);
 }
 
-std::string gust_figure(const Scenario& sc) {
+std::string gust_figure(const Scenario& sc, double horizon) {
   PlotSpec spec;
   spec.title = fmt::format("Fig. 3: vertical gust velocity, FAR 1-cosine (U_ds = {:g} m/s, H = {:g} m, V0 = {:g} m/s)",
                            sc.gust.U_ds, sc.gust.H, sc.gust.V0);
   spec.x_label = "t [s]";
   spec.y_label = "gust velocity [m/s]";
   PlotSeries s;
-  const double t_end = std::min(sc.simulation.horizon, sc.gust.onset + 2.0 * gust_duration(sc.gust));
+  const double t_end = std::min(horizon, sc.gust.onset + 2.0 * gust_duration(sc.gust));
   constexpr int kPoints = 600;
   for (int k = 0; k < kPoints; ++k) {
     const double t = t_end * k / (kPoints - 1);
@@ -174,7 +174,7 @@ std::string gust_figure(const Scenario& sc) {
 }
 
 Figures simulation_figures(const Scenario& sc, const SimulationResult& result) {
-  return figures_for(sc, {{&result, sc.name}});
+  return figures_for(sc, result.settings.horizon, {{&result, sc.name}});
 }
 
 Figures monte_carlo_figures(const Scenario& sc, const MonteCarloResult& r) {
@@ -183,7 +183,7 @@ Figures monte_carlo_figures(const Scenario& sc, const MonteCarloResult& r) {
     if (c.simulation.series.samples() > 0)
       runs.push_back({&c.simulation, fmt::format("{}, case {} (max deviation {:.1f} %)", sc.name, c.index,
                                                  100.0 * c.max_relative_deviation)});
-  return figures_for(sc, runs);
+  return figures_for(sc, r.simulation.horizon, runs);
 }
 
 }  // namespace sjacert

@@ -19,7 +19,7 @@ using Figures = std::vector<std::pair<std::string, std::string>>;
 std::string sja_curve_figure(const Scenario& scenario, int array = 0);
 
 /// Fig. 3: the vertical gust velocity (U_ds/2)(1 − cos(π s/H)) over time.
-std::string gust_figure(const Scenario& scenario);
+std::string gust_figure(const Scenario& scenario, double horizon);
 
 /// Figs. 2–9 for one simulation.
 Figures simulation_figures(const Scenario& scenario, const SimulationResult& result);

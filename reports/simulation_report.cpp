@@ -8,10 +8,6 @@ namespace sjacert {
 
 namespace {
 
-const char* status_name(SimulationStatus s) {
-  return s == SimulationStatus::Completed ? "completed" : "diverged";
-}
-
 nlohmann::json summary_json(const SimulationSummary& s) {
   return {{"final_error", number_or_null(s.final_error)},
           {"tail_max_error", number_or_null(s.tail_max_error)},
@@ -26,31 +22,50 @@ nlohmann::json summary_json(const SimulationSummary& s) {
           {"forced_steps", s.forced_steps}};
 }
 
-std::string integrator_text(const Scenario& sc) {
-  const SimulationSettings& s = sc.simulation;
+std::string integrator_text(const SimulationSettings& s) {
   if (s.integrator == Integrator::Rk4) return fmt::format("RK4, fixed step {:g} s", s.step);
   return fmt::format("Dormand-Prince 5(4), atol {:g}, rtol {:g}, min step {:g} s", s.abs_tol,
                      s.rel_tol, s.min_step);
+}
+
+/// "+/-35.7 %" for a symmetric box with one bound, else "-a % .. +b %" with the largest sides.
+std::string bounds_text(const RelativeBounds& b) {
+  if (b.minus.size() == 0) return "+/-0 %";
+  if (b.is_symmetric()) return fmt::format("+/-{:.4g} %", 100.0 * b.minus.maxCoeff());
+  return fmt::format("-{:.4g} % .. +{:.4g} %", 100.0 * b.minus.maxCoeff(), 100.0 * b.plus.maxCoeff());
+}
+
+/// " --deviation d" when the study's box is the symmetric ±d for both parameters and every array.
+std::string replay_deviation(const DeviationBox& box) {
+  const Eigen::VectorXd& d = box.theta1.minus;
+  const bool uniform = box.theta1.is_symmetric() && box.theta2.is_symmetric() && box.theta2.minus == d &&
+                       d.size() > 0 && (d.array() == d(0)).all();
+  return uniform ? fmt::format(" --deviation {:g}", d(0)) : std::string();
+}
+
+nlohmann::json bounds_json(const RelativeBounds& b) {
+  if (b.is_symmetric()) return to_json(b.minus);
+  return {{"minus", to_json(b.minus)}, {"plus", to_json(b.plus)}};
 }
 
 }  // namespace
 
 std::string monte_carlo_guarantee(const MonteCarloResult& r) {
   return fmt::format(
-      "sampled: {} cases, seed {}, theta drawn uniformly within +/-{:.4g} % (theta1) and "
-      "+/-{:.4g} % (theta2) of the estimates; a case converges when the simulation completes and "
+      "sampled: {} cases, seed {}, theta drawn uniformly within {} (theta1) and "
+      "{} (theta2) of the estimates; a case converges when the simulation completes and "
       "max ||e|| over the last {:.4g} % of the horizon is below {:g}. A sample is evidence, not a "
       "guarantee.",
-      r.total, r.seed, 100.0 * r.theta1_deviation.maxCoeff(), 100.0 * r.theta2_deviation.maxCoeff(),
-      100.0 * r.tail_fraction, r.converged_tolerance);
+      r.total, r.seed, bounds_text(r.box.theta1), bounds_text(r.box.theta2), 100.0 * r.criterion.tail_fraction,
+      r.criterion.tolerance);
 }
 
 nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
   return {{"scenario", sc.name},
-          {"status", status_name(r.status)},
+          {"status", r.status},
           {"message", r.message},
-          {"integrator", integrator_text(sc)},
-          {"horizon", sc.simulation.horizon},
+          {"integrator", integrator_text(r.settings)},
+          {"horizon", r.settings.horizon},
           {"theta1", to_json(r.theta.theta1)},
           {"theta2", to_json(r.theta.theta2)},
           {"summary", summary_json(r.summary)},
@@ -60,9 +75,9 @@ nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
 std::string simulation_text(const Scenario& sc, const SimulationResult& r) {
   const SimulationSummary& s = r.summary;
   std::string out = fmt::format("Simulation of '{}' ({}), horizon {:g} s\n", sc.name,
-                                integrator_text(sc), sc.simulation.horizon);
-  out += fmt::format("  status              {}{}\n", status_name(r.status),
-                     r.message.empty() ? "" : " - " + r.message);
+                                integrator_text(r.settings), r.settings.horizon);
+  out += fmt::format("  status              {}{}{}\n", to_string(r.status), r.message.empty() ? "" : " - ",
+                     r.message);
   out += fmt::format("  final ||e||         {:.4e}\n", s.final_error);
   out += fmt::format("  max ||e|| (tail)    {:.4e}\n", s.tail_max_error);
   out += fmt::format("  RMS ||e||           {:.4e}\n", s.rms_error);
@@ -85,7 +100,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
                      {"theta1_ratio", to_json(c.theta1_ratio)},
                      {"theta2_ratio", to_json(c.theta2_ratio)},
                      {"max_relative_deviation", c.max_relative_deviation},
-                     {"status", status_name(c.simulation.status)},
+                     {"status", c.simulation.status},
                      {"final_error", number_or_null(s.final_error)},
                      {"tail_max_error", number_or_null(s.tail_max_error)},
                      {"rms_error", number_or_null(s.rms_error)},
@@ -104,25 +119,26 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"total", r.total},
           {"seed", r.seed},
           {"threads", r.threads_used},
-          {"theta1_deviation", to_json(r.theta1_deviation)},
-          {"theta2_deviation", to_json(r.theta2_deviation)},
-          {"criterion", {{"tail_fraction", r.tail_fraction},
-                         {"converged_tolerance", r.converged_tolerance}}},
-          {"integrator", integrator_text(sc)},
-          {"horizon", sc.simulation.horizon},
+          {"theta1_deviation", bounds_json(r.box.theta1)},
+          {"theta2_deviation", bounds_json(r.box.theta2)},
+          {"criterion", {{"tail_fraction", r.criterion.tail_fraction},
+                         {"converged_tolerance", r.criterion.tolerance}}},
+          {"integrator", integrator_text(r.simulation)},
+          {"horizon", r.simulation.horizon},
           {"worst", worst},
           {"guarantee", monte_carlo_guarantee(r)}};
 }
 
 std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
   std::string out = fmt::format("Monte Carlo of '{}': {} cases, seed {}, {} thread(s), {}, horizon {:g} s\n",
-                                sc.name, r.total, r.seed, r.threads_used, integrator_text(sc),
-                                sc.simulation.horizon);
+                                sc.name, r.total, r.seed, r.threads_used, integrator_text(r.simulation),
+                                r.simulation.horizon);
   out += fmt::format("{:>5} {:>9} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>10}\n", "case", "max dev",
                      "final|e|", "tail max|e|", "RMS |e|", "peak|u|", "peak v", "clipped", "verdict");
   for (const MonteCarloCase& c : r.cases) {
     const SimulationSummary& s = c.simulation.summary;
-    const char* verdict = c.simulation.status == SimulationStatus::Diverged ? "DIVERGED"
+    const char* verdict = c.simulation.status == SimulationStatus::Diverged              ? "DIVERGED"
+                          : c.simulation.status == SimulationStatus::StepBudgetExhausted ? "STOPPED"
                           : c.converged ? "converged" : "NOT conv.";
     out += fmt::format("{:>5} {:>8.1f}% {:>11.3e} {:>11.3e} {:>11.3e} {:>9.3g} {:>9.3g} {:>8.3g}s {:>10}\n",
                        c.index, 100.0 * c.max_relative_deviation, s.final_error, s.tail_max_error,
@@ -132,9 +148,8 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
   if (r.worst_index >= 0)
     out += fmt::format("; worst case {} (replay: sjacert simulate --case {} --seed {}{})", r.worst_index,
                        r.worst_index, r.seed,
-                       r.theta1_deviation == r.theta2_deviation && (r.theta1_deviation.array() == r.theta1_deviation(0)).all()
-                           ? fmt::format(" --deviation {:g}", r.theta1_deviation(0)) : std::string());
-  out += "\n" + monte_carlo_guarantee(r) + "\n";
+                       replay_deviation(r.box));
+  out += fmt::format("\n{}\n", monte_carlo_guarantee(r));
   return out;
 }
 
@@ -158,7 +173,7 @@ std::string time_series_csv(const TimeSeries& ts) {
 }
 
 std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
-  const Eigen::Index m = r.theta1_deviation.size();
+  const Eigen::Index m = r.box.theta1.minus.size();
   std::string out = "index,seed";
   for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta1_{}", i + 1);
   for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta2_{}", i + 1);
@@ -168,7 +183,7 @@ std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
     out += fmt::format("{},{}", c.index, r.seed);
     for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta1(i));
     for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta2(i));
-    out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", status_name(c.simulation.status),
+    out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", to_string(c.simulation.status),
                        s.final_error, s.tail_max_error, s.rms_error, s.peak_u, s.peak_v, s.clipped_time,
                        c.converged ? 1 : 0);
   }

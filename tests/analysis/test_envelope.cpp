@@ -22,8 +22,8 @@ Scenario two_by_two(const Eigen::Matrix2d& B, const Eigen::Matrix2d& K, double d
   s.theta_hat.theta1 = Eigen::Vector2d(10.0, 11.0);
   s.theta_hat.theta2 = Eigen::Vector2d(5.0, 5.0);
   s.theta_true = s.theta_hat;
-  s.uncertainty.theta1_deviation = Eigen::Vector2d::Constant(deviation);
-  s.uncertainty.theta2_deviation = Eigen::Vector2d::Constant(deviation);
+  s.uncertainty.theta1 = RelativeBounds::symmetric(Eigen::Vector2d::Constant(deviation));
+  s.uncertainty.theta2 = RelativeBounds::symmetric(Eigen::Vector2d::Constant(deviation));
   s.controller.allocation = Eigen::MatrixXd(K);
   validate_scenario(s);
   return s;

@@ -7,11 +7,11 @@
 using namespace sjacert;
 
 TEST_CASE("Monte Carlo results are identical for 1 and 2 threads", "[analysis][montecarlo]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 6.0);
-  MonteCarloOptions o = monte_carlo_options(s);
-  o.cases = 6;
-  o.seed = 12345;
-  o.keep_series = false;
+  const Scenario s = testing::bantam();
+  MonteCarloOptions o;
+  o.simulation.horizon = 6.0;
+  o.settings.cases = 6;
+  o.settings.seed = 12345;
   o.threads = 1;
   const MonteCarloResult a = run_monte_carlo(s, o);
   o.threads = 2;
@@ -28,27 +28,28 @@ TEST_CASE("Monte Carlo results are identical for 1 and 2 threads", "[analysis][m
 }
 
 TEST_CASE("each case is replayable alone from (seed, index)", "[analysis][montecarlo]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 4.0);
-  MonteCarloOptions o = monte_carlo_options(s);
-  o.cases = 5;
-  o.seed = 7;
-  o.keep_series = false;
+  const Scenario s = testing::bantam();
+  MonteCarloOptions o;
+  o.simulation.horizon = 4.0;
+  o.settings.cases = 5;
+  o.settings.seed = 7;
   const MonteCarloResult r = run_monte_carlo(s, o);
-  const SjaParameters theta = draw_case(s, o.theta1_deviation, o.theta2_deviation, 7, 3);
+  const SjaParameters theta = draw_case(s, scenario_deviation_box(s), 7, 3);
   CHECK(theta.theta1 == r.cases[3].simulation.theta.theta1);
-  SimulationOptions so;
-  so.record_series = false;
-  so.tail_fraction = o.tail_fraction;
+  SimulationOptions so = testing::simulation_for(4.0);
+  so.recording = SeriesRecording::Off;
+  so.tail_fraction = o.settings.criterion.tail_fraction;
   CHECK(simulate(s, theta, so).summary.final_error == r.cases[3].simulation.summary.final_error);
 }
 
 TEST_CASE("draws are uniform within the deviation box", "[analysis][montecarlo]") {
   const Scenario s = testing::bantam();
-  const Eigen::VectorXd d1 = Eigen::VectorXd::Constant(s.m(), 0.2), d2 = Eigen::VectorXd::Constant(s.m(), 0.1);
+  const DeviationBox box{RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), 0.2)),
+                         RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), 0.1))};
   double sum = 0.0, sum_sq = 0.0;
   const int N = 4000;
   for (int k = 0; k < N; ++k) {
-    const SjaParameters p = draw_case(s, d1, d2, 99, static_cast<std::uint64_t>(k));
+    const SjaParameters p = draw_case(s, box, 99, static_cast<std::uint64_t>(k));
     const Eigen::ArrayXd r1 = p.theta1.cwiseQuotient(s.theta_hat.theta1).array() - 1.0;
     const Eigen::ArrayXd r2 = p.theta2.cwiseQuotient(s.theta_hat.theta2).array() - 1.0;
     REQUIRE(r1.abs().maxCoeff() <= 0.2);
@@ -60,15 +61,16 @@ TEST_CASE("draws are uniform within the deviation box", "[analysis][montecarlo]"
   CHECK(sum / N == Approx(0.0).margin(0.008));
   CHECK(sum_sq / N == Approx(0.16 / 12.0).epsilon(0.08));
   // Different seeds give different draws.
-  CHECK(draw_case(s, d1, d2, 1, 0).theta1 != draw_case(s, d1, d2, 2, 0).theta1);
+  CHECK(draw_case(s, box, 1, 0).theta1 != draw_case(s, box, 2, 0).theta1);
 }
 
 TEST_CASE("invalid Monte Carlo options are input errors", "[analysis][montecarlo]") {
   const Scenario s = testing::bantam();
-  MonteCarloOptions o = monte_carlo_options(s);
-  o.cases = 0;
+  MonteCarloOptions o;
+  o.settings.cases = 0;
   CHECK_THROWS_AS(run_monte_carlo(s, o), InputError);
-  o.cases = 2;
-  o.theta1_deviation = Eigen::VectorXd::Constant(2, 0.1);
+  o.settings.cases = 2;
+  const RelativeBounds wrong_size = RelativeBounds::symmetric(Eigen::VectorXd::Constant(2, 0.1));
+  o.box = DeviationBox{wrong_size, wrong_size};
   CHECK_THROWS_AS(run_monte_carlo(s, o), InputError);
 }

@@ -15,14 +15,15 @@ constexpr double kTracksBound = 1e-3;
 
 TEST_CASE("the nominal bantam loop tracks with the convergent mu1 sign", "[analysis][simulation]") {
   const Scenario s = testing::bantam();
+  const SimulationSettings settings;
   const SimulationResult r = simulate(s, s.theta_hat);
   REQUIRE(r.status == SimulationStatus::Completed);
   CHECK(r.summary.tail_max_error < kTracksBound);
-  CHECK(r.summary.end_time == Approx(s.simulation.horizon));
+  CHECK(r.summary.end_time == Approx(settings.horizon));
   // The series is sampled on the recording grid, ends at the horizon and is consistent.
   const TimeSeries& ts = r.series;
-  REQUIRE(ts.samples() == std::lround(s.simulation.horizon / s.simulation.record_interval) + 1);
-  CHECK(ts.t(ts.samples() - 1) == Approx(s.simulation.horizon));
+  REQUIRE(ts.samples() == std::lround(settings.horizon / settings.record_interval) + 1);
+  CHECK(ts.t(ts.samples() - 1) == Approx(settings.horizon));
   CHECK(((ts.x - ts.xm) - ts.e).cwiseAbs().maxCoeff() < 1e-12);
   CHECK(ts.e.row(0).norm() == Approx((s.x0 - s.xm0).norm()));
 }
@@ -36,13 +37,14 @@ TEST_CASE("the mu1 sign printed in (16) does not track", "[analysis][simulation]
 }
 
 TEST_CASE("RK4 and Dormand-Prince 5(4) agree on the nominal loop", "[analysis][simulation]") {
-  Scenario rk = testing::bantam(Mu1Sign::Convergent, 10.0);
-  Scenario dp = rk;
-  dp.simulation.integrator = Integrator::DormandPrince54;
-  dp.simulation.abs_tol = 1e-9;
-  dp.simulation.rel_tol = 1e-7;
-  dp.simulation.min_step = 1e-6;
-  const SimulationResult a = simulate(rk, rk.theta_hat), b = simulate(dp, dp.theta_hat);
+  const Scenario s = testing::bantam();
+  const SimulationOptions rk = testing::simulation_for(10.0);
+  SimulationOptions dp = rk;
+  dp.settings.integrator = Integrator::DormandPrince54;
+  dp.settings.abs_tol = 1e-9;
+  dp.settings.rel_tol = 1e-7;
+  dp.settings.min_step = 1e-6;
+  const SimulationResult a = simulate(s, s.theta_hat, rk), b = simulate(s, s.theta_hat, dp);
   REQUIRE(a.status == SimulationStatus::Completed);
   REQUIRE(b.status == SimulationStatus::Completed);
   REQUIRE(a.series.samples() == b.series.samples());
@@ -52,11 +54,14 @@ TEST_CASE("RK4 and Dormand-Prince 5(4) agree on the nominal loop", "[analysis][s
 }
 
 TEST_CASE("a diverging trajectory is a result, not a crash", "[analysis][simulation]") {
-  const Scenario s = testing::unstable_scalar();
-  const SimulationResult r = simulate(s, s.theta_hat);
+  const Configuration c = testing::unstable_scalar();
+  const Scenario& s = c.scenario;
+  SimulationOptions o;
+  o.settings = c.run.simulation;
+  const SimulationResult r = simulate(s, s.theta_hat, o);
   CHECK(r.status == SimulationStatus::Diverged);
   CHECK_FALSE(r.message.empty());
-  CHECK(r.summary.end_time < s.simulation.horizon);
+  CHECK(r.summary.end_time < c.run.simulation.horizon);
   // Open loop, x grows like e^{8t} from 1 and passes the bound 1e4 at ln(1e4)/8 ≈ 1.15 s; the
   // controller opposes the growth, so divergence comes no earlier than that, and soon after.
   CHECK(r.summary.end_time > std::log(1e4) / 8.0);

@@ -11,21 +11,16 @@ using namespace sjacert;
 
 namespace {
 
-Scenario bantam_10s() {
-  Scenario s = load_preset("bantam");
-  s.simulation.horizon = 10.0;
-  return s;
-}
-
 void BM_Simulation10s(benchmark::State& state) {
-  const Scenario s = bantam_10s();
+  const Scenario s = load_preset("bantam");
   SimulationOptions o;
-  o.record_series = state.range(0) != 0;
+  o.settings.horizon = 10.0;
+  o.recording = state.range(0) != 0 ? SeriesRecording::Record : SeriesRecording::Off;
   for (auto _ : state) {
     SimulationResult r = simulate(s, s.theta_hat, o);
     benchmark::DoNotOptimize(r.summary.final_error);
   }
-  const double steps = s.simulation.horizon / s.simulation.step;
+  const double steps = o.settings.horizon / o.settings.step;
   state.counters["steps"] = steps;
   state.counters["time_per_step"] = benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate |
                                                                      benchmark::Counter::kInvert);
@@ -34,10 +29,8 @@ BENCHMARK(BM_Simulation10s)->Arg(0)->Arg(1)->ArgName("record")->Unit(benchmark::
 
 void BM_MonteCarlo20Cases(benchmark::State& state) {
   const Scenario s = load_preset("bantam");  // the preset's 20 s horizon
-  MonteCarloOptions o = monte_carlo_options(s);
-  o.cases = 20;
+  MonteCarloOptions o = monte_carlo_options(load_preset_configuration("bantam").run);
   o.threads = static_cast<int>(state.range(0));
-  o.keep_series = false;
   for (auto _ : state) {
     MonteCarloResult r = run_monte_carlo(s, o);
     benchmark::DoNotOptimize(r.converged);

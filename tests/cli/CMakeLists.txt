@@ -38,7 +38,7 @@ sjacert_cli_test(presets CODE 0 ARGS presets STDOUT "bantam-b33")
 sjacert_cli_test(help CODE 0 ARGS montecarlo --help STDOUT "--seed")
 sjacert_cli_test(no_command CODE 2 ARGS "" STDERR "subcommand")
 sjacert_cli_test(unknown_option CODE 2 ARGS simulate --frobnicate STDERR "frobnicate")
-sjacert_cli_test(unknown_preset CODE 2 ARGS simulate --preset nope STDERR "--preset: unknown preset 'nope'")
+sjacert_cli_test(unknown_preset CODE 2 ARGS simulate --preset nope STDERR "unknown preset 'nope'")
 sjacert_cli_test(unreadable_file CODE 2 ARGS simulate --config ${D}/does-not-exist.toml
   STDERR "does-not-exist.toml: cannot open")
 sjacert_cli_test(malformed_toml CODE 2 ARGS simulate --config ${D}/malformed.toml --out ${O}/out_malformed
@@ -46,24 +46,24 @@ sjacert_cli_test(malformed_toml CODE 2 ARGS simulate --config ${D}/malformed.tom
 sjacert_cli_test(missing_key CODE 2 ARGS montecarlo --config ${D}/missing_gamma.toml --out ${O}/out_missing
   STDERR "missing_gamma.toml: gains.gamma: missing key" NO_DIR ${O}/out_missing)
 sjacert_cli_test(wrong_size CODE 2 ARGS simulate --config ${D}/wrong_size.toml
-  STDERR "wrong_size.toml: gains.k_s: expected 3 entries")
-sjacert_cli_test(nan_value CODE 2 ARGS simulate --config ${D}/nan.toml STDERR "nan.toml: gains.gamma: value is not finite")
+  STDERR "wrong_size.toml:[0-9]+: gains.k_s: expected 3 entries")
+sjacert_cli_test(nan_value CODE 2 ARGS simulate --config ${D}/nan.toml STDERR "nan.toml:[0-9]+: gains.gamma: value is not finite")
 sjacert_cli_test(nonpositive_theta CODE 2 ARGS simulate --config ${D}/negative_theta.toml
-  STDERR "negative_theta.toml: sja.theta1_hat\\[2\\]: .* must be positive")
+  STDERR "negative_theta.toml:[0-9]+: sja.theta1_hat\\[2\\] = 0: must be positive")
 sjacert_cli_test(theta2_below_guard CODE 2 ARGS simulate --config ${D}/theta2_guard.toml
-  STDERR "theta2_guard.toml: sja.theta2_hat\\[0\\]: .* must exceed controller.epsilon_sat")
+  STDERR "theta2_guard.toml:[0-9]+: sja.theta2_hat\\[0\\] = .*: must exceed controller.epsilon_sat")
 sjacert_cli_test(negative_gain CODE 2 ARGS simulate --config ${D}/negative_gain.toml
-  STDERR "negative_gain.toml: gains.beta\\[1\\]: .* must be non-negative")
+  STDERR "negative_gain.toml:[0-9]+: gains.beta\\[1\\] = -0.3: must be >= 0")
 sjacert_cli_test(singular_B CODE 2 ARGS simulate --config ${D}/singular_B.toml
   STDERR "singular_B.toml: plant.B_hat: rank-deficient")
 sjacert_cli_test(bad_deviation CODE 2 ARGS montecarlo --deviation 1.5 STDERR "--deviation")
 sjacert_cli_test(bad_cases CODE 2 ARGS montecarlo --cases 0 --out ${O}/out_cases STDERR "--cases" NO_DIR ${O}/out_cases)
-sjacert_cli_test(simulate_outputs CODE 0 ARGS simulate --out out_sim
+sjacert_cli_test(simulate_outputs CODE 0 ARGS simulate --out out_sim --force
   HAS_FILES out_sim/simulation.csv out_sim/fig4_error_norm.svg out_sim/fig9_state_x1.svg)
 sjacert_cli_test(montecarlo_json CODE 0 ARGS montecarlo --cases 4 --json
   STDOUT "\"converged\": 4,.*\"total\": 4")
 sjacert_cli_test(replay_case CODE 0 ARGS simulate --case 3 --seed 5 --json STDOUT "\"status\": \"completed\"")
-sjacert_cli_test(seed_without_case CODE 2 ARGS simulate --seed 5 STDERR "only meaningful with --case")
+sjacert_cli_test(seed_without_case CODE 2 ARGS simulate --seed 5 STDERR "--seed requires --case")
 include(${CMAKE_CURRENT_SOURCE_DIR}/analyze_tests.cmake)
 
 add_test(NAME cli.readme_examples
@@ -77,7 +77,7 @@ sjacert_cli_test(certify_not_certified CODE 1 ARGS certify STDOUT "counterexampl
 sjacert_cli_test(certify_bad_deviation CODE 2 ARGS certify --deviation 1.5 STDERR "--deviation")
 sjacert_cli_test(envelope_bad_steps CODE 2 ARGS envelope --steps 0 --out ${O}/out_env_bad STDERR "--steps"
   NO_DIR ${O}/out_env_bad)
-sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out ${O}/out_env
+sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out ${O}/out_env --force
   HAS_FILES out_env/envelope.json out_env/envelope.csv out_env/envelope_epsilon.svg out_env/envelope_fractions.svg)
 sjacert_cli_test(design_orderings CODE 0 ARGS design --orderings --no-validate --json STDOUT "best_p_star")
 sjacert_cli_test(config_is_directory CODE 2 ARGS simulate --config ${D} STDERR "is a directory")

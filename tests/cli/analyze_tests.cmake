@@ -13,7 +13,7 @@ sjacert_cli_test(analyze_deviation_length CODE 2 ARGS analyze --deviation 0.1,0.
 sjacert_cli_test(analyze_deviation_minus_100 CODE 2 ARGS analyze --deviation 0,0,-1,0,0,0
   STDERR "--deviation: entry 3 is -1, a deviation of -100 % or less")
 sjacert_cli_test(analyze_deviation_not_number CODE 2 ARGS analyze --deviation 0,0,abc,0,0,0
-  STDERR "--deviation: 'abc' is not a finite number")
+  STDERR "--deviation: 'abc' is not a number")
 sjacert_cli_test(analyze_theta_length CODE 2 ARGS analyze --theta1 1,2,3 --theta2 1,2,3,4,5,6
   STDERR "--theta1: expected 6 entries")
 sjacert_cli_test(analyze_theta_nonpositive CODE 2 ARGS analyze --theta1 1,2,3,4,5,6 --theta2 1,2,0,4,5,6

@@ -22,7 +22,7 @@ std::string edited_preset(const std::string& pattern, const std::string& replace
 /// Parsing must fail with an InputError whose message names `key`.
 void require_rejected(const std::string& text, const std::string& key) {
   try {
-    parse_scenario(text, "edited.toml");
+    parse_configuration(text, "edited.toml");
     FAIL("accepted input that should be rejected for " << key);
   } catch (const InputError& e) {
     const std::string msg = e.what();
@@ -64,11 +64,10 @@ TEST_CASE("show-config output parses back to the same scenario", "[model][config
   CHECK(r.gains.beta == s.gains.beta);
   CHECK(r.gains.gamma == s.gains.gamma);
   CHECK(r.controller.epsilon_sat == s.controller.epsilon_sat);
-  CHECK(r.uncertainty.theta1_deviation == s.uncertainty.theta1_deviation);
+  CHECK(r.uncertainty.theta1.minus == s.uncertainty.theta1.minus);
+  CHECK(r.uncertainty.theta1.plus == s.uncertainty.theta1.plus);
   CHECK(r.x0 == s.x0);
-  CHECK(r.simulation.step == s.simulation.step);
   CHECK(r.state_units == s.state_units);
-  CHECK(r.montecarlo.seed == s.montecarlo.seed);
 }
 
 TEST_CASE("a small custom scenario with other n and m parses, with defaults filled in", "[model][config]") {
@@ -80,7 +79,8 @@ TEST_CASE("a small custom scenario with other n and m parses, with defaults fill
   CHECK(s.B_hat == s.B);                                   // B_hat defaults to B
   CHECK(s.theta_true.theta1 == s.theta_hat.theta1);        // true parameters default to θ̂
   CHECK(s.xm0 == Eigen::VectorXd::Zero(2));
-  CHECK(s.uncertainty.theta1_deviation == Eigen::VectorXd::Constant(4, 0.3));
+  CHECK(s.uncertainty.theta1.minus == Eigen::VectorXd::Constant(4, 0.3));
+  CHECK(s.uncertainty.theta1.is_symmetric());
   CHECK(s.controller.mu1_sign == Mu1Sign::Convergent);
   CHECK_FALSE(s.controller.allocation.has_value());
 }
@@ -131,5 +131,130 @@ TEST_CASE("unknown preset and unreadable file are input errors", "[model][config
     FAIL("opened a file that does not exist");
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find("/nonexistent/dir/x.toml") != std::string::npos);
+  }
+}
+
+TEST_CASE("a key or table outside the schema is rejected with its line and a suggestion", "[model][config]") {
+  SECTION("mistyped key") {
+    const std::string text = edited_preset("^horizon = (.*)$", "horizn = $1");
+    try {
+      parse_configuration(text, "edited.toml");
+      FAIL("accepted a mistyped key");
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      INFO(msg);
+      CHECK(std::regex_search(msg, std::regex("^edited\\.toml:[0-9]+: simulation\\.horizn: unknown key")));
+      CHECK(msg.find("did you mean 'simulation.horizon'") != std::string::npos);
+    }
+  }
+  SECTION("mistyped table") {
+    const std::string text = std::string(preset_text("bantam")) + "\n[simulaton]\nstep = 1e-3\n";
+    try {
+      parse_configuration(text, "edited.toml");
+      FAIL("accepted a mistyped table");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find("unknown table (did you mean 'simulation'?)") != std::string::npos);
+    }
+  }
+  SECTION("a key of a disabled section is still part of the schema") {
+    const std::string text = edited_preset("^enabled = true$", "enabled = false");
+    CHECK_NOTHROW(parse_configuration(text, "edited.toml"));
+  }
+  SECTION("a missing key names the near miss that was written") {
+    const std::string text = edited_preset("^gamma = (.*)$", "gama = $1");
+    try {
+      parse_configuration(text, "edited.toml");
+      FAIL("accepted a missing key");
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      INFO(msg);
+      CHECK(msg.find("gains.gamma: missing key") != std::string::npos);
+      CHECK(msg.find("gains.gama") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("later configuration layers override single keys of earlier ones", "[model][config]") {
+  const ConfigurationText base{std::string(preset_text("bantam")), "preset:bantam"};
+  const ConfigurationText top{"[gains]\ngamma = 0.7\n[simulation]\nhorizon = 3.5\n", "top.toml"};
+  const Configuration c = parse_configuration({base, top});
+  const Configuration b = parse_configuration({base});
+  CHECK(c.scenario.gains.gamma == 0.7);
+  CHECK(c.scenario.gains.k_s == b.scenario.gains.k_s);  // the rest of [gains] is kept
+  CHECK(c.run.simulation.horizon == 3.5);
+  CHECK(c.run.simulation.step == b.run.simulation.step);
+  CHECK(c.scenario.source == "preset:bantam + top.toml");
+  // An error names the layer that set the offending value.
+  const ConfigurationText bad{"[gains]\ngamma = -1.0\n", "bad.toml"};
+  try {
+    parse_configuration({base, bad});
+    FAIL("accepted a negative gamma");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).rfind("bad.toml:2: gains.gamma", 0) == 0);
+  }
+}
+
+TEST_CASE("asymmetric uncertainty bounds per array", "[model][config]") {
+  const std::string text = edited_preset("^theta1_deviation = .*$",
+                                         "theta1_deviation_minus = [0.1, 0.1, 0.2, 0.2, 0.3, 0.3]\n"
+                                         "theta1_deviation_plus = 0.25\nsource = \"bench fit, 95 %\"");
+  const Scenario s = parse_scenario(text, "edited.toml");
+  CHECK(s.uncertainty.theta1.minus(4) == 0.3);
+  CHECK(s.uncertainty.theta1.plus == Eigen::VectorXd::Constant(6, 0.25));
+  CHECK_FALSE(s.uncertainty.theta1.is_symmetric());
+  CHECK(s.uncertainty.theta1.max_deviation() == 0.3);
+  CHECK(s.uncertainty.source == "bench fit, 95 %");
+  // Both forms at once, or one side alone, are errors.
+  require_rejected(edited_preset("^theta1_deviation = .*$", "theta1_deviation = 0.3\ntheta1_deviation_plus = 0.2"),
+                   "uncertainty.theta1_deviation_plus");
+  require_rejected(edited_preset("^theta1_deviation = .*$", "theta1_deviation_minus = 0.3"),
+                   "uncertainty.theta1_deviation_plus");
+  // The written form reads back to the same bounds.
+  const Scenario r = parse_scenario(scenario_to_toml(s), "roundtrip.toml");
+  CHECK(r.uncertainty.theta1.minus == s.uncertainty.theta1.minus);
+  CHECK(r.uncertainty.theta1.plus == s.uncertainty.theta1.plus);
+  CHECK(r.uncertainty.source == s.uncertainty.source);
+}
+
+TEST_CASE("show-config writes the shortest round-trip decimals and keeps the source comments", "[model][config]") {
+  const Configuration c = load_preset_configuration("bantam");
+  const std::string text = configuration_to_toml(c);
+  // 0.1 is written as 0.1, not as its 17-digit expansion.
+  CHECK(text.find("k_s = [0.1, 0.15, 2.3]") != std::string::npos);
+  CHECK(text.find("0.10000000000000001") == std::string::npos);
+  // Every ASSUMPTION marker and every equation reference of the preset survives.
+  const std::string preset(preset_text("bantam"));
+  auto count = [](const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+    return n;
+  };
+  CHECK(count(text, "ASSUMPTION") == count(preset, "ASSUMPTION"));
+  CHECK(count(text, "eq. (") == count(preset, "eq. ("));
+  // And it reads back to the same configuration, bit for bit.
+  const Configuration r = parse_configuration(text, "roundtrip.toml");
+  CHECK(r.scenario.A == c.scenario.A);
+  CHECK(r.scenario.gains.k_s == c.scenario.gains.k_s);
+  CHECK(r.run.simulation.step == c.run.simulation.step);
+  CHECK(r.run.simulation.max_steps == c.run.simulation.max_steps);
+  CHECK(r.run.montecarlo.seed == c.run.montecarlo.seed);
+  CHECK(r.run.montecarlo.criterion.tolerance == c.run.montecarlo.criterion.tolerance);
+  // Writing again gives the same text (apart from the line that names the source).
+  auto without_source_line = [](const std::string& t) {
+    return std::regex_replace(t, std::regex("# Fully resolved configuration[^\n]*\n"), "");
+  };
+  CHECK(without_source_line(configuration_to_toml(r)) == without_source_line(text));
+}
+
+TEST_CASE("run settings are validated against each other", "[model][config]") {
+  SECTION("a step that would need more steps than the budget") {
+    require_rejected(edited_preset("^step = .*$", "step = 1e-300"), "simulation.step");
+  }
+  SECTION("a record interval finer than the budget allows") {
+    require_rejected(edited_preset("^record_interval = .*$", "record_interval = 1e-300"), "simulation.record_interval");
+  }
+  SECTION("an integer key out of range") {
+    require_rejected(edited_preset("^cases = .*$", "cases = -3"), "montecarlo.cases");
+    require_rejected(edited_preset("^seed = .*$", "seed = -1"), "montecarlo.seed");
   }
 }

@@ -11,23 +11,21 @@ TEST_CASE("robust inverse (5) inverts the SJA model (2) when the estimates are e
   for (double th1 : theta1_values)
     for (double th2 : theta2_values)
       for (double ud : {-40.0, -3.0, 0.0, 0.5 * (th2 - 1.0), th2 - 1.25}) {  // all below θ̂2 − ε, ε = 1
-        bool clipped = true;
-        const double guarded = sja_guard(ud, th2, 1.0, clipped);
-        REQUIRE_FALSE(clipped);
-        const double v = sja_inverse(th1, th2, guarded);
+        const GuardedCommand guarded = sja_guard(ud, th2, 1.0);
+        REQUIRE_FALSE(guarded.clipped);
+        const double v = sja_inverse(th1, th2, guarded.u_d);
         REQUIRE(v > 0.0);
         CHECK(sja_deflection(th1, th2, v) == Approx(ud).margin(1e-12));
       }
 }
 
 TEST_CASE("guard (6) clips u_d at theta2_hat - epsilon and bounds v", "[model][sja]") {
-  bool clipped = false;
   const double th1 = 10.0, th2 = 5.0, eps = 0.5;
-  const double ud = sja_guard(100.0, th2, eps, clipped);
-  CHECK(clipped);
-  CHECK(ud == Approx(th2 - eps));
+  const GuardedCommand g = sja_guard(100.0, th2, eps);
+  CHECK(g.clipped);
+  CHECK(g.u_d == Approx(th2 - eps));
   // The voltage at the ceiling is θ̂1/ε, the largest the inverse can command.
-  CHECK(sja_inverse(th1, th2, ud) == Approx(th1 / eps));
+  CHECK(sja_inverse(th1, th2, g.u_d) == Approx(th1 / eps));
 }
 
 TEST_CASE("the inverse with wrong theta1 scales the deflection change by lambda = theta1*/theta1_hat",

@@ -3,22 +3,31 @@
 
 #include <string>
 
+#include "analysis/simulation.hpp"
+#include "model/configuration.hpp"
 #include "model/scenario.hpp"
 #include "model/scenario_io.hpp"
 
 namespace sjacert::testing {
 
-/// The bantam preset with the given μ1 sign and horizon.
-inline Scenario bantam(Mu1Sign sign = Mu1Sign::Convergent, double horizon = 20.0) {
+/// The bantam preset with the given μ1 sign.
+inline Scenario bantam(Mu1Sign sign = Mu1Sign::Convergent) {
   Scenario s = load_preset("bantam");
   s.controller.mu1_sign = sign;
-  s.simulation.horizon = horizon;
   return s;
 }
 
+/// Default simulation options with another horizon.
+inline SimulationOptions simulation_for(double horizon) {
+  SimulationOptions o;
+  o.settings.horizon = horizon;
+  return o;
+}
+
 /// A 1-state, 1-array loop with an unstable plant and gains too small to stabilize it:
-/// a trajectory that must be reported as diverged.
-inline Scenario unstable_scalar() {
+/// a trajectory that must be reported as diverged (its [simulation] section sets a 10 s
+/// horizon and a divergence bound of 1e4).
+inline Configuration unstable_scalar() {
   const std::string text = R"(
 [scenario]
 name = "unstable"
@@ -41,7 +50,7 @@ x0 = [1.0]
 horizon = 10.0
 divergence_bound = 1e4
 )";
-  return parse_scenario(text, "unstable.toml");
+  return parse_configuration(text, "unstable.toml");
 }
 
 /// A 2-state, 4-array loop (other n and m than the paper's) that the controller tracks.

@@ -1,0 +1,22 @@
+#pragma once
+/// What one configuration (a preset, or one or more TOML files layered in order) describes:
+/// the physical scenario and the settings of the runs made on it.
+
+#include <map>
+#include <string>
+
+#include "model/run_settings.hpp"
+#include "model/scenario.hpp"
+
+namespace sjacert {
+
+struct Configuration {
+  Scenario scenario;
+  RunSettings run;
+  /// The comment lines written directly above each key (and table header, key "[table]") in
+  /// the source text, so that show-config can keep every source reference and ASSUMPTION
+  /// marker.  Key: the dotted path ("gains.k_s"); "" holds the file's leading comment.
+  std::map<std::string, std::string> comments;
+};
+
+}  // namespace sjacert

@@ -1,0 +1,249 @@
+// Reading a configuration from layered TOML documents (model/scenario_io.hpp).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
+#include "model/scenario_validation.hpp"
+#include "model/toml_reader.hpp"
+
+namespace sjacert {
+
+namespace {
+
+/// The relative bounds of one parameter: `<key>` (symmetric, one number or one per array) or
+/// `<key>_minus` and `<key>_plus` (asymmetric); zero when absent.
+RelativeBounds read_bounds(const TomlReader& r, const std::string& key, Eigen::Index m) {
+  const std::string minus = key + "_minus", plus = key + "_plus";
+  const bool symmetric = r.has(key), lower = r.has(minus), upper = r.has(plus);
+  if (symmetric && (lower || upper))
+    r.fail(lower ? minus : plus, "give either " + key + " or " + minus + " and " + plus + ", not both");
+  if (lower != upper) r.fail(lower ? plus : minus, "missing key (" + minus + " and " + plus + " go together)");
+  if (symmetric) return RelativeBounds::symmetric(r.vector_or_scalar(key, m));
+  if (lower) return {r.vector_or_scalar(minus, m), r.vector_or_scalar(plus, m)};
+  return RelativeBounds::symmetric(Eigen::VectorXd::Zero(m));
+}
+
+Scenario read_scenario(const TomlReader& r) {
+  Scenario s;
+  s.source = r.sources();
+  s.name = r.string("scenario.name", "unnamed");
+  s.description = r.string("scenario.description", "");
+  s.state_units = r.string("scenario.state_units", s.state_units);
+
+  s.A = r.matrix("plant.A", -1, -1);
+  const Eigen::Index n = s.A.rows();
+  if (s.A.cols() != n) r.fail("plant.A", fmt::format("must be square, got {}×{}", n, s.A.cols()));
+  s.B = r.matrix("plant.B", n, -1);
+  const Eigen::Index m = s.B.cols();
+  s.B_hat = r.has("plant.B_hat") ? r.matrix("plant.B_hat", n, m) : s.B;
+
+  s.theta_hat.theta1 = r.vector("sja.theta1_hat", m);
+  s.theta_hat.theta2 = r.vector("sja.theta2_hat", m);
+  s.theta_true.theta1 = r.has("sja.theta1") ? r.vector("sja.theta1", m) : s.theta_hat.theta1;
+  s.theta_true.theta2 = r.has("sja.theta2") ? r.vector("sja.theta2", m) : s.theta_hat.theta2;
+
+  s.reference.A_m = r.matrix("reference.A_m", n, n);
+  s.reference.B_m = r.vector("reference.B_m", n);
+  ReferenceInput& in = s.reference.input;
+  const ReferenceInput defaults;
+  in.kind = r.enumeration("reference.input.kind", defaults.kind);
+  in.amplitude = r.number("reference.input.amplitude", defaults.amplitude);
+  in.frequency = r.number("reference.input.frequency", defaults.frequency);
+  in.phase = r.number("reference.input.phase", defaults.phase);
+  in.step_time = r.number("reference.input.step_time", defaults.step_time);
+
+  r.declare({"gust.U_ds", "gust.H", "gust.V0", "gust.onset", "gust.direction"});
+  s.gust.enabled = r.has("gust") && r.boolean("gust.enabled", true);
+  if (s.gust.enabled) {
+    s.gust.U_ds = r.number("gust.U_ds");
+    s.gust.H = r.positive("gust.H");
+    s.gust.V0 = r.positive("gust.V0");
+    s.gust.onset = r.number("gust.onset", 0.0);
+    s.gust.direction = r.vector("gust.direction", n);
+  }
+
+  s.gains.k_s = r.vector_or_scalar("gains.k_s", n);
+  s.gains.beta = r.vector_or_scalar("gains.beta", n);
+  s.gains.gamma = r.positive("gains.gamma");
+
+  const ControllerSettings controller;
+  s.controller.epsilon_sat = r.positive("controller.epsilon_sat", controller.epsilon_sat);
+  s.controller.mu1_sign = r.enumeration("controller.mu1_sign", controller.mu1_sign);
+  if (r.has("controller.allocation")) s.controller.allocation = r.matrix("controller.allocation", m, n);
+
+  s.uncertainty.theta1 = read_bounds(r, "uncertainty.theta1_deviation", m);
+  s.uncertainty.theta2 = read_bounds(r, "uncertainty.theta2_deviation", m);
+  s.uncertainty.source = r.string("uncertainty.source", "");
+
+  s.x0 = r.has("initial.x0") ? r.vector("initial.x0", n) : Eigen::VectorXd::Zero(n);
+  s.xm0 = r.has("initial.xm0") ? r.vector("initial.xm0", n) : Eigen::VectorXd::Zero(n);
+  return s;
+}
+
+RunSettings read_run_settings(const TomlReader& r) {
+  RunSettings run;
+  SimulationSettings& sim = run.simulation;
+  sim.horizon = r.number("simulation.horizon", sim.horizon);
+  sim.integrator = r.enumeration("simulation.integrator", sim.integrator);
+  sim.step = r.number("simulation.step", sim.step);
+  sim.abs_tol = r.number("simulation.abs_tol", sim.abs_tol);
+  sim.rel_tol = r.number("simulation.rel_tol", sim.rel_tol);
+  sim.min_step = r.number("simulation.min_step", sim.min_step);
+  sim.record_interval = r.number("simulation.record_interval", sim.record_interval);
+  sim.divergence_bound = r.number("simulation.divergence_bound", sim.divergence_bound);
+  sim.max_steps = r.integer("simulation.max_steps", sim.max_steps, 1, std::numeric_limits<std::int64_t>::max());
+
+  MonteCarloSettings& mc = run.montecarlo;
+  mc.cases = r.integer("montecarlo.cases", mc.cases, 1, std::numeric_limits<std::int64_t>::max());
+  mc.seed = static_cast<std::uint64_t>(
+      r.integer("montecarlo.seed", static_cast<std::int64_t>(mc.seed), 0, std::numeric_limits<std::int64_t>::max()));
+  mc.criterion.tail_fraction = r.number("montecarlo.tail_fraction", mc.criterion.tail_fraction);
+  mc.criterion.tolerance = r.number("montecarlo.converged_tolerance", mc.criterion.tolerance);
+  return run;
+}
+
+/// Comment blocks of a text, by line number (1-based): `above[l]` is the block directly above
+/// line l; `trailing[l]` is a block that ends at a blank line and follows line l (the last
+/// non-comment line before it), so it belongs after l.
+struct CommentBlocks {
+  std::vector<std::string> above, trailing;
+};
+
+CommentBlocks comment_blocks(std::string_view text) {
+  std::vector<std::string> lines{""};  // line 0 unused
+  std::istringstream in{std::string(text)};
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  CommentBlocks out{std::vector<std::string>(lines.size()), std::vector<std::string>(lines.size())};
+  std::string block;
+  std::size_t last_content = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::string& l = lines[i];
+    const auto first = l.find_first_not_of(" \t");
+    if (first != std::string::npos && l[first] == '#') {
+      block += l.substr(first) + "\n";
+      continue;
+    }
+    if (first == std::string::npos) {  // blank: a pending block trails the last content line
+      if (!block.empty() && last_content > 0) out.trailing[last_content] += block;
+    } else {
+      out.above[i] = block;
+      last_content = i;
+    }
+    block.clear();
+  }
+  return out;
+}
+
+/// The comments of every table and key of the layers (the last layer's wins, like values).
+/// A trailing block is stored under "<key>#after".
+std::map<std::string, std::string> collect_comments(const TomlReader& r, const std::vector<ConfigurationText>& texts) {
+  std::map<std::string, std::string> out;
+  for (std::size_t li = 0; li < r.layers().size(); ++li) {
+    const CommentBlocks blocks = comment_blocks(texts[li].text);
+    auto line_of = [&](const toml::node& node) -> std::size_t {
+      const auto line = node.source().begin.line;
+      return line > 0 && line < blocks.above.size() ? line : 0;
+    };
+    // The file's leading comment: the comment block that ends at the first blank line
+    // (without the line the writer adds itself).
+    if (li == 0) {
+      std::istringstream in{texts[li].text};
+      std::string head;
+      for (std::string line; std::getline(in, line) && !line.empty() && line[0] == '#';)
+        if (line.rfind(kWriterHeader, 0) != 0) head += line + "\n";
+      out[""] = head;
+    }
+    auto visit = [&](auto&& self, const toml::table& t, const std::string& prefix) -> void {
+      for (auto&& [k, node] : t) {
+        const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        const std::size_t line = line_of(node);
+        std::string above = line ? blocks.above[line] : std::string();
+        if (li == 0 && prefix.empty()) {  // the leading comment is not the first table's
+          if (!out[""].empty() && above.rfind(out[""], 0) == 0) above = above.substr(out[""].size());
+        }
+        const std::string name = node.is_table() ? "[" + key + "]" : key;
+        if (!above.empty()) out[name] = above;
+        const std::size_t end = node.source().end.line;  // a multi-line value ends below its key
+        if (!node.is_table() && end > 0 && end < blocks.trailing.size() && !blocks.trailing[end].empty())
+          out[name + "#after"] = blocks.trailing[end];
+        if (node.is_table() && !node.as_table()->is_inline()) self(self, *node.as_table(), key);
+      }
+    };
+    visit(visit, r.layers()[li].root, "");
+  }
+  return out;
+}
+
+}  // namespace
+
+Configuration parse_configuration(const std::vector<ConfigurationText>& texts) {
+  if (texts.empty()) throw InputError("--config", "no configuration given");
+  std::vector<TomlReader::Layer> layers;
+  for (const ConfigurationText& t : texts) layers.push_back(TomlReader::parse(t.text, t.source));
+  const TomlReader r(std::move(layers));
+  Configuration c;
+  c.scenario = read_scenario(r);
+  c.run = read_run_settings(r);
+  r.reject_unknown_keys();
+  validate_scenario(c.scenario, [&](const std::string& key) { return r.where(key); });
+  // Run settings: the message names the file that sets the offending key (or the last one).
+  try {
+    c.run.validate("");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    const std::string key = what.substr(0, what.find(' '));
+    throw InputError(r.where(key), what);
+  }
+  c.comments = collect_comments(r, texts);
+  return c;
+}
+
+Configuration parse_configuration(std::string_view text, const std::string& source) {
+  return parse_configuration({ConfigurationText{std::string(text), source}});
+}
+
+ConfigurationText read_configuration_file(const std::string& path) {
+  if (path == "-") {
+    std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+    if (std::cin.bad()) throw InputError("<stdin>", "read error");
+    return {std::move(text), "<stdin>"};
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open file for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path, "read error");
+  return {buffer.str(), path};
+}
+
+ConfigurationText preset_layer(std::string_view name) {
+  return {std::string(preset_text(name)), "preset:" + std::string(name)};
+}
+
+Configuration load_configuration(std::string_view preset, const std::vector<std::string>& files) {
+  std::vector<ConfigurationText> layers;
+  if (!preset.empty() || files.empty()) layers.push_back(preset_layer(preset.empty() ? kDefaultPreset : preset));
+  for (const std::string& f : files) layers.push_back(read_configuration_file(f));
+  return parse_configuration(layers);
+}
+
+Configuration load_preset_configuration(std::string_view name) { return parse_configuration({preset_layer(name)}); }
+
+Scenario load_preset(std::string_view name) { return load_preset_configuration(name).scenario; }
+
+Scenario load_scenario_file(const std::string& path) { return parse_configuration({read_configuration_file(path)}).scenario; }
+
+Scenario parse_scenario(std::string_view text, const std::string& source) {
+  return parse_configuration(text, source).scenario;
+}
+
+}  // namespace sjacert

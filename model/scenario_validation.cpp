@@ -1,0 +1,119 @@
+#include "model/scenario_validation.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "model/allocation.hpp"
+#include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
+#include "model/validation.hpp"
+
+namespace sjacert {
+
+namespace {
+
+std::string indexed(const std::string& key, Eigen::Index i) { return fmt::format("{}[{}]", key, i); }
+
+void require_size(const KeyLocator& where, const std::string& key, Eigen::Index got, Eigen::Index want,
+                  const char* what) {
+  if (got != want) throw InputError(where(key) + ": " + key, fmt::format("expected {} {}, got {}", want, what, got));
+}
+
+void require_finite_entries(const KeyLocator& where, const std::string& key, const Eigen::MatrixXd& M) {
+  for (Eigen::Index i = 0; i < M.size(); ++i)
+    if (!std::isfinite(M.data()[i])) throw InputError(where(key) + ": " + key, "contains a value that is not finite");
+}
+
+enum class Sign { Positive, NonNegative };
+
+void require_entries(const KeyLocator& where, const std::string& key, const Eigen::VectorXd& v, Sign sign) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const std::string k = indexed(key, i);
+    if (sign == Sign::Positive) require_positive(where(k), k, v(i));
+    else require_non_negative(where(k), k, v(i));
+  }
+}
+
+}  // namespace
+
+void validate_scenario(const Scenario& s, const KeyLocator& where) {
+  const Eigen::Index n = s.A.rows();
+  if (n == 0 || s.A.cols() != n) throw InputError(where("plant.A") + ": plant.A", "must be a non-empty square matrix");
+  require_finite_entries(where, "plant.A", s.A);
+  require_size(where, "plant.B", s.B.rows(), n, "rows (one per state)");
+  require_finite_entries(where, "plant.B", s.B);
+  const Eigen::Index m = s.B.cols();
+  require_size(where, "plant.B_hat", s.B_hat.rows(), n, "rows");
+  require_size(where, "plant.B_hat", s.B_hat.cols(), m, "columns");
+  require_finite_entries(where, "plant.B_hat", s.B_hat);
+
+  const std::pair<const char*, const Eigen::VectorXd*> sja[] = {
+      {"sja.theta1_hat", &s.theta_hat.theta1}, {"sja.theta2_hat", &s.theta_hat.theta2},
+      {"sja.theta1", &s.theta_true.theta1},    {"sja.theta2", &s.theta_true.theta2}};
+  for (const auto& [key, v] : sja) {
+    require_size(where, key, v->size(), m, "entries (one per SJA array)");
+    require_entries(where, key, *v, Sign::Positive);
+  }
+
+  require_positive(where("controller.epsilon_sat"), "controller.epsilon_sat", s.controller.epsilon_sat);
+  for (Eigen::Index i = 0; i < m; ++i)
+    if (!(s.theta_hat.theta2(i) > s.controller.epsilon_sat)) {
+      const std::string k = indexed("sja.theta2_hat", i);
+      fail_constraint(where(k), k, s.theta_hat.theta2(i),
+                      fmt::format("must exceed controller.epsilon_sat = {} (guard (6) would clip u_d below zero)",
+                                  format_value(s.controller.epsilon_sat)));
+    }
+
+  if (s.reference.A_m.rows() != n || s.reference.A_m.cols() != n)
+    throw InputError(where("reference.A_m") + ": reference.A_m", fmt::format("expected an n×n matrix, n = {}", n));
+  require_finite_entries(where, "reference.A_m", s.reference.A_m);
+  require_size(where, "reference.B_m", s.reference.B_m.size(), n, "entries");
+  require_finite_entries(where, "reference.B_m", s.reference.B_m);
+
+  if (s.gust.enabled) {
+    require_size(where, "gust.direction", s.gust.direction.size(), n, "entries");
+    require_finite_entries(where, "gust.direction", s.gust.direction);
+  }
+
+  require_size(where, "gains.k_s", s.gains.k_s.size(), n, "entries (one per state)");
+  require_entries(where, "gains.k_s", s.gains.k_s, Sign::Positive);
+  require_size(where, "gains.beta", s.gains.beta.size(), n, "entries (one per state)");
+  require_entries(where, "gains.beta", s.gains.beta, Sign::NonNegative);
+  require_positive(where("gains.gamma"), "gains.gamma", s.gains.gamma);
+
+  if (s.controller.allocation) {
+    const Eigen::MatrixXd& K = *s.controller.allocation;
+    if (K.rows() != m || K.cols() != n)
+      throw InputError(where("controller.allocation") + ": controller.allocation",
+                       fmt::format("expected an m×n matrix ({}×{})", m, n));
+    require_finite_entries(where, "controller.allocation", K);
+  } else if (numerical_rank(s.B_hat) < n) {
+    throw InputError(where("plant.B_hat") + ": plant.B_hat",
+                     "rank-deficient (rank < n); the pseudoinverse allocation cannot invert it");
+  }
+
+  const std::pair<std::string, const RelativeBounds*> bounds[] = {{"uncertainty.theta1_deviation", &s.uncertainty.theta1},
+                                                                  {"uncertainty.theta2_deviation", &s.uncertainty.theta2}};
+  for (const auto& [key, b] : bounds) {
+    require_size(where, key, b->minus.size(), m, "entries (one per SJA array)");
+    require_size(where, key, b->plus.size(), m, "entries (one per SJA array)");
+    require_entries(where, key, b->minus, Sign::NonNegative);
+    require_entries(where, key, b->plus, Sign::NonNegative);
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (!(b->minus(i) < 1.0))
+        fail_constraint(where(indexed(key, i)), indexed(key, i), b->minus(i),
+                        "a relative deviation below the estimate must be less than 1 (100 %) to keep theta positive");
+  }
+
+  require_size(where, "initial.x0", s.x0.size(), n, "entries");
+  require_finite_entries(where, "initial.x0", s.x0);
+  require_size(where, "initial.xm0", s.xm0.size(), n, "entries");
+  require_finite_entries(where, "initial.xm0", s.xm0);
+}
+
+void validate_scenario(const Scenario& s) {
+  validate_scenario(s, [&](const std::string&) { return s.source; });
+}
+
+}  // namespace sjacert

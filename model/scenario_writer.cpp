@@ -1,0 +1,168 @@
+// Writing a configuration back to TOML (model/scenario_io.hpp).
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "model/enum_names.hpp"
+#include "model/scenario_io.hpp"
+#include "model/validation.hpp"
+
+namespace sjacert {
+
+namespace {
+
+/// A TOML float literal with the shortest decimal that reads back exactly ("0.1", "20.0").
+std::string number(double v) {
+  std::string s = format_value(v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string quoted(std::string_view s) {
+  std::ostringstream out;
+  out << toml::value<std::string>(std::string(s));
+  return out.str();
+}
+
+std::string vector(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + number(v(i));
+  return out + "]";
+}
+
+std::string matrix(const Eigen::MatrixXd& M, std::size_t indent) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    out += (i ? ",\n" + std::string(indent + 1, ' ') : "") + vector(M.row(i).transpose());
+  return out + "]";
+}
+
+class Writer {
+ public:
+  explicit Writer(const std::map<std::string, std::string>& comments) : comments_(comments) {}
+
+  void table(const std::string& name) {
+    table_ = name;
+    out_ += fmt::format("\n{}[{}]\n", comment(fmt::format("[{}]", name)), name);
+  }
+  void entry(const std::string& key, const std::string& value) {
+    const std::string path = table_ + "." + key;
+    out_ += comment(path) + key + " = " + value + "\n" + comment(path + "#after");
+  }
+  void matrix_entry(const std::string& key, const Eigen::MatrixXd& M) {
+    entry(key, matrix(M, key.size() + 3));
+  }
+  /// An inline table whose comment is stored under "[table.key]".
+  void inline_table(const std::string& key, const std::string& body) {
+    const std::string path = fmt::format("[{}.{}]", table_, key);
+    out_ += fmt::format("{}{} = {{ {} }}\n{}", comment(path), key, body, comment(path + "#after"));
+  }
+  std::string comment(const std::string& key) const {
+    const auto it = comments_.find(key);
+    return it == comments_.end() ? std::string() : it->second;
+  }
+  std::string str() const { return out_; }
+  std::string& text() { return out_; }
+
+ private:
+  const std::map<std::string, std::string>& comments_;
+  std::string table_;
+  std::string out_;
+};
+
+}  // namespace
+
+std::string configuration_to_toml(const Configuration& c) {
+  const Scenario& s = c.scenario;
+  Writer w(c.comments);
+  w.text() = w.comment("") + fmt::format("{} '{}' (from {}).\n", kWriterHeader, s.name, s.source);
+
+  w.table("scenario");
+  w.entry("name", quoted(s.name));
+  w.entry("description", quoted(s.description));
+  w.entry("state_units", quoted(s.state_units));
+
+  w.table("plant");
+  w.matrix_entry("A", s.A);
+  w.matrix_entry("B", s.B);
+  w.matrix_entry("B_hat", s.B_hat);
+
+  w.table("sja");
+  w.entry("theta1_hat", vector(s.theta_hat.theta1));
+  w.entry("theta2_hat", vector(s.theta_hat.theta2));
+  w.entry("theta1", vector(s.theta_true.theta1));
+  w.entry("theta2", vector(s.theta_true.theta2));
+
+  w.table("reference");
+  w.matrix_entry("A_m", s.reference.A_m);
+  w.entry("B_m", vector(s.reference.B_m));
+  const ReferenceInput& in = s.reference.input;
+  w.inline_table("input", fmt::format("kind = {}, amplitude = {}, frequency = {}, phase = {}, step_time = {}",
+                                      quoted(to_string(in.kind)), number(in.amplitude), number(in.frequency),
+                                      number(in.phase), number(in.step_time)));
+
+  w.table("gust");
+  w.entry("enabled", s.gust.enabled ? "true" : "false");
+  if (s.gust.enabled) {
+    w.entry("U_ds", number(s.gust.U_ds));
+    w.entry("H", number(s.gust.H));
+    w.entry("V0", number(s.gust.V0));
+    w.entry("onset", number(s.gust.onset));
+    w.entry("direction", vector(s.gust.direction));
+  }
+
+  w.table("gains");
+  w.entry("k_s", vector(s.gains.k_s));
+  w.entry("beta", vector(s.gains.beta));
+  w.entry("gamma", number(s.gains.gamma));
+
+  w.table("controller");
+  w.entry("epsilon_sat", number(s.controller.epsilon_sat));
+  w.entry("mu1_sign", quoted(to_string(s.controller.mu1_sign)));
+  if (s.controller.allocation) w.matrix_entry("allocation", *s.controller.allocation);
+
+  w.table("uncertainty");
+  for (const auto& [key, b] : {std::pair{"theta1_deviation", &s.uncertainty.theta1},
+                               std::pair{"theta2_deviation", &s.uncertainty.theta2}}) {
+    if (b->is_symmetric()) {
+      w.entry(key, vector(b->minus));
+    } else {
+      w.entry(std::string(key) + "_minus", vector(b->minus));
+      w.entry(std::string(key) + "_plus", vector(b->plus));
+    }
+  }
+  if (!s.uncertainty.source.empty()) w.entry("source", quoted(s.uncertainty.source));
+
+  w.table("initial");
+  w.entry("x0", vector(s.x0));
+  w.entry("xm0", vector(s.xm0));
+
+  const SimulationSettings& sim = c.run.simulation;
+  w.table("simulation");
+  w.entry("horizon", number(sim.horizon));
+  w.entry("integrator", quoted(to_string(sim.integrator)));
+  w.entry("step", number(sim.step));
+  w.entry("abs_tol", number(sim.abs_tol));
+  w.entry("rel_tol", number(sim.rel_tol));
+  w.entry("min_step", number(sim.min_step));
+  w.entry("record_interval", number(sim.record_interval));
+  w.entry("divergence_bound", number(sim.divergence_bound));
+  w.entry("max_steps", std::to_string(sim.max_steps));
+
+  const MonteCarloSettings& mc = c.run.montecarlo;
+  w.table("montecarlo");
+  w.entry("cases", std::to_string(mc.cases));
+  w.entry("seed", std::to_string(mc.seed));
+  w.entry("tail_fraction", number(mc.criterion.tail_fraction));
+  w.entry("converged_tolerance", number(mc.criterion.tolerance));
+  return w.str();
+}
+
+std::string scenario_to_toml(const Scenario& scenario) {
+  Configuration c;
+  c.scenario = scenario;
+  return configuration_to_toml(c);
+}
+
+}  // namespace sjacert

@@ -1,0 +1,255 @@
+#include "model/toml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "model/input_error.hpp"
+#include "model/validation.hpp"
+
+namespace sjacert {
+
+namespace {
+
+/// "a.b[3]" → "a.b".
+std::string strip_index(const std::string& key) {
+  const auto bracket = key.find('[');
+  return bracket == std::string::npos ? key : key.substr(0, bracket);
+}
+
+std::string parent_of(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? std::string() : key.substr(0, dot);
+}
+
+/// The schema entry nearest to `key` among those with the same parent (or among the tables,
+/// for a table), when it is close enough to be a plausible typo.
+std::optional<std::string> nearest(const std::set<std::string>& candidates, const std::string& key) {
+  std::optional<std::string> best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  const std::string parent = parent_of(key);
+  for (const std::string& c : candidates) {
+    if (parent_of(c) != parent) continue;
+    const std::size_t d = edit_distance(key, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const std::size_t leaf = key.size() - parent.size();
+  // Accept up to a third of the leaf's length in edits (at least 2): "horizn" → "horizon".
+  if (best && best_d <= std::max<std::size_t>(2, leaf / 3)) return best;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+TomlReader::TomlReader(std::vector<Layer> layers) : layers_(std::move(layers)) {}
+
+TomlReader::Layer TomlReader::parse(std::string_view text, std::string source) {
+  try {
+    return Layer{source, toml::parse(text, source)};
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw InputError(fmt::format("{}:{}:{}", source, at.line, at.column),
+                     std::string("malformed TOML: ") + std::string(e.description()));
+  }
+}
+
+std::pair<const toml::node*, std::size_t> TomlReader::find(const std::string& key) const {
+  for (std::size_t i = layers_.size(); i-- > 0;)
+    if (const toml::node* node = layers_[i].root.at_path(key).node()) return {node, i};
+  return {nullptr, 0};
+}
+
+bool TomlReader::has(const std::string& key) const {
+  schema_.insert(key);
+  return find(key).first != nullptr;
+}
+
+void TomlReader::declare(std::initializer_list<std::string> keys) const {
+  for (const std::string& k : keys) schema_.insert(k);
+}
+
+std::string TomlReader::source_of(const std::string& key) const {
+  const auto [node, layer] = find(strip_index(key));
+  if (!node) return layers_.empty() ? std::string() : layers_.back().source;
+  return layers_[layer].source;
+}
+
+std::string TomlReader::where(const std::string& key) const {
+  const auto [node, layer] = find(strip_index(key));
+  if (!node) return layers_.empty() ? std::string() : layers_.back().source;
+  const auto line = node->source().begin.line;
+  return line > 0 ? fmt::format("{}:{}", layers_[layer].source, line) : layers_[layer].source;
+}
+
+void TomlReader::fail(const std::string& key, const std::string& what) const {
+  std::string message = what;
+  if (what == "missing key") {
+    // A near miss among the keys actually written in the key's table.
+    const std::string parent = parent_of(key);
+    std::set<std::string> present;
+    for (const Layer& l : layers_) {
+      const toml::node* t = parent.empty() ? &l.root : l.root.at_path(parent).node();
+      if (const toml::table* tab = t ? t->as_table() : nullptr)
+        for (auto&& [k, v] : *tab) present.insert(parent.empty() ? std::string(k.str()) : parent + "." + std::string(k.str()));
+    }
+    if (const auto near = nearest(present, key))
+      message += fmt::format(" (did you mean to write '{}' for '{}' at {}?)", *near, key, where(*near));
+  }
+  throw InputError(where(key) + ": " + key, message);
+}
+
+double TomlReader::to_number(const toml::node& node, const std::string& key) const {
+  std::optional<double> v;
+  if (auto f = node.value_exact<double>()) v = *f;
+  else if (auto i = node.value_exact<std::int64_t>()) v = static_cast<double>(*i);
+  if (!v) fail(key, "expected a number");
+  if (!std::isfinite(*v)) fail(key, "value is not finite");
+  return *v;
+}
+
+Eigen::VectorXd TomlReader::to_vector(const toml::node& node, const std::string& key, Eigen::Index size) const {
+  const toml::array* arr = node.as_array();
+  if (!arr || arr->empty()) fail(key, "expected a non-empty array of numbers");
+  if (size >= 0 && static_cast<Eigen::Index>(arr->size()) != size)
+    fail(key, fmt::format("expected {} entries, got {}", size, arr->size()));
+  Eigen::VectorXd out(static_cast<Eigen::Index>(arr->size()));
+  for (std::size_t i = 0; i < arr->size(); ++i)
+    out(static_cast<Eigen::Index>(i)) = to_number(*arr->get(i), fmt::format("{}[{}]", key, i));
+  return out;
+}
+
+double TomlReader::number(const std::string& key) const {
+  schema_.insert(key);
+  const toml::node* node = find(key).first;
+  if (!node) fail(key, "missing key");
+  return to_number(*node, key);
+}
+
+double TomlReader::number(const std::string& key, double fallback) const {
+  return has(key) ? number(key) : fallback;
+}
+
+double TomlReader::positive(const std::string& key) const {
+  const double v = number(key);
+  if (!(v > 0.0)) fail(key, format_value(v) + " must be positive");
+  return v;
+}
+
+double TomlReader::positive(const std::string& key, double fallback) const {
+  return has(key) ? positive(key) : fallback;
+}
+
+std::int64_t TomlReader::integer(const std::string& key, std::int64_t fallback, std::int64_t min,
+                                 std::int64_t max) const {
+  if (!has(key)) return fallback;
+  const toml::node* node = find(key).first;
+  const auto v = node->value_exact<std::int64_t>();
+  if (!v) fail(key, "expected an integer");
+  if (*v < min || *v > max) fail(key, fmt::format("{} must lie in [{}, {}]", *v, min, max));
+  return *v;
+}
+
+bool TomlReader::boolean(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  if (auto v = find(key).first->value_exact<bool>()) return *v;
+  fail(key, "expected true or false");
+}
+
+std::string TomlReader::string(const std::string& key, const std::string& fallback) const {
+  if (!has(key)) return fallback;
+  if (auto v = find(key).first->value_exact<std::string>()) return *v;
+  fail(key, "expected a string");
+}
+
+Eigen::VectorXd TomlReader::vector(const std::string& key, Eigen::Index size) const {
+  schema_.insert(key);
+  const toml::node* node = find(key).first;
+  if (!node) fail(key, "missing key");
+  return to_vector(*node, key, size);
+}
+
+Eigen::VectorXd TomlReader::vector_or_scalar(const std::string& key, Eigen::Index size) const {
+  schema_.insert(key);
+  const toml::node* node = find(key).first;
+  if (!node) fail(key, "missing key");
+  if (node->is_number()) return Eigen::VectorXd::Constant(size, to_number(*node, key));
+  return to_vector(*node, key, size);
+}
+
+Eigen::MatrixXd TomlReader::matrix(const std::string& key, Eigen::Index rows, Eigen::Index cols) const {
+  schema_.insert(key);
+  const toml::node* node = find(key).first;
+  if (!node) fail(key, "missing key");
+  const toml::array* outer = node->as_array();
+  if (!outer || outer->empty()) fail(key, "expected a matrix as an array of rows");
+  if (rows >= 0 && static_cast<Eigen::Index>(outer->size()) != rows)
+    fail(key, fmt::format("expected {} rows, got {}", rows, outer->size()));
+  Eigen::MatrixXd out;
+  for (std::size_t i = 0; i < outer->size(); ++i) {
+    const std::string row_key = fmt::format("{}[{}]", key, i);
+    const Eigen::VectorXd row = to_vector(*outer->get(i), row_key, cols);
+    if (i == 0) {
+      cols = row.size();
+      out.resize(static_cast<Eigen::Index>(outer->size()), cols);
+    } else if (row.size() != cols) {
+      fail(row_key, fmt::format("expected {} columns, got {}", cols, row.size()));
+    }
+    out.row(static_cast<Eigen::Index>(i)) = row.transpose();
+  }
+  return out;
+}
+
+void TomlReader::reject_unknown_keys() const {
+  std::set<std::string> tables;
+  for (const std::string& k : schema_)
+    for (std::string p = parent_of(k); !p.empty(); p = parent_of(p)) tables.insert(p);
+  // Depth-first over each layer in document order of the tables.
+  for (const Layer& layer : layers_) {
+    auto visit = [&](auto&& self, const toml::table& t, const std::string& prefix) -> void {
+      for (auto&& [k, node] : t) {
+        const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        if (node.is_table() && tables.count(key)) {
+          self(self, *node.as_table(), key);
+          continue;
+        }
+        if (!node.is_table() && schema_.count(key)) continue;
+        const auto line = node.source().begin.line;
+        std::set<std::string> candidates = node.is_table() ? tables : schema_;
+        candidates.insert(tables.begin(), tables.end());
+        const auto near = nearest(candidates, key);
+        throw InputError(line > 0 ? fmt::format("{}:{}", layer.source, line) : layer.source,
+                         fmt::format("{}: unknown {}{}", key, node.is_table() ? "table" : "key",
+                                     near ? fmt::format(" (did you mean '{}'?)", *near) : std::string()));
+      }
+    };
+    visit(visit, layer.root, "");
+  }
+}
+
+std::string TomlReader::sources() const {
+  std::string out;
+  for (const Layer& l : layers_) out += (out.empty() ? "" : " + ") + l.source;
+  return out;
+}
+
+}  // namespace sjacert
