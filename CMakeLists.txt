@@ -1,17 +1,32 @@
 cmake_minimum_required(VERSION 3.25)
-project(sjacert VERSION 0.1.0 LANGUAGES CXX)
+project(sjacert VERSION 0.2.0 LANGUAGES CXX)
+
+# Tests, benchmarks, warnings and the output layout are the project's own business: a parent
+# project that uses sjacert through add_subdirectory or FetchContent gets the libraries only.
+option(SJACERT_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
+option(SJACERT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
+option(SJACERT_INSTALL "Generate the install rules and the CMake package" ON)
+set(SJACERT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (adds float-cast-overflow)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+if(PROJECT_IS_TOP_LEVEL)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  # The executable lands at build/sjacert.
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_compile_options(-Wall -Wextra -Wpedantic)
+  if(SJACERT_SANITIZE)
+    set(_sanitize "-fsanitize=${SJACERT_SANITIZE}")
+    if(SJACERT_SANITIZE MATCHES "undefined")
+      string(APPEND _sanitize ",float-cast-overflow")
+    endif()
+    add_compile_options(${_sanitize} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_link_options(${_sanitize})
+  endif()
 endif()
-# The executable lands at build/sjacert.
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-
-option(SJACERT_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(SJACERT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
@@ -26,13 +41,60 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(Threads REQUIRED)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+include(GNUInstallDirs)
+set(SJACERT_INCLUDE_INSTALL_DIR ${CMAKE_INSTALL_INCLUDEDIR}/sjacert)
+
+# sjacert_library(folder SOURCES ... [INTERNAL_HEADERS ...]): the library of one folder,
+# sjacert_<folder> with the alias sjacert::<folder>.  Its public headers (every .hpp of the
+# folder but the internal ones) install to include/sjacert/<folder>/.
+function(sjacert_library folder)
+  cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS" ${ARGN})
+  add_library(sjacert_${folder} ${ARG_SOURCES})
+  add_library(sjacert::${folder} ALIAS sjacert_${folder})
+  set_target_properties(sjacert_${folder} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(sjacert_${folder} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${SJACERT_INCLUDE_INSTALL_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  if(SJACERT_INSTALL)
+    set(excluded "")
+    foreach(h IN LISTS ARG_INTERNAL_HEADERS)
+      list(APPEND excluded PATTERN ${h} EXCLUDE)
+    endforeach()
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/${folder}
+            FILES_MATCHING PATTERN "*.hpp" ${excluded})
+    install(TARGETS sjacert_${folder} EXPORT sjacertTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  endif()
+endfunction()
 
 add_subdirectory(model)
 add_subdirectory(solvers)
 add_subdirectory(analysis)
 add_subdirectory(reports)
 add_subdirectory(cli)
+
+# The one target a consumer links: every library of sjacert and the umbrella header
+# <sjacert/sjacert.hpp>.
+add_library(sjacert_sjacert INTERFACE)
+add_library(sjacert::sjacert ALIAS sjacert_sjacert)
+set_target_properties(sjacert_sjacert PROPERTIES EXPORT_NAME sjacert)
+target_link_libraries(sjacert_sjacert INTERFACE sjacert::model sjacert::solvers sjacert::analysis sjacert::reports)
+
+if(SJACERT_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(FILES sjacert.hpp DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR})
+  install(TARGETS sjacert_sjacert EXPORT sjacertTargets)
+  install(TARGETS sjacert RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(SJACERT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sjacert)
+  install(EXPORT sjacertTargets NAMESPACE sjacert:: DESTINATION ${SJACERT_CMAKE_DIR})
+  configure_package_config_file(sjacertConfig.cmake.in ${PROJECT_BINARY_DIR}/sjacertConfig.cmake
+                                INSTALL_DESTINATION ${SJACERT_CMAKE_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/sjacertConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/sjacertConfig.cmake ${PROJECT_BINARY_DIR}/sjacertConfigVersion.cmake
+          DESTINATION ${SJACERT_CMAKE_DIR})
+endif()
 
 if(SJACERT_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)

@@ -1,16 +1,15 @@
-add_library(sjacert_analysis
-  envelope.cpp
-  fast_zeta.cpp
-  design.cpp
-  closed_loop.cpp
-  dominance.cpp
-  parameter_point.cpp
-  disturbance_bounds.cpp
-  gain_conditions.cpp
-  point_evaluator.cpp
-  certification.cpp
-  simulation.cpp
-  monte_carlo.cpp)
-add_library(sjacert::analysis ALIAS sjacert_analysis)
-target_include_directories(sjacert_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt Threads::Threads)
+sjacert_library(analysis
+  SOURCES
+    envelope.cpp
+    fast_zeta.cpp
+    design.cpp
+    closed_loop.cpp
+    dominance.cpp
+    parameter_point.cpp
+    disturbance_bounds.cpp
+    gain_conditions.cpp
+    point_evaluator.cpp
+    certification.cpp
+    simulation.cpp
+    monte_carlo.cpp)
+target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

@@ -9,18 +9,18 @@ foreach(preset IN LISTS SJACERT_PRESETS)
 endforeach()
 configure_file(presets_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp @ONLY)
 
-add_library(sjacert_model
-  gust.cpp
-  reference.cpp
-  allocation.cpp
-  presets.cpp
-  run_settings.cpp
-  scenario_reader.cpp
-  scenario_validation.cpp
-  scenario_writer.cpp
-  toml_reader.cpp
-  validation.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp)
-add_library(sjacert::model ALIAS sjacert_model)
-target_include_directories(sjacert_model PUBLIC ${PROJECT_SOURCE_DIR})
+sjacert_library(model
+  SOURCES
+    gust.cpp
+    reference.cpp
+    allocation.cpp
+    presets.cpp
+    run_settings.cpp
+    scenario_reader.cpp
+    scenario_validation.cpp
+    scenario_writer.cpp
+    toml_reader.cpp
+    validation.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp
+  INTERNAL_HEADERS toml_reader.hpp)
 target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

@@ -11,15 +11,18 @@ if(GIT_FOUND)
 endif()
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/reports/version.hpp @ONLY)
 
-add_library(sjacert_reports
-  envelope_report.cpp
-  json_util.cpp
-  certification_report.cpp
-  plot.cpp
-  simulation_figures.cpp
-  simulation_report.cpp)
-add_library(sjacert::reports ALIAS sjacert_reports)
-target_include_directories(sjacert_reports PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+sjacert_library(reports
+  SOURCES
+    envelope_report.cpp
+    json_util.cpp
+    certification_report.cpp
+    plot.cpp
+    simulation_figures.cpp
+    simulation_report.cpp)
+target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+if(SJACERT_INSTALL)
+  install(FILES ${PROJECT_BINARY_DIR}/generated/reports/version.hpp DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/reports)
+endif()
 target_link_libraries(sjacert_reports
   PUBLIC sjacert::analysis nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt PkgConfig::PLPLOT)

@@ -8,12 +8,15 @@ add_library(sjacert_test_support INTERFACE)
 target_include_directories(sjacert_test_support INTERFACE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 
 # sjacert_add_test(NAME source... [LIBS lib...]): a Catch2 executable registered with ctest,
-# test by test (catch_discover_tests); a test case without assertions fails (--warn NoAssertions).
+# test by test (catch_discover_tests), label "unit", with a timeout; a test case without
+# assertions fails (--warn NoAssertions).  `ctest -L unit` runs the unit tests only.
+set(SJACERT_UNIT_TEST_TIMEOUT 300 CACHE STRING "Timeout of one unit test case, s")
 function(sjacert_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:sjacert_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 sjacert_test_support ${ARG_LIBS})
-  catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions)
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions
+                       PROPERTIES LABELS unit TIMEOUT ${SJACERT_UNIT_TEST_TIMEOUT})
 endfunction()
 
 # --- model ---
@@ -36,3 +39,7 @@ sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.c
   LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
+# --- the installed package: install into the build tree and build examples/consumer against it
+if(SJACERT_INSTALL)
+  add_subdirectory(package)
+endif()

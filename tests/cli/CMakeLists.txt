@@ -29,6 +29,7 @@ function(sjacert_cli_test name)
     COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" "-DCODE=${ARG_CODE}"
             "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}"
             "-DHAS_FILES=${ARG_HAS_FILES}" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -P ${SJACERT_EXPECT})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
 
 set(D ${SJACERT_CLI_DATA})
@@ -69,6 +70,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/analyze_tests.cmake)
 add_test(NAME cli.readme_examples
   COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md "-DEXE=$<TARGET_FILE:sjacert>"
           -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/readme_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.cmake)
+set_tests_properties(cli.readme_examples PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 # --- certify / envelope / design (issue 4): exit 0 certified, 1 not certified, 2 bad input
 sjacert_edited_preset(large_beta.toml "\nbeta = [^\n]*" "\nbeta = [1.0e5, 1.0e5, 1.0e5]")
 sjacert_cli_test(certify_certified CODE 0 ARGS certify --config ${D}/large_beta.toml --deviation 0.1
