@@ -1,22 +1,23 @@
-add_library(sjacert_analysis
-  envelope.cpp
-  fast_zeta.cpp
-  design.cpp
-  closed_loop.cpp
-  dominance.cpp
-  parameter_point.cpp
-  disturbance_bounds.cpp
-  gain_conditions.cpp
-  point_evaluator.cpp
-  certification.cpp
-  simulation.cpp
-  batch_closed_loop.cpp
-  batch_simulation.cpp
-  batch_kernel_generic.cpp
-  monte_carlo.cpp)
-add_library(sjacert::analysis ALIAS sjacert_analysis)
-target_include_directories(sjacert_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt Threads::Threads)
+sjacert_library(analysis
+  SOURCES
+    envelope.cpp
+    fast_zeta.cpp
+    design.cpp
+    closed_loop.cpp
+    dominance.cpp
+    parameter_point.cpp
+    disturbance_bounds.cpp
+    gain_conditions.cpp
+    point_evaluator.cpp
+    certification.cpp
+    simulation.cpp
+    batch_closed_loop.cpp
+    batch_simulation.cpp
+    batch_kernel_generic.cpp
+    monte_carlo.cpp
+  INTERNAL_HEADERS
+    batch_kernel_impl.hpp)
+target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)
 
 # The batched simulation kernel (batch_kernel_impl.hpp) is compiled once per instruction set and
 # chosen at run time (batch_simulation.cpp).  No file of the kernel or of the scalar path it

@@ -8,6 +8,8 @@
 /// linker would keep one copy, possibly the AVX-512 one, for every caller).  Hence no Eigen
 /// and no standard-library templates here or in the kernel.
 
+#include <cstdint>
+
 namespace sjacert::batch_kernel {
 
 /// The constant part of the closed loop, shared by every lane (BatchClosedLoop::view()).
@@ -33,7 +35,7 @@ struct Model {
 
 /// The fixed RK4 grid t_k = k·h, k < steps, and the inputs on it.
 struct Grid {
-  long steps = 0;
+  std::int64_t steps = 0;
   double h = 0.0;
   double horizon = 0.0;         ///< T (the final sample is at T, as in simulate())
   double tail_start = 0.0;      ///< (1 − tail_fraction)·T
@@ -46,7 +48,7 @@ struct Grid {
 struct LaneSummary {
   double final_error = 0.0, tail_max_error = 0.0, rms_error = 0.0, max_error = 0.0;
   double peak_u = 0.0, peak_v = 0.0, clipped_time = 0.0, end_time = 0.0;
-  long steps = 0;
+  std::int64_t steps = 0;
   bool diverged = false;
 };
 

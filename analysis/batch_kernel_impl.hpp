@@ -206,7 +206,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
     }
     return v_max;
   };
-  for (long k = 0; k < g.steps && live > 0; ++k) {
+  for (std::int64_t k = 0; k < g.steps && live > 0; ++k) {
     const double t = static_cast<double>(k) * h;
     const double* in = g.inputs + 6 * k;
     const Mask<W> clipped = rhs<true>(md, n, m, w, in[0], in[1], w.y, w.k);

@@ -11,6 +11,7 @@
 #include "model/gust.hpp"
 #include "model/input_error.hpp"
 #include "model/reference.hpp"
+#include "model/validation.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -42,28 +43,10 @@ KernelEntry entry(BatchKernel k) {
 }
 
 BatchKernel resolve(BatchKernel requested) {
-  if (requested != BatchKernel::Auto) {
-    if (!batch_kernel_supported(requested))
-      throw InputError("batch kernel", std::string(to_string(requested)) +
-                                           " is not supported by this processor or build");
-    return requested;
-  }
+  if (requested != BatchKernel::Auto) return requested;  // validated
   for (BatchKernel k : {BatchKernel::Avx512, BatchKernel::Avx2})
     if (batch_kernel_supported(k)) return k;
   return BatchKernel::Generic;
-}
-
-void validate(const BatchSimulationOptions& o) {
-  auto positive = [](double v, const char* key) {
-    if (!(v > 0.0 && std::isfinite(v))) throw InputError(key, fmt::format("{:g} must be positive and finite", v));
-  };
-  positive(o.horizon, "batch simulation: horizon");
-  positive(o.step, "batch simulation: step");
-  if (!(o.divergence_bound > 0.0))
-    throw InputError("batch simulation: divergence_bound", fmt::format("{:g} must be positive", o.divergence_bound));
-  if (!(o.tail_fraction >= 0.0 && o.tail_fraction <= 1.0))
-    throw InputError("batch simulation: tail_fraction", fmt::format("{:g} must lie in [0, 1]", o.tail_fraction));
-  if (o.threads < 0) throw InputError("batch simulation: threads", fmt::format("{} must be non-negative", o.threads));
 }
 
 }  // namespace
@@ -82,29 +65,32 @@ bool batch_kernel_supported(BatchKernel k) {
   }
 }
 
-BatchSimulationOptions batch_simulation_options(const SimulationSettings& settings, double tail_fraction) {
-  BatchSimulationOptions o;
-  o.horizon = settings.horizon;
-  o.step = settings.step;
-  o.divergence_bound = settings.divergence_bound;
-  o.tail_fraction = tail_fraction;
-  return o;
+void BatchSimulationOptions::validate() const {
+  simulation.validate("");
+  if (simulation.integrator != Integrator::Rk4)
+    fail_constraint("", "simulation.integrator", to_string(simulation.integrator),
+                    "the batched simulation integrates with rk4 only (simulate() also has dp54)");
+  require_in("", "tail_fraction", tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
+  require_non_negative("", "threads", threads);
+  if (!batch_kernel_supported(kernel))
+    fail_constraint("", "kernel", to_string(kernel), "not supported by this processor or build");
 }
 
 BatchSimulator::BatchSimulator(const Scenario& scenario, const BatchSimulationOptions& options)
     : loop_(scenario), options_(options), kernel_(BatchKernel::Auto), steps_(0), h_(0.0) {
-  validate(options_);
+  options_.validate();
   kernel_ = resolve(options_.kernel);
-  // The grid of simulate(): the step shortened so that a whole number of steps spans T.
-  const double T = options_.horizon;
-  steps_ = static_cast<long>(std::ceil(T / options_.step - 1e-9));
+  // The grid of simulate(): the step shortened so that a whole number of steps spans T (the
+  // count is bounded by simulation.max_steps, SimulationSettings::validate).
+  const double T = options_.simulation.horizon;
+  steps_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(T / options_.simulation.step - 1e-9)));
   h_ = T / static_cast<double>(steps_);
   // δ and φ at the three time points of each step, computed as Rk4Stepper forms them
   // (t + 0.5·h, t + h), by the functions ClosedLoop calls: the same bits.  The table is built
   // in parallel (sin costs about as much as a tenth of the whole simulation of a group).
   inputs_.resize(static_cast<std::size_t>(6 * steps_));
-  constexpr long kChunk = 2048;
-  const long chunks = (steps_ + kChunk - 1) / kChunk;
+  constexpr std::int64_t kChunk = 2048;
+  const std::int64_t chunks = (steps_ + kChunk - 1) / kChunk;
   const ReferenceInput& reference = scenario.reference.input;
   const Gust& gust = scenario.gust;
   const double h = h_;
@@ -112,9 +98,9 @@ BatchSimulator::BatchSimulator(const Scenario& scenario, const BatchSimulationOp
   parallel_for(
       chunks,
       [&](std::int64_t chunk, int) {
-        const long end = std::min(steps_, (chunk + 1) * kChunk);
+        const std::int64_t end = std::min(steps_, (chunk + 1) * kChunk);
         double last_t = std::nan(""), last_delta = 0.0, last_phi = 0.0;
-        for (long k = chunk * kChunk; k < end; ++k) {
+        for (std::int64_t k = chunk * kChunk; k < end; ++k) {
           const double t = static_cast<double>(k) * h;
           const double times[3] = {t, t + 0.5 * h, t + h};
           for (int p = 0; p < 3; ++p) {
@@ -153,9 +139,9 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) 
   batch_kernel::Grid grid;
   grid.steps = steps_;
   grid.h = h_;
-  grid.horizon = options_.horizon;
-  grid.tail_start = options_.horizon * (1.0 - options_.tail_fraction);
-  grid.divergence_bound = options_.divergence_bound;
+  grid.horizon = options_.simulation.horizon;
+  grid.tail_start = options_.simulation.horizon * (1.0 - options_.tail_fraction);
+  grid.divergence_bound = options_.simulation.divergence_bound;
   grid.inputs = inputs_.data();
   const batch_kernel::Model model = loop_.view();
   const KernelEntry kernel = entry(kernel_);
@@ -164,7 +150,7 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) 
   const int width = group_width(kernel_);
   const int groups = (count + width - 1) / width;
   std::mutex progress_mutex;
-  int finished = 0;
+  std::int64_t finished = 0;
   result.threads_used = parallel_for(
       groups,
       [&](std::int64_t g, int) {
@@ -210,14 +196,15 @@ BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const S
 }
 
 SimulationResult to_simulation_result(const BatchCaseResult& r, const SjaParameters& theta,
-                                      double divergence_bound) {
+                                      const SimulationSettings& settings) {
   SimulationResult s;
   s.status = r.status;
   s.theta = theta;
+  s.settings = settings;
   s.summary = r.summary;
   if (r.status == SimulationStatus::Diverged)  // simulate()'s message
     s.message = fmt::format("diverged at t = {:.6g} s (state non-finite or beyond {:g})", r.summary.end_time,
-                            divergence_bound);
+                            settings.divergence_bound);
   return s;
 }
 
@@ -226,7 +213,7 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
   BatchSimulationOptions one = options;
   one.threads = 1;
   const BatchSimulationResult r = BatchSimulator(scenario, one).run(std::span(&theta, 1));
-  return to_simulation_result(r.cases.front(), theta, options.divergence_bound);
+  return to_simulation_result(r.cases.front(), theta, options.simulation);
 }
 
 }  // namespace sjacert

@@ -15,6 +15,7 @@
 /// a batch of one (simulate_batched) reproduces any case of a larger batch.
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -24,6 +25,7 @@
 
 #include "analysis/batch_closed_loop.hpp"
 #include "analysis/simulation.hpp"
+#include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
@@ -41,24 +43,24 @@ constexpr const auto& enum_names(BatchKernel) { return kBatchKernelNames; }
 /// Whether this processor (and this build) can run `kernel` (Auto: always).
 bool batch_kernel_supported(BatchKernel kernel);
 
-/// The run settings of a batch; the defaults are the scenario file's defaults.
 struct BatchSimulationOptions {
-  double horizon = SimulationSettings{}.horizon;  ///< T, s
-  /// RK4 step, s; shortened, as in simulate(), so that a whole number of steps spans T.
-  double step = SimulationSettings{}.step;
-  /// A case diverges when a state component turns non-finite or |x_i| or |x_m,i| exceeds this.
-  double divergence_bound = SimulationSettings{}.divergence_bound;
+  /// How every case is integrated: RK4 (the only integrator of the batched path) with its
+  /// horizon, step (shortened, as in simulate(), so that a whole number of steps spans the
+  /// horizon) and divergence bound; the recording settings are not used (no series).
+  SimulationSettings simulation;
   /// summary.tail_max_error is over t ≥ (1 − tail_fraction)·T.
-  double tail_fraction = MonteCarloSettings{}.tail_fraction;
+  double tail_fraction = ConvergenceCriterion{}.tail_fraction;
   int threads = 0;  ///< 0: every hardware thread
   BatchKernel kernel = BatchKernel::Auto;
   /// Called with (finished cases, total) after each group of lanes; from any worker, never
   /// concurrently.
-  std::function<void(int, int)> progress;
-};
+  std::function<void(std::int64_t, std::int64_t)> progress;
 
-/// Options for the RK4 run that `settings` describes (its horizon, step and divergence bound).
-BatchSimulationOptions batch_simulation_options(const SimulationSettings& settings, double tail_fraction);
+  /// Throws InputError naming the field for the first violated constraint (the settings'
+  /// own constraints, an integrator other than RK4, a tail fraction outside (0, 1], negative
+  /// threads, a kernel this processor or build cannot run).
+  void validate() const;
+};
 
 struct BatchCaseResult {
   SimulationStatus status = SimulationStatus::Completed;
@@ -78,8 +80,7 @@ struct BatchSimulationResult {
 /// it once and run() it on any number of case sets, from any number of threads.
 class BatchSimulator {
  public:
-  /// Throws InputError for invalid options (horizon, step or divergence bound not positive,
-  /// tail fraction outside [0, 1], a kernel this processor cannot run).
+  /// Throws InputError for invalid options (BatchSimulationOptions::validate).
   BatchSimulator(const Scenario& scenario, const BatchSimulationOptions& options);
 
   /// Simulates every case.  Throws InputError when a case's parameter vectors do not have
@@ -87,14 +88,14 @@ class BatchSimulator {
   BatchSimulationResult run(std::span<const SjaParameters> cases) const;
 
   BatchKernel kernel() const { return kernel_; }
-  long steps() const { return steps_; }
+  std::int64_t steps() const { return steps_; }
   double step() const { return h_; }  ///< the step actually used, T/steps
 
  private:
   BatchClosedLoop loop_;
   BatchSimulationOptions options_;
   BatchKernel kernel_;
-  long steps_;
+  std::int64_t steps_;
   double h_;
   std::vector<double> inputs_;  // δ, φ at t_k, t_k + h/2, t_k + h, for every step k
 };
@@ -103,9 +104,10 @@ class BatchSimulator {
 BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const SjaParameters> cases,
                                      const BatchSimulationOptions& options);
 
-/// One case as a SimulationResult (status, simulate()'s message, theta, summary; no series).
+/// One case as a SimulationResult (status, simulate()'s message, theta, settings, summary; no
+/// series).
 SimulationResult to_simulation_result(const BatchCaseResult& result, const SjaParameters& theta,
-                                      double divergence_bound);
+                                      const SimulationSettings& settings);
 
 /// Replays one case through the batched kernel (a batch of one): the same numbers as that case
 /// in any batch, e.g. case K of a Monte Carlo study for `simulate --case K`.

@@ -21,17 +21,21 @@ namespace {
 /// The accuracy promised against simulate(): relative, per field.
 constexpr double kRelative = 1e-12;
 
-BatchSimulationOptions options_for(const Scenario& s) {
-  return batch_simulation_options(s.simulation, s.montecarlo.tail_fraction);
+/// Batched options for `settings` (default: the defaults, e.g. the preset's 1 ms RK4 step).
+BatchSimulationOptions batch_for(double horizon, SimulationSettings settings = {}) {
+  BatchSimulationOptions o;
+  o.simulation = settings;
+  o.simulation.horizon = horizon;
+  return o;
 }
 
-SimulationSummary scalar_summary(const Scenario& s, const SjaParameters& theta, SimulationStatus& status) {
+/// simulate() with the same settings and tail fraction, no series.
+SimulationResult scalar(const Scenario& s, const SjaParameters& theta, const BatchSimulationOptions& b) {
   SimulationOptions o;
-  o.record_series = false;
-  o.tail_fraction = s.montecarlo.tail_fraction;
-  const SimulationResult r = simulate(s, theta, o);
-  status = r.status;
-  return r.summary;
+  o.settings = b.simulation;
+  o.tail_fraction = b.tail_fraction;
+  o.recording = SeriesRecording::Off;
+  return simulate(s, theta, o);
 }
 
 /// |a − b| ≤ kRelative·|a|, or both the same infinity.
@@ -71,8 +75,7 @@ void check_same_bits(const SimulationSummary& a, const SimulationSummary& b) {
 std::vector<SjaParameters> monte_carlo_draws(const Scenario& s, int count, std::uint64_t seed) {
   std::vector<SjaParameters> cases;
   for (int k = 0; k < count; ++k)
-    cases.push_back(draw_case(s, s.uncertainty.theta1_deviation, s.uncertainty.theta2_deviation, seed,
-                              static_cast<std::uint64_t>(k)));
+    cases.push_back(draw_case(s, scenario_deviation_box(s), seed, static_cast<std::uint64_t>(k)));
   return cases;
 }
 
@@ -83,7 +86,7 @@ std::vector<BatchKernel> supported_kernels() {
   return ks;
 }
 
-/// A 2-state, 3-array loop: a size the kernel has no specialization for.
+/// A 2-state, 3-array loop with a gust: a size the kernel has no specialization for.
 Scenario small_2x3() {
   return parse_scenario(R"(
 [scenario]
@@ -114,8 +117,6 @@ theta1_deviation = 0.3
 theta2_deviation = 0.3
 [initial]
 x0 = [0.5, -0.5]
-[simulation]
-horizon = 6.0
 )",
                         "small-2x3.toml");
 }
@@ -123,25 +124,26 @@ horizon = 6.0
 }  // namespace
 
 TEST_CASE("batched summaries match simulate() for every batch size", "[analysis][batch]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 5.0);
+  const Scenario s = testing::bantam();
+  const BatchSimulationOptions o = batch_for(5.0);
   const std::vector<SjaParameters> all = monte_carlo_draws(s, 20, 11);
-  std::vector<SimulationSummary> scalar;
+  std::vector<SimulationSummary> reference;
   for (const SjaParameters& theta : all) {
-    SimulationStatus status;
-    scalar.push_back(scalar_summary(s, theta, status));
-    REQUIRE(status == SimulationStatus::Completed);
+    const SimulationResult r = scalar(s, theta, o);
+    REQUIRE(r.status == SimulationStatus::Completed);
+    reference.push_back(r.summary);
   }
   for (int size : {1, 3, 8, 20}) {
     DYNAMIC_SECTION("batch of " << size) {
       // Cases 20 − size … 19, so that each case sits at another lane than in the batch of 20.
       const std::span<const SjaParameters> cases(all.data() + (20 - size), static_cast<std::size_t>(size));
-      const BatchSimulationResult r = simulate_batch(s, cases, options_for(s));
+      const BatchSimulationResult r = simulate_batch(s, cases, o);
       REQUIRE(r.cases.size() == static_cast<std::size_t>(size));
       CHECK(r.diverged == 0);
       for (int c = 0; c < size; ++c) {
         INFO("case " << 20 - size + c);
         CHECK(r.cases[static_cast<std::size_t>(c)].status == SimulationStatus::Completed);
-        const SimulationSummary& expected = scalar[static_cast<std::size_t>(20 - size + c)];
+        const SimulationSummary& expected = reference[static_cast<std::size_t>(20 - size + c)];
         check_close(r.cases[static_cast<std::size_t>(c)].summary, expected);
         // Stronger than promised for every size: for n ≤ 3 the two paths add in the same order.
         check_same_bits(r.cases[static_cast<std::size_t>(c)].summary, expected);
@@ -151,9 +153,9 @@ TEST_CASE("batched summaries match simulate() for every batch size", "[analysis]
 }
 
 TEST_CASE("a case gives the same bits in any batch, on any thread count and kernel", "[analysis][batch]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 3.0);
+  const Scenario s = testing::bantam();
   const std::vector<SjaParameters> all = monte_carlo_draws(s, 20, 5);
-  BatchSimulationOptions o = options_for(s);
+  BatchSimulationOptions o = batch_for(3.0);
   o.threads = 1;
   const BatchSimulationResult reference = simulate_batch(s, all, o);
   for (BatchKernel kernel : supported_kernels()) {
@@ -176,14 +178,16 @@ TEST_CASE("a case gives the same bits in any batch, on any thread count and kern
 }
 
 TEST_CASE("replaying one case through the batched kernel gives its numbers", "[analysis][batch]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 4.0);
+  const Scenario s = testing::bantam();
+  const BatchSimulationOptions o = batch_for(4.0);
   const std::vector<SjaParameters> all = monte_carlo_draws(s, 12, 7);
-  const BatchSimulationResult r = simulate_batch(s, all, options_for(s));
+  const BatchSimulationResult r = simulate_batch(s, all, o);
   for (std::size_t k : {std::size_t{0}, std::size_t{5}, std::size_t{11}}) {
-    const SimulationResult one = simulate_batched(s, all[k], options_for(s));
+    const SimulationResult one = simulate_batched(s, all[k], o);
     CHECK(one.status == SimulationStatus::Completed);
     CHECK(one.theta.theta1 == all[k].theta1);
     CHECK(one.series.samples() == 0);
+    CHECK(one.settings.horizon == o.simulation.horizon);
     check_same_bits(one.summary, r.cases[k].summary);
   }
 }
@@ -192,17 +196,17 @@ TEST_CASE("a size without specialization (n = 2, m = 3) matches simulate()", "[a
   const Scenario s = small_2x3();
   REQUIRE(s.n() == 2);
   REQUIRE(s.m() == 3);
+  const BatchSimulationOptions options = batch_for(6.0);
   const std::vector<SjaParameters> all = monte_carlo_draws(s, 7, 3);
-  const BatchSimulationResult reference = simulate_batch(s, all, options_for(s));
+  const BatchSimulationResult reference = simulate_batch(s, all, options);
   for (std::size_t c = 0; c < all.size(); ++c) {
-    SimulationStatus status;
-    const SimulationSummary scalar = scalar_summary(s, all[c], status);
-    CHECK(reference.cases[c].status == status);
-    check_close(reference.cases[c].summary, scalar);
-    check_same_bits(reference.cases[c].summary, scalar);
+    const SimulationResult expected = scalar(s, all[c], options);
+    CHECK(reference.cases[c].status == expected.status);
+    check_close(reference.cases[c].summary, expected.summary);
+    check_same_bits(reference.cases[c].summary, expected.summary);
   }
   for (BatchKernel kernel : supported_kernels()) {
-    BatchSimulationOptions o = options_for(s);
+    BatchSimulationOptions o = options;
     o.kernel = kernel;
     const BatchSimulationResult r = simulate_batch(s, all, o);
     for (std::size_t c = 0; c < all.size(); ++c) check_same_bits(r.cases[c].summary, reference.cases[c].summary);
@@ -210,7 +214,8 @@ TEST_CASE("a size without specialization (n = 2, m = 3) matches simulate()", "[a
 }
 
 TEST_CASE("a diverging lane stops with simulate()'s summary; the others are unaffected", "[analysis][batch]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 12.0);
+  const Scenario s = testing::bantam();
+  const BatchSimulationOptions o = batch_for(12.0);
   std::vector<SjaParameters> cases = monte_carlo_draws(s, 10, 2);
   // A reversed actuator (θ1* < 0, so λ = θ1*/θ̂1 < 0) turns the feedback positive: the loop is
   // unstable and leaves the divergence bound, the stronger reversal first.
@@ -218,48 +223,43 @@ TEST_CASE("a diverging lane stops with simulate()'s summary; the others are unaf
   cases[6].theta1 = -0.2 * s.theta_hat.theta1;
   // A huge θ2* is a constant forcing that takes x beyond the bound within a few steps.
   cases[9].theta2(2) = 1e9;
-  const BatchSimulationResult r = simulate_batch(s, cases, options_for(s));
+  const BatchSimulationResult r = simulate_batch(s, cases, o);
   CHECK(r.diverged == 3);
   for (std::size_t c = 0; c < cases.size(); ++c) {
     INFO("case " << c);
-    SimulationStatus status;
-    const SimulationSummary scalar = scalar_summary(s, cases[c], status);
+    const SimulationResult expected = scalar(s, cases[c], o);
     const bool diverges = c == 1 || c == 6 || c == 9;
-    CHECK(status == (diverges ? SimulationStatus::Diverged : SimulationStatus::Completed));
-    CHECK(r.cases[c].status == status);
-    check_close(r.cases[c].summary, scalar);
-    check_same_bits(r.cases[c].summary, scalar);
+    CHECK(expected.status == (diverges ? SimulationStatus::Diverged : SimulationStatus::Completed));
+    CHECK(r.cases[c].status == expected.status);
+    check_close(r.cases[c].summary, expected.summary);
+    check_same_bits(r.cases[c].summary, expected.summary);
     if (diverges) {
-      CHECK(r.cases[c].summary.end_time < s.simulation.horizon);
+      CHECK(r.cases[c].summary.end_time < o.simulation.horizon);
       CHECK(std::isinf(r.cases[c].summary.final_error));
     }
     // Alone, the case gives the same bits as beside the diverging lanes.
-    check_same_bits(simulate_batched(s, cases[c], options_for(s)).summary, r.cases[c].summary);
+    check_same_bits(simulate_batched(s, cases[c], o).summary, r.cases[c].summary);
   }
   // The two reversals diverge at different times, so lanes stop independently.
   CHECK(r.cases[1].summary.end_time < r.cases[6].summary.end_time);
   // simulate()'s message for a diverged case.
-  SimulationOptions so;
-  so.record_series = false;
-  so.tail_fraction = s.montecarlo.tail_fraction;
-  CHECK(to_simulation_result(r.cases[6], cases[6], s.simulation.divergence_bound).message ==
-        simulate(s, cases[6], so).message);
+  CHECK(to_simulation_result(r.cases[6], cases[6], o.simulation).message == scalar(s, cases[6], o).message);
 }
 
 TEST_CASE("a case that clips the guard reports the guard's v and the clipped time", "[analysis][batch]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 4.0);
+  const Scenario s = testing::bantam();
+  const BatchSimulationOptions o = batch_for(4.0);
   // Larger true effectiveness makes the controller push u_d into the guard (6) for longer.
   SjaParameters theta = s.theta_hat;
   theta.theta1 *= 3.0;
-  const SimulationResult one = simulate_batched(s, theta, options_for(s));
-  SimulationStatus status;
-  const SimulationSummary scalar = scalar_summary(s, theta, status);
-  check_close(one.summary, scalar);
+  const SimulationResult one = simulate_batched(s, theta, o);
+  const SimulationSummary expected = scalar(s, theta, o).summary;
+  check_close(one.summary, expected);
   REQUIRE(one.summary.clipped_time > 0.0);
   // peak v is computed per step in its division form by simulate(), and from max u_d by the
   // kernel (v is increasing in u_d); when the guard clipped, u_d = θ̂2 − ε_sat at its ceiling,
   // so the peak is max_j θ̂1_j/(θ̂2_j − (θ̂2_j − ε_sat)) ≥ θ̂1_j/ε_sat up to rounding.
-  CHECK(one.summary.peak_v == scalar.peak_v);
+  CHECK(one.summary.peak_v == expected.peak_v);
   const double eps = s.controller.epsilon_sat;
   double guard_v = 0.0;
   for (int j = 0; j < s.m(); ++j)
@@ -269,27 +269,33 @@ TEST_CASE("a case that clips the guard reports the guard's v and the clipped tim
 }
 
 TEST_CASE("the 1-state loop (dynamic size) diverges as in simulate()", "[analysis][batch]") {
-  const Scenario s = testing::unstable_scalar();
-  const SimulationResult one = simulate_batched(s, s.theta_hat, options_for(s));
-  SimulationStatus status;
-  const SimulationSummary scalar = scalar_summary(s, s.theta_hat, status);
-  CHECK(status == SimulationStatus::Diverged);
+  const Configuration c = testing::unstable_scalar();
+  BatchSimulationOptions o;
+  o.simulation = c.run.simulation;
+  const SimulationResult one = simulate_batched(c.scenario, c.scenario.theta_hat, o);
+  const SimulationResult expected = scalar(c.scenario, c.scenario.theta_hat, o);
+  CHECK(expected.status == SimulationStatus::Diverged);
   CHECK(one.status == SimulationStatus::Diverged);
-  check_close(one.summary, scalar);
+  CHECK(one.message == expected.message);
+  check_close(one.summary, expected.summary);
+  check_same_bits(one.summary, expected.summary);
 }
 
 TEST_CASE("invalid batch options and cases are input errors", "[analysis][batch]") {
-  const Scenario s = testing::bantam(Mu1Sign::Convergent, 1.0);
-  BatchSimulationOptions o = options_for(s);
-  o.step = 0.0;
+  const Scenario s = testing::bantam();
+  BatchSimulationOptions o = batch_for(1.0);
+  o.simulation.step = 0.0;
   CHECK_THROWS_AS(BatchSimulator(s, o), InputError);
-  o = options_for(s);
+  o = batch_for(1.0);
   o.tail_fraction = 1.5;
   CHECK_THROWS_AS(BatchSimulator(s, o), InputError);
-  o = options_for(s);
-  o.divergence_bound = -1.0;
+  o = batch_for(1.0);
+  o.simulation.divergence_bound = -1.0;
   CHECK_THROWS_AS(BatchSimulator(s, o), InputError);
-  const BatchSimulator sim(s, options_for(s));
+  o = batch_for(1.0);
+  o.simulation.integrator = Integrator::DormandPrince54;
+  CHECK_THROWS_WITH(BatchSimulator(s, o), Catch::Contains("simulation.integrator"));
+  const BatchSimulator sim(s, batch_for(1.0));
   SjaParameters wrong{Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2)};
   CHECK_THROWS_AS(sim.run(std::span(&wrong, 1)), InputError);
   CHECK(sim.run({}).cases.empty());

@@ -35,11 +35,11 @@ TEST_CASE("the batched kernel does not allocate per step", "[analysis][alloc][ba
   // stepping itself allocates nothing, so doubling the horizon leaves the count unchanged.  For
   // the sizes without compile-time specialization each group of lanes allocates its workspace
   // once, which the same comparison covers.
-  for (const Scenario& s : {testing::bantam(), testing::unstable_scalar()}) {
+  for (const Scenario& s : {testing::bantam(), testing::unstable_scalar().scenario}) {
     const std::vector<SjaParameters> cases(10, s.theta_hat);
     auto allocations = [&](double horizon) {
-      BatchSimulationOptions o = batch_simulation_options(s.simulation, s.montecarlo.tail_fraction);
-      o.horizon = horizon;
+      BatchSimulationOptions o;
+      o.simulation.horizon = horizon;
       o.threads = 1;
       const BatchSimulator sim(s, o);
       const long before = heap_allocations();

@@ -20,6 +20,7 @@
 #include "analysis/simulation.hpp"
 #include "model/allocation.hpp"
 #include "model/enum_names.hpp"
+#include "model/configuration.hpp"
 #include "model/scenario_io.hpp"
 #include "solvers/parallel_for.hpp"
 
@@ -27,29 +28,34 @@ using namespace sjacert;
 
 namespace {
 
-const Scenario& bantam() {
-  static const Scenario s = load_preset("bantam");
-  return s;
+const Configuration& bantam_configuration() {
+  static const Configuration c = load_preset_configuration("bantam");
+  return c;
 }
+const Scenario& bantam() { return bantam_configuration().scenario; }
+const RunSettings& bantam_run() { return bantam_configuration().run; }
 
-long steps_of(const Scenario& s) { return std::lround(s.simulation.horizon / s.simulation.step); }
+double steps_per_case() { return std::ceil(bantam_run().simulation.horizon / bantam_run().simulation.step - 1e-9); }
 
-std::vector<SjaParameters> draws(const Scenario& s, int count) {
+std::vector<SjaParameters> draws(int count) {
   std::vector<SjaParameters> cases;
   for (int k = 0; k < count; ++k)
-    cases.push_back(draw_case(s, s.uncertainty.theta1_deviation, s.uncertainty.theta2_deviation,
-                              s.montecarlo.seed, static_cast<std::uint64_t>(k)));
+    cases.push_back(draw_case(bantam(), scenario_deviation_box(bantam()), bantam_run().montecarlo.seed,
+                              static_cast<std::uint64_t>(k)));
   return cases;
 }
 
-void count_case_steps(benchmark::State& state, const Scenario& s, int cases) {
-  const double case_steps = static_cast<double>(cases) * static_cast<double>(steps_of(s));
-  state.counters["case_step"] =
-      benchmark::Counter(case_steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+void count_case_steps(benchmark::State& state, int cases) {
+  state.counters["case_step"] = benchmark::Counter(static_cast<double>(cases) * steps_per_case(),
+                                                   benchmark::Counter::kIsIterationInvariantRate |
+                                                       benchmark::Counter::kInvert);
 }
 
-BatchSimulationOptions batch_options(const Scenario& s) {
-  return batch_simulation_options(s.simulation, s.montecarlo.tail_fraction);
+BatchSimulationOptions batch_options() {
+  BatchSimulationOptions o;
+  o.simulation = bantam_run().simulation;
+  o.tail_fraction = bantam_run().montecarlo.criterion.tail_fraction;
+  return o;
 }
 
 // --- The reference kernel: ../shared/bench/kernel.cpp's loop, its matrices filled from the
@@ -70,12 +76,12 @@ struct ReferenceKernel {
   V6 th1n, th2n;
   double gam, epsat, Uds, H, V0, tg, T, dt, deviation;
 
-  explicit ReferenceKernel(const Scenario& s)
+  ReferenceKernel(const Scenario& s, const RunSettings& run)
       : A(s.A), Am(s.reference.A_m), B(s.B), K(allocation_matrix(s)), Bm(s.reference.B_m), ks(s.gains.k_s),
         beta(s.gains.beta), g(s.gust.direction), x0(s.x0), xm0(s.xm0), th1n(s.theta_hat.theta1),
         th2n(s.theta_hat.theta2), gam(s.gains.gamma), epsat(s.controller.epsilon_sat), Uds(s.gust.U_ds),
-        H(s.gust.H), V0(s.gust.V0), tg(s.gust.onset), T(s.simulation.horizon), dt(s.simulation.step),
-        deviation(s.uncertainty.theta1_deviation(0)) {}
+        H(s.gust.H), V0(s.gust.V0), tg(s.gust.onset), T(run.simulation.horizon), dt(run.simulation.step),
+        deviation(s.uncertainty.theta1.max_deviation()) {}
 
   /// One case; returns ‖e(T)‖.
   double simulate(const V6& th1, const V6& th2) const {
@@ -111,7 +117,7 @@ struct ReferenceKernel {
 };
 
 void BM_ReferenceKernel(benchmark::State& state) {
-  const ReferenceKernel ref(bantam());
+  const ReferenceKernel ref(bantam(), bantam_run());
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> U(-ref.deviation, ref.deviation);
   for (auto _ : state) {
@@ -122,22 +128,22 @@ void BM_ReferenceKernel(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(ref.simulate(th1, th2));
   }
-  count_case_steps(state, bantam(), 1);
+  count_case_steps(state, 1);
 }
 BENCHMARK(BM_ReferenceKernel)->Unit(benchmark::kMillisecond);
 
 // --- sjacert, scalar: simulate() for one case, with and without the time series.
 void BM_ScalarOneCase(benchmark::State& state) {
-  const Scenario& s = bantam();
-  const SjaParameters theta = draws(s, 1).front();
+  const SjaParameters theta = draws(1).front();
   SimulationOptions o;
-  o.record_series = state.range(0) != 0;
-  o.tail_fraction = s.montecarlo.tail_fraction;
+  o.settings = bantam_run().simulation;
+  o.tail_fraction = bantam_run().montecarlo.criterion.tail_fraction;
+  o.recording = state.range(0) != 0 ? SeriesRecording::Record : SeriesRecording::Off;
   for (auto _ : state) {
-    SimulationResult r = simulate(s, theta, o);
+    SimulationResult r = simulate(bantam(), theta, o);
     benchmark::DoNotOptimize(r.summary.final_error);
   }
-  count_case_steps(state, s, 1);
+  count_case_steps(state, 1);
 }
 BENCHMARK(BM_ScalarOneCase)->Arg(0)->Arg(1)->ArgName("record")->Unit(benchmark::kMillisecond);
 
@@ -145,35 +151,33 @@ BENCHMARK(BM_ScalarOneCase)->Arg(0)->Arg(1)->ArgName("record")->Unit(benchmark::
 // table and a group of lanes for one case), and a batch of `cases` on one thread with the
 // simulator built once (the kernel alone), for each instruction set.
 void BM_BatchedOneCase(benchmark::State& state) {
-  const Scenario& s = bantam();
-  const SjaParameters theta = draws(s, 1).front();
+  const SjaParameters theta = draws(1).front();
   for (auto _ : state) {
-    SimulationResult r = simulate_batched(s, theta, batch_options(s));
+    SimulationResult r = simulate_batched(bantam(), theta, batch_options());
     benchmark::DoNotOptimize(r.summary.final_error);
   }
-  count_case_steps(state, s, 1);
+  count_case_steps(state, 1);
 }
 BENCHMARK(BM_BatchedOneCase)->Unit(benchmark::kMillisecond);
 
 void BM_BatchedKernel(benchmark::State& state) {
-  const Scenario& s = bantam();
   const auto kernel = static_cast<BatchKernel>(state.range(0));
   const int cases = static_cast<int>(state.range(1));
   if (!batch_kernel_supported(kernel)) {
     state.SkipWithError("instruction set not supported here");
     return;
   }
-  BatchSimulationOptions o = batch_options(s);
+  BatchSimulationOptions o = batch_options();
   o.kernel = kernel;
   o.threads = 1;
-  const BatchSimulator sim(s, o);
-  const std::vector<SjaParameters> thetas = draws(s, cases);
+  const BatchSimulator sim(bantam(), o);
+  const std::vector<SjaParameters> thetas = draws(cases);
   for (auto _ : state) {
     BatchSimulationResult r = sim.run(thetas);
     benchmark::DoNotOptimize(r.cases.front().summary.final_error);
   }
   state.SetLabel(std::string(to_string(kernel)));
-  count_case_steps(state, s, cases);
+  count_case_steps(state, cases);
 }
 BENCHMARK(BM_BatchedKernel)
     ->ArgsProduct({{static_cast<int>(BatchKernel::Avx512), static_cast<int>(BatchKernel::Avx2),
@@ -184,11 +188,10 @@ BENCHMARK(BM_BatchedKernel)
 
 // The input table alone (built by every BatchSimulator, once).
 void BM_BatchedInputTable(benchmark::State& state) {
-  const Scenario& s = bantam();
-  BatchSimulationOptions o = batch_options(s);
+  BatchSimulationOptions o = batch_options();
   o.threads = 1;
   for (auto _ : state) {
-    BatchSimulator sim(s, o);
+    BatchSimulator sim(bantam(), o);
     benchmark::DoNotOptimize(sim.steps());
   }
 }
@@ -199,18 +202,18 @@ BENCHMARK(BM_BatchedInputTable)->Unit(benchmark::kMillisecond);
 int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 void BM_Study20Scalar(benchmark::State& state) {
-  const Scenario& s = bantam();
   SimulationOptions o;
-  o.record_series = false;
-  o.tail_fraction = s.montecarlo.tail_fraction;
+  o.settings = bantam_run().simulation;
+  o.tail_fraction = bantam_run().montecarlo.criterion.tail_fraction;
+  o.recording = SeriesRecording::Off;
   for (auto _ : state) {
     std::vector<double> final_error(20);
     parallel_for(
         20,
         [&](std::int64_t k, int) {
-          const SjaParameters theta = draw_case(s, s.uncertainty.theta1_deviation, s.uncertainty.theta2_deviation,
-                                                s.montecarlo.seed, static_cast<std::uint64_t>(k));
-          final_error[static_cast<std::size_t>(k)] = simulate(s, theta, o).summary.final_error;
+          const SjaParameters theta = draw_case(bantam(), scenario_deviation_box(bantam()),
+                                                bantam_run().montecarlo.seed, static_cast<std::uint64_t>(k));
+          final_error[static_cast<std::size_t>(k)] = simulate(bantam(), theta, o).summary.final_error;
         },
         {.threads = static_cast<int>(state.range(0)), .progress = {}});
     benchmark::DoNotOptimize(final_error.data());
@@ -219,11 +222,10 @@ void BM_Study20Scalar(benchmark::State& state) {
 BENCHMARK(BM_Study20Scalar)->Arg(1)->Arg(hardware_threads())->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Study20Batched(benchmark::State& state) {
-  const Scenario& s = bantam();
-  BatchSimulationOptions o = batch_options(s);
+  BatchSimulationOptions o = batch_options();
   o.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    BatchSimulationResult r = simulate_batch(s, draws(s, 20), o);
+    BatchSimulationResult r = simulate_batch(bantam(), draws(20), o);
     benchmark::DoNotOptimize(r.cases.front().summary.final_error);
   }
 }
@@ -232,13 +234,12 @@ BENCHMARK(BM_Study20Batched)->Arg(1)->Arg(hardware_threads())->ArgName("threads"
 // --- run_monte_carlo as the montecarlo command runs it (no series), and a larger study where
 // the 8-lane groups divide evenly among the threads.
 void BM_MonteCarlo(benchmark::State& state) {
-  const Scenario& s = bantam();
-  MonteCarloOptions o = monte_carlo_options(s);
-  o.cases = static_cast<int>(state.range(0));
+  MonteCarloOptions o = monte_carlo_options(bantam_run());
+  o.settings.cases = state.range(0);
   o.threads = static_cast<int>(state.range(1));
-  o.keep_series = false;
+  o.recording = SeriesRecording::Off;
   for (auto _ : state) {
-    MonteCarloResult r = run_monte_carlo(s, o);
+    MonteCarloResult r = run_monte_carlo(bantam(), o);
     benchmark::DoNotOptimize(r.converged);
   }
 }
