@@ -19,6 +19,7 @@
 #include "model/scenario_io.hpp"
 #include "model/sja_actuator.hpp"
 #include "solvers/st_decomposition.hpp"
+#include "analysis/batch_simulation.hpp"
 #include "analysis/certification.hpp"
 #include "analysis/design.hpp"
 #include "analysis/envelope.hpp"
