@@ -11,5 +11,6 @@ sjacert_library(analysis
     point_evaluator.cpp
     certification.cpp
     simulation.cpp
-    monte_carlo.cpp)
+    monte_carlo.cpp
+    step_stability.cpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

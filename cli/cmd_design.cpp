@@ -16,6 +16,7 @@ struct DesignCliOptions {
   bool allocation = false;
   bool no_validate = false;
   std::optional<int> cases;
+  bool force = false;
   bool json = false;
 };
 }  // namespace
@@ -36,6 +37,7 @@ void register_design(CLI::App& app) {
       ->check(CLI::Range(1, 10'000'000))
       ->capture_default_str();
   cmd->add_option("--threads", d.threads, "Worker threads (0 = every core)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_flag("--force", o->force, "Validate even with a step outside RK4's stability region (with a warning)");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
     const Configuration c = load_configuration(o->scenario);
@@ -47,6 +49,7 @@ void register_design(CLI::App& app) {
     d.validate = !o->no_validate;
     if (o->cases) d.validation_cases = *o->cases;
     d.run = c.run;
+    if (d.validate) check_step(s, d.run.simulation, o->force);
     Progress progress("design", progress_display(o->json));
     d.progress = [&progress](int done, int total) { progress(done, total); };
     const DesignResult r = design(s, d);

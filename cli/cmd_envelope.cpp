@@ -50,6 +50,7 @@ void register_envelope(CLI::App& app) {
     EnvelopeOptions eo = o->sweep;
     if (o->cases) eo.simulation_cases = *o->cases;
     eo.run = c.run;
+    if (eo.simulate) check_step(s, eo.run.simulation, o->out.force);
     eo.p_star.max_deviation = std::max(eo.p_star.max_deviation, eo.max_deviation);
     Progress progress("envelope", progress_display(o->json));
     eo.progress = [&progress](int done, int total) { progress(done, total); };

@@ -66,6 +66,7 @@ void register_simulate(CLI::App& app) {
     so.settings = c.run.simulation;
     so.tail_fraction = c.run.montecarlo.criterion.tail_fraction;
     so.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
+    check_step(s, so.settings, o->out.force);
     SjaParameters theta = s.theta_true;
     if (o->replay_case) {
       const DeviationBox box = o->deviation ? symmetric_box(s, *o->deviation) : scenario_deviation_box(s);
@@ -110,6 +111,7 @@ void register_montecarlo(CLI::App& app) {
     if (o->seed) mo.settings.seed = *o->seed;
     if (o->deviation) mo.box = symmetric_box(s, *o->deviation);
     mo.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
+    check_step(s, mo.simulation, o->out.force);
     Progress progress("montecarlo", progress_display(o->json));
     mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
     const MonteCarloResult r = run_monte_carlo(s, mo);

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/step_stability.hpp"
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
 
@@ -46,7 +47,16 @@ const CLI::Validator kFinite(
 void add_output_options(CLI::App& command, OutputOptions& options, const std::string& what) {
   command.add_option("--out", options.directory, "Directory for " + what + " (written all or nothing)")
       ->check([](const std::string& d) { return d.empty() ? "an empty directory name" : std::string(); });
-  command.add_flag("--force", options.force, "Replace an existing non-empty --out directory");
+  command.add_flag("--force", options.force,
+                   "Replace an existing non-empty --out directory; run even with a step outside RK4's stability region");
+}
+
+void check_step(const Scenario& scenario, const SimulationSettings& settings, bool force) {
+  const StepStabilityResult r = check_rk4_step(scenario, settings);
+  if (r.status != StepStability::Unstable) return;
+  if (!force) throw InputError(scenario.source + ": simulation.step", r.message + " (or --force to run anyway)");
+  std::fprintf(stderr, "sjacert: warning: %s; running anyway (--force): a divergence is numerical, not evidence "
+               "against the gains\n", r.message.c_str());
 }
 
 void check_output_target(const OutputOptions& o) {

@@ -19,6 +19,8 @@
 #include <CLI/CLI.hpp>
 
 #include "model/configuration.hpp"
+#include "model/run_settings.hpp"
+#include "model/scenario.hpp"
 
 namespace sjacert::cli {
 
@@ -36,7 +38,9 @@ Configuration load_configuration(const ScenarioOptions& options);
 /// Finite numbers only (CLI11's ranges let NaN through).
 extern const CLI::Validator kFinite;
 
-/// --out DIR [--force]: where a command writes its files, all or nothing.
+/// --out DIR [--force]: where a command writes its files, all or nothing.  --force overrides
+/// the refusals: an existing non-empty --out is replaced whole, and a run goes ahead with a
+/// step outside RK4's stability region (with a warning).
 struct OutputOptions {
   std::string directory;
   bool force = false;
@@ -46,6 +50,11 @@ void add_output_options(CLI::App& command, OutputOptions& options, const std::st
 /// Rejects an unusable target before any work is done: an existing non-empty directory
 /// without --force (exit 2), a path that is a file.
 void check_output_target(const OutputOptions& options);
+
+/// Before a fixed-step run: refuses (exit 2) a step outside RK4's stability region for the
+/// closed loop's linear part over the scenario's box (analysis/step_stability.hpp); with
+/// --force it warns on stderr and the run goes ahead (a divergence is then numerical).
+void check_step(const Scenario& scenario, const SimulationSettings& settings, bool force);
 
 /// Files to write into an output directory: (relative path, content).
 using OutputFiles = std::vector<std::pair<std::string, std::string>>;

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -102,6 +103,9 @@ struct Scenario {
   std::string description;
   std::string state_units = "state units";  ///< unit of x for labels, e.g. "rad/s"
   std::string source;  ///< file name(s) or "preset:NAME"; used in messages
+  /// Known caveats of the source data and what the configuration does about each (e.g. a
+  /// suspected misprint kept as printed); every report repeats them.
+  std::vector<std::string> notes;
 
   Eigen::MatrixXd A;      ///< n×n, eq. (1)
   Eigen::MatrixXd B;      ///< n×m, eq. (1)

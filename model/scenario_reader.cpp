@@ -36,6 +36,7 @@ Scenario read_scenario(const TomlReader& r) {
   s.name = r.string("scenario.name", "unnamed");
   s.description = r.string("scenario.description", "");
   s.state_units = r.string("scenario.state_units", s.state_units);
+  s.notes = r.strings("scenario.notes");
 
   s.A = r.matrix("plant.A", -1, -1);
   const Eigen::Index n = s.A.rows();

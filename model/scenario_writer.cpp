@@ -25,6 +25,14 @@ std::string quoted(std::string_view s) {
   return out.str();
 }
 
+/// Text for a comment line: control characters (not allowed in TOML comments) become '?'.
+std::string comment_text(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f) c = '?';
+  return out;
+}
+
 std::string vector(const Eigen::VectorXd& v) {
   std::string out = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + number(v(i));
@@ -76,12 +84,17 @@ class Writer {
 std::string configuration_to_toml(const Configuration& c) {
   const Scenario& s = c.scenario;
   Writer w(c.comments);
-  w.text() = w.comment("") + fmt::format("{} '{}' (from {}).\n", kWriterHeader, s.name, s.source);
+  w.text() = w.comment("") + fmt::format("{} '{}' (from {}).\n", kWriterHeader, comment_text(s.name), comment_text(s.source));
 
   w.table("scenario");
   w.entry("name", quoted(s.name));
   w.entry("description", quoted(s.description));
   w.entry("state_units", quoted(s.state_units));
+  if (!s.notes.empty()) {
+    std::string list = "[\n";
+    for (const std::string& note : s.notes) list += "  " + quoted(note) + ",\n";
+    w.entry("notes", list + "]");
+  }
 
   w.table("plant");
   w.matrix_entry("A", s.A);

@@ -181,6 +181,19 @@ std::string TomlReader::string(const std::string& key, const std::string& fallba
   fail(key, "expected a string");
 }
 
+std::vector<std::string> TomlReader::strings(const std::string& key) const {
+  if (!has(key)) return {};
+  const toml::array* arr = find(key).first->as_array();
+  if (!arr) fail(key, "expected an array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto v = arr->get(i)->value_exact<std::string>();
+    if (!v) fail(fmt::format("{}[{}]", key, i), "expected a string");
+    out.push_back(*v);
+  }
+  return out;
+}
+
 Eigen::VectorXd TomlReader::vector(const std::string& key, Eigen::Index size) const {
   schema_.insert(key);
   const toml::node* node = find(key).first;

@@ -52,6 +52,8 @@ class TomlReader {
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min, std::int64_t max) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string string(const std::string& key, const std::string& fallback) const;
+  /// An array of strings (empty when absent).
+  std::vector<std::string> strings(const std::string& key) const;
 
   template <NamedEnum E>
   E enumeration(const std::string& key, E fallback) const {

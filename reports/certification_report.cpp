@@ -75,15 +75,10 @@ nlohmann::json zeta_json(const CertificationResult& r, const ZetaBound& z) {
 }  // namespace
 
 std::vector<std::string> certification_warnings(const Scenario& sc) {
-  std::vector<std::string> w;
-  if (sc.name == "bantam" && sc.B.rows() >= 3 && sc.B.cols() >= 3)
-    w.push_back(fmt::format(
-        "the bantam preset keeps B[3][3] = {:g} exactly as printed in (55); the sign pattern of columns 3-4 "
-        "suggests a misprint (PAPER-NOTES section 5.2); compare with --preset bantam-b33",
-        sc.B(2, 2)));
-  if (sc.gust.enabled)
-    w.push_back("the gust input vector and onset time are scenario assumptions (PAPER-NOTES section 5.4); "
-                "the zeta bounds depend on them");
+  std::vector<std::string> w = sc.notes;
+  if (sc.controller.mu1_sign == Mu1Sign::Paper)
+    w.push_back("controller.mu1_sign = \"paper\": the sign printed in (16) pushes e away from zero; the proof "
+                "assumes the convergent sign, so no condition below can certify this loop (docs/paper-notes.md §5.1)");
   w.push_back("the certificate is for the unsaturated loop: it holds only while the guard (6) does not clip u_d");
   return w;
 }

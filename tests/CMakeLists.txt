@@ -29,7 +29,7 @@ sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_l
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
-  LIBS sjacert::analysis)
+  analysis/test_step_stability.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)
@@ -39,6 +39,8 @@ sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.c
   LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
+# --- fuzz harnesses: the regression replay (and the libFuzzer targets with -DSJACERT_FUZZ=ON)
+add_subdirectory(fuzz)
 # --- the installed package: install into the build tree and build examples/consumer against it
 if(SJACERT_INSTALL)
   add_subdirectory(package)
