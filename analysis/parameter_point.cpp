@@ -27,6 +27,9 @@ SjaParameters point_from_deviation(const Scenario& scenario, const Eigen::Vector
   SjaParameters p;
   p.theta1 = scenario.theta_hat.theta1.array() * (1.0 + deviation.array());
   p.theta2 = scenario.theta_hat.theta2.array() * (1.0 + deviation.array());
+  for (Eigen::Index j = 0; j < m; ++j)
+    if (!std::isfinite(p.theta1(j)) || !std::isfinite(p.theta2(j)))
+      throw InputError(where, fmt::format("entry {} is {:g}: theta_hat*(1 + d) overflows", j + 1, deviation(j)));
   return p;
 }
 

@@ -13,6 +13,15 @@ namespace sjacert {
 
 namespace {
 
+/// Largest magnitude accepted for any number of a scenario (matrices, gains, states, gust).
+/// Beyond it the closed loop's sums of products leave double range (or keep no significant
+/// digit) for states up to the divergence bound, and the disturbance analysis would sample
+/// meaningless signals; no physical model needs it.
+constexpr double kMaxMagnitude = 1e12;
+/// The guard margin must survive the subtraction θ̂2 − ε_sat: below this fraction of θ̂2 it is
+/// lost in rounding and the inverse (5) divides by zero.
+constexpr double kMinRelativeGuardMargin = 1e-12;
+
 std::string indexed(const std::string& key, Eigen::Index i) { return fmt::format("{}[{}]", key, i); }
 
 void require_size(const KeyLocator& where, const std::string& key, Eigen::Index got, Eigen::Index want,
@@ -21,8 +30,19 @@ void require_size(const KeyLocator& where, const std::string& key, Eigen::Index 
 }
 
 void require_finite_entries(const KeyLocator& where, const std::string& key, const Eigen::MatrixXd& M) {
-  for (Eigen::Index i = 0; i < M.size(); ++i)
-    if (!std::isfinite(M.data()[i])) throw InputError(where(key) + ": " + key, "contains a value that is not finite");
+  for (Eigen::Index i = 0; i < M.size(); ++i) {
+    const double v = M.data()[i];
+    if (!std::isfinite(v)) throw InputError(where(key) + ": " + key, "contains a value that is not finite");
+    if (std::abs(v) > kMaxMagnitude)
+      throw InputError(where(key) + ": " + key,
+                       fmt::format("contains {}, beyond the largest accepted magnitude {}", format_value(v),
+                                   format_value(kMaxMagnitude)));
+  }
+}
+
+void require_magnitude(const KeyLocator& where, const std::string& key, double v) {
+  if (std::abs(v) > kMaxMagnitude)
+    fail_constraint(where(key), key, v, fmt::format("must not exceed {} in magnitude", format_value(kMaxMagnitude)));
 }
 
 enum class Sign { Positive, NonNegative };
@@ -32,6 +52,7 @@ void require_entries(const KeyLocator& where, const std::string& key, const Eige
     const std::string k = indexed(key, i);
     if (sign == Sign::Positive) require_positive(where(k), k, v(i));
     else require_non_negative(where(k), k, v(i));
+    require_magnitude(where, k, v(i));
   }
 }
 
@@ -57,13 +78,18 @@ void validate_scenario(const Scenario& s, const KeyLocator& where) {
   }
 
   require_positive(where("controller.epsilon_sat"), "controller.epsilon_sat", s.controller.epsilon_sat);
-  for (Eigen::Index i = 0; i < m; ++i)
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (s.controller.epsilon_sat < kMinRelativeGuardMargin * s.theta_hat.theta2(i))
+      fail_constraint(where("controller.epsilon_sat"), "controller.epsilon_sat", s.controller.epsilon_sat,
+                      fmt::format("is lost in rounding next to sja.theta2_hat[{}] = {} (must be at least {} of it)", i,
+                                  format_value(s.theta_hat.theta2(i)), format_value(kMinRelativeGuardMargin)));
     if (!(s.theta_hat.theta2(i) > s.controller.epsilon_sat)) {
       const std::string k = indexed("sja.theta2_hat", i);
       fail_constraint(where(k), k, s.theta_hat.theta2(i),
                       fmt::format("must exceed controller.epsilon_sat = {} (guard (6) would clip u_d below zero)",
                                   format_value(s.controller.epsilon_sat)));
     }
+  }
 
   if (s.reference.A_m.rows() != n || s.reference.A_m.cols() != n)
     throw InputError(where("reference.A_m") + ": reference.A_m", fmt::format("expected an n×n matrix, n = {}", n));
@@ -74,13 +100,23 @@ void validate_scenario(const Scenario& s, const KeyLocator& where) {
   if (s.gust.enabled) {
     require_size(where, "gust.direction", s.gust.direction.size(), n, "entries");
     require_finite_entries(where, "gust.direction", s.gust.direction);
+    for (const auto& [key, v] : {std::pair{"gust.U_ds", s.gust.U_ds}, std::pair{"gust.H", s.gust.H},
+                                 std::pair{"gust.V0", s.gust.V0}, std::pair{"gust.onset", s.gust.onset}})
+      require_magnitude(where, key, v);
   }
+  const ReferenceInput& in = s.reference.input;
+  for (const auto& [key, v] : {std::pair{"reference.input.amplitude", in.amplitude},
+                               std::pair{"reference.input.frequency", in.frequency},
+                               std::pair{"reference.input.phase", in.phase},
+                               std::pair{"reference.input.step_time", in.step_time}})
+    require_magnitude(where, key, v);
 
   require_size(where, "gains.k_s", s.gains.k_s.size(), n, "entries (one per state)");
   require_entries(where, "gains.k_s", s.gains.k_s, Sign::Positive);
   require_size(where, "gains.beta", s.gains.beta.size(), n, "entries (one per state)");
   require_entries(where, "gains.beta", s.gains.beta, Sign::NonNegative);
   require_positive(where("gains.gamma"), "gains.gamma", s.gains.gamma);
+  require_magnitude(where, "gains.gamma", s.gains.gamma);
 
   if (s.controller.allocation) {
     const Eigen::MatrixXd& K = *s.controller.allocation;

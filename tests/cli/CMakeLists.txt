@@ -24,11 +24,11 @@ sjacert_edited_preset(singular_B.toml "\nB = \\[\\[[^]]*\\]" "\nB = [[0.0, 0.0, 
 
 # sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...])
 function(sjacert_cli_test name)
-  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR" "ARGS;HAS_FILES" ${ARGN})
+  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR" "ARGS;HAS_FILES;LACKS_FILES" ${ARGN})
   add_test(NAME cli.${name}
     COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" "-DCODE=${ARG_CODE}"
             "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}"
-            "-DHAS_FILES=${ARG_HAS_FILES}" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -P ${SJACERT_EXPECT})
+            "-DHAS_FILES=${ARG_HAS_FILES}" "-DLACKS_FILES=${ARG_LACKS_FILES}" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -P ${SJACERT_EXPECT})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
 
@@ -83,3 +83,35 @@ sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out
   HAS_FILES out_env/envelope.json out_env/envelope.csv out_env/envelope_epsilon.svg out_env/envelope_fractions.svg)
 sjacert_cli_test(design_orderings CODE 0 ARGS design --orderings --no-validate --json STDOUT "best_p_star")
 sjacert_cli_test(config_is_directory CODE 2 ARGS simulate --config ${D} STDERR "is a directory")
+
+# --- exit codes that mean one thing (0 success, 1 negative verdict, 2 bad input, 3 cannot write)
+sjacert_cli_test(version CODE 0 ARGS --version STDOUT "^sjacert [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ")
+sjacert_edited_preset(mistyped_key.toml "\nhorizon = " "\nhorizn = ")
+sjacert_cli_test(unknown_key CODE 2 ARGS montecarlo --config ${D}/mistyped_key.toml
+  STDERR "mistyped_key.toml:[0-9]+: simulation.horizn: unknown key \\(did you mean 'simulation.horizon'\\?\\)")
+sjacert_edited_preset(tiny_step.toml "\nstep = [^\n]*" "\nstep = 1e-300")
+sjacert_cli_test(zero_step_count CODE 2 ARGS montecarlo --config ${D}/tiny_step.toml STDERR "simulation.step = 1e-300: needs")
+sjacert_cli_test(negative_case CODE 2 ARGS simulate --case -1 STDERR "--case")
+sjacert_cli_test(negative_cases CODE 2 ARGS montecarlo --cases -1 STDERR "--cases")
+sjacert_cli_test(negative_deviation CODE 2 ARGS certify --deviation -1 STDERR "--deviation")
+sjacert_cli_test(empty_out CODE 2 ARGS simulate --out "" STDERR "--out")
+sjacert_cli_test(cases_without_simulate CODE 2 ARGS envelope --cases 5 STDERR "--cases requires --simulate")
+sjacert_cli_test(cases_without_validation CODE 2 ARGS design --no-validate --cases 50 STDERR "--no-validate excludes --cases")
+file(WRITE ${SJACERT_CLI_DATA}/a_file "not a directory\n")
+sjacert_cli_test(cannot_write CODE 3 ARGS simulate --out ${D}/a_file/out STDERR "cannot write output: .*a_file/out")
+sjacert_edited_preset(paper_sign.toml "\nmu1_sign = [^\n]*" "\nmu1_sign = \"paper\"")
+sjacert_cli_test(fail_on_diverge CODE 1 ARGS montecarlo --config ${D}/paper_sign.toml --cases 2 --fail-on-diverge
+  STDOUT "converged 0/2")
+sjacert_edited_preset(high_gains.toml "\nk_s = [^\n]*" "\nk_s = [20000.0, 20000.0, 20000.0]")
+sjacert_cli_test(unstable_step CODE 2 ARGS simulate --config ${D}/high_gains.toml
+  STDERR "simulation.step: RK4 step 0.001 s is outside the stability region")
+sjacert_cli_test(unstable_step_forced CODE 0 ARGS simulate --config ${D}/high_gains.toml --force --json
+  STDOUT "\"status\": \"diverged\"")
+# --out replaces a non-empty directory only with --force, and then whole: no old file stays.
+sjacert_cli_test(out_first CODE 0 ARGS montecarlo --cases 3 --per-case-csv --out ${O}/out_replace --force
+  HAS_FILES out_replace/case_002.csv)
+sjacert_cli_test(out_refuses CODE 2 ARGS montecarlo --cases 2 --out ${O}/out_replace STDERR "non-empty directory")
+sjacert_cli_test(out_replaced CODE 0 ARGS montecarlo --cases 2 --per-case-csv --out ${O}/out_replace --force
+  HAS_FILES out_replace/case_001.csv LACKS_FILES out_replace/case_002.csv)
+set_tests_properties(cli.out_refuses PROPERTIES DEPENDS cli.out_first)
+set_tests_properties(cli.out_replaced PROPERTIES DEPENDS cli.out_refuses)

@@ -3,6 +3,7 @@
 #         [-DNO_DIR=path] [-DHAS_FILES="a;b"] [-DWORKDIR=dir] -P expect.cmake
 # NO_DIR: a directory that must not exist afterwards (no partial output on failure).
 # HAS_FILES: files (relative to WORKDIR) that must exist afterwards.
+# LACKS_FILES: files (relative to WORKDIR) that must not exist afterwards.
 if(NOT WORKDIR)
   set(WORKDIR ${CMAKE_CURRENT_BINARY_DIR})
 endif()
@@ -31,6 +32,11 @@ endif()
 if(NO_DIR AND EXISTS ${NO_DIR})
   message(FATAL_ERROR "output directory ${NO_DIR} was created on failure")
 endif()
+foreach(f IN LISTS LACKS_FILES)
+  if(EXISTS ${WORKDIR}/${f})
+    message(FATAL_ERROR "file ${f} should not exist")
+  endif()
+endforeach()
 foreach(f IN LISTS HAS_FILES)
   if(NOT EXISTS ${WORKDIR}/${f})
     message(FATAL_ERROR "expected output file ${f} is missing")
