@@ -15,6 +15,7 @@ sjacert_library(analysis
     batch_simulation.cpp
     batch_kernel_generic.cpp
     monte_carlo.cpp
+    step_stability.cpp
   INTERNAL_HEADERS
     batch_kernel_impl.hpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)
