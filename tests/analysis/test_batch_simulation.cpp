@@ -121,6 +121,35 @@ x0 = [0.5, -0.5]
                         "small-2x3.toml");
 }
 
+/// A 4-state, 6-array loop: the other compile-time specialization of the kernel.
+Scenario loop_4x6() {
+  return parse_scenario(R"(
+[scenario]
+name = "loop-4x6"
+[plant]
+A = [[-3.0, 0.2, 0.0, 0.1], [0.0, -2.0, 0.3, 0.0], [0.1, 0.0, -4.0, 0.2], [0.0, 0.1, 0.0, -1.5]]
+B = [[1.0, -1.0, 0.2, 0.0, 0.3, -0.3], [0.0, 0.5, 1.0, -0.5, 0.0, 0.2],
+     [0.3, 0.0, -0.2, 1.0, 0.5, 0.0], [0.0, 0.2, 0.0, 0.1, 1.0, 1.0]]
+[sja]
+theta1_hat = [20, 18, 16, 14, 12, 10]
+theta2_hat = [9, 8, 7, 6, 6, 5]
+[reference]
+A_m = [[-3.0, 0.0, 0.0, 0.0], [0.0, -2.5, 0.0, 0.0], [0.0, 0.0, -4.0, 0.0], [0.0, 0.0, 0.0, -2.0]]
+B_m = [1.0, -0.5, 0.3, 0.8]
+input = { kind = "sine", amplitude = 1.0, frequency = 0.7 }
+[gains]
+k_s = [1.0, 1.0, 1.0, 1.0]
+beta = [0.4, 0.4, 0.4, 0.4]
+gamma = 0.5
+[uncertainty]
+theta1_deviation = 0.3
+theta2_deviation = 0.3
+[initial]
+x0 = [0.2, -0.1, 0.1, 0.0]
+)",
+                        "loop-4x6.toml");
+}
+
 }  // namespace
 
 TEST_CASE("batched summaries match simulate() for every batch size", "[analysis][batch]") {
@@ -204,6 +233,27 @@ TEST_CASE("a size without specialization (n = 2, m = 3) matches simulate()", "[a
     CHECK(reference.cases[c].status == expected.status);
     check_close(reference.cases[c].summary, expected.summary);
     check_same_bits(reference.cases[c].summary, expected.summary);
+  }
+  for (BatchKernel kernel : supported_kernels()) {
+    BatchSimulationOptions o = options;
+    o.kernel = kernel;
+    const BatchSimulationResult r = simulate_batch(s, all, o);
+    for (std::size_t c = 0; c < all.size(); ++c) check_same_bits(r.cases[c].summary, reference.cases[c].summary);
+  }
+}
+
+TEST_CASE("the n = 4, m = 6 specialization matches simulate()", "[analysis][batch]") {
+  const Scenario s = loop_4x6();
+  const BatchSimulationOptions options = batch_for(5.0);
+  const std::vector<SjaParameters> all = monte_carlo_draws(s, 9, 4);
+  const BatchSimulationResult reference = simulate_batch(s, all, options);
+  for (std::size_t c = 0; c < all.size(); ++c) {
+    const SimulationResult expected = scalar(s, all[c], options);
+    CHECK(expected.status == SimulationStatus::Completed);
+    CHECK(expected.summary.clipped_time < expected.summary.end_time);
+    CHECK(reference.cases[c].status == expected.status);
+    // 1e-12, not the bits: for n = 4 Eigen sums the squared norm in another order.
+    check_close(reference.cases[c].summary, expected.summary);
   }
   for (BatchKernel kernel : supported_kernels()) {
     BatchSimulationOptions o = options;
