@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/batch_simulation.hpp"
 #include "model/input_error.hpp"
 #include "model/validation.hpp"
 #include "solvers/parallel_for.hpp"
@@ -72,29 +73,61 @@ MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& opt
   result.simulation = options.simulation;
   result.cases.resize(static_cast<std::size_t>(cases));
 
-  SimulationOptions sim_options;
-  sim_options.settings = options.simulation;
-  sim_options.recording = options.recording;
-  sim_options.tail_fraction = options.settings.criterion.tail_fraction;
+  auto describe = [&](MonteCarloCase& c, std::int64_t k, const SjaParameters& theta) {
+    c.index = k;
+    c.theta1_ratio = theta.theta1.cwiseQuotient(s.theta_hat.theta1);
+    c.theta2_ratio = theta.theta2.cwiseQuotient(s.theta_hat.theta2);
+    c.max_relative_deviation = std::max((c.theta1_ratio.array() - 1.0).abs().maxCoeff(),
+                                        (c.theta2_ratio.array() - 1.0).abs().maxCoeff());
+  };
+  auto judge = [&](MonteCarloCase& c) {
+    c.converged = c.simulation.status == SimulationStatus::Completed &&
+                  c.simulation.summary.tail_max_error < result.criterion.tolerance;
+  };
 
-  ParallelForOptions po;
-  po.threads = options.threads;
-  po.progress = options.progress;
-  result.threads_used = parallel_for(
-      cases,
-      [&](std::int64_t k, int) {
-        MonteCarloCase& c = result.cases[static_cast<std::size_t>(k)];
-        c.index = k;
-        const SjaParameters theta = draw_case(s, result.box, result.seed, static_cast<std::uint64_t>(k));
-        c.theta1_ratio = theta.theta1.cwiseQuotient(s.theta_hat.theta1);
-        c.theta2_ratio = theta.theta2.cwiseQuotient(s.theta_hat.theta2);
-        c.max_relative_deviation = std::max((c.theta1_ratio.array() - 1.0).abs().maxCoeff(),
-                                            (c.theta2_ratio.array() - 1.0).abs().maxCoeff());
-        c.simulation = simulate(s, theta, sim_options);
-        c.converged = c.simulation.status == SimulationStatus::Completed &&
-                      c.simulation.summary.tail_max_error < result.criterion.tolerance;
-      },
-      po);
+  if (options.simulation.integrator == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
+    // Summaries only, at a fixed step: the batched kernel, one case per SIMD lane, which gives
+    // each case the numbers simulate() gives it (analysis/batch_simulation.hpp).
+    std::vector<SjaParameters> thetas(static_cast<std::size_t>(cases));
+    result.threads_used = parallel_for(
+        cases,
+        [&](std::int64_t k, int) {
+          thetas[static_cast<std::size_t>(k)] = draw_case(s, result.box, result.seed, static_cast<std::uint64_t>(k));
+        },
+        {.threads = options.threads, .progress = {}});
+    BatchSimulationOptions batch;
+    batch.simulation = options.simulation;
+    batch.tail_fraction = options.settings.criterion.tail_fraction;
+    batch.threads = options.threads;
+    batch.progress = options.progress;
+    const BatchSimulationResult simulated = simulate_batch(s, thetas, batch);
+    for (std::int64_t k = 0; k < cases; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      MonteCarloCase& c = result.cases[i];
+      describe(c, k, thetas[i]);
+      c.simulation = to_simulation_result(simulated.cases[i], thetas[i], options.simulation);
+      judge(c);
+    }
+  } else {
+    SimulationOptions sim_options;
+    sim_options.settings = options.simulation;
+    sim_options.recording = options.recording;
+    sim_options.tail_fraction = options.settings.criterion.tail_fraction;
+
+    ParallelForOptions po;
+    po.threads = options.threads;
+    po.progress = options.progress;
+    result.threads_used = parallel_for(
+        cases,
+        [&](std::int64_t k, int) {
+          MonteCarloCase& c = result.cases[static_cast<std::size_t>(k)];
+          const SjaParameters theta = draw_case(s, result.box, result.seed, static_cast<std::uint64_t>(k));
+          describe(c, k, theta);
+          c.simulation = simulate(s, theta, sim_options);
+          judge(c);
+        },
+        po);
+  }
 
   double worst = -1.0;
   for (const MonteCarloCase& c : result.cases) {

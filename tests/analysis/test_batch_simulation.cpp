@@ -350,3 +350,35 @@ TEST_CASE("invalid batch options and cases are input errors", "[analysis][batch]
   CHECK_THROWS_AS(sim.run(std::span(&wrong, 1)), InputError);
   CHECK(sim.run({}).cases.empty());
 }
+
+TEST_CASE("the Monte Carlo study runs the batched kernel; case K replays alone", "[analysis][batch][montecarlo]") {
+  const Scenario s = testing::bantam();
+  MonteCarloOptions o;
+  o.simulation.horizon = 4.0;
+  o.settings.cases = 11;
+  o.settings.seed = 21;
+  o.threads = 2;
+  const MonteCarloResult r = run_monte_carlo(s, o);
+  o.threads = 1;
+  const MonteCarloResult one_thread = run_monte_carlo(s, o);
+  BatchSimulationOptions replay;
+  replay.simulation = o.simulation;
+  replay.tail_fraction = o.settings.criterion.tail_fraction;
+  for (std::int64_t k : {0, 4, 10}) {
+    INFO("case " << k);
+    const MonteCarloCase& c = r.cases[static_cast<std::size_t>(k)];
+    const SjaParameters theta = draw_case(s, scenario_deviation_box(s), o.settings.seed, static_cast<std::uint64_t>(k));
+    CHECK(c.simulation.theta.theta1 == theta.theta1);
+    CHECK(c.simulation.series.samples() == 0);
+    // `simulate --case K`: the same numbers through a batch of one.
+    check_same_bits(simulate_batched(s, theta, replay).summary, c.simulation.summary);
+    check_same_bits(one_thread.cases[static_cast<std::size_t>(k)].simulation.summary, c.simulation.summary);
+    check_close(c.simulation.summary, scalar(s, theta, replay).summary);
+  }
+  // With the time series kept, the study runs simulate() (the batched path records none).
+  o.settings.cases = 2;
+  o.recording = SeriesRecording::Record;
+  const MonteCarloResult with_series = run_monte_carlo(s, o);
+  CHECK(with_series.cases[1].simulation.series.samples() > 0);
+  check_same_bits(with_series.cases[1].simulation.summary, r.cases[1].simulation.summary);
+}
