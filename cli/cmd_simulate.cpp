@@ -1,6 +1,7 @@
 // sjacert simulate | montecarlo
 #include <fmt/format.h>
 
+#include "analysis/batch_simulation.hpp"
 #include "analysis/monte_carlo.hpp"
 #include "analysis/simulation.hpp"
 #include "cli/common.hpp"
@@ -72,7 +73,17 @@ void register_simulate(CLI::App& app) {
       const DeviationBox box = o->deviation ? symmetric_box(s, *o->deviation) : scenario_deviation_box(s);
       theta = draw_case(s, box, o->seed.value_or(c.run.montecarlo.seed), static_cast<std::uint64_t>(*o->replay_case));
     }
-    const SimulationResult r = simulate(s, theta, so);
+    // Without a time series a fixed-step run goes through the batched kernel (a batch of one),
+    // so that a replayed Monte Carlo case gives that case's numbers bit for bit.
+    SimulationResult r;
+    if (so.recording == SeriesRecording::Off && so.settings.integrator == Integrator::Rk4) {
+      BatchSimulationOptions bo;
+      bo.simulation = so.settings;
+      bo.tail_fraction = so.tail_fraction;
+      r = simulate_batched(s, theta, bo);
+    } else {
+      r = simulate(s, theta, so);
+    }
     if (o->out.requested()) {
       OutputFiles files{{"simulation.csv", time_series_csv(r.series)}};
       for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));
