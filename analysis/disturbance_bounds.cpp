@@ -8,10 +8,11 @@
 #include <numbers>
 
 #include <fmt/format.h>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "model/gust.hpp"
 #include "model/reference.hpp"
+#include "solvers/lyapunov.hpp"
+#include "solvers/matrix_exponential.hpp"
 
 namespace sjacert {
 
@@ -34,60 +35,6 @@ void sort_by_norm(const Eigen::MatrixXd& data, Eigen::MatrixXd& sorted, Eigen::V
     sorted.col(k) = data.col(order[static_cast<std::size_t>(k)]);
     norms(k) = all(order[static_cast<std::size_t>(k)]);
   }
-}
-
-/// x ↦ e^{A_m s} x.  By the eigendecomposition when the eigenvector matrix is well conditioned
-/// (cheap per call), otherwise by Padé scaling and squaring (MatrixFunctions).
-class Propagator {
- public:
-  explicit Propagator(const Eigen::MatrixXd& A_m) : A_m_(A_m) {
-    Eigen::EigenSolver<Eigen::MatrixXd> es(A_m);
-    if (es.info() == Eigen::Success) {
-      V_ = es.eigenvectors();
-      lambda_ = es.eigenvalues();
-      Eigen::JacobiSVD<Eigen::MatrixXcd> svd(V_);
-      const auto& sv = svd.singularValues();
-      // Diagonalization loses about log10(cond V) digits; beyond 1e6 use the matrix exponential.
-      constexpr double kMaxEigenvectorCondition = 1e6;
-      diagonal_ = sv.size() > 0 && sv(sv.size() - 1) > 0.0 &&
-                  sv(0) / sv(sv.size() - 1) < kMaxEigenvectorCondition;
-      if (diagonal_) V_inv_ = V_.inverse();
-    }
-  }
-  Eigen::VectorXd apply(double s, const Eigen::VectorXd& x) const {
-    if (x.size() == 0) return x;
-    if (diagonal_) {
-      Eigen::VectorXcd w = V_inv_ * x.cast<cd>();
-      for (Eigen::Index i = 0; i < w.size(); ++i) w(i) *= std::exp(lambda_(i) * s);
-      return (V_ * w).real();
-    }
-    const Eigen::MatrixXd E = (A_m_ * s).exp();
-    return E * x;
-  }
-
- private:
-  Eigen::MatrixXd A_m_;
-  Eigen::MatrixXcd V_, V_inv_;
-  Eigen::VectorXcd lambda_;
-  bool diagonal_ = false;
-};
-
-/// Solves A_mᵀP + P A_m = −I (Kronecker form; n is small).
-Eigen::MatrixXd lyapunov(const Eigen::MatrixXd& A_m) {
-  const Eigen::Index n = A_m.rows();
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
-  // vec(A_mᵀP) = (I⊗A_mᵀ) vec P,  vec(P A_m) = (A_mᵀ⊗I) vec P  (column-major vec).
-  for (Eigen::Index b = 0; b < n; ++b)
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (Eigen::Index k = 0; k < n; ++k) {
-        K(b * n + i, b * n + k) += A_m(k, i);  // (A_mᵀ)(i,k)
-        K(b * n + i, k * n + i) += A_m(k, b);  // (A_mᵀ)(b,k)
-      }
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(I.data(), n * n);
-  const Eigen::VectorXd p = K.fullPivLu().solve(rhs);
-  Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p.data(), n, n);
-  return 0.5 * (P + P.transpose());
 }
 
 struct Segment {
@@ -221,7 +168,7 @@ class DisturbanceModel {
   Eigen::VectorXd B_m_;
   ReferenceInput input_;
   Eigen::Index n_;
-  Propagator prop_;
+  MatrixExponential prop_;
   double omega_ = 0.0;
   Eigen::VectorXcd xp_hat_;
   Eigen::MatrixXd Np_, Ndp_;
@@ -310,7 +257,7 @@ DisturbanceSamples sample_disturbances(const Scenario& scenario, const Disturban
   out.events_end = model.events_end();
   const double amp_N = two_column_norm(out.Nd_periodic), amp_dN = two_column_norm(out.Nd_dot_periodic);
 
-  const Eigen::MatrixXd P = lyapunov(scenario.reference.A_m);
+  const Eigen::MatrixXd P = continuous_lyapunov(scenario.reference.A_m, Eigen::MatrixXd::Identity(n, n));
   const double lambda_min_P =
       n > 0 ? Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues()(0) : 1.0;
   const double norm_CN = n > 0 ? model.C_N().jacobiSvd().singularValues()(0) : 0.0;

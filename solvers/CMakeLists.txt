@@ -2,6 +2,8 @@ add_library(sjacert_solvers
   interval.cpp
   st_decomposition.cpp
   interval_ldu.cpp
+  lyapunov.cpp
+  matrix_exponential.cpp
   branch_and_bound.cpp
   global_minimize.cpp
   ode.cpp

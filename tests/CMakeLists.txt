@@ -20,7 +20,8 @@ endfunction()
 sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp model/test_reference.cpp
   model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
 # --- solvers ---
-sjacert_add_test(test_solvers solvers/test_ode.cpp LIBS sjacert::solvers)
+sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
+  LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
