@@ -1,11 +1,12 @@
 add_library(sjacert_analysis
   envelope.cpp
-  fast_zeta.cpp
   design.cpp
   closed_loop.cpp
   dominance.cpp
   parameter_point.cpp
-  disturbance_bounds.cpp
+  disturbance_model.cpp
+  disturbance_sampling.cpp
+  zeta.cpp
   gain_conditions.cpp
   point_evaluator.cpp
   certification.cpp

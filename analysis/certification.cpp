@@ -24,7 +24,9 @@ Certifier::Certifier(const Scenario& scenario, const CertificationOptions& optio
       options_(options),
       K_(allocation_matrix(scenario)),
       samples_(sample_disturbances(scenario, with_gust(options.sampling, true))),
-      samples_no_gust_(sample_disturbances(scenario, with_gust(options.sampling, false))) {}
+      samples_no_gust_(sample_disturbances(scenario, with_gust(options.sampling, false))),
+      zeta_blocks_(samples_),
+      zeta_blocks_no_gust_(samples_no_gust_) {}
 
 CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   const Scenario& sc = scenario_;
@@ -72,8 +74,8 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
 
   // (24), (33).
   BetaConditionResult& b = r.beta;
-  b.zeta = zeta_bounds(samples_, S_inv);
-  b.zeta_no_gust = zeta_bounds(samples_no_gust_, S_inv);
+  b.zeta = zeta_bounds(zeta_blocks_, S_inv);
+  b.zeta_no_gust = zeta_bounds(zeta_blocks_no_gust_, S_inv);
   const double gamma = sc.gains.gamma;
   b.required = beta_required(b.zeta.Nd1.value, b.zeta.Nd1_dot.value, gamma, r.dominance.epsilon);
   b.required_no_gust =

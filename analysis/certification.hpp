@@ -19,9 +19,10 @@
 
 #include <Eigen/Dense>
 
-#include "analysis/disturbance_bounds.hpp"
+#include "analysis/disturbance_sampling.hpp"
 #include "analysis/dominance.hpp"
 #include "analysis/gain_conditions.hpp"
+#include "analysis/zeta.hpp"
 #include "model/scenario.hpp"
 #include "solvers/st_decomposition.hpp"
 
@@ -95,6 +96,7 @@ class Certifier {
   const Eigen::MatrixXd& K() const { return K_; }
   const DisturbanceSamples& samples() const { return samples_; }
   const DisturbanceSamples& samples_no_gust() const { return samples_no_gust_; }
+  const ZetaBlocks& zeta_blocks() const { return zeta_blocks_; }  ///< of samples()
   const CertificationOptions& options() const { return options_; }
 
  private:
@@ -102,6 +104,7 @@ class Certifier {
   CertificationOptions options_;
   Eigen::MatrixXd K_;
   DisturbanceSamples samples_, samples_no_gust_;
+  ZetaBlocks zeta_blocks_, zeta_blocks_no_gust_;
 };
 
 /// One-shot form: Certifier(scenario, options).certify(theta_star).

@@ -117,15 +117,12 @@ struct DominanceBounder {
 
 /// G(λ) = −β_required(λ) (so that its minimum is the worst β), −∞ where ε ≤ 0 or no S·T.
 /// ζ over the box: for M = S⁻¹ in the interval matrix [M] = M_c ± R,
-///   ζ(M) ≤ ζ(M_c) + Lip·‖R‖_F,  Lip = max(max_k ‖v_k‖, ‖P‖₂ + τ),
-/// because ζ(M) = max(max_k ‖M v_k‖, σ_max(M P) + ‖M‖_F τ) (analysis/disturbance_bounds) and
-/// each term is Lipschitz in M with that constant (‖E‖₂ ≤ ‖E‖_F).  Rigorous over the parameter
-/// box; the time samples v_k are what they are (sampled in time).
+///   ζ(M) ≤ ζ(M_c) + Lip·‖R‖_F   (Lip = ZetaSignal::lipschitz, analysis/zeta.hpp).
+/// Rigorous over the parameter box; the time samples v_k are what they are (sampled in time).
 struct BetaBounder {
   IntervalLdu ldu;
-  FastZeta zeta;
+  ZetaEvaluator zeta;
   Interval gamma;
-  double lip_Nd, lip_Nd_dot;
   Eigen::MatrixXd Mc;
 
   /// [lower, upper] of β_required given the S⁻¹ and ε enclosures (requires ε.lo > 0).
@@ -141,11 +138,11 @@ struct BetaBounder {
         rf2 += sqr(Interval(r));
       }
     const Interval rf = sqrt(rf2);
-    // ‖M_c‖_F ≥ ‖M_c‖₂: a valid σ for the pruning of FastZeta.
-    const FastZeta::Values z = zeta(Mc, Mc.norm() * (1.0 + 1e-12));
+    const ZetaEvaluator::Values z = zeta(Mc);
     const Interval rel(1.0 - kZetaRoundingAllowance, 1.0 + kZetaRoundingAllowance);
-    const Interval z1 = Interval(z.zeta_Nd1) * rel + Interval(-1.0, 1.0) * (rf * Interval(lip_Nd));
-    const Interval z2 = Interval(z.zeta_Nd1_dot) * rel + Interval(-1.0, 1.0) * (rf * Interval(lip_Nd_dot));
+    const Interval z1 = Interval(z.zeta_Nd1) * rel + Interval(-1.0, 1.0) * (rf * Interval(zeta.blocks().Nd.lipschitz));
+    const Interval z2 =
+        Interval(z.zeta_Nd1_dot) * rel + Interval(-1.0, 1.0) * (rf * Interval(zeta.blocks().Nd_dot.lipschitz));
     const Interval zz1{std::max(0.0, z1.lo), z1.hi}, zz2{std::max(0.0, z2.lo), z2.hi};
     return (zz1 + zz2 / gamma) / e.epsilon;
   }
@@ -165,22 +162,6 @@ struct BetaBounder {
 }  // namespace
 
 namespace {
-
-/// An upper bound of λ_max of a symmetric matrix: the closed-form 3×3 solver when n = 3 (its
-/// relative error is far below the 1e-9 headroom added), the iterative one otherwise; capped
-/// by the Frobenius norm, which is always an upper bound.
-double spectral_bound(const Eigen::MatrixXd& M, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>& eig) {
-  double lmax = 0.0;
-  if (M.rows() == 3) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e3;
-    e3.computeDirect(Eigen::Matrix3d(M), Eigen::EigenvaluesOnly);
-    lmax = e3.eigenvalues()(2);
-  } else {
-    eig.compute(M, Eigen::EigenvaluesOnly);
-    lmax = eig.eigenvalues().maxCoeff();
-  }
-  return std::min(lmax * (1.0 + 1e-9) + 1e-300, M.norm() * (1.0 + 1e-12));
-}
 
 Eigen::VectorXd vertex(const ParameterBox& box, std::uint64_t v) {
   const Eigen::Index m = box.lambda_lo.size();
@@ -343,22 +324,12 @@ EnvelopeAnalyzer::EnvelopeAnalyzer(const Scenario& scenario, const DisturbanceSa
     : scenario_(scenario),
       K_(allocation_matrix(scenario)),
       samples_(sample_disturbances(scenario, sampling)),
-      sorted_(samples_) {
+      zeta_blocks_(samples_) {
   if (scenario.n() > kMaxIntervalStates || scenario.m() > kMaxIntervalParameters ||
       scenario.m() > kMaxBranchDimension)
     throw InputError(scenario.source, fmt::format("the box analysis supports n <= {} states and m <= {} arrays",
                                                   kMaxIntervalStates, kMaxIntervalParameters));
   beta_min_ = scenario.gains.beta.size() ? scenario.gains.beta.minCoeff() : 0.0;
-  // Lipschitz constants of ζ(M) in ‖M‖_F (see BetaBounder), rounded up.
-  auto lip = [](const Eigen::MatrixXd& V, const Eigen::MatrixXd& P, double tau) {
-    double vmax = 0.0;
-    for (Eigen::Index k = 0; k < V.cols(); ++k) vmax = std::max(vmax, V.col(k).norm());
-    const double p2 = P.size() ? Eigen::JacobiSVD<Eigen::MatrixXd>(P).singularValues()(0) : 0.0;
-    // 1e-12 relative headroom for the rounding of these norms.
-    return std::max(vmax, p2 + tau) * (1.0 + 1e-12) + std::numeric_limits<double>::min();
-  };
-  lipschitz_Nd_ = lip(samples_.Nd, samples_.Nd_periodic, samples_.tail_bound_Nd);
-  lipschitz_Nd_dot_ = lip(samples_.Nd_dot, samples_.Nd_dot_periodic, samples_.tail_bound_Nd_dot);
 }
 
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
@@ -425,8 +396,8 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
   o.max_boxes = max_boxes;
   // 3. β: prove −β_required > −β_min.
   {
-    BetaBounder g{IntervalLdu(scenario_.B, K_), FastZeta(sorted_), Interval(scenario_.gains.gamma),
-                  lipschitz_Nd_, lipschitz_Nd_dot_, Eigen::MatrixXd(scenario_.n(), scenario_.n())};
+    BetaBounder g{IntervalLdu(scenario_.B, K_), ZetaEvaluator(zeta_blocks_), Interval(scenario_.gains.gamma),
+                  Eigen::MatrixXd(scenario_.n(), scenario_.n())};
     o.threshold = -beta_min_;
     const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, o);
     r.boxes += b.boxes;
@@ -474,7 +445,7 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
       if (minor < cm.worst) { cm.worst = minor; cm.at = x; }
       if (p.epsilon < ce.worst || ce.at.size() == 0) { ce.worst = p.epsilon; ce.at = x; }
       if (options.beta) {
-        const double b = ev.beta_required(samples_);
+        const double b = ev.beta_required(zeta_blocks_);
         if (b > cb.worst || cb.at.size() == 0) { cb.worst = b; cb.at = x; }
       }
     }
@@ -507,7 +478,7 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
           case BoxQuantity::MinLeadingMinor: return min_valid_minor(ev);
           case BoxQuantity::Epsilon: return p.exists ? p.epsilon : -kUndefinedPenalty;
           case BoxQuantity::BetaRequired: {
-            const double b = ev.beta_required(samples_);
+            const double b = ev.beta_required(zeta_blocks_);
             return std::isfinite(b) ? -b : -kUndefinedPenalty;
           }
         }
@@ -525,7 +496,7 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
       switch (q) {
         case BoxQuantity::MinLeadingMinor: w.worst = min_valid_minor(ev); w.holds = w.worst > 0.0; break;
         case BoxQuantity::Epsilon: w.worst = p.epsilon; w.holds = w.worst > 0.0; break;
-        case BoxQuantity::BetaRequired: w.worst = ev.beta_required(samples_); w.holds = w.worst < beta_min_; break;
+        case BoxQuantity::BetaRequired: w.worst = ev.beta_required(zeta_blocks_); w.holds = w.worst < beta_min_; break;
       }
       w.attained = w.worst;
       w.counterexample = !w.holds;
@@ -606,8 +577,8 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
         vb.counterexample = true;
         vb.message = "undefined where epsilon <= 0 or no S*T factorization exists";
       } else {
-        BetaBounder g{IntervalLdu(scenario_.B, K_), FastZeta(sorted_), Interval(scenario_.gains.gamma),
-                      lipschitz_Nd_, lipschitz_Nd_dot_, Eigen::MatrixXd(scenario_.n(), scenario_.n())};
+        BetaBounder g{IntervalLdu(scenario_.B, K_), ZetaEvaluator(zeta_blocks_), Interval(scenario_.gains.gamma),
+                      Eigen::MatrixXd(scenario_.n(), scenario_.n())};
         BranchAndBoundOptions ob = o;
         ob.abs_tolerance = 0.0;
         ob.rel_tolerance = options.beta_relative_tolerance;
@@ -698,8 +669,6 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
     std::vector<Partial> partial(static_cast<std::size_t>(chunks));
     parallel_tasks(chunks, threads, [&](int c) {
       PointEvaluator ev(scenario_);
-      FastZeta zeta(sorted_);
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scenario_.n());
       Eigen::VectorXd x(m);
       Partial& part = partial[static_cast<std::size_t>(c)];
       const long begin = c * kChunk, end = std::min(N, begin + kChunk);
@@ -718,8 +687,7 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
         }
         ++part.dominance;
         if (options.beta) {
-          const double sigma = spectral_bound(ev.st().S_inv(), eig);
-          const FastZeta::Values z = zeta(ev.st().S_inv(), sigma);
+          const ZetaEvaluator::Values z = ev.zeta(zeta_blocks_);
           part.time_samples_used = std::max(part.time_samples_used, z.visited);
           const double b = beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, scenario_.gains.gamma, p.epsilon);
           part.max_beta = std::max(part.max_beta, b);

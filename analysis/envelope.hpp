@@ -23,7 +23,7 @@
 ///                 solvers/branch_and_bound): a bound proven for every λ in the box (for the
 ///                 minors: the Cauchy–Binet vertex minimum evaluated in interval arithmetic).
 ///                 For β_required the bound is rigorous over the parameter box but the sup over
-///                 time uses the N_d samples of analysis/disturbance_bounds (sampled in time).
+///                 time uses the N_d samples of analysis/disturbance_sampling (sampled in time).
 ///                 Either the condition is proven or a concrete counterexample point is
 ///                 returned (or, rarely, the box budget runs out: "undecided").
 
@@ -35,8 +35,8 @@
 
 #include <Eigen/Dense>
 
-#include "analysis/disturbance_bounds.hpp"
-#include "analysis/fast_zeta.hpp"
+#include "analysis/disturbance_sampling.hpp"
+#include "analysis/zeta.hpp"
 #include "model/scenario.hpp"
 #include "solvers/global_minimize.hpp"
 
@@ -246,16 +246,15 @@ class EnvelopeAnalyzer {
   const Scenario& scenario() const { return scenario_; }
   const Eigen::MatrixXd& K() const { return K_; }
   const DisturbanceSamples& samples() const { return samples_; }
-  const FastZetaData& sorted_samples() const { return sorted_; }
+  const ZetaBlocks& zeta_blocks() const { return zeta_blocks_; }
   double beta_given() const { return beta_min_; }
 
  private:
   Scenario scenario_;
   Eigen::MatrixXd K_;
   DisturbanceSamples samples_;
-  FastZetaData sorted_;
+  ZetaBlocks zeta_blocks_;
   double beta_min_ = 0.0;
-  double lipschitz_Nd_ = 0.0, lipschitz_Nd_dot_ = 0.0;  // of ζ(M) in ‖M‖_F, see envelope.cpp
 };
 
 /// The rigorous test of minors and dominance for X(λ) = B·diag(λ)·K over lo ≤ λ ≤ hi (what

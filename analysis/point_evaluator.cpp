@@ -18,8 +18,7 @@ PointEvaluator::PointEvaluator(const Scenario& scenario, const StDecompositionOp
       theta1_hat_inv_(scenario.theta_hat.theta1.cwiseInverse()),
       lambda_(scenario.m()),
       margins_(scenario.n() > 0 ? scenario.n() - 1 : 0),
-      st_(scenario.n()),
-      zeta_(empty_samples_) {}
+      st_(scenario.n()) {}
 
 const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda) {
   assert(lambda.size() == B_.cols());
@@ -46,18 +45,15 @@ const PointAnalysis& PointEvaluator::evaluate_theta1(const Eigen::Ref<const Eige
   return evaluate(lambda_);
 }
 
-ZetaEvaluator::Values PointEvaluator::zeta(const DisturbanceSamples& samples) {
+ZetaEvaluator::Values PointEvaluator::zeta(const ZetaBlocks& blocks) {
   assert(result_.exists);
-  if (zeta_samples_ != &samples) {
-    zeta_ = ZetaEvaluator(samples);
-    zeta_samples_ = &samples;
-  }
-  return zeta_(st_.S_inv());
+  if (!zeta_ || &zeta_->blocks() != &blocks) zeta_.emplace(blocks);
+  return (*zeta_)(st_.S_inv());
 }
 
-double PointEvaluator::beta_required(const DisturbanceSamples& samples) {
+double PointEvaluator::beta_required(const ZetaBlocks& blocks) {
   if (!result_.exists || !(result_.epsilon > 0.0)) return std::numeric_limits<double>::infinity();
-  const ZetaEvaluator::Values z = zeta(samples);
+  const ZetaEvaluator::Values z = zeta(blocks);
   return sjacert::beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, gamma_, result_.epsilon);
 }
 

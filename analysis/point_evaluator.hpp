@@ -3,17 +3,19 @@
 /// certificate — X = Ω·K, its S·T factorization (Lemma 1, (20)), the dominance margins (21),
 /// ε and Q — without the ζ bounds, and without allocating.
 ///
-/// Usage (one evaluator per thread; the Scenario and the DisturbanceSamples must outlive it):
+/// Usage (one evaluator per thread; the Scenario and the ZetaBlocks must outlive it):
 ///     PointEvaluator ev(scenario);                     // allocates once
 ///     const PointAnalysis& p = ev.evaluate(lambda);    // λ_j = θ1*_j/θ̂1_j; no allocation
 ///     if (p.exists && p.epsilon > 0) {
-///       double beta = ev.beta_required(samples);       // O(#samples), no allocation
+///       double beta = ev.beta_required(blocks);        // ζ of analysis/zeta.hpp, no allocation
 ///     }
 /// The numbers are the same as those of certify() at the same point (same code paths).
 
 #include <Eigen/Dense>
 
-#include "analysis/disturbance_bounds.hpp"
+#include <optional>
+
+#include "analysis/zeta.hpp"
 #include "model/scenario.hpp"
 #include "solvers/st_decomposition.hpp"
 
@@ -42,10 +44,10 @@ class PointEvaluator {
 
   /// β bound (33) at the last evaluated point, from precomputed samples: (ζ_Nd1 + ζ_Ṅd1/γ)/ε,
   /// +∞ when the factorization does not exist or ε ≤ 0.  No allocation after the first call
-  /// with a given `samples` (its ZetaEvaluator buffer is kept).
-  double beta_required(const DisturbanceSamples& samples);
+  /// with a given `blocks` (its ZetaEvaluator workspace is kept).
+  double beta_required(const ZetaBlocks& blocks);
   /// ζ_Nd1, ζ_Ṅd1 at the last evaluated point (requires exists).
-  ZetaEvaluator::Values zeta(const DisturbanceSamples& samples);
+  ZetaEvaluator::Values zeta(const ZetaBlocks& blocks);
 
   const PointAnalysis& last() const { return result_; }
   const Eigen::MatrixXd& X() const { return X_; }
@@ -60,9 +62,7 @@ class PointEvaluator {
   Eigen::VectorXd theta1_hat_inv_, lambda_, margins_;
   StWorkspace st_;
   PointAnalysis result_;
-  DisturbanceSamples empty_samples_;  // placeholder target of zeta_ before the first use
-  const DisturbanceSamples* zeta_samples_ = nullptr;
-  ZetaEvaluator zeta_;
+  std::optional<ZetaEvaluator> zeta_;  // for the last ZetaBlocks used
 };
 
 }  // namespace sjacert

@@ -186,7 +186,7 @@ TEST_CASE("the fast point path agrees with the full certification", "[analysis][
     CHECK(p.epsilon == Approx(full.dominance.epsilon).margin(1e-13));
     CHECK(p.Q == Approx(full.dominance.Q).margin(1e-13));
     CHECK(p.dominance_passed == full.dominance.passed);
-    const double beta = ev.beta_required(c.samples());
+    const double beta = ev.beta_required(c.zeta_blocks());
     if (full.dominance.passed) {
       CHECK(beta == Approx(full.beta.required).epsilon(1e-12));
       ++compared;

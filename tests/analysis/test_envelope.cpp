@@ -131,7 +131,7 @@ TEST_CASE("soundness: the verified bound is never above dense sampling's minimum
       min_eps = std::min(min_eps, pa.epsilon);
       const auto& mn = ev.st().minors();
       for (Eigen::Index i = 0; i < (pa.exists ? s.n() : pa.failed_minor + 1); ++i) min_minor = std::min(min_minor, mn(i));
-      if (o.beta && pa.exists && pa.epsilon > 0) max_beta = std::max(max_beta, ev.beta_required(an.samples()));
+      if (o.beta && pa.exists && pa.epsilon > 0) max_beta = std::max(max_beta, ev.beta_required(an.zeta_blocks()));
     }
     // Rounding of the floating-point samples is ~1e-15; the bounds must not exceed them.
     CHECK(ve.worst <= min_eps + 1e-12);
@@ -161,25 +161,6 @@ TEST_CASE("p* bracket: proven below, a real counterexample above", "[envelope]")
   CHECK((p.counterexample.array() <= fail_box.lambda_hi.array()).all());
   PointEvaluator ev(s);
   CHECK_FALSE(ev.evaluate(p.counterexample).dominance_passed);
-}
-
-TEST_CASE("FastZeta gives the numbers of the reference ZetaEvaluator", "[envelope]") {
-  const Scenario s = load_preset("bantam");
-  const EnvelopeAnalyzer an(s);
-  ZetaEvaluator ref(an.samples());
-  FastZeta fast(an.sorted_samples());
-  std::mt19937_64 gen(9);
-  std::normal_distribution<double> z(0.0, 1.0);
-  for (int trial = 0; trial < 200; ++trial) {
-    Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + 0.4 * Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
-    const Eigen::MatrixXd M = G * G.transpose();  // symmetric positive definite like S⁻¹
-    const double sigma = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().maxCoeff() * (1 + 1e-12);
-    const auto a = ref(M);
-    const auto b = fast(M, sigma);
-    CHECK(b.zeta_Nd1 == Approx(a.zeta_Nd1).epsilon(1e-13));
-    CHECK(b.zeta_Nd1_dot == Approx(a.zeta_Nd1_dot).epsilon(1e-13));
-    CHECK(b.visited <= an.samples().samples());
-  }
 }
 
 TEST_CASE("the sweep does not depend on the thread count", "[envelope]") {
@@ -227,7 +208,7 @@ TEST_CASE("p*_beta with a large beta: below p*, and the counterexample really vi
   {
     const EnvelopeAnalyzer an0(s);
     ev0.evaluate(Eigen::VectorXd::Ones(s.m()));
-    s.gains.beta = Eigen::VectorXd::Constant(s.n(), 3.0 * ev0.beta_required(an0.samples()));
+    s.gains.beta = Eigen::VectorXd::Constant(s.n(), 3.0 * ev0.beta_required(an0.zeta_blocks()));
   }
   const EnvelopeAnalyzer an(s);
   PStarOptions po;
@@ -240,5 +221,5 @@ TEST_CASE("p*_beta with a large beta: below p*, and the counterexample really vi
   REQUIRE(pb.p_fail_refuted);
   PointEvaluator ev(s);
   const PointAnalysis& p = ev.evaluate(pb.counterexample);
-  CHECK((!p.dominance_passed || ev.beta_required(an.samples()) >= an.beta_given() * (1 - 1e-9)));
+  CHECK((!p.dominance_passed || ev.beta_required(an.zeta_blocks()) >= an.beta_given() * (1 - 1e-9)));
 }

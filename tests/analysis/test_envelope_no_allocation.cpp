@@ -1,5 +1,5 @@
 // The hot loops of the box analysis do not allocate: the interval LDU enclosure (every box of
-// the branch and bound), its floating-point evaluation, and the fast ζ of the sampling sweep.
+// the branch and bound), its floating-point evaluation, and the ζ evaluator.
 // Allocations are counted by tests/support/allocation_counter.cpp.
 #include <catch2/catch.hpp>
 
@@ -12,21 +12,21 @@
 
 using namespace sjacert;
 
-TEST_CASE("interval LDU enclosures and FastZeta do not allocate", "[envelope][alloc]") {
+TEST_CASE("interval LDU enclosures and the zeta evaluator do not allocate", "[envelope][alloc]") {
   const Scenario s = load_preset("bantam");
   const EnvelopeAnalyzer an(s);
   IntervalLdu ldu(s.B, allocation_matrix(s));
-  FastZeta zeta(an.sorted_samples());
+  ZetaEvaluator zeta(an.zeta_blocks());
   Eigen::VectorXd lo = Eigen::VectorXd::Constant(s.m(), 0.9), hi = Eigen::VectorXd::Constant(s.m(), 1.1);
   const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(s.n(), s.n()) * 1.3;
-  zeta(M, 1.3 * (1 + 1e-12));  // warm-up
+  zeta(M);  // warm-up
   double sink = 0.0;
   const long before = heap_allocations();
   for (int k = 0; k < 200; ++k) {
     lo(k % s.m()) = 0.9 + 0.0001 * k;
     sink += ldu.enclose(lo.data(), hi.data(), true).epsilon.lo;
     sink += ldu.evaluate(hi.data(), true).epsilon;
-    sink += zeta(M, 1.3 * (1 + 1e-12)).zeta_Nd1;
+    sink += zeta(M).zeta_Nd1;
   }
   CHECK(heap_allocations() - before == 0);
   CHECK(std::isfinite(sink));

@@ -16,13 +16,13 @@ using namespace sjacert;
 
 TEST_CASE("the point evaluator and its beta bound do not allocate", "[analysis][alloc][fast]") {
   const Scenario s = load_preset("bantam");
-  const DisturbanceSamples samples = sample_disturbances(s);
+  const ZetaBlocks samples(sample_disturbances(s));
   PointEvaluator ev(s);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> d(0.8, 1.2);
   Eigen::VectorXd lambda = Eigen::VectorXd::Ones(s.m());
   ev.evaluate(lambda);
-  ev.beta_required(samples);  // first use with these samples sizes the buffer
+  ev.beta_required(samples);  // first use with these blocks sizes the workspace
   double sink = 0.0;
   const long before = heap_allocations();
   for (int k = 0; k < 1000; ++k) {

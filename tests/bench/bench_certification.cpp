@@ -6,7 +6,7 @@
 #include <random>
 
 #include "analysis/certification.hpp"
-#include "analysis/disturbance_bounds.hpp"
+#include "analysis/zeta.hpp"
 #include "analysis/parameter_point.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "model/scenario_io.hpp"
@@ -40,7 +40,7 @@ BENCHMARK(BM_PointAnalysisNoZeta)->Arg(0)->Arg(10)->ArgName("dev_pct")->Unit(ben
 /// β_required at a point from the precomputed N_d samples (O(#samples)).
 void BM_BetaRequiredAtPoint(benchmark::State& state) {
   const Scenario s = load_preset("bantam");
-  const DisturbanceSamples samples = sample_disturbances(s);
+  const ZetaBlocks samples(sample_disturbances(s));
   PointEvaluator ev(s);
   const auto lambdas = random_lambdas(s, 0.05, 64);
   std::size_t k = 0;

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <utility>
 
-#include "analysis/disturbance_bounds.hpp"
+#include "analysis/zeta.hpp"
+#include "model/scenario_io.hpp"
 
 using namespace sjacert;
 
@@ -144,14 +147,14 @@ TEST_CASE("zeta of the gust alone is the closed-form peak of its derivatives", "
   CHECK(z0.Nd1_dot.value == 0.0);
 }
 
-TEST_CASE("the allocation-free evaluator gives the same zeta as the full evaluation", "[analysis][zeta]") {
+TEST_CASE("the value path and the full report give the same zeta", "[analysis][zeta]") {
   const ScalarClosedForm cf{-1.0, 2.0, 3.0, 0.5};
   Scenario s = scalar_sine(cf.alpha, cf.a, cf.b, cf.xm0);
   s.gust = Gust{true, 5.0, 10.0, 25.0, 1.0, Eigen::VectorXd::Constant(1, 3.0)};
-  const DisturbanceSamples samples = sample_disturbances(s);
-  ZetaEvaluator ev(samples);
+  const ZetaBlocks blocks(sample_disturbances(s));
+  ZetaEvaluator ev(blocks);
   for (double sv : {0.5, 1.0, 3.0}) {
-    const ZetaBounds z = zeta_bounds(samples, mat1(1.0 / sv));
+    const ZetaBounds z = zeta_bounds(blocks, mat1(1.0 / sv));
     const ZetaEvaluator::Values v = ev(mat1(1.0 / sv));
     CHECK(v.zeta_Nd1 == z.Nd1.value);
     CHECK(v.zeta_Nd1_dot == z.Nd1_dot.value);
@@ -165,4 +168,45 @@ TEST_CASE("an unstable reference model gives infinite zeta, not an exception", "
   const ZetaBounds z = zeta_bounds(samples, mat1(1.0));
   CHECK(std::isinf(z.Nd1.value));
   CHECK(std::isinf(beta_required(z.Nd1.value, z.Nd1_dot.value, 1.0, 1.0)));
+}
+
+TEST_CASE("the branch and bound over blocks finds the max over every sample", "[analysis][zeta]") {
+  // Against a plain scan of every sample (scalar loops, nothing shared with the evaluator), for
+  // random symmetric positive definite S⁻¹ on the bantam preset's samples.
+  const Scenario s = load_preset("bantam");
+  const DisturbanceSamples samples = sample_disturbances(s);
+  const ZetaBlocks blocks(samples);
+  ZetaEvaluator ev(blocks);
+  std::mt19937_64 gen(9);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (int trial = 0; trial < 60; ++trial) {
+    Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + 0.4 * Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
+    const Eigen::MatrixXd M = G * G.transpose();
+    for (const auto& [V, report] : {std::pair{&samples.Nd, &ZetaBounds::Nd1}, std::pair{&samples.Nd_dot, &ZetaBounds::Nd1_dot}}) {
+      double best = 0.0, t_best = 0.0;
+      for (Eigen::Index k = 0; k < V->cols(); ++k) {
+        double sq = 0.0;
+        for (int i = 0; i < 3; ++i) {
+          double y = 0.0;
+          for (int j = 0; j < 3; ++j) y += M(i, j) * (*V)(j, k);
+          sq += y * y;
+        }
+        if (std::sqrt(sq) > best) best = std::sqrt(sq), t_best = samples.t(k);
+      }
+      const ZetaBound zb = ev.report(M).*report;
+      INFO("trial " << trial);
+      CHECK(zb.sampled == Approx(best).epsilon(1e-14));
+      // The argmax: the same sample unless two samples tie within rounding.
+      if (zb.attained_at != t_best) {
+        Eigen::Index k = 0;
+        while (samples.t(k) != zb.attained_at) ++k;
+        CHECK((M * V->col(k)).norm() == Approx(best).epsilon(1e-14));
+      }
+    }
+    // The value path prunes against the tail as well and gives the same numbers.
+    const ZetaEvaluator::Values v = ev(M);
+    const ZetaBounds full = ev.report(M);
+    CHECK(v.zeta_Nd1 == full.Nd1.value);
+    CHECK(v.zeta_Nd1_dot == full.Nd1_dot.value);
+  }
 }
