@@ -8,9 +8,9 @@
 
 #include <fmt/format.h>
 
+#include "analysis/point_evaluator.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
-#include "solvers/interval_ldu.hpp"
 
 namespace sjacert {
 
@@ -21,14 +21,15 @@ int resolve_threads(int requested) {
   return requested > 0 ? requested : hw;
 }
 
-/// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices.
-/// Floating point; the workspace is reused, nothing allocates per vertex.
-bool vertex_test(IntervalLdu& ldu, int m, double p, std::vector<double>& x) {
+/// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices, by
+/// the point evaluator of the corners method (the same factorization and pivot rule, so the
+/// two cannot disagree at a vertex).  Floating point; nothing allocates per vertex.
+bool vertex_test(PointEvaluator& ev, int m, double p, Eigen::VectorXd& x) {
   const std::uint64_t count = 1ull << m;
   for (std::uint64_t v = 0; v < count; ++v) {
-    for (int j = 0; j < m; ++j) x[static_cast<std::size_t>(j)] = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
-    const LduPointValues& r = ldu.evaluate(x.data(), false);
-    if (r.first_bad_pivot >= 0 || !(r.epsilon > 0.0)) return false;
+    for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
+    const PointAnalysis& r = ev.evaluate(x);
+    if (!r.exists || !(r.epsilon > 0.0)) return false;
   }
   return true;
 }
@@ -85,15 +86,15 @@ Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat) {
 }
 
 double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance) {
-  IntervalLdu ldu(B, K);
+  PointEvaluator ev(B, K);
   const int m = static_cast<int>(B.cols());
-  std::vector<double> x(static_cast<std::size_t>(m));
-  if (!vertex_test(ldu, m, 0.0, x)) return 0.0;
-  if (vertex_test(ldu, m, max_deviation, x)) return max_deviation;
+  Eigen::VectorXd x(m);
+  if (!vertex_test(ev, m, 0.0, x)) return 0.0;
+  if (vertex_test(ev, m, max_deviation, x)) return max_deviation;
   double lo = 0.0, hi = max_deviation;
   while (hi - lo > tolerance) {
     const double mid = 0.5 * (lo + hi);
-    (vertex_test(ldu, m, mid, x) ? lo : hi) = mid;
+    (vertex_test(ev, m, mid, x) ? lo : hi) = mid;
   }
   return lo;
 }

@@ -1,6 +1,7 @@
 #include "analysis/point_evaluator.hpp"
 
 #include <cassert>
+#include <cmath>
 #include <limits>
 
 #include "analysis/dominance.hpp"
@@ -19,6 +20,19 @@ PointEvaluator::PointEvaluator(const Scenario& scenario, const StDecompositionOp
       lambda_(scenario.m()),
       margins_(scenario.n() > 0 ? scenario.n() - 1 : 0),
       st_(scenario.n()) {}
+
+PointEvaluator::PointEvaluator(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const StDecompositionOptions& options)
+    : gamma_(std::numeric_limits<double>::quiet_NaN()),
+      options_(options),
+      B_(B),
+      K_(K),
+      B_scaled_(B.rows(), B.cols()),
+      X_(B.rows(), B.rows()),
+      lambda_(B.cols()),
+      margins_(B.rows() > 0 ? B.rows() - 1 : 0),
+      st_(B.rows()) {
+  assert(K.rows() == B.cols() && K.cols() == B.rows());
+}
 
 const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda) {
   assert(lambda.size() == B_.cols());
@@ -41,6 +55,7 @@ const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::Vect
 }
 
 const PointAnalysis& PointEvaluator::evaluate_theta1(const Eigen::Ref<const Eigen::VectorXd>& theta1_star) {
+  assert(theta1_hat_inv_.size() == theta1_star.size());
   lambda_ = theta1_star.cwiseProduct(theta1_hat_inv_);
   return evaluate(lambda_);
 }
@@ -52,6 +67,7 @@ ZetaEvaluator::Values PointEvaluator::zeta(const ZetaBlocks& blocks) {
 }
 
 double PointEvaluator::beta_required(const ZetaBlocks& blocks) {
+  assert(!std::isnan(gamma_));  // needs the Scenario constructor
   if (!result_.exists || !(result_.epsilon > 0.0)) return std::numeric_limits<double>::infinity();
   const ZetaEvaluator::Values z = zeta(blocks);
   return sjacert::beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, gamma_, result_.epsilon);

@@ -36,6 +36,9 @@ class PointEvaluator {
  public:
   /// Precomputes K = allocation_matrix(scenario) (throws InputError for a rank-deficient B̂).
   explicit PointEvaluator(const Scenario& scenario, const StDecompositionOptions& options = {});
+  /// The algebraic part only, for X(λ) = B·diag(λ)·K with any B (n×m) and K (m×n): evaluate()
+  /// but not evaluate_theta1() or the β bound (no scenario: no θ̂1, no γ).
+  PointEvaluator(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const StDecompositionOptions& options = {});
 
   /// Analysis at λ = θ1*/θ̂1 (size m).  No allocation.
   const PointAnalysis& evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda);

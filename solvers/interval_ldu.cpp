@@ -1,5 +1,7 @@
 #include "solvers/interval_ldu.hpp"
 
+#include "solvers/ldu_recurrence.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -15,21 +17,7 @@ constexpr int NP = kMaxIntervalParameters;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---------------------------------------------------------------------------------------------
-// Arithmetic policies: the LDU/T recurrence is written once against these.
-
-/// Plain doubles.
-struct DoubleArith {
-  using S = double;
-  S constant(double x) const { return x; }
-  S add(S a, S b) const { return a + b; }
-  S sub(S a, S b) const { return a - b; }
-  S mul(S a, S b) const { return a * b; }
-  S div(S a, S b) const { return a / b; }
-  S abs(S a) const { return std::fabs(a); }
-  S min(S a, S b) const { return std::min(a, b); }
-  /// +1: proven > 0, −1: proven ≤ 0, 0: unknown.
-  int sign(S a) const { return a > 0.0 ? 1 : -1; }
-};
+// The centred-form policy of solvers/ldu_recurrence.hpp.
 
 /// Centred-form node: enclosure over the box, enclosure at the centre, gradient enclosure.
 struct CNode {
@@ -119,78 +107,56 @@ struct CentredArith {
     for (int j = 0; j < m; ++j) r.g[static_cast<std::size_t>(j)] = Interval::entire();
     return r;
   }
-  int sign(const S& a) const { return a.v.lo > 0.0 ? 1 : a.v.hi <= 0.0 ? -1 : 0; }
+  /// 0 − a, outward rounded like every other operation.
+  S negate(const S& a) const { return sub(constant(0.0), a); }
+  /// Divisions by a pivot are divisions by its enclosure.
+  const S& pivot(const S& d) const { return d; }
+  S divide(const S& a, const S& d) const { return div(a, d); }
+  PivotStatus accept(const S& d) const {
+    return d.v.lo > 0.0 ? PivotStatus::Positive : d.v.hi <= 0.0 ? PivotStatus::NotPositive : PivotStatus::Unknown;
+  }
 };
 
-/// The recurrence.  Returns (status, k): status +1 all pivots positive, −1 D_k proven ≤ 0,
-/// 0 D_k unknown.
-template <class A>
-struct Recurrence {
-  using S = typename A::S;
-  std::array<S, NS * NS> X, Up, L, U, W, T, Sinv;
-  std::array<S, NS> D, minors, margins;
-  S epsilon;
+/// Node storage of the recurrence (fixed capacity, row-major) and what is computed after it.
+struct Nodes {
+  std::array<CNode, NS * NS> x, up, l, u, w, t, s_inv;
+  std::array<CNode, NS> d, m, margins;
+  CNode epsilon;
 
   static std::size_t at(int i, int j) { return static_cast<std::size_t>(i * NS + j); }
+  const CNode& X(int i, int j) const { return x[at(i, j)]; }
+  CNode& Up(int i, int j) { return up[at(i, j)]; }
+  CNode& L(int i, int j) { return l[at(i, j)]; }
+  CNode& U(int i, int j) { return u[at(i, j)]; }
+  CNode& W(int i, int j) { return w[at(i, j)]; }
+  CNode& T(int i, int j) { return t[at(i, j)]; }
+  CNode& D(int k) { return d[static_cast<std::size_t>(k)]; }
+  CNode& minors(int k) { return m[static_cast<std::size_t>(k)]; }
 
-  std::pair<int, int> run(const A& ar, int n, bool with_S_inv) {
-    // Doolittle: X = L·(D U), rows of Up = D U, columns of L.
-    for (int k = 0; k < n; ++k) {
-      for (int j = k; j < n; ++j) {
-        S s = X[at(k, j)];
-        for (int p = 0; p < k; ++p) s = ar.sub(s, ar.mul(L[at(k, p)], Up[at(p, j)]));
-        Up[at(k, j)] = s;
-      }
-      D[static_cast<std::size_t>(k)] = Up[at(k, k)];
-      minors[static_cast<std::size_t>(k)] =
-          k == 0 ? D[0] : ar.mul(minors[static_cast<std::size_t>(k - 1)], D[static_cast<std::size_t>(k)]);
-      const int sg = ar.sign(D[static_cast<std::size_t>(k)]);
-      if (sg != 1) return {sg, k};
-      for (int i = k + 1; i < n; ++i) {
-        S s = X[at(i, k)];
-        for (int p = 0; p < k; ++p) s = ar.sub(s, ar.mul(L[at(i, p)], Up[at(p, k)]));
-        L[at(i, k)] = ar.div(s, D[static_cast<std::size_t>(k)]);
-      }
-      for (int j = k + 1; j < n; ++j) U[at(k, j)] = ar.div(Up[at(k, j)], D[static_cast<std::size_t>(k)]);
-    }
-    // W = L⁻¹ (unit lower triangular), forward substitution.
-    for (int j = 0; j < n; ++j)
-      for (int i = j + 1; i < n; ++i) {
-        S s = L[at(i, j)];  // p = j term: L(i,j)·W(j,j), W(j,j) = 1
-        for (int p = j + 1; p < i; ++p) s = ar.add(s, ar.mul(L[at(i, p)], W[at(p, j)]));
-        W[at(i, j)] = ar.sub(ar.constant(0.0), s);
-      }
-    // T = Wᵀ U (unit upper): T(i,k) = Σ_{p=i..k} W(p,i) U(p,k), W(i,i) = U(k,k) = 1.
-    for (int i = 0; i < n; ++i)
-      for (int k = i + 1; k < n; ++k) {
-        S s = U[at(i, k)];  // p = i
-        for (int p = i + 1; p < k; ++p) s = ar.add(s, ar.mul(W[at(p, i)], U[at(p, k)]));
-        s = ar.add(s, W[at(k, i)]);  // p = k
-        T[at(i, k)] = s;
-      }
-    // Margins (21): m_i = |T_ii| − Σ_{k>i} |T_ik| with T_ii = 1.
+  /// Margins (21), m_i = |T_ii| − Σ_{k>i} |T_ik| with T_ii = 1, and ε = min m_i.
+  void dominance(const CentredArith& ar, int n) {
     for (int i = 0; i + 1 < n; ++i) {
-      S s = ar.constant(1.0);
-      for (int k = i + 1; k < n; ++k) s = ar.sub(s, ar.abs(T[at(i, k)]));
+      CNode s = ar.constant(1.0);
+      for (int k = i + 1; k < n; ++k) s = ar.sub(s, ar.abs(T(i, k)));
       margins[static_cast<std::size_t>(i)] = s;
       epsilon = i == 0 ? s : ar.min(epsilon, s);
     }
     if (n == 1) epsilon = ar.constant(kInf);
-    if (with_S_inv) {
-      // S⁻¹ = Wᵀ D⁻¹ W: S⁻¹(a,b) = Σ_{p ≥ max(a,b)} W(p,a) W(p,b) / D_p.
-      for (int a = 0; a < n; ++a)
-        for (int b = a; b < n; ++b) {
-          S s = ar.constant(0.0);
-          for (int p = b; p < n; ++p) {
-            const S wa = p == a ? ar.constant(1.0) : W[at(p, a)];
-            const S wb = p == b ? ar.constant(1.0) : W[at(p, b)];
-            s = ar.add(s, ar.div(ar.mul(wa, wb), D[static_cast<std::size_t>(p)]));
-          }
-          Sinv[at(a, b)] = s;
-          Sinv[at(b, a)] = s;
+  }
+
+  /// S⁻¹ = Wᵀ D⁻¹ W: S⁻¹(a,b) = Σ_{p ≥ max(a,b)} W(p,a) W(p,b) / D_p.
+  void s_inverse(const CentredArith& ar, int n) {
+    for (int a = 0; a < n; ++a)
+      for (int b = a; b < n; ++b) {
+        CNode s = ar.constant(0.0);
+        for (int p = b; p < n; ++p) {
+          const CNode wa = p == a ? ar.constant(1.0) : W(p, a);
+          const CNode wb = p == b ? ar.constant(1.0) : W(p, b);
+          s = ar.add(s, ar.div(ar.mul(wa, wb), D(p)));
         }
-    }
-    return {1, -1};
+        s_inv[at(a, b)] = s;
+        s_inv[at(b, a)] = s;
+      }
   }
 };
 
@@ -198,9 +164,7 @@ struct Recurrence {
 
 struct IntervalLdu::Workspace {
   CentredArith ca;
-  Recurrence<CentredArith> rc;
-  DoubleArith da;
-  Recurrence<DoubleArith> rd;
+  Nodes nodes;
 };
 
 IntervalLdu::IntervalLdu(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K) {
@@ -213,26 +177,23 @@ IntervalLdu::IntervalLdu(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K) {
                                 " exceed the capacity (n <= " + std::to_string(NS) + ", m <= " +
                                 std::to_string(NP) + ")");
   coef_.resize(static_cast<std::size_t>(n_ * n_ * m_));
-  coef_point_.resize(coef_.size());
   for (int a = 0; a < n_; ++a)
     for (int b = 0; b < n_; ++b)
       for (int j = 0; j < m_; ++j) {
         const auto idx = static_cast<std::size_t>((a * n_ + b) * m_ + j);
         coef_[idx] = Interval(B(a, j)) * Interval(K(j, b));
-        coef_point_[idx] = B(a, j) * K(j, b);
       }
   work_ = new Workspace();
 }
 
 IntervalLdu::IntervalLdu(const IntervalLdu& other)
-    : n_(other.n_), m_(other.m_), coef_(other.coef_), coef_point_(other.coef_point_),
-      work_(new Workspace()), box_(other.box_), point_(other.point_) {}
+    : n_(other.n_), m_(other.m_), coef_(other.coef_), work_(new Workspace()), box_(other.box_) {}
 
 IntervalLdu::~IntervalLdu() { delete work_; }
 
 const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, bool with_S_inv) {
   CentredArith& ar = work_->ca;
-  Recurrence<CentredArith>& r = work_->rc;
+  Nodes& r = work_->nodes;
   ar.m = m_;
   ar.point = true;
   std::array<double, NP> c{};
@@ -245,7 +206,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
   // X(a,b) = Σ_j coef(a,b,j) λ_j: linear, so value, centre value and gradient are direct.
   for (int a = 0; a < n_; ++a)
     for (int b = 0; b < n_; ++b) {
-      CNode& x = r.X[static_cast<std::size_t>(a * NS + b)];
+      CNode& x = r.x[Nodes::at(a, b)];
       x.v = Interval(0.0);
       x.c = Interval(0.0);
       for (int j = 0; j < m_; ++j) {
@@ -257,21 +218,22 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
       }
       ar.tighten(x);
     }
-  const auto [status, k] = r.run(ar, n_, with_S_inv);
+  const LduOutcome outcome = ldu_recurrence(ar, r, n_);
   LduBoxEnclosure& out = box_;
   out.n = n_;
   out.m = m_;
-  out.pivots = status == 1 ? PivotStatus::Positive : status == -1 ? PivotStatus::NotPositive : PivotStatus::Unknown;
-  out.first_bad_pivot = k;
-  const int valid = status == 1 ? n_ : k + 1;
+  out.pivots = outcome.pivots;
+  out.first_bad_pivot = outcome.failed;
+  const int valid = outcome.pivots == PivotStatus::Positive ? n_ : outcome.failed + 1;
   for (int i = 0; i < valid; ++i) {
-    out.D[static_cast<std::size_t>(i)] = r.D[static_cast<std::size_t>(i)].v;
-    out.minors[static_cast<std::size_t>(i)] = r.minors[static_cast<std::size_t>(i)].v;
+    out.D[static_cast<std::size_t>(i)] = r.D(i).v;
+    out.minors[static_cast<std::size_t>(i)] = r.minors(i).v;
   }
-  if (status != 1) return out;
+  if (outcome.pivots != PivotStatus::Positive) return out;
+  r.dominance(ar, n_);
+  if (with_S_inv) r.s_inverse(ar, n_);
   for (int i = 0; i < n_; ++i)
-    for (int kk = i + 1; kk < n_; ++kk)
-      out.T[static_cast<std::size_t>(i * NS + kk)] = r.T[static_cast<std::size_t>(i * NS + kk)].v;
+    for (int kk = i + 1; kk < n_; ++kk) out.T[Nodes::at(i, kk)] = r.T(i, kk).v;
   for (int i = 0; i + 1 < n_; ++i) {
     const CNode& mi = r.margins[static_cast<std::size_t>(i)];
     out.margins[static_cast<std::size_t>(i)] = mi.v;
@@ -282,36 +244,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
   out.epsilon = r.epsilon.v;
   if (with_S_inv)
     for (int a = 0; a < n_; ++a)
-      for (int b = 0; b < n_; ++b) out.S_inv[static_cast<std::size_t>(a * NS + b)] = r.Sinv[static_cast<std::size_t>(a * NS + b)].v;
-  return out;
-}
-
-const LduPointValues& IntervalLdu::evaluate(const double* lambda, bool with_S_inv) {
-  Recurrence<DoubleArith>& r = work_->rd;
-  for (int a = 0; a < n_; ++a)
-    for (int b = 0; b < n_; ++b) {
-      double s = 0.0;
-      const double* cf = &coef_point_[static_cast<std::size_t>((a * n_ + b) * m_)];
-      for (int j = 0; j < m_; ++j) s += cf[j] * lambda[j];
-      r.X[static_cast<std::size_t>(a * NS + b)] = s;
-    }
-  const auto [status, k] = r.run(work_->da, n_, with_S_inv);
-  LduPointValues& out = point_;
-  out.n = n_;
-  out.first_bad_pivot = status == 1 ? -1 : k;
-  const int valid = status == 1 ? n_ : k + 1;
-  for (int i = 0; i < valid; ++i) {
-    out.D[static_cast<std::size_t>(i)] = r.D[static_cast<std::size_t>(i)];
-    out.minors[static_cast<std::size_t>(i)] = r.minors[static_cast<std::size_t>(i)];
-  }
-  if (status != 1) {
-    out.epsilon = -kInf;
-    return out;
-  }
-  out.T = r.T;
-  out.margins = r.margins;
-  out.epsilon = r.epsilon;
-  if (with_S_inv) out.S_inv = r.Sinv;
+      for (int b = 0; b < n_; ++b) out.S_inv[Nodes::at(a, b)] = r.s_inv[Nodes::at(a, b)].v;
   return out;
 }
 

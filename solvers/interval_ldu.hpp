@@ -4,8 +4,9 @@
 /// pivots D, the leading principal minors, T = L⁻ᵀU (Lemma 1, (20)), the dominance margins
 /// m_i = |T_ii| − Σ_{k>i}|T_ik| of (21), their minimum ε, and S⁻¹ = L⁻ᵀD⁻¹L⁻¹.
 ///
-/// Method.  Every intermediate quantity q(λ) of the Doolittle recurrence is carried as a
-/// "centred form" node: an interval enclosure of q over the box, an interval enclosure of q at
+/// Method.  Every intermediate quantity q(λ) of the Doolittle recurrence (solvers/ldu_recurrence.hpp,
+/// the formulas of the point factorization) is carried as a "centred form" node: an interval
+/// enclosure of q over the box, an interval enclosure of q at
 /// the box centre c, and interval enclosures of ∂q/∂λ_j over the box (forward-mode
 /// differentiation in interval arithmetic).  After each operation the box enclosure is
 /// intersected with the mean-value form q(c) + Σ_j ∂q/∂λ_j(Λ) (Λ_j − c_j), which is valid by
@@ -29,18 +30,13 @@
 #include <Eigen/Dense>
 
 #include "solvers/interval.hpp"
+#include "solvers/ldu_recurrence.hpp"
 
 namespace sjacert {
 
 /// Capacity of the fixed-size (allocation-free) workspaces.
 inline constexpr int kMaxIntervalStates = 6;       ///< n
 inline constexpr int kMaxIntervalParameters = 16;  ///< m (number of λ's)
-
-enum class PivotStatus {
-  Positive,     ///< every pivot D_k > 0 on the whole box: all leading minors positive
-  NotPositive,  ///< D_0..D_{k−1} > 0 and D_k ≤ 0 on the whole box (k = first_bad_pivot)
-  Unknown       ///< the enclosure of D_k (k = first_bad_pivot) contains 0
-};
 
 /// Enclosures over one box; entries beyond the valid pivots are left unset.
 struct LduBoxEnclosure {
@@ -65,21 +61,10 @@ struct LduBoxEnclosure {
   }
 };
 
-/// Plain floating-point values at one λ (same recurrence, no guarantee); for sampling and
-/// optimisation objectives where speed matters and rigour does not.
-struct LduPointValues {
-  int n = 0;
-  int first_bad_pivot = -1;  ///< first k with D_k ≤ 0, or −1
-  std::array<double, kMaxIntervalStates> D{};
-  std::array<double, kMaxIntervalStates> minors{};
-  std::array<double, kMaxIntervalStates * kMaxIntervalStates> T{};
-  std::array<double, kMaxIntervalStates> margins{};
-  double epsilon = 0.0;
-  std::array<double, kMaxIntervalStates * kMaxIntervalStates> S_inv{};
-};
-
 /// Evaluator for one parametric product X(λ) = B·diag(λ)·K, B n×m, K m×n.  Holds a workspace,
-/// so use one instance per thread; enclose() and evaluate() do not allocate.
+/// so use one instance per thread; enclose() does not allocate.  (Point values at one λ come
+/// from the point factorization StWorkspace, solvers/st_decomposition.hpp: the same recurrence
+/// in double arithmetic with its pivot threshold.)
 class IntervalLdu {
  public:
   /// Throws std::invalid_argument when the sizes exceed the capacities above or disagree.
@@ -95,17 +80,12 @@ class IntervalLdu {
   /// gives a thin rigorous enclosure of the point values).  `with_S_inv` adds S⁻¹.
   const LduBoxEnclosure& enclose(const double* lo, const double* hi, bool with_S_inv);
 
-  /// Floating-point values at λ (array of m).
-  const LduPointValues& evaluate(const double* lambda, bool with_S_inv);
-
  private:
   struct Workspace;
   int n_ = 0, m_ = 0;
   std::vector<Interval> coef_;  ///< B(a,j)·K(j,b) enclosed, index (a*n + b)*m + j
-  std::vector<double> coef_point_;
   Workspace* work_ = nullptr;
   LduBoxEnclosure box_;
-  LduPointValues point_;
 };
 
 /// Rigorous bounds on min over the box of each leading principal minor of B·diag(λ)·K.

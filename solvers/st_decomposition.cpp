@@ -1,5 +1,7 @@
 #include "solvers/st_decomposition.hpp"
 
+#include "solvers/ldu_recurrence.hpp"
+
 #include <cassert>
 #include <cstdio>
 #include <limits>
@@ -35,50 +37,63 @@ StWorkspace::StWorkspace(Eigen::Index n)
       d_(n),
       minors_(n) {}
 
+namespace {
+
+/// The double policy of solvers/ldu_recurrence.hpp: pivots accepted above τ, divisions by a
+/// pivot as products with its reciprocal.
+struct ThresholdArithmetic {
+  using S = double;
+  double tau = 0.0;
+  static double add(double a, double b) { return a + b; }
+  static double sub(double a, double b) { return a - b; }
+  static double mul(double a, double b) { return a * b; }
+  static double negate(double a) { return -a; }
+  static double pivot(double d) { return 1.0 / d; }
+  static double divide(double a, double inverse_pivot) { return a * inverse_pivot; }
+  PivotStatus accept(double d) const { return d > tau ? PivotStatus::Positive : PivotStatus::NotPositive; }  // NaN fails
+};
+
+/// The workspace matrices as the recurrence's storage.
+struct MatrixStore {
+  const Eigen::Ref<const Eigen::MatrixXd>& x;
+  Eigen::MatrixXd &up, &l, &u, &w, &t;
+  Eigen::VectorXd &d, &m;
+  double X(int i, int j) const { return x(i, j); }
+  double& Up(int i, int j) { return up(i, j); }
+  double& L(int i, int j) { return l(i, j); }
+  double& U(int i, int j) { return u(i, j); }
+  double& W(int i, int j) { return w(i, j); }
+  double& T(int i, int j) { return t(i, j); }
+  double& D(int k) { return d(k); }
+  double& minors(int k) { return m(k); }
+};
+
+}  // namespace
+
 StStatus StWorkspace::factor(const Eigen::Ref<const Eigen::MatrixXd>& X,
                              const StDecompositionOptions& options) {
   assert(X.rows() == n_ && X.cols() == n_);
-  const Eigen::Index n = n_;
   tau_ = st_pivot_threshold(X, options);
-  work_ = X;
   L_.setIdentity();
   U_.setIdentity();
+  L_inv_.setIdentity();
+  T_.setIdentity();
   d_.setZero();
   minors_.setZero();
-  failed_ = -1;
-  // Doolittle elimination without pivoting: X = L·D·U.
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double pivot = work_(k, k);
-    d_(k) = pivot;
-    minors_(k) = k == 0 ? pivot : minors_(k - 1) * pivot;
-    if (!(pivot > tau_)) {  // also catches NaN
-      failed_ = static_cast<int>(k);
-      status_ = StStatus::NonPositiveMinor;
-      return status_;
-    }
-    const double inv = 1.0 / pivot;
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      L_(i, k) = work_(i, k) * inv;
-      U_(k, i) = work_(k, i) * inv;
-    }
-    for (Eigen::Index j = k + 1; j < n; ++j)
-      for (Eigen::Index i = k + 1; i < n; ++i) work_(i, j) -= L_(i, k) * work_(k, j);
+  MatrixStore store{X, work_, L_, U_, L_inv_, T_, d_, minors_};
+  const LduOutcome outcome = ldu_recurrence(ThresholdArithmetic{tau_}, store, static_cast<int>(n_));
+  failed_ = outcome.failed;
+  if (outcome.pivots != PivotStatus::Positive) {
+    status_ = StStatus::NonPositiveMinor;
+    return status_;
   }
-  // L⁻¹ by forward substitution (unit lower triangular).
-  L_inv_.setIdentity();
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double s = 0.0;
-      for (Eigen::Index k = j; k < i; ++k) s += L_(i, k) * L_inv_(k, j);
-      L_inv_(i, j) = -s;
-    }
-  // S = L·D·Lᵀ, T = L⁻ᵀ·U, S⁻¹ = L⁻ᵀ·D⁻¹·L⁻¹.
+  // S = L·D·Lᵀ, S⁻¹ = L⁻ᵀ·D⁻¹·L⁻¹ (T = L⁻ᵀ·U comes from the recurrence).
   tmp_.noalias() = L_ * d_.asDiagonal();
   S_.noalias() = tmp_ * L_.transpose();
-  T_.noalias() = L_inv_.transpose() * U_;
   tmp_.noalias() = L_inv_.transpose() * d_.cwiseInverse().asDiagonal();
   S_inv_.noalias() = tmp_ * L_inv_;
   // Exact symmetry (the products above are symmetric up to rounding).
+  const Eigen::Index n = n_;
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = j + 1; i < n; ++i) {
       S_(j, i) = S_(i, j) = 0.5 * (S_(i, j) + S_(j, i));

@@ -3,7 +3,8 @@
 /// positive definite and T unit upper triangular.
 ///
 /// It exists exactly when every leading principal minor of X is positive.  It is built from the
-/// unpivoted LDU factorization X = L·D·U (L unit lower, U unit upper, D diagonal):
+/// unpivoted LDU factorization X = L·D·U (L unit lower, U unit upper, D diagonal; the
+/// recurrence of solvers/ldu_recurrence.hpp, which the interval enclosures share):
 ///     S = L·D·Lᵀ,   T = L⁻ᵀ·U,
 /// since S·T = L·D·Lᵀ·L⁻ᵀ·U = L·D·U = X, and it is unique (PAPER-NOTES §3).  Pivoting would
 /// change which minors are tested, so Eigen's LU (partial/full pivoting) cannot be used.
@@ -61,8 +62,9 @@ struct StDecomposition {
 /// S·T factorization of a square matrix, eqs. (19)–(20).  Asserts that X is square.
 StDecomposition st_decompose(const Eigen::MatrixXd& X, const StDecompositionOptions& options = {});
 
-/// Allocation-free S·T factorization for repeated use at one size (the box analysis calls it
-/// millions of times).  All storage is allocated by the constructor; factor() never allocates.
+/// The point LDU of sjacert: the allocation-free S·T factorization for repeated use at one size
+/// (st_decompose, the point evaluator of the box analysis and the design vertex test, millions
+/// of times).  All storage is allocated by the constructor; factor() never allocates.
 class StWorkspace {
  public:
   explicit StWorkspace(Eigen::Index n);

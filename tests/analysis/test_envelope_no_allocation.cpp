@@ -1,5 +1,5 @@
 // The hot loops of the box analysis do not allocate: the interval LDU enclosure (every box of
-// the branch and bound), its floating-point evaluation, and the ζ evaluator.
+// the branch and bound) and the ζ evaluator (the point path: test_point_no_allocation.cpp).
 // Allocations are counted by tests/support/allocation_counter.cpp.
 #include <catch2/catch.hpp>
 
@@ -25,7 +25,6 @@ TEST_CASE("interval LDU enclosures and the zeta evaluator do not allocate", "[en
   for (int k = 0; k < 200; ++k) {
     lo(k % s.m()) = 0.9 + 0.0001 * k;
     sink += ldu.enclose(lo.data(), hi.data(), true).epsilon.lo;
-    sink += ldu.evaluate(hi.data(), true).epsilon;
     sink += zeta(M).zeta_Nd1;
   }
   CHECK(heap_allocations() - before == 0);

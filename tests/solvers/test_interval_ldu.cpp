@@ -1,18 +1,16 @@
-// Interval LDU: enclosures contain the point values at random members of the box, point
-// evaluation matches an independent factorization, Cauchy–Binet minima match the vertices.
+// Interval LDU: enclosures contain the point factorization's values at random members of the
+// box and at a point, enclosures shrink with the box, Cauchy–Binet minima match the vertices.
 #include <random>
 
 #include <catch2/catch.hpp>
 
 #include "solvers/interval_ldu.hpp"
+#include "solvers/st_decomposition.hpp"
 
 using namespace sjacert;
 
 namespace {
 
-/// Independent reference: determinants of leading blocks via Eigen (pivoted LU is fine for a
-/// determinant) and T from S⁻¹X with S = L D Lᵀ obtained from the unpivoted recurrence on
-/// the symmetric part is not independent, so T is checked through X = S·T instead.
 Eigen::MatrixXd product(const Eigen::MatrixXd& B, const Eigen::VectorXd& lambda, const Eigen::MatrixXd& K) {
   return B * lambda.asDiagonal() * K;
 }
@@ -32,9 +30,34 @@ Problem random_problem(std::mt19937_64& gen, int n, int m) {
   return p;
 }
 
+/// Point values by the point factorization (StWorkspace), margins (21) from its T.
+struct PointValues {
+  StStatus status = StStatus::NonPositiveMinor;
+  Eigen::VectorXd D, minors, margins;
+  Eigen::MatrixXd T, S_inv;
+  double epsilon = 0.0;
+};
+PointValues point_values(const Problem& p, const Eigen::VectorXd& lambda) {
+  const Eigen::Index n = p.B.rows();
+  StWorkspace ws(n);
+  PointValues v;
+  v.status = ws.factor(product(p.B, lambda, p.K));
+  v.D = ws.D();
+  v.minors = ws.minors();
+  v.T = ws.T();
+  v.S_inv = ws.S_inv();
+  v.margins = Eigen::VectorXd::Ones(std::max<Eigen::Index>(0, n - 1));
+  for (Eigen::Index i = 0; i + 1 < n; ++i)
+    for (Eigen::Index k = i + 1; k < n; ++k) v.margins(i) -= std::fabs(v.T(i, k));
+  v.epsilon = n > 1 ? v.margins.minCoeff() : INFINITY;
+  return v;
+}
+
 }  // namespace
 
-TEST_CASE("point evaluation reproduces X = S T with unit upper T and the minors", "[interval_ldu]") {
+TEST_CASE("a point enclosure contains the point factorization's values", "[interval_ldu]") {
+  // The same recurrence in two arithmetics: the thin enclosure (lo = hi) must contain the
+  // double results up to their rounding, and the minors must be the leading determinants.
   std::mt19937_64 gen(7);
   std::uniform_real_distribution<double> u(0.8, 1.2);
   for (int trial = 0; trial < 50; ++trial) {
@@ -44,28 +67,28 @@ TEST_CASE("point evaluation reproduces X = S T with unit upper T and the minors"
     Eigen::VectorXd lambda(m);
     for (int j = 0; j < m; ++j) lambda(j) = u(gen);
     const Eigen::MatrixXd X = product(p.B, lambda, p.K);
-    const LduPointValues& v = ldu.evaluate(lambda.data(), true);
-    REQUIRE(v.first_bad_pivot == -1);
-    for (int k = 1; k <= n; ++k)
-      CHECK(v.minors[static_cast<std::size_t>(k - 1)] ==
-            Approx(X.topLeftCorner(k, k).determinant()).epsilon(1e-10));
-    // S⁻¹ X = T must be unit upper triangular with the reported entries.
-    Eigen::MatrixXd S_inv(n, n), T = Eigen::MatrixXd::Identity(n, n);
-    for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b) S_inv(a, b) = v.S_inv[static_cast<std::size_t>(a * kMaxIntervalStates + b)];
-    for (int i = 0; i < n; ++i)
-      for (int k = i + 1; k < n; ++k) T(i, k) = v.T[static_cast<std::size_t>(i * kMaxIntervalStates + k)];
-    CHECK((S_inv * X - T).norm() < 1e-10);
-    CHECK((S_inv - S_inv.transpose()).norm() < 1e-12);
-    CHECK(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S_inv).eigenvalues().minCoeff() > 0.0);
-    double eps = 1.0;
-    for (int i = 0; i + 1 < n; ++i) {
-      double mi = 1.0;
-      for (int k = i + 1; k < n; ++k) mi -= std::fabs(T(i, k));
-      CHECK(v.margins[static_cast<std::size_t>(i)] == Approx(mi).margin(1e-14));
-      eps = std::min(eps, mi);
+    const PointValues v = point_values(p, lambda);
+    REQUIRE(v.status == StStatus::Exists);
+    const LduBoxEnclosure& e = ldu.enclose(lambda.data(), lambda.data(), true);
+    REQUIRE(e.pivots == PivotStatus::Positive);
+    const double slack = 1e-13;
+    for (int k = 0; k < n; ++k) {
+      CHECK(e.minors[static_cast<std::size_t>(k)].mid() == Approx(X.topLeftCorner(k + 1, k + 1).determinant()).epsilon(1e-10));
+      CHECK(e.D[static_cast<std::size_t>(k)].lo <= v.D(k) + slack);
+      CHECK(e.D[static_cast<std::size_t>(k)].hi >= v.D(k) - slack);
     }
-    CHECK(v.epsilon == Approx(eps).margin(1e-14));
+    for (int i = 0; i < n; ++i)
+      for (int k = i + 1; k < n; ++k) {
+        CHECK(e.T_at(i, k).lo <= v.T(i, k) + slack);
+        CHECK(e.T_at(i, k).hi >= v.T(i, k) - slack);
+      }
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        CHECK(e.S_inv_at(a, b).lo <= v.S_inv(a, b) + slack);
+        CHECK(e.S_inv_at(a, b).hi >= v.S_inv(a, b) - slack);
+      }
+    CHECK(e.epsilon.lo <= v.epsilon + slack);
+    CHECK(e.epsilon.hi >= v.epsilon - slack);
   }
 }
 
@@ -90,27 +113,26 @@ TEST_CASE("box enclosures contain the values at random members of the box", "[in
       Eigen::VectorXd lambda(m);
       for (int j = 0; j < m; ++j) lambda(j) = lo(j) + u(gen) * (hi(j) - lo(j));
       if (s == 0) lambda = lo;  // a vertex
-      const LduPointValues& v = ldu.evaluate(lambda.data(), true);
-      REQUIRE(v.first_bad_pivot == -1);
+      const PointValues v = point_values(p, lambda);
+      REQUIRE(v.status == StStatus::Exists);
       // The point values carry rounding errors of ~1e-15; the enclosure must contain them up
       // to that level (the exact values are contained by construction).
       const double slack = 1e-12;
       for (int k = 0; k < n; ++k) {
-        CHECK(box.D[static_cast<std::size_t>(k)].lo <= v.D[static_cast<std::size_t>(k)] + slack);
-        CHECK(box.D[static_cast<std::size_t>(k)].hi >= v.D[static_cast<std::size_t>(k)] - slack);
-        CHECK(box.minors[static_cast<std::size_t>(k)].lo <= v.minors[static_cast<std::size_t>(k)] + slack);
-        CHECK(box.minors[static_cast<std::size_t>(k)].hi >= v.minors[static_cast<std::size_t>(k)] - slack);
+        CHECK(box.D[static_cast<std::size_t>(k)].lo <= v.D(k) + slack);
+        CHECK(box.D[static_cast<std::size_t>(k)].hi >= v.D(k) - slack);
+        CHECK(box.minors[static_cast<std::size_t>(k)].lo <= v.minors(k) + slack);
+        CHECK(box.minors[static_cast<std::size_t>(k)].hi >= v.minors(k) - slack);
       }
       for (int i = 0; i + 1 < n; ++i) {
-        CHECK(box.margins[static_cast<std::size_t>(i)].lo <= v.margins[static_cast<std::size_t>(i)] + slack);
-        CHECK(box.margins[static_cast<std::size_t>(i)].hi >= v.margins[static_cast<std::size_t>(i)] - slack);
+        CHECK(box.margins[static_cast<std::size_t>(i)].lo <= v.margins(i) + slack);
+        CHECK(box.margins[static_cast<std::size_t>(i)].hi >= v.margins(i) - slack);
       }
       CHECK(box.epsilon.lo <= v.epsilon + slack);
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
-          const auto idx = static_cast<std::size_t>(a * kMaxIntervalStates + b);
-          CHECK(box.S_inv[idx].lo <= v.S_inv[idx] + slack);
-          CHECK(box.S_inv[idx].hi >= v.S_inv[idx] - slack);
+          CHECK(box.S_inv_at(a, b).lo <= v.S_inv(a, b) + slack);
+          CHECK(box.S_inv_at(a, b).hi >= v.S_inv(a, b) - slack);
         }
       ++checked;
     }
@@ -140,7 +162,7 @@ TEST_CASE("a thin box gives a thin rigorous enclosure of the point values", "[in
   IntervalLdu ldu(p.B, p.K);
   const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(5, 1.1);
   const LduBoxEnclosure box = ldu.enclose(lambda.data(), lambda.data(), false);
-  const LduPointValues& v = ldu.evaluate(lambda.data(), false);
+  const PointValues v = point_values(p, lambda);
   REQUIRE(box.pivots == PivotStatus::Positive);
   CHECK(box.epsilon.width() < 1e-12);
   CHECK(box.epsilon.lo <= v.epsilon + 1e-14);

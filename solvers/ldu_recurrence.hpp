@@ -1,0 +1,82 @@
+#pragma once
+/// The unpivoted LDU recurrence of Lemma 1 / (20), written once for every arithmetic:
+///     X = L·D·U (Doolittle, no pivoting),  W = L⁻¹,  T = Wᵀ·U = L⁻ᵀU,
+/// with the leading principal minors Δ_k = d_1···d_k.  Two arithmetic policies use it:
+///   * plain doubles with the pivot threshold τ of solvers/st_decomposition.hpp (the point
+///     factorization StWorkspace: S·T, the corners, the sampler, the design vertex test);
+///   * centred-form intervals (solvers/interval_ldu.hpp: enclosures over a box of λ).
+/// So the point values and the interval enclosures come from the same formulas in the same order.
+///
+/// Policy (an arithmetic `A` with scalar type `A::S`):
+///     S add(S, S), sub(S, S), mul(S, S), negate(S)
+///     P pivot(S d)          the pivot d_k in the form divide() uses
+///     S divide(S, P)        x / d_k
+///     PivotStatus accept(S d)  Positive: the recurrence may divide by d; NotPositive: d ≤ 0
+///                           (for doubles: d ≤ τ, or NaN); Unknown: undecided (intervals only)
+/// Storage (a `Store` with element accessors returning references, indices 0..n−1):
+///     X(i, j) (read), Up(i, j) (= D·U, rows), L(i, j), U(i, j), W(i, j), T(i, j), D(k), minors(k)
+/// Only the strictly lower parts of L and W, the strictly upper parts of U and T are written;
+/// the unit diagonals and the zeros are the storage's.
+
+#include <array>
+#include <string_view>
+#include <utility>
+
+namespace sjacert {
+
+enum class PivotStatus {
+  Positive,     ///< every pivot D_k accepted: all leading minors positive
+  NotPositive,  ///< D_0..D_{k−1} accepted and D_k ≤ 0 (≤ τ for doubles), k = the failed pivot
+  Unknown       ///< D_k undecided (an interval enclosure containing 0)
+};
+inline constexpr std::array<std::pair<PivotStatus, std::string_view>, 3> kPivotStatusNames{
+    {{PivotStatus::Positive, "positive"}, {PivotStatus::NotPositive, "not_positive"}, {PivotStatus::Unknown, "unknown"}}};
+constexpr const auto& enum_names(PivotStatus) { return kPivotStatusNames; }
+
+struct LduOutcome {
+  PivotStatus pivots = PivotStatus::Positive;
+  int failed = -1;  ///< the first pivot not accepted (−1 when all are)
+};
+
+/// Runs the recurrence on X (n×n) in `st`; stops at the first pivot not accepted (then only
+/// the pivots, minors and factors before it are valid, W and T are not computed).
+template <class A, class Store>
+LduOutcome ldu_recurrence(const A& ar, Store& st, int n) {
+  using S = typename A::S;
+  // Doolittle: X = L·(D U); rows of Up = D U, columns of L.
+  for (int k = 0; k < n; ++k) {
+    for (int j = k; j < n; ++j) {
+      S s = st.X(k, j);
+      for (int p = 0; p < k; ++p) s = ar.sub(s, ar.mul(st.L(k, p), st.Up(p, j)));
+      st.Up(k, j) = s;
+    }
+    st.D(k) = st.Up(k, k);
+    st.minors(k) = k == 0 ? st.D(0) : ar.mul(st.minors(k - 1), st.D(k));
+    const PivotStatus accepted = ar.accept(st.D(k));
+    if (accepted != PivotStatus::Positive) return {accepted, k};
+    const auto d = ar.pivot(st.D(k));
+    for (int i = k + 1; i < n; ++i) {
+      S s = st.X(i, k);
+      for (int p = 0; p < k; ++p) s = ar.sub(s, ar.mul(st.L(i, p), st.Up(p, k)));
+      st.L(i, k) = ar.divide(s, d);
+    }
+    for (int j = k + 1; j < n; ++j) st.U(k, j) = ar.divide(st.Up(k, j), d);
+  }
+  // W = L⁻¹ (unit lower triangular), forward substitution.
+  for (int j = 0; j < n; ++j)
+    for (int i = j + 1; i < n; ++i) {
+      S s = st.L(i, j);  // p = j term: L(i,j)·W(j,j), W(j,j) = 1
+      for (int p = j + 1; p < i; ++p) s = ar.add(s, ar.mul(st.L(i, p), st.W(p, j)));
+      st.W(i, j) = ar.negate(s);
+    }
+  // T = Wᵀ U (unit upper): T(i,k) = Σ_{p=i..k} W(p,i) U(p,k), W(i,i) = U(k,k) = 1.
+  for (int i = 0; i < n; ++i)
+    for (int k = i + 1; k < n; ++k) {
+      S s = st.U(i, k);  // p = i
+      for (int p = i + 1; p < k; ++p) s = ar.add(s, ar.mul(st.W(p, i), st.U(p, k)));
+      st.T(i, k) = ar.add(s, st.W(k, i));  // p = k
+    }
+  return {PivotStatus::Positive, -1};
+}
+
+}  // namespace sjacert
