@@ -1,4 +1,10 @@
 add_library(sjacert_analysis
+  parameter_box.cpp
+  rigorous_bounders.cpp
+  box_verification.cpp
+  p_star.cpp
+  box_analysis.cpp
+  envelope_sweep.cpp
   envelope.cpp
   design.cpp
   closed_loop.cpp

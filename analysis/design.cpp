@@ -1,25 +1,20 @@
 #include "analysis/design.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include "analysis/point_evaluator.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
+#include "solvers/parallel_for.hpp"
 
 namespace sjacert {
 
 namespace {
-
-int resolve_threads(int requested) {
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return requested > 0 ? requested : hw;
-}
 
 /// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices, by
 /// the point evaluator of the corners method (the same factorization and pivot rule, so the
@@ -133,19 +128,15 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     do orders.push_back(order);
     while (std::next_permutation(order.begin(), order.end()));
     res.orderings.resize(orders.size());
-    std::atomic<int> next{0};
-    auto worker = [&] {
-      for (int k; (k = next.fetch_add(1)) < static_cast<int>(orders.size());) {
-        const Eigen::MatrixXd P = permutation_matrix(orders[static_cast<std::size_t>(k)]);
-        OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
-        o.order = orders[static_cast<std::size_t>(k)];
-        o.p_star = p_star_dominance(P * s.B, K0 * P.transpose(), po);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < std::min<int>(threads, static_cast<int>(orders.size())); ++i) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    parallel_for(
+        static_cast<std::int64_t>(orders.size()),
+        [&](std::int64_t k, int) {
+          const Eigen::MatrixXd P = permutation_matrix(orders[static_cast<std::size_t>(k)]);
+          OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
+          o.order = orders[static_cast<std::size_t>(k)];
+          o.p_star = p_star_dominance(P * s.B, K0 * P.transpose(), po);
+        },
+        {threads, {}});
     for (std::size_t k = 0; k < orders.size(); ++k) tick();
     double best = -1.0;
     for (std::size_t k = 0; k < res.orderings.size(); ++k) {

@@ -1,0 +1,116 @@
+#include "analysis/box_verification.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "analysis/envelope.hpp"
+#include "analysis/rigorous_bounders.hpp"
+#include "solvers/branch_and_bound.hpp"
+#include "solvers/interval_ldu.hpp"
+
+namespace sjacert {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+const char* to_string(VerifyStatus s) {
+  switch (s) {
+    case VerifyStatus::Proved: return "proved";
+    case VerifyStatus::Counterexample: return "counterexample";
+    case VerifyStatus::Undecided: return "undecided";
+  }
+  return "?";
+}
+const char* to_string(BoxCondition c) {
+  switch (c) {
+    case BoxCondition::Dominance: return "minors and dominance (21)";
+    case BoxCondition::Beta: return "beta bound (33)";
+  }
+  return "?";
+}
+
+VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
+                              const Eigen::VectorXd& hi, long max_boxes) {
+  VerifyResult r;
+  // 1. Minors: exact vertex minimum (Cauchy–Binet) in interval arithmetic.
+  const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
+  double lower = kInf, upper = kInf;
+  int worst_k = 0;
+  for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
+    if (mm.minimum[k].hi < upper) worst_k = static_cast<int>(k);
+    lower = std::min(lower, mm.minimum[k].lo);
+    upper = std::min(upper, mm.minimum[k].hi);
+  }
+  if (upper <= 0.0) {
+    r.status = VerifyStatus::Counterexample;
+    r.failing = "minors";
+    r.counterexample = mm.argmin[static_cast<std::size_t>(worst_k)];
+    r.message = fmt::format("leading minor {} is <= {:.3g} at a vertex (proven)", worst_k + 1, upper);
+    return r;
+  }
+  // 2. Dominance (also re-proves the minors inside the LDU enclosure).
+  BranchAndBoundOptions o;
+  o.threshold = 0.0;
+  o.max_boxes = max_boxes;
+  {
+    DominanceBounder f(B, K);
+    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), lo, hi, o);
+    r.boxes += b.boxes;
+    if (b.status == BranchAndBoundStatus::Counterexample) {
+      r.status = VerifyStatus::Counterexample;
+      r.counterexample = b.point;
+      const LduBoxEnclosure& e = f.at_point(b.point);
+      r.failing = e.pivots == PivotStatus::Positive ? "dominance" : "minors";
+      r.message = fmt::format("{} fails at a point (proven in interval arithmetic), {} boxes", r.failing, b.boxes);
+      return r;
+    }
+    if (b.status != BranchAndBoundStatus::Proved) {
+      r.status = VerifyStatus::Undecided;
+      r.failing = "dominance";
+      r.counterexample = b.point;
+      r.message = fmt::format("dominance undecided: {}", b.message);
+      return r;
+    }
+  }
+  r.status = VerifyStatus::Proved;
+  r.message = fmt::format("minors > 0 and epsilon > 0 proven on the whole box ({} boxes)", r.boxes);
+  return r;
+}
+
+VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition condition, long max_boxes) const {
+  VerifyResult r = verify_dominance(scenario_.B, K_, box.lambda_lo, box.lambda_hi, max_boxes);
+  if (r.status != VerifyStatus::Proved) return r;
+  if (condition == BoxCondition::Dominance) return r;
+  BranchAndBoundOptions o;
+  o.max_boxes = max_boxes;
+  // 3. β: prove −β_required > −β_min.
+  {
+    BetaBounder g(scenario_.B, K_, zeta_blocks_, scenario_.gains.gamma);
+    o.threshold = -beta_min_;
+    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, o);
+    r.boxes += b.boxes;
+    if (b.status == BranchAndBoundStatus::Proved) {
+      r.status = VerifyStatus::Proved;
+      r.message = fmt::format("beta_min = {:.6g} > beta_required on the whole box ({} boxes; zeta sampled in time)",
+                              beta_min_, r.boxes);
+    } else if (b.status == BranchAndBoundStatus::Counterexample) {
+      r.status = VerifyStatus::Counterexample;
+      r.failing = "beta";
+      r.counterexample = b.point;
+      r.message = fmt::format("beta_required >= beta_min = {:.6g} at a point (beta_required >= {:.6g})", beta_min_,
+                              -b.upper);
+    } else {
+      r.status = VerifyStatus::Undecided;
+      r.failing = "beta";
+      r.counterexample = b.point;
+      r.message = fmt::format("beta undecided: {}", b.message);
+    }
+  }
+  return r;
+}
+
+}  // namespace sjacert

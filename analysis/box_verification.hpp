@@ -1,0 +1,42 @@
+#pragma once
+/// The rigorous decision over a parameter box: a condition holds for every λ in the box, or a
+/// point where it fails, proven in interval arithmetic (or, rarely, the box budget runs out:
+/// undecided).
+///   minors:     min_k det X_{1:k,1:k}(λ) > 0, by the Cauchy–Binet vertex minimum in interval
+///               arithmetic (every leading minor of B·diag(λ)·K is multilinear in λ);
+///   dominance:  ε(λ) > 0, (21), by interval branch and bound (DominanceBounder);
+///   beta:       β_min > β_required(λ), (33), by interval branch and bound (BetaBounder; ζ sampled
+///               in time).  EnvelopeAnalyzer::verify (analysis/envelope.hpp) adds this one.
+
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace sjacert {
+
+/// The condition tested by p* and by verify().
+enum class BoxCondition {
+  Dominance,  ///< minors > 0 and ε > 0
+  Beta        ///< minors > 0, ε > 0 and β_min > β_required
+};
+
+enum class VerifyStatus { Proved, Counterexample, Undecided };
+
+struct VerifyResult {
+  VerifyStatus status = VerifyStatus::Undecided;
+  std::string message;
+  Eigen::VectorXd counterexample;  ///< λ where the condition fails (proven), when Counterexample
+  std::string failing;             ///< "minors" / "dominance" / "beta"
+  long boxes = 0;
+};
+
+/// The rigorous test of minors and dominance for X(λ) = B·diag(λ)·K over lo ≤ λ ≤ hi (what
+/// EnvelopeAnalyzer::verify does for BoxCondition::Dominance; it needs only B and K).
+VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
+                              const Eigen::VectorXd& hi, long max_boxes = 400'000);
+
+/// One-line verdict texts.
+const char* to_string(VerifyStatus status);
+const char* to_string(BoxCondition condition);
+
+}  // namespace sjacert
