@@ -12,6 +12,7 @@
 #include "analysis/envelope.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "analysis/rigorous_bounders.hpp"
+#include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/interval_ldu.hpp"
@@ -113,7 +114,7 @@ MethodResult optimized(const MethodInputs& in, const ParameterBox& box, const Bo
       const PointAnalysis& p = ev.evaluate(x);
       switch (q) {
         case BoxQuantity::MinLeadingMinor: return min_valid_minor(ev);
-        case BoxQuantity::Epsilon: return p.exists ? p.epsilon : -kUndefinedPenalty;
+        case BoxQuantity::Epsilon: return p.exists() ? p.epsilon : -kUndefinedPenalty;
         case BoxQuantity::BetaRequired: {
           const double b = ev.beta_required(in.blocks);
           return std::isfinite(b) ? -b : -kUndefinedPenalty;
@@ -252,30 +253,17 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
 
 }  // namespace
 
-const char* to_string(BoxMethod method) {
-  switch (method) {
-    case BoxMethod::Corners: return "corners";
-    case BoxMethod::Optimized: return "optimized";
-    case BoxMethod::Verified: return "verified";
-  }
-  return "?";
-}
-const char* to_string(BoxQuantity q) {
+BoxCheck condition_of(BoxQuantity q) {
   switch (q) {
-    case BoxQuantity::MinLeadingMinor: return "min_leading_minor";
-    case BoxQuantity::Epsilon: return "epsilon";
-    case BoxQuantity::BetaRequired: return "beta_required";
+    case BoxQuantity::MinLeadingMinor: return BoxCheck::Minors;
+    case BoxQuantity::Epsilon: return BoxCheck::Dominance;
+    case BoxQuantity::BetaRequired: return BoxCheck::Beta;
   }
-  return "?";
+  return BoxCheck::None;
 }
-const char* condition_name(BoxQuantity q) {
-  switch (q) {
-    case BoxQuantity::MinLeadingMinor: return "minors";
-    case BoxQuantity::Epsilon: return "dominance";
-    case BoxQuantity::BetaRequired: return "beta";
-  }
-  return "?";
-}
+
+std::string_view condition_name(BoxQuantity q) { return to_string(condition_of(q)); }
+
 BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysisOptions& options) const {
   BoxAnalysis a;
   a.box = box;

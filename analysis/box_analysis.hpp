@@ -12,23 +12,36 @@
 ///                 rigorous over the parameter box but the sup over time uses the N_d samples
 ///                 (sampled in time).
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "analysis/box_verification.hpp"
 #include "analysis/parameter_box.hpp"
 #include "solvers/global_minimize.hpp"
 
 namespace sjacert {
 
 enum class BoxMethod { Corners, Optimized, Verified };
-enum class BoxQuantity { MinLeadingMinor, Epsilon, BetaRequired };
+inline constexpr std::array<std::pair<BoxMethod, std::string_view>, 3> kBoxMethodNames{
+    {{BoxMethod::Corners, "corners"}, {BoxMethod::Optimized, "optimized"}, {BoxMethod::Verified, "verified"}}};
+constexpr const auto& enum_names(BoxMethod) { return kBoxMethodNames; }
 
-const char* to_string(BoxMethod method);
-const char* to_string(BoxQuantity quantity);
-/// Name of the condition a quantity decides: "minors", "dominance", "beta".
-const char* condition_name(BoxQuantity quantity);
+enum class BoxQuantity { MinLeadingMinor, Epsilon, BetaRequired };
+inline constexpr std::array<std::pair<BoxQuantity, std::string_view>, 3> kBoxQuantityNames{
+    {{BoxQuantity::MinLeadingMinor, "min_leading_minor"},
+     {BoxQuantity::Epsilon, "epsilon"},
+     {BoxQuantity::BetaRequired, "beta_required"}}};
+constexpr const auto& enum_names(BoxQuantity) { return kBoxQuantityNames; }
+
+/// The condition a quantity decides: minors, dominance, beta.
+BoxCheck condition_of(BoxQuantity quantity);
+/// Its identifier ("minors", "dominance", "beta").
+std::string_view condition_name(BoxQuantity quantity);
 
 /// The worst case of one quantity over a box by one method.
 struct BoxWorstCase {

@@ -8,6 +8,7 @@
 
 #include "analysis/envelope.hpp"
 #include "analysis/rigorous_bounders.hpp"
+#include "model/enum_names.hpp"
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/interval_ldu.hpp"
 
@@ -17,15 +18,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-const char* to_string(VerifyStatus s) {
-  switch (s) {
-    case VerifyStatus::Proved: return "proved";
-    case VerifyStatus::Counterexample: return "counterexample";
-    case VerifyStatus::Undecided: return "undecided";
-  }
-  return "?";
-}
-const char* to_string(BoxCondition c) {
+std::string_view describe(BoxCondition c) {
   switch (c) {
     case BoxCondition::Dominance: return "minors and dominance (21)";
     case BoxCondition::Beta: return "beta bound (33)";
@@ -38,16 +31,15 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
   VerifyResult r;
   // 1. Minors: exact vertex minimum (Cauchy–Binet) in interval arithmetic.
   const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
-  double lower = kInf, upper = kInf;
+  double upper = kInf;
   int worst_k = 0;
   for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
     if (mm.minimum[k].hi < upper) worst_k = static_cast<int>(k);
-    lower = std::min(lower, mm.minimum[k].lo);
     upper = std::min(upper, mm.minimum[k].hi);
   }
   if (upper <= 0.0) {
     r.status = VerifyStatus::Counterexample;
-    r.failing = "minors";
+    r.failing = BoxCheck::Minors;
     r.counterexample = mm.argmin[static_cast<std::size_t>(worst_k)];
     r.message = fmt::format("leading minor {} is <= {:.3g} at a vertex (proven)", worst_k + 1, upper);
     return r;
@@ -64,13 +56,13 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
       r.status = VerifyStatus::Counterexample;
       r.counterexample = b.point;
       const LduBoxEnclosure& e = f.at_point(b.point);
-      r.failing = e.pivots == PivotStatus::Positive ? "dominance" : "minors";
-      r.message = fmt::format("{} fails at a point (proven in interval arithmetic), {} boxes", r.failing, b.boxes);
+      r.failing = e.pivots == PivotStatus::Positive ? BoxCheck::Dominance : BoxCheck::Minors;
+      r.message = fmt::format("{} fails at a point (proven in interval arithmetic), {} boxes", to_string(r.failing), b.boxes);
       return r;
     }
     if (b.status != BranchAndBoundStatus::Proved) {
       r.status = VerifyStatus::Undecided;
-      r.failing = "dominance";
+      r.failing = BoxCheck::Dominance;
       r.counterexample = b.point;
       r.message = fmt::format("dominance undecided: {}", b.message);
       return r;
@@ -99,13 +91,13 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
                               beta_min_, r.boxes);
     } else if (b.status == BranchAndBoundStatus::Counterexample) {
       r.status = VerifyStatus::Counterexample;
-      r.failing = "beta";
+      r.failing = BoxCheck::Beta;
       r.counterexample = b.point;
       r.message = fmt::format("beta_required >= beta_min = {:.6g} at a point (beta_required >= {:.6g})", beta_min_,
                               -b.upper);
     } else {
       r.status = VerifyStatus::Undecided;
-      r.failing = "beta";
+      r.failing = BoxCheck::Beta;
       r.counterexample = b.point;
       r.message = fmt::format("beta undecided: {}", b.message);
     }

@@ -8,7 +8,10 @@
 ///   beta:       β_min > β_required(λ), (33), by interval branch and bound (BetaBounder; ζ sampled
 ///               in time).  EnvelopeAnalyzer::verify (analysis/envelope.hpp) adds this one.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -19,14 +22,28 @@ enum class BoxCondition {
   Dominance,  ///< minors > 0 and ε > 0
   Beta        ///< minors > 0, ε > 0 and β_min > β_required
 };
+inline constexpr std::array<std::pair<BoxCondition, std::string_view>, 2> kBoxConditionNames{
+    {{BoxCondition::Dominance, "dominance"}, {BoxCondition::Beta, "beta"}}};
+constexpr const auto& enum_names(BoxCondition) { return kBoxConditionNames; }
+/// The condition in words, with its equation: "minors and dominance (21)", "beta bound (33)".
+std::string_view describe(BoxCondition condition);
+
+/// One of the three conditions over a box (the file comment); None: nothing failed.
+enum class BoxCheck { None, Minors, Dominance, Beta };
+inline constexpr std::array<std::pair<BoxCheck, std::string_view>, 4> kBoxCheckNames{
+    {{BoxCheck::None, "none"}, {BoxCheck::Minors, "minors"}, {BoxCheck::Dominance, "dominance"}, {BoxCheck::Beta, "beta"}}};
+constexpr const auto& enum_names(BoxCheck) { return kBoxCheckNames; }
 
 enum class VerifyStatus { Proved, Counterexample, Undecided };
+inline constexpr std::array<std::pair<VerifyStatus, std::string_view>, 3> kVerifyStatusNames{
+    {{VerifyStatus::Proved, "proved"}, {VerifyStatus::Counterexample, "counterexample"}, {VerifyStatus::Undecided, "undecided"}}};
+constexpr const auto& enum_names(VerifyStatus) { return kVerifyStatusNames; }
 
 struct VerifyResult {
   VerifyStatus status = VerifyStatus::Undecided;
   std::string message;
   Eigen::VectorXd counterexample;  ///< λ where the condition fails (proven), when Counterexample
-  std::string failing;             ///< "minors" / "dominance" / "beta"
+  BoxCheck failing = BoxCheck::None;  ///< the failing (or undecided) condition
   long boxes = 0;
 };
 
@@ -34,9 +51,5 @@ struct VerifyResult {
 /// EnvelopeAnalyzer::verify does for BoxCondition::Dominance; it needs only B and K).
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
                               const Eigen::VectorXd& hi, long max_boxes = 400'000);
-
-/// One-line verdict texts.
-const char* to_string(VerifyStatus status);
-const char* to_string(BoxCondition condition);
 
 }  // namespace sjacert

@@ -7,13 +7,18 @@
 
 #include "analysis/parameter_point.hpp"
 #include "model/allocation.hpp"
+#include "model/enum_names.hpp"
 
 namespace sjacert {
 
 namespace {
 
-DisturbanceSamplingOptions with_gust(DisturbanceSamplingOptions o, bool gust) {
-  o.include_gust = gust;
+DisturbanceSamplingOptions gust_on(DisturbanceSamplingOptions o) {
+  o.include_gust = true;
+  return o;
+}
+DisturbanceSamplingOptions gust_off(DisturbanceSamplingOptions o) {
+  o.include_gust = false;
   return o;
 }
 
@@ -23,8 +28,8 @@ Certifier::Certifier(const Scenario& scenario, const CertificationOptions& optio
     : scenario_(scenario),
       options_(options),
       K_(allocation_matrix(scenario)),
-      samples_(sample_disturbances(scenario, with_gust(options.sampling, true))),
-      samples_no_gust_(sample_disturbances(scenario, with_gust(options.sampling, false))),
+      samples_(sample_disturbances(scenario, gust_on(options.sampling))),
+      samples_no_gust_(sample_disturbances(scenario, gust_off(options.sampling))),
       zeta_blocks_(samples_),
       zeta_blocks_no_gust_(samples_no_gust_) {}
 
@@ -49,7 +54,7 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
 
   // Assumption 3, both readings.
   Assumption3Result& a3 = r.assumption3;
-  a3.minors_positive = r.decomposition.exists;
+  a3.minors_positive = r.decomposition.exists();
   const Eigen::MatrixXd sym = 0.5 * (r.X + r.X.transpose());
   a3.symmetric_part_min_eig =
       sym.size() ? Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues()(0) : 0.0;
@@ -60,8 +65,8 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
       a3.minors_positive ? "all positive" : "NOT all positive",
       a3.symmetric_part_positive_definite ? "positive definite" : "NOT positive definite", a3.symmetric_part_min_eig);
 
-  if (!r.decomposition.exists) {
-    r.failing.push_back("decomposition");
+  if (!r.decomposition.exists()) {
+    r.failing.push_back(CertificationCondition::Decomposition);
     r.status = CertificationStatus::NotCertified;
     r.message = "not certified: " + r.decomposition.message;
     return r;
@@ -84,7 +89,7 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   b.margins = b.given / b.required;
   b.passed = std::isfinite(b.required) && b.given.size() > 0 && (b.given.array() > b.required).all();
   if (!std::isfinite(b.required))
-    b.message = r.dominance.passed ? "beta bound infinite: " + samples_.message
+    b.message = r.dominance.passed() ? "beta bound infinite: " + samples_.message
                                    : "beta bound undefined: the dominance margin epsilon is not positive";
   else {
     Eigen::Index worst = 0;
@@ -98,17 +103,16 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   // (46) and W.
   r.ks = ks_condition(sc.A, gamma, sc.gains.k_s, S_inv, r.decomposition.T, options_.ks);
 
-  if (!r.dominance.passed) r.failing.push_back("dominance");
-  if (!b.passed) r.failing.push_back("beta");
-  if (!r.ks.passed) r.failing.push_back("ks");
-  r.certified = r.failing.empty();
-  r.certified_with_W = r.dominance.passed && b.passed && r.ks.W_passed;
-  r.status = r.certified ? CertificationStatus::Certified : CertificationStatus::NotCertified;
-  if (r.certified)
+  if (!r.dominance.passed()) r.failing.push_back(CertificationCondition::Dominance);
+  if (!b.passed) r.failing.push_back(CertificationCondition::Beta);
+  if (!r.ks.passed) r.failing.push_back(CertificationCondition::Ks);
+  r.certified_with_W = r.dominance.passed() && b.passed && r.ks.W_passed;
+  r.status = r.failing.empty() ? CertificationStatus::Certified : CertificationStatus::NotCertified;
+  if (r.certified())
     r.message = "certified: every sufficient condition of the paper holds at this parameter point";
   else {
     std::string list;
-    for (const std::string& f : r.failing) list += (list.empty() ? "" : ", ") + f;
+    for (const CertificationCondition f : r.failing) list += (list.empty() ? "" : ", ") + std::string(to_string(f));
     r.message = "not certified: failing conditions: " + list;
     if (!r.ks.passed && r.ks.W_passed && r.certified_with_W)
       r.message += " (W > 0 holds: certified by the less conservative quadratic-form test)";

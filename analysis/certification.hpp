@@ -14,7 +14,10 @@
 /// conservative alternative (certified_with_W).  A failing condition is a result, never an
 /// exception; only bad input (sizes, non-positive θ*, rank-deficient B̂) throws InputError.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -54,14 +57,33 @@ struct BetaConditionResult {
   std::string message;
 };
 
-enum class CertificationStatus { Certified, NotCertified };
+enum class CertificationStatus {
+  Certified,     ///< decomposition ∧ dominance ∧ β (33) ∧ k_s (46)
+  NotCertified,  ///< some condition fails (CertificationResult::failing)
+};
+inline constexpr std::array<std::pair<CertificationStatus, std::string_view>, 2> kCertificationStatusNames{
+    {{CertificationStatus::Certified, "certified"}, {CertificationStatus::NotCertified, "not_certified"}}};
+constexpr const auto& enum_names(CertificationStatus) { return kCertificationStatusNames; }
+
+/// The sufficient conditions of the certificate.
+enum class CertificationCondition {
+  Decomposition,  ///< the S·T factorization exists (Lemma 1, (20))
+  Dominance,      ///< ε > 0, (21)
+  Beta,           ///< β_ii > (ζ_Nd1 + ζ_Ṅd1/γ)/ε for every i, (33)
+  Ks,             ///< λ0 > ρ2²/(4 λ_min(k_s)), (46)
+};
+inline constexpr std::array<std::pair<CertificationCondition, std::string_view>, 4> kCertificationConditionNames{
+    {{CertificationCondition::Decomposition, "decomposition"},
+     {CertificationCondition::Dominance, "dominance"},
+     {CertificationCondition::Beta, "beta"},
+     {CertificationCondition::Ks, "ks"}}};
+constexpr const auto& enum_names(CertificationCondition) { return kCertificationConditionNames; }
 
 struct CertificationResult {
   CertificationStatus status = CertificationStatus::NotCertified;
-  bool certified = false;          ///< decomposition ∧ dominance ∧ β (33) ∧ k_s (46)
-  bool certified_with_W = false;   ///< the same with W ≻ 0 in place of (46)
+  bool certified_with_W = false;   ///< the conditions with W ≻ 0 in place of (46)
   std::string message;
-  std::vector<std::string> failing;  ///< names of the failing conditions
+  std::vector<CertificationCondition> failing;  ///< the failing conditions, in the order above
 
   SjaParameters theta;       ///< θ*
   Eigen::VectorXd lambda;    ///< θ1*/θ̂1
@@ -69,9 +91,9 @@ struct CertificationResult {
 
   StDecomposition decomposition;
   Assumption3Result assumption3;
-  DominanceResult dominance;       ///< valid when decomposition.exists
-  BetaConditionResult beta;        ///< valid when decomposition.exists
-  KsConditionResult ks;            ///< valid when decomposition.exists
+  DominanceResult dominance;       ///< valid when decomposition.exists()
+  BetaConditionResult beta;        ///< valid when decomposition.exists()
+  KsConditionResult ks;            ///< valid when decomposition.exists()
   bool conditions_evaluated = false;  ///< false when no S·T exists (the rest is not defined)
 
   // The disturbance sampling used (same for every point of the scenario).
@@ -81,6 +103,8 @@ struct CertificationResult {
   std::string sampling_message_no_gust;
   double chord_tolerance = 0.0;
   double tail_tolerance = 0.0;
+
+  bool certified() const { return status == CertificationStatus::Certified; }
 };
 
 /// The scenario-constant part of the certification (K and the N_d samples with the gust on and

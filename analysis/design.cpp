@@ -24,18 +24,18 @@ bool vertex_test(PointEvaluator& ev, int m, double p, Eigen::VectorXd& x) {
   for (std::uint64_t v = 0; v < count; ++v) {
     for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
     const PointAnalysis& r = ev.evaluate(x);
-    if (!r.exists || !(r.epsilon > 0.0)) return false;
+    if (!r.dominance_passed()) return false;
   }
   return true;
 }
 
 }  // namespace
 
-const char* to_string(DesignStatus s) {
-  switch (s) {
-    case DesignStatus::Improved: return "improved";
-    case DesignStatus::NoImprovement: return "no_improvement";
-    case DesignStatus::NotCertifiable: return "not_certifiable";
+std::string_view describe(DesignKind kind) {
+  switch (kind) {
+    case DesignKind::AsGiven: return "as given";
+    case DesignKind::Ordering: return "ordering";
+    case DesignKind::Allocation: return "allocation";
   }
   return "?";
 }
@@ -73,10 +73,9 @@ Scenario permute_scenario(const Scenario& s, const std::vector<int>& order) {
 }
 
 Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat) {
-  const Eigen::Index n = B_hat.rows(), m = B_hat.cols();
+  const Eigen::Index m = B_hat.cols();
   const int r = numerical_rank(B_hat);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(B_hat, Eigen::ComputeFullV);
-  (void)n;
   return svd.matrixV().rightCols(m - r);
 }
 
@@ -114,7 +113,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   const PStarResult nominal = p_star_dominance(s.B, K0, po);
   res.nominal_p_star = nominal.status == PStarStatus::FailsAtNominal ? 0.0 : nominal.p_star;
   res.best_p_star = res.nominal_p_star;
-  res.best_kind = "as given";
+  res.best_kind = DesignKind::AsGiven;
   res.best_order.resize(static_cast<std::size_t>(n));
   std::iota(res.best_order.begin(), res.best_order.end(), 0);
   res.best_K = K0;
@@ -149,7 +148,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     }
     if (best > res.best_p_star) {
       res.best_p_star = best;
-      res.best_kind = "ordering";
+      res.best_kind = DesignKind::Ordering;
       res.best_order = res.orderings[static_cast<std::size_t>(res.best_ordering)].order;
     }
   }
@@ -194,7 +193,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     const double v = a.p_star.status == PStarStatus::FailsAtNominal ? 0.0 : a.p_star.p_star;
     if (v > res.best_p_star) {
       res.best_p_star = v;
-      res.best_kind = "allocation";
+      res.best_kind = DesignKind::Allocation;
       res.best_K = a.K;
     }
     res.allocation = a;
@@ -229,7 +228,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     res.message = "no design is certified even at the nominal point";
   } else if (res.best_p_star > res.nominal_p_star) {
     res.status = DesignStatus::Improved;
-    res.message = fmt::format("best p* = {:.5f} ({}) vs {:.5f} as given", res.best_p_star, res.best_kind,
+    res.message = fmt::format("best p* = {:.5f} ({}) vs {:.5f} as given", res.best_p_star, describe(res.best_kind),
                               res.nominal_p_star);
   } else {
     res.status = DesignStatus::NoImprovement;

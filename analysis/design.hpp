@@ -16,10 +16,13 @@
 /// ε); the final design's p* is then verified rigorously.  A new K changes the controller, so
 /// the best design is validated by Monte Carlo simulation at its p*.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -92,6 +95,23 @@ struct DesignOptions {
 };
 
 enum class DesignStatus { Improved, NoImprovement, NotCertifiable };
+inline constexpr std::array<std::pair<DesignStatus, std::string_view>, 3> kDesignStatusNames{
+    {{DesignStatus::Improved, "improved"},
+     {DesignStatus::NoImprovement, "no_improvement"},
+     {DesignStatus::NotCertifiable, "not_certifiable"}}};
+constexpr const auto& enum_names(DesignStatus) { return kDesignStatusNames; }
+
+/// Which design is best.
+enum class DesignKind {
+  AsGiven,     ///< the scenario as given (identity order, its K)
+  Ordering,    ///< another state ordering of the same controller
+  Allocation,  ///< an optimized allocation K
+};
+inline constexpr std::array<std::pair<DesignKind, std::string_view>, 3> kDesignKindNames{
+    {{DesignKind::AsGiven, "as_given"}, {DesignKind::Ordering, "ordering"}, {DesignKind::Allocation, "allocation"}}};
+constexpr const auto& enum_names(DesignKind) { return kDesignKindNames; }
+/// In words: "as given", "ordering", "allocation".
+std::string_view describe(DesignKind kind);
 
 struct DesignResult {
   DesignStatus status = DesignStatus::NoImprovement;
@@ -101,7 +121,7 @@ struct DesignResult {
   std::optional<AllocationResult> allocation;
   double nominal_p_star = 0.0;            ///< the scenario as given (identity order, its K)
   double best_p_star = 0.0;
-  std::string best_kind;                  ///< "as given", "ordering" or "allocation"
+  DesignKind best_kind = DesignKind::AsGiven;
   std::vector<int> best_order;
   Eigen::MatrixXd best_K;                 ///< the allocation of the best design (original order)
   std::optional<DesignValidation> validation;
@@ -113,7 +133,5 @@ struct DesignResult {
 double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance);
 
 DesignResult design(const Scenario& scenario, const DesignOptions& options = {});
-
-const char* to_string(DesignStatus status);
 
 }  // namespace sjacert

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
-#include <mutex>
 #include <vector>
 
 #include <fmt/format.h>
@@ -71,7 +70,7 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
               x(j) = box.lambda_lo(j) + stream.uniform01() * (box.lambda_hi(j) - box.lambda_lo(j));
             const PointAnalysis& p = ev.evaluate(x);
             part.min_eps = std::min(part.min_eps, p.epsilon);
-            if (!p.exists) {
+            if (!p.exists()) {
               part.max_beta = kInf;
               continue;
             }
@@ -119,7 +118,6 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
   bo.optimized = false;
   bo.verified = options.verified;
   bo.beta = options.beta;
-  std::mutex tick_mutex;
   std::vector<BoxAnalysis> analyses(static_cast<std::size_t>(L));
   parallel_for(
       L, [&](std::int64_t k, int) { analyses[static_cast<std::size_t>(k)] = analyze(boxes[static_cast<std::size_t>(k)], bo); },

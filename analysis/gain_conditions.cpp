@@ -13,6 +13,28 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Iteration caps of find_window.  Each loop ends by its tolerance long before its cap; the caps
+// only bound the work for a non-finite or degenerate margin.
+/// Golden section shrinks the bracket by 0.618 per step: 200 steps take any bracket of log c
+/// below 1e-40 of its width, past every useful relative_tolerance.
+constexpr int kMaxGoldenSectionSteps = 200;
+/// Bisection halves the bracket: 400 halvings go below the ulp of any double end point.
+constexpr int kMaxBisectionSteps = 400;
+/// Decade steps from best_c to 1e-300 or 1e300: 600 decades cover the double range; 700 leaves
+/// margin.
+constexpr int kMaxDecadeSteps = 700;
+/// The scan's range is extended by decades up to this scaling when the margin still grows at
+/// its upper end.
+constexpr double kMaxScanExtension = 1e300;
+
+/// A concave margin f(c) on c ≥ 0 and what is known about it (see the header).
+struct ConcaveMargin {
+  std::function<double(double)> f;
+  bool defined_at_zero = false;  ///< f(0) is meaningful (the W test)
+  bool unbounded_above = false;  ///< f → +∞ as c → ∞ is known
+  const char* test = "";         ///< the test's name, for messages
+};
+
 double spectral_norm(const Eigen::MatrixXd& M) {
   return M.size() == 0 ? 0.0 : M.jacobiSvd().singularValues()(0);
 }
@@ -22,10 +44,11 @@ double min_eig(const Eigen::MatrixXd& W) {
                        : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(W, Eigen::EigenvaluesOnly).eigenvalues()(0);
 }
 
-/// The one interval where a concave margin `f` on c ≥ 0 is positive (see the header).
-/// `f0_defined`: f(0) is meaningful (W test); `unbounded`: f → +∞ as c → ∞ is known.
-ScalingWindow find_window(const std::function<double(double)>& f, bool f0_defined, bool unbounded,
-                          const KsConditionOptions& o, const char* test) {
+/// The one interval where a concave margin is positive (see the header).
+ScalingWindow find_window(const ConcaveMargin& margin, const KsConditionOptions& o) {
+  const std::function<double(double)>& f = margin.f;
+  const bool f0_defined = margin.defined_at_zero, unbounded = margin.unbounded_above;
+  const char* test = margin.test;
   ScalingWindow w;
   const int N = std::max(3, o.scan_points);
   std::vector<double> cs(N), fs(N);
@@ -37,7 +60,7 @@ ScalingWindow find_window(const std::function<double(double)>& f, bool f0_define
   int kb = static_cast<int>(std::max_element(fs.begin(), fs.end()) - fs.begin());
   // The max at the upper end of the scan: extend it (a concave margin increases up to its max).
   double c_hi_scan = cs[N - 1];
-  while (kb == static_cast<int>(cs.size()) - 1 && !unbounded && c_hi_scan < 1e300) {
+  while (kb == static_cast<int>(cs.size()) - 1 && !unbounded && c_hi_scan < kMaxScanExtension) {
     const double c = c_hi_scan * 10.0, v = f(c);
     cs.push_back(c);
     fs.push_back(v);
@@ -51,7 +74,7 @@ ScalingWindow find_window(const std::function<double(double)>& f, bool f0_define
   if (kb == 0) a = std::log(o.scan_min) - std::log(10.0);
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(std::exp(x1)), f2 = f(std::exp(x2));
-  for (int it = 0; it < 200 && (b - a) > o.relative_tolerance; ++it) {
+  for (int it = 0; it < kMaxGoldenSectionSteps && (b - a) > o.relative_tolerance; ++it) {
     if (f1 < f2) {
       a = x1;
       x1 = x2;
@@ -86,7 +109,8 @@ ScalingWindow find_window(const std::function<double(double)>& f, bool f0_define
   }
   // Lower end: a failing point below best_c, then bisection (keep the passing side).
   auto bisect = [&](double fail, double pass) {
-    for (int it = 0; it < 400 && std::abs(pass - fail) > o.relative_tolerance * std::max(std::abs(pass), 1e-300); ++it) {
+    for (int it = 0; it < kMaxBisectionSteps && std::abs(pass - fail) > o.relative_tolerance * std::max(std::abs(pass), 1e-300);
+         ++it) {
       const double mid = 0.5 * (fail + pass);
       (f(mid) > 0.0 ? pass : fail) = mid;
     }
@@ -97,7 +121,7 @@ ScalingWindow find_window(const std::function<double(double)>& f, bool f0_define
   } else {
     double lo = w.best_c;
     bool found = false;
-    for (int it = 0; it < 700 && lo > 1e-300; ++it) {
+    for (int it = 0; it < kMaxDecadeSteps && lo > 1e-300; ++it) {
       lo /= 10.0;
       if (!(f(lo) > 0.0)) {
         found = true;
@@ -116,7 +140,7 @@ ScalingWindow find_window(const std::function<double(double)>& f, bool f0_define
   } else {
     double hi = std::max(w.best_c, o.scan_min);
     bool found = false;
-    for (int it = 0; it < 700 && hi < 1e300; ++it) {
+    for (int it = 0; it < kMaxDecadeSteps && hi < 1e300; ++it) {
       hi *= 10.0;
       if (!(f(hi) > 0.0)) {
         found = true;
@@ -192,7 +216,9 @@ KsConditionResult ks_condition(const Eigen::MatrixXd& A, double gamma, const Eig
       Mc.rightCols(n) -= c * Tbar_ks;
       return 2.0 * std::sqrt(c * r.lambda_min_ks * r.lambda0) - spectral_norm(Mc);
     };
-    r.scaling = find_window(phi, false, Tbar_ks.cwiseAbs().maxCoeff() == 0.0, options, "(46)");
+    r.scaling = find_window(
+        {.f = phi, .defined_at_zero = false, .unbounded_above = Tbar_ks.cwiseAbs().maxCoeff() == 0.0, .test = "(46)"},
+        options);
     // T̄ at rounding level (e.g. θ* = θ̂): the finite upper end is an artefact of roundoff.
     const double rounding = 64.0 * std::numeric_limits<double>::epsilon() * k_s.cwiseAbs().maxCoeff();
     if (r.scaling.status == ScalingStatus::Window && Tbar_ks.cwiseAbs().maxCoeff() <= rounding)
@@ -210,7 +236,7 @@ KsConditionResult ks_condition(const Eigen::MatrixXd& A, double gamma, const Eig
   G.bottomRightCorner(n, n) = 0.5 * (Tks + Tks.transpose());
   const bool W_unbounded = gamma > 0.0 && min_eig(G.bottomRightCorner(n, n)) > 0.0;
   auto psi = [&](double c) { return min_eig(W0 + c * G); };
-  r.W_scaling = find_window(psi, true, W_unbounded, options, "W > 0");
+  r.W_scaling = find_window({.f = psi, .defined_at_zero = true, .unbounded_above = W_unbounded, .test = "W > 0"}, options);
   return r;
 }
 

@@ -21,8 +21,11 @@
 /// grows linearly while √c grows slower, (46) has a bounded window (or none) whenever T̄k_s ≠ 0;
 /// W is unbounded above iff ½(Tk_s + k_sTᵀ) ≻ 0.
 
+#include <array>
 #include <limits>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -43,6 +46,9 @@ enum class ScalingStatus {
   Unbounded,  ///< c·k_s passes for every c > c_lower
   None,       ///< no c > 0 passes (the max of the concave margin is ≤ 0)
 };
+inline constexpr std::array<std::pair<ScalingStatus, std::string_view>, 3> kScalingStatusNames{
+    {{ScalingStatus::Window, "window"}, {ScalingStatus::Unbounded, "unbounded"}, {ScalingStatus::None, "none"}}};
+constexpr const auto& enum_names(ScalingStatus) { return kScalingStatusNames; }
 
 struct ScalingWindow {
   ScalingStatus status = ScalingStatus::None;

@@ -6,18 +6,10 @@
 #include <fmt/format.h>
 
 #include "analysis/envelope.hpp"
+#include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 
 namespace sjacert {
-
-const char* to_string(PStarStatus s) {
-  switch (s) {
-    case PStarStatus::Bracketed: return "bracketed";
-    case PStarStatus::BeyondMaximum: return "beyond_maximum";
-    case PStarStatus::FailsAtNominal: return "fails_at_nominal";
-  }
-  return "?";
-}
 
 PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
                           const std::function<VerifyResult(double p)>& test_box) {
@@ -44,14 +36,14 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   if (v0.status != VerifyStatus::Proved) {
     r.status = PStarStatus::FailsAtNominal;
     record_fail(0.0, v0);
-    r.message = fmt::format("{} fails already at the nominal point (p = 0): {}", to_string(condition), v0.message);
+    r.message = fmt::format("{} fails already at the nominal point (p = 0): {}", describe(condition), v0.message);
     return r;
   }
   const VerifyResult vmax = test(options.max_deviation);
   if (vmax.status == VerifyStatus::Proved) {
     r.status = PStarStatus::BeyondMaximum;
     r.p_star = options.max_deviation;
-    r.message = fmt::format("{} proven on the whole box up to p = {} (the search limit)", to_string(condition),
+    r.message = fmt::format("{} proven on the whole box up to p = {} (the search limit)", describe(condition),
                             options.max_deviation);
     return r;
   }
@@ -70,7 +62,7 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   r.status = PStarStatus::Bracketed;
   r.p_star = lo;
   r.message = fmt::format("{}: proven for p = {:.6f}, {} at p = {:.6f} ({}); bisection tolerance {}",
-                          to_string(condition), lo, r.p_fail_refuted ? "refuted" : "undecided", hi, r.failing,
+                          describe(condition), lo, r.p_fail_refuted ? "refuted" : "undecided", hi, to_string(r.failing),
                           options.tolerance);
   return r;
 }

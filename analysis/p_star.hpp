@@ -3,8 +3,11 @@
 /// (analysis/parameter_box.hpp), by bisection on p with the rigorous test of
 /// analysis/box_verification.hpp at every step.
 
+#include <array>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -28,6 +31,11 @@ enum class PStarStatus {
   BeyondMaximum,     ///< Θ(max_deviation) is verified: p* ≥ max_deviation
   FailsAtNominal,    ///< the condition fails already at p = 0 (e.g. β = 0)
 };
+inline constexpr std::array<std::pair<PStarStatus, std::string_view>, 3> kPStarStatusNames{
+    {{PStarStatus::Bracketed, "bracketed"},
+     {PStarStatus::BeyondMaximum, "beyond_maximum"},
+     {PStarStatus::FailsAtNominal, "fails_at_nominal"}}};
+constexpr const auto& enum_names(PStarStatus) { return kPStarStatusNames; }
 
 struct PStarResult {
   PStarStatus status = PStarStatus::FailsAtNominal;
@@ -39,7 +47,7 @@ struct PStarResult {
   double p_fail = 0.0;
   bool p_fail_refuted = false;     ///< p_fail has a proven counterexample
   Eigen::VectorXd counterexample;  ///< λ at p_fail
-  std::string failing;             ///< the failing condition at p_fail
+  BoxCheck failing = BoxCheck::None;  ///< the failing condition at p_fail
   double tolerance = 0.0;
   int tests = 0;
   long boxes = 0;
@@ -53,7 +61,5 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
 /// p* for minors and dominance of X(λ) = B·diag(λ)·K (m = B.cols() arrays), by bisection with
 /// verify_dominance.
 PStarResult p_star_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options = {});
-
-const char* to_string(PStarStatus status);
 
 }  // namespace sjacert

@@ -41,16 +41,15 @@ const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::Vect
   X_.noalias() = B_scaled_ * K_;
   PointAnalysis& r = result_;
   r.status = st_.factor(X_, options_);
-  r.exists = r.status == StStatus::Exists;
   r.failed_minor = st_.failed_minor();
-  if (!r.exists) {
+  if (!r.exists()) {
     r.epsilon = -std::numeric_limits<double>::infinity();
     r.Q = r.epsilon;
-    r.dominance_passed = false;
     return r;
   }
-  r.epsilon = dominance_margins(st_.T(), margins_, r.Q);
-  r.dominance_passed = r.epsilon > 0.0;
+  const DominanceMargins dm = dominance_margins(st_.T(), margins_);
+  r.epsilon = dm.epsilon;
+  r.Q = dm.Q;
   return r;
 }
 
@@ -61,14 +60,14 @@ const PointAnalysis& PointEvaluator::evaluate_theta1(const Eigen::Ref<const Eige
 }
 
 ZetaEvaluator::Values PointEvaluator::zeta(const ZetaBlocks& blocks) {
-  assert(result_.exists);
+  assert(result_.exists());
   if (!zeta_ || &zeta_->blocks() != &blocks) zeta_.emplace(blocks);
   return (*zeta_)(st_.S_inv());
 }
 
 double PointEvaluator::beta_required(const ZetaBlocks& blocks) {
   assert(!std::isnan(gamma_));  // needs the Scenario constructor
-  if (!result_.exists || !(result_.epsilon > 0.0)) return std::numeric_limits<double>::infinity();
+  if (!result_.dominance_passed()) return std::numeric_limits<double>::infinity();
   const ZetaEvaluator::Values z = zeta(blocks);
   return sjacert::beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, gamma_, result_.epsilon);
 }

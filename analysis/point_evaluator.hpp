@@ -6,7 +6,7 @@
 /// Usage (one evaluator per thread; the Scenario and the ZetaBlocks must outlive it):
 ///     PointEvaluator ev(scenario);                     // allocates once
 ///     const PointAnalysis& p = ev.evaluate(lambda);    // λ_j = θ1*_j/θ̂1_j; no allocation
-///     if (p.exists && p.epsilon > 0) {
+///     if (p.dominance_passed()) {
 ///       double beta = ev.beta_required(blocks);        // ζ of analysis/zeta.hpp, no allocation
 ///     }
 /// The numbers are the same as those of certify() at the same point (same code paths).
@@ -25,11 +25,12 @@ namespace sjacert {
 /// next evaluate().
 struct PointAnalysis {
   StStatus status = StStatus::NonPositiveMinor;
-  bool exists = false;      ///< all leading minors of X positive
   int failed_minor = -1;    ///< 0-based index of the first non-positive pivot
-  double epsilon = 0.0;     ///< min dominance margin (21); −∞ when !exists
+  double epsilon = 0.0;     ///< min dominance margin (21); −∞ when !exists()
   double Q = 0.0;           ///< max dominance margin
-  bool dominance_passed = false;  ///< exists && ε > 0
+
+  bool exists() const { return status == StStatus::Exists; }  ///< all leading minors of X positive
+  bool dominance_passed() const { return exists() && epsilon > 0.0; }
 };
 
 class PointEvaluator {

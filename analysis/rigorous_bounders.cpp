@@ -13,7 +13,7 @@ DominanceBounder::DominanceBounder(const Eigen::MatrixXd& B, const Eigen::Matrix
     : ldu_(B, K), m_(static_cast<int>(B.cols())) {}
 
 void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
-  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, false);
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Skip);
   if (e.pivots == PivotStatus::Positive) {
     out.lower = e.epsilon.lo;
     for (int j = 0; j < m_; ++j) {
@@ -28,13 +28,13 @@ void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& 
   } else {
     out.lower = -kInf;
   }
-  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), false);
+  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Skip);
   out.upper = p.pivots == PivotStatus::Positive ? p.epsilon.hi
               : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
 }
 
 const LduBoxEnclosure& DominanceBounder::at_point(const Eigen::VectorXd& lambda) {
-  return ldu_.enclose(lambda.data(), lambda.data(), false);
+  return ldu_.enclose(lambda.data(), lambda.data(), SInverse::Skip);
 }
 
 BetaBounder::BetaBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const ZetaBlocks& blocks, double gamma)
@@ -62,9 +62,9 @@ Interval BetaBounder::beta_range(const LduBoxEnclosure& e) {
 }
 
 void BetaBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
-  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, true);
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
   out.lower = (e.pivots == PivotStatus::Positive && e.epsilon.lo > 0.0) ? -beta_range(e).hi : -kInf;
-  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), true);
+  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Enclose);
   if (p.pivots == PivotStatus::NotPositive) out.upper = -kInf;
   else if (p.pivots == PivotStatus::Unknown) out.upper = kInf;
   else if (p.epsilon.hi <= 0.0) out.upper = -kInf;  // ε ≤ 0 proven: β_required undefined

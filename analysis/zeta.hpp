@@ -16,6 +16,9 @@
 /// group or block whose bound is below the max found so far cannot hold the maximiser and is
 /// skipped (branch and bound, two levels).
 
+#include <array>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -105,7 +108,10 @@ class ZetaEvaluator {
     Eigen::Index arg = -1;     ///< its sample index (tracked only for the report)
     long visited = 0;
   };
-  enum class Track { ValueOnly, Argmax };
+  enum class Track { ValueOnly, Argmax };  ///< what a scan keeps: the max only, or also where
+  static constexpr std::array<std::pair<Track, std::string_view>, 2> kTrackNames{
+      {{Track::ValueOnly, "value_only"}, {Track::Argmax, "argmax"}}};
+  friend constexpr const auto& enum_names(Track) { return kTrackNames; }
   void prepare(const Eigen::MatrixXd& M);
   Scan scan(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, Track track);
   template <int N>

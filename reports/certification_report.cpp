@@ -103,16 +103,16 @@ std::string zeta_guarantee(const CertificationResult& r, const ZetaBound& z) {
 nlohmann::json certification_json(const Scenario& sc, const CertificationResult& r) {
   using nlohmann::json;
   const StDecomposition& d = r.decomposition;
-  json decomposition = {{"exists", d.exists},
+  json decomposition = {{"exists", d.exists()},
                         {"minors", to_json(d.minors)},
                         {"pivots", to_json(d.D)},
                         {"pivot_threshold", d.pivot_threshold},
                         {"failed_minor", d.failed_minor >= 0 ? json(d.failed_minor + 1) : json(nullptr)},
-                        {"S", d.exists ? to_json(d.S) : json(nullptr)},
-                        {"T", d.exists ? to_json(d.T) : json(nullptr)},
-                        {"S_eigenvalues", d.exists ? to_json(d.S_eigenvalues) : json(nullptr)},
-                        {"residual", d.exists ? json(d.residual) : json(nullptr)},
-                        {"relative_residual", d.exists ? json(d.relative_residual) : json(nullptr)},
+                        {"S", d.exists() ? to_json(d.S) : json(nullptr)},
+                        {"T", d.exists() ? to_json(d.T) : json(nullptr)},
+                        {"S_eigenvalues", d.exists() ? to_json(d.S_eigenvalues) : json(nullptr)},
+                        {"residual", d.exists() ? json(d.residual) : json(nullptr)},
+                        {"relative_residual", d.exists() ? json(d.relative_residual) : json(nullptr)},
                         {"message", d.message},
                         {"guarantee", kExact}};
   const Assumption3Result& a3 = r.assumption3;
@@ -126,7 +126,7 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
     dominance = {{"margins", to_json(r.dominance.margins)},
                  {"epsilon", r.dominance.epsilon},
                  {"Q", r.dominance.Q},
-                 {"passed", r.dominance.passed},
+                 {"passed", r.dominance.passed()},
                  {"message", r.dominance.message},
                  {"guarantee", kExact}};
     const BetaConditionResult& b = r.beta;
@@ -176,7 +176,7 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
   json warnings = json::array();
   for (const std::string& w : certification_warnings(sc)) warnings.push_back(w);
   json failing = json::array();
-  for (const std::string& f : r.failing) failing.push_back(f);
+  for (const CertificationCondition f : r.failing) failing.push_back(f);
   return {{"scenario", sc.name},
           {"source", sc.source},
           {"theta_star", {{"theta1", to_json(r.theta.theta1)},
@@ -190,7 +190,7 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
           {"dominance", dominance},
           {"beta", beta},
           {"ks", ks},
-          {"certified", r.certified},
+          {"certified", r.certified()},
           {"certified_with_W", r.certified_with_W},
           {"failing", failing},
           {"message", r.message},
@@ -205,10 +205,10 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   o += matrix_text("X = Omega K", r.X);
 
   const StDecomposition& d = r.decomposition;
-  o += fmt::format("\nS*T decomposition (20)        {}   [{}]\n", d.exists ? "EXISTS" : "DOES NOT EXIST", kExact);
+  o += fmt::format("\nS*T decomposition (20)        {}   [{}]\n", d.exists() ? "EXISTS" : "DOES NOT EXIST", kExact);
   o += fmt::format("  leading minors     {}\n  pivot threshold    {}\n  {}\n", vector_text(d.minors),
                    num(d.pivot_threshold), d.message);
-  if (d.exists) {
+  if (d.exists()) {
     o += matrix_text("S", d.S) + matrix_text("T", d.T);
     o += fmt::format("  eig(S)             {}\n  ||X - S T||_F      {} (relative {})\n", vector_text(d.S_eigenvalues),
                      num(d.residual), num(d.relative_residual));
@@ -220,7 +220,7 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   if (r.conditions_evaluated) {
     const DominanceResult& dm = r.dominance;
     o += fmt::format("\nDiagonal dominance (21)       {}   [{}]\n  margins            {}\n  epsilon = {}, Q = {}\n",
-                     pass_text(dm.passed), kExact, vector_text(dm.margins), num(dm.epsilon), num(dm.Q));
+                     pass_text(dm.passed()), kExact, vector_text(dm.margins), num(dm.epsilon), num(dm.Q));
 
     const BetaConditionResult& b = r.beta;
     o += fmt::format("\nbeta bound (33)               {}\n", pass_text(b.passed));
@@ -249,9 +249,9 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   } else {
     o += "\nDominance, beta and k_s conditions: not evaluated (no S*T factorization).\n";
   }
-  o += fmt::format("\nVerdict: {}\n", r.certified ? "CERTIFIED" : "NOT CERTIFIED");
+  o += fmt::format("\nVerdict: {}\n", r.certified() ? "CERTIFIED" : "NOT CERTIFIED");
   o += "  " + r.message + "\n";
-  if (!r.certified) o += fmt::format("  with W > 0 in place of (46): {}\n", r.certified_with_W ? "certified" : "not certified");
+  if (!r.certified()) o += fmt::format("  with W > 0 in place of (46): {}\n", r.certified_with_W ? "certified" : "not certified");
   for (const std::string& w : certification_warnings(sc)) o += "  warning: " + w + "\n";
   return o;
 }

@@ -35,7 +35,7 @@ std::string p_star_line(const char* name, const PStarResult& p) {
       return fmt::format("{} >= {:.6f} (proven up to the search limit)", name, p.p_star);
     case PStarStatus::Bracketed:
       return fmt::format("{} = {:.6f}  (proven; {} at p = {:.6f} by {}; bisection tolerance {}; {} rigorous tests)",
-                         name, p.p_star, p.p_fail_refuted ? "refuted" : "undecided", p.p_fail, p.failing, p.tolerance,
+                         name, p.p_star, p.p_fail_refuted ? "refuted" : "undecided", p.p_fail, to_string(p.failing), p.tolerance,
                          p.tests);
   }
   return "";
@@ -361,7 +361,7 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
     K << a.K.format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]"));
     out += "  K (in the original state order, usable as controller.allocation) =\n" + K.str() + "\n";
   }
-  out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", r.best_kind, r.best_p_star,
+  out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", describe(r.best_kind), r.best_p_star,
                      order_text(r.best_order));
   if (r.validation) out += fmt::format("validation (sampled): {}\n", r.validation->message);
   return out;

@@ -23,17 +23,6 @@ struct Entry {
 
 }  // namespace
 
-const char* to_string(BranchAndBoundStatus status) {
-  switch (status) {
-    case BranchAndBoundStatus::Converged: return "converged";
-    case BranchAndBoundStatus::Proved: return "proved";
-    case BranchAndBoundStatus::Counterexample: return "counterexample";
-    case BranchAndBoundStatus::BudgetExhausted: return "budget_exhausted";
-    case BranchAndBoundStatus::Unresolved: return "unresolved";
-  }
-  return "?";
-}
-
 BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo0,
                                                const Eigen::VectorXd& hi0,
                                                const BranchAndBoundOptions& options) {

@@ -22,6 +22,8 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -64,6 +66,13 @@ enum class BranchAndBoundStatus {
   BudgetExhausted, ///< max_boxes reached; [lower, upper] is still a valid bracket
   Unresolved       ///< boxes too small to split remain undecided (rounding limit)
 };
+inline constexpr std::array<std::pair<BranchAndBoundStatus, std::string_view>, 5> kBranchAndBoundStatusNames{
+    {{BranchAndBoundStatus::Converged, "converged"},
+     {BranchAndBoundStatus::Proved, "proved"},
+     {BranchAndBoundStatus::Counterexample, "counterexample"},
+     {BranchAndBoundStatus::BudgetExhausted, "budget_exhausted"},
+     {BranchAndBoundStatus::Unresolved, "unresolved"}}};
+constexpr const auto& enum_names(BranchAndBoundStatus) { return kBranchAndBoundStatusNames; }
 
 struct BranchAndBoundResult {
   BranchAndBoundStatus status = BranchAndBoundStatus::BudgetExhausted;
@@ -80,7 +89,5 @@ struct BranchAndBoundResult {
 BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo,
                                                const Eigen::VectorXd& hi,
                                                const BranchAndBoundOptions& options = {});
-
-const char* to_string(BranchAndBoundStatus status);
 
 }  // namespace sjacert

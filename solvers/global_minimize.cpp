@@ -83,16 +83,6 @@ nlopt_result run(Context& c, nlopt_opt opt, std::vector<double>& x) {
 
 }  // namespace
 
-const char* to_string(GlobalMinimizeStatus status) {
-  switch (status) {
-    case GlobalMinimizeStatus::Converged: return "converged";
-    case GlobalMinimizeStatus::BudgetExhausted: return "budget_exhausted";
-    case GlobalMinimizeStatus::RoundoffLimited: return "roundoff_limited";
-    case GlobalMinimizeStatus::Failed: return "failed";
-  }
-  return "?";
-}
-
 GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
                                      const GlobalMinimizeOptions& options) {
   const Eigen::Index d = lo.size();

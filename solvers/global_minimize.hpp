@@ -14,9 +14,12 @@
 ///  - sides of zero width are fixed and removed (DIRECT rejects them);
 ///  - no guarantee of global optimality is implied: the result is labelled "optimized".
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -28,6 +31,9 @@ enum class GlobalAlgorithm {
   MlslLds,  ///< NLOPT_G_MLSL_LDS with the local algorithm below: low-discrepancy multistart
   Crs2      ///< NLOPT_GN_CRS2_LM: controlled random search (seeded)
 };
+inline constexpr std::array<std::pair<GlobalAlgorithm, std::string_view>, 3> kGlobalAlgorithmNames{
+    {{GlobalAlgorithm::DirectL, "direct_l"}, {GlobalAlgorithm::MlslLds, "mlsl_lds"}, {GlobalAlgorithm::Crs2, "crs2"}}};
+constexpr const auto& enum_names(GlobalAlgorithm) { return kGlobalAlgorithmNames; }
 
 enum class LocalAlgorithm {
   Bobyqa,      ///< NLOPT_LN_BOBYQA (derivative-free, quadratic models)
@@ -35,6 +41,12 @@ enum class LocalAlgorithm {
   Sbplx,       ///< NLOPT_LN_SBPLX
   None         ///< no polish
 };
+inline constexpr std::array<std::pair<LocalAlgorithm, std::string_view>, 4> kLocalAlgorithmNames{
+    {{LocalAlgorithm::Bobyqa, "bobyqa"},
+     {LocalAlgorithm::NelderMead, "nelder_mead"},
+     {LocalAlgorithm::Sbplx, "sbplx"},
+     {LocalAlgorithm::None, "none"}}};
+constexpr const auto& enum_names(LocalAlgorithm) { return kLocalAlgorithmNames; }
 
 struct GlobalMinimizeOptions {
   GlobalAlgorithm global = GlobalAlgorithm::DirectL;
@@ -58,6 +70,12 @@ enum class GlobalMinimizeStatus {
   RoundoffLimited,  ///< NLopt reported roundoff limits; the best point is usable
   Failed            ///< NLopt failed (invalid arguments, out of memory, ...)
 };
+inline constexpr std::array<std::pair<GlobalMinimizeStatus, std::string_view>, 4> kGlobalMinimizeStatusNames{
+    {{GlobalMinimizeStatus::Converged, "converged"},
+     {GlobalMinimizeStatus::BudgetExhausted, "budget_exhausted"},
+     {GlobalMinimizeStatus::RoundoffLimited, "roundoff_limited"},
+     {GlobalMinimizeStatus::Failed, "failed"}}};
+constexpr const auto& enum_names(GlobalMinimizeStatus) { return kGlobalMinimizeStatusNames; }
 
 struct GlobalMinimizeResult {
   GlobalMinimizeStatus status = GlobalMinimizeStatus::Failed;
@@ -74,7 +92,5 @@ struct GlobalMinimizeResult {
 using Objective = std::function<double(const Eigen::Ref<const Eigen::VectorXd>& x)>;
 GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
                                      const GlobalMinimizeOptions& options = {});
-
-const char* to_string(GlobalMinimizeStatus status);
 
 }  // namespace sjacert

@@ -191,7 +191,7 @@ IntervalLdu::IntervalLdu(const IntervalLdu& other)
 
 IntervalLdu::~IntervalLdu() { delete work_; }
 
-const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, bool with_S_inv) {
+const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, SInverse s_inverse) {
   CentredArith& ar = work_->ca;
   Nodes& r = work_->nodes;
   ar.m = m_;
@@ -231,7 +231,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
   }
   if (outcome.pivots != PivotStatus::Positive) return out;
   r.dominance(ar, n_);
-  if (with_S_inv) r.s_inverse(ar, n_);
+  if (s_inverse == SInverse::Enclose) r.s_inverse(ar, n_);
   for (int i = 0; i < n_; ++i)
     for (int kk = i + 1; kk < n_; ++kk) out.T[Nodes::at(i, kk)] = r.T(i, kk).v;
   for (int i = 0; i + 1 < n_; ++i) {
@@ -242,7 +242,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
           ar.point ? Interval::entire() : mi.g[static_cast<std::size_t>(j)];
   }
   out.epsilon = r.epsilon.v;
-  if (with_S_inv)
+  if (s_inverse == SInverse::Enclose)
     for (int a = 0; a < n_; ++a)
       for (int b = 0; b < n_; ++b) out.S_inv[Nodes::at(a, b)] = r.s_inv[Nodes::at(a, b)].v;
   return out;

@@ -25,6 +25,8 @@
 /// a vertex), evaluated in interval arithmetic.
 
 #include <array>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -52,7 +54,7 @@ struct LduBoxEnclosure {
   /// ∂m_i/∂λ_j over the box (Clarke gradient enclosure), row i.
   std::array<std::array<Interval, kMaxIntervalParameters>, kMaxIntervalStates> margin_gradient{};
   Interval epsilon;  ///< min_i m_i (only when pivots == Positive; n = 1: [+∞, +∞])
-  /// S⁻¹(a, b), row-major (only when pivots == Positive and requested).
+  /// S⁻¹(a, b), row-major (only when pivots == Positive and SInverse::Enclose).
   std::array<Interval, kMaxIntervalStates * kMaxIntervalStates> S_inv{};
 
   const Interval& T_at(int i, int k) const { return T[static_cast<std::size_t>(i * kMaxIntervalStates + k)]; }
@@ -60,6 +62,12 @@ struct LduBoxEnclosure {
     return S_inv[static_cast<std::size_t>(a * kMaxIntervalStates + b)];
   }
 };
+
+/// Whether an enclosure includes S⁻¹ (which costs about as much as the factorization).
+enum class SInverse { Skip, Enclose };
+inline constexpr std::array<std::pair<SInverse, std::string_view>, 2> kSInverseNames{
+    {{SInverse::Skip, "skip"}, {SInverse::Enclose, "enclose"}}};
+constexpr const auto& enum_names(SInverse) { return kSInverseNames; }
 
 /// Evaluator for one parametric product X(λ) = B·diag(λ)·K, B n×m, K m×n.  Holds a workspace,
 /// so use one instance per thread; enclose() does not allocate.  (Point values at one λ come
@@ -77,8 +85,8 @@ class IntervalLdu {
   int m() const { return m_; }
 
   /// Rigorous enclosures over the box lo ≤ λ ≤ hi (arrays of m; lo == hi is a point and
-  /// gives a thin rigorous enclosure of the point values).  `with_S_inv` adds S⁻¹.
-  const LduBoxEnclosure& enclose(const double* lo, const double* hi, bool with_S_inv);
+  /// gives a thin rigorous enclosure of the point values); S⁻¹ only with SInverse::Enclose.
+  const LduBoxEnclosure& enclose(const double* lo, const double* hi, SInverse s_inverse);
 
  private:
   struct Workspace;

@@ -109,7 +109,6 @@ StDecomposition st_decompose(const Eigen::MatrixXd& X, const StDecompositionOpti
   StDecomposition r;
   StWorkspace ws(n);
   r.status = ws.factor(X, options);
-  r.exists = r.status == StStatus::Exists;
   r.failed_minor = ws.failed_minor();
   r.pivot_threshold = ws.pivot_threshold();
   r.minors.resize(n);
@@ -117,7 +116,7 @@ StDecomposition st_decompose(const Eigen::MatrixXd& X, const StDecompositionOpti
   r.D = ws.D();
   r.L = ws.L();
   r.U = ws.U();
-  if (!r.exists) {
+  if (!r.exists()) {
     const int k = r.failed_minor;
     r.message = st_failure_message(k, ws.D()(k), r.minors(k), r.pivot_threshold);
     return r;

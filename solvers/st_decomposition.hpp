@@ -18,7 +18,10 @@
 /// built on it would have an S that is numerically singular.  A non-positive pivot is a
 /// mathematical outcome (status NonPositiveMinor), never an exception.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -28,6 +31,9 @@ enum class StStatus {
   Exists,            ///< all leading minors positive: S and T are valid
   NonPositiveMinor,  ///< pivot `failed_minor` ≤ τ: no S·T factorization (not certified)
 };
+inline constexpr std::array<std::pair<StStatus, std::string_view>, 2> kStStatusNames{
+    {{StStatus::Exists, "exists"}, {StStatus::NonPositiveMinor, "non_positive_minor"}}};
+constexpr const auto& enum_names(StStatus) { return kStStatusNames; }
 
 struct StDecompositionOptions {
   /// Multiplies τ = n·ε_mach·‖X‖_∞ (see the file comment).  1 is the rounding-error level;
@@ -42,7 +48,6 @@ double st_pivot_threshold(const Eigen::Ref<const Eigen::MatrixXd>& X,
 /// Full result for one matrix (allocates; use StWorkspace in hot loops).
 struct StDecomposition {
   StStatus status = StStatus::NonPositiveMinor;
-  bool exists = false;
   std::string message;      ///< one line: why it does not exist, or the residual when it does
   int failed_minor = -1;    ///< 0-based index k of the first pivot ≤ τ (−1 when it exists)
   double pivot_threshold = 0.0;  ///< τ
@@ -57,6 +62,8 @@ struct StDecomposition {
   Eigen::VectorXd S_eigenvalues;  ///< ascending; only when exists
   double residual = 0.0;          ///< ‖X − S·T‖_F (only when exists)
   double relative_residual = 0.0; ///< ‖X − S·T‖_F / ‖X‖_F
+
+  bool exists() const { return status == StStatus::Exists; }
 };
 
 /// S·T factorization of a square matrix, eqs. (19)–(20).  Asserts that X is square.

@@ -77,7 +77,7 @@ TEST_CASE("X = I and epsilon = 1 at the nominal point with full-row-rank B", "[a
     const Eigen::Index n = s.n();
     const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
     CHECK((r.X - I).norm() <= 1e-12);
-    REQUIRE(r.decomposition.exists);
+    REQUIRE(r.decomposition.exists());
     CHECK((r.decomposition.S - I).norm() <= 1e-12);
     CHECK((r.decomposition.T - I).norm() <= 1e-12);
     CHECK(r.dominance.epsilon == Approx(1.0).epsilon(1e-12));
@@ -105,13 +105,13 @@ TEST_CASE("a point without an S*T factorization is a result, not an error", "[an
   const Certifier c(s);
   // λ = (3, 1): X_11 = 2·1 − 3 < 0.
   const CertificationResult r = c.certify(point_from_deviation(s, Eigen::Vector2d(2.0, 0.0), "deviation"));
-  CHECK_FALSE(r.decomposition.exists);
+  CHECK_FALSE(r.decomposition.exists());
   CHECK(r.decomposition.failed_minor == 0);
   CHECK(r.decomposition.minors(0) == Approx(-1.0));
-  CHECK_FALSE(r.certified);
+  CHECK_FALSE(r.certified());
   CHECK_FALSE(r.conditions_evaluated);
   REQUIRE(r.failing.size() == 1);
-  CHECK(r.failing[0] == "decomposition");
+  CHECK(r.failing[0] == CertificationCondition::Decomposition);
   CHECK_FALSE(r.assumption3.minors_positive);
 }
 
@@ -120,7 +120,7 @@ TEST_CASE("Assumption 3: positive minors with an indefinite symmetric part", "[a
   // λ = (1, 3): X = [[5, −4], [2, −1]], minors 5 and 3, ½(X + Xᵀ) indefinite.
   const CertificationResult r = certify(s, point_from_deviation(s, Eigen::Vector2d(0.0, 2.0), "deviation"));
   CHECK(r.X.isApprox((Eigen::Matrix2d() << 5.0, -4.0, 2.0, -1.0).finished(), 1e-12));
-  CHECK(r.decomposition.exists);
+  CHECK(r.decomposition.exists());
   CHECK(r.assumption3.minors_positive);
   CHECK_FALSE(r.assumption3.symmetric_part_positive_definite);
   CHECK(r.assumption3.symmetric_part_min_eig < 0.0);
@@ -136,7 +136,7 @@ TEST_CASE("a hand-made scalar loop is certified, and failing one condition names
   CHECK(r.ks.passed);
   CHECK(r.ks.W_passed);
   CHECK(r.beta.passed);
-  CHECK(r.certified);
+  CHECK(r.certified());
   CHECK(r.certified_with_W);
   CHECK(r.failing.empty());
   // (46) exactly at its threshold k_s = 1/4: ρ2 = 1 does not depend on k_s when T = I (n = 1).
@@ -144,9 +144,9 @@ TEST_CASE("a hand-made scalar loop is certified, and failing one condition names
   // β below the bound.
   s.gains.beta(0) = 0.5 * r.beta.required;
   r = certify(s, nominal_point(s));
-  CHECK_FALSE(r.certified);
+  CHECK_FALSE(r.certified());
   REQUIRE(r.failing.size() == 1);
-  CHECK(r.failing[0] == "beta");
+  CHECK(r.failing[0] == CertificationCondition::Beta);
   CHECK(r.beta.margins(0) == Approx(0.5));
 }
 
@@ -176,8 +176,8 @@ TEST_CASE("the fast point path agrees with the full certification", "[analysis][
     const CertificationResult full = c.certify(theta);
     const PointAnalysis& p = ev.evaluate_theta1(theta.theta1);
     CHECK((ev.X() - full.X).norm() <= 1e-14 * full.X.norm());
-    CHECK(p.exists == full.decomposition.exists);
-    if (!p.exists) {
+    CHECK(p.exists() == full.decomposition.exists());
+    if (!p.exists()) {
       CHECK(p.failed_minor == full.decomposition.failed_minor);
       continue;
     }
@@ -185,9 +185,9 @@ TEST_CASE("the fast point path agrees with the full certification", "[analysis][
     CHECK((ev.st().T() - full.decomposition.T).norm() <= 1e-13);
     CHECK(p.epsilon == Approx(full.dominance.epsilon).margin(1e-13));
     CHECK(p.Q == Approx(full.dominance.Q).margin(1e-13));
-    CHECK(p.dominance_passed == full.dominance.passed);
+    CHECK(p.dominance_passed() == full.dominance.passed());
     const double beta = ev.beta_required(c.zeta_blocks());
-    if (full.dominance.passed) {
+    if (full.dominance.passed()) {
       CHECK(beta == Approx(full.beta.required).epsilon(1e-12));
       ++compared;
     } else {

@@ -130,8 +130,8 @@ TEST_CASE("soundness: the verified bound is never above dense sampling's minimum
       const PointAnalysis& pa = ev.evaluate(x);
       min_eps = std::min(min_eps, pa.epsilon);
       const auto& mn = ev.st().minors();
-      for (Eigen::Index i = 0; i < (pa.exists ? s.n() : pa.failed_minor + 1); ++i) min_minor = std::min(min_minor, mn(i));
-      if (o.beta && pa.exists && pa.epsilon > 0) max_beta = std::max(max_beta, ev.beta_required(an.zeta_blocks()));
+      for (Eigen::Index i = 0; i < (pa.exists() ? s.n() : pa.failed_minor + 1); ++i) min_minor = std::min(min_minor, mn(i));
+      if (o.beta && pa.exists() && pa.epsilon > 0) max_beta = std::max(max_beta, ev.beta_required(an.zeta_blocks()));
     }
     // Rounding of the floating-point samples is ~1e-15; the bounds must not exceed them.
     CHECK(ve.worst <= min_eps + 1e-12);
@@ -160,7 +160,7 @@ TEST_CASE("p* bracket: proven below, a real counterexample above", "[envelope]")
   CHECK((p.counterexample.array() >= fail_box.lambda_lo.array()).all());
   CHECK((p.counterexample.array() <= fail_box.lambda_hi.array()).all());
   PointEvaluator ev(s);
-  CHECK_FALSE(ev.evaluate(p.counterexample).dominance_passed);
+  CHECK_FALSE(ev.evaluate(p.counterexample).dominance_passed());
 }
 
 TEST_CASE("the sweep does not depend on the thread count", "[envelope]") {
@@ -221,5 +221,5 @@ TEST_CASE("p*_beta with a large beta: below p*, and the counterexample really vi
   REQUIRE(pb.p_fail_refuted);
   PointEvaluator ev(s);
   const PointAnalysis& p = ev.evaluate(pb.counterexample);
-  CHECK((!p.dominance_passed || ev.beta_required(an.zeta_blocks()) >= an.beta_given() * (1 - 1e-9)));
+  CHECK((!p.dominance_passed() || ev.beta_required(an.zeta_blocks()) >= an.beta_given() * (1 - 1e-9)));
 }

@@ -24,7 +24,7 @@ TEST_CASE("interval LDU enclosures and the zeta evaluator do not allocate", "[en
   const long before = heap_allocations();
   for (int k = 0; k < 200; ++k) {
     lo(k % s.m()) = 0.9 + 0.0001 * k;
-    sink += ldu.enclose(lo.data(), hi.data(), true).epsilon.lo;
+    sink += ldu.enclose(lo.data(), hi.data(), SInverse::Enclose).epsilon.lo;
     sink += zeta(M).zeta_Nd1;
   }
   CHECK(heap_allocations() - before == 0);

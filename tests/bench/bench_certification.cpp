@@ -69,7 +69,7 @@ void BM_CertifyPoint(benchmark::State& state) {
   const SjaParameters theta = nominal_point(s);
   for (auto _ : state) {
     CertificationResult r = c.certify(theta);
-    benchmark::DoNotOptimize(r.certified);
+    benchmark::DoNotOptimize(r.certified());
   }
 }
 BENCHMARK(BM_CertifyPoint)->Unit(benchmark::kMillisecond);

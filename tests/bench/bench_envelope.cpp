@@ -43,7 +43,7 @@ void BM_IntervalLduEnclosure(benchmark::State& state) {
   const Scenario s = load_preset("bantam");
   IntervalLdu ldu(s.B, allocation_matrix(s));
   const Eigen::VectorXd lo = Eigen::VectorXd::Constant(s.m(), 0.95), hi = Eigen::VectorXd::Constant(s.m(), 1.05);
-  for (auto _ : state) benchmark::DoNotOptimize(ldu.enclose(lo.data(), hi.data(), true).epsilon.lo);
+  for (auto _ : state) benchmark::DoNotOptimize(ldu.enclose(lo.data(), hi.data(), SInverse::Enclose).epsilon.lo);
 }
 BENCHMARK(BM_IntervalLduEnclosure)->Unit(benchmark::kMicrosecond);
 

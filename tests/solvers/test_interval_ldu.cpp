@@ -69,7 +69,7 @@ TEST_CASE("a point enclosure contains the point factorization's values", "[inter
     const Eigen::MatrixXd X = product(p.B, lambda, p.K);
     const PointValues v = point_values(p, lambda);
     REQUIRE(v.status == StStatus::Exists);
-    const LduBoxEnclosure& e = ldu.enclose(lambda.data(), lambda.data(), true);
+    const LduBoxEnclosure& e = ldu.enclose(lambda.data(), lambda.data(), SInverse::Enclose);
     REQUIRE(e.pivots == PivotStatus::Positive);
     const double slack = 1e-13;
     for (int k = 0; k < n; ++k) {
@@ -107,7 +107,7 @@ TEST_CASE("box enclosures contain the values at random members of the box", "[in
       lo(j) = c - half * u(gen);
       hi(j) = c + half * u(gen);
     }
-    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), true);
+    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Enclose);
     if (box.pivots != PivotStatus::Positive) continue;
     for (int s = 0; s < 200; ++s) {
       Eigen::VectorXd lambda(m);
@@ -147,7 +147,7 @@ TEST_CASE("enclosures shrink with the box (centred forms converge)", "[interval_
   double previous = INFINITY;
   for (double h : {0.1, 0.01, 0.001}) {
     Eigen::VectorXd lo = Eigen::VectorXd::Constant(6, 1.0 - h), hi = Eigen::VectorXd::Constant(6, 1.0 + h);
-    const LduBoxEnclosure& box = ldu.enclose(lo.data(), hi.data(), false);
+    const LduBoxEnclosure& box = ldu.enclose(lo.data(), hi.data(), SInverse::Skip);
     REQUIRE(box.pivots == PivotStatus::Positive);
     const double w = box.epsilon.width();
     CHECK(w < previous);
@@ -161,7 +161,7 @@ TEST_CASE("a thin box gives a thin rigorous enclosure of the point values", "[in
   const Problem p = random_problem(gen, 3, 5);
   IntervalLdu ldu(p.B, p.K);
   const Eigen::VectorXd lambda = Eigen::VectorXd::Constant(5, 1.1);
-  const LduBoxEnclosure box = ldu.enclose(lambda.data(), lambda.data(), false);
+  const LduBoxEnclosure box = ldu.enclose(lambda.data(), lambda.data(), SInverse::Skip);
   const PointValues v = point_values(p, lambda);
   REQUIRE(box.pivots == PivotStatus::Positive);
   CHECK(box.epsilon.width() < 1e-12);
@@ -176,7 +176,7 @@ TEST_CASE("a non-positive pivot is reported as NotPositive or Unknown", "[interv
   K = Eigen::MatrixXd::Identity(2, 2);
   IntervalLdu ldu(B, K);
   const double lo[2] = {0.5, 0.5}, hi[2] = {1.5, 1.5};
-  const LduBoxEnclosure& box = ldu.enclose(lo, hi, false);
+  const LduBoxEnclosure& box = ldu.enclose(lo, hi, SInverse::Skip);
   CHECK(box.pivots == PivotStatus::NotPositive);
   CHECK(box.first_bad_pivot == 1);
 }

@@ -73,7 +73,7 @@ TEST_CASE("S*T on random matrices with positive leading minors", "[solvers][st]"
       const Factors f = random_positive_minors(n, rng);
       const StDecomposition r = st_decompose(f.X);
       INFO("n = " << n << ", trial " << trial);
-      REQUIRE(r.exists);
+      REQUIRE(r.exists());
       REQUIRE(r.status == StStatus::Exists);
       CHECK(r.failed_minor == -1);
       // Residual of the product, relative to the size of the factors.
@@ -126,7 +126,7 @@ TEST_CASE("a non-positive leading minor means no S*T factorization, not an error
     Eigen::MatrixXd X(2, 2);
     X << -1.0, 0.5, 0.2, 2.0;
     const StDecomposition r = st_decompose(X);
-    CHECK_FALSE(r.exists);
+    CHECK_FALSE(r.exists());
     CHECK(r.status == StStatus::NonPositiveMinor);
     CHECK(r.failed_minor == 0);
     CHECK(r.message.find("minor 1") != std::string::npos);
@@ -135,7 +135,7 @@ TEST_CASE("a non-positive leading minor means no S*T factorization, not an error
     Eigen::MatrixXd X(3, 3);
     X << 1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0;  // Δ2 = 1 − 4 < 0
     const StDecomposition r = st_decompose(X);
-    CHECK_FALSE(r.exists);
+    CHECK_FALSE(r.exists());
     CHECK(r.failed_minor == 1);
     CHECK_THAT(r.minors(1), WithinAbs(-3.0, 1e-14));
     CHECK(r.message.find("minor 2") != std::string::npos);
@@ -143,12 +143,12 @@ TEST_CASE("a non-positive leading minor means no S*T factorization, not an error
   SECTION("a zero minor (at rounding level) counts as not positive") {
     Eigen::MatrixXd X(2, 2);
     X << 1.0, 1.0, 1.0, 1.0 + 1e-17;
-    CHECK_FALSE(st_decompose(X).exists);
+    CHECK_FALSE(st_decompose(X).exists());
   }
   SECTION("a NaN entry") {
     Eigen::MatrixXd X = Eigen::MatrixXd::Identity(2, 2);
     X(0, 0) = std::numeric_limits<double>::quiet_NaN();
-    CHECK_FALSE(st_decompose(X).exists);
+    CHECK_FALSE(st_decompose(X).exists());
   }
 }
 
@@ -157,7 +157,7 @@ TEST_CASE("positive minors suffice even when the symmetric part is indefinite", 
   Eigen::MatrixXd X(2, 2);
   X << 1.0, 3.0, 0.0, 1.0;
   const StDecomposition r = st_decompose(X);
-  REQUIRE(r.exists);
+  REQUIRE(r.exists());
   CHECK((r.S - Eigen::MatrixXd::Identity(2, 2)).norm() == 0.0);
   CHECK((r.T - X).norm() == 0.0);
 }
@@ -169,9 +169,9 @@ TEST_CASE("the pivot threshold scales with the matrix", "[solvers][st]") {
   CHECK(st_pivot_threshold(1e6 * f.X) == Approx(1e6 * tau).epsilon(1e-14));
   // A tiny but well-scaled matrix factors; the factorization of c·X is (c·S)·T.
   const StDecomposition a = st_decompose(f.X), b = st_decompose(1e-200 * f.X);
-  REQUIRE(b.exists);
+  REQUIRE(b.exists());
   CHECK((b.T - a.T).norm() <= 1e-12 * a.T.norm());
   StDecompositionOptions strict;
   strict.pivot_tolerance_factor = 1e30;  // demands pivots far above roundoff
-  CHECK_FALSE(st_decompose(f.X, strict).exists);
+  CHECK_FALSE(st_decompose(f.X, strict).exists());
 }
