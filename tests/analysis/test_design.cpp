@@ -1,5 +1,6 @@
 // Designs: orderings agree with analysing the permuted scenario, null-space allocations are
-// right inverses, the cheap p* is an upper estimate of the rigorous one.
+// right inverses, the cheap p* is an upper estimate of the rigorous one, and the searches find
+// the optimum of problems whose optimum is known in closed form.
 #include <numeric>
 #include <random>
 
@@ -28,7 +29,33 @@ TEST_CASE("ordering search returns the p* of the permuted scenario analysed dire
   }
   // The identity ordering is the scenario as given.
   CHECK(r.orderings.front().p_star.p_star == r.nominal_p_star);
-  CHECK(r.best_p_star >= r.nominal_p_star);
+}
+
+TEST_CASE("the ordering search finds the ordering of a closed-form optimum", "[design]") {
+  // B = I, K = [[1, 0], [c, 1]]: X = diag(λ) K is lower triangular, T12 = −c λ2/λ1 and
+  // ε = 1 − c (1+p)/(1−p) at the worst corner, so p* = (1 − c)/(1 + c) as given.  In the
+  // order (1, 0), X' = P X Pᵀ is upper triangular with T'12 = c: ε = 1 − c for every λ, so the
+  // reordered p* reaches the search limit.
+  const double c = 0.5;
+  Scenario s = testing::small_2x4();
+  s.B = s.B_hat = Eigen::Matrix2d::Identity();
+  s.theta_hat.theta1 = Eigen::Vector2d(10.0, 11.0);
+  s.theta_hat.theta2 = Eigen::Vector2d(5.0, 5.0);
+  s.theta_true = s.theta_hat;
+  s.uncertainty.theta1_deviation = s.uncertainty.theta2_deviation = Eigen::Vector2d::Constant(0.1);
+  s.controller.allocation = (Eigen::MatrixXd(2, 2) << 1.0, 0.0, c, 1.0).finished();
+  validate_scenario(s);
+  DesignOptions o;
+  o.allocation = false;
+  o.validate = false;
+  const DesignResult r = design(s, o);
+  const double exact = (1.0 - c) / (1.0 + c);
+  CHECK(r.nominal_p_star <= exact);
+  CHECK(r.nominal_p_star >= exact - o.p_star.tolerance);
+  CHECK(r.best_kind == DesignKind::Ordering);
+  CHECK(r.best_order == std::vector<int>{1, 0});
+  CHECK(r.best_p_star == o.p_star.max_deviation);
+  CHECK(r.status == DesignStatus::Improved);
 }
 
 TEST_CASE("permuting the states conjugates X by P and leaves epsilon-free quantities alone", "[design]") {
@@ -70,7 +97,10 @@ TEST_CASE("the vertex p* never falls below the rigorous p* (it is optimistic)", 
   CHECK(rig.p_star <= cheap + tol);
 }
 
-TEST_CASE("the allocation search verifies its design and never reports a worse one", "[design]") {
+TEST_CASE("the allocation search reaches the closed-form optimum and verifies it", "[design]") {
+  // B = [[1, 0, .5, .2], [0, 1, −.5, .1]]: K = [[1, 0], [0, 1], [0, 0], [0, 0]] is a right inverse
+  // of B̂ = B with X(λ) = diag(λ1, λ2), T = I and ε = 1 on every box, so the optimum p* is the
+  // search limit; the pseudoinverse K = B̂⁺ stays below it.
   const Scenario s = testing::small_2x4();
   DesignOptions o;
   o.orderings = false;
@@ -83,5 +113,18 @@ TEST_CASE("the allocation search verifies its design and never reports a worse o
   // The reported K is a right inverse of B̂ and its p* is the rigorous one.
   CHECK((s.B_hat * a.K - Eigen::MatrixXd::Identity(s.n(), s.n())).norm() < 1e-10);
   CHECK(a.p_star.p_star == p_star_dominance(s.B, a.K, o.p_star).p_star);
-  CHECK(r.best_p_star >= r.nominal_p_star);
+  CHECK(r.nominal_p_star < o.p_star.max_deviation);
+  CHECK(a.p_star.status == PStarStatus::BeyondMaximum);
+  CHECK(r.best_p_star == o.p_star.max_deviation);
+  CHECK(r.best_kind == DesignKind::Allocation);
+  // Independently of the interval proof: ε > 0 at random points of the box at the optimum.
+  PointEvaluator ev(s.B, a.K);
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(1.0 - r.best_p_star, 1.0 + r.best_p_star);
+  int failed = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::VectorXd lambda = Eigen::VectorXd::NullaryExpr(s.m(), [&] { return u(gen); });
+    if (!ev.evaluate(lambda).dominance_passed()) ++failed;
+  }
+  CHECK(failed == 0);
 }

@@ -182,14 +182,34 @@ TEST_CASE("the sweep does not depend on the thread count", "[envelope]") {
     CHECK(one.levels[k].sampled_min_epsilon == three.levels[k].sampled_min_epsilon);
     CHECK(one.levels[k].sampled_max_beta == three.levels[k].sampled_max_beta);
   }
-  // Fractions are fractions, and the sampled worst ε is never below the corner-free bound of
-  // the verified method at the same level... (checked in the soundness test); here: monotone
-  // fractions for nested boxes with common random numbers are not guaranteed, so only ranges.
-  for (const EnvelopeLevel& l : one.levels) {
-    CHECK(l.fraction_minors >= l.fraction_dominance);
-    CHECK(l.fraction_dominance >= l.fraction_beta);
-    CHECK(l.fraction_minors <= 1.0);
-  }
+}
+
+TEST_CASE("sampled fractions agree with the closed-form probability", "[envelope]") {
+  // X = B diag(λ) with B = [[1, c], [b, 1]], K = I: the minors λ1 and λ1 λ2 (1 − bc) are positive
+  // and ε = 1 − |c λ2/λ1 − b| (see the 2x2 test above), so with b = 0.2, c = 0.3 dominance holds
+  // exactly where λ2 < 4 λ1.  For λ uniform on [1 − p, 1 + p]² that has the probability
+  //   P = [∫_{1−p}^{(1+p)/4} (4 λ1 − (1 − p)) dλ1 + 2p ((1 + p) − (1 + p)/4)] / (2p)²   (p > 3/5).
+  const double b = 0.2, c = 0.3, p = 0.9;
+  Eigen::Matrix2d B;
+  B << 1.0, c, b, 1.0;
+  const Scenario s = two_by_two(B, Eigen::Matrix2d::Identity(), 0.1);
+  const EnvelopeAnalyzer an(s);
+  EnvelopeOptions o;
+  o.max_deviation = p;
+  o.steps = 1;
+  o.samples = 20000;
+  o.corners = o.verified = o.beta = false;
+  o.seed = 5;
+  const EnvelopeLevel l = an.sweep(o).levels.at(1);
+  const double lo = 1.0 - p, hi = 1.0 + p, knee = hi / 4.0;
+  const double exact = (2.0 * (knee * knee - lo * lo) - lo * (knee - lo) + 2.0 * p * (hi - knee)) / (4.0 * p * p);
+  const double sigma = std::sqrt(exact * (1.0 - exact) / static_cast<double>(o.samples));
+  CHECK(l.fraction_minors == 1.0);
+  CHECK(std::abs(l.fraction_dominance - exact) <= 5.0 * sigma);
+  // No sample can lie below the exact minimum of ε over the box (at a corner of r = λ2/λ1).
+  const double r_lo = lo / hi, r_hi = hi / lo;
+  const double eps_min = 1.0 - std::max(std::fabs(c * r_lo - b), std::fabs(c * r_hi - b));
+  CHECK(l.sampled_min_epsilon >= eps_min - 1e-12);
 }
 
 TEST_CASE("bad deviations are input errors", "[envelope]") {

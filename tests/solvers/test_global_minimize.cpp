@@ -21,12 +21,20 @@ TEST_CASE("DIRECT-L plus polish finds the global minimum of a multimodal functio
     const double b = (x - Eigen::Vector2d(0.7, -0.4)).squaredNorm();
     return -std::exp(-10 * a) - 2.0 * std::exp(-10 * b);
   };
-  const auto r = global_minimize(f, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  int calls = 0;
+  auto counted = [&](const Eigen::Ref<const Eigen::VectorXd>& x) {
+    ++calls;
+    return f(x);
+  };
+  const GlobalMinimizeOptions o;
+  const auto r = global_minimize(counted, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1), o);
   CHECK(r.status != GlobalMinimizeStatus::Failed);
   CHECK(r.f == Approx(-2.0).epsilon(1e-6));
   CHECK(r.x(0) == Approx(0.7).margin(1e-4));
   CHECK(r.x(1) == Approx(-0.4).margin(1e-4));
-  CHECK(r.evaluations > 0);
+  // The reported count is the objective's, and the budgets bound it (NLopt sets none itself).
+  CHECK(r.evaluations == calls);
+  CHECK(calls <= o.global_max_evaluations + o.local_max_evaluations);
 }
 
 TEST_CASE("the minimum on the boundary of the box is found", "[global_minimize]") {
