@@ -31,7 +31,7 @@ sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)
-sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_zeta.cpp
+sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_zeta.cpp analysis/test_enum_names.cpp
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
   LIBS sjacert::analysis)
