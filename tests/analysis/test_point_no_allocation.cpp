@@ -10,12 +10,15 @@
 #include "analysis/certification.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "model/scenario_io.hpp"
+#include "support/scenarios.hpp"
 
 
 using namespace sjacert;
 
 TEST_CASE("the point evaluator and its beta bound do not allocate", "[analysis][alloc][fast]") {
-  const Scenario s = load_preset("bantam");
+  // The paper's n = 3 (fixed-size ζ kernel) and n = 2 (dynamic kernel and eigenvalue solver).
+  const Scenario s = GENERATE(as<Scenario>{}, load_preset("bantam"), testing::small_2x4());
+  INFO(s.name);
   const ZetaBlocks samples(sample_disturbances(s));
   PointEvaluator ev(s);
   std::mt19937_64 rng(1);
