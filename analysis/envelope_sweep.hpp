@@ -13,6 +13,7 @@
 #include "analysis/box_analysis.hpp"
 #include "analysis/p_star.hpp"
 #include "analysis/parameter_box.hpp"
+#include "model/run_settings.hpp"
 
 namespace sjacert {
 
@@ -32,6 +33,7 @@ struct EnvelopeOptions {
   bool beta = true;
   bool simulate = false;        ///< Monte Carlo simulation fraction per level
   int simulation_cases = 20;
+  RunSettings run;              ///< integration and convergence criterion of those simulations
   BoxShape shape;
   PStarOptions p_star;          ///< for p* and p*_β (computed when verified)
   BoxAnalysisOptions box;       ///< per-level verified settings (optimized is ignored)

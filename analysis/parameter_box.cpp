@@ -28,17 +28,17 @@ ParameterBox deviation_box(const Scenario& s, double p, const BoxShape& shape) {
   LambdaBounds l = lambda_bounds(s.m(), p, shape);
   b.lambda_lo = std::move(l.lo);
   b.lambda_hi = std::move(l.hi);
-  b.theta2_deviation = Eigen::VectorXd::Constant(s.m(), std::min(p, 0.999));
+  b.theta2_deviation = RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), std::min(p, 0.999)));
   return b;
 }
 
 ParameterBox scenario_box(const Scenario& s) {
-  const Eigen::VectorXd& d = s.uncertainty.theta1_deviation;
+  const RelativeBounds& d = s.uncertainty.theta1;
   ParameterBox b;
-  b.p = d.size() ? d.maxCoeff() : 0.0;
-  b.lambda_lo = Eigen::VectorXd::Ones(s.m()) - d;
-  b.lambda_hi = Eigen::VectorXd::Ones(s.m()) + d;
-  b.theta2_deviation = s.uncertainty.theta2_deviation;
+  b.p = d.max_deviation();
+  b.lambda_lo = Eigen::VectorXd::Ones(s.m()) - d.minus;
+  b.lambda_hi = Eigen::VectorXd::Ones(s.m()) + d.plus;
+  b.theta2_deviation = s.uncertainty.theta2;
   return b;
 }
 

@@ -17,7 +17,7 @@ struct ParameterBox {
   double p = 0.0;                   ///< the common deviation
   Eigen::VectorXd lambda_lo;        ///< 1 − p w⁻ (m)
   Eigen::VectorXd lambda_hi;        ///< 1 + p w⁺ (m)
-  Eigen::VectorXd theta2_deviation; ///< θ2*/θ̂2 ∈ [1 − d, 1 + d] (simulation only)
+  RelativeBounds theta2_deviation;  ///< θ2*/θ̂2 bounds (simulation only)
 };
 
 /// Shape of the box: relative weights of the lower and upper deviation per array; empty means
@@ -39,8 +39,8 @@ LambdaBounds lambda_bounds(Eigen::Index m, double p, const BoxShape& shape = {})
 /// Θ(p) for a scenario (the checks of lambda_bounds).
 ParameterBox deviation_box(const Scenario& scenario, double p, const BoxShape& shape = {});
 
-/// The scenario's own box, [1 − d_i, 1 + d_i] with d = uncertainty.theta1_deviation;
-/// p = max_i d_i.
+/// The scenario's own box, [1 − d⁻_i, 1 + d⁺_i] with d± = uncertainty.theta1;
+/// p = max_i max(d⁻_i, d⁺_i).
 ParameterBox scenario_box(const Scenario& scenario);
 
 }  // namespace sjacert

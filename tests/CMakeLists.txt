@@ -8,12 +8,15 @@ add_library(sjacert_test_support INTERFACE)
 target_include_directories(sjacert_test_support INTERFACE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 
 # sjacert_add_test(NAME source... [LIBS lib...]): a Catch2 executable registered with ctest,
-# test by test (catch_discover_tests); a test case without assertions fails (--warn NoAssertions).
+# test by test (catch_discover_tests), label "unit", with a timeout; a test case without
+# assertions fails (--warn NoAssertions).  `ctest -L unit` runs the unit tests only.
+set(SJACERT_UNIT_TEST_TIMEOUT 300 CACHE STRING "Timeout of one unit test case, s")
 function(sjacert_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:sjacert_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 sjacert_test_support ${ARG_LIBS})
-  catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions)
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions
+                       PROPERTIES LABELS unit TIMEOUT ${SJACERT_UNIT_TEST_TIMEOUT})
 endfunction()
 
 # --- model ---
@@ -27,7 +30,7 @@ sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_l
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
-  LIBS sjacert::analysis)
+  analysis/test_step_stability.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)
@@ -37,3 +40,9 @@ sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.c
   LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
+# --- fuzz harnesses: the regression replay (and the libFuzzer targets with -DSJACERT_FUZZ=ON)
+add_subdirectory(fuzz)
+# --- the installed package: install into the build tree and build examples/consumer against it
+if(SJACERT_INSTALL)
+  add_subdirectory(package)
+endif()

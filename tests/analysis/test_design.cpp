@@ -42,7 +42,7 @@ TEST_CASE("the ordering search finds the ordering of a closed-form optimum", "[d
   s.theta_hat.theta1 = Eigen::Vector2d(10.0, 11.0);
   s.theta_hat.theta2 = Eigen::Vector2d(5.0, 5.0);
   s.theta_true = s.theta_hat;
-  s.uncertainty.theta1_deviation = s.uncertainty.theta2_deviation = Eigen::Vector2d::Constant(0.1);
+  s.uncertainty.theta1 = s.uncertainty.theta2 = RelativeBounds::symmetric(Eigen::Vector2d::Constant(0.1));
   s.controller.allocation = (Eigen::MatrixXd(2, 2) << 1.0, 0.0, c, 1.0).finished();
   validate_scenario(s);
   DesignOptions o;
