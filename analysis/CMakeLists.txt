@@ -1,12 +1,19 @@
 sjacert_library(analysis
   SOURCES
+    parameter_box.cpp
+    rigorous_bounders.cpp
+    box_verification.cpp
+    p_star.cpp
+    box_analysis.cpp
+    envelope_sweep.cpp
     envelope.cpp
-    fast_zeta.cpp
     design.cpp
     closed_loop.cpp
     dominance.cpp
     parameter_point.cpp
-    disturbance_bounds.cpp
+    disturbance_model.cpp
+    disturbance_sampling.cpp
+    zeta.cpp
     gain_conditions.cpp
     point_evaluator.cpp
     certification.cpp

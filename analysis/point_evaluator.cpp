@@ -1,6 +1,7 @@
 #include "analysis/point_evaluator.hpp"
 
 #include <cassert>
+#include <cmath>
 #include <limits>
 
 #include "analysis/dominance.hpp"
@@ -18,8 +19,20 @@ PointEvaluator::PointEvaluator(const Scenario& scenario, const StDecompositionOp
       theta1_hat_inv_(scenario.theta_hat.theta1.cwiseInverse()),
       lambda_(scenario.m()),
       margins_(scenario.n() > 0 ? scenario.n() - 1 : 0),
-      st_(scenario.n()),
-      zeta_(empty_samples_) {}
+      st_(scenario.n()) {}
+
+PointEvaluator::PointEvaluator(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const StDecompositionOptions& options)
+    : gamma_(std::numeric_limits<double>::quiet_NaN()),
+      options_(options),
+      B_(B),
+      K_(K),
+      B_scaled_(B.rows(), B.cols()),
+      X_(B.rows(), B.rows()),
+      lambda_(B.cols()),
+      margins_(B.rows() > 0 ? B.rows() - 1 : 0),
+      st_(B.rows()) {
+  assert(K.rows() == B.cols() && K.cols() == B.rows());
+}
 
 const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda) {
   assert(lambda.size() == B_.cols());
@@ -28,36 +41,34 @@ const PointAnalysis& PointEvaluator::evaluate(const Eigen::Ref<const Eigen::Vect
   X_.noalias() = B_scaled_ * K_;
   PointAnalysis& r = result_;
   r.status = st_.factor(X_, options_);
-  r.exists = r.status == StStatus::Exists;
   r.failed_minor = st_.failed_minor();
-  if (!r.exists) {
+  if (!r.exists()) {
     r.epsilon = -std::numeric_limits<double>::infinity();
     r.Q = r.epsilon;
-    r.dominance_passed = false;
     return r;
   }
-  r.epsilon = dominance_margins(st_.T(), margins_, r.Q);
-  r.dominance_passed = r.epsilon > 0.0;
+  const DominanceMargins dm = dominance_margins(st_.T(), margins_);
+  r.epsilon = dm.epsilon;
+  r.Q = dm.Q;
   return r;
 }
 
 const PointAnalysis& PointEvaluator::evaluate_theta1(const Eigen::Ref<const Eigen::VectorXd>& theta1_star) {
+  assert(theta1_hat_inv_.size() == theta1_star.size());
   lambda_ = theta1_star.cwiseProduct(theta1_hat_inv_);
   return evaluate(lambda_);
 }
 
-ZetaEvaluator::Values PointEvaluator::zeta(const DisturbanceSamples& samples) {
-  assert(result_.exists);
-  if (zeta_samples_ != &samples) {
-    zeta_ = ZetaEvaluator(samples);
-    zeta_samples_ = &samples;
-  }
-  return zeta_(st_.S_inv());
+ZetaEvaluator::Values PointEvaluator::zeta(const ZetaBlocks& blocks) {
+  assert(result_.exists());
+  if (!zeta_ || &zeta_->blocks() != &blocks) zeta_.emplace(blocks);
+  return (*zeta_)(st_.S_inv());
 }
 
-double PointEvaluator::beta_required(const DisturbanceSamples& samples) {
-  if (!result_.exists || !(result_.epsilon > 0.0)) return std::numeric_limits<double>::infinity();
-  const ZetaEvaluator::Values z = zeta(samples);
+double PointEvaluator::beta_required(const ZetaBlocks& blocks) {
+  assert(!std::isnan(gamma_));  // needs the Scenario constructor
+  if (!result_.dominance_passed()) return std::numeric_limits<double>::infinity();
+  const ZetaEvaluator::Values z = zeta(blocks);
   return sjacert::beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, gamma_, result_.epsilon);
 }
 

@@ -3,6 +3,8 @@ sjacert_library(solvers
     interval.cpp
     st_decomposition.cpp
     interval_ldu.cpp
+    lyapunov.cpp
+    matrix_exponential.cpp
     branch_and_bound.cpp
     global_minimize.cpp
     ode.cpp
