@@ -5,7 +5,8 @@ add_library(sjacert_cli
   common.cpp
   cmd_analyze.cpp
   cmd_scenario.cpp
-  cmd_simulate.cpp)
+  cmd_simulate.cpp
+  cmd_identify.cpp)
 add_library(sjacert::cli ALIAS sjacert_cli)
 target_include_directories(sjacert_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sjacert_cli PUBLIC sjacert::reports CLI11::CLI11 PRIVATE fmt::fmt)

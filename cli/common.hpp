@@ -56,5 +56,7 @@ void register_analyze(CLI::App& app);
 void register_certify(CLI::App& app);
 void register_envelope(CLI::App& app);
 void register_design(CLI::App& app);
+void register_identify(CLI::App& app);
+void register_bench_data(CLI::App& app);
 
 }  // namespace sjacert::cli

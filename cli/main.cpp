@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   sjacert::cli::register_certify(app);
   sjacert::cli::register_envelope(app);
   sjacert::cli::register_design(app);
+  sjacert::cli::register_identify(app);
+  sjacert::cli::register_bench_data(app);
   try {
     app.parse(argc, argv);
   } catch (const sjacert::cli::CommandExit& e) {

@@ -14,7 +14,10 @@ add_library(sjacert_model
   reference.cpp
   allocation.cpp
   scenario_io.cpp
+  csv_table.cpp
+  bench_data.cpp
+  flight_log.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp)
 add_library(sjacert::model ALIAS sjacert_model)
 target_include_directories(sjacert_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

@@ -6,7 +6,13 @@
 namespace sjacert {
 
 /// Virtual deflection of one array, eq. (2): u = θ2 − θ1 / v  (v > 0).
-inline double sja_deflection(double theta1, double theta2, double v) { return theta2 - theta1 / v; }
+///
+/// Templated on the scalar types (double, or an automatic-differentiation type for θ with a
+/// recorded double v) so that the identification differentiates this very expression.
+template <class T, class V>
+T sja_deflection(const T& theta1, const T& theta2, const V& v) {
+  return theta2 - theta1 / v;
+}
 
 /// Guard (6): u_d is clipped from above at θ̂2 − ε_sat so that the denominator of (5) stays
 /// at least ε_sat.  Returns the (possibly clipped) value; `clipped` tells whether it was.

@@ -4,7 +4,8 @@ add_library(sjacert_reports
   certification_report.cpp
   plot.cpp
   simulation_figures.cpp
-  simulation_report.cpp)
+  simulation_report.cpp
+  identification_report.cpp)
 add_library(sjacert::reports ALIAS sjacert_reports)
 target_include_directories(sjacert_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sjacert_reports

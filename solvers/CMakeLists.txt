@@ -6,8 +6,11 @@ add_library(sjacert_solvers
   global_minimize.cpp
   ode.cpp
   parallel_for.cpp
-  random_stream.cpp)
+  random_stream.cpp
+  student_t.cpp
+  least_squares.cpp
+  identification_residuals.cpp)
 add_library(sjacert::solvers ALIAS sjacert_solvers)
 target_include_directories(sjacert_solvers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads)
-target_link_libraries(sjacert_solvers PRIVATE NLopt::nlopt fmt::fmt)
+target_link_libraries(sjacert_solvers PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)

@@ -12,7 +12,9 @@
 /// is implementation-defined).  Construction costs about 15 µs (the seed sequence fills the
 /// 312-word state); studies with many cheap items use one stream per block of items.
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 
 namespace sjacert {
@@ -25,6 +27,13 @@ class RandomStream {
   double uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   /// Uniform on [−1, 1): 2·uniform01() − 1.
   double uniform_symmetric() { return 2.0 * uniform01() - 1.0; }
+  /// Standard normal by the Box–Muller transform of two uniforms U1, U2 on [0, 1):
+  /// z = sqrt(−2 ln(1 − U1)) cos(2π U2).  1 − U1 lies in (0, 1], so the logarithm is finite;
+  /// the sine partner is not kept, so every call consumes exactly two draws.
+  double standard_normal() {
+    const double u1 = uniform01(), u2 = uniform01();
+    return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
   std::uint64_t next() { return engine_(); }
 
  private:

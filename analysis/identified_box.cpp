@@ -1,0 +1,77 @@
+#include "analysis/identified_box.hpp"
+
+#include <fmt/format.h>
+
+#include "model/enum_names.hpp"
+
+namespace sjacert {
+
+IdentifiedBox identified_box(const IdentificationResult& r, const Scenario& sc, const std::string& command) {
+  IdentifiedBox box;
+  const int m = static_cast<int>(r.arrays.size());
+  box.theta_hat.theta1.resize(m);
+  box.theta_hat.theta2.resize(m);
+  box.theta1_minus.resize(m);
+  box.theta1_plus.resize(m);
+  box.theta2_minus.resize(m);
+  box.theta2_plus.resize(m);
+  std::string held;
+  std::vector<std::string> missing, not_positive;
+  for (int j = 0; j < m; ++j) {
+    const ArrayEstimate& a = r.arrays[static_cast<std::size_t>(j)];
+    const struct {
+      const ParameterEstimate& p;
+      double scenario_hat, scenario_deviation;
+      double &hat, &minus, &plus;
+      const char* name;
+    } items[2] = {{a.theta1, sc.theta_hat.theta1(j), sc.uncertainty.theta1_deviation(j), box.theta_hat.theta1(j),
+                   box.theta1_minus(j), box.theta1_plus(j), "theta1"},
+                  {a.theta2, sc.theta_hat.theta2(j), sc.uncertainty.theta2_deviation(j), box.theta_hat.theta2(j),
+                   box.theta2_minus(j), box.theta2_plus(j), "theta2"}};
+    for (const auto& it : items) {
+      switch (it.p.status) {
+        case ParameterStatus::Held:
+          it.hat = it.scenario_hat;
+          it.minus = it.plus = it.scenario_deviation;
+          if (held.find(it.name) == std::string::npos) held += std::string(held.empty() ? "" : ", ") + it.name;
+          break;
+        case ParameterStatus::Estimated:
+          it.hat = it.p.value;
+          it.minus = 1.0 - it.p.interval.lower / it.p.value;
+          it.plus = it.p.interval.upper / it.p.value - 1.0;
+          if (!(it.minus < 1.0)) not_positive.push_back(fmt::format("{}[{}]", it.name, j + 1));
+          break;
+        case ParameterStatus::NotIdentifiable:
+        case ParameterStatus::AtBound:
+          it.hat = it.p.value;
+          it.minus = it.plus = std::numeric_limits<double>::quiet_NaN();
+          missing.push_back(fmt::format("{}[{}] ({})", it.name, j + 1, to_string(it.p.status)));
+          break;
+      }
+    }
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + v[i];
+    return out;
+  };
+  const double level_percent = 100.0 * r.level;
+  box.source = fmt::format("{}: {:g} % confidence intervals ({}, loss {})", command, level_percent,
+                           to_string(r.method), to_string(r.loss));
+  if (!held.empty()) box.source += fmt::format("; {} held from {}", held, sc.source);
+  if (!missing.empty()) {
+    box.status = BoxStatus::NotIdentifiable;
+    box.message = "no box: " + join(missing) + " not estimated from " + r.source;
+  } else if (!not_positive.empty()) {
+    box.status = BoxStatus::NotPositive;
+    box.message = fmt::format("no box: the {:g} % interval of {} reaches zero (the data do not bound it away from 0)",
+                              level_percent, join(not_positive));
+  } else {
+    box.status = BoxStatus::Formed;
+    box.message = fmt::format("box of {} arrays at {:g} % per parameter (joint level at least {:g} % by Bonferroni)",
+                              m, level_percent, std::max(0.0, 100.0 * (1.0 - 2.0 * m * (1.0 - r.level))));
+  }
+  return box;
+}
+
+}  // namespace sjacert

@@ -1,0 +1,375 @@
+#include "reports/identification_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "model/sja_actuator.hpp"
+#include "reports/json_util.hpp"
+#include "reports/plot.hpp"
+
+namespace sjacert {
+
+namespace {
+
+std::string num(double v, int digits = 6) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
+  return fmt::format("{:.{}g}", v, digits);
+}
+
+nlohmann::json interval_json(const ConfidenceInterval& i) {
+  if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return nullptr;
+  return nlohmann::json::array({i.lower, i.upper});
+}
+
+nlohmann::json solver_json(const LeastSquaresSummary& s) {
+  return {{"termination", s.termination},
+          {"iterations", s.iterations},
+          {"initial_cost", number_or_null(s.initial_cost)},
+          {"final_cost", number_or_null(s.final_cost)},
+          {"message", s.message}};
+}
+
+nlohmann::json parameter_json(const ParameterEstimate& p) {
+  return {{"value", number_or_null(p.value)},
+          {"std", number_or_null(p.std_error)},
+          {"interval", interval_json(p.interval)},
+          {"status", p.status}};
+}
+
+bool is_bench(const IdentificationResult& r) { return r.method != IdentificationMethod::FlightOutputError; }
+
+std::string estimate_text(const ParameterEstimate& p) {
+  switch (p.status) {
+    case ParameterStatus::Estimated:
+      return fmt::format("{} ± {} [{}, {}]", num(p.value, 5), num(p.std_error, 2), num(p.interval.lower, 5),
+                         num(p.interval.upper, 5));
+    case ParameterStatus::Held: return fmt::format("{} (held)", num(p.value, 5));
+    case ParameterStatus::AtBound: return fmt::format("{} (at bound 0, no interval)", num(p.value, 5));
+    case ParameterStatus::NotIdentifiable: return fmt::format("not identifiable ({})", num(p.value, 5));
+  }
+  return "?";
+}
+
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string toml_array(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += fmt::format("{}{:.17g}", i ? ", " : "", v(i));
+  return out + "]";
+}
+
+/// The curve u(v) = θ2 − θ1/v on [v_lo, v_hi].
+PlotSeries curve(double th1, double th2, double v_lo, double v_hi, std::string label, int color, bool dashed) {
+  PlotSeries s;
+  constexpr int kPoints = 300;
+  for (int k = 0; k < kPoints; ++k) {
+    const double v = v_lo + (v_hi - v_lo) * k / (kPoints - 1);
+    s.x.push_back(v);
+    s.y.push_back(sja_deflection(th1, th2, v));
+  }
+  s.label = std::move(label);
+  s.color = color;
+  s.dashed = dashed;
+  return s;
+}
+
+/// The fitted curve and the curves at the interval ends of θ1 (θ2 at its estimate) and of θ2.
+void add_curves(PlotSpec& spec, const ArrayEstimate& a, double level, double v_lo, double v_hi) {
+  spec.series.push_back(curve(a.theta1.value, a.theta2.value, v_lo, v_hi,
+                              fmt::format("fit: theta1 = {}, theta2 = {}", num(a.theta1.value, 4),
+                                          num(a.theta2.value, 4)),
+                              1, false));
+  const double pct = 100.0 * level;
+  if (a.theta1.status == ParameterStatus::Estimated) {
+    spec.series.push_back(curve(a.theta1.interval.lower, a.theta2.value, v_lo, v_hi,
+                                fmt::format("theta1 at the {:g} % interval ends", pct), 3, true));
+    spec.series.push_back(curve(a.theta1.interval.upper, a.theta2.value, v_lo, v_hi, "", 3, true));
+  }
+  if (a.theta2.status == ParameterStatus::Estimated) {
+    spec.series.push_back(curve(a.theta1.value, a.theta2.interval.lower, v_lo, v_hi,
+                                fmt::format("theta2 at the {:g} % interval ends", pct), 9, true));
+    spec.series.push_back(curve(a.theta1.value, a.theta2.interval.upper, v_lo, v_hi, "", 9, true));
+  }
+}
+
+}  // namespace
+
+IdentificationGuarantee identification_guarantee(const IdentificationResult& r) {
+  IdentificationGuarantee g;
+  const double pct = 100.0 * r.level;
+  const std::string loss = r.loss == RobustLoss::None ? "no robust loss"
+                                                      : fmt::format("{} loss", to_string(r.loss));
+  switch (r.method) {
+    case IdentificationMethod::Bench:
+      g.estimates = fmt::format(
+          "estimated: weighted least squares of model (2) per array ({}), Levenberg-Marquardt (Ceres) with "
+          "theta >= 0; a local minimum{}",
+          loss, r.loss == RobustLoss::None ? ", which is the global one (the model is linear in theta)" : "");
+      g.intervals =
+          r.loss == RobustLoss::None
+              ? fmt::format("{:g} % confidence intervals, Student t with samples - 2 degrees of freedom per array; "
+                            "exact when the errors of u are independent Gaussian with variance proportional to "
+                            "1/weight and v is exact",
+                            pct)
+              : fmt::format("{:g} % confidence intervals, Student t with samples - 2 degrees of freedom and Huber's "
+                            "M-estimator variance; asymptotic, for independent errors of u symmetric about 0 and v "
+                            "exact",
+                            pct);
+      break;
+    case IdentificationMethod::BenchErrorsInVariables:
+      g.estimates = fmt::format(
+          "estimated: errors-in-variables least squares of model (2) per array ({}, variance ratio "
+          "sigma_v^2/sigma_u^2 = {:g}, one true voltage per sample), Levenberg-Marquardt (Ceres); a local minimum",
+          loss, r.variance_ratio);
+      g.intervals = fmt::format(
+          "{:g} % confidence intervals, Student t with samples - 2 degrees of freedom; asymptotic, for independent "
+          "Gaussian errors of u and v with the stated variance ratio",
+          pct);
+      break;
+    case IdentificationMethod::FlightOutputError:
+      g.estimates = fmt::format(
+          "estimated: output error of the plant (1), (2), (4) driven by the recorded v, {} segments with their own "
+          "initial state, RK4 with {} steps per sample, Levenberg-Marquardt (Ceres); a local minimum",
+          r.segments, r.substeps);
+      g.intervals = fmt::format(
+          "{:g} % confidence intervals, Student t with {} degrees of freedom; asymptotic, for an exact model "
+          "(A, B, gust known, v linear between samples and exact) and independent Gaussian errors of x with one "
+          "variance; colored errors make them too narrow",
+          pct, r.dof);
+      break;
+  }
+  return g;
+}
+
+std::string null_direction_text(const NullDirection& d) {
+  struct Term {
+    double c;
+    std::string name;
+  };
+  std::vector<Term> terms;
+  for (Eigen::Index j = 0; j < d.theta1.size(); ++j) terms.push_back({d.theta1(j), fmt::format("theta1[{}]", j + 1)});
+  for (Eigen::Index j = 0; j < d.theta2.size(); ++j) terms.push_back({d.theta2(j), fmt::format("theta2[{}]", j + 1)});
+  terms.push_back({d.gust_scale, "gust_scale"});
+  std::stable_sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) { return std::fabs(a.c) > std::fabs(b.c); });
+  // The sign of a direction is arbitrary: make the largest component positive.
+  const double sign = !terms.empty() && terms.front().c < 0.0 ? -1.0 : 1.0;
+  std::string out;
+  for (const Term& t : terms) {
+    if (std::fabs(t.c) < 0.01) continue;
+    out += fmt::format("{}{:+.3f} {}", out.empty() ? "" : " ", sign * t.c, t.name);
+  }
+  return out;
+}
+
+nlohmann::json identification_json(const IdentificationResult& r) {
+  nlohmann::json arrays = nlohmann::json::array();
+  for (const ArrayEstimate& a : r.arrays) {
+    nlohmann::json j = {{"index", a.index},
+                        {"theta1", number_or_null(a.theta1.value)},
+                        {"theta2", number_or_null(a.theta2.value)},
+                        {"theta1_std", number_or_null(a.theta1.std_error)},
+                        {"theta2_std", number_or_null(a.theta2.std_error)},
+                        {"correlation", number_or_null(a.correlation)},
+                        {"theta1_interval", interval_json(a.theta1.interval)},
+                        {"theta2_interval", interval_json(a.theta2.interval)},
+                        {"theta1_status", a.theta1.status},
+                        {"theta2_status", a.theta2.status},
+                        {"outliers", a.outlier_lines},
+                        {"outlier_samples", a.outlier_samples}};
+    if (is_bench(r)) {
+      j["samples"] = a.samples;
+      j["dof"] = a.dof;
+      j["t_quantile"] = number_or_null(a.t_quantile);
+      j["sigma"] = number_or_null(a.sigma);
+      j["rms_residual"] = number_or_null(a.rms_residual);
+      j["loss_scale"] = number_or_null(a.loss_scale);
+      j["solver"] = solver_json(a.solver);
+    }
+    arrays.push_back(std::move(j));
+  }
+  nlohmann::json nulls = nlohmann::json::array();
+  for (const NullDirection& d : r.null_space)
+    nulls.push_back({{"theta1", to_json(d.theta1)},
+                     {"theta2", to_json(d.theta2)},
+                     {"gust_scale", d.gust_scale},
+                     {"description", null_direction_text(d)}});
+  const IdentificationGuarantee g = identification_guarantee(r);
+  nlohmann::json out = {{"method", r.method},
+                        {"status", r.status},
+                        {"message", r.message},
+                        {"source", r.source},
+                        {"level", r.level},
+                        {"loss", r.loss},
+                        {"arrays", std::move(arrays)},
+                        {"rms_residual", number_or_null(r.rms_residual)},
+                        {"residuals", r.residuals},
+                        {"free_parameters", r.free_parameters},
+                        {"rank", r.rank},
+                        {"null_space", std::move(nulls)},
+                        {"solver", solver_json(r.solver)},
+                        {"identifiable", r.identifiable()},
+                        {"guarantee", {{"estimates", g.estimates}, {"intervals", g.intervals}}}};
+  if (r.method == IdentificationMethod::BenchErrorsInVariables) out["variance_ratio"] = r.variance_ratio;
+  if (!is_bench(r)) {
+    out["flight"] = {{"dof", r.dof},
+                     {"sigma", number_or_null(r.sigma)},
+                     {"t_quantile", number_or_null(r.t_quantile)},
+                     {"segments", r.segments},
+                     {"substeps", r.substeps}};
+    if (r.gust_scale) out["gust_scale"] = parameter_json(*r.gust_scale);
+  }
+  return out;
+}
+
+std::string identification_text(const IdentificationResult& r) {
+  std::string out;
+  out += fmt::format("identify: {} ({}, {})\n", r.source, to_string(r.method),
+                     r.loss == RobustLoss::None ? "no robust loss" : fmt::format("{} loss", to_string(r.loss)));
+  out += fmt::format("status: {} - {}\n\n", to_string(r.status), r.message);
+  const double pct = 100.0 * r.level;
+  out += fmt::format("{:>5}  {:<44}  {:<44}  {:>6}", "array", fmt::format("theta1 ± std [{:g} % interval]", pct),
+                     fmt::format("theta2 ± std [{:g} % interval] (deg)", pct), "corr");
+  if (is_bench(r)) out += fmt::format("  {:>7}  {:>9}  {:>9}  {}", "samples", "rms [deg]", "loss a", "outliers (lines)");
+  out += "\n";
+  for (const ArrayEstimate& a : r.arrays) {
+    out += fmt::format("{:>5}  {:<44}  {:<44}  {:>6}", a.index, estimate_text(a.theta1), estimate_text(a.theta2),
+                       num(a.correlation, 3));
+    if (is_bench(r)) {
+      std::string lines;
+      for (int l : a.outlier_lines) lines += (lines.empty() ? "" : ",") + std::to_string(l);
+      out += fmt::format("  {:>7}  {:>9}  {:>9}  {}", a.samples, num(a.rms_residual, 3), num(a.loss_scale, 3),
+                         lines.empty() ? "-" : lines);
+    }
+    out += "\n";
+  }
+  if (r.gust_scale && r.gust_scale->status != ParameterStatus::Held)
+    out += fmt::format("gust scale: {}\n", estimate_text(*r.gust_scale));
+  out += fmt::format("\nrms residual: {} over {} residuals", num(r.rms_residual, 4), r.residuals);
+  if (!is_bench(r))
+    out += fmt::format(" (state units); sigma {} with {} degrees of freedom; {} segments, {} RK4 steps per sample",
+                       num(r.sigma, 4), r.dof, r.segments, r.substeps);
+  out += "\n";
+  out += fmt::format("identifiability: Jacobian rank {} of {} free parameters", r.rank, r.free_parameters);
+  if (r.null_space.empty()) {
+    out += ", every estimated parameter identifiable\n";
+  } else {
+    out += fmt::format("; not determined by the data along {} direction{} (relative units dtheta/theta):\n",
+                       r.null_space.size(), r.null_space.size() == 1 ? "" : "s");
+    for (const NullDirection& d : r.null_space) out += "  " + null_direction_text(d) + "\n";
+  }
+  out += fmt::format("solver: {}, {} iterations, final cost {} ({})\n", to_string(r.solver.termination),
+                     r.solver.iterations, num(r.solver.final_cost, 4), r.solver.message);
+  const IdentificationGuarantee g = identification_guarantee(r);
+  out += "\nguarantee: " + g.estimates + ".\n";
+  out += "intervals: " + g.intervals + ".\n";
+  return out;
+}
+
+std::string identified_box_toml(const IdentifiedBox& box) {
+  std::string out;
+  out += "# SJA parameter box identified by sjacert; layer it over a scenario, e.g.\n";
+  out += "#   sjacert certify --config scenario.toml --config box.toml\n";
+  out += "# theta*/theta_hat lies in [1 - minus, 1 + plus] per array.\n";
+  out += "# " + box.message + "\n\n";
+  out += "[sja]\n";
+  out += "theta1_hat = " + toml_array(box.theta_hat.theta1) + "\n";
+  out += "theta2_hat = " + toml_array(box.theta_hat.theta2) + "\n\n";
+  out += "[uncertainty]\n";
+  out += "source = " + toml_string(box.source) + "\n";
+  out += "theta1_deviation_minus = " + toml_array(box.theta1_minus) + "\n";
+  out += "theta1_deviation_plus = " + toml_array(box.theta1_plus) + "\n";
+  out += "theta2_deviation_minus = " + toml_array(box.theta2_minus) + "\n";
+  out += "theta2_deviation_plus = " + toml_array(box.theta2_plus) + "\n";
+  return out;
+}
+
+Figures bench_identification_figures(const IdentificationResult& r, const BenchData& data) {
+  Figures out;
+  for (const ArrayEstimate& a : r.arrays) {
+    const auto& samples = data.arrays[static_cast<std::size_t>(a.index - 1)];
+    PlotSpec spec;
+    spec.title = fmt::format("SJA curve of array {}: bench data and fit ({:g} % intervals)", a.index, 100.0 * r.level);
+    spec.x_label = "v [V^2]";
+    spec.y_label = "u [deg]";
+    spec.legend_bottom = true;
+    double v_lo = samples.front().v, v_hi = samples.front().v;
+    PlotSeries kept, outliers;
+    kept.points = outliers.points = true;
+    kept.color = 2;
+    outliers.color = 4;
+    kept.label = "bench samples";
+    outliers.label = "down-weighted (outliers)";
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      v_lo = std::min(v_lo, samples[i].v);
+      v_hi = std::max(v_hi, samples[i].v);
+      const bool down = std::find(a.outlier_samples.begin(), a.outlier_samples.end(), static_cast<int>(i)) !=
+                        a.outlier_samples.end();
+      PlotSeries& s = down ? outliers : kept;
+      s.x.push_back(samples[i].v);
+      s.y.push_back(samples[i].u);
+    }
+    add_curves(spec, a, r.level, v_lo, v_hi);
+    spec.series.push_back(std::move(kept));
+    if (!outliers.x.empty()) spec.series.push_back(std::move(outliers));
+    out.emplace_back(fmt::format("identify_array{}.svg", a.index), render_svg(spec));
+  }
+  return out;
+}
+
+Figures flight_identification_figures(const IdentificationResult& r, const Scenario& sc) {
+  Figures out;
+  const std::vector<double> t(r.t.data(), r.t.data() + r.t.size());
+  for (Eigen::Index i = 0; i < r.x_measured.cols(); ++i) {
+    PlotSpec spec;
+    spec.title = fmt::format("State x{}: flight log and output-error fit", i + 1);
+    spec.x_label = "t [s]";
+    spec.y_label = fmt::format("x{} [{}]", i + 1, sc.state_units);
+    PlotSeries measured, model;
+    measured.x = model.x = t;
+    for (Eigen::Index k = 0; k < r.t.size(); ++k) {
+      measured.y.push_back(r.x_measured(k, i));
+      model.y.push_back(r.x_model(k, i));
+    }
+    measured.label = "recorded";
+    measured.color = 2;
+    model.label = "model (1), (2), (4) with the estimates";
+    model.color = 1;
+    model.dashed = true;
+    spec.series.push_back(std::move(measured));
+    spec.series.push_back(std::move(model));
+    out.emplace_back(fmt::format("identify_state_x{}.svg", i + 1), render_svg(spec));
+  }
+  for (const ArrayEstimate& a : r.arrays) {
+    if (!(std::isfinite(a.theta1.value) && std::isfinite(a.theta2.value))) continue;
+    PlotSpec spec;
+    spec.title = fmt::format("SJA curve of array {} identified from the flight log ({:g} % intervals)", a.index,
+                             100.0 * r.level);
+    spec.x_label = "v [V^2]";
+    spec.y_label = "u [deg]";
+    spec.legend_bottom = true;
+    // The range of the SJA curve figure (Fig. 2) for the scenario's estimates.
+    const int c = a.index - 1;
+    const double v_lo = sc.theta_hat.theta1(c) / (2.0 * sc.theta_hat.theta2(c));
+    const double v_hi = sc.theta_hat.theta1(c) / sc.controller.epsilon_sat;
+    add_curves(spec, a, r.level, v_lo, v_hi);
+    out.emplace_back(fmt::format("identify_array{}.svg", a.index), render_svg(spec));
+  }
+  return out;
+}
+
+}  // namespace sjacert
