@@ -19,6 +19,13 @@ namespace {
 /// same fit.
 constexpr double kExactDataFloor = 1e-9;
 
+/// The estimated loss scale is re-estimated from the robust fit's residuals until it changes by
+/// less than kScaleSettled (relative), at most kMaxScalePasses robust fits: the scale iteration
+/// of M-estimation with a MAD scale (as in Venables & Ripley's rlm).  The initial fit's MAD
+/// alone is inflated by the bias that outliers give the non-robust fit.
+constexpr double kScaleSettled = 0.01;
+constexpr int kMaxScalePasses = 10;
+
 /// Weighted linear least squares of u = θ2 − θ1·(1/v): the starting point of the fits, moved
 /// inside the bounds θ ≥ 0.
 Eigen::Vector2d linear_start(const std::vector<BenchSample>& samples) {
@@ -150,26 +157,33 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
     ArrayProblem ap = array_problem(samples, linear_start(samples), options.variance_ratio, RobustLoss::None, 1.0);
     LeastSquaresResult fit = solve_least_squares(ap.problem, options.solver);
     int iterations = fit.summary.iterations;
-    // 2. The robust fit, its scale from the initial fit's residuals.
+    // 2. The robust fit, its scale from the initial fit's residuals and then re-estimated from
+    //    the robust fit's own until it settles.
     if (options.loss != RobustLoss::None) {
-      double scale = options.loss_scale;
-      if (scale == 0.0) {
+      double data_sq = 0.0;
+      for (const BenchSample& s : samples) data_sq += s.weight * s.u * s.u;
+      const double floor = kExactDataFloor * std::sqrt(data_sq / N);
+      auto scale_of = [&](const LeastSquaresResult& f) {
         std::vector<double> r;
-        double data_sq = 0.0;
-        for (std::size_t i = 0; i < samples.size(); ++i) {
-          r.push_back(fit.residuals[i](0));
-          data_sq += samples[i].weight * samples[i].u * samples[i].u;
-        }
-        const double floor = kExactDataFloor * std::sqrt(data_sq / N);
-        scale = robust_tuning_constant(options.loss) * std::max(robust_sigma(r), floor);
+        for (const Eigen::VectorXd& ri : f.residuals) r.push_back(ri(0));
+        return robust_tuning_constant(options.loss) * std::max(robust_sigma(r), floor);
+      };
+      const bool estimated = options.loss_scale == 0.0;
+      double scale = estimated ? scale_of(fit) : options.loss_scale;
+      for (int pass = 0; pass < kMaxScalePasses; ++pass) {
+        LeastSquaresResult previous = std::move(fit);
+        ap = array_problem(samples, Eigen::Vector2d(previous.values[0][0], previous.values[0][1]),
+                           options.variance_ratio, options.loss, scale);
+        if (options.variance_ratio > 0.0)
+          for (std::size_t i = 0; i < samples.size(); ++i) ap.problem.parameters[i + 1].values = previous.values[i + 1];
+        fit = solve_least_squares(ap.problem, options.solver);
+        iterations += fit.summary.iterations;
+        if (!estimated) break;
+        const double next = scale_of(fit);
+        if (std::fabs(next - scale) <= kScaleSettled * scale) break;
+        scale = next;
       }
       est.loss_scale = scale;
-      const Eigen::Vector2d start(fit.values[0][0], fit.values[0][1]);
-      ap = array_problem(samples, start, options.variance_ratio, options.loss, scale);
-      if (options.variance_ratio > 0.0)
-        for (std::size_t i = 0; i < samples.size(); ++i) ap.problem.parameters[i + 1].values = fit.values[i + 1];
-      fit = solve_least_squares(ap.problem, options.solver);
-      iterations += fit.summary.iterations;
     }
     est.solver = fit.summary;
     est.solver.iterations = iterations;

@@ -9,7 +9,9 @@
 ///     deviation of Gaussian errors, and it ignores up to half of the samples as outliers) and
 ///     c is the loss's 95 %-efficiency constant at the Gaussian (Huber 1.345, Cauchy 2.3849),
 ///     so that clean data lose 5 % efficiency and no more; then the robust fit from the initial
-///     estimate;
+///     estimate, σ̂ re-estimated from the robust fit's residuals and the fit repeated until σ̂
+///     changes by less than 1 % (at most 10 fits; the scale iteration of an M-estimator with a
+///     MAD scale, since the initial fit's MAD is inflated by the bias outliers give it);
 ///  3. covariance C = σ̂²·(JᵀJ)⁻¹ (ceres::Covariance, J the unweighted-by-loss Jacobian), with
 ///       no loss:     σ̂² = Σ f_i² / (N − 2), exact for Gaussian errors (the model is linear in θ);
 ///       robust loss: Huber's (1981) M-estimator variance σ̂² = K²·[Σψ_i²/(N − 2)] / [mean ψ'_i]²,
