@@ -90,14 +90,15 @@ constexpr const auto& enum_names(CovarianceJacobian) { return kCovarianceJacobia
 
 struct LeastSquaresOptions {
   int max_iterations = 200;
-  /// Stop when the relative cost decrease of a step is below this.  Ceres's default (1e-6)
-  /// stops well before the minimum of a noise-free fit, whose cost tends to zero; 1e-12 takes
-  /// the estimate to about the square root of the cost's rounding.
-  double function_tolerance = 1e-12;
+  /// Stop when the relative cost decrease of a step is below this.  Near the minimum the
+  /// excess cost is quadratic in the error of the estimate, so a tolerance τ leaves an error of
+  /// about √τ of the estimate's own spread: Ceres's default (1e-6) stops at 1e-3 of it; 1e-15,
+  /// just above the rounding of the cost, goes as far as the cost can resolve (about √ε).
+  double function_tolerance = 1e-15;
   /// Stop when max |gradient| (projected on the bounds) is below this.
   double gradient_tolerance = 1e-14;
   /// Stop when a step is below this relative to the parameters (‖Δp‖ ≤ tol·(‖p‖ + tol)).
-  double parameter_tolerance = 1e-12;
+  double parameter_tolerance = 1e-13;
   /// Rank criterion on the eigenvalues of the column-scaled JᵀJ: λ/λ_max below this is zero
   /// (1e-14, ceres::Covariance's default: singular values below 1e-7 of the largest, about
   /// what double rounding of a Jacobian evaluated to 1e-16 leaves distinguishable).

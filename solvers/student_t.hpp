@@ -5,9 +5,12 @@
 /// Implemented here because none of the toolkit's dependencies provides it (Eigen, Ceres,
 /// NLopt do not; Boost.Math is not a dependency).  The CDF goes through the regularized
 /// incomplete beta function, F(t) = 1 − ½ I_{ν/(ν+t²)}(ν/2, ½) for t ≥ 0, evaluated by the
-/// continued fraction of Numerical Recipes §6.4 (modified Lentz), accurate to about 1e-14.  The
-/// quantile solves F(t) = p by bracketing and bisection on the monotone CDF down to the spacing
-/// of doubles, so its accuracy is that of the CDF.
+/// continued fraction of Numerical Recipes §6.4 (modified Lentz), with 1 − x passed exactly and
+/// ln[Γ(a+b)/Γ(a)] from its asymptotic series for large a; the tail is accurate to about 1e-10
+/// relative for ν ≤ 1e6 (tested against the normal limit with its 1/ν correction), degrading
+/// like ν·ε beyond (2e-8 at ν = 1e9, where the continued fraction loses digits).  The quantile solves
+/// P(T > t) = min(p, 1 − p) by bracketing and bisection on the monotone tail down to the spacing
+/// of doubles, so its accuracy is that of the tail.
 
 namespace sjacert {
 

@@ -36,3 +36,9 @@ sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.c
   LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
+# --- identification (issue 10) ---
+sjacert_add_test(test_identification_solvers solvers/test_student_t.cpp solvers/test_least_squares.cpp
+  solvers/test_identification_residuals.cpp LIBS sjacert::solvers)
+sjacert_add_test(test_identification_model model/test_csv_table.cpp LIBS sjacert::model)
+sjacert_add_test(test_identification analysis/test_bench_identification.cpp analysis/test_flight_identification.cpp
+  analysis/test_identified_box.cpp LIBS sjacert::reports tomlplusplus::tomlplusplus)

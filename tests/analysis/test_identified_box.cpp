@@ -1,0 +1,78 @@
+#include <catch2/catch.hpp>
+
+#include <toml++/toml.h>
+
+#include "analysis/bench_data_generator.hpp"
+#include "analysis/bench_identification.hpp"
+#include "analysis/identified_box.hpp"
+#include "model/scenario_io.hpp"
+#include "reports/identification_report.hpp"
+
+using namespace sjacert;
+
+namespace {
+std::vector<double> toml_vector(const toml::table& t, const char* path) {
+  std::vector<double> out;
+  const toml::array* a = t.at_path(path).as_array();
+  REQUIRE(a);
+  for (const toml::node& x : *a) out.push_back(x.value<double>().value());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("the identified box is the intervals relative to the estimates", "[identified_box]") {
+  const Scenario s = load_preset("bantam");
+  const IdentificationResult r = identify_bench(generate_bench_data(s, {}), {});
+  const IdentifiedBox box = identified_box(r, s, "identify --bench b.csv");
+  REQUIRE(box.status == BoxStatus::Formed);
+  for (const ArrayEstimate& a : r.arrays) {
+    const int j = a.index - 1;
+    CHECK(box.theta_hat.theta1(j) == a.theta1.value);
+    // θ̂ (1 − minus) and θ̂ (1 + plus) give back the interval ends.
+    CHECK(box.theta_hat.theta1(j) * (1.0 - box.theta1_minus(j)) == Approx(a.theta1.interval.lower).epsilon(1e-14));
+    CHECK(box.theta_hat.theta1(j) * (1.0 + box.theta1_plus(j)) == Approx(a.theta1.interval.upper).epsilon(1e-14));
+    CHECK(box.theta_hat.theta2(j) * (1.0 - box.theta2_minus(j)) == Approx(a.theta2.interval.lower).epsilon(1e-14));
+    CHECK(box.theta_hat.theta2(j) * (1.0 + box.theta2_plus(j)) == Approx(a.theta2.interval.upper).epsilon(1e-14));
+  }
+  CHECK_THAT(box.source, Catch::Contains("identify --bench b.csv: 95 % confidence intervals"));
+
+  // The TOML fragment carries every number exactly and the source line.
+  const toml::table t = toml::parse(identified_box_toml(box));
+  const auto theta1 = toml_vector(t, "sja.theta1_hat");
+  const auto minus = toml_vector(t, "uncertainty.theta2_deviation_minus");
+  const auto plus = toml_vector(t, "uncertainty.theta1_deviation_plus");
+  REQUIRE(theta1.size() == std::size_t(s.m()));
+  for (int j = 0; j < s.m(); ++j) {
+    CHECK(theta1[std::size_t(j)] == box.theta_hat.theta1(j));
+    CHECK(minus[std::size_t(j)] == box.theta2_minus(j));
+    CHECK(plus[std::size_t(j)] == box.theta1_plus(j));
+  }
+  CHECK(t.at_path("uncertainty.source").value<std::string>() == box.source);
+  CHECK(toml_vector(t, "sja.theta2_hat").size() == std::size_t(s.m()));
+  CHECK(toml_vector(t, "uncertainty.theta1_deviation_minus").size() == std::size_t(s.m()));
+  CHECK(toml_vector(t, "uncertainty.theta2_deviation_plus").size() == std::size_t(s.m()));
+}
+
+TEST_CASE("no box from parameters that are not identified or not bounded away from zero", "[identified_box]") {
+  const Scenario s = load_preset("bantam");
+  IdentificationResult r = identify_bench(generate_bench_data(s, {}), {});
+  IdentificationResult unidentified = r;
+  unidentified.arrays[1].theta2.status = ParameterStatus::NotIdentifiable;
+  const IdentifiedBox a = identified_box(unidentified, s, "identify");
+  CHECK(a.status == BoxStatus::NotIdentifiable);
+  CHECK_THAT(a.message, Catch::Contains("theta2[2]"));
+  IdentificationResult wide = r;
+  wide.arrays[4].theta1.interval.lower = -1.0;
+  const IdentifiedBox b = identified_box(wide, s, "identify");
+  CHECK(b.status == BoxStatus::NotPositive);
+  CHECK_THAT(b.message, Catch::Contains("theta1[5]"));
+  // Held parameters keep the scenario's estimate and deviation.
+  IdentificationResult held = r;
+  for (ArrayEstimate& e : held.arrays) e.theta2.status = ParameterStatus::Held;
+  const IdentifiedBox c = identified_box(held, s, "identify --flight f.csv");
+  CHECK(c.status == BoxStatus::Formed);
+  CHECK(c.theta_hat.theta2 == s.theta_hat.theta2);
+  CHECK(c.theta2_minus == s.uncertainty.theta2_deviation);
+  CHECK(c.theta2_plus == s.uncertainty.theta2_deviation);
+  CHECK_THAT(c.source, Catch::Contains("theta2 held from preset:bantam"));
+}
