@@ -263,6 +263,8 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
         result.null_space.push_back(std::move(nd));
       }
     }
+    if (fit.covariance_status != CovarianceStatus::FullRank && result.covariance.empty())
+      result.covariance = fmt::format("array {}: {}", j + 1, fit.covariance_message);
     result.free_parameters += id.free_coordinates;
     result.rank += id.rank;
     result.residuals += static_cast<int>(ap.problem.residuals.size()) * (options.variance_ratio > 0.0 ? 2 : 1);
@@ -286,6 +288,7 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
   }
   result.rms_residual = std::sqrt(sum_sq_all / samples_all);
   if (result.solver.message.empty()) result.solver.message = fmt::format("all {} fits converged", m);
+  if (result.covariance.empty()) result.covariance = "ceres::Covariance (dense SVD), full rank for every array";
 
   auto join = [](const std::vector<std::string>& items) {
     std::string out;

@@ -128,6 +128,7 @@ IdentificationResult identify_flight(const Scenario& sc, const FlightLog& log,
   const Identifiability& id = fit.identifiability;
   result.free_parameters = id.free_coordinates;
   result.rank = id.rank;
+  result.covariance = fit.covariance_message;
   double sum_f2 = 0.0;
   for (const Eigen::VectorXd& f : fit.residuals) {
     sum_f2 += f.squaredNorm();

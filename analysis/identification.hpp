@@ -105,6 +105,7 @@ struct IdentificationResult {
   int free_parameters = 0;  ///< estimated coordinates (including nuisance parameters)
   int rank = 0;             ///< rank of the Jacobian at the solution
   std::vector<NullDirection> null_space;  ///< non-identifiable directions of (θ1, θ2, s)
+  std::string covariance;   ///< how the covariance was obtained (ceres::Covariance, rank)
   LeastSquaresSummary solver;  ///< bench: the worst termination and the total over the arrays
 
   // Flight log only: the fit's own statistics and the prediction for figures.

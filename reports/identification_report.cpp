@@ -90,19 +90,16 @@ PlotSeries curve(double th1, double th2, double v_lo, double v_hi, std::string l
 
 /// The fitted curve and the curves at the interval ends of θ1 (θ2 at its estimate) and of θ2.
 void add_curves(PlotSpec& spec, const ArrayEstimate& a, double level, double v_lo, double v_hi) {
-  spec.series.push_back(curve(a.theta1.value, a.theta2.value, v_lo, v_hi,
-                              fmt::format("fit: theta1 = {}, theta2 = {}", num(a.theta1.value, 4),
-                                          num(a.theta2.value, 4)),
-                              1, false));
+  spec.series.push_back(curve(a.theta1.value, a.theta2.value, v_lo, v_hi, "fit", 1, false));
   const double pct = 100.0 * level;
   if (a.theta1.status == ParameterStatus::Estimated) {
     spec.series.push_back(curve(a.theta1.interval.lower, a.theta2.value, v_lo, v_hi,
-                                fmt::format("theta1 at the {:g} % interval ends", pct), 3, true));
+                                fmt::format("theta1 {:g} % ends", pct), 3, true));
     spec.series.push_back(curve(a.theta1.interval.upper, a.theta2.value, v_lo, v_hi, "", 3, true));
   }
   if (a.theta2.status == ParameterStatus::Estimated) {
     spec.series.push_back(curve(a.theta1.value, a.theta2.interval.lower, v_lo, v_hi,
-                                fmt::format("theta2 at the {:g} % interval ends", pct), 9, true));
+                                fmt::format("theta2 {:g} % ends", pct), 9, true));
     spec.series.push_back(curve(a.theta1.value, a.theta2.interval.upper, v_lo, v_hi, "", 9, true));
   }
 }
@@ -221,6 +218,7 @@ nlohmann::json identification_json(const IdentificationResult& r) {
                         {"free_parameters", r.free_parameters},
                         {"rank", r.rank},
                         {"null_space", std::move(nulls)},
+                        {"covariance", r.covariance},
                         {"solver", solver_json(r.solver)},
                         {"identifiable", r.identifiable()},
                         {"guarantee", {{"estimates", g.estimates}, {"intervals", g.intervals}}}};
@@ -272,6 +270,7 @@ std::string identification_text(const IdentificationResult& r) {
                        r.null_space.size(), r.null_space.size() == 1 ? "" : "s");
     for (const NullDirection& d : r.null_space) out += "  " + null_direction_text(d) + "\n";
   }
+  out += "covariance: " + r.covariance + "\n";
   out += fmt::format("solver: {}, {} iterations, final cost {} ({})\n", to_string(r.solver.termination),
                      r.solver.iterations, num(r.solver.final_cost, 4), r.solver.message);
   const IdentificationGuarantee g = identification_guarantee(r);
@@ -303,7 +302,8 @@ Figures bench_identification_figures(const IdentificationResult& r, const BenchD
   for (const ArrayEstimate& a : r.arrays) {
     const auto& samples = data.arrays[static_cast<std::size_t>(a.index - 1)];
     PlotSpec spec;
-    spec.title = fmt::format("SJA curve of array {}: bench data and fit ({:g} % intervals)", a.index, 100.0 * r.level);
+    spec.title = fmt::format("Array {}: bench data, fit theta1 = {}, theta2 = {} ({:g} % intervals)", a.index,
+                             num(a.theta1.value, 4), num(a.theta2.value, 4), 100.0 * r.level);
     spec.x_label = "v [V^2]";
     spec.y_label = "u [deg]";
     spec.legend_bottom = true;
@@ -313,7 +313,7 @@ Figures bench_identification_figures(const IdentificationResult& r, const BenchD
     kept.color = 2;
     outliers.color = 4;
     kept.label = "bench samples";
-    outliers.label = "down-weighted (outliers)";
+    outliers.label = "outliers";
     for (std::size_t i = 0; i < samples.size(); ++i) {
       v_lo = std::min(v_lo, samples[i].v);
       v_hi = std::max(v_hi, samples[i].v);
@@ -347,7 +347,7 @@ Figures flight_identification_figures(const IdentificationResult& r, const Scena
     }
     measured.label = "recorded";
     measured.color = 2;
-    model.label = "model (1), (2), (4) with the estimates";
+    model.label = "model fit";
     model.color = 1;
     model.dashed = true;
     spec.series.push_back(std::move(measured));
@@ -357,8 +357,8 @@ Figures flight_identification_figures(const IdentificationResult& r, const Scena
   for (const ArrayEstimate& a : r.arrays) {
     if (!(std::isfinite(a.theta1.value) && std::isfinite(a.theta2.value))) continue;
     PlotSpec spec;
-    spec.title = fmt::format("SJA curve of array {} identified from the flight log ({:g} % intervals)", a.index,
-                             100.0 * r.level);
+    spec.title = fmt::format("Array {} from the flight log: theta1 = {}, theta2 = {} ({:g} % intervals)", a.index,
+                             num(a.theta1.value, 4), num(a.theta2.value, 4), 100.0 * r.level);
     spec.x_label = "v [V^2]";
     spec.y_label = "u [deg]";
     spec.legend_bottom = true;

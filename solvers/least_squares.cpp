@@ -257,9 +257,10 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& lsp, const Lea
     }
     result.covariance_status = nullity == 0 ? CovarianceStatus::FullRank : CovarianceStatus::RankDeficient;
     result.covariance_message =
-        nullity == 0 ? fmt::format("full rank ({} free coordinates)", free_count)
-                     : fmt::format("rank {} of {}: pseudo-inverse with {} null direction{} dropped", rank,
-                                   free_count, nullity, nullity == 1 ? "" : "s");
+        nullity == 0 ? fmt::format("ceres::Covariance (dense SVD), full rank ({} free coordinates)", free_count)
+                     : fmt::format("ceres::Covariance (dense SVD), rank {} of {}: pseudo-inverse with {} null "
+                                   "direction{} dropped",
+                                   rank, free_count, nullity, nullity == 1 ? "" : "s");
   } else {
     // Ceres applies its rank test to the unscaled JᵀJ, which parameters of very different
     // units can fail although the scaled one passes; the pseudo-inverse from the scaled SVD is

@@ -81,3 +81,4 @@ sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out
   HAS_FILES out_env/envelope.json out_env/envelope.csv out_env/envelope_epsilon.svg out_env/envelope_fractions.svg)
 sjacert_cli_test(design_orderings CODE 0 ARGS design --orderings --no-validate --json STDOUT "best_p_star")
 sjacert_cli_test(config_is_directory CODE 2 ARGS simulate --config ${D} STDERR "is a directory")
+include(${CMAKE_CURRENT_SOURCE_DIR}/identify_tests.cmake)
