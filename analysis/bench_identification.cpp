@@ -177,13 +177,13 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
         if (options.variance_ratio > 0.0)
           for (std::size_t i = 0; i < samples.size(); ++i) ap.problem.parameters[i + 1].values = previous.values[i + 1];
         fit = solve_least_squares(ap.problem, options.solver);
+        est.loss_scale = scale;  // the scale of the fit kept
         iterations += fit.summary.iterations;
         if (!estimated) break;
         const double next = scale_of(fit);
         if (std::fabs(next - scale) <= kScaleSettled * scale) break;
         scale = next;
       }
-      est.loss_scale = scale;
     }
     est.solver = fit.summary;
     est.solver.iterations = iterations;

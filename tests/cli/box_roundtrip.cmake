@@ -3,6 +3,7 @@
 # checks that show-config carries the identified estimates and asymmetric deviations to full
 # precision, and that certify accepts the box (exit 0 or 1, a verdict, never 2) and names its source.
 #   cmake -DEXE=path -DWORKDIR=dir -P box_roundtrip.cmake
+cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE ${WORKDIR})
 file(MAKE_DIRECTORY ${WORKDIR})
 function(run expected_codes)
