@@ -135,6 +135,10 @@ IdentificationResult identify_flight(const Scenario& sc, const FlightLog& log,
     result.residuals += static_cast<int>(f.size());
   }
   result.rms_residual = std::sqrt(sum_f2 / result.residuals);
+  double lag1 = 0.0;
+  for (const Eigen::VectorXd& f : fit.residuals)  // sample-major: f(k n + i)
+    for (Eigen::Index k = 0; k + n < f.size(); ++k) lag1 += f(k) * f(k + n);
+  result.residual_lag1_correlation = sum_f2 > 0.0 ? lag1 / sum_f2 : 0.0;
   result.dof = result.residuals - id.rank;
   const double variance = result.dof > 0 ? sum_f2 / result.dof : std::numeric_limits<double>::quiet_NaN();
   result.sigma = std::sqrt(variance);

@@ -112,6 +112,11 @@ struct IdentificationResult {
   int dof = 0;                 ///< residuals − rank
   double sigma = std::numeric_limits<double>::quiet_NaN();   ///< residual standard deviation
   double t_quantile = std::numeric_limits<double>::quiet_NaN();
+  /// Lag-1 autocorrelation ρ1 of the residuals (per state, within segments, pooled): about 0
+  /// (± 1/√samples) for white errors.  Correlated residuals (model error, e.g. v recorded too
+  /// slowly for its linear interpolation) violate the intervals' assumption; for AR(1)
+  /// residuals the intervals are too narrow by about sqrt((1 + ρ1)/(1 − ρ1)).
+  double residual_lag1_correlation = std::numeric_limits<double>::quiet_NaN();
   int segments = 0;            ///< output-error segments, each with its own initial state
   int substeps = 0;            ///< RK4 steps per sample interval
   Eigen::VectorXd t;           ///< sample times

@@ -40,6 +40,10 @@ nlohmann::json parameter_json(const ParameterEstimate& p) {
           {"status", p.status}};
 }
 
+/// Above this lag-1 autocorrelation of the residuals the text warns that the intervals'
+/// white-noise assumption fails (AR(1) residuals then narrow them by sqrt(1.2/0.8) ≈ 1.22x or more).
+constexpr double kCorrelatedResiduals = 0.2;
+
 bool is_bench(const IdentificationResult& r) { return r.method != IdentificationMethod::FlightOutputError; }
 
 std::string estimate_text(const ParameterEstimate& p) {
@@ -225,6 +229,7 @@ nlohmann::json identification_json(const IdentificationResult& r) {
   if (r.method == IdentificationMethod::BenchErrorsInVariables) out["variance_ratio"] = r.variance_ratio;
   if (!is_bench(r)) {
     out["flight"] = {{"dof", r.dof},
+                     {"residual_lag1_correlation", number_or_null(r.residual_lag1_correlation)},
                      {"sigma", number_or_null(r.sigma)},
                      {"t_quantile", number_or_null(r.t_quantile)},
                      {"segments", r.segments},
@@ -262,6 +267,14 @@ std::string identification_text(const IdentificationResult& r) {
     out += fmt::format(" (state units); sigma {} with {} degrees of freedom; {} segments, {} RK4 steps per sample",
                        num(r.sigma, 4), r.dof, r.segments, r.substeps);
   out += "\n";
+  if (!is_bench(r) && r.residual_lag1_correlation > kCorrelatedResiduals) {
+    const double rho = std::min(r.residual_lag1_correlation, 1.0 - 1e-12);
+    out += fmt::format(
+        "WARNING: the residuals are correlated (lag-1 autocorrelation {:.3f}): model error dominates the noise "
+        "(e.g. v recorded too slowly for its linear interpolation), and the intervals, which assume white errors, "
+        "are too narrow, by about {:.2g}x for AR(1) residuals.\n",
+        r.residual_lag1_correlation, std::sqrt((1.0 + rho) / (1.0 - rho)));
+  }
   out += fmt::format("identifiability: Jacobian rank {} of {} free parameters", r.rank, r.free_parameters);
   if (r.null_space.empty()) {
     out += ", every estimated parameter identifiable\n";

@@ -70,6 +70,8 @@ TEST_CASE("a simulated flight log recovers theta1 and B theta2, and says theta2 
   }
   CHECK_THAT(r.message, Catch::Contains("theta2[1]"));
   CHECK_THAT(r.message, !Catch::Contains("theta1"));
+  // Without measurement noise the residuals are model error alone: smooth, hence correlated.
+  CHECK(r.residual_lag1_correlation > 0.5);
   CHECK(r.x_model.rows() == r.x_measured.rows());
   CHECK(r.x_model.cols() == n);
 }
@@ -88,6 +90,8 @@ TEST_CASE("with theta2 held the flight log identifies theta1, and the intervals 
   const IdentificationResult r = identify_flight(held, flight_log(sim, sigma, 7), o);
   REQUIRE(r.status == IdentificationStatus::Identified);
   CHECK(r.sigma == Approx(sigma).epsilon(0.02));
+  // White noise dominates: the residuals' lag-1 autocorrelation is near 0 (its spread is 1/√N).
+  CHECK(std::fabs(r.residual_lag1_correlation) < 0.05);
   for (const ArrayEstimate& a : r.arrays) {
     const double truth = s.theta_true.theta1(a.index - 1);
     INFO("array " << a.index << ": " << a.theta1.value << " ± " << a.theta1.std_error << ", true " << truth);
