@@ -11,28 +11,31 @@ IdentifiedBox identified_box(const IdentificationResult& r, const Scenario& sc, 
   const int m = static_cast<int>(r.arrays.size());
   box.theta_hat.theta1.resize(m);
   box.theta_hat.theta2.resize(m);
-  box.theta1_minus.resize(m);
-  box.theta1_plus.resize(m);
-  box.theta2_minus.resize(m);
-  box.theta2_plus.resize(m);
+  RelativeBounds& b1 = box.uncertainty.theta1;
+  RelativeBounds& b2 = box.uncertainty.theta2;
+  for (RelativeBounds* b : {&b1, &b2}) {
+    b->minus.resize(m);
+    b->plus.resize(m);
+  }
   std::string held;
   std::vector<std::string> missing, not_positive;
   for (int j = 0; j < m; ++j) {
     const ArrayEstimate& a = r.arrays[static_cast<std::size_t>(j)];
     const struct {
       const ParameterEstimate& p;
-      double scenario_hat, scenario_deviation;
+      double scenario_hat, scenario_minus, scenario_plus;
       double &hat, &minus, &plus;
       const char* name;
-    } items[2] = {{a.theta1, sc.theta_hat.theta1(j), sc.uncertainty.theta1_deviation(j), box.theta_hat.theta1(j),
-                   box.theta1_minus(j), box.theta1_plus(j), "theta1"},
-                  {a.theta2, sc.theta_hat.theta2(j), sc.uncertainty.theta2_deviation(j), box.theta_hat.theta2(j),
-                   box.theta2_minus(j), box.theta2_plus(j), "theta2"}};
+    } items[2] = {{a.theta1, sc.theta_hat.theta1(j), sc.uncertainty.theta1.minus(j), sc.uncertainty.theta1.plus(j),
+                   box.theta_hat.theta1(j), b1.minus(j), b1.plus(j), "theta1"},
+                  {a.theta2, sc.theta_hat.theta2(j), sc.uncertainty.theta2.minus(j), sc.uncertainty.theta2.plus(j),
+                   box.theta_hat.theta2(j), b2.minus(j), b2.plus(j), "theta2"}};
     for (const auto& it : items) {
       switch (it.p.status) {
         case ParameterStatus::Held:
           it.hat = it.scenario_hat;
-          it.minus = it.plus = it.scenario_deviation;
+          it.minus = it.scenario_minus;
+          it.plus = it.scenario_plus;
           if (held.find(it.name) == std::string::npos) held += std::string(held.empty() ? "" : ", ") + it.name;
           break;
         case ParameterStatus::Estimated:
@@ -56,9 +59,10 @@ IdentifiedBox identified_box(const IdentificationResult& r, const Scenario& sc, 
     return out;
   };
   const double level_percent = 100.0 * r.level;
-  box.source = fmt::format("{}: {:g} % confidence intervals ({}, loss {})", command, level_percent,
+  std::string& source = box.uncertainty.source;
+  source = fmt::format("{}: {:g} % confidence intervals ({}, loss {})", command, level_percent,
                            to_string(r.method), to_string(r.loss));
-  if (!held.empty()) box.source += fmt::format("; {} held from {}", held, sc.source);
+  if (!held.empty()) source += fmt::format("; {} held from {}", held, sc.source);
   if (!missing.empty()) {
     box.status = BoxStatus::NotIdentifiable;
     box.message = "no box: " + join(missing) + " not estimated from " + r.source;

@@ -28,12 +28,14 @@ inline constexpr std::array<std::pair<BoxStatus, std::string_view>, 3> kBoxStatu
      {BoxStatus::NotPositive, "not_positive"}}};
 constexpr const auto& enum_names(BoxStatus) { return kBoxStatusNames; }
 
+/// The box in the scenario's own terms: put theta_hat into Scenario::theta_hat and uncertainty
+/// into Scenario::uncertainty (its source says where the box came from: data file, method and
+/// level).
 struct IdentifiedBox {
   BoxStatus status = BoxStatus::NotIdentifiable;
   std::string message;
   SjaParameters theta_hat;  ///< the estimates (or held values)
-  Eigen::VectorXd theta1_minus, theta1_plus, theta2_minus, theta2_plus;  ///< relative, per array
-  std::string source;       ///< where the box came from: data file, method and level
+  Uncertainty uncertainty;  ///< relative bounds per array, and the source line
 };
 
 /// The box of `result`; `scenario` supplies the held parameters.  `command` names how the

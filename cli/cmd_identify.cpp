@@ -1,7 +1,11 @@
 // sjacert identify | bench-data
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <optional>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -20,16 +24,14 @@ namespace sjacert::cli {
 
 namespace {
 
-/// Exit code for output that cannot be written (disk full, permissions).
-constexpr int kExitCannotWrite = 3;
-
 struct IdentifyOptions {
   ScenarioOptions scenario;
   std::string bench, flight;
   std::optional<std::string> loss;
   std::optional<double> loss_scale, level, variance_ratio, segment;
   std::optional<std::string> theta2, gust_scale;
-  std::string box_out, out;
+  std::string box_out;
+  OutputOptions out;
   bool json = false;
 };
 
@@ -47,23 +49,56 @@ E parse_enum(const std::string& option, const std::string& text, const char* wha
   throw InputError(option, fmt::format("unknown {} '{}' (expected {})", what, text, enum_choices<E>()));
 }
 
-/// Writes `files` into `directory` all or none; a failure is one line on stderr and exit 3.
-void write_or_exit(const std::string& option, const std::string& directory, const OutputFiles& files) {
-  try {
-    write_outputs(directory, files);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "sjacert: %s: %s\n", option.c_str(), e.what());
-    throw CommandExit{kExitCannotWrite};
+/// One output file written whole or not at all: the content goes to a temporary sibling that
+/// is renamed over `path` by commit(); a FileOutput not committed removes its temporary file.
+/// (The directory counterpart is write_outputs.)  Failures throw OutputError (exit 3).
+class FileOutput {
+ public:
+  FileOutput(const std::string& option, const std::string& path, const std::string& content)
+      : option_(option), path_(path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path parent = path_.parent_path();
+    if (!parent.empty()) {
+      fs::create_directories(parent, ec);
+      if (ec) throw OutputError(fmt::format("{} {}: cannot create the directory: {}", option_, path, ec.message()));
+    }
+    std::random_device rd;
+    tmp_ = path_.parent_path() / fmt::format(".{}.partial-{:08x}", path_.filename().string(), rd());
+    std::ofstream out(tmp_, std::ios::binary);
+    out << content;
+    out.close();
+    if (!out) {
+      const std::string why = std::strerror(errno);
+      fs::remove(tmp_, ec);
+      throw OutputError(fmt::format("{} {}: cannot write: {}", option_, path, why));
+    }
   }
-}
+  FileOutput(const FileOutput&) = delete;
+  FileOutput& operator=(const FileOutput&) = delete;
+  ~FileOutput() {
+    std::error_code ec;
+    if (!committed_) std::filesystem::remove(tmp_, ec);
+  }
+  void commit() {
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) throw OutputError(fmt::format("{} {}: cannot rename into place: {}", option_, path_.string(), ec.message()));
+    committed_ = true;
+  }
 
-/// (directory, file name) of a file path given to an option.
-std::pair<std::string, std::string> split_path(const std::string& option, const std::string& path) {
+ private:
+  std::string option_;
+  std::filesystem::path path_, tmp_;
+  bool committed_ = false;
+};
+
+/// A file path given to an option must name a file, not a directory.
+void check_file_path(const std::string& option, const std::string& path) {
   const std::filesystem::path p(path);
-  if (p.filename().empty() || std::filesystem::is_directory(p))
+  std::error_code ec;
+  if (p.filename().empty() || std::filesystem::is_directory(p, ec))
     throw InputError(option, "'" + path + "' is a directory, expected a file name");
-  const std::string dir = p.parent_path().string();
-  return {dir.empty() ? "." : dir, p.filename().string()};
 }
 
 void reject_unless(bool allowed, const char* option, bool given, const char* reason) {
@@ -79,16 +114,20 @@ void register_identify(CLI::App& app) {
   add_scenario_options(*cmd, o->scenario);
   cmd->add_option("--bench", o->bench, "Bench CSV: header array,v,u[,weight]");
   cmd->add_option("--flight", o->flight, "Flight log CSV: columns t, x1..xn, v1..vm (as simulate --out writes)");
-  cmd->add_option("--loss", o->loss, "Robust loss of the bench fit: none, huber or cauchy (default none)");
-  cmd->add_option("--loss-scale", o->loss_scale, "Scale of the robust loss in deg (default: from the data, see README)");
-  cmd->add_option("--level", o->level, "Confidence level of the intervals (default 0.95)");
+  cmd->add_option("--loss", o->loss, fmt::format("Robust loss of the bench fit: {} (default {})", enum_choices<RobustLoss>(),
+                              to_string(BenchIdentificationOptions{}.loss)));
+  cmd->add_option("--loss-scale", o->loss_scale, "Scale of the robust loss in deg (default: from the data, see README)")
+      ->check(kFinite);
+  cmd->add_option("--level", o->level, fmt::format("Confidence level of the intervals (default {:g})", BenchIdentificationOptions{}.level))->check(kFinite);
   cmd->add_option("--variance-ratio", o->variance_ratio,
-                  "Bench errors in variables: sigma_v^2/sigma_u^2 (default 0: v exact)");
+                  "Bench errors in variables: sigma_v^2/sigma_u^2 (default 0: v exact)")
+      ->check(kFinite);
   cmd->add_option("--theta2", o->theta2, "Flight: fit theta2, or hold it at the scenario's theta2_hat (fit|hold)");
   cmd->add_option("--gust-scale", o->gust_scale, "Flight: hold the gust amplitude at the scenario's, or fit a scale (hold|fit)");
-  cmd->add_option("--segment", o->segment, "Flight: output-error segment length in s (default: from the plant)");
+  cmd->add_option("--segment", o->segment, "Flight: output-error segment length in s (default: from the plant)")
+      ->check(kFinite);
   cmd->add_option("--box-out", o->box_out, "Write the identified box as a TOML fragment for --config");
-  cmd->add_option("--out", o->out, "Directory for identification.json and the SVG figures");
+  add_output_options(*cmd, o->out, "identification.json and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
     if (o->bench.empty() == o->flight.empty())
@@ -100,8 +139,10 @@ void register_identify(CLI::App& app) {
     reject_unless(!bench, "--theta2", o->theta2.has_value(), "only for --flight");
     reject_unless(!bench, "--gust-scale", o->gust_scale.has_value(), "only for --flight");
     reject_unless(!bench, "--segment", o->segment.has_value(), "only for --flight");
-    if (o->box_out.empty() == false) split_path("--box-out", o->box_out);
-    const Scenario s = load_scenario(o->scenario);
+    if (!o->box_out.empty()) check_file_path("--box-out", o->box_out);
+    check_output_target(o->out);
+    const Configuration configuration = load_configuration(o->scenario);
+    const Scenario& s = configuration.scenario;
 
     IdentificationResult r;
     Figures figures;
@@ -122,7 +163,7 @@ void register_identify(CLI::App& app) {
       }
       const BenchData data = load_bench_csv(o->bench, s.m());
       r = identify_bench(data, bo);
-      if (!o->out.empty()) figures = bench_identification_figures(r, data);
+      if (o->out.requested()) figures = bench_identification_figures(r, data);
       command = "identify --bench " + o->bench;
     } else {
       FlightIdentificationOptions fo;
@@ -135,7 +176,7 @@ void register_identify(CLI::App& app) {
       }
       const FlightLog log = load_flight_csv(o->flight, s.n(), s.m());
       r = identify_flight(s, log, fo);
-      if (!o->out.empty()) figures = flight_identification_figures(r, s);
+      if (o->out.requested()) figures = flight_identification_figures(r, s);
       command = "identify --flight " + o->flight;
     }
 
@@ -145,30 +186,24 @@ void register_identify(CLI::App& app) {
       box = identified_box(r, s, command);
       json["box"] = {{"file", o->box_out}, {"status", box->status}, {"message", box->message}, {"source", box->source}};
     }
+    // All or nothing: the box is staged, the directory written, and only then the box renamed
+    // into place (a failure of either leaves neither).
     const bool box_written = box && box->status == BoxStatus::Formed;
-    if (box_written) {
-      const auto [dir, name] = split_path("--box-out", o->box_out);
-      write_or_exit("--box-out " + o->box_out, dir, {{name, identified_box_toml(*box)}});
-    }
-    if (!o->out.empty()) {
+    std::optional<FileOutput> box_file;
+    if (box_written) box_file.emplace("--box-out", o->box_out, identified_box_toml(*box));
+    if (o->out.requested()) {
       OutputFiles files{{"identification.json", json.dump(2) + "\n"}};
       for (auto& f : figures) files.push_back(std::move(f));
-      try {
-        write_outputs(o->out, files);
-      } catch (const InputError& e) {
-        // All or nothing: the box written above goes too.
-        if (box_written) std::filesystem::remove(o->box_out);
-        std::fprintf(stderr, "sjacert: --out %s: %s\n", o->out.c_str(), e.what());
-        throw CommandExit{kExitCannotWrite};
-      }
+      write_outputs(o->out, files);
     }
+    if (box_file) box_file->commit();
     if (o->json) {
       fmt::print("{}\n", json.dump(2));
     } else {
       fmt::print("{}", identification_text(r));
       if (box) fmt::print("\nbox: {}{}\n", box->message, box_written ? " -> " + o->box_out : " (nothing written)");
     }
-    if (!r.identifiable() || (box && !box_written)) throw CommandExit{1};
+    if (!r.identifiable() || (box && !box_written)) throw CommandExit{kNegativeVerdict};
   });
 }
 
@@ -176,15 +211,18 @@ void register_bench_data(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench-data", "Synthetic bench data (array,v,u) from the scenario's true theta");
   auto o = std::make_shared<BenchDataCliOptions>();
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--seed", o->seed, "Seed; array j draws from (seed, j) only (default 1)");
-  cmd->add_option("--noise", o->noise, "Standard deviation of the deflection noise, deg (default 0.1)");
-  cmd->add_option("--voltage-noise", o->voltage_noise, "Standard deviation of the voltage noise (default 0)");
-  cmd->add_option("--outliers", o->outliers, "Fraction of samples per array with a gross error (default 0)");
-  cmd->add_option("--points", o->points, "Samples per array (default 20)");
+  cmd->add_option("--seed", o->seed, fmt::format("Seed; array j draws from (seed, j) only (default {})", BenchDataOptions{}.seed));
+  cmd->add_option("--noise", o->noise, fmt::format("Standard deviation of the deflection noise, deg (default {:g})", BenchDataOptions{}.noise))->check(kFinite);
+  cmd->add_option("--voltage-noise", o->voltage_noise, fmt::format("Standard deviation of the voltage noise (default {:g})", BenchDataOptions{}.voltage_noise))
+      ->check(kFinite);
+  cmd->add_option("--outliers", o->outliers, fmt::format("Fraction of samples per array with a gross error of +{:g} theta2 (default {:g})",
+                              BenchDataOptions{}.outlier_offset, BenchDataOptions{}.outlier_fraction))
+      ->check(kFinite);
+  cmd->add_option("--points", o->points, fmt::format("Samples per array (default {})", BenchDataOptions{}.points));
   cmd->add_option("--out", o->out, "The CSV file to write")->required();
   cmd->callback([o] {
-    const auto [dir, name] = split_path("--out", o->out);
-    const Scenario s = load_scenario(o->scenario);
+    check_file_path("--out", o->out);
+    const Scenario s = load_configuration(o->scenario).scenario;
     BenchDataOptions bo;
     if (o->seed) {
       if (*o->seed < 0) throw InputError("--seed", "must be non-negative");
@@ -195,7 +233,7 @@ void register_bench_data(CLI::App& app) {
     if (o->outliers) bo.outlier_fraction = *o->outliers;
     if (o->points) bo.points = *o->points;
     const BenchData data = generate_bench_data(s, bo);
-    write_or_exit("--out " + o->out, dir, {{name, bench_data_csv(data)}});
+    FileOutput("--out", o->out, bench_data_csv(data)).commit();
     fmt::print("{}: {} arrays x {} samples from the true theta of {} (seed {}, noise {:g} deg, voltage noise {:g}, "
                "outliers {:g})\n",
                o->out, s.m(), bo.points, s.source, bo.seed, bo.noise, bo.voltage_noise, bo.outlier_fraction);

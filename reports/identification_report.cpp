@@ -302,11 +302,11 @@ std::string identified_box_toml(const IdentifiedBox& box) {
   out += "theta1_hat = " + toml_array(box.theta_hat.theta1) + "\n";
   out += "theta2_hat = " + toml_array(box.theta_hat.theta2) + "\n\n";
   out += "[uncertainty]\n";
-  out += "source = " + toml_string(box.source) + "\n";
-  out += "theta1_deviation_minus = " + toml_array(box.theta1_minus) + "\n";
-  out += "theta1_deviation_plus = " + toml_array(box.theta1_plus) + "\n";
-  out += "theta2_deviation_minus = " + toml_array(box.theta2_minus) + "\n";
-  out += "theta2_deviation_plus = " + toml_array(box.theta2_plus) + "\n";
+  out += "source = " + toml_string(box.uncertainty.source) + "\n";
+  out += "theta1_deviation_minus = " + toml_array(box.uncertainty.theta1.minus) + "\n";
+  out += "theta1_deviation_plus = " + toml_array(box.uncertainty.theta1.plus) + "\n";
+  out += "theta2_deviation_minus = " + toml_array(box.uncertainty.theta2.minus) + "\n";
+  out += "theta2_deviation_plus = " + toml_array(box.uncertainty.theta2.plus) + "\n";
   return out;
 }
 

@@ -12,17 +12,23 @@ using namespace sjacert;
 
 namespace {
 
-/// The bantam loop over 10 s, recorded at every integration step (so that the linear
-/// interpolation of v between samples is accurate), with true parameters off the estimates.
+/// The bantam loop with true parameters off the estimates.
 Scenario flight_scenario() {
-  Scenario s = testing::bantam(Mu1Sign::Convergent, 10.0);
-  s.simulation.record_interval = s.simulation.step;
+  Scenario s = testing::bantam();
   const double d[] = {0.10, -0.08, 0.05, -0.12, 0.15, -0.05};
   for (int j = 0; j < s.m(); ++j) {
     s.theta_true.theta1(j) *= 1.0 + d[j];
     s.theta_true.theta2(j) *= 1.0 - 0.5 * d[j];
   }
   return s;
+}
+
+/// 10 s of flight recorded at every integration step (so that the linear interpolation of v
+/// between samples is accurate).
+SimulationResult fly(const Scenario& s) {
+  SimulationOptions o = testing::simulation_for(10.0);
+  o.settings.record_interval = o.settings.step;
+  return simulate(s, s.theta_true, o);
 }
 
 /// The time series of a simulation as a flight log, with Gaussian noise of σ on x.
@@ -42,7 +48,7 @@ FlightLog flight_log(const SimulationResult& sim, double sigma, std::uint64_t se
 TEST_CASE("a simulated flight log recovers theta1 and B theta2, and says theta2 is not identifiable",
           "[flight_identification]") {
   const Scenario s = flight_scenario();
-  const SimulationResult sim = simulate(s, s.theta_true);
+  const SimulationResult sim = fly(s);
   REQUIRE(sim.status == SimulationStatus::Completed);
   const IdentificationResult r = identify_flight(s, flight_log(sim, 0.0, 1));
   CHECK(r.solver.termination == LeastSquaresTermination::Converged);
@@ -79,7 +85,7 @@ TEST_CASE("a simulated flight log recovers theta1 and B theta2, and says theta2 
 TEST_CASE("with theta2 held the flight log identifies theta1, and the intervals hold under noise",
           "[flight_identification]") {
   const Scenario s = flight_scenario();
-  const SimulationResult sim = simulate(s, s.theta_true);
+  const SimulationResult sim = fly(s);
   Scenario held = s;
   held.theta_hat.theta2 = s.theta_true.theta2;  // e.g. from a bench identification
   FlightIdentificationOptions o;
@@ -110,7 +116,7 @@ TEST_CASE("a log that leaves an array unexcited reports that array's theta1 as n
   Eigen::MatrixXd K = allocation_matrix(s);
   K.row(2).setZero();
   s.controller.allocation = K;
-  const SimulationResult sim = simulate(s, s.theta_true);
+  const SimulationResult sim = fly(s);
   REQUIRE(sim.status == SimulationStatus::Completed);
   const FlightLog log = flight_log(sim, 0.0, 1);
   REQUIRE(log.v.col(2).maxCoeff() == log.v.col(2).minCoeff());

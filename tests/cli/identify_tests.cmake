@@ -29,7 +29,7 @@ sjacert_cli_test(bench_data_bad_outliers CODE 2 ARGS bench-data --outliers 1.5 -
 sjacert_cli_test(bench_data_no_out CODE 2 ARGS bench-data STDERR "--out")
 
 sjacert_cli_test(identify_bench_outputs CODE 0
-  ARGS identify --bench ${O}/bench_ok.csv --loss cauchy --out ${O}/out_identify --box-out ${O}/out_box/box.toml
+  ARGS identify --bench ${O}/bench_ok.csv --loss cauchy --out ${O}/out_identify --force --box-out ${O}/out_box/box.toml
   STDOUT "status: identified" HAS_FILES out_identify/identification.json out_identify/identify_array1.svg
   out_identify/identify_array6.svg out_box/box.toml)
 sjacert_cli_test(identify_bench_json CODE 0 ARGS identify --bench ${O}/bench_ok.csv --loss huber --level 0.9 --json
