@@ -1,4 +1,5 @@
 // Reading a configuration from layered TOML documents (model/scenario_io.hpp).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,14 +20,30 @@ namespace {
 
 /// The relative bounds of one parameter: `<key>` (symmetric, one number or one per array) or
 /// `<key>_minus` and `<key>_plus` (asymmetric); zero when absent.
+/// 1 + the index of the last layer that sets `key`; 0 when none does.
+std::size_t last_layer_with(const TomlReader& r, const std::string& key) {
+  const auto& layers = r.layers();
+  for (std::size_t i = layers.size(); i-- > 0;)
+    if (layers[i].root.at_path(key).node()) return i + 1;
+  return 0;
+}
+
 RelativeBounds read_bounds(const TomlReader& r, const std::string& key, Eigen::Index m) {
   const std::string minus = key + "_minus", plus = key + "_plus";
-  const bool symmetric = r.has(key), lower = r.has(minus), upper = r.has(plus);
-  if (symmetric && (lower || upper))
-    r.fail(lower ? minus : plus, "give either " + key + " or " + minus + " and " + plus + ", not both");
-  if (lower != upper) r.fail(lower ? plus : minus, "missing key (" + minus + " and " + plus + " go together)");
-  if (symmetric) return RelativeBounds::symmetric(r.vector_or_scalar(key, m));
-  if (lower) return {r.vector_or_scalar(minus, m), r.vector_or_scalar(plus, m)};
+  // The symmetric key and the pair are one setting: the layer that sets it last decides its
+  // form, so that an identified box (the pair) layered over a preset (the symmetric key)
+  // replaces the preset's bounds.  Within one layer both forms are an error.
+  const std::size_t symmetric_layer = last_layer_with(r, key);
+  const std::size_t pair_layer = std::max(last_layer_with(r, minus), last_layer_with(r, plus));
+  r.declare({key, minus, plus});
+  if (symmetric_layer > 0 && symmetric_layer == pair_layer)
+    r.fail(r.has(minus) ? minus : plus, "give either " + key + " or " + minus + " and " + plus + ", not both");
+  if (pair_layer > symmetric_layer) {
+    if (r.has(minus) != r.has(plus))
+      r.fail(r.has(minus) ? plus : minus, "missing key (" + minus + " and " + plus + " go together)");
+    return {r.vector_or_scalar(minus, m), r.vector_or_scalar(plus, m)};
+  }
+  if (symmetric_layer > 0) return RelativeBounds::symmetric(r.vector_or_scalar(key, m));
   return RelativeBounds::symmetric(Eigen::VectorXd::Zero(m));
 }
 
