@@ -184,7 +184,7 @@ void register_identify(CLI::App& app) {
     std::optional<IdentifiedBox> box;
     if (!o->box_out.empty()) {
       box = identified_box(r, s, command);
-      json["box"] = {{"file", o->box_out}, {"status", box->status}, {"message", box->message}, {"source", box->source}};
+      json["box"] = {{"file", o->box_out}, {"status", box->status}, {"message", box->message}, {"source", box->uncertainty.source}};
     }
     // All or nothing: the box is staged, the directory written, and only then the box renamed
     // into place (a failure of either leaves neither).

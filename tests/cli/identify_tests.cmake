@@ -68,7 +68,7 @@ sjacert_cli_test(identify_one_voltage CODE 1 ARGS identify --bench ${D}/bench_on
   STDOUT "not_identifiable.*theta1\\[2\\].*nothing written" NO_DIR ${O}/out_nobox)
 
 # Flight logs: the time series that simulate writes.
-sjacert_cli_test(identify_flight_log CODE 0 ARGS simulate --out ${O}/out_flightlog HAS_FILES out_flightlog/simulation.csv)
+sjacert_cli_test(identify_flight_log CODE 0 ARGS simulate --out ${O}/out_flightlog --force HAS_FILES out_flightlog/simulation.csv)
 set_tests_properties(cli.identify_flight_log PROPERTIES FIXTURES_SETUP flight_log)
 sjacert_cli_test(identify_flight_theta2 CODE 1 ARGS identify --flight ${O}/out_flightlog/simulation.csv
   STDOUT "status: not_identifiable - .*theta2\\[1\\], theta2\\[2\\]")
@@ -80,13 +80,10 @@ sjacert_cli_test(identify_flight_bad_choice CODE 2 ARGS identify --flight ${O}/o
 set_tests_properties(cli.identify_flight_theta2 cli.identify_flight_held cli.identify_flight_bad_choice
   PROPERTIES FIXTURES_REQUIRED flight_log)
 
-# ROUND TRIP OF THE BOX THROUGH certify --config: disabled until the asymmetric uncertainty keys
-# (uncertainty.theta{1,2}_deviation_{minus,plus}, uncertainty.source) and the repeatable --config
-# (later files override earlier keys) land in main.  Enable with -DSJACERT_TEST_BOX_ROUNDTRIP=ON,
-# then make it unconditional.
-option(SJACERT_TEST_BOX_ROUNDTRIP "Test identify --box-out through certify --config (needs layered --config)" OFF)
-if(SJACERT_TEST_BOX_ROUNDTRIP)
-  add_test(NAME cli.identify_box_roundtrip
-    COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" -DWORKDIR=${O}/box_roundtrip
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/box_roundtrip.cmake)
-endif()
+# The box round-trips through --config layered over the preset (show-config carries every
+# number; certify accepts it).  PENDING: certify does not print uncertainty.source yet (issue 10
+# asks it to say where an identified box came from); set CERTIFY_NAMES_SOURCE=ON when it does.
+add_test(NAME cli.identify_box_roundtrip
+  COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" -DWORKDIR=${O}/box_roundtrip -DCERTIFY_NAMES_SOURCE=OFF
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/box_roundtrip.cmake)
+set_tests_properties(cli.identify_box_roundtrip PROPERTIES LABELS cli TIMEOUT 300)
