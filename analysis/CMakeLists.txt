@@ -12,6 +12,7 @@ sjacert_library(analysis
     certification.cpp
     simulation.cpp
     monte_carlo.cpp
+    step_stability.cpp
     bench_identification.cpp
     flight_identification.cpp
     identified_box.cpp
