@@ -23,6 +23,10 @@ sjacert_library(analysis
     batch_kernel_generic.cpp
     monte_carlo.cpp
     step_stability.cpp
+    bench_identification.cpp
+    flight_identification.cpp
+    identified_box.cpp
+    bench_data_generator.cpp
   INTERNAL_HEADERS
     batch_kernel_impl.hpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

@@ -6,7 +6,13 @@
 namespace sjacert {
 
 /// Virtual deflection of one array, eq. (2): u = θ2 − θ1 / v  (v > 0).
-inline double sja_deflection(double theta1, double theta2, double v) { return theta2 - theta1 / v; }
+///
+/// Templated on the scalar types (double, or an automatic-differentiation type for θ with a
+/// recorded double v) so that the identification differentiates this very expression.
+template <class T, class V>
+T sja_deflection(const T& theta1, const T& theta2, const V& v) {
+  return theta2 - theta1 / v;
+}
 
 /// The command after the guard (6), and whether the guard acted.
 struct GuardedCommand {

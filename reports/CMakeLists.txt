@@ -18,7 +18,8 @@ sjacert_library(reports
     certification_report.cpp
     plot.cpp
     simulation_figures.cpp
-    simulation_report.cpp)
+    simulation_report.cpp
+    identification_report.cpp)
 target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 if(SJACERT_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/generated/reports/version.hpp DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/reports)
