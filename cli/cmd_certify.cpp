@@ -41,6 +41,10 @@ void register_certify(CLI::App& app) {
     BoxAnalysisOptions bo;
     bo.max_boxes = o->p_star.max_boxes;
     CertifyReport report;
+    report.box_source = o->deviation ? fmt::format("--deviation {}", *o->deviation)
+                        : !s.uncertainty.source.empty()
+                            ? s.uncertainty.source
+                            : fmt::format("the [uncertainty] section of {}", s.source);
     report.box = analyzer.analyze(box, bo);
     report.disturbance_samples = analyzer.samples().samples();
     PStarOptions po = o->p_star;

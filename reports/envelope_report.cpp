@@ -89,7 +89,8 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   nlohmann::json j;
   j["scenario"] = s.name;
   j["deviation"] = r.box.box.p;
-  j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)}};
+  j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)},
+              {"source", r.box_source}};
   nlohmann::json conds = nlohmann::json::array();
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
     for (const BoxWorstCase& w : *list) conds.push_back(worst_case_json(s, w));
@@ -111,8 +112,17 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
 
 std::string certify_text(const Scenario& s, const CertifyReport& r) {
   std::string out;
-  out += fmt::format("Box certification of '{}' at deviation p = {:.4g} (theta1*/theta1_hat in [1-p, 1+p] per array)\n\n",
-                     s.name, r.box.box.p);
+  const ParameterBox& b = r.box.box;
+  const bool symmetric = ((1.0 - b.lambda_lo.array()) - (b.lambda_hi.array() - 1.0)).abs().maxCoeff() < 1e-12 &&
+                         (b.lambda_hi.array() == b.lambda_hi(0)).all();
+  if (symmetric)
+    out += fmt::format("Box certification of '{}' at deviation p = {:.4g} (theta1*/theta1_hat in [1-p, 1+p] per array)\n",
+                       s.name, b.p);
+  else
+    out += fmt::format("Box certification of '{}' over theta1*/theta1_hat in [{}] .. [{}] per array (largest deviation {:.4g})\n",
+                       s.name, fmt::join(std::vector<double>(b.lambda_lo.data(), b.lambda_lo.data() + b.lambda_lo.size()), ", "),
+                       fmt::join(std::vector<double>(b.lambda_hi.data(), b.lambda_hi.data() + b.lambda_hi.size()), ", "), b.p);
+  out += fmt::format("box from: {}\n\n", r.box_source);
   out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", "quantity", "method", "worst", "attained", "verdict",
                      "guarantee");
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})

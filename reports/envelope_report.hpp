@@ -23,6 +23,9 @@ struct CertifyReport {
   PStarResult p_star;       ///< minors and dominance
   PStarResult p_star_beta;  ///< with the configured β
   long disturbance_samples = 0;
+  /// Where the box came from: "--deviation 0.2", an identification ("identify --bench …: 95 %
+  /// confidence intervals"), or the configuration's [uncertainty] section.
+  std::string box_source;
 };
 
 nlohmann::json certify_json(const Scenario& scenario, const CertifyReport& report);

@@ -81,9 +81,8 @@ set_tests_properties(cli.identify_flight_theta2 cli.identify_flight_held cli.ide
   PROPERTIES FIXTURES_REQUIRED flight_log)
 
 # The box round-trips through --config layered over the preset (show-config carries every
-# number; certify accepts it).  PENDING: certify does not print uncertainty.source yet (issue 10
-# asks it to say where an identified box came from); set CERTIFY_NAMES_SOURCE=ON when it does.
+# number; certify accepts it and says where the box came from).
 add_test(NAME cli.identify_box_roundtrip
-  COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" -DWORKDIR=${O}/box_roundtrip -DCERTIFY_NAMES_SOURCE=OFF
+  COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" -DWORKDIR=${O}/box_roundtrip -DCERTIFY_NAMES_SOURCE=ON
           -P ${CMAKE_CURRENT_SOURCE_DIR}/box_roundtrip.cmake)
 set_tests_properties(cli.identify_box_roundtrip PROPERTIES LABELS cli TIMEOUT 300)
