@@ -11,5 +11,10 @@ sjacert_library(analysis
     point_evaluator.cpp
     certification.cpp
     simulation.cpp
-    monte_carlo.cpp)
+    monte_carlo.cpp
+    point_certificate.cpp
+    guard_bound.cpp
+    attraction_region.cpp
+    basin.cpp
+    region_sweep.cpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

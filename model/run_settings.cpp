@@ -42,9 +42,28 @@ void MonteCarloSettings::validate(std::string_view where) const {
   require_positive(where, "montecarlo.converged_tolerance", criterion.tolerance);
 }
 
+void RegionSettings::validate(std::string_view where) const {
+  if (rho_f.empty()) fail_constraint(where, "region.rho_f", "[]", "needs at least one coefficient ([0.0] for none)");
+  for (std::size_t k = 0; k < rho_f.size(); ++k) {
+    const std::string key = fmt::format("region.rho_f[{}]", k);
+    require_finite(where, key, rho_f[k]);
+    require_non_negative(where, key, rho_f[k]);
+  }
+  require_at_least(where, "region.directions", directions, 1.0);
+  require_in(where, "region.relative_tolerance", relative_tolerance, 0.0, 0.5, "must lie in (0, 0.5]");
+  require_positive(where, "region.initial_radius", initial_radius);
+  require_finite(where, "region.max_radius", max_radius);
+  if (!(max_radius >= initial_radius))
+    fail_constraint(where, "region.max_radius", max_radius,
+                    fmt::format("must be at least region.initial_radius = {}", format_value(initial_radius)));
+  require_at_least(where, "region.box_samples", box_samples, 0.0);
+  require_at_least(where, "region.max_run_steps", static_cast<double>(max_run_steps), 1.0);
+}
+
 void RunSettings::validate(std::string_view where) const {
   simulation.validate(where);
   montecarlo.validate(where);
+  region.validate(where);
 }
 
 }  // namespace sjacert

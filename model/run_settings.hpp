@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace sjacert {
 
@@ -52,9 +53,31 @@ struct MonteCarloSettings {
   void validate(std::string_view where) const;
 };
 
+/// The attraction-region study ([region], analysis/region_sweep.hpp): an optional
+/// state-dependent disturbance bound for the Lyapunov argument, and how the simulated basin
+/// and the parameter box are searched.
+struct RegionSettings {
+  /// Coefficients c0, c1, ... of ρ_f(s) = Σ_k c_k s^k, a bound ‖ḟ(x,t) − ḟ(x_m,t)‖ ≤ ρ_f(‖z‖)‖z‖
+  /// of a disturbance that depends on the state (nonnegative, so ρ_f is nondecreasing).  The
+  /// paper's gust depends on t only: ρ_f = 0.
+  std::vector<double> rho_f{0.0};
+  int directions = 16;               ///< basin search directions: the ± axes, then random ones
+  std::uint64_t seed = 1;            ///< random direction k and box sample k use stream (seed, k)
+  double relative_tolerance = 0.02;  ///< basin bisection stops at (upper − lower) ≤ this·upper
+  double initial_radius = 0.1;       ///< first ‖e(0)‖ tried along a direction (state units)
+  double max_radius = 1e3;           ///< search limit of the basin along a direction
+  int box_samples = 256;             ///< uniform points of the parameter box beside its vertices
+  /// RK4 steps one basin simulation may take.  At large k_s the stable step is small; a scale
+  /// whose stable step needs more steps over the horizon is not simulated (and says so).
+  std::int64_t max_run_steps = 40'000;
+
+  void validate(std::string_view where) const;
+};
+
 struct RunSettings {
   SimulationSettings simulation;
   MonteCarloSettings montecarlo;
+  RegionSettings region;
 
   void validate(std::string_view where) const;
 };

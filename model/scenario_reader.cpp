@@ -106,6 +106,22 @@ RunSettings read_run_settings(const TomlReader& r) {
       r.integer("montecarlo.seed", static_cast<std::int64_t>(mc.seed), 0, std::numeric_limits<std::int64_t>::max()));
   mc.criterion.tail_fraction = r.number("montecarlo.tail_fraction", mc.criterion.tail_fraction);
   mc.criterion.tolerance = r.number("montecarlo.converged_tolerance", mc.criterion.tolerance);
+
+  RegionSettings& rg = run.region;
+  if (r.has("region.rho_f")) {
+    const Eigen::VectorXd c = r.vector("region.rho_f", -1);
+    rg.rho_f.assign(c.data(), c.data() + c.size());
+  } else {
+    r.declare({"region.rho_f"});
+  }
+  rg.directions = static_cast<int>(r.integer("region.directions", rg.directions, 1, 100'000));
+  rg.seed = static_cast<std::uint64_t>(
+      r.integer("region.seed", static_cast<std::int64_t>(rg.seed), 0, std::numeric_limits<std::int64_t>::max()));
+  rg.relative_tolerance = r.number("region.relative_tolerance", rg.relative_tolerance);
+  rg.initial_radius = r.number("region.initial_radius", rg.initial_radius);
+  rg.max_radius = r.number("region.max_radius", rg.max_radius);
+  rg.box_samples = static_cast<int>(r.integer("region.box_samples", rg.box_samples, 0, 100'000'000));
+  rg.max_run_steps = r.integer("region.max_run_steps", rg.max_run_steps, 1, std::numeric_limits<std::int64_t>::max());
   return run;
 }
 

@@ -156,6 +156,17 @@ std::string configuration_to_toml(const Configuration& c) {
   w.entry("seed", std::to_string(mc.seed));
   w.entry("tail_fraction", number(mc.criterion.tail_fraction));
   w.entry("converged_tolerance", number(mc.criterion.tolerance));
+
+  const RegionSettings& rg = c.run.region;
+  w.table("region");
+  w.entry("rho_f", vector(Eigen::Map<const Eigen::VectorXd>(rg.rho_f.data(), static_cast<Eigen::Index>(rg.rho_f.size()))));
+  w.entry("directions", std::to_string(rg.directions));
+  w.entry("seed", std::to_string(rg.seed));
+  w.entry("relative_tolerance", number(rg.relative_tolerance));
+  w.entry("initial_radius", number(rg.initial_radius));
+  w.entry("max_radius", number(rg.max_radius));
+  w.entry("box_samples", std::to_string(rg.box_samples));
+  w.entry("max_run_steps", std::to_string(rg.max_run_steps));
   return w.str();
 }
 

@@ -24,8 +24,8 @@ constexpr int kPalette[][3] = {{255, 255, 255}, {0, 0, 0},       {31, 119, 180},
                                {0, 0, 128},     {128, 0, 0},     {0, 128, 0},    {90, 90, 90}};
 constexpr int kColors = sizeof(kPalette) / sizeof(kPalette[0]);
 
-double transform(double y, bool log_y) {
-  return log_y ? (y > 0.0 ? std::log10(y) : std::numeric_limits<double>::quiet_NaN()) : y;
+double transform(double v, bool log_scale) {
+  return log_scale ? (v > 0.0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN()) : v;
 }
 
 }  // namespace
@@ -37,14 +37,15 @@ std::string render_svg(const PlotSpec& spec) {
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   for (const PlotSeries& s : spec.series)
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      const double y = transform(s.y[i], spec.log_y);
-      if (!std::isfinite(s.x[i]) || !std::isfinite(y)) continue;
-      xmin = std::min(xmin, s.x[i]); xmax = std::max(xmax, s.x[i]);
+      const double x = transform(s.x[i], spec.log_x), y = transform(s.y[i], spec.log_y);
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      xmin = std::min(xmin, x); xmax = std::max(xmax, x);
       ymin = std::min(ymin, y); ymax = std::max(ymax, y);
     }
   for (const PlotMarker& mk : spec.markers) {
-    if (!std::isfinite(mk.x)) continue;
-    xmin = std::min(xmin, mk.x); xmax = std::max(xmax, mk.x);
+    const double x = transform(mk.x, spec.log_x);
+    if (!std::isfinite(x)) continue;
+    xmin = std::min(xmin, x); xmax = std::max(xmax, x);
   }
   if (!std::isfinite(xmin)) { xmin = 0.0; xmax = 1.0; }
   if (!std::isfinite(ymin)) { ymin = 0.0; ymax = 1.0; }
@@ -72,7 +73,7 @@ std::string render_svg(const PlotSpec& spec) {
   plwind(xmin, xmax, ymin, ymax);
   plcol0(1);
   plschr(0.0, 0.85);
-  plbox("bcnst", 0.0, 0, spec.log_y ? "bcnstlv" : "bcnstv", 0.0, 0);
+  plbox(spec.log_x ? "bcnstl" : "bcnst", 0.0, 0, spec.log_y ? "bcnstlv" : "bcnstv", 0.0, 0);
   pllab(spec.x_label.c_str(), spec.y_label.c_str(), spec.title.c_str());
 
   int index = 0;
@@ -91,22 +92,23 @@ std::string render_svg(const PlotSpec& spec) {
       xs.clear(); ys.clear();
     };
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      const double y = transform(s.y[i], spec.log_y);
-      if (std::isfinite(s.x[i]) && std::isfinite(y)) { xs.push_back(s.x[i]); ys.push_back(y); }
+      const double x = transform(s.x[i], spec.log_x), y = transform(s.y[i], spec.log_y);
+      if (std::isfinite(x) && std::isfinite(y)) { xs.push_back(x); ys.push_back(y); }
       else flush();
     }
     flush();
   }
   pllsty(1);
   for (const PlotMarker& mk : spec.markers) {
-    if (!std::isfinite(mk.x)) continue;
+    const double x = transform(mk.x, spec.log_x);
+    if (!std::isfinite(x)) continue;
     plcol0(15);
     pllsty(3);
-    const double xs[2] = {mk.x, mk.x}, ys[2] = {ymin, ymax};
+    const double xs[2] = {x, x}, ys[2] = {ymin, ymax};
     plline(2, xs, ys);
     pllsty(1);
     plschr(0.0, 0.7);
-    plptex(mk.x, ymax - 0.04 * (ymax - ymin), 0.0, 1.0, 1.05, mk.label.c_str());
+    plptex(x, ymax - 0.04 * (ymax - ymin), 0.0, 1.0, 1.05, mk.label.c_str());
     plschr(0.0, 0.85);
   }
 

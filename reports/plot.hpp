@@ -27,6 +27,7 @@ struct PlotSpec {
   std::string y_label;
   std::vector<PlotSeries> series;
   std::vector<PlotMarker> markers;
+  bool log_x = false;  ///< log10 x axis (non-positive x values are not drawn)
   bool log_y = false;
   bool legend_bottom = false;  ///< legend in the lower right corner instead of the upper right
   int width = 900, height = 600;  ///< pixels

@@ -1,0 +1,281 @@
+#include "analysis/basin.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "model/allocation.hpp"
+#include "model/validation.hpp"
+#include "solvers/parallel_for.hpp"
+#include "solvers/random_stream.hpp"
+
+namespace sjacert {
+
+namespace {
+
+/// The RK4 stability function R(z) = 1 + z + z²/2 + z³/6 + z⁴/24.
+double rk4_amplification(std::complex<double> z) {
+  return std::abs(1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0))));
+}
+
+/// The smallest s tried below initial_radius before a direction counts as failing at the origin.
+constexpr double kOriginFactor = 1e-6;
+/// Expansion / contraction factor of the bracket search.
+constexpr double kSearchFactor = 4.0;
+
+}  // namespace
+
+void BasinOptions::validate() const {
+  require_at_least("", "directions", directions, 1.0);
+  require_in("", "relative_tolerance", relative_tolerance, 0.0, 0.5, "must lie in (0, 0.5]");
+  require_positive("", "initial_radius", initial_radius);
+  require_finite("", "max_radius", max_radius);
+  if (!(max_radius >= initial_radius))
+    fail_constraint("", "max_radius", max_radius,
+                    fmt::format("must be at least initial_radius = {}", format_value(initial_radius)));
+  simulation.validate("");
+  require_in("", "tail_fraction", criterion.tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
+  require_positive("", "converged_tolerance", criterion.tolerance);
+  require_at_least("", "max_run_steps", static_cast<double>(max_run_steps), 1.0);
+  require_at_least("", "stability_safety", stability_safety, 1.0);
+  require_at_least("", "max_step_halvings", max_step_halvings, 0.0);
+  require_at_least("", "threads", threads, 0.0);
+}
+
+BasinOptions basin_options(const RunSettings& run) {
+  BasinOptions o;
+  o.directions = run.region.directions;
+  o.seed = run.region.seed;
+  o.relative_tolerance = run.region.relative_tolerance;
+  o.initial_radius = run.region.initial_radius;
+  o.max_radius = run.region.max_radius;
+  o.max_run_steps = run.region.max_run_steps;
+  o.simulation = run.simulation;
+  o.criterion = run.montecarlo.criterion;
+  return o;
+}
+
+StableStep stable_rk4_step(const Scenario& s, const SjaParameters& theta, double configured_step, double safety) {
+  const Eigen::Index n = s.n();
+  const Eigen::MatrixXd K = allocation_matrix(s);
+  const Eigen::VectorXd lambda = theta.theta1.cwiseQuotient(s.theta_hat.theta1);
+  const Eigen::MatrixXd X = s.B * lambda.asDiagonal() * K;
+  const Eigen::MatrixXd XK = X * (s.gains.k_s.array() + 1.0).matrix().asDiagonal();
+  // y = [x; x_m; ∫e; μ1] with μ = −(k_s + I)(x − x_m − e(0) + γ∫e) − μ1 and B u = d0 + X μ.
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4 * n, 4 * n);
+  J.block(0, 0, n, n) = s.A - XK;
+  J.block(0, n, n, n) = XK;
+  J.block(0, 2 * n, n, n) = -s.gains.gamma * XK;
+  J.block(0, 3 * n, n, n) = -X;
+  J.block(n, n, n, n) = s.reference.A_m;
+  J.block(2 * n, 0, n, n) = Eigen::MatrixXd::Identity(n, n);
+  J.block(2 * n, n, n, n) = -Eigen::MatrixXd::Identity(n, n);
+  const Eigen::VectorXcd eig = J.eigenvalues();
+  StableStep out;
+  out.spectral_radius = eig.cwiseAbs().maxCoeff();
+  out.step = configured_step;
+  auto stable = [&](double h) {
+    for (Eigen::Index i = 0; i < eig.size(); ++i)
+      if (eig(i).real() < 0.0 && rk4_amplification(safety * h * eig(i)) > 1.0) return false;
+    return true;
+  };
+  while (!stable(out.step) && out.halvings < 40) {
+    out.step *= 0.5;
+    ++out.halvings;
+  }
+  return out;
+}
+
+Eigen::MatrixXd basin_directions(int n, int count, std::uint64_t seed) {
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, count);
+  for (int k = 0; k < count; ++k) {
+    if (k < 2 * n) {
+      D(k / 2, k) = k % 2 == 0 ? 1.0 : -1.0;
+      continue;
+    }
+    RandomStream stream(seed, static_cast<std::uint64_t>(k));
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; i += 2) {
+      // Box–Muller; 1 − u ∈ (0, 1] keeps the logarithm finite.
+      const double r = std::sqrt(-2.0 * std::log(1.0 - stream.uniform01()));
+      const double a = 2.0 * std::numbers::pi * stream.uniform01();
+      v(i) = r * std::cos(a);
+      if (i + 1 < n) v(i + 1) = r * std::sin(a);
+    }
+    const double norm = v.norm();
+    if (norm > 0.0) D.col(k) = v / norm;
+    else D(0, k) = 1.0;
+  }
+  return D;
+}
+
+Scenario with_initial_error(const Scenario& scenario, const Eigen::VectorXd& e0) {
+  Scenario s = scenario;
+  s.x0 = scenario.xm0 + e0;
+  return s;
+}
+
+BasinRun simulate_initial_error(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& e0,
+                                const BasinOptions& o, double step) {
+  SimulationOptions so;
+  so.settings = o.simulation;
+  if (so.settings.integrator == Integrator::Rk4) so.settings.step = step;
+  so.recording = SeriesRecording::Off;
+  so.tail_fraction = o.criterion.tail_fraction;
+  BasinRun run;
+  run.simulation = simulate(with_initial_error(scenario, e0), theta, so);
+  run.converged = run.simulation.status == SimulationStatus::Completed &&
+                  run.simulation.summary.tail_max_error < o.criterion.tolerance;
+  return run;
+}
+
+BasinDirection search_direction(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& d,
+                                const BasinOptions& o, double step) {
+  BasinDirection out;
+  out.direction = d;
+  const bool rk4 = o.simulation.integrator == Integrator::Rk4;
+  double h = step;
+  for (int attempt = 0;; ++attempt) {
+    auto converges = [&](double s, double hh) {
+      ++out.simulations;
+      return simulate_initial_error(scenario, theta, s * d, o, hh).converged;
+    };
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+    out.status = BasinDirectionStatus::Bracketed;
+    double s = o.initial_radius;
+    if (converges(s, h)) {
+      lo = s;
+      while (true) {
+        if (s >= o.max_radius) {
+          out.status = BasinDirectionStatus::BeyondLimit;
+          break;
+        }
+        s = std::min(kSearchFactor * s, o.max_radius);
+        if (converges(s, h)) {
+          lo = s;
+        } else {
+          hi = s;
+          break;
+        }
+      }
+    } else {
+      hi = s;
+      const double s_min = o.initial_radius * kOriginFactor;
+      while (true) {
+        s /= kSearchFactor;
+        if (s < s_min) {
+          out.status = BasinDirectionStatus::FailsNearOrigin;
+          break;
+        }
+        if (converges(s, h)) {
+          lo = s;
+          break;
+        }
+        hi = s;
+      }
+    }
+    if (out.status == BasinDirectionStatus::Bracketed) {
+      while (hi - lo > o.relative_tolerance * hi) {
+        const double mid = std::sqrt(lo * hi);
+        (converges(mid, h) ? lo : hi) = mid;
+      }
+    }
+    out.radius = lo;
+    out.failing = hi;
+    out.step = rk4 ? h : o.simulation.step;
+    out.step_halvings = attempt;
+    // A failure caused by the step is not a basin boundary: re-run the failing end with half
+    // the step; if it converges there, search again with that step.
+    if (!rk4 || std::isinf(hi)) {
+      out.confirmed = false;
+      return out;
+    }
+    const bool may_halve = attempt < o.max_step_halvings && run_steps(o.simulation, 0.5 * h) <= o.max_run_steps;
+    if (may_halve && converges(hi, 0.5 * h)) {
+      h *= 0.5;
+      continue;
+    }
+    out.confirmed = may_halve;
+    return out;
+  }
+}
+
+std::int64_t run_steps(const SimulationSettings& simulation, double step) {
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(simulation.horizon / step - 1e-9)));
+}
+
+BasinResult skipped_basin(const SjaParameters& theta, const StableStep& step, const BasinOptions& o) {
+  BasinResult r;
+  r.status = BasinStatus::NotSimulated;
+  r.theta = theta;
+  r.step = step;
+  r.seed = o.seed;
+  r.relative_tolerance = o.relative_tolerance;
+  r.max_radius = o.max_radius;
+  r.min_radius = std::numeric_limits<double>::quiet_NaN();
+  r.message = fmt::format(
+      "not simulated: the stable RK4 step {:.3g} s (spectral radius {:.4g} 1/s) needs {} steps per run, more than "
+      "region.max_run_steps = {}",
+      step.step, step.spectral_radius, run_steps(o.simulation, step.step), o.max_run_steps);
+  return r;
+}
+
+BasinResult summarize_basin(const SjaParameters& theta, std::vector<BasinDirection> directions, const StableStep& step,
+                            const BasinOptions& o) {
+  BasinResult r;
+  r.theta = theta;
+  r.directions = std::move(directions);
+  r.step = step;
+  r.seed = o.seed;
+  r.relative_tolerance = o.relative_tolerance;
+  r.max_radius = o.max_radius;
+  r.min_radius = std::numeric_limits<double>::infinity();
+  bool all_beyond = !r.directions.empty();
+  for (std::size_t k = 0; k < r.directions.size(); ++k) {
+    const BasinDirection& d = r.directions[k];
+    r.simulations += d.simulations;
+    if (d.status == BasinDirectionStatus::FailsNearOrigin) r.status = BasinStatus::OriginFails;
+    all_beyond = all_beyond && d.status == BasinDirectionStatus::BeyondLimit;
+    if (d.radius < r.min_radius) {
+      r.min_radius = d.radius;
+      r.min_direction = static_cast<int>(k);
+    }
+  }
+  r.min_beyond_limit = all_beyond;
+  if (r.directions.empty()) r.min_radius = 0.0;
+  if (r.status == BasinStatus::OriginFails)
+    r.message = fmt::format("the loop does not converge near e(0) = 0 along direction {} (sampled)", r.min_direction);
+  else if (all_beyond)
+    r.message = fmt::format("every one of {} directions converges up to the search limit {:g} (sampled)",
+                            r.directions.size(), o.max_radius);
+  else
+    r.message = fmt::format("smallest radius {:.4g} along direction {} of {} (bisected to relative {:g}; sampled)",
+                            r.min_radius, r.min_direction, r.directions.size(), o.relative_tolerance);
+  return r;
+}
+
+BasinResult simulated_basin(const Scenario& scenario, const SjaParameters& theta, const BasinOptions& o) {
+  o.validate();
+  const StableStep step = o.simulation.integrator == Integrator::Rk4
+                              ? stable_rk4_step(scenario, theta, o.simulation.step, o.stability_safety)
+                              : StableStep{o.simulation.step, 0.0, 0};
+  if (o.simulation.integrator == Integrator::Rk4 && run_steps(o.simulation, step.step) > o.max_run_steps)
+    return skipped_basin(theta, step, o);
+  const Eigen::MatrixXd D = basin_directions(scenario.n(), o.directions, o.seed);
+  std::vector<BasinDirection> dirs(static_cast<std::size_t>(o.directions));
+  ParallelForOptions po;
+  po.threads = o.threads;
+  po.progress = o.progress;
+  parallel_for(
+      o.directions,
+      [&](std::int64_t k, int) {
+        dirs[static_cast<std::size_t>(k)] = search_direction(scenario, theta, D.col(k), o, step.step);
+      },
+      po);
+  return summarize_basin(theta, std::move(dirs), step, o);
+}
+
+}  // namespace sjacert

@@ -1,0 +1,108 @@
+// sjacert region: the attraction region versus k_s (no mathematics here).
+#include <fmt/format.h>
+
+#include "analysis/region_sweep.hpp"
+#include "cli/common.hpp"
+#include "model/input_error.hpp"
+#include "reports/region_report.hpp"
+
+namespace sjacert::cli {
+
+namespace {
+
+struct RegionCliOptions {
+  ScenarioOptions scenario;
+  std::optional<std::string> ks_scale;  ///< "a:b:steps"
+  std::optional<int> axis;              ///< 1-based
+  std::optional<int> directions;
+  std::optional<double> beta_margin;
+  std::vector<double> deviation;
+  int threads = RegionSweepOptions{}.threads;
+  bool no_basin = false;
+  OutputOptions out;
+  bool json = false;
+};
+
+/// "a:b:steps" with 0 < a <= b and steps >= 1; the same format errors name the option.
+void parse_ks_scale(const std::string& text, RegionSweepOptions& o) {
+  const auto c1 = text.find(':'), c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  auto bad = [&](const std::string& why) { throw InputError("--ks-scale " + text, why); };
+  if (c2 == std::string::npos) bad("expected a:b:steps, e.g. 1:1e6:13");
+  double a = 0.0, b = 0.0;
+  long steps = 0;
+  if (!CLI::detail::lexical_cast(text.substr(0, c1), a) || !CLI::detail::lexical_cast(text.substr(c1 + 1, c2 - c1 - 1), b) ||
+      !CLI::detail::lexical_cast(text.substr(c2 + 1), steps))
+    bad("expected a:b:steps with numbers a, b and an integer steps");
+  if (!(std::isfinite(a) && a > 0.0)) bad("the first scale a must be positive and finite");
+  if (!(std::isfinite(b) && b >= a)) bad("the last scale b must be finite and at least a");
+  if (steps < 1 || steps > 10'000) bad("steps must lie in [1, 10000]");
+  o.scale_min = a;
+  o.scale_max = b;
+  o.scale_steps = static_cast<int>(steps);
+}
+
+}  // namespace
+
+void register_region(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "region", "Attraction region versus k_s: the certified radius ((46) and W tests, with the guard (6)) and the "
+                "basin found by simulation");
+  auto o = std::make_shared<RegionCliOptions>();
+  const RegionSweepOptions defaults;
+  add_scenario_options(*cmd, o->scenario);
+  cmd->add_option("--ks-scale", o->ks_scale,
+                  fmt::format("Scales c of k_s = c*k_s0, log-spaced: a:b:steps (default {:g}:{:g}:{})", defaults.scale_min,
+                              defaults.scale_max, defaults.scale_steps));
+  cmd->add_option("--axis", o->axis, "Scale only the diagonal entry i of k_s (1-based); default: all of k_s")
+      ->check(CLI::Range(1, 1'000'000));
+  cmd->add_option("--directions", o->directions,
+                  fmt::format("Basin search directions: the +-axes, then random unit vectors (default: region.directions "
+                              "= {})",
+                              RegionSettings{}.directions))
+      ->check(CLI::Range(1, 100'000));
+  cmd->add_option("--beta-margin", o->beta_margin,
+                  "Use beta_ii = F * beta_required (33) at the analysis point (F > 1; not the paper's beta)")
+      ->check(kFinite)
+      ->check([](const std::string& t) { return std::stod(t) > 1.0 ? std::string() : "must be above 1"; });
+  cmd->add_option("--deviation", o->deviation,
+                  "Analysis point theta* = theta_hat*(1+d): relative deviations d1,...,dm, one per array (each > -1); "
+                  "default theta_hat")
+      ->delimiter(',')
+      ->check(kFinite);
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = every core); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("--no-basin", o->no_basin, "Certificates and the reference run only (no basin simulations)");
+  add_output_options(*cmd, o->out, "region.json, region.csv and the SVG figures");
+  cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  cmd->callback([o] {
+    check_output_target(o->out);
+    const Configuration c = load_configuration(o->scenario);
+    const Scenario& s = c.scenario;
+    RegionSweepOptions ro = region_sweep_options(c.run);
+    if (o->ks_scale) parse_ks_scale(*o->ks_scale, ro);
+    if (o->axis) {
+      if (*o->axis > s.n()) throw InputError("--axis", fmt::format("{} is not a state index (1..{})", *o->axis, s.n()));
+      ro.axis = *o->axis - 1;
+    }
+    if (o->directions) ro.settings.directions = *o->directions;
+    ro.beta_margin = o->beta_margin;
+    if (!o->deviation.empty())
+      ro.deviation = Eigen::Map<const Eigen::VectorXd>(o->deviation.data(), static_cast<Eigen::Index>(o->deviation.size()));
+    ro.threads = o->threads;
+    ro.basins = o->no_basin ? RegionBasins::Skip : RegionBasins::Simulate;
+    Progress progress("region", progress_display(o->json));
+    ro.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+    const RegionSweepResult r = sweep_region(s, ro);
+    if (o->out.requested()) {
+      OutputFiles files{{"region.json", region_json(s, r).dump(2)}, {"region.csv", region_csv(r)}};
+      for (auto& f : region_figures(s, r)) files.push_back(std::move(f));
+      write_outputs(o->out, files);
+    }
+    if (o->json) fmt::print("{}\n", region_json(s, r).dump(2));
+    else fmt::print("{}", region_text(s, r));
+    if (r.status != RegionSweepStatus::Certified) throw CommandExit{kNegativeVerdict};
+  });
+}
+
+}  // namespace sjacert::cli
