@@ -1,0 +1,214 @@
+// The simulated basin (analysis/basin.hpp) and the sweep over k_s (analysis/region_sweep.hpp):
+// the bisected radius brackets the boundary, a step-induced divergence is not taken for one,
+// results do not depend on the thread count, and the sweep reports what the derivation gives.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <complex>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "analysis/basin.hpp"
+#include "analysis/region_sweep.hpp"
+#include "model/scenario_io.hpp"
+
+using namespace sjacert;
+
+namespace {
+
+/// ẋ = x + u (unstable), zero reference, no gust.  The guard caps u at θ2 − λ ε_sat = 4 while u
+/// is unbounded below, so an error e(0) < −4 cannot be recovered: the basin along −1 is finite
+/// (along +1 it is too, but only through the overshoot of the linear loop below −4).
+Configuration unstable_scalar() {
+  return parse_configuration(R"(
+[scenario]
+name = "unstable"
+[plant]
+A = [[1.0]]
+B = [[1.0]]
+[sja]
+theta1_hat = [10.0]
+theta2_hat = [5.0]
+[reference]
+A_m = [[-1.0]]
+B_m = [1.0]
+input = { kind = "zero" }
+[gains]
+k_s = [2.0]
+beta = [0.1]
+gamma = 1.0
+[controller]
+epsilon_sat = 1.0
+[simulation]
+horizon = 10.0
+divergence_bound = 1e4
+[region]
+directions = 2
+relative_tolerance = 0.01
+initial_radius = 0.5
+max_radius = 50.0
+)",
+                             "unstable.toml");
+}
+
+/// A stable scalar loop with a sine reference (A = A_m).
+Configuration stable_scalar(double k_s, double theta2_hat = 3.0) {
+  return parse_configuration(fmt::format(R"(
+[scenario]
+name = "stable"
+[plant]
+A = [[-1.0]]
+B = [[1.0]]
+[sja]
+theta1_hat = [10.0]
+theta2_hat = [{}]
+[reference]
+A_m = [[-1.0]]
+B_m = [1.0]
+input = {{ kind = "sine", amplitude = 0.5, frequency = 1.0 }}
+[gains]
+k_s = [{}]
+beta = [1.125]
+gamma = 2.0
+[uncertainty]
+theta1_deviation = 0.2
+theta2_deviation = 0.1
+[simulation]
+horizon = 10.0
+)",
+                                         theta2_hat, k_s),
+                             "stable.toml");
+}
+
+}  // namespace
+
+TEST_CASE("the bisected basin radius brackets the boundary along a direction with a finite basin",
+          "[analysis][basin]") {
+  const Configuration c = unstable_scalar();
+  BasinOptions o = basin_options(c.run);
+  o.threads = 1;
+  const BasinResult r = simulated_basin(c.scenario, c.scenario.theta_hat, o);
+  REQUIRE(r.directions.size() == 2);
+  const BasinDirection& minus = r.directions[1];
+  REQUIRE(minus.direction(0) == -1.0);
+  REQUIRE(minus.status == BasinDirectionStatus::Bracketed);
+  CHECK(minus.failing - minus.radius <= o.relative_tolerance * minus.failing);
+  CHECK(minus.radius < 4.0);  // no recovery below −4 (the capped u)
+  CHECK(minus.confirmed);     // the failing end also fails with half the step
+  auto converges = [&](double s) {
+    return simulate_initial_error(c.scenario, c.scenario.theta_hat, s * minus.direction, o, minus.step).converged;
+  };
+  CHECK(converges(0.98 * minus.radius));
+  CHECK_FALSE(converges(1.05 * minus.radius));
+  CHECK(r.min_radius == std::min(r.directions[0].radius, minus.radius));
+}
+
+TEST_CASE("basin results do not depend on the thread count", "[analysis][basin]") {
+  const Configuration c = stable_scalar(3.0);
+  BasinOptions o = basin_options(c.run);
+  o.directions = 2;
+  o.max_radius = 8.0;
+  o.threads = 1;
+  const BasinResult a = simulated_basin(c.scenario, c.scenario.theta_hat, o);
+  o.threads = 2;
+  const BasinResult b = simulated_basin(c.scenario, c.scenario.theta_hat, o);
+  REQUIRE(a.directions.size() == b.directions.size());
+  for (std::size_t k = 0; k < a.directions.size(); ++k) {
+    CHECK(a.directions[k].radius == b.directions[k].radius);
+    CHECK(a.directions[k].failing == b.directions[k].failing);
+    CHECK(a.directions[k].simulations == b.directions[k].simulations);
+  }
+}
+
+TEST_CASE("basin directions: the +-axes first, then seeded random unit vectors", "[analysis][basin]") {
+  const Eigen::MatrixXd D = basin_directions(3, 10, 5), E = basin_directions(3, 10, 5);
+  CHECK(D == E);
+  for (int k = 0; k < 6; ++k) {
+    CHECK(D(k / 2, k) == (k % 2 == 0 ? 1.0 : -1.0));
+    CHECK(D.col(k).cwiseAbs().sum() == 1.0);
+  }
+  for (int k = 0; k < 10; ++k) CHECK(D.col(k).norm() == Approx(1.0).epsilon(1e-14));
+  CHECK((D.col(6) - D.col(7)).norm() > 1e-3);
+  CHECK(basin_directions(3, 10, 6).col(8) != D.col(8));
+}
+
+TEST_CASE("the chosen RK4 step is stable for the loop's fastest mode, and a step-induced divergence is detected",
+          "[analysis][basin]") {
+  // k_s = 5000: the fast mode is about −(k_s + 1 − a), far outside RK4's interval at 1 ms.  The
+  // guard is far away (θ̂2 = 1e4), so that it does not mask the numerical instability.
+  const Configuration c = stable_scalar(5000.0, 1e4);
+  const Scenario& s = c.scenario;
+  const StableStep st = stable_rk4_step(s, s.theta_hat, 1e-3, 1.2);
+  REQUIRE(st.halvings > 0);
+  // Independent check on the scalar loop: ë = (a − (k+1))ė − γ(k+1)e, plus x_m, ∫e, μ1 modes.
+  const double k = 5000.0, a = -1.0, gamma = 2.0;
+  const double p = k + 1.0 - a, q = gamma * (k + 1.0);
+  const double fast = 0.5 * (-p - std::sqrt(p * p - 4.0 * q));
+  CHECK(st.spectral_radius == Approx(std::abs(fast)).epsilon(1e-6));
+  auto amplification = [](double z) { return std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0); };
+  CHECK(amplification(1.2 * st.step * fast) <= 1.0);
+  CHECK(amplification(1.2 * 2.0 * st.step * fast) > 1.0);
+  // With the configured step the simulation fails; with the chosen one it converges.
+  BasinOptions o = basin_options(c.run);
+  o.max_run_steps = 10'000'000;
+  o.max_radius = 2.0;
+  const Eigen::VectorXd e0 = Eigen::VectorXd::Constant(1, 0.1);
+  CHECK_FALSE(simulate_initial_error(s, s.theta_hat, e0, o, 1e-3).converged);
+  CHECK(simulate_initial_error(s, s.theta_hat, e0, o, st.step).converged);
+  // A search started with the unstable step is not fooled: the half-step confirmation finds
+  // that the failure was the step's, halves it and reaches the verdict of the stable step.
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 1.0);
+  const BasinDirection naive = search_direction(s, s.theta_hat, d, o, 1e-3);
+  const BasinDirection chosen = search_direction(s, s.theta_hat, d, o, st.step);
+  CHECK(naive.step_halvings >= 1);
+  CHECK(naive.status == chosen.status);
+  CHECK(chosen.status == BasinDirectionStatus::BeyondLimit);
+  CHECK(naive.radius == chosen.radius);
+}
+
+TEST_CASE("the sweep reports what the derivation gives: none below the threshold, then one radius",
+          "[analysis][region]") {
+  Configuration c = stable_scalar(0.1);
+  RegionSweepOptions o = region_sweep_options(c.run);
+  o.scale_min = 0.1;
+  o.scale_max = 100.0;
+  o.scale_steps = 4;
+  o.settings.directions = 2;
+  o.settings.box_samples = 8;
+  o.settings.max_radius = 4.0;
+  o.threads = 2;
+  const RegionSweepResult r = sweep_region(c.scenario, o);
+  REQUIRE(r.points.size() == 4);
+  REQUIRE(r.threshold_W.available);
+  // k_s = c·0.1: W ≻ 0 for c·0.1 above a threshold (closed form for λ = 1: 2k > 1/4).
+  CHECK(r.threshold_W.lower == Approx(0.125 / 0.1).epsilon(1e-8));
+  double certified_radius = std::nan("");
+  for (const RegionScalePoint& sp : r.points) {
+    INFO("c = " << sp.scale);
+    const bool passes = sp.scale > r.threshold_W.lower;
+    CHECK((sp.point_W.status == RegionStatus::Certified) == passes);
+    if (!passes) {
+      CHECK(sp.point_W.status == RegionStatus::KsFails);
+      continue;
+    }
+    if (std::isnan(certified_radius)) certified_radius = sp.point_W.radius;
+    CHECK(sp.point_W.radius == certified_radius);  // ρ_f = 0: independent of k_s
+    CHECK(sp.point_W.binding == RegionLimit::Guard);
+    REQUIRE(sp.basin);
+    // The simulated basin contains the certified ball (sampled along the axes).
+    if (sp.basin->status == BasinStatus::Found) CHECK(sp.basin->min_radius >= sp.point_W.radius);
+  }
+  CHECK(r.status == RegionSweepStatus::Certified);
+  REQUIRE(r.first_certified_scale_W);
+  CHECK(*r.first_certified_scale_W == r.points[2].scale);  // c = 10: the first grid scale above 1.25
+  REQUIRE(r.best_scale);
+  // Identical with one thread.
+  o.threads = 1;
+  const RegionSweepResult one = sweep_region(c.scenario, o);
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    REQUIRE(one.points[k].basin);
+    CHECK(one.points[k].basin->min_radius == r.points[k].basin->min_radius);
+    CHECK(one.points[k].box_W.worst_index == r.points[k].box_W.worst_index);
+  }
+}
