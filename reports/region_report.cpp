@@ -347,8 +347,7 @@ std::vector<std::pair<std::string, std::string>> region_figures(const Scenario& 
     p.x_label = "scale c";
     p.y_label = fmt::format("radius of ||e(0)|| [{}]", s.state_units);
     p.log_x = p.log_y = true;
-    p.legend_bottom = true;
-    p.series.push_back(series("certified (46)", [&](const RegionScalePoint& sp) { return certified(sp.point_paper); }, false, false));
+    p.series.push_back(series("certified (46)", [&](const RegionScalePoint& sp) { return certified(sp.point_paper); }, false, true));
     p.series.push_back(series("certified (W)", [&](const RegionScalePoint& sp) { return certified(sp.point_W); }, true, false));
     p.series.push_back(series("certified over box (W, sampled)", [&](const RegionScalePoint& sp) { return boxed(sp.box_W); }, true, true));
     p.series.push_back(series("basin min (simulated)", [&](const RegionScalePoint& sp) { return basin(sp.basin); }, false, false));

@@ -2,5 +2,6 @@
 add_executable(sjacert_bench
   bench_envelope.cpp
   bench_certification.cpp
-  bench_simulation.cpp)
+  bench_simulation.cpp
+  bench_region.cpp)
 target_link_libraries(sjacert_bench PRIVATE sjacert::analysis benchmark::benchmark)

@@ -83,3 +83,19 @@ sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out
   HAS_FILES out_env/envelope.json out_env/envelope.csv out_env/envelope_epsilon.svg out_env/envelope_fractions.svg)
 sjacert_cli_test(design_orderings CODE 0 ARGS design --orderings --no-validate --json STDOUT "best_p_star")
 sjacert_cli_test(config_is_directory CODE 2 ARGS simulate --config ${D} STDERR "is a directory")
+# --- region (issue 8): exit 0 a certified set at some scale, 1 none at any scale, 2 bad input
+sjacert_edited_preset(no_gust.toml "\nenabled = true" "\nenabled = false")
+sjacert_edited_preset(negative_rho_f.toml "\n\\[montecarlo\\]" "\n[region]\nrho_f = [0.0, -1.0]\n\n[montecarlo]")
+sjacert_cli_test(region_bad_scale CODE 2 ARGS region --ks-scale 1:0.5:3 STDERR "--ks-scale 1:0.5:3: the last scale")
+sjacert_cli_test(region_bad_axis CODE 2 ARGS region --axis 4 --out ${O}/out_region_bad STDERR "--axis: 4 is not a state"
+  NO_DIR ${O}/out_region_bad)
+sjacert_cli_test(region_bad_margin CODE 2 ARGS region --beta-margin 0.5 STDERR "--beta-margin")
+sjacert_cli_test(region_bad_rho_f CODE 2 ARGS region --config ${D}/negative_rho_f.toml
+  STDERR "negative_rho_f.toml:[0-9]+: region.rho_f\\[1\\] = -1")
+sjacert_cli_test(region_not_certified CODE 1 ARGS region --ks-scale 1e5:1e5:1 --beta-margin 1.1 --no-basin
+  STDOUT "guard_exceeded.*no certified set at any scale")
+sjacert_cli_test(region_certified CODE 0 ARGS region --config ${D}/no_gust.toml --ks-scale 1e5:1e5:1 --beta-margin 1.1
+  --no-basin --json STDOUT "\"certified_radius_W\": [0-9]")
+sjacert_cli_test(region_out CODE 0 ARGS region --config ${D}/no_gust.toml --ks-scale 1:1e5:2 --beta-margin 1.1
+  --directions 2 --out ${O}/out_region --force
+  HAS_FILES out_region/region.json out_region/region.csv out_region/region_radius.svg out_region/region_basin.svg)

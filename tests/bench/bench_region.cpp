@@ -1,0 +1,74 @@
+// Cost of one point of the attraction-region sweep (the certified radius, the basin with 16
+// directions) and of the whole 13-scale sweep, on bantam without the gust (with the gust the
+// guard is reached by the gust alone and there is no certified set to compute).
+#include <benchmark/benchmark.h>
+
+#include <thread>
+
+#include "analysis/attraction_region.hpp"
+#include "analysis/basin.hpp"
+#include "analysis/region_sweep.hpp"
+#include "model/scenario_io.hpp"
+
+using namespace sjacert;
+
+namespace {
+
+Configuration bantam_without_gust() {
+  Configuration c = load_preset_configuration("bantam");
+  c.scenario.gust.enabled = false;
+  return c;
+}
+
+int all_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+/// The k_s-independent certificate (S·T, ζ, guard bound, V(0), radius) and both tests at one k_s.
+void BM_CertifiedRadiusPoint(benchmark::State& state) {
+  const Configuration c = bantam_without_gust();
+  const Scenario& s = c.scenario;
+  const AttractionRegionAnalyzer analyzer(s);
+  const Eigen::VectorXd beta = Eigen::VectorXd::Constant(s.n(), 1.1 * analyzer.certificate(s.theta_hat).beta_required);
+  const Eigen::VectorXd k_s = 1e5 * s.gains.k_s;
+  for (auto _ : state) {
+    const RegionPoint p = analyzer.prepare(s.theta_hat, beta);
+    const CertifiedSet paper = analyzer.certified_set(p, k_s, LyapunovTest::Paper);
+    const CertifiedSet W = analyzer.certified_set(p, k_s, LyapunovTest::W);
+    benchmark::DoNotOptimize(paper.radius + W.radius);
+  }
+}
+BENCHMARK(BM_CertifiedRadiusPoint)->Unit(benchmark::kMicrosecond);
+
+/// The basin with 16 directions at the configured k_s (c = 1), all cores.
+void BM_Basin16Directions(benchmark::State& state) {
+  const Configuration c = bantam_without_gust();
+  Scenario s = c.scenario;
+  const AttractionRegionAnalyzer analyzer(s);
+  s.gains.beta.setConstant(1.1 * analyzer.certificate(s.theta_hat).beta_required);
+  BasinOptions o = basin_options(c.run);
+  o.directions = 16;
+  o.threads = all_threads();
+  std::int64_t simulations = 0;
+  for (auto _ : state) {
+    const BasinResult r = simulated_basin(s, s.theta_hat, o);
+    simulations = r.simulations;
+    benchmark::DoNotOptimize(r.min_radius);
+  }
+  state.counters["simulations"] = static_cast<double>(simulations);
+}
+BENCHMARK(BM_Basin16Directions)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The default sweep: 13 scales 1..1e6, box analysis, 16 directions at the analysis point and at
+/// the box's worst point, all cores.
+void BM_RegionSweep13Scales(benchmark::State& state) {
+  const Configuration c = bantam_without_gust();
+  RegionSweepOptions o = region_sweep_options(c.run);
+  o.beta_margin = 1.1;
+  o.threads = all_threads();
+  for (auto _ : state) {
+    const RegionSweepResult r = sweep_region(c.scenario, o);
+    benchmark::DoNotOptimize(r.best_basin_min);
+  }
+}
+BENCHMARK(BM_RegionSweep13Scales)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
