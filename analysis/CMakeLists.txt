@@ -12,6 +12,7 @@ sjacert_library(analysis
     certification.cpp
     simulation.cpp
     monte_carlo.cpp
+    step_stability.cpp
     point_certificate.cpp
     guard_bound.cpp
     attraction_region.cpp
