@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "model/allocation.hpp"
+#include "analysis/step_stability.hpp"
 #include "model/validation.hpp"
 #include "solvers/parallel_for.hpp"
 #include "solvers/random_stream.hpp"
@@ -15,11 +15,6 @@
 namespace sjacert {
 
 namespace {
-
-/// The RK4 stability function R(z) = 1 + z + z²/2 + z³/6 + z⁴/24.
-double rk4_amplification(std::complex<double> z) {
-  return std::abs(1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0))));
-}
 
 /// The smallest s tried below initial_radius before a direction counts as failing at the origin.
 constexpr double kOriginFactor = 1e-6;
@@ -59,21 +54,9 @@ BasinOptions basin_options(const RunSettings& run) {
 }
 
 StableStep stable_rk4_step(const Scenario& s, const SjaParameters& theta, double configured_step, double safety) {
-  const Eigen::Index n = s.n();
-  const Eigen::MatrixXd K = allocation_matrix(s);
+  // The unclipped loop's linear part at this θ* (analysis/step_stability.hpp).
   const Eigen::VectorXd lambda = theta.theta1.cwiseQuotient(s.theta_hat.theta1);
-  const Eigen::MatrixXd X = s.B * lambda.asDiagonal() * K;
-  const Eigen::MatrixXd XK = X * (s.gains.k_s.array() + 1.0).matrix().asDiagonal();
-  // y = [x; x_m; ∫e; μ1] with μ = −(k_s + I)(x − x_m − e(0) + γ∫e) − μ1 and B u = d0 + X μ.
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4 * n, 4 * n);
-  J.block(0, 0, n, n) = s.A - XK;
-  J.block(0, n, n, n) = XK;
-  J.block(0, 2 * n, n, n) = -s.gains.gamma * XK;
-  J.block(0, 3 * n, n, n) = -X;
-  J.block(n, n, n, n) = s.reference.A_m;
-  J.block(2 * n, 0, n, n) = Eigen::MatrixXd::Identity(n, n);
-  J.block(2 * n, n, n, n) = -Eigen::MatrixXd::Identity(n, n);
-  const Eigen::VectorXcd eig = J.eigenvalues();
+  const Eigen::VectorXcd eig = closed_loop_linear_part(s, lambda).eigenvalues();
   StableStep out;
   out.spectral_radius = eig.cwiseAbs().maxCoeff();
   out.step = configured_step;

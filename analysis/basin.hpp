@@ -18,10 +18,11 @@
 ///
 /// The step.  A fixed RK4 step that is unstable for the closed loop's fast modes makes
 /// simulations diverge for numerical reasons; such a divergence is not a basin boundary.  So
-/// (i) the step is chosen from the linearization of the unclipped loop (exact while no array
-/// clips, the SJA model being affine in u_d there): the largest configured_step/2^k with
-/// |R(safety·h·λ)| ≤ 1 for every eigenvalue λ (Re λ < 0) of its Jacobian, R(z) = 1 + z + z²/2 +
-/// z³/6 + z⁴/24 the RK4 stability function; and (ii) the failing end of every bracket is re-run
+/// (i) the step is chosen from the linear part J of the unclipped loop at θ*
+/// (closed_loop_linear_part of analysis/step_stability.hpp; exact while no array clips, the SJA
+/// model being affine in u_d there): the largest configured_step/2^k with |R(safety·h·λ)| ≤ 1
+/// for every eigenvalue λ (Re λ < 0) of J, R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 the RK4
+/// stability function; and (ii) the failing end of every bracket is re-run
 /// with half the step: if it then converges, the step was the cause, and the search is repeated
 /// with half the step (at most max_step_halvings times).  With integrator dp54 the configured
 /// adaptive integrator is used as it is (no step selection, no confirmation).
