@@ -324,7 +324,14 @@ CertifiedSet AttractionRegionAnalyzer::certified_set(const RegionPoint& p, const
   } else {
     cs.test_margin = t.W_min_eig - kappa * f0;
     passes = cs.test_margin > 0.0;
-    if (passes && has_rho_f_) s_star = rho_f_inverse(t.W_min_eig / kappa);
+    if (passes && has_rho_f_) {
+      s_star = rho_f_inverse(t.W_min_eig / kappa);
+      // (46) bounds the same V̇ another way (it absorbs the ρ_f term with k_s, which the crude
+      // λ_min(W) bound does not): where it holds, V̇ < 0 on its ball too, so the larger one is
+      // valid.
+      const double limit = t.lambda_min_ks > 0.0 ? 2.0 * std::sqrt(t.lambda0 * t.lambda_min_ks) : 0.0;
+      if (t.rho2 + kappa * f0 < limit) s_star = std::max(s_star, rho_f_inverse((limit - t.rho2) / kappa));
+    }
   }
   if (early) {
     cs.status = p.status;

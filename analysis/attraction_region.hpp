@@ -29,7 +29,9 @@
 /// nondecreasing polynomial with nonnegative coefficients, adds S⁻¹(ḟ(x,t) − ḟ(x_m,t)) to Ñ2
 /// ((12), (23)), so ρ2(s) = ‖M‖ + ‖S⁻¹‖ρ_f(s) (32) and (46) holds only on ‖z‖ < s* with
 ///     (46):  s* = ρ2⁻¹(2√(λ0 λ_min(k_s)))                          (48),
-///     W:     s* = ρ_f⁻¹(λ_min(W)/‖S⁻¹‖)   (V̇ ≤ −(λ_min(W) − ‖S⁻¹‖ρ_f(‖z‖))‖z‖²).
+///     W:     s* = ρ_f⁻¹(λ_min(W)/‖S⁻¹‖)   (V̇ ≤ −(λ_min(W) − ‖S⁻¹‖ρ_f(‖z‖))‖z‖²),
+///            or the (46) value where (46) also holds and gives more (both bound the same V̇;
+///            the λ_min(W) bound does not let k_s absorb the ρ_f term, (46) does).
 /// Since V ≥ ½zᵀHz ≥ η1‖z‖² with η1 = ½min(1, λ_min(S⁻¹)) (43), {V ≤ c} lies in ‖z‖ < s* for
 /// c < c_lyap = η1 s*².  The paper's standard form (49) is ‖w(0)‖ < √(η1/η2)·s*, η2 from (43)
 /// (reported as standard_radius); sublevel sets of V itself are less conservative and are what

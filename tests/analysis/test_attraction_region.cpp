@@ -369,3 +369,29 @@ TEST_CASE("[region] settings are read, validated with the key named, and written
     CHECK(msg.find("region.rho_f[1]") != std::string::npos);
   }
 }
+
+TEST_CASE("bantam without the gust: initial errors inside the certified radius do not clip and converge",
+          "[analysis][region]") {
+  Configuration c = load_preset_configuration("bantam");
+  Scenario s = c.scenario;
+  s.gust.enabled = false;
+  const AttractionRegionAnalyzer an(s);
+  const double beta = 1.1 * an.certificate(s.theta_hat).beta_required;
+  s.gains.beta.setConstant(beta);
+  s.gains.k_s *= 1e5;  // above the W threshold of this point, below that of (46)
+  const RegionPoint p = an.prepare(s.theta_hat, s.gains.beta);
+  const CertifiedSet cs = an.certified_set(p, s.gains.k_s, LyapunovTest::W);
+  REQUIRE(cs.status == RegionStatus::Certified);
+  BasinOptions o = basin_options(c.run);
+  o.simulation.horizon = 4.0;
+  o.max_run_steps = 10'000'000;
+  const StableStep step = stable_rk4_step(s, s.theta_hat, o.simulation.step, o.stability_safety);
+  const Eigen::MatrixXd D = basin_directions(s.n(), 3, 1);
+  std::vector<Eigen::VectorXd> errors{cs.boundary_point.normalized(), D.col(0), D.col(2)};
+  for (const Eigen::VectorXd& d : errors) {
+    const BasinRun run = simulate_initial_error(s, s.theta_hat, 0.999 * cs.radius * d, o, step.step);
+    CHECK(run.simulation.status == SimulationStatus::Completed);
+    CHECK(run.simulation.summary.clipped_time == 0.0);
+    CHECK(run.converged);
+  }
+}
