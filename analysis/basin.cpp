@@ -220,6 +220,7 @@ BasinResult summarize_basin(const SjaParameters& theta, std::vector<BasinDirecti
   for (std::size_t k = 0; k < r.directions.size(); ++k) {
     const BasinDirection& d = r.directions[k];
     r.simulations += d.simulations;
+    if (o.simulation.integrator == Integrator::Rk4 && std::isfinite(d.failing) && !d.confirmed) ++r.unconfirmed;
     if (d.status == BasinDirectionStatus::FailsNearOrigin) r.status = BasinStatus::OriginFails;
     all_beyond = all_beyond && d.status == BasinDirectionStatus::BeyondLimit;
     if (d.radius < r.min_radius) {
@@ -237,6 +238,10 @@ BasinResult summarize_basin(const SjaParameters& theta, std::vector<BasinDirecti
   else
     r.message = fmt::format("smallest radius {:.4g} along direction {} of {} (bisected to relative {:g}; sampled)",
                             r.min_radius, r.min_direction, r.directions.size(), o.relative_tolerance);
+  if (r.unconfirmed > 0)
+    r.message += fmt::format("; {} failing end(s) not confirmed with half the step (budget region.max_run_steps): "
+                             "those boundaries may be the step's",
+                             r.unconfirmed);
   return r;
 }
 

@@ -127,6 +127,9 @@ struct BasinResult {
   double min_radius = 0.0;             ///< min over directions of `radius`
   int min_direction = -1;              ///< its index
   bool min_beyond_limit = false;       ///< every direction reached max_radius
+  /// Directions (RK4) whose failing end could not be re-run with half the step (the halvings or
+  /// the run budget were used up): their boundary may be the step's.
+  int unconfirmed = 0;
   StableStep step;                     ///< the step chosen before any confirmation
   std::int64_t simulations = 0;
   std::uint64_t seed = 0;

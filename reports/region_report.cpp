@@ -104,8 +104,9 @@ std::string radius_cell(const CertifiedSet& c) {
 std::string basin_cell(const std::optional<BasinResult>& b) {
   if (!b) return "skipped";
   if (b->status == BasinStatus::NotSimulated) return "stiff";
-  if (b->status == BasinStatus::OriginFails) return "0 (origin)";
-  return (b->min_beyond_limit ? ">=" : "") + num(b->min_radius);
+  const std::string mark = b->unconfirmed > 0 ? "*" : "";
+  if (b->status == BasinStatus::OriginFails) return "0 (origin)" + mark;
+  return (b->min_beyond_limit ? ">=" : "") + num(b->min_radius) + mark;
 }
 
 }  // namespace
@@ -182,6 +183,7 @@ nlohmann::json region_json(const Scenario& s, const RegionSweepResult& r) {
     v["basin_min"] = simulated ? number_or_null(sp.basin->min_radius) : nlohmann::json(nullptr);
     v["basin_min_beyond_limit"] = simulated && sp.basin->min_beyond_limit;
     v["basin_status"] = sp.basin ? nlohmann::json(sp.basin->status) : nlohmann::json(nullptr);
+    v["basin_unconfirmed"] = sp.basin ? nlohmann::json(sp.basin->unconfirmed) : nlohmann::json(nullptr);
     v["basin_message"] = sp.basin ? nlohmann::json(sp.basin->message) : nlohmann::json("basins skipped");
     const bool simulated_worst = sp.basin_worst && sp.basin_worst->status != BasinStatus::NotSimulated;
     v["basin_worst"] = sp.basin_worst ? basin_json(*sp.basin_worst) : nlohmann::json::array();
@@ -284,7 +286,9 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
   out += "  R (46), R (W): " + certified_guarantee(r) + "\n";
   out += "  box R: " + box_guarantee(r) + "\n";
   out += "  basin: " + basin_guarantee(r) + "; 'stiff' = not simulated, the stable RK4 step needs more than "
-         "region.max_run_steps steps per run\n";
+         "region.max_run_steps steps per run; '*' = some failing end could not be re-run with half the step within "
+         "that budget (its boundary may be the step's, e.g. the chattering of a large beta)\n";
+  out += "  binding: the limit that sets the level of the W set (of the (46) set when only that one is certified)\n";
   out += "  peak|u|, clip s: the scenario's own run at the analysis point (simulated)\n";
   out += fmt::format("verdict: {}\n", r.message);
   return out;
