@@ -25,6 +25,13 @@ if(PROJECT_IS_TOP_LEVEL)
       string(APPEND _sanitize ",float-cast-overflow")
     endif()
     add_compile_options(${_sanitize} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    if(SJACERT_SANITIZE MATCHES "address")
+      # Under __SANITIZE_ADDRESS__ Eigen stops trusting malloc's 16-byte alignment and offsets its
+      # blocks by hand, while the prebuilt (uninstrumented) Ceres library frees them with plain
+      # free: the two halves of one Eigen allocation would disagree.  The sanitizer's allocator
+      # returns 16-byte-aligned blocks, so tell our code the same as Ceres was compiled with.
+      add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+    endif()
     add_link_options(${_sanitize})
   endif()
   if(SJACERT_FUZZ)

@@ -27,6 +27,11 @@ sjacert_library(analysis
     flight_identification.cpp
     identified_box.cpp
     bench_data_generator.cpp
+    point_certificate.cpp
+    guard_bound.cpp
+    attraction_region.cpp
+    basin.cpp
+    region_sweep.cpp
   INTERNAL_HEADERS
     batch_kernel_impl.hpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

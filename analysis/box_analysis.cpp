@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/certification.hpp"
 #include "analysis/envelope.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "analysis/rigorous_bounders.hpp"
@@ -293,6 +294,13 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
                   ? (a.certified ? "every analysed condition is proven on the whole box"
                                  : "not every condition is proven on the box")
                   : "no verified method run: nothing is proven";
+  // The conditions are properties of the matrices; the proof that they imply convergence holds
+  // for the convergent sign of mu1' only.
+  if (scenario_.controller.mu1_sign != Mu1Sign::Convergent) {
+    a.certified = false;
+    a.controller_sign_ok = false;
+    a.message += "; not certified: " + std::string(kPaperSignMessage);
+  }
   return a;
 }
 

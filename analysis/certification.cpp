@@ -65,10 +65,14 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
       a3.minors_positive ? "all positive" : "NOT all positive",
       a3.symmetric_part_positive_definite ? "positive definite" : "NOT positive definite", a3.symmetric_part_min_eig);
 
+  // The proof's premise: with the sign printed in (16) the conditions below certify nothing.
+  const bool convergent_sign = sc.controller.mu1_sign == Mu1Sign::Convergent;
+  if (!convergent_sign) r.failing.push_back(CertificationCondition::ControllerSign);
   if (!r.decomposition.exists()) {
     r.failing.push_back(CertificationCondition::Decomposition);
     r.status = CertificationStatus::NotCertified;
     r.message = "not certified: " + r.decomposition.message;
+    if (!convergent_sign) r.message += "; " + std::string(kPaperSignMessage);
     return r;
   }
   r.conditions_evaluated = true;
@@ -106,7 +110,7 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   if (!r.dominance.passed()) r.failing.push_back(CertificationCondition::Dominance);
   if (!b.passed) r.failing.push_back(CertificationCondition::Beta);
   if (!r.ks.passed) r.failing.push_back(CertificationCondition::Ks);
-  r.certified_with_W = r.dominance.passed() && b.passed && r.ks.W_passed;
+  r.certified_with_W = convergent_sign && r.dominance.passed() && b.passed && r.ks.W_passed;
   r.status = r.failing.empty() ? CertificationStatus::Certified : CertificationStatus::NotCertified;
   if (r.certified())
     r.message = "certified: every sufficient condition of the paper holds at this parameter point";
@@ -114,6 +118,7 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
     std::string list;
     for (const CertificationCondition f : r.failing) list += (list.empty() ? "" : ", ") + std::string(to_string(f));
     r.message = "not certified: failing conditions: " + list;
+    if (!convergent_sign) r.message += " (" + std::string(kPaperSignMessage) + ")";
     if (!r.ks.passed && r.ks.W_passed && r.certified_with_W)
       r.message += " (W > 0 holds: certified by the less conservative quadratic-form test)";
   }

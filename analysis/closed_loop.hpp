@@ -1,6 +1,6 @@
 #pragma once
 /// The closed loop of (1), (2), (5), (6), (15), (16) in the implementable form of
-/// PAPER-NOTES §2, as an ODE in y = [x; x_m; ∫e dt; μ1] (4n states).
+/// docs/paper-notes.md §2, as an ODE in y = [x; x_m; ∫e dt; μ1] (4n states).
 ///
 /// μ0 needs no ė: integrating μ0' = −(k_s + I) r with r = ė + γe gives
 /// μ0(t) = −(k_s + I)[e(t) − e(0) + γ ∫₀ᵗ e dτ].  The plant uses the full SJA model (2) with

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "analysis/disturbance_model.hpp"
+#include "model/input_error.hpp"
 #include "solvers/lyapunov.hpp"
 
 namespace sjacert {
@@ -33,6 +34,7 @@ struct Sampler {
   Eigen::Index n;
   double tol_N = 0.0, tol_dN = 0.0;
   int max_depth = 30;
+  std::size_t max_samples = 0;
   std::vector<double> times;
   std::vector<double> values;  // 2n per sample
   std::vector<unsigned char> final_level;
@@ -52,7 +54,7 @@ struct Sampler {
     const double eN = (vm.head(n) - chord.head(n)).norm();
     const double edN = (vm.tail(n) - chord.tail(n)).norm();
     const bool fine = eN <= tol_N && edN <= tol_dN;
-    if (!fine && depth < max_depth) {
+    if (!fine && depth < max_depth && times.size() < max_samples) {
       refine(ta, va, tm, vm, seg, depth + 1);
       refine(tm, vm, tb, vb, seg, depth + 1);
       return;
@@ -143,6 +145,32 @@ DisturbanceSamples sample_disturbances(const Scenario& scenario, const Disturban
   if (model.gust()) h0 = std::min(h0, model.gust_duration_s() / kBaseStepsPerGust);
   if (fastest > 0.0) h0 = std::min(h0, kBaseStepTimesFastestRate / fastest);
 
+  // The base grid's size, before any sample is taken: a window of many spacings is bad input
+  // (it would take minutes and gigabytes), named by the key that sets the spacing and the window.
+  auto check_grid_size = [&](double T) {
+    const double pieces = T / h0;
+    if (pieces <= static_cast<double>(options.max_samples)) return;
+    std::string spacing;
+    if (out.omega > 0.0 && h0 == 2.0 * std::numbers::pi / out.omega / kBaseStepsPerPeriod)
+      spacing = fmt::format("reference.frequency (period {:.3g} s)", 2.0 * std::numbers::pi / out.omega);
+    else if (model.gust() && h0 == model.gust_duration_s() / kBaseStepsPerGust)
+      spacing = fmt::format("the gust's duration {:.3g} s (gust.length, gust.V0)", model.gust_duration_s());
+    else
+      spacing = fmt::format("the fastest mode of reference.A_m (|lambda| = {:.3g} /s)", fastest);
+    const std::string window =
+        model.gust() && model.gust_end() >= T * 0.5
+            ? fmt::format("gust.onset = {:g} s puts the gust's end at {:.3g} s", model.onset(), model.gust_end())
+        : model.has_step() && model.step_time() >= T * 0.5
+            ? fmt::format("the reference step at {:.3g} s", model.step_time())
+            : fmt::format("the tail of the transient lasts to {:.3g} s", T);
+    throw InputError(
+        scenario.source.empty() ? std::string("scenario") : scenario.source,
+        fmt::format("the disturbance bound zeta would need about {:.3g} samples on [0, {:.4g}] s, more than {}: the "
+                    "spacing {:.3g} s is set by {} and {}; shorten that window or lengthen the spacing",
+                    pieces, T, options.max_samples, h0, spacing, window));
+  };
+  check_grid_size(std::max(out.events_end, 0.0));
+
   auto base_grid = [&](const DisturbanceSegment& s) {
     const double len = s.b - s.a;
     const int pieces = len <= 0.0 ? 0 : std::max(2, static_cast<int>(std::ceil(len / std::min(h0, len))));
@@ -188,6 +216,7 @@ DisturbanceSamples sample_disturbances(const Scenario& scenario, const Disturban
     }
   }
   out.horizon = T;
+  check_grid_size(T);
   const double xi_T = xi(T);
   out.tail_bound_Nd = norm_CN * xi_T;
   out.tail_bound_Nd_dot = norm_CdN * xi_T;
@@ -200,7 +229,8 @@ DisturbanceSamples sample_disturbances(const Scenario& scenario, const Disturban
       scale_N = std::max(scale_N, v.head(n).norm());
       scale_dN = std::max(scale_dN, v.tail(n).norm());
     }
-  Sampler sampler{model, n, 0.0, 0.0, 30, {}, {}, {}, 0.0, 0.0, false};
+  Sampler sampler{model, n, 0.0, 0.0, 30, 0, {}, {}, {}, 0.0, 0.0, false};
+  sampler.max_samples = static_cast<std::size_t>(options.max_samples);
   sampler.tol_N = options.relative_tolerance * scale_N;
   sampler.tol_dN = options.relative_tolerance * scale_dN;
   sampler.max_depth = options.max_refinement_depth;

@@ -17,8 +17,12 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   r.condition = condition;
   r.tolerance = options.tolerance;
   if (!(options.tolerance > 0.0)) throw InputError("p_star tolerance", "must be > 0");
+  // Bisection halves [0, max] until the bracket is below the tolerance or no double lies strictly
+  // inside it: at most about 1100 halvings for any tolerance, however small.
+  constexpr double kMaxBisections = 1100.0;
   const int expected =
-      2 + static_cast<int>(std::ceil(std::log2(std::max(1.0, options.max_deviation / options.tolerance))));
+      2 + static_cast<int>(std::min(kMaxBisections, std::ceil(std::log2(std::max(1.0, options.max_deviation /
+                                                                                        options.tolerance)))));
   auto test = [&](double p) {
     const VerifyResult v = test_box(p);
     ++r.tests;
@@ -51,6 +55,7 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   double lo = 0.0, hi = options.max_deviation;
   while (hi - lo > options.tolerance) {
     const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // the bracket is two adjacent doubles
     const VerifyResult v = test(mid);
     if (v.status == VerifyStatus::Proved) {
       lo = mid;

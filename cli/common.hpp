@@ -104,5 +104,6 @@ void register_envelope(CLI::App& app);
 void register_design(CLI::App& app);
 void register_identify(CLI::App& app);
 void register_bench_data(CLI::App& app);
+void register_region(CLI::App& app);
 
 }  // namespace sjacert::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   cli::register_design(app);
   cli::register_identify(app);
   cli::register_bench_data(app);
+  cli::register_region(app);
   try {
     app.parse(argc, argv);
   } catch (const cli::CommandExit& e) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "analysis/certification.hpp"
 #include "reports/json_util.hpp"
 #include "reports/plot.hpp"
 
@@ -103,6 +104,7 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   j["p_star_detail"] = p_star_json(r.p_star);
   j["p_star_beta_detail"] = p_star_json(r.p_star_beta);
   j["certified"] = r.box.certified;
+  j["controller_sign_ok"] = r.box.controller_sign_ok;
   j["verified"] = {{"minors", r.box.verified_minors}, {"dominance", r.box.verified_dominance}, {"beta", r.box.verified_beta}};
   j["disturbance_time_samples"] = r.disturbance_samples;
   j["not_covered"] = "the k_s condition (46) is not part of the box analysis";
@@ -143,6 +145,7 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
   out += p_star_line("p*_beta (beta bound (33))", r.p_star_beta) + "\n";
   out += fmt::format("\nverdict: {} (the k_s condition (46) is not part of the box analysis)\n",
                      r.box.certified ? "CERTIFIED over the whole box" : "NOT CERTIFIED over the box");
+  if (!r.box.controller_sign_ok) out += fmt::format("  because {}\n", kPaperSignMessage);
   return out;
 }
 
@@ -166,11 +169,12 @@ nlohmann::json envelope_json(const Scenario& s, const EnvelopeResult& r) {
     v["epsilon_verified"] = wc(l.epsilon_verified);
     v["beta_corners"] = wc(l.beta_corners);
     v["beta_verified"] = wc(l.beta_verified);
+    auto fraction = [&](double f) { return l.samples > 0 ? nlohmann::json(f) : nlohmann::json(nullptr); };
     v["sampled"] = {{"samples", l.samples},
                     {"seed", r.seed},
-                    {"fraction_minors", l.fraction_minors},
-                    {"fraction_dominance", l.fraction_dominance},
-                    {"fraction_beta", l.fraction_beta},
+                    {"fraction_minors", fraction(l.fraction_minors)},
+                    {"fraction_dominance", fraction(l.fraction_dominance)},
+                    {"fraction_beta", fraction(l.fraction_beta)},
                     {"min_epsilon", number_or_null(l.sampled_min_epsilon)},
                     {"max_beta_required", number_or_null(l.sampled_max_beta)},
                     {"guarantee", fmt::format("sampled ({} uniform samples, seed {})", l.samples, r.seed)}};
@@ -198,12 +202,14 @@ std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
   out += fmt::format("{:>6} {:>11} {:>11} {:>11} {:>12} {:>12} {:>8} {:>8} {:>8}{}\n", "p", "minor V", "eps C", "eps V",
                      "beta C", "beta V", "f_minor", "f_eps", "f_beta", sim ? "    f_sim" : "");
   for (const EnvelopeLevel& l : r.levels) {
-    out += fmt::format("{:>6.3f} {:>11} {:>11} {:>11} {:>12} {:>12} {:>8.4f} {:>8.4f} {:>8.4f}", l.p,
+    // A fraction of zero samples is not a number.
+    auto fraction = [&](double f) { return l.samples > 0 ? fmt::format("{:.4f}", f) : std::string("n/a"); };
+    out += fmt::format("{:>6.3f} {:>11} {:>11} {:>11} {:>12} {:>12} {:>8} {:>8} {:>8}", l.p,
                        num(l.minors_verified_bound), l.epsilon_corners ? num(l.epsilon_corners->worst) : "-",
                        l.epsilon_verified ? num(l.epsilon_verified->worst) : "-",
                        l.beta_corners ? num(l.beta_corners->worst) : "-",
-                       l.beta_verified ? num(l.beta_verified->worst) : "-", l.fraction_minors, l.fraction_dominance,
-                       l.fraction_beta);
+                       l.beta_verified ? num(l.beta_verified->worst) : "-", fraction(l.fraction_minors),
+                       fraction(l.fraction_dominance), fraction(l.fraction_beta));
     if (sim) out += fmt::format(" {:>8.3f}", l.fraction_converged);
     out += "\n";
   }

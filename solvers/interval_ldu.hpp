@@ -1,6 +1,6 @@
 #pragma once
 /// Rigorous enclosures, over a box of actuator effectiveness ratios λ, of the quantities the
-/// certification computes from X(λ) = B·diag(λ)·K (PAPER-NOTES §1, §3): the unpivoted LDU
+/// certification computes from X(λ) = B·diag(λ)·K (docs/paper-notes.md §1, §3): the unpivoted LDU
 /// pivots D, the leading principal minors, T = L⁻ᵀU (Lemma 1, (20)), the dominance margins
 /// m_i = |T_ii| − Σ_{k>i}|T_ik| of (21), their minimum ε, and S⁻¹ = L⁻ᵀD⁻¹L⁻¹.
 ///

@@ -196,3 +196,45 @@ TEST_CASE("the fast point path agrees with the full certification", "[analysis][
   }
   CHECK(compared > 0);
 }
+
+TEST_CASE("the sign of mu1' printed in (16) certifies nothing, and the simulation agrees", "[analysis][certification]") {
+  // The 1x1 loop of the regression report: A = -2, B = 1, k_s = 5, beta = 20, gamma = 0.5.
+  Scenario s = parse_scenario(R"(
+[scenario]
+name = "scalar_sign"
+[plant]
+A = [[-2.0]]
+B = [[1.0]]
+[sja]
+theta1_hat = [10.0]
+theta2_hat = [5.0]
+[reference]
+A_m = [[-2.0]]
+B_m = [1.0]
+[gains]
+k_s = [5.0]
+beta = [20.0]
+gamma = 0.5
+[initial]
+x0 = [1.0]
+)",
+                              "scalar_sign.toml");
+  const SimulationOptions sim = testing::simulation_for(10.0);
+  // With the convergent sign every condition holds and the error decays.
+  s.controller.mu1_sign = Mu1Sign::Convergent;
+  const CertificationResult good = certify(s, nominal_point(s));
+  REQUIRE(good.certified());
+  const SimulationResult converging = simulate(s, nominal_point(s), sim);
+  CHECK(converging.summary.final_error < 1e-3);
+  // The printed sign: the same matrices, conditions (21), (33), (46) unchanged, yet the error
+  // grows; the verdict must be "not certified" and name the sign.
+  s.controller.mu1_sign = Mu1Sign::Paper;
+  const CertificationResult bad = certify(s, nominal_point(s));
+  CHECK_FALSE(bad.certified());
+  CHECK_FALSE(bad.certified_with_W);
+  REQUIRE_FALSE(bad.failing.empty());
+  CHECK(bad.failing.front() == CertificationCondition::ControllerSign);
+  CHECK(bad.message.find("mu1_sign") != std::string::npos);
+  const SimulationResult wrong = simulate(s, nominal_point(s), sim);
+  CHECK((wrong.status != SimulationStatus::Completed || wrong.summary.final_error > 1.0));
+}
