@@ -1,47 +1,168 @@
 #include "solvers/global_minimize.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
+#include <memory>
 #include <stdexcept>
+#include <type_traits>
 
+#include <fmt/format.h>
 #include <nlopt.hpp>
 
 namespace sjacert {
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Share of a phase's budget that one augmented-Lagrangian subproblem may use.  AUGLAG hands
+/// its subproblem the whole remaining budget; a subsidiary without a limit of its own (DIRECT,
+/// CRS2 with no tolerance) would spend it all with the first penalty parameter, and the
+/// multipliers would never be updated.  A quarter allows at least about four updates.
+constexpr double kAuglagSubproblemShare = 0.25;
+
+struct Entry {
+  double f = 0.0;
+  Eigen::VectorXd c;
+};
+
 struct Context {
-  const Objective* f = nullptr;
-  const Eigen::VectorXd* full_lo = nullptr;
+  const Objective* f = nullptr;             // unconstrained objective, or
+  const ConstrainedObjective* g = nullptr;  // objective with constraints
+  int constraints = 0;
+  double tolerance = 0.0;
+  bool memoize = false;
+  const std::function<void(const MinimizeProgress&)>* progress = nullptr;
+  int budget = 0;
+  MinimizePhase phase = MinimizePhase::Initial;
+
   std::vector<int> free_index;  // reduced coordinate -> full coordinate
   Eigen::VectorXd full;         // workspace: the full point
   Eigen::VectorXd best_x;
-  double best_f = std::numeric_limits<double>::infinity();
+  double best_f = kInf;
+  Eigen::VectorXd best_c;
+  double best_violation = kInf;
   int evaluations = 0;
   std::exception_ptr error;
   nlopt_opt active = nullptr;
+
+  // Constrained runs only: NLopt asks for f and c at the same x in separate callbacks.
+  std::vector<double> last_x;
+  Entry last;
+  std::map<std::vector<double>, Entry> memory;
+
+  /// max(0, max_j c_j); +∞ when some c_j is NaN.
+  static double violation(const Eigen::VectorXd& c) {
+    double v = 0.0;
+    for (Eigen::Index j = 0; j < c.size(); ++j) v = std::isnan(c(j)) ? kInf : std::max(v, c(j));
+    return v;
+  }
+  bool feasible(double v) const { return v <= std::max(0.0, tolerance); }
+
+  /// The value at reduced point x: from the cache of a constrained run, or by calling the
+  /// objective (counted; the best point updated).
+  const Entry& evaluate(const double* x, unsigned dim) {
+    const bool cached = constraints > 0 || memoize;
+    std::vector<double> key;
+    if (cached) {
+      key.assign(x, x + dim);
+      if (!last_x.empty() && key == last_x) return last;
+      if (memoize) {
+        const auto it = memory.find(key);
+        if (it != memory.end()) {
+          last_x = key;
+          last = it->second;
+          return last;
+        }
+      }
+    }
+    for (unsigned i = 0; i < dim; ++i) full(free_index[i]) = x[i];
+    Entry e;
+    if (f) {
+      e.f = (*f)(full);
+    } else {
+      ConstrainedValue v = (*g)(full);
+      if (v.c.size() != constraints)
+        throw std::invalid_argument("constrained_minimize: the objective returned " + std::to_string(v.c.size()) +
+                                    " constraint values, expected " + std::to_string(constraints));
+      e.f = v.f;
+      e.c = std::move(v.c);
+    }
+    ++evaluations;
+    // NaN would derail the algorithms; treat it as +∞ (never the minimum).
+    if (std::isnan(e.f)) e.f = kInf;
+    for (Eigen::Index j = 0; j < e.c.size(); ++j)
+      if (std::isnan(e.c(j))) e.c(j) = kInf;
+    if (constraints == 0) {
+      if (e.f < best_f) {
+        best_f = e.f;
+        best_x = full;
+      }
+    } else {
+      const double v = violation(e.c);
+      const bool better = feasible(v) ? (!feasible(best_violation) || e.f < best_f)
+                                      : (!feasible(best_violation) &&
+                                         (v < best_violation || (v == best_violation && e.f < best_f)));
+      if (better) {
+        best_f = e.f;
+        best_x = full;
+        best_c = e.c;
+        best_violation = v;
+      }
+    }
+    if (progress && *progress) {
+      MinimizeProgress p;
+      p.phase = phase;
+      p.evaluations = evaluations;
+      p.budget = budget;
+      p.best_f = best_f;
+      p.best_violation = constraints == 0 ? 0.0 : best_violation;
+      (*progress)(p);
+    }
+    if (!cached) {
+      last = std::move(e);
+      return last;
+    }
+    last_x = key;
+    last = e;
+    if (memoize) memory.emplace(std::move(key), std::move(e));
+    return last;
+  }
 };
 
 double trampoline(unsigned dim, const double* x, double* grad, void* data) {
   auto* c = static_cast<Context*>(data);
   (void)grad;  // derivative-free algorithms only
+  if (c->error) {  // stopped: do not call the objective again
+    nlopt_force_stop(c->active);
+    return kInf;
+  }
   try {
-    for (unsigned i = 0; i < dim; ++i) c->full(c->free_index[i]) = x[i];
-    const double v = (*c->f)(c->full);
-    ++c->evaluations;
-    // NaN would derail the algorithms; treat it as +∞ (never the minimum).
-    const double value = std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
-    if (value < c->best_f) {
-      c->best_f = value;
-      c->best_x = c->full;
-    }
-    return value;
+    return c->evaluate(x, dim).f;
   } catch (...) {
     c->error = std::current_exception();
     nlopt_force_stop(c->active);
-    return std::numeric_limits<double>::infinity();
+    return kInf;
   }
+}
+
+void constraint_trampoline(unsigned m, double* result, unsigned dim, const double* x, double* grad, void* data) {
+  auto* c = static_cast<Context*>(data);
+  (void)grad;
+  if (!c->error) {
+    try {
+      const Entry& e = c->evaluate(x, dim);
+      for (unsigned j = 0; j < m; ++j) result[j] = e.c(j);
+      return;
+    } catch (...) {
+      c->error = std::current_exception();
+    }
+  }
+  nlopt_force_stop(c->active);
+  for (unsigned j = 0; j < m; ++j) result[j] = kInf;
 }
 
 const char* result_name(nlopt_result r) {
@@ -66,9 +187,48 @@ nlopt_algorithm local_code(LocalAlgorithm a) {
     case LocalAlgorithm::Bobyqa: return NLOPT_LN_BOBYQA;
     case LocalAlgorithm::NelderMead: return NLOPT_LN_NELDERMEAD;
     case LocalAlgorithm::Sbplx: return NLOPT_LN_SBPLX;
+    case LocalAlgorithm::Cobyla: return NLOPT_LN_COBYLA;
     case LocalAlgorithm::None: break;
   }
   return NLOPT_LN_NELDERMEAD;
+}
+
+nlopt_algorithm global_code(GlobalAlgorithm a) {
+  switch (a) {
+    case GlobalAlgorithm::MlslLds: return NLOPT_G_MLSL_LDS;
+    case GlobalAlgorithm::Crs2: return NLOPT_GN_CRS2_LM;
+    case GlobalAlgorithm::Isres: return NLOPT_GN_ISRES;
+    case GlobalAlgorithm::DirectL:
+    case GlobalAlgorithm::None: break;
+  }
+  return NLOPT_GN_DIRECT_L;
+}
+
+const char* algorithm_label(nlopt_algorithm a) {
+  switch (a) {
+    case NLOPT_GN_DIRECT_L: return "DIRECT-L";
+    case NLOPT_G_MLSL_LDS: return "MLSL-LDS";
+    case NLOPT_GN_CRS2_LM: return "CRS2";
+    case NLOPT_GN_ISRES: return "ISRES";
+    case NLOPT_LN_BOBYQA: return "BOBYQA";
+    case NLOPT_LN_NELDERMEAD: return "Nelder-Mead";
+    case NLOPT_LN_SBPLX: return "Sbplx";
+    case NLOPT_LN_COBYLA: return "COBYLA";
+    default: return "?";
+  }
+}
+
+bool takes_constraints(nlopt_algorithm a) { return a == NLOPT_GN_ISRES || a == NLOPT_LN_COBYLA; }
+
+struct OptDeleter {
+  void operator()(nlopt_opt o) const { nlopt_destroy(o); }
+};
+using Opt = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter>;
+
+Opt create(nlopt_algorithm a, unsigned dim) {
+  Opt o(nlopt_create(a, dim));
+  if (!o) throw std::bad_alloc();
+  return o;
 }
 
 /// Runs one NLopt problem from x (reduced coordinates); returns the result code.
@@ -81,20 +241,38 @@ nlopt_result run(Context& c, nlopt_opt opt, std::vector<double>& x) {
   return r;
 }
 
-}  // namespace
-
-const char* to_string(GlobalMinimizeStatus status) {
-  switch (status) {
-    case GlobalMinimizeStatus::Converged: return "converged";
-    case GlobalMinimizeStatus::BudgetExhausted: return "budget_exhausted";
-    case GlobalMinimizeStatus::RoundoffLimited: return "roundoff_limited";
-    case GlobalMinimizeStatus::Failed: return "failed";
+/// One phase with the constraints, if any: `inner` (already configured with bounds and
+/// stopping criteria for `budget` evaluations) gets them natively, or runs inside AUGLAG.
+/// Returns the result code and says how the constraints were handled.
+nlopt_result run_phase(Context& c, Opt inner, nlopt_algorithm code, unsigned dim, const std::vector<double>& lo,
+                       const std::vector<double>& hi, int budget, double xtol_rel, std::vector<double>& x,
+                       std::string& handling) {
+  if (c.constraints == 0) {
+    handling = "none";
+    return run(c, inner.get(), x);
   }
-  return "?";
+  const std::vector<double> tol(static_cast<std::size_t>(c.constraints), std::max(0.0, c.tolerance));
+  if (takes_constraints(code)) {
+    handling = std::string("native (") + algorithm_label(code) + ")";
+    nlopt_add_inequality_mconstraint(inner.get(), static_cast<unsigned>(c.constraints), constraint_trampoline, &c,
+                                     tol.data());
+    return run(c, inner.get(), x);
+  }
+  handling = std::string("augmented Lagrangian around ") + algorithm_label(code);
+  nlopt_set_maxeval(inner.get(), std::max(1, static_cast<int>(kAuglagSubproblemShare * budget)));
+  Opt outer = create(NLOPT_AUGLAG, dim);
+  nlopt_set_lower_bounds(outer.get(), lo.data());
+  nlopt_set_upper_bounds(outer.get(), hi.data());
+  nlopt_set_maxeval(outer.get(), budget);
+  if (xtol_rel > 0.0) nlopt_set_xtol_rel(outer.get(), xtol_rel);
+  nlopt_set_local_optimizer(outer.get(), inner.get());  // NLopt keeps a copy
+  nlopt_add_inequality_mconstraint(outer.get(), static_cast<unsigned>(c.constraints), constraint_trampoline, &c,
+                                   tol.data());
+  return run(c, outer.get(), x);
 }
 
-GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                                     const GlobalMinimizeOptions& options) {
+GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                              const GlobalMinimizeOptions& options) {
   const Eigen::Index d = lo.size();
   if (d < 1 || hi.size() != d) throw std::invalid_argument("global_minimize: lo and hi must have the same positive size");
   for (Eigen::Index j = 0; j < d; ++j)
@@ -102,19 +280,46 @@ GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& 
       throw std::invalid_argument("global_minimize: bad box side " + std::to_string(j));
   if (options.global_max_evaluations < 1 || options.local_max_evaluations < 0)
     throw std::invalid_argument("global_minimize: evaluation budgets must be positive");
+  if (options.global_population < 0 || options.local_initial_step < 0.0 || options.local_ftol_rel < 0.0)
+    throw std::invalid_argument("global_minimize: population, initial step and tolerances must not be negative");
+  if (options.global_start && options.global_start->size() != d)
+    throw std::invalid_argument("global_minimize: global start of the wrong size");
+  for (const Eigen::VectorXd& p : options.initial_points)
+    if (p.size() != d) throw std::invalid_argument("global_minimize: initial point of the wrong size");
 
-  Context c;
-  c.f = &f;
   c.full = lo;
+  c.tolerance = options.constraint_tolerance;
+  c.memoize = options.reuse_evaluations;
+  c.progress = &options.progress;
   for (Eigen::Index j = 0; j < d; ++j)
     if (hi(j) > lo(j)) c.free_index.push_back(static_cast<int>(j));
   GlobalMinimizeResult result;
+  const bool constrained = c.constraints > 0;
+  const bool polish = options.local != LocalAlgorithm::None && options.local_max_evaluations > 0;
+  const bool global = options.global != GlobalAlgorithm::None;
+  const int starts = (polish ? 1 : 0) + (polish ? static_cast<int>(options.extra_starts.size()) : 0);
+  c.budget = static_cast<int>(options.initial_points.size()) + (global ? options.global_max_evaluations : 0) +
+             starts * options.local_max_evaluations;
+
+  auto finish_constrained = [&] {
+    if (!constrained) return;
+    result.c = c.best_c;
+    result.max_violation = c.best_violation;
+  };
 
   if (c.free_index.empty()) {  // a point: nothing to search
     result.x = lo;
-    result.f = f(lo);
+    if (c.f) {
+      result.f = (*c.f)(lo);
+    } else {
+      // Through the counting path, so that the violation is computed the same way.
+      const Entry& e = c.evaluate(nullptr, 0);
+      result.f = e.f;
+    }
     result.evaluations = 1;
-    result.status = GlobalMinimizeStatus::Converged;
+    finish_constrained();
+    result.status = constrained && !c.feasible(c.best_violation) ? GlobalMinimizeStatus::Infeasible
+                                                                  : GlobalMinimizeStatus::Converged;
     result.message = "the box is a single point";
     return result;
   }
@@ -125,65 +330,76 @@ GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& 
     rhi[i] = hi(c.free_index[i]);
     x[i] = 0.5 * (rlo[i] + rhi[i]);
   }
+  auto reduce = [&](const Eigen::VectorXd& p) {
+    std::vector<double> s(rd);
+    for (unsigned i = 0; i < rd; ++i) s[i] = std::clamp(p(c.free_index[i]), rlo[i], rhi[i]);
+    return s;
+  };
   nlopt_srand(static_cast<unsigned long>(options.seed));
 
-  // --- global phase
-  nlopt_algorithm galg = NLOPT_GN_DIRECT_L;
-  if (options.global == GlobalAlgorithm::MlslLds) galg = NLOPT_G_MLSL_LDS;
-  if (options.global == GlobalAlgorithm::Crs2) galg = NLOPT_GN_CRS2_LM;
-  nlopt_opt g = nlopt_create(galg, rd);
-  nlopt_opt sub = nullptr;
-  nlopt_result gr = NLOPT_FAILURE;
-  try {
-    nlopt_set_lower_bounds(g, rlo.data());
-    nlopt_set_upper_bounds(g, rhi.data());
-    nlopt_set_maxeval(g, options.global_max_evaluations);
-    if (options.global_xtol_rel > 0.0) nlopt_set_xtol_rel(g, options.global_xtol_rel);
-    if (galg == NLOPT_G_MLSL_LDS) {
-      sub = nlopt_create(local_code(options.local), rd);
-      nlopt_set_xtol_rel(sub, 1e-6);  // inner searches: coarse, the polish refines
-      nlopt_set_maxeval(sub, std::max(50, options.local_max_evaluations / 10));
-      nlopt_set_local_optimizer(g, sub);
-    }
-    gr = run(c, g, x);
-  } catch (...) {
-    nlopt_destroy(g);
-    if (sub) nlopt_destroy(sub);
-    throw;
+  // --- initial points
+  c.phase = MinimizePhase::Initial;
+  for (const Eigen::VectorXd& p : options.initial_points) {
+    const std::vector<double> s = reduce(p);
+    trampoline(rd, s.data(), nullptr, &c);
+    if (c.error) std::rethrow_exception(c.error);
   }
-  nlopt_destroy(g);
-  if (sub) nlopt_destroy(sub);
-  result.global_result = result_name(gr);
+
+  // --- global phase
+  nlopt_result gr = NLOPT_SUCCESS;
+  if (global) {
+    c.phase = MinimizePhase::Global;
+    if (options.global_start) x = reduce(*options.global_start);
+    const nlopt_algorithm galg = global_code(options.global);
+    Opt g = create(galg, rd);
+    nlopt_set_lower_bounds(g.get(), rlo.data());
+    nlopt_set_upper_bounds(g.get(), rhi.data());
+    nlopt_set_maxeval(g.get(), options.global_max_evaluations);
+    if (options.global_xtol_rel > 0.0) nlopt_set_xtol_rel(g.get(), options.global_xtol_rel);
+    if (options.global_population > 0) nlopt_set_population(g.get(), static_cast<unsigned>(options.global_population));
+    if (galg == NLOPT_G_MLSL_LDS) {
+      Opt sub = create(local_code(options.local), rd);
+      nlopt_set_xtol_rel(sub.get(), 1e-6);  // inner searches: coarse, the polish refines
+      nlopt_set_maxeval(sub.get(), std::max(50, options.local_max_evaluations / 10));
+      nlopt_set_local_optimizer(g.get(), sub.get());  // NLopt keeps a copy
+    }
+    gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, options.global_xtol_rel, x,
+                   result.global_constraint_handling);
+    result.global_result = result_name(gr);
+  } else {
+    result.global_result = "none";
+  }
 
   // --- local polish from the best point and from each extra start
   nlopt_result lr = NLOPT_SUCCESS;
-  if (options.local != LocalAlgorithm::None && options.local_max_evaluations > 0) {
-    std::vector<std::vector<double>> starts;
-    if (c.best_x.size() == d) {
+  if (polish) {
+    c.phase = MinimizePhase::Local;
+    std::vector<std::vector<double>> from;
+    if (c.best_x.size() == d) {  // not clamped: NLopt may step a rounding error outside the box
       std::vector<double> s(rd);
       for (unsigned i = 0; i < rd; ++i) s[i] = c.best_x(c.free_index[i]);
-      starts.push_back(s);
+      from.push_back(s);
     }
     for (const Eigen::VectorXd& e : options.extra_starts) {
       if (e.size() != d) throw std::invalid_argument("global_minimize: extra start of the wrong size");
-      std::vector<double> s(rd);
-      for (unsigned i = 0; i < rd; ++i) s[i] = std::clamp(e(c.free_index[i]), rlo[i], rhi[i]);
-      starts.push_back(s);
+      from.push_back(reduce(e));
     }
-    for (std::vector<double>& s : starts) {
-      nlopt_opt l = nlopt_create(local_code(options.local), rd);
-      try {
-        nlopt_set_lower_bounds(l, rlo.data());
-        nlopt_set_upper_bounds(l, rhi.data());
-        nlopt_set_maxeval(l, options.local_max_evaluations);
-        nlopt_set_xtol_rel(l, options.local_xtol_rel);
-        nlopt_set_ftol_abs(l, options.local_ftol_abs);
-        lr = run(c, l, s);
-      } catch (...) {
-        nlopt_destroy(l);
-        throw;
+    const nlopt_algorithm lalg = local_code(options.local);
+    for (std::vector<double>& s : from) {
+      Opt l = create(lalg, rd);
+      nlopt_set_lower_bounds(l.get(), rlo.data());
+      nlopt_set_upper_bounds(l.get(), rhi.data());
+      nlopt_set_maxeval(l.get(), options.local_max_evaluations);
+      nlopt_set_xtol_rel(l.get(), options.local_xtol_rel);
+      nlopt_set_ftol_abs(l.get(), options.local_ftol_abs);
+      if (options.local_ftol_rel > 0.0) nlopt_set_ftol_rel(l.get(), options.local_ftol_rel);
+      if (options.local_initial_step > 0.0) {
+        std::vector<double> dx(rd);
+        for (unsigned i = 0; i < rd; ++i) dx[i] = options.local_initial_step * (rhi[i] - rlo[i]);
+        nlopt_set_initial_step(l.get(), dx.data());
       }
-      nlopt_destroy(l);
+      lr = run_phase(c, std::move(l), lalg, rd, rlo, rhi, options.local_max_evaluations, options.local_xtol_rel, s,
+                     result.local_constraint_handling);
     }
     result.local_result = result_name(lr);
   } else {
@@ -195,24 +411,60 @@ GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& 
     result.status = GlobalMinimizeStatus::Failed;
     result.message = std::string("NLopt made no evaluation (") + result.global_result + ")";
     result.x = 0.5 * (lo + hi);
-    result.f = std::numeric_limits<double>::infinity();
+    result.f = kInf;
     return result;
   }
   result.x = c.best_x;
   result.f = c.best_f;
+  finish_constrained();
   auto failed = [](nlopt_result r) { return r < 0 && r != NLOPT_ROUNDOFF_LIMITED && r != NLOPT_FORCED_STOP; };
   if (failed(gr) || failed(lr)) {
     result.status = GlobalMinimizeStatus::Failed;
+  } else if (constrained && !c.feasible(c.best_violation)) {
+    result.status = GlobalMinimizeStatus::Infeasible;
   } else if (gr == NLOPT_ROUNDOFF_LIMITED || lr == NLOPT_ROUNDOFF_LIMITED) {
     result.status = GlobalMinimizeStatus::RoundoffLimited;
-  } else if (lr == NLOPT_MAXEVAL_REACHED || (options.local == LocalAlgorithm::None && gr == NLOPT_MAXEVAL_REACHED)) {
+  } else if (lr == NLOPT_MAXEVAL_REACHED || (!polish && gr == NLOPT_MAXEVAL_REACHED)) {
     result.status = GlobalMinimizeStatus::BudgetExhausted;
   } else {
     result.status = GlobalMinimizeStatus::Converged;
   }
   result.message = "global " + result.global_result + ", polish " + result.local_result + ", " +
                    std::to_string(result.evaluations) + " evaluations";
+  if (constrained)
+    result.message += result.status == GlobalMinimizeStatus::Infeasible
+                          ? fmt::format(", no feasible point found (least max violation {:.4g})", c.best_violation)
+                          : ", feasible";
   return result;
+}
+
+}  // namespace
+
+const char* to_string(GlobalMinimizeStatus status) {
+  switch (status) {
+    case GlobalMinimizeStatus::Converged: return "converged";
+    case GlobalMinimizeStatus::BudgetExhausted: return "budget_exhausted";
+    case GlobalMinimizeStatus::RoundoffLimited: return "roundoff_limited";
+    case GlobalMinimizeStatus::Failed: return "failed";
+    case GlobalMinimizeStatus::Infeasible: return "infeasible";
+  }
+  return "?";
+}
+
+GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                                     const GlobalMinimizeOptions& options) {
+  Context c;
+  c.f = &f;
+  return minimize(c, lo, hi, options);
+}
+
+GlobalMinimizeResult constrained_minimize(const ConstrainedObjective& f, int constraints, const Eigen::VectorXd& lo,
+                                          const Eigen::VectorXd& hi, const GlobalMinimizeOptions& options) {
+  if (constraints < 0) throw std::invalid_argument("constrained_minimize: negative number of constraints");
+  Context c;
+  c.g = &f;
+  c.constraints = constraints;
+  return minimize(c, lo, hi, options);
 }
 
 }  // namespace sjacert

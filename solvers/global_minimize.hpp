@@ -13,10 +13,23 @@
 ///  - the best point seen over all evaluations is returned (not just the last phase's);
 ///  - sides of zero width are fixed and removed (DIRECT rejects them);
 ///  - no guarantee of global optimality is implied: the result is labelled "optimized".
+///
+/// Inequality constraints c_j(x) ≤ 0 (constrained_minimize).  The objective returns f and c
+/// together (they usually share one expensive computation); NLopt asks for them in separate
+/// callbacks at the same x, so the last point is cached.  Algorithms that take constraints
+/// natively get them directly (ISRES, COBYLA); every other one runs inside NLopt's augmented
+/// Lagrangian (AUGLAG), whose subproblems get their own budget (NLopt would otherwise run the
+/// first subproblem with no stopping criterion but the outer budget).  The best point is the
+/// feasible point of least f (feasible: every c_j ≤ constraint_tolerance); when no evaluated
+/// point is feasible the status is Infeasible and the point of least violation is returned.
 
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -26,14 +39,47 @@ namespace sjacert {
 enum class GlobalAlgorithm {
   DirectL,  ///< NLOPT_GN_DIRECT_L: deterministic, a good default for ≤ 10 dimensions
   MlslLds,  ///< NLOPT_G_MLSL_LDS with the local algorithm below: low-discrepancy multistart
-  Crs2      ///< NLOPT_GN_CRS2_LM: controlled random search (seeded)
+  Crs2,     ///< NLOPT_GN_CRS2_LM: controlled random search (seeded)
+  Isres,    ///< NLOPT_GN_ISRES: evolution strategy with native inequality constraints (seeded)
+  None      ///< no global phase (the polish starts from the best initial point)
 };
+inline constexpr std::array<std::pair<GlobalAlgorithm, std::string_view>, 5> kGlobalAlgorithmNames{
+    {{GlobalAlgorithm::DirectL, "direct_l"},
+     {GlobalAlgorithm::MlslLds, "mlsl_lds"},
+     {GlobalAlgorithm::Crs2, "crs2"},
+     {GlobalAlgorithm::Isres, "isres"},
+     {GlobalAlgorithm::None, "none"}}};
+constexpr const auto& enum_names(GlobalAlgorithm) { return kGlobalAlgorithmNames; }
 
 enum class LocalAlgorithm {
   Bobyqa,      ///< NLOPT_LN_BOBYQA (derivative-free, quadratic models)
   NelderMead,  ///< NLOPT_LN_NELDERMEAD (robust to kinks such as the |·| in (21))
   Sbplx,       ///< NLOPT_LN_SBPLX
-  None         ///< no polish
+  None,        ///< no polish
+  Cobyla       ///< NLOPT_LN_COBYLA (linear models; native inequality constraints)
+};
+inline constexpr std::array<std::pair<LocalAlgorithm, std::string_view>, 5> kLocalAlgorithmNames{
+    {{LocalAlgorithm::Bobyqa, "bobyqa"},
+     {LocalAlgorithm::NelderMead, "nelder_mead"},
+     {LocalAlgorithm::Sbplx, "sbplx"},
+     {LocalAlgorithm::None, "none"},
+     {LocalAlgorithm::Cobyla, "cobyla"}}};
+constexpr const auto& enum_names(LocalAlgorithm) { return kLocalAlgorithmNames; }
+
+/// Which phase an evaluation belongs to (progress reports).
+enum class MinimizePhase { Initial, Global, Local };
+inline constexpr std::array<std::pair<MinimizePhase, std::string_view>, 3> kMinimizePhaseNames{
+    {{MinimizePhase::Initial, "initial"}, {MinimizePhase::Global, "global"}, {MinimizePhase::Local, "local"}}};
+constexpr const auto& enum_names(MinimizePhase) { return kMinimizePhaseNames; }
+
+/// State after one evaluation, for progress displays.
+struct MinimizeProgress {
+  MinimizePhase phase = MinimizePhase::Initial;
+  int evaluations = 0;   ///< objective calls so far
+  int budget = 0;        ///< the most evaluations the run can make
+  double best_f = 0.0;   ///< f of the best point so far (feasible points first)
+  /// max(0, max_j c_j) at the best point: 0 when it is feasible (or without constraints).
+  double best_violation = 0.0;
 };
 
 struct GlobalMinimizeOptions {
@@ -50,14 +96,44 @@ struct GlobalMinimizeOptions {
   std::vector<Eigen::VectorXd> extra_starts;
   /// Seed of NLopt's generator for the stochastic algorithms (nlopt_srand before each run).
   std::uint64_t seed = 1;
+
+  // The fields below change nothing at their defaults.
+  /// Population of CRS2 / ISRES (and MLSL's sample size); 0: NLopt's default (10(d+1) for
+  /// CRS2, 20(d+1) for ISRES), which a small budget may not even fill.
+  int global_population = 0;
+  /// Starting point of the global phase (CRS2 and ISRES include it in their first population);
+  /// absent: the centre of the box.  DIRECT-L ignores it.
+  std::optional<Eigen::VectorXd> global_start;
+  /// Points evaluated before the global phase (clamped to the box); they compete for the best
+  /// point, so the polish starts from the best of them and of the global phase.
+  std::vector<Eigen::VectorXd> initial_points;
+  /// Relative polish tolerance on f (0: unused).
+  double local_ftol_rel = 0.0;
+  /// First step of the polish as a fraction of each side of the box; 0: NLopt's default.
+  double local_initial_step = 0.0;
+  /// A point is feasible when every c_j ≤ this (constrained_minimize only).
+  double constraint_tolerance = 0.0;
+  /// Remember every evaluated point and answer repeats from memory (the objective must be
+  /// deterministic).  DIRECT restarted inside AUGLAG revisits the same points.
+  bool reuse_evaluations = false;
+  /// Called after every evaluation, from the calling thread.
+  std::function<void(const MinimizeProgress&)> progress;
 };
 
 enum class GlobalMinimizeStatus {
   Converged,        ///< a tolerance was met (global optimality is still not guaranteed)
   BudgetExhausted,  ///< an evaluation budget was hit; the best point is returned
   RoundoffLimited,  ///< NLopt reported roundoff limits; the best point is usable
-  Failed            ///< NLopt failed (invalid arguments, out of memory, ...)
+  Failed,           ///< NLopt failed (invalid arguments, out of memory, ...)
+  Infeasible        ///< no evaluated point met the constraints; x is the least-violating one
 };
+inline constexpr std::array<std::pair<GlobalMinimizeStatus, std::string_view>, 5> kGlobalMinimizeStatusNames{
+    {{GlobalMinimizeStatus::Converged, "converged"},
+     {GlobalMinimizeStatus::BudgetExhausted, "budget_exhausted"},
+     {GlobalMinimizeStatus::RoundoffLimited, "roundoff_limited"},
+     {GlobalMinimizeStatus::Failed, "failed"},
+     {GlobalMinimizeStatus::Infeasible, "infeasible"}}};
+constexpr const auto& enum_names(GlobalMinimizeStatus) { return kGlobalMinimizeStatusNames; }
 
 struct GlobalMinimizeResult {
   GlobalMinimizeStatus status = GlobalMinimizeStatus::Failed;
@@ -67,6 +143,12 @@ struct GlobalMinimizeResult {
   int evaluations = 0;
   std::string global_result;  ///< NLopt result code name of the global phase
   std::string local_result;   ///< ... and of the (last) polish
+  Eigen::VectorXd c;           ///< constraint values at x (empty without constraints)
+  double max_violation = 0.0;  ///< max(0, max_j c_j) at x
+  /// How constraints reached NLopt in each phase, e.g. "native (COBYLA)", "augmented
+  /// Lagrangian around BOBYQA"; "none" without constraints.
+  std::string global_constraint_handling = "none";
+  std::string local_constraint_handling = "none";
 };
 
 /// f is called with points inside [lo, hi].  Throws std::invalid_argument for a bad box;
@@ -74,6 +156,20 @@ struct GlobalMinimizeResult {
 using Objective = std::function<double(const Eigen::Ref<const Eigen::VectorXd>& x)>;
 GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
                                      const GlobalMinimizeOptions& options = {});
+
+/// f(x) and the inequality constraints c(x) ≤ 0 of one point.
+struct ConstrainedValue {
+  double f = 0.0;
+  Eigen::VectorXd c;  ///< exactly `constraints` entries; NaN counts as violated
+};
+using ConstrainedObjective = std::function<ConstrainedValue(const Eigen::Ref<const Eigen::VectorXd>& x)>;
+
+/// Minimises f subject to c_j(x) ≤ 0, j < constraints, inside [lo, hi]: the same phases and
+/// guarantees as global_minimize, constraints handled as described at the top.  With
+/// constraints == 0 it is global_minimize.  Throws std::invalid_argument for a bad box or a
+/// value with the wrong number of constraints; rethrows whatever f throws.
+GlobalMinimizeResult constrained_minimize(const ConstrainedObjective& f, int constraints, const Eigen::VectorXd& lo,
+                                          const Eigen::VectorXd& hi, const GlobalMinimizeOptions& options = {});
 
 const char* to_string(GlobalMinimizeStatus status);
 
