@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "model/enum_names.hpp"
 #include "solvers/global_minimize.hpp"
 
 using namespace sjacert;
@@ -61,4 +62,118 @@ TEST_CASE("MLSL is available as the global phase", "[global_minimize]") {
   o.global_max_evaluations = 2000;
   const auto r = global_minimize(f, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1), o);
   CHECK(r.f == Approx(0.0).margin(1e-10));
+}
+
+// --- inequality constraints -------------------------------------------------------------------
+// min (x − 2)² + (y − 1)²  s.t.  x + y ≤ 1: the projection of (2, 1) on the half-plane is (1, 0)
+// (KKT: the gradient 2(x − 2, y − 1) = −μ(1, 1) gives x − 2 = y − 1, with x + y = 1), f = 2.
+namespace {
+ConstrainedValue projection_problem(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  ConstrainedValue v;
+  v.f = (x(0) - 2.0) * (x(0) - 2.0) + (x(1) - 1.0) * (x(1) - 1.0);
+  v.c = Eigen::VectorXd::Constant(1, x(0) + x(1) - 1.0);
+  return v;
+}
+}  // namespace
+
+TEST_CASE("every algorithm pair solves a problem with an active inequality constraint", "[global_minimize]") {
+  struct Pair {
+    GlobalAlgorithm global;
+    LocalAlgorithm local;
+    const char* handling;  // of the local phase
+  };
+  for (const Pair& p : {Pair{GlobalAlgorithm::None, LocalAlgorithm::Cobyla, "native (COBYLA)"},
+                        Pair{GlobalAlgorithm::DirectL, LocalAlgorithm::Bobyqa, "augmented Lagrangian around BOBYQA"},
+                        Pair{GlobalAlgorithm::Crs2, LocalAlgorithm::Sbplx, "augmented Lagrangian around Sbplx"},
+                        Pair{GlobalAlgorithm::Isres, LocalAlgorithm::Cobyla, "native (COBYLA)"}}) {
+    GlobalMinimizeOptions o;
+    o.global = p.global;
+    o.local = p.local;
+    o.global_max_evaluations = 400;
+    o.local_max_evaluations = 2000;
+    o.local_xtol_rel = 1e-10;
+    o.constraint_tolerance = 1e-9;
+    o.initial_points = {Eigen::Vector2d(-2.0, -2.0)};
+    const auto r = constrained_minimize(projection_problem, 1, Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3), o);
+    INFO(to_string(p.global) << " + " << to_string(p.local) << ": " << r.message);
+    CHECK(r.status != GlobalMinimizeStatus::Infeasible);
+    CHECK(r.status != GlobalMinimizeStatus::Failed);
+    CHECK(r.x(0) == Approx(1.0).margin(1e-3));
+    CHECK(r.x(1) == Approx(0.0).margin(1e-3));
+    CHECK(r.f == Approx(2.0).margin(1e-3));
+    CHECK(r.max_violation <= 1e-9);
+    CHECK(r.c.size() == 1);
+    CHECK(r.local_constraint_handling == p.handling);
+    CHECK(r.evaluations <= 1 + (p.global == GlobalAlgorithm::None ? 0 : 400) + 2000);
+  }
+}
+
+TEST_CASE("an infeasible problem is reported as such with the least-violating point", "[global_minimize]") {
+  // c = 1 + x² > 0 everywhere; the least violation is at x = 0.
+  auto g = [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+    return ConstrainedValue{x(0), Eigen::VectorXd::Constant(1, 1.0 + x(0) * x(0))};
+  };
+  GlobalMinimizeOptions o;
+  o.global_max_evaluations = 200;
+  o.local = LocalAlgorithm::Cobyla;
+  o.local_max_evaluations = 200;
+  const auto r = constrained_minimize(g, 1, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 2.0), o);
+  CHECK(r.status == GlobalMinimizeStatus::Infeasible);
+  CHECK(r.x(0) == Approx(0.0).margin(1e-2));
+  CHECK(r.max_violation == Approx(1.0 + r.x(0) * r.x(0)));
+  CHECK(r.max_violation < 1.0 + 1e-4);
+}
+
+TEST_CASE("the objective's own exception is rethrown through the augmented Lagrangian", "[global_minimize]") {
+  int calls = 0;
+  auto g = [&](const Eigen::Ref<const Eigen::VectorXd>& x) -> ConstrainedValue {
+    if (++calls == 30) throw CustomError();
+    return projection_problem(x);
+  };
+  GlobalMinimizeOptions o;
+  o.local = LocalAlgorithm::Bobyqa;
+  CHECK_THROWS_AS(constrained_minimize(g, 1, Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3), o), CustomError);
+  CHECK(calls == 30);  // nothing is evaluated after the failure
+}
+
+TEST_CASE("a wrong number of constraint values is an invalid argument", "[global_minimize]") {
+  auto g = [](const Eigen::Ref<const Eigen::VectorXd>& x) { return ConstrainedValue{x(0), Eigen::VectorXd::Zero(2)}; };
+  CHECK_THROWS_AS(constrained_minimize(g, 1, Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0)),
+                  std::invalid_argument);
+}
+
+TEST_CASE("seeded stochastic runs repeat bit for bit; progress sees every evaluation", "[global_minimize]") {
+  GlobalMinimizeOptions o;
+  o.global = GlobalAlgorithm::Crs2;
+  o.global_max_evaluations = 150;
+  o.global_population = 12;
+  o.local = LocalAlgorithm::Cobyla;
+  o.local_max_evaluations = 100;
+  o.seed = 42;
+  o.reuse_evaluations = true;
+  int reported = 0;
+  o.progress = [&](const MinimizeProgress& p) {
+    ++reported;
+    CHECK(p.evaluations == reported);
+    CHECK(p.evaluations <= p.budget);
+  };
+  const auto a = constrained_minimize(projection_problem, 1, Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3), o);
+  CHECK(reported == a.evaluations);
+  o.progress = nullptr;
+  const auto b = constrained_minimize(projection_problem, 1, Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3), o);
+  CHECK(a.x(0) == b.x(0));
+  CHECK(a.x(1) == b.x(1));
+  CHECK(a.evaluations == b.evaluations);
+}
+
+TEST_CASE("a polish without a global phase starts from the best initial point", "[global_minimize]") {
+  auto f = [](const Eigen::Ref<const Eigen::VectorXd>& x) { return (x(0) - 0.3) * (x(0) - 0.3); };
+  GlobalMinimizeOptions o;
+  o.global = GlobalAlgorithm::None;
+  o.local = LocalAlgorithm::Bobyqa;
+  o.local_initial_step = 0.05;
+  o.initial_points = {Eigen::VectorXd::Constant(1, 0.9), Eigen::VectorXd::Constant(1, 0.25)};
+  const auto r = global_minimize(f, Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0), o);
+  CHECK(r.x(0) == Approx(0.3).margin(1e-6));
+  CHECK(r.global_result == "none");
 }
