@@ -42,9 +42,61 @@ void MonteCarloSettings::validate(std::string_view where) const {
   require_positive(where, "montecarlo.converged_tolerance", criterion.tolerance);
 }
 
+namespace {
+
+enum class Zero { Allowed, Excluded };
+
+/// [min, max] finite, min ≤ max, min > 0 (or ≥ 0 where zero is allowed).
+void require_bounds(std::string_view where, std::string_view key, const GainBounds& b, Zero zero,
+                    std::string_view why = "") {
+  const std::string value = fmt::format("[{}, {}]", format_value(b.min), format_value(b.max));
+  if (!(std::isfinite(b.min) && std::isfinite(b.max))) fail_constraint(where, key, value, "must be finite");
+  if (!(b.min <= b.max)) fail_constraint(where, key, value, "the minimum must not exceed the maximum");
+  if (zero == Zero::Allowed ? !(b.min >= 0.0) : !(b.min > 0.0))
+    fail_constraint(where, key, value,
+                    fmt::format("the minimum must be {}{}", zero == Zero::Allowed ? ">= 0" : "> 0", why));
+}
+
+void require_deviation(std::string_view where, std::string_view key, const std::optional<double>& d) {
+  if (d && !(*d >= 0.0 && *d < 1.0)) fail_constraint(where, key, *d, "must lie in [0, 1)");
+}
+
+}  // namespace
+
+void OptimizeSettings::validate(std::string_view where) const {
+  const Zero gains = scale == GainScale::Log ? Zero::Excluded : Zero::Allowed;
+  const std::string_view why = scale == GainScale::Log ? " (log scale)" : "";
+  require_bounds(where, "optimize.k_s_bounds", k_s, gains, why);
+  require_bounds(where, "optimize.beta_bounds", beta, gains, why);
+  require_bounds(where, "optimize.gamma_bounds", gamma, Zero::Excluded);
+  if (vary_epsilon_sat) require_bounds(where, "optimize.epsilon_sat_bounds", epsilon_sat, Zero::Excluded);
+  require_positive(where, "optimize.allocation_bound", allocation_bound);
+  require_in(where, "optimize.quantile", quantile, 0.0, 1.0, "must lie in (0, 1]");
+  for (const auto& [key, w] : {std::pair{"optimize.weight_tracking", weight_tracking},
+                               std::pair{"optimize.weight_peak_u", weight_peak_u},
+                               std::pair{"optimize.weight_peak_v", weight_peak_v},
+                               std::pair{"optimize.weight_clipped", weight_clipped}})
+    require_non_negative(where, key, w);
+  if (!(weight_tracking + weight_peak_u + weight_peak_v + weight_clipped > 0.0))
+    fail_constraint(where, "optimize.weight_tracking", weight_tracking, "at least one weight must be positive");
+  require_positive(where, "optimize.failure_cost", failure_cost);
+  require_non_negative(where, "optimize.unconverged_cost", unconverged_cost);
+  if (v_max) require_positive(where, "optimize.v_max", *v_max);
+  if (min_p_star) require_in(where, "optimize.min_p_star", *min_p_star, 0.0, 0.95, "must lie in (0, 0.95]");
+  require_at_least(where, "optimize.train_cases", static_cast<double>(train_cases), 1.0);
+  require_at_least(where, "optimize.validate_cases", static_cast<double>(validate_cases), 1.0);
+  if (validate_seed == train_seed)
+    fail_constraint(where, "optimize.validate_seed", std::to_string(validate_seed),
+                    fmt::format("must differ from optimize.train_seed = {} (the validation set must be independent)",
+                                train_seed));
+  require_deviation(where, "optimize.train_deviation", train_deviation);
+  require_deviation(where, "optimize.validate_deviation", validate_deviation);
+}
+
 void RunSettings::validate(std::string_view where) const {
   simulation.validate(where);
   montecarlo.validate(where);
+  optimize.validate(where);
 }
 
 }  // namespace sjacert

@@ -1,11 +1,13 @@
 #pragma once
 /// Settings of a run, apart from the physical scenario: how a closed loop is integrated
-/// ([simulation]) and how a Monte Carlo study is drawn and judged ([montecarlo]).  A
+/// ([simulation]), how a Monte Carlo study is drawn and judged ([montecarlo]) and what a gain
+/// optimization searches, minimises and respects ([optimize]).  A
 /// configuration file may carry both sections beside the scenario (model/configuration.hpp);
 /// the defaults below are the only place they are stated.
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -52,9 +54,107 @@ struct MonteCarloSettings {
   void validate(std::string_view where) const;
 };
 
+/// Scale in which a positive variable is searched: log (default; equal steps are equal
+/// ratios, natural for gains spanning decades) or linear.
+enum class GainScale { Log, Linear };
+inline constexpr std::array<std::pair<GainScale, std::string_view>, 2> kGainScaleNames{
+    {{GainScale::Log, "log"}, {GainScale::Linear, "linear"}}};
+constexpr const auto& enum_names(GainScale) { return kGainScaleNames; }
+
+/// The k_s condition as a constraint: off, the paper's (46), or the quadratic-form test W ≻ 0.
+enum class KsConstraint { Off, Paper, W };
+inline constexpr std::array<std::pair<KsConstraint, std::string_view>, 3> kKsConstraintNames{
+    {{KsConstraint::Off, "off"}, {KsConstraint::Paper, "paper"}, {KsConstraint::W, "w"}}};
+constexpr const auto& enum_names(KsConstraint) { return kKsConstraintNames; }
+
+/// The β bound (33) as a constraint, with the scenario's gust or with the gust switched off
+/// (the gust's ζ is usually too large for any reasonable β).
+enum class BetaConstraint { Off, WithGust, WithoutGust };
+inline constexpr std::array<std::pair<BetaConstraint, std::string_view>, 3> kBetaConstraintNames{
+    {{BetaConstraint::Off, "off"}, {BetaConstraint::WithGust, "with_gust"}, {BetaConstraint::WithoutGust, "without_gust"}}};
+constexpr const auto& enum_names(BetaConstraint) { return kBetaConstraintNames; }
+
+/// Where the certificate conditions are imposed: the nominal point θ* = θ̂, or the 2^m
+/// corners of the training box of θ1 (a sample of the box, not a proof over it).
+enum class CertificatePoints { Nominal, Corners };
+inline constexpr std::array<std::pair<CertificatePoints, std::string_view>, 2> kCertificatePointsNames{
+    {{CertificatePoints::Nominal, "nominal"}, {CertificatePoints::Corners, "corners"}}};
+constexpr const auto& enum_names(CertificatePoints) { return kCertificatePointsNames; }
+
+/// A closed range for every entry of one gain.
+struct GainBounds {
+  double min = 0.0;
+  double max = 0.0;
+};
+
+/// What `sjacert optimize` searches, minimises and respects ([optimize]); how it searches
+/// (algorithm, budget) is an option of the analysis (analysis/gain_optimization.hpp).
+///
+/// Cost (dimensionless: each term is relative to the start gains on the training set).  For
+/// training case i, J_i = ∫‖e‖² dt over the horizon (= rms_error² · T);
+///   tracking = Q_q( J_i / J_ref )           (a diverged case counts failure_cost·(2 − t_end/T),
+///                                            an unconverged one adds unconverged_cost; capped
+///                                            at failure_cost otherwise)
+///   effort   = Q_q( peak|u|_i ) / u_ref,   voltage = Q_q( peak v_i ) / v_ref,
+///   clipped  = Q_q( clipped_time_i / T )   (time the guard (6) clipped, as a fraction)
+///   cost     = weight_tracking·tracking + weight_peak_u·effort + weight_peak_v·voltage
+///              + weight_clipped·clipped
+/// where Q_q is the q-quantile over the training cases (q = 1: the worst case) and J_ref,
+/// u_ref, v_ref are those quantiles for the start gains (over its completed cases).  So the
+/// start costs weight_tracking + weight_peak_u + weight_peak_v + weight_clipped·clipped.
+struct OptimizeSettings {
+  // --- variables: every diagonal entry of k_s and β, and γ
+  GainBounds k_s{1e-2, 1e3};
+  GainBounds beta{1e-3, 1e2};
+  GainBounds gamma{1e-2, 1e2};
+  GainScale scale = GainScale::Log;
+  /// Also search the guard margin ε_sat of (6), deg (the bounds must stay below every θ̂2).
+  bool vary_epsilon_sat = false;
+  GainBounds epsilon_sat{0.1, 5.0};
+  /// Also search the allocation K = K0 + N Z (N: null space of B̂, as in `design`), every
+  /// entry of Z within ±allocation_bound·max|K0|.  Searched linearly.
+  bool vary_allocation = false;
+  double allocation_bound = 2.0;
+
+  // --- cost (see above)
+  /// 0.9 by default rather than the worst case: the maximum of a sample grows with its size,
+  /// so a worst case over the training set is not comparable with one over a larger validation
+  /// set, while a quantile is.
+  double quantile = 0.9;
+  double weight_tracking = 1.0;
+  double weight_peak_u = 0.1;    ///< doubling peak |u| costs a tenth of the start's tracking
+  double weight_peak_v = 0.1;
+  double weight_clipped = 1.0;   ///< per fraction of the horizon clipped
+  double failure_cost = 1e3;     ///< a diverged case (units: the start's tracking quantile)
+  double unconverged_cost = 10.0;  ///< added for a completed case that missed the criterion
+
+  // --- constraints (each off unless set)
+  std::optional<double> v_max;    ///< peak v ≤ v_max in every training case
+  bool require_convergence = false;  ///< every training case converges
+  KsConstraint ks_condition = KsConstraint::Off;
+  BetaConstraint beta_condition = BetaConstraint::Off;
+  CertificatePoints certificate_points = CertificatePoints::Nominal;
+  /// The certified range p* (minors and dominance over Θ(p), which depends on K only) at
+  /// least this.
+  std::optional<double> min_p_star;
+
+  // --- training and validation sets (case k of a set uses RandomStream(seed, k))
+  std::int64_t train_cases = 32;
+  std::uint64_t train_seed = 1;
+  std::optional<double> train_deviation;     ///< symmetric ±d for θ1 and θ2; absent: the scenario's box
+  std::int64_t validate_cases = 128;
+  std::uint64_t validate_seed = 2;
+  std::optional<double> validate_deviation;  ///< absent: the training box
+
+  /// Throws InputError "where: optimize.<key> = <value>: <constraint>" for the first violated
+  /// constraint.
+  void validate(std::string_view where) const;
+};
+
 struct RunSettings {
   SimulationSettings simulation;
   MonteCarloSettings montecarlo;
+  OptimizeSettings optimize;
 
   void validate(std::string_view where) const;
 };

@@ -87,6 +87,59 @@ Scenario read_scenario(const TomlReader& r) {
   return s;
 }
 
+/// [optimize] (issue 9): every key optional, the defaults those of OptimizeSettings.
+OptimizeSettings read_optimize_settings(const TomlReader& r) {
+  OptimizeSettings o;
+  auto bounds = [&](const std::string& key, GainBounds b) {
+    if (!r.has(key)) {
+      r.declare({key});
+      return b;
+    }
+    const Eigen::VectorXd v = r.vector(key, 2);
+    return GainBounds{v(0), v(1)};
+  };
+  auto optional_number = [&](const std::string& key) -> std::optional<double> {
+    if (!r.has(key)) {
+      r.declare({key});
+      return std::nullopt;
+    }
+    return r.number(key);
+  };
+  auto seed = [&](const std::string& key, std::uint64_t fallback) {
+    return static_cast<std::uint64_t>(
+        r.integer(key, static_cast<std::int64_t>(fallback), 0, std::numeric_limits<std::int64_t>::max()));
+  };
+  constexpr std::int64_t kMaxCases = std::numeric_limits<std::int64_t>::max();
+  o.k_s = bounds("optimize.k_s_bounds", o.k_s);
+  o.beta = bounds("optimize.beta_bounds", o.beta);
+  o.gamma = bounds("optimize.gamma_bounds", o.gamma);
+  o.scale = r.enumeration("optimize.scale", o.scale);
+  o.vary_epsilon_sat = r.boolean("optimize.vary_epsilon_sat", o.vary_epsilon_sat);
+  o.epsilon_sat = bounds("optimize.epsilon_sat_bounds", o.epsilon_sat);
+  o.vary_allocation = r.boolean("optimize.vary_allocation", o.vary_allocation);
+  o.allocation_bound = r.number("optimize.allocation_bound", o.allocation_bound);
+  o.quantile = r.number("optimize.quantile", o.quantile);
+  o.weight_tracking = r.number("optimize.weight_tracking", o.weight_tracking);
+  o.weight_peak_u = r.number("optimize.weight_peak_u", o.weight_peak_u);
+  o.weight_peak_v = r.number("optimize.weight_peak_v", o.weight_peak_v);
+  o.weight_clipped = r.number("optimize.weight_clipped", o.weight_clipped);
+  o.failure_cost = r.number("optimize.failure_cost", o.failure_cost);
+  o.unconverged_cost = r.number("optimize.unconverged_cost", o.unconverged_cost);
+  o.v_max = optional_number("optimize.v_max");
+  o.require_convergence = r.boolean("optimize.require_convergence", o.require_convergence);
+  o.ks_condition = r.enumeration("optimize.ks_condition", o.ks_condition);
+  o.beta_condition = r.enumeration("optimize.beta_condition", o.beta_condition);
+  o.certificate_points = r.enumeration("optimize.certificate_points", o.certificate_points);
+  o.min_p_star = optional_number("optimize.min_p_star");
+  o.train_cases = r.integer("optimize.train_cases", o.train_cases, 1, kMaxCases);
+  o.train_seed = seed("optimize.train_seed", o.train_seed);
+  o.train_deviation = optional_number("optimize.train_deviation");
+  o.validate_cases = r.integer("optimize.validate_cases", o.validate_cases, 1, kMaxCases);
+  o.validate_seed = seed("optimize.validate_seed", o.validate_seed);
+  o.validate_deviation = optional_number("optimize.validate_deviation");
+  return o;
+}
+
 RunSettings read_run_settings(const TomlReader& r) {
   RunSettings run;
   SimulationSettings& sim = run.simulation;
@@ -106,6 +159,7 @@ RunSettings read_run_settings(const TomlReader& r) {
       r.integer("montecarlo.seed", static_cast<std::int64_t>(mc.seed), 0, std::numeric_limits<std::int64_t>::max()));
   mc.criterion.tail_fraction = r.number("montecarlo.tail_fraction", mc.criterion.tail_fraction);
   mc.criterion.tolerance = r.number("montecarlo.converged_tolerance", mc.criterion.tolerance);
+  run.optimize = read_optimize_settings(r);
   return run;
 }
 

@@ -71,6 +71,38 @@ class Writer {
   std::string out_;
 };
 
+void write_optimize_settings(Writer& w, const OptimizeSettings& o) {
+  auto bounds = [](const GainBounds& b) { return fmt::format("[{}, {}]", number(b.min), number(b.max)); };
+  w.table("optimize");
+  w.entry("k_s_bounds", bounds(o.k_s));
+  w.entry("beta_bounds", bounds(o.beta));
+  w.entry("gamma_bounds", bounds(o.gamma));
+  w.entry("scale", quoted(to_string(o.scale)));
+  w.entry("vary_epsilon_sat", o.vary_epsilon_sat ? "true" : "false");
+  w.entry("epsilon_sat_bounds", bounds(o.epsilon_sat));
+  w.entry("vary_allocation", o.vary_allocation ? "true" : "false");
+  w.entry("allocation_bound", number(o.allocation_bound));
+  w.entry("quantile", number(o.quantile));
+  w.entry("weight_tracking", number(o.weight_tracking));
+  w.entry("weight_peak_u", number(o.weight_peak_u));
+  w.entry("weight_peak_v", number(o.weight_peak_v));
+  w.entry("weight_clipped", number(o.weight_clipped));
+  w.entry("failure_cost", number(o.failure_cost));
+  w.entry("unconverged_cost", number(o.unconverged_cost));
+  if (o.v_max) w.entry("v_max", number(*o.v_max));
+  w.entry("require_convergence", o.require_convergence ? "true" : "false");
+  w.entry("ks_condition", quoted(to_string(o.ks_condition)));
+  w.entry("beta_condition", quoted(to_string(o.beta_condition)));
+  w.entry("certificate_points", quoted(to_string(o.certificate_points)));
+  if (o.min_p_star) w.entry("min_p_star", number(*o.min_p_star));
+  w.entry("train_cases", std::to_string(o.train_cases));
+  w.entry("train_seed", std::to_string(o.train_seed));
+  if (o.train_deviation) w.entry("train_deviation", number(*o.train_deviation));
+  w.entry("validate_cases", std::to_string(o.validate_cases));
+  w.entry("validate_seed", std::to_string(o.validate_seed));
+  if (o.validate_deviation) w.entry("validate_deviation", number(*o.validate_deviation));
+}
+
 }  // namespace
 
 std::string configuration_to_toml(const Configuration& c) {
@@ -156,6 +188,7 @@ std::string configuration_to_toml(const Configuration& c) {
   w.entry("seed", std::to_string(mc.seed));
   w.entry("tail_fraction", number(mc.criterion.tail_fraction));
   w.entry("converged_tolerance", number(mc.criterion.tolerance));
+  write_optimize_settings(w, c.run.optimize);
   return w.str();
 }
 

@@ -258,3 +258,63 @@ TEST_CASE("run settings are validated against each other", "[model][config]") {
     require_rejected(edited_preset("^seed = .*$", "seed = -1"), "montecarlo.seed");
   }
 }
+
+TEST_CASE("the [optimize] section reads, writes back and is validated key by key", "[model][config]") {
+  const std::string base(preset_text("bantam"));
+  const std::string section = R"(
+[optimize]
+k_s_bounds = [0.05, 50.0]
+scale = "linear"
+quantile = 1.0
+weight_peak_u = 0.0
+v_max = 40.0
+ks_condition = "w"
+beta_condition = "without_gust"
+certificate_points = "corners"
+min_p_star = 0.02
+train_cases = 8
+validate_seed = 9
+validate_deviation = 0.5
+)";
+  const Configuration c = parse_configuration(base + section, "opt.toml");
+  const OptimizeSettings& o = c.run.optimize;
+  const OptimizeSettings defaults;
+  CHECK(o.k_s.min == 0.05);
+  CHECK(o.k_s.max == 50.0);
+  CHECK(o.beta.min == defaults.beta.min);  // absent keys keep the defaults of the struct
+  CHECK(o.scale == GainScale::Linear);
+  CHECK(o.quantile == 1.0);
+  CHECK(o.weight_peak_u == 0.0);
+  CHECK(o.v_max == 40.0);
+  CHECK(o.ks_condition == KsConstraint::W);
+  CHECK(o.beta_condition == BetaConstraint::WithoutGust);
+  CHECK(o.certificate_points == CertificatePoints::Corners);
+  CHECK(o.min_p_star == 0.02);
+  CHECK_FALSE(o.train_deviation.has_value());
+  CHECK(o.validate_deviation == 0.5);
+  CHECK(o.train_cases == 8);
+  CHECK(o.validate_seed == 9);
+
+  // Without the section every default holds; with it, the written text reads back identically.
+  const OptimizeSettings& p = parse_configuration(base, "plain.toml").run.optimize;
+  CHECK(p.k_s.min == defaults.k_s.min);
+  CHECK_FALSE(p.v_max.has_value());
+  const Configuration r = parse_configuration(configuration_to_toml(c), "roundtrip.toml");
+  CHECK(r.run.optimize.k_s.max == o.k_s.max);
+  CHECK(r.run.optimize.v_max == o.v_max);
+  CHECK(r.run.optimize.min_p_star == o.min_p_star);
+  CHECK(r.run.optimize.validate_deviation == o.validate_deviation);
+  CHECK_FALSE(r.run.optimize.train_deviation.has_value());
+  CHECK(r.run.optimize.certificate_points == o.certificate_points);
+  CHECK(configuration_to_toml(r).find("[optimize]") != std::string::npos);
+
+  // Each bad value names its key.
+  require_rejected(base + "\n[optimize]\nk_s_bounds = [2.0, 1.0]\n", "optimize.k_s_bounds");
+  require_rejected(base + "\n[optimize]\nbeta_bounds = [0.0, 1.0]\n", "optimize.beta_bounds");  // log scale
+  require_rejected(base + "\n[optimize]\nquantile = 0.0\n", "optimize.quantile");
+  require_rejected(base + "\n[optimize]\nweight_clipped = -1.0\n", "optimize.weight_clipped");
+  require_rejected(base + "\n[optimize]\nvalidate_seed = 1\n", "optimize.validate_seed");
+  require_rejected(base + "\n[optimize]\ntrain_deviation = 1.0\n", "optimize.train_deviation");
+  require_rejected(base + "\n[optimize]\nks_condition = \"yes\"\n", "optimize.ks_condition");
+  require_rejected(base + "\n[optimize]\nk_s_bound = [1.0, 2.0]\n", "optimize.k_s_bounds");  // did you mean
+}
