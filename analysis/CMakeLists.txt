@@ -11,5 +11,7 @@ sjacert_library(analysis
     point_evaluator.cpp
     certification.cpp
     simulation.cpp
-    monte_carlo.cpp)
+    monte_carlo.cpp
+    gain_cost.cpp
+    gain_optimization.cpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

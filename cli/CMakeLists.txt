@@ -3,6 +3,7 @@ add_library(sjacert_cli STATIC
   cmd_certify.cpp
   cmd_envelope.cpp
   cmd_design.cpp
+  cmd_optimize.cpp
   common.cpp
   cmd_analyze.cpp
   cmd_scenario.cpp

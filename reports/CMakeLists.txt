@@ -14,6 +14,7 @@ configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/reports/version.hp
 sjacert_library(reports
   SOURCES
     envelope_report.cpp
+    gain_optimization_report.cpp
     json_util.cpp
     certification_report.cpp
     plot.cpp

@@ -245,8 +245,8 @@ nlopt_result run(Context& c, nlopt_opt opt, std::vector<double>& x) {
 /// stopping criteria for `budget` evaluations) gets them natively, or runs inside AUGLAG.
 /// Returns the result code and says how the constraints were handled.
 nlopt_result run_phase(Context& c, Opt inner, nlopt_algorithm code, unsigned dim, const std::vector<double>& lo,
-                       const std::vector<double>& hi, int budget, double xtol_rel, std::vector<double>& x,
-                       std::string& handling) {
+                       const std::vector<double>& hi, int budget, double xtol_rel, double xtol_abs,
+                       std::vector<double>& x, std::string& handling) {
   if (c.constraints == 0) {
     handling = "none";
     return run(c, inner.get(), x);
@@ -265,6 +265,7 @@ nlopt_result run_phase(Context& c, Opt inner, nlopt_algorithm code, unsigned dim
   nlopt_set_upper_bounds(outer.get(), hi.data());
   nlopt_set_maxeval(outer.get(), budget);
   if (xtol_rel > 0.0) nlopt_set_xtol_rel(outer.get(), xtol_rel);
+  if (xtol_abs > 0.0) nlopt_set_xtol_abs1(outer.get(), xtol_abs);
   nlopt_set_local_optimizer(outer.get(), inner.get());  // NLopt keeps a copy
   nlopt_add_inequality_mconstraint(outer.get(), static_cast<unsigned>(c.constraints), constraint_trampoline, &c,
                                    tol.data());
@@ -280,7 +281,8 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
       throw std::invalid_argument("global_minimize: bad box side " + std::to_string(j));
   if (options.global_max_evaluations < 1 || options.local_max_evaluations < 0)
     throw std::invalid_argument("global_minimize: evaluation budgets must be positive");
-  if (options.global_population < 0 || options.local_initial_step < 0.0 || options.local_ftol_rel < 0.0)
+  if (options.global_population < 0 || options.local_initial_step < 0.0 || options.local_ftol_rel < 0.0 ||
+      options.local_xtol_abs < 0.0)
     throw std::invalid_argument("global_minimize: population, initial step and tolerances must not be negative");
   if (options.global_start && options.global_start->size() != d)
     throw std::invalid_argument("global_minimize: global start of the wrong size");
@@ -363,7 +365,7 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
       nlopt_set_maxeval(sub.get(), std::max(50, options.local_max_evaluations / 10));
       nlopt_set_local_optimizer(g.get(), sub.get());  // NLopt keeps a copy
     }
-    gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, options.global_xtol_rel, x,
+    gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, options.global_xtol_rel, 0.0, x,
                    result.global_constraint_handling);
     result.global_result = result_name(gr);
   } else {
@@ -393,12 +395,14 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
       nlopt_set_xtol_rel(l.get(), options.local_xtol_rel);
       nlopt_set_ftol_abs(l.get(), options.local_ftol_abs);
       if (options.local_ftol_rel > 0.0) nlopt_set_ftol_rel(l.get(), options.local_ftol_rel);
+      if (options.local_xtol_abs > 0.0) nlopt_set_xtol_abs1(l.get(), options.local_xtol_abs);
       if (options.local_initial_step > 0.0) {
         std::vector<double> dx(rd);
         for (unsigned i = 0; i < rd; ++i) dx[i] = options.local_initial_step * (rhi[i] - rlo[i]);
         nlopt_set_initial_step(l.get(), dx.data());
       }
-      lr = run_phase(c, std::move(l), lalg, rd, rlo, rhi, options.local_max_evaluations, options.local_xtol_rel, s,
+      lr = run_phase(c, std::move(l), lalg, rd, rlo, rhi, options.local_max_evaluations, options.local_xtol_rel,
+                     options.local_xtol_abs, s,
                      result.local_constraint_handling);
     }
     result.local_result = result_name(lr);

@@ -109,6 +109,9 @@ struct GlobalMinimizeOptions {
   std::vector<Eigen::VectorXd> initial_points;
   /// Relative polish tolerance on f (0: unused).
   double local_ftol_rel = 0.0;
+  /// Absolute polish tolerance on every coordinate (0: unused); the natural one for
+  /// coordinates near 0, where a relative tolerance is never met (e.g. log-scale variables).
+  double local_xtol_abs = 0.0;
   /// First step of the polish as a fraction of each side of the box; 0: NLopt's default.
   double local_initial_step = 0.0;
   /// A point is feasible when every c_j ≤ this (constrained_minimize only).

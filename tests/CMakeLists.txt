@@ -37,6 +37,7 @@ sjacert_add_test(test_certification analysis/test_certification.cpp analysis/tes
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
   LIBS sjacert::analysis)
+sjacert_add_test(test_gain_optimization analysis/test_gain_optimization.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
 # --- the installed package: install into the build tree and build examples/consumer against it

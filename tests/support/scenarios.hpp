@@ -53,6 +53,54 @@ divergence_bound = 1e4
   return parse_configuration(text, "unstable.toml");
 }
 
+/// A 1-state, 1-array loop whose closed loop is a linear second-order system (tests of the gain
+/// optimization): plant ẋ = b·u with b = 1 (A = 0), exact SJA estimates and no deviation (so
+/// u = u_d = μ0/b), no gust, zero reference (x_m ≡ 0, e = x), β = 0.  With k = k_s + 1,
+/// μ0 = −k(e − e(0) + γ∫e) gives ẍ + k ẋ + kγ x = 0, x(0) = x0, ẋ(0) = 0.  The guard (6)
+/// never clips: |u_d| = |ẋ| ≤ γ|x0| = 1 < θ̂2 − ε_sat.  [optimize] searches k_s alone (β and γ
+/// fixed by zero-width bounds, linear scale) with every weight but tracking and effort zero.
+inline Configuration scalar_second_order() {
+  const std::string text = R"(
+[scenario]
+name = "scalar"
+[plant]
+A = [[0.0]]
+B = [[1.0]]
+[sja]
+theta1_hat = [10.0]
+theta2_hat = [10.0]
+[reference]
+A_m = [[-1.0]]
+B_m = [0.0]
+input = { kind = "zero" }
+[gains]
+k_s = [1.0]
+beta = [0.0]
+gamma = 1.0
+[controller]
+epsilon_sat = 1.0
+[uncertainty]
+theta1_deviation = 0.0
+theta2_deviation = 0.0
+[initial]
+x0 = [-1.0]
+[simulation]
+horizon = 20.0
+[optimize]
+k_s_bounds = [0.1, 20.0]
+beta_bounds = [0.0, 0.0]
+gamma_bounds = [1.0, 1.0]
+scale = "linear"
+weight_tracking = 1.0
+weight_peak_u = 1.0
+weight_peak_v = 0.0
+weight_clipped = 0.0
+train_cases = 2
+validate_cases = 3
+)";
+  return parse_configuration(text, "scalar.toml");
+}
+
 /// A 2-state, 4-array loop (other n and m than the paper's) that the controller tracks.
 inline Scenario small_2x4() {
   const std::string text = R"(

@@ -1,0 +1,230 @@
+#pragma once
+/// Gain optimization validated by simulation on held-out cases (issue 9).
+///
+/// Problem.  Variables: the diagonals of k_s and β and γ of (16) (optionally the guard margin
+/// ε_sat of (6) and the allocation K = K0 + N Z of `design`), each within the bounds of
+/// [optimize] (model/run_settings.hpp), in log scale by default.  Objective: the robust tracking
+/// cost of analysis/gain_cost.hpp over a training set of Monte Carlo cases (the box of the
+/// scenario or ±train_deviation, seed train_seed), every case simulated in parallel by
+/// run_monte_carlo inside each evaluation.  Constraints, each optional, as c_j ≤ 0 with c_j
+/// scaled to about [−1, 1]:
+///   peak_v       (peak v − v_max)/max(peak v, v_max), worst training case;
+///   convergence  max_i log10(tail_i/tolerance), a failed case counting
+///                log10(divergence_bound/tolerance) + (1 − t_end/T);
+///   ks           (46): (ρ2²/(4λ_min(k_s)) − λ0)/max(·, λ0);  W: −λ_min(W)/(|λ_min(W)| + λ0),
+///                the worst over the certificate points;
+///   beta         (33): (β_required − min β_ii)/max(β_required, min β_ii), worst point;
+///   p_star       (min_p_star − p*)/min_p_star.
+/// At a certificate point where X = ΩK has no S·T factorization (or ε ≤ 0) the k_s and β
+/// conditions are undefined and count as c = 1.  The certificate points are θ̂ (nominal: the
+/// conditions there are exact, the β bound samples N_d in time) or the 2^m corners of the
+/// training box of θ1 (sampled: corners are not a proof over the box).  p* (minors and dominance
+/// over Θ(p), EnvelopeAnalyzer / p_star_dominance) depends on K only: when K is not searched it
+/// is one verified number, decided once; when it is, the search uses the cheap vertex estimate
+/// of `design` and the final K is verified.
+///
+/// Search.  NLopt through solvers/global_minimize: a global stage then a local polish (from the
+/// best of the global stage and of the start gains, which are always evaluated first), with an
+/// explicit evaluation budget, tolerances and seed; constraints natively (ISRES, COBYLA) or by
+/// the augmented Lagrangian.  The objective is deterministic (case k of the training set always
+/// draws RandomStream(train_seed, k)), so the same seeds give bit-identical gains for any
+/// thread count.
+///
+/// Validation.  The start gains and the best gains are both simulated on an independent
+/// validation set (validate_seed ≠ train_seed, validate_cases cases, optionally a larger box)
+/// and their costs compared with the same scales: the result says when the best gains do worse
+/// on validation than on training (over-fitting) and when they do worse than the start.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "analysis/gain_cost.hpp"
+#include "analysis/monte_carlo.hpp"
+#include "analysis/simulation.hpp"
+#include "model/run_settings.hpp"
+#include "model/scenario.hpp"
+#include "solvers/global_minimize.hpp"
+
+namespace sjacert {
+
+/// The stage a progress report comes from.
+enum class GainOptimizationStage { Start, Search, Validation };
+inline constexpr std::array<std::pair<GainOptimizationStage, std::string_view>, 3> kGainOptimizationStageNames{
+    {{GainOptimizationStage::Start, "start"},
+     {GainOptimizationStage::Search, "search"},
+     {GainOptimizationStage::Validation, "validation"}}};
+constexpr const auto& enum_names(GainOptimizationStage) { return kGainOptimizationStageNames; }
+
+struct GainOptimizationProgress {
+  GainOptimizationStage stage = GainOptimizationStage::Start;
+  int evaluations = 0;        ///< training-set evaluations so far (the start is the first)
+  int budget = 0;             ///< the most the search can make
+  double best_cost = 0.0;     ///< of the best point so far (feasible points first)
+  double best_violation = 0.0;  ///< max(0, max_j c_j) at that point (0: feasible)
+  int validation_done = 0;    ///< validation studies finished (of 2)
+};
+
+struct GainOptimizationOptions {
+  OptimizeSettings problem;        ///< bounds, weights, constraints and case sets ([optimize])
+  SimulationSettings simulation;   ///< how every case is integrated ([simulation])
+  ConvergenceCriterion criterion;  ///< when a case converges ([montecarlo])
+
+  /// A global stage then a local polish.  CRS2 (seeded controlled random search) explores the
+  /// log box better than DIRECT-L on a budget of a few hundred evaluations in 7 or more
+  /// dimensions; BOBYQA's quadratic models polish a smooth cost in few evaluations.
+  GlobalAlgorithm global = GlobalAlgorithm::Crs2;
+  LocalAlgorithm local = LocalAlgorithm::Bobyqa;
+  /// Objective evaluations in total, the start included (each simulates the training set).
+  /// 300 × 32 cases takes about two minutes on two cores (README, `optimize`).
+  int budget = 300;
+  double global_share = 0.6;  ///< of the budget for the global stage (the rest polishes)
+  /// Polish stops when a step changes every search coordinate by less than this (in log scale
+  /// 1e-4 is a relative change of 0.01 % of a gain) or the cost by less than ftol_rel.
+  double xtol_abs = 1e-4;
+  double ftol_rel = 1e-6;
+  /// First polish step, as a fraction of each side of the search box.
+  double initial_step = 0.05;
+  std::uint64_t seed = 1;  ///< NLopt's generator (CRS2, ISRES); the case sets have their own seeds
+  int threads = 0;         ///< simulations in parallel; 0: every hardware thread; no effect on results
+  /// Validation cost above training cost by more than this fraction counts as over-fitting
+  /// (sampling noise alone moves a 0.9-quantile of 32 cases by a few per cent).
+  double overfit_tolerance = 0.05;
+  /// Called after the start evaluation, after each search evaluation and after each
+  /// validation study, from the calling thread.
+  std::function<void(const GainOptimizationProgress&)> progress;
+
+  /// Throws InputError naming the option (or [optimize] key) and its value for the first
+  /// violated constraint, including those that depend on the scenario (ε_sat bounds below θ̂2).
+  void validate(const Scenario& scenario) const;
+};
+
+/// Options from the run settings of a configuration.
+GainOptimizationOptions gain_optimization_options(const RunSettings& run);
+
+/// One controller tuning: what the optimizer varies.
+struct Tuning {
+  Gains gains;
+  double epsilon_sat = 0.0;
+  Eigen::MatrixXd K;  ///< the allocation used (m×n)
+  Eigen::MatrixXd Z;  ///< its null-space coordinates (empty when the allocation is not searched)
+};
+
+enum class ConstraintKind { PeakVoltage, Convergence, KsCondition, BetaCondition, PStar };
+inline constexpr std::array<std::pair<ConstraintKind, std::string_view>, 5> kConstraintKindNames{
+    {{ConstraintKind::PeakVoltage, "peak_v"},
+     {ConstraintKind::Convergence, "convergence"},
+     {ConstraintKind::KsCondition, "ks"},
+     {ConstraintKind::BetaCondition, "beta"},
+     {ConstraintKind::PStar, "p_star"}}};
+constexpr const auto& enum_names(ConstraintKind) { return kConstraintKindNames; }
+
+/// One selected constraint, c ≤ 0, at the start and at the best tuning (training set).
+struct ConstraintValue {
+  ConstraintKind kind = ConstraintKind::PeakVoltage;
+  std::string description;  ///< e.g. "peak v <= 40 in every training case"
+  double start = 0.0;
+  double best = 0.0;
+};
+
+/// Which certificate conditions hold for one tuning, at the nominal point and (when the
+/// constraints use them) at the corners of the training box.
+struct CertificateSummary {
+  int points = 0;             ///< points examined (1: nominal)
+  int decomposition = 0;      ///< points where X = ΩK has an S·T factorization (Lemma 1)
+  int dominance = 0;          ///< ... and ε > 0 (21)
+  int beta_with_gust = 0;     ///< ... and every β_ii > (ζ_Nd1 + ζ_Ṅd1/γ)/ε (33), gust on
+  int beta_without_gust = 0;  ///< ... the same with the gust off
+  int ks_paper = 0;           ///< (46)
+  int ks_W = 0;               ///< W ≻ 0
+  double beta_required_with_gust = 0.0;     ///< worst (largest) over the points; +∞ if undefined
+  double beta_required_without_gust = 0.0;
+  double ks_margin = 0.0;     ///< worst λ0 − ρ2²/(4λ_min(k_s)) over the points
+  double W_min_eig = 0.0;     ///< worst λ_min(W)
+  std::string guarantee;      ///< e.g. "exact (algebraic) at the nominal point; ζ sampled in time"
+  /// p* of minors and dominance for this K (verified, interval branch and bound), when computed.
+  std::optional<double> p_star;
+  std::string p_star_guarantee;
+};
+
+/// One (evaluation, cost) of the search: the best feasible cost so far after each evaluation.
+struct SearchRecord {
+  int evaluation = 0;
+  double cost = 0.0;        ///< this evaluation
+  double violation = 0.0;   ///< max(0, max_j c_j) at this evaluation
+  double best_cost = 0.0;   ///< best so far (feasible first)
+  double best_violation = 0.0;
+};
+
+enum class GainOptimizationStatus {
+  Improved,           ///< feasible, and better than the start on the validation set (or the start infeasible)
+  NoImprovement,      ///< the search found nothing better than the start on the training set
+  WorseOnValidation,  ///< feasible on training, but worse than the start on the validation set
+  Infeasible          ///< no evaluated tuning met the constraints
+};
+inline constexpr std::array<std::pair<GainOptimizationStatus, std::string_view>, 4> kGainOptimizationStatusNames{
+    {{GainOptimizationStatus::Improved, "improved"},
+     {GainOptimizationStatus::NoImprovement, "no_improvement"},
+     {GainOptimizationStatus::WorseOnValidation, "worse_on_validation"},
+     {GainOptimizationStatus::Infeasible, "infeasible"}}};
+constexpr const auto& enum_names(GainOptimizationStatus) { return kGainOptimizationStatusNames; }
+
+/// How the best tuning's validation cost compares with its training cost.
+enum class GeneralizationVerdict {
+  Consistent,        ///< validation ≤ training·(1 + overfit_tolerance)
+  WorseOnValidation  ///< over-fitting to the training cases (or a harder validation box)
+};
+inline constexpr std::array<std::pair<GeneralizationVerdict, std::string_view>, 2> kGeneralizationVerdictNames{
+    {{GeneralizationVerdict::Consistent, "consistent"}, {GeneralizationVerdict::WorseOnValidation, "worse_on_validation"}}};
+constexpr const auto& enum_names(GeneralizationVerdict) { return kGeneralizationVerdictNames; }
+
+struct GainOptimizationResult {
+  GainOptimizationStatus status = GainOptimizationStatus::Infeasible;
+  std::string message;
+  GeneralizationVerdict generalization = GeneralizationVerdict::Consistent;
+  std::string generalization_message;  ///< the comparison in one sentence
+
+  Tuning start, best;
+  std::vector<std::string> variable_names;  ///< of the search coordinates, e.g. "log(k_s[1])"
+  /// Coordinates where the start lies outside the bounds: the search starts from its
+  /// projection on the box (the start itself is still what "start" reports).
+  std::vector<std::string> start_outside_bounds;
+  CostScales scales;                         ///< the start's training quantiles
+
+  DeviationBox train_box, validate_box;
+  CaseSetCost training_start, training_best;      ///< sampled (train_cases, train_seed)
+  CaseSetCost validation_start, validation_best;  ///< sampled (validate_cases, validate_seed)
+  std::vector<ConstraintValue> constraints;       ///< the selected ones, in ConstraintKind order
+  CertificateSummary certificate_start, certificate_best;
+
+  GlobalMinimizeResult search;  ///< the NLopt run (evaluations exclude the start)
+  int evaluations = 0;          ///< training-set evaluations, the start included
+  std::vector<SearchRecord> history;
+  GainOptimizationOptions options;  ///< as used (progress callback removed)
+
+  /// The validation case with the largest ∫‖e‖² dt for the start gains, simulated again with its
+  /// time series recorded for the start and for the best tuning (the figure "before/after").
+  std::int64_t replay_case = -1;
+  SimulationResult replay_start, replay_best;
+};
+
+/// Optimizes the gains of `scenario` as described at the top.  Throws InputError for invalid
+/// options; an infeasible problem or a worse validation is a status, not an exception.
+GainOptimizationResult optimize_gains(const Scenario& scenario, const GainOptimizationOptions& options);
+
+/// The scenario with a tuning applied (gains, ε_sat, allocation).
+Scenario apply_tuning(const Scenario& scenario, const Tuning& tuning);
+
+/// The Monte Carlo options of a case set of the optimization: `cases` cases from `seed`, the
+/// box ±deviation (or the scenario's box when absent), integrated and judged as in options.
+MonteCarloOptions case_set_options(const Scenario& scenario, const GainOptimizationOptions& options,
+                                   std::int64_t cases, std::uint64_t seed, const std::optional<double>& deviation);
+
+}  // namespace sjacert

@@ -1,0 +1,164 @@
+// sjacert optimize: gains optimized on training cases, validated on held-out cases (issue 9).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "analysis/gain_optimization.hpp"
+#include "cli/common.hpp"
+#include "model/enum_names.hpp"
+#include "model/input_error.hpp"
+#include "reports/gain_optimization_report.hpp"
+
+namespace sjacert::cli {
+
+namespace {
+
+struct OptimizeCliOptions {
+  ScenarioOptions scenario;
+  OutputOptions out;
+  bool json = false;
+  GainOptimizationOptions run;  ///< --budget, --seed and --threads bind to its fields
+  std::optional<std::int64_t> train_cases;
+  std::optional<std::int64_t> validate_cases;
+  std::optional<std::uint64_t> validate_seed;
+  std::optional<double> deviation;
+  std::optional<std::string> algorithm;
+};
+
+/// "GLOBAL+LOCAL", or one stage alone ("cobyla": no global stage; "isres": no polish).
+std::pair<GlobalAlgorithm, LocalAlgorithm> parse_algorithm(const std::string& text) {
+  const auto plus = text.find('+');
+  if (plus != std::string::npos) {
+    const auto g = enum_from_string<GlobalAlgorithm>(text.substr(0, plus));
+    const auto l = enum_from_string<LocalAlgorithm>(text.substr(plus + 1));
+    if (g && l) return {*g, *l};
+  } else if (text != "none") {
+    if (const auto g = enum_from_string<GlobalAlgorithm>(text)) return {*g, LocalAlgorithm::None};
+    if (const auto l = enum_from_string<LocalAlgorithm>(text)) return {GlobalAlgorithm::None, *l};
+  }
+  throw InputError("--algorithm " + text, fmt::format("expected GLOBAL+LOCAL or one of them, GLOBAL one of {}, LOCAL "
+                                                      "one of {}",
+                                                      enum_choices<GlobalAlgorithm>(), enum_choices<LocalAlgorithm>()));
+}
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// The estimate before the search (always, on stderr) and a progress line (on a terminal).
+class OptimizeProgress {
+ public:
+  OptimizeProgress(const GainOptimizationOptions& o, ProgressDisplay display)
+      : budget_(o.budget),
+        train_(o.problem.train_cases),
+        validate_(o.problem.validate_cases),
+        live_(display == ProgressDisplay::Terminal && isatty(STDERR_FILENO)),
+        start_(now_seconds()) {}
+
+  void operator()(const GainOptimizationProgress& p) {
+    const double elapsed = now_seconds() - start_;
+    if (p.stage == GainOptimizationStage::Start) {
+      per_evaluation_ = elapsed;
+      const double validation = 2.0 * elapsed * static_cast<double>(validate_) / static_cast<double>(train_);
+      std::fprintf(stderr,
+                   "optimize: one evaluation (%lld training cases) took %.2f s; the budget of %d evaluations and "
+                   "the validation (2 x %lld cases) will take about %.0f s\n",
+                   static_cast<long long>(train_), elapsed, budget_, static_cast<long long>(validate_),
+                   elapsed * (budget_ - 1) + validation);
+      search_start_ = now_seconds();
+    } else if (p.stage == GainOptimizationStage::Search && live_) {
+      const int done = std::max(1, p.evaluations - 1);
+      const double rate = (now_seconds() - search_start_) / done;
+      const double left = rate * std::max(0, budget_ - p.evaluations) +
+                          2.0 * per_evaluation_ * static_cast<double>(validate_) / static_cast<double>(train_);
+      std::fprintf(stderr, "\roptimize %d/%d  best cost %.5g  worst violation %.3g  ~%.0f s left   ", p.evaluations,
+                   budget_, p.best_cost, p.best_violation, left);
+    } else if (p.stage == GainOptimizationStage::Validation && live_) {
+      std::fprintf(stderr, "\roptimize: validation %d/2 done%40s", p.validation_done, "");
+      if (p.validation_done == 2) std::fprintf(stderr, "\n");
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  int budget_;
+  std::int64_t train_, validate_;
+  bool live_;
+  double start_, search_start_ = 0.0, per_evaluation_ = 0.0;
+};
+
+}  // namespace
+
+void register_optimize(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "optimize", "Optimize k_s, beta, gamma on training Monte Carlo cases and validate on held-out cases");
+  auto o = std::make_shared<OptimizeCliOptions>();
+  GainOptimizationOptions& g = o->run;
+  add_scenario_options(*cmd, o->scenario);
+  cmd->add_option("--budget", g.budget, "Objective evaluations, the start included (each simulates the training set)")
+      ->check(CLI::Range(2, 10'000'000))
+      ->capture_default_str();
+  cmd->add_option("--train-cases", o->train_cases, "Training cases (default: optimize.train_cases)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1'000'000}));
+  cmd->add_option("--validate-cases", o->validate_cases, "Validation cases (default: optimize.validate_cases)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000}));
+  cmd->add_option("--validate-seed", o->validate_seed,
+                  "Seed of the validation set; must differ from optimize.train_seed (default: optimize.validate_seed)");
+  cmd->add_option("--deviation", o->deviation,
+                  "Deviation bound of the validation set for theta1 and theta2, e.g. 0.5 (default: the training box)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->check(kFinite)
+      ->check([](const std::string& t) { return std::stod(t) < 1.0 ? std::string() : "must be below 1 (100 %)"; });
+  cmd->add_option("--algorithm", o->algorithm,
+                  fmt::format("GLOBAL+LOCAL (default {}+{}), or one stage alone; GLOBAL: {}; LOCAL: {}",
+                              to_string(g.global), to_string(g.local), enum_choices<GlobalAlgorithm>(),
+                              enum_choices<LocalAlgorithm>()))
+      ->check([](const std::string& t) {
+        try {
+          parse_algorithm(t);
+          return std::string();
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+      });
+  cmd->add_option("--seed", g.seed, "Seed of NLopt's generator (CRS2, ISRES)")->capture_default_str();
+  cmd->add_option("--threads", g.threads, "Worker threads (0 = every core); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  add_output_options(*cmd, o->out, "gains.toml, optimize.json, optimize.txt and the SVG figures");
+  cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  cmd->callback([o] {
+    check_output_target(o->out);
+    const Configuration c = load_configuration(o->scenario);
+    const Scenario& s = c.scenario;
+    GainOptimizationOptions go = gain_optimization_options(c.run);
+    go.budget = o->run.budget;
+    go.seed = o->run.seed;
+    go.threads = o->run.threads;
+    if (o->algorithm) std::tie(go.global, go.local) = parse_algorithm(*o->algorithm);
+    if (o->train_cases) go.problem.train_cases = *o->train_cases;
+    if (o->validate_cases) go.problem.validate_cases = *o->validate_cases;
+    if (o->validate_seed) go.problem.validate_seed = *o->validate_seed;
+    if (o->deviation) go.problem.validate_deviation = *o->deviation;
+    OptimizeProgress progress(go, progress_display(o->json));
+    go.progress = [&progress](const GainOptimizationProgress& p) { progress(p); };
+    const GainOptimizationResult r = optimize_gains(s, go);
+    const std::string text = gain_optimization_text(s, r);
+    const nlohmann::json json = gain_optimization_json(s, r);
+    if (o->out.requested()) {
+      OutputFiles files{{"gains.toml", gains_toml(s, r)}, {"optimize.json", json.dump(2) + "\n"}, {"optimize.txt", text}};
+      for (auto& figure : gain_optimization_figures(s, r)) files.push_back(std::move(figure));
+      write_outputs(o->out, files);
+    }
+    if (o->json) fmt::print("{}\n", json.dump(2));
+    else fmt::print("{}", text);
+    if (r.status == GainOptimizationStatus::Infeasible || r.status == GainOptimizationStatus::WorseOnValidation)
+      throw CommandExit{kNegativeVerdict};
+  });
+}
+
+}  // namespace sjacert::cli
