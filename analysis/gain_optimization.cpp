@@ -155,6 +155,7 @@ class Variables {
     auto positive = [&](const GainBounds& b, const std::string& name) {
       lo_(k) = to_search(b.min);
       hi_(k) = to_search(b.max);
+      bounds_.push_back(b);
       names_.push_back(o.scale == GainScale::Log ? "log(" + name + ")" : name);
       ++k;
     };
@@ -180,10 +181,7 @@ class Variables {
 
   /// The tuning of the scenario as given (Z = 0 when the allocation is searched).
   Tuning start(const Scenario& s) const {
-    Tuning t;
-    t.gains = s.gains;
-    t.epsilon_sat = s.controller.epsilon_sat;
-    t.K = K0_;
+    Tuning t = scenario_tuning(s);
     if (N_.cols() > 0) t.Z = Eigen::MatrixXd::Zero(N_.cols(), n_);
     return t;
   }
@@ -222,8 +220,13 @@ class Variables {
     Tuning t = exact;
     int k = 0;
     // Only where `exact` lies inside the box (its encoding was not clamped).
+    // On a bound, the bound itself (exp(log b) need not be b).
     auto value = [&](double given) {
-      const double v = x(k) == exact_x(k) && to_search(given) == x(k) ? given : from_search(x(k));
+      const GainBounds& b = bounds_[static_cast<std::size_t>(k)];
+      const double v = x(k) == exact_x(k) && to_search(given) == x(k) ? given
+                       : x(k) == lo_(k)                                ? b.min
+                       : x(k) == hi_(k)                                ? b.max
+                                                                       : from_search(x(k));
       ++k;
       return v;
     };
@@ -248,6 +251,7 @@ class Variables {
   Eigen::MatrixXd K0_, N_;
   double z_scale_ = 0.0;
   Eigen::VectorXd lo_, hi_;
+  std::vector<GainBounds> bounds_;  ///< of the positive coordinates, in their own units
   std::vector<std::string> names_;
 };
 
@@ -292,6 +296,25 @@ class Constraints {
         return std::string("beta bound (33) ") +
                (o_.beta_condition == BetaConstraint::WithGust ? "with the gust " : "with the gust off ") + where;
       case ConstraintKind::PStar: return fmt::format("certified range p* >= {}", *o_.min_p_star);
+    }
+    return "?";
+  }
+
+  std::string guarantee(ConstraintKind k, std::int64_t cases, std::uint64_t seed) const {
+    switch (k) {
+      case ConstraintKind::PeakVoltage:
+      case ConstraintKind::Convergence: return fmt::format("sampled ({} training cases, seed {})", cases, seed);
+      case ConstraintKind::KsCondition:
+        return o_.certificate_points == CertificatePoints::Nominal
+                   ? "exact (algebraic) at the nominal point"
+                   : fmt::format("sampled ({} corners), exact at each", points_.size());
+      case ConstraintKind::BetaCondition:
+        return o_.certificate_points == CertificatePoints::Nominal
+                   ? "at the nominal point; zeta sampled in time"
+                   : fmt::format("sampled ({} corners); zeta sampled in time", points_.size());
+      case ConstraintKind::PStar:
+        return o_.vary_allocation ? "estimate in the search (vertex test); the result's p* is verified"
+                                  : "verified (interval branch and bound; p* depends on K only)";
     }
     return "?";
   }
@@ -415,7 +438,9 @@ void GainOptimizationOptions::validate(const Scenario& s) const {
   if (global == GlobalAlgorithm::None && local == LocalAlgorithm::None)
     throw InputError("--algorithm", "none+none: at least one of the global and local stages is needed");
   const double minimum_budget = global == GlobalAlgorithm::None || local == LocalAlgorithm::None ? 2.0 : 3.0;
-  require_at_least("", "budget", budget, minimum_budget);
+  if (!(budget >= minimum_budget))
+    fail_constraint("", "budget", std::to_string(budget),
+                    fmt::format("must be >= {} (the start and one evaluation per stage)", minimum_budget));
   if (!(global_share > 0.0 && global_share < 1.0))
     fail_constraint("", "global_share", global_share, "must lie in (0, 1)");
   require_non_negative("", "xtol_abs", xtol_abs);
@@ -454,6 +479,21 @@ Scenario apply_tuning(const Scenario& s, const Tuning& t) {
   out.controller.epsilon_sat = t.epsilon_sat;
   if (t.Z.size() > 0) out.controller.allocation = t.K;
   return out;
+}
+
+Tuning scenario_tuning(const Scenario& s) {
+  Tuning t;
+  t.gains = s.gains;
+  t.epsilon_sat = s.controller.epsilon_sat;
+  t.K = allocation_matrix(s);
+  return t;
+}
+
+CaseSetCost training_cost(const Scenario& s, const GainOptimizationOptions& o, const Tuning& t,
+                          const CostScales& scales) {
+  const MonteCarloOptions train =
+      case_set_options(s, o, o.problem.train_cases, o.problem.train_seed, o.problem.train_deviation);
+  return case_set_cost(run_monte_carlo(apply_tuning(s, t), train), o.problem, scales);
 }
 
 MonteCarloOptions case_set_options(const Scenario& s, const GainOptimizationOptions& o, std::int64_t cases,
@@ -610,14 +650,18 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     best_tuning = vars.decode(res.search.x, x_start, res.start);
   }
   res.best = best_tuning;
+  for (Eigen::Index j = 0; j < vars.size(); ++j)
+    if (vars.lower()(j) < vars.upper()(j) &&
+        (res.search.x(j) <= vars.lower()(j) || res.search.x(j) >= vars.upper()(j)))
+      res.best_at_bounds.push_back(vars.names()[static_cast<std::size_t>(j)]);
   const auto best_it = seen.find(key_of(res.search.x));
   const Evaluation best = best_it != seen.end() ? best_it->second : evaluate(best_tuning);
   res.training_best = best.cost;
 
   for (std::size_t j = 0; j < constraints.kinds().size(); ++j) {
     const ConstraintKind k = constraints.kinds()[j];
-    res.constraints.push_back({k, constraints.description(k), start.c(static_cast<Eigen::Index>(j)),
-                               best.c(static_cast<Eigen::Index>(j))});
+    res.constraints.push_back({k, constraints.description(k), constraints.guarantee(k, o.train_cases, o.train_seed),
+                               start.c(static_cast<Eigen::Index>(j)), best.c(static_cast<Eigen::Index>(j))});
   }
 
   // --- validation: both tunings on the held-out set, the same scales
@@ -661,20 +705,22 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
                           res.validate_box.theta2.max_deviation() > res.train_box.theta2.max_deviation();
   const double ts = res.training_start.cost;
   const double gap_best = tb > 0.0 ? vb / tb - 1.0 : 0.0, gap_start = ts > 0.0 ? vs / ts - 1.0 : 0.0;
-  if (vb > tb * (1.0 + options.overfit_tolerance)) {
-    res.generalization = GeneralizationVerdict::WorseOnValidation;
-    res.generalization_message = fmt::format(
-        "the best gains do WORSE on validation than on training: cost {:.4g} vs {:.4g} ({:+.1f} %, more than {:g} %; "
-        "the start: {:+.1f} %): {}",
-        vb, tb, 100.0 * gap_best, 100.0 * options.overfit_tolerance, 100.0 * gap_start,
-        larger_box ? "the validation box is larger, so part of this is expected"
-                   : "over-fitting to the training cases, or sampling noise of a quantile over few cases");
-  } else {
-    res.generalization = GeneralizationVerdict::Consistent;
-    res.generalization_message =
-        fmt::format("validation cost {:.4g} vs training {:.4g} ({:+.1f} %, within {:g} %; the start: {:+.1f} %)", vb,
-                    tb, 100.0 * gap_best, 100.0 * options.overfit_tolerance, 100.0 * gap_start);
-  }
+  std::string gap_text = fmt::format("validation cost {:.4g} vs training {:.4g} ({:+.1f} %; the start: {:+.1f} %)",
+                                     vb, tb, 100.0 * gap_best, 100.0 * gap_start);
+  const bool overfit = gap_best - gap_start > options.overfit_tolerance;
+  res.generalization = overfit ? GeneralizationVerdict::Overfit : GeneralizationVerdict::Consistent;
+  if (gap_best > 0.0)
+    gap_text = "the best gains do worse on validation than on training: " + gap_text;
+  else
+    gap_text = "the best gains do as well or better on validation than on training: " + gap_text;
+  if (overfit)
+    gap_text += fmt::format(": {:.1f} points more than the start, over-fitting to the training cases{}",
+                            100.0 * (gap_best - gap_start),
+                            larger_box ? " (the validation box is also larger)" : "");
+  else if (gap_best > 0.0)
+    gap_text += fmt::format(": within {:g} points of the start's gap, the sets differ, no sign of over-fitting",
+                            100.0 * options.overfit_tolerance);
+  res.generalization_message = gap_text;
   const double start_violation = violation(start.c);
   const bool infeasible = decided_infeasible || res.search.status == GlobalMinimizeStatus::Infeasible;
   if (infeasible) {

@@ -94,8 +94,9 @@ struct GainOptimizationOptions {
   double initial_step = 0.05;
   std::uint64_t seed = 1;  ///< NLopt's generator (CRS2, ISRES); the case sets have their own seeds
   int threads = 0;         ///< simulations in parallel; 0: every hardware thread; no effect on results
-  /// Validation cost above training cost by more than this fraction counts as over-fitting
-  /// (sampling noise alone moves a 0.9-quantile of 32 cases by a few per cent).
+  /// The best tuning's relative gap validation/training − 1 above the start's by more than this
+  /// counts as over-fitting (sampling noise alone moves a 0.9-quantile of 32 cases by a few
+  /// per cent).
   double overfit_tolerance = 0.05;
   /// Called after the start evaluation, after each search evaluation and after each
   /// validation study, from the calling thread.
@@ -130,6 +131,7 @@ constexpr const auto& enum_names(ConstraintKind) { return kConstraintKindNames; 
 struct ConstraintValue {
   ConstraintKind kind = ConstraintKind::PeakVoltage;
   std::string description;  ///< e.g. "peak v <= 40 in every training case"
+  std::string guarantee;    ///< of the values, e.g. "sampled (32 training cases, seed 1)"
   double start = 0.0;
   double best = 0.0;
 };
@@ -176,13 +178,16 @@ inline constexpr std::array<std::pair<GainOptimizationStatus, std::string_view>,
      {GainOptimizationStatus::Infeasible, "infeasible"}}};
 constexpr const auto& enum_names(GainOptimizationStatus) { return kGainOptimizationStatusNames; }
 
-/// How the best tuning's validation cost compares with its training cost.
+/// How the best tuning's validation cost compares with its training cost.  The relative gap
+/// (validation/training − 1) of the start, which was not fitted to the training cases, measures
+/// how much the two sets differ; the best tuning over-fits when its gap exceeds the start's by
+/// more than overfit_tolerance.
 enum class GeneralizationVerdict {
-  Consistent,        ///< validation ≤ training·(1 + overfit_tolerance)
-  WorseOnValidation  ///< over-fitting to the training cases (or a harder validation box)
+  Consistent,  ///< gap(best) ≤ gap(start) + overfit_tolerance
+  Overfit      ///< over-fitting to the training cases (or a validation box harder for it)
 };
 inline constexpr std::array<std::pair<GeneralizationVerdict, std::string_view>, 2> kGeneralizationVerdictNames{
-    {{GeneralizationVerdict::Consistent, "consistent"}, {GeneralizationVerdict::WorseOnValidation, "worse_on_validation"}}};
+    {{GeneralizationVerdict::Consistent, "consistent"}, {GeneralizationVerdict::Overfit, "overfit"}}};
 constexpr const auto& enum_names(GeneralizationVerdict) { return kGeneralizationVerdictNames; }
 
 struct GainOptimizationResult {
@@ -196,6 +201,8 @@ struct GainOptimizationResult {
   /// Coordinates where the start lies outside the bounds: the search starts from its
   /// projection on the box (the start itself is still what "start" reports).
   std::vector<std::string> start_outside_bounds;
+  /// Coordinates where the best tuning sits on a bound: the optimum may lie beyond the box.
+  std::vector<std::string> best_at_bounds;
   CostScales scales;                         ///< the start's training quantiles
 
   DeviationBox train_box, validate_box;
@@ -221,6 +228,14 @@ GainOptimizationResult optimize_gains(const Scenario& scenario, const GainOptimi
 
 /// The scenario with a tuning applied (gains, ε_sat, allocation).
 Scenario apply_tuning(const Scenario& scenario, const Tuning& tuning);
+
+/// The tuning of a scenario as given (its gains, ε_sat and allocation).
+Tuning scenario_tuning(const Scenario& scenario);
+
+/// The simulations and the cost of one objective evaluation, constraints aside: the training
+/// study of `tuning` and its cost with `scales` (what each step of the search costs).
+CaseSetCost training_cost(const Scenario& scenario, const GainOptimizationOptions& options, const Tuning& tuning,
+                          const CostScales& scales);
 
 /// The Monte Carlo options of a case set of the optimization: `cases` cases from `seed`, the
 /// box ±deviation (or the scenario's box when absent), integrated and judged as in options.

@@ -30,19 +30,22 @@ struct OptimizeCliOptions {
 };
 
 /// "GLOBAL+LOCAL", or one stage alone ("cobyla": no global stage; "isres": no polish).
-std::pair<GlobalAlgorithm, LocalAlgorithm> parse_algorithm(const std::string& text) {
+std::optional<std::pair<GlobalAlgorithm, LocalAlgorithm>> algorithm_pair(const std::string& text) {
   const auto plus = text.find('+');
   if (plus != std::string::npos) {
     const auto g = enum_from_string<GlobalAlgorithm>(text.substr(0, plus));
     const auto l = enum_from_string<LocalAlgorithm>(text.substr(plus + 1));
-    if (g && l) return {*g, *l};
+    if (g && l) return std::pair{*g, *l};
   } else if (text != "none") {
-    if (const auto g = enum_from_string<GlobalAlgorithm>(text)) return {*g, LocalAlgorithm::None};
-    if (const auto l = enum_from_string<LocalAlgorithm>(text)) return {GlobalAlgorithm::None, *l};
+    if (const auto g = enum_from_string<GlobalAlgorithm>(text)) return std::pair{*g, LocalAlgorithm::None};
+    if (const auto l = enum_from_string<LocalAlgorithm>(text)) return std::pair{GlobalAlgorithm::None, *l};
   }
-  throw InputError("--algorithm " + text, fmt::format("expected GLOBAL+LOCAL or one of them, GLOBAL one of {}, LOCAL "
-                                                      "one of {}",
-                                                      enum_choices<GlobalAlgorithm>(), enum_choices<LocalAlgorithm>()));
+  return std::nullopt;
+}
+
+std::string algorithm_error(const std::string& text) {
+  return fmt::format("'{}' is not GLOBAL+LOCAL or one stage alone (GLOBAL: {}; LOCAL: {})", text,
+                     enum_choices<GlobalAlgorithm>(), enum_choices<LocalAlgorithm>());
 }
 
 double now_seconds() {
@@ -117,14 +120,7 @@ void register_optimize(CLI::App& app) {
                   fmt::format("GLOBAL+LOCAL (default {}+{}), or one stage alone; GLOBAL: {}; LOCAL: {}",
                               to_string(g.global), to_string(g.local), enum_choices<GlobalAlgorithm>(),
                               enum_choices<LocalAlgorithm>()))
-      ->check([](const std::string& t) {
-        try {
-          parse_algorithm(t);
-          return std::string();
-        } catch (const InputError& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check([](const std::string& t) { return algorithm_pair(t) ? std::string() : algorithm_error(t); });
   cmd->add_option("--seed", g.seed, "Seed of NLopt's generator (CRS2, ISRES)")->capture_default_str();
   cmd->add_option("--threads", g.threads, "Worker threads (0 = every core); results do not depend on it")
       ->check(CLI::NonNegativeNumber)
@@ -139,7 +135,11 @@ void register_optimize(CLI::App& app) {
     go.budget = o->run.budget;
     go.seed = o->run.seed;
     go.threads = o->run.threads;
-    if (o->algorithm) std::tie(go.global, go.local) = parse_algorithm(*o->algorithm);
+    if (o->algorithm) {
+      const auto pair = algorithm_pair(*o->algorithm);
+      if (!pair) throw InputError("--algorithm", algorithm_error(*o->algorithm));
+      std::tie(go.global, go.local) = *pair;
+    }
     if (o->train_cases) go.problem.train_cases = *o->train_cases;
     if (o->validate_cases) go.problem.validate_cases = *o->validate_cases;
     if (o->validate_seed) go.problem.validate_seed = *o->validate_seed;

@@ -146,6 +146,9 @@ std::string gain_optimization_text(const Scenario& sc, const GainOptimizationRes
   if (!r.start_outside_bounds.empty())
     out += fmt::format("  note        the start lies outside the bounds in {}: the search starts from its projection\n",
                        fmt::join(r.start_outside_bounds, ", "));
+  if (!r.best_at_bounds.empty())
+    out += fmt::format("  note        the best tuning lies on the bounds in {}: the optimum may lie outside the box\n",
+                       fmt::join(r.best_at_bounds, ", "));
   out += fmt::format("  cost        {:g}-quantile over the cases of {:g}*int||e||^2dt/{:.4g} + {:g}*peak|u|/{:.4g} deg + "
                      "{:g}*peak v/{:.4g} + {:g}*clipped fraction (scales: the start on the training set)\n",
                      p.quantile, p.weight_tracking, r.scales.tracking, p.weight_peak_u, r.scales.peak_u,
@@ -185,10 +188,10 @@ std::string gain_optimization_text(const Scenario& sc, const GainOptimizationRes
   row("tail max||e||, worst", [](const CaseSetCost& c) { return fmt::format("{:.3e}", c.worst_tail_error); });
 
   if (!r.constraints.empty()) {
-    out += "\n  constraints (training set; c <= 0 holds)        start        best\n";
+    out += "\n  constraints c <= 0     start        best\n";
     for (const ConstraintValue& c : r.constraints)
-      out += fmt::format("    {:<44} {:>+9.3g} {:>4} {:>+9.3g} {:>4}\n", c.description, c.start,
-                         c.start <= 0.0 ? "ok" : "NO", c.best, c.best <= 0.0 ? "ok" : "NO");
+      out += fmt::format("    {:>+10.3g} {:<2} {:>+10.3g} {:<2}   {} [{}]\n", c.start, c.start <= 0.0 ? "ok" : "NO",
+                         c.best, c.best <= 0.0 ? "ok" : "NO", c.description, c.guarantee);
   }
 
   const CertificateSummary& a = r.certificate_start;
@@ -231,6 +234,7 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
   for (const ConstraintValue& c : r.constraints)
     constraints.push_back({{"name", c.kind},
                            {"description", c.description},
+                           {"guarantee", c.guarantee},
                            {"start", number_or_null(c.start)},
                            {"best", number_or_null(c.best)},
                            {"holds_start", c.start <= 0.0},
@@ -248,7 +252,8 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
                               {"k_s_bounds", bounds(p.k_s)},
                               {"beta_bounds", bounds(p.beta)},
                               {"gamma_bounds", bounds(p.gamma)},
-                              {"start_outside_bounds", r.start_outside_bounds}};
+                              {"start_outside_bounds", r.start_outside_bounds},
+                              {"best_at_bounds", r.best_at_bounds}};
   if (p.vary_epsilon_sat) variables["epsilon_sat_bounds"] = bounds(p.epsilon_sat);
   if (p.vary_allocation) variables["allocation_bound"] = p.allocation_bound;
   return {{"scenario", sc.name},
@@ -273,7 +278,11 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
             {"local_constraint_handling", r.search.local_constraint_handling}}},
           {"evaluations", r.evaluations},
           {"variables", variables},
-          {"start", tuning_json(r.start, p.vary_allocation)},
+          {"start", [&] {
+             nlohmann::json j = tuning_json(r.start, p.vary_allocation);
+             j["guarantee"] = "as given (the scenario's gains)";
+             return j;
+           }()},
           {"best", best},
           {"cost_definition",
            {{"quantile", p.quantile},

@@ -18,11 +18,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Share of a phase's budget that one augmented-Lagrangian subproblem may use.  AUGLAG hands
-/// its subproblem the whole remaining budget; a subsidiary without a limit of its own (DIRECT,
-/// CRS2 with no tolerance) would spend it all with the first penalty parameter, and the
-/// multipliers would never be updated.  A quarter allows at least about four updates.
-constexpr double kAuglagSubproblemShare = 0.25;
+/// Share of the polish budget that one augmented-Lagrangian subproblem may use.  AUGLAG hands
+/// its subproblem the whole remaining budget, and a local subsidiary stopped only by its
+/// tolerances could spend it all with the first penalty parameter; a quarter allows at least
+/// about four multiplier updates.  A global subsidiary gets the whole phase instead: on a
+/// fraction of the budget it solves no subproblem (CRS2 would not fill its population; DIRECT
+/// restarted would revisit its first points), so the global phase is one penalized search whose
+/// feasible points compete for the best point, and the polish enforces the constraints.
+constexpr double kAuglagLocalSubproblemShare = 0.25;
 
 struct Entry {
   double f = 0.0;
@@ -245,8 +248,8 @@ nlopt_result run(Context& c, nlopt_opt opt, std::vector<double>& x) {
 /// stopping criteria for `budget` evaluations) gets them natively, or runs inside AUGLAG.
 /// Returns the result code and says how the constraints were handled.
 nlopt_result run_phase(Context& c, Opt inner, nlopt_algorithm code, unsigned dim, const std::vector<double>& lo,
-                       const std::vector<double>& hi, int budget, double xtol_rel, double xtol_abs,
-                       std::vector<double>& x, std::string& handling) {
+                       const std::vector<double>& hi, int budget, double subproblem_share, double xtol_rel,
+                       double xtol_abs, std::vector<double>& x, std::string& handling) {
   if (c.constraints == 0) {
     handling = "none";
     return run(c, inner.get(), x);
@@ -259,7 +262,7 @@ nlopt_result run_phase(Context& c, Opt inner, nlopt_algorithm code, unsigned dim
     return run(c, inner.get(), x);
   }
   handling = std::string("augmented Lagrangian around ") + algorithm_label(code);
-  nlopt_set_maxeval(inner.get(), std::max(1, static_cast<int>(kAuglagSubproblemShare * budget)));
+  nlopt_set_maxeval(inner.get(), std::max(1, static_cast<int>(subproblem_share * budget)));
   Opt outer = create(NLOPT_AUGLAG, dim);
   nlopt_set_lower_bounds(outer.get(), lo.data());
   nlopt_set_upper_bounds(outer.get(), hi.data());
@@ -365,7 +368,7 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
       nlopt_set_maxeval(sub.get(), std::max(50, options.local_max_evaluations / 10));
       nlopt_set_local_optimizer(g.get(), sub.get());  // NLopt keeps a copy
     }
-    gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, options.global_xtol_rel, 0.0, x,
+    gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, 1.0, options.global_xtol_rel, 0.0, x,
                    result.global_constraint_handling);
     result.global_result = result_name(gr);
   } else {
@@ -401,8 +404,8 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
         for (unsigned i = 0; i < rd; ++i) dx[i] = options.local_initial_step * (rhi[i] - rlo[i]);
         nlopt_set_initial_step(l.get(), dx.data());
       }
-      lr = run_phase(c, std::move(l), lalg, rd, rlo, rhi, options.local_max_evaluations, options.local_xtol_rel,
-                     options.local_xtol_abs, s,
+      lr = run_phase(c, std::move(l), lalg, rd, rlo, rhi, options.local_max_evaluations, kAuglagLocalSubproblemShare,
+                     options.local_xtol_rel, options.local_xtol_abs, s,
                      result.local_constraint_handling);
     }
     result.local_result = result_name(lr);

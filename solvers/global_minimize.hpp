@@ -19,7 +19,9 @@
 /// callbacks at the same x, so the last point is cached.  Algorithms that take constraints
 /// natively get them directly (ISRES, COBYLA); every other one runs inside NLopt's augmented
 /// Lagrangian (AUGLAG), whose subproblems get their own budget (NLopt would otherwise run the
-/// first subproblem with no stopping criterion but the outer budget).  The best point is the
+/// first subproblem with no stopping criterion but the outer budget): a quarter of the polish
+/// budget for a local subsidiary; the whole phase for a global one (one penalized global
+/// search; the polish then enforces the constraints).  The best point is the
 /// feasible point of least f (feasible: every c_j ≤ constraint_tolerance); when no evaluated
 /// point is feasible the status is Infeasible and the point of least violation is returned.
 

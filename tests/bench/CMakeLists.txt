@@ -1,6 +1,7 @@
 # Google Benchmark targets; run e.g. build/sjacert_bench --benchmark_filter=Simulation
 add_executable(sjacert_bench
   bench_envelope.cpp
+  bench_gain_optimization.cpp
   bench_certification.cpp
   bench_simulation.cpp)
 target_link_libraries(sjacert_bench PRIVATE sjacert::analysis benchmark::benchmark)

@@ -83,3 +83,23 @@ sjacert_cli_test(envelope_out CODE 0 ARGS envelope --steps 2 --samples 200 --out
   HAS_FILES out_env/envelope.json out_env/envelope.csv out_env/envelope_epsilon.svg out_env/envelope_fractions.svg)
 sjacert_cli_test(design_orderings CODE 0 ARGS design --orderings --no-validate --json STDOUT "best_p_star")
 sjacert_cli_test(config_is_directory CODE 2 ARGS simulate --config ${D} STDERR "is a directory")
+# --- optimize (issue 9): exit 0 success, 1 infeasible or worse than the start on validation, 2 bad input
+sjacert_cli_test(optimize_out CODE 0 ARGS optimize --budget 8 --train-cases 3 --validate-cases 4 --threads 2
+  --out ${O}/out_opt --force STDERR "one evaluation \\(3 training cases\\) took"
+  HAS_FILES out_opt/gains.toml out_opt/optimize.json out_opt/optimize.txt out_opt/validation_error.svg
+            out_opt/validation_cases.svg out_opt/convergence.svg)
+set_tests_properties(cli.optimize_out PROPERTIES FIXTURES_SETUP optimized_gains)
+# The gains fragment layers on top of the scenario (later files override keys).
+sjacert_cli_test(optimize_gains_layer CODE 0 ARGS simulate --preset bantam --config ${O}/out_opt/gains.toml --json
+  STDOUT "\"status\": \"completed\"")
+set_tests_properties(cli.optimize_gains_layer PROPERTIES FIXTURES_REQUIRED optimized_gains)
+sjacert_cli_test(optimize_json CODE 0 ARGS optimize --budget 4 --train-cases 2 --validate-cases 3 --validate-seed 5
+  --algorithm none+cobyla --json
+  STDOUT "\"algorithm\": \"none\\+cobyla\".*\"best\": {.*\"ks\".*\"validation\": {.*\"best\": {.*\"converged\".*\"seed\": 5")
+file(WRITE ${SJACERT_CLI_DATA}/min_p_star.toml "[optimize]\nmin_p_star = 0.9\ntrain_cases = 2\nvalidate_cases = 2\n")
+sjacert_cli_test(optimize_infeasible CODE 1 ARGS optimize --preset bantam --config ${D}/min_p_star.toml --budget 4
+  STDOUT "verdict: infeasible")
+sjacert_cli_test(optimize_bad_budget CODE 2 ARGS optimize --budget 1 STDERR "--budget")
+sjacert_cli_test(optimize_bad_algorithm CODE 2 ARGS optimize --algorithm crs2+frobnicate STDERR "--algorithm")
+sjacert_cli_test(optimize_same_seeds CODE 2 ARGS optimize --validate-seed 1 --out ${O}/out_opt_seed
+  STDERR "optimize.validate_seed = 1: must differ from optimize.train_seed" NO_DIR ${O}/out_opt_seed)
