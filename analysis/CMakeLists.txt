@@ -32,6 +32,8 @@ sjacert_library(analysis
     attraction_region.cpp
     basin.cpp
     region_sweep.cpp
+    gain_cost.cpp
+    gain_optimization.cpp
   INTERNAL_HEADERS
     batch_kernel_impl.hpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

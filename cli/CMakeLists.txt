@@ -4,6 +4,7 @@ add_library(sjacert_cli STATIC
   cmd_envelope.cpp
   cmd_design.cpp
   cmd_region.cpp
+  cmd_optimize.cpp
   common.cpp
   cmd_analyze.cpp
   cmd_scenario.cpp

@@ -15,6 +15,7 @@ sjacert_library(reports
   SOURCES
     envelope_report.cpp
     region_report.cpp
+    gain_optimization_report.cpp
     json_util.cpp
     certification_report.cpp
     plot.cpp

@@ -41,6 +41,7 @@ sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.c
   LIBS sjacert::analysis)
 sjacert_add_test(test_region analysis/test_attraction_region.cpp analysis/test_basin.cpp
   LIBS sjacert::analysis fmt::fmt)
+sjacert_add_test(test_gain_optimization analysis/test_gain_optimization.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
 # --- identification (issue 10) ---

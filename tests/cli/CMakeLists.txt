@@ -146,3 +146,23 @@ sjacert_edited_preset(far_onset.toml "\nonset = [^\n]*" "\nonset = 1e7")
 sjacert_cli_test(analyze_far_onset CODE 2 ARGS analyze --config ${D}/far_onset.toml STDERR "gust.onset = 1e\\+07")
 # Zero envelope samples: fractions are not numbers.
 sjacert_cli_test(envelope_no_samples CODE 0 ARGS envelope --samples 0 --steps 2 STDOUT " n/a ")
+# --- optimize (issue 9): exit 0 success, 1 infeasible or worse than the start on validation, 2 bad input
+sjacert_cli_test(optimize_out CODE 0 ARGS optimize --budget 8 --train-cases 3 --validate-cases 4 --threads 2
+  --out ${O}/out_opt --force STDERR "one evaluation \\(3 training cases\\) took"
+  HAS_FILES out_opt/gains.toml out_opt/optimize.json out_opt/optimize.txt out_opt/validation_error.svg
+            out_opt/validation_cases.svg out_opt/convergence.svg)
+set_tests_properties(cli.optimize_out PROPERTIES FIXTURES_SETUP optimized_gains)
+# The gains fragment layers on top of the scenario (later files override keys).
+sjacert_cli_test(optimize_gains_layer CODE 0 ARGS simulate --preset bantam --config ${O}/out_opt/gains.toml --json
+  STDOUT "\"status\": \"completed\"")
+set_tests_properties(cli.optimize_gains_layer PROPERTIES FIXTURES_REQUIRED optimized_gains)
+sjacert_cli_test(optimize_json CODE 0 ARGS optimize --budget 4 --train-cases 2 --validate-cases 3 --validate-seed 5
+  --algorithm none+cobyla --json
+  STDOUT "\"algorithm\": \"none\\+cobyla\".*\"best\": {.*\"ks\".*\"validation\": {.*\"best\": {.*\"converged\".*\"seed\": 5")
+file(WRITE ${SJACERT_CLI_DATA}/min_p_star.toml "[optimize]\nmin_p_star = 0.9\ntrain_cases = 2\nvalidate_cases = 2\n")
+sjacert_cli_test(optimize_infeasible CODE 1 ARGS optimize --preset bantam --config ${D}/min_p_star.toml --budget 4
+  STDOUT "verdict: infeasible")
+sjacert_cli_test(optimize_bad_budget CODE 2 ARGS optimize --budget 1 STDERR "--budget")
+sjacert_cli_test(optimize_bad_algorithm CODE 2 ARGS optimize --algorithm crs2+frobnicate STDERR "--algorithm")
+sjacert_cli_test(optimize_same_seeds CODE 2 ARGS optimize --validate-seed 1 --out ${O}/out_opt_seed
+  STDERR "optimize.validate_seed = 1: must differ from optimize.train_seed" NO_DIR ${O}/out_opt_seed)
