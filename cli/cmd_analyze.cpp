@@ -54,7 +54,7 @@ void register_analyze(CLI::App& app) {
       validate_point(s, theta, "--theta1", "--theta2");
     }
     const CertificationResult r = certify(s, theta);
-    if (o->json) fmt::print("{}\n", certification_json(s, r).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(certification_json(s, r)));
     else fmt::print("{}", certification_text(s, r));
     if (!r.certified()) throw CommandExit{kNegativeVerdict};
   });

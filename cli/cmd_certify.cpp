@@ -53,7 +53,7 @@ void register_certify(CLI::App& app) {
     report.p_star = analyzer.p_star(BoxCondition::Dominance, po);
     po.progress = [&progress](int done, int total) { progress(total + done, 2 * total); };
     report.p_star_beta = analyzer.p_star(BoxCondition::Beta, po);
-    if (o->json) fmt::print("{}\n", certify_json(s, report).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(certify_json(s, report)));
     else fmt::print("{}", certify_text(s, report));
     if (!report.box.certified) throw CommandExit{kNegativeVerdict};
   });

@@ -53,7 +53,7 @@ void register_design(CLI::App& app) {
     Progress progress("design", progress_display(o->json));
     d.progress = [&progress](int done, int total) { progress(done, total); };
     const DesignResult r = design(s, d);
-    if (o->json) fmt::print("{}\n", design_json(s, r).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(design_json(s, r)));
     else fmt::print("{}", design_text(s, r));
   });
 }

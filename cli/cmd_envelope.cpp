@@ -56,11 +56,11 @@ void register_envelope(CLI::App& app) {
     eo.progress = [&progress](int done, int total) { progress(done, total); };
     const EnvelopeResult r = analyzer.sweep(eo);
     if (o->out.requested()) {
-      OutputFiles files{{"envelope.json", envelope_json(s, r).dump(2)}, {"envelope.csv", envelope_csv(r)}};
+      OutputFiles files{{"envelope.json", json_text(envelope_json(s, r))}, {"envelope.csv", envelope_csv(r)}};
       for (auto& f : envelope_figures(s, r)) files.push_back(std::move(f));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", envelope_json(s, r).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(envelope_json(s, r)));
     else fmt::print("{}", envelope_text(s, r));
   });
 }

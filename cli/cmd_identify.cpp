@@ -192,13 +192,13 @@ void register_identify(CLI::App& app) {
     std::optional<FileOutput> box_file;
     if (box_written) box_file.emplace("--box-out", o->box_out, identified_box_toml(*box));
     if (o->out.requested()) {
-      OutputFiles files{{"identification.json", json.dump(2) + "\n"}};
+      OutputFiles files{{"identification.json", json_text(json) + "\n"}};
       for (auto& f : figures) files.push_back(std::move(f));
       write_outputs(o->out, files);
     }
     if (box_file) box_file->commit();
     if (o->json) {
-      fmt::print("{}\n", json.dump(2));
+      fmt::print("{}\n", json_text(json));
     } else {
       fmt::print("{}", identification_text(r));
       if (box) fmt::print("\nbox: {}{}\n", box->message, box_written ? " -> " + o->box_out : " (nothing written)");

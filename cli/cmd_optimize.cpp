@@ -150,11 +150,11 @@ void register_optimize(CLI::App& app) {
     const std::string text = gain_optimization_text(s, r);
     const nlohmann::json json = gain_optimization_json(s, r);
     if (o->out.requested()) {
-      OutputFiles files{{"gains.toml", gains_toml(s, r)}, {"optimize.json", json.dump(2) + "\n"}, {"optimize.txt", text}};
+      OutputFiles files{{"gains.toml", gains_toml(s, r)}, {"optimize.json", json_text(json) + "\n"}, {"optimize.txt", text}};
       for (auto& figure : gain_optimization_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", json.dump(2));
+    if (o->json) fmt::print("{}\n", json_text(json));
     else fmt::print("{}", text);
     if (r.status == GainOptimizationStatus::Infeasible || r.status == GainOptimizationStatus::WorseOnValidation)
       throw CommandExit{kNegativeVerdict};

@@ -95,11 +95,11 @@ void register_region(CLI::App& app) {
     ro.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
     const RegionSweepResult r = sweep_region(s, ro);
     if (o->out.requested()) {
-      OutputFiles files{{"region.json", region_json(s, r).dump(2)}, {"region.csv", region_csv(r)}};
+      OutputFiles files{{"region.json", json_text(region_json(s, r))}, {"region.csv", region_csv(r)}};
       for (auto& f : region_figures(s, r)) files.push_back(std::move(f));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", region_json(s, r).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(region_json(s, r)));
     else fmt::print("{}", region_text(s, r));
     if (r.status != RegionSweepStatus::Certified) throw CommandExit{kNegativeVerdict};
   });

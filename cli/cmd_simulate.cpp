@@ -89,7 +89,7 @@ void register_simulate(CLI::App& app) {
       for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", simulation_json(s, r).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(simulation_json(s, r)));
     else fmt::print("{}", simulation_text(s, r));
   });
 }
@@ -100,7 +100,7 @@ void register_montecarlo(CLI::App& app) {
   auto o = std::make_shared<MonteCarloCliOptions>();
   add_scenario_options(*cmd, o->scenario);
   cmd->add_option("--cases", o->cases, "Number of cases (default: the configuration's montecarlo.cases)")
-      ->check(CLI::Range(std::int64_t{1}, std::numeric_limits<std::int64_t>::max()));
+      ->check(CLI::Range(std::int64_t{1}, MonteCarloSettings::kMaxCases));
   add_deviation_option(*cmd, o->deviation,
                        "Relative deviation bound for theta1 and theta2, e.g. 0.357 (default: the scenario's box)");
   cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)");
@@ -134,7 +134,7 @@ void register_montecarlo(CLI::App& app) {
       for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", monte_carlo_json(s, r).dump(2));
+    if (o->json) fmt::print("{}\n", json_text(monte_carlo_json(s, r)));
     else fmt::print("{}", monte_carlo_text(s, r));
     if (o->fail_on_diverge && r.converged < r.total) throw CommandExit{kNegativeVerdict};
   });

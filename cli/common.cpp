@@ -1,4 +1,5 @@
 #include "cli/common.hpp"
+#include "reports/version.hpp"
 
 #include <unistd.h>
 
@@ -193,6 +194,11 @@ void Progress::operator()(std::int64_t done, std::int64_t total) {
                static_cast<long long>(total), 100.0 * static_cast<double>(done) / static_cast<double>(total), left);
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
+}
+
+std::string json_text(nlohmann::json j) {
+  if (j.is_object()) j["sjacert"] = {{"version", kVersion}, {"commit", kGitCommit}};
+  return j.dump(2);
 }
 
 }  // namespace sjacert::cli

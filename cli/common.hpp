@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "model/configuration.hpp"
 #include "model/run_settings.hpp"
@@ -63,6 +64,10 @@ using OutputFiles = std::vector<std::pair<std::string, std::string>>;
 /// nothing is left behind and OutputError is thrown; on SIGINT/SIGTERM the temporary directory
 /// is removed and the process exits 130/143.
 void write_outputs(const OutputOptions& options, const OutputFiles& files);
+
+/// A JSON document as printed or written: `j` with the version and commit of the program that
+/// produced it ("sjacert": {"version", "commit"}), indented.
+std::string json_text(nlohmann::json j);
 
 /// The output could not be written (exit 3).
 class OutputError : public std::runtime_error {

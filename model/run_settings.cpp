@@ -38,6 +38,11 @@ void SimulationSettings::validate(std::string_view where) const {
 
 void MonteCarloSettings::validate(std::string_view where) const {
   require_at_least(where, "montecarlo.cases", static_cast<double>(cases), 1.0);
+  if (cases > kMaxCases)
+    fail_constraint(where, "montecarlo.cases", std::to_string(cases),
+                    fmt::format("at most {} cases per run (one summary per case is kept in memory); split a larger "
+                                "study by seed",
+                                kMaxCases));
   require_in(where, "montecarlo.tail_fraction", criterion.tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
   require_positive(where, "montecarlo.converged_tolerance", criterion.tolerance);
 }

@@ -48,6 +48,9 @@ struct ConvergenceCriterion {
 
 /// A Monte Carlo study: how many cases, from which seed, judged how.
 struct MonteCarloSettings {
+  /// The most cases one run holds: a study keeps one summary per case in memory (about 200
+  /// bytes each), so this bounds it near 2 GB; larger studies are split by seed.
+  static constexpr std::int64_t kMaxCases = 10'000'000;
   std::int64_t cases = 20;
   std::uint64_t seed = 1;
   ConvergenceCriterion criterion;

@@ -127,7 +127,7 @@ OptimizeSettings read_optimize_settings(const TomlReader& r) {
     return static_cast<std::uint64_t>(
         r.integer(key, static_cast<std::int64_t>(fallback), 0, std::numeric_limits<std::int64_t>::max()));
   };
-  constexpr std::int64_t kMaxCases = std::numeric_limits<std::int64_t>::max();
+  constexpr std::int64_t kMaxCases = MonteCarloSettings::kMaxCases;
   o.k_s = bounds("optimize.k_s_bounds", o.k_s);
   o.beta = bounds("optimize.beta_bounds", o.beta);
   o.gamma = bounds("optimize.gamma_bounds", o.gamma);
@@ -172,7 +172,7 @@ RunSettings read_run_settings(const TomlReader& r) {
   sim.max_steps = r.integer("simulation.max_steps", sim.max_steps, 1, std::numeric_limits<std::int64_t>::max());
 
   MonteCarloSettings& mc = run.montecarlo;
-  mc.cases = r.integer("montecarlo.cases", mc.cases, 1, std::numeric_limits<std::int64_t>::max());
+  mc.cases = r.integer("montecarlo.cases", mc.cases, 1, MonteCarloSettings::kMaxCases);
   mc.seed = static_cast<std::uint64_t>(
       r.integer("montecarlo.seed", static_cast<std::int64_t>(mc.seed), 0, std::numeric_limits<std::int64_t>::max()));
   mc.criterion.tail_fraction = r.number("montecarlo.tail_fraction", mc.criterion.tail_fraction);

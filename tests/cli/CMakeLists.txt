@@ -166,3 +166,46 @@ sjacert_cli_test(optimize_bad_budget CODE 2 ARGS optimize --budget 1 STDERR "--b
 sjacert_cli_test(optimize_bad_algorithm CODE 2 ARGS optimize --algorithm crs2+frobnicate STDERR "--algorithm")
 sjacert_cli_test(optimize_same_seeds CODE 2 ARGS optimize --validate-seed 1 --out ${O}/out_opt_seed
   STDERR "optimize.validate_seed = 1: must differ from optimize.train_seed" NO_DIR ${O}/out_opt_seed)
+
+# A study larger than one run may hold in memory is refused before it starts.
+sjacert_edited_preset(huge_study.toml "\ncases = [^\n]*" "\ncases = 4294967297")
+sjacert_cli_test(montecarlo_too_many_cases CODE 2 ARGS montecarlo --config ${D}/huge_study.toml
+  STDERR "montecarlo.cases: 4294967297 must lie in \\[1, 10000000\\]")
+sjacert_cli_test(montecarlo_too_many_cases_option CODE 2 ARGS montecarlo --cases 4294967297 STDERR "--cases")
+
+# --- golden files of the reports (tests/golden/; SJACERT_UPDATE_GOLDEN=1 rewrites them) and the
+# documented JSON keys of analyze (README, "JSON fields").
+set(G ${PROJECT_SOURCE_DIR}/tests/golden)
+function(sjacert_golden name)
+  cmake_parse_arguments(ARG "" "" "ARGS" ${ARGN})
+  add_test(NAME cli.golden_${name}
+           COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" -DGOLDEN=${G}/${name}.txt
+                   -DACTUAL=${CMAKE_CURRENT_BINARY_DIR}/${name}.actual -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+  set_tests_properties(cli.golden_${name} PROPERTIES LABELS cli TIMEOUT 300)
+endfunction()
+sjacert_golden(analyze_small ARGS analyze --config ${G}/small_2x4.toml)
+sjacert_golden(analyze_small_json ARGS analyze --config ${G}/small_2x4.toml --json)
+sjacert_golden(certify_small ARGS certify --config ${G}/small_2x4.toml)
+sjacert_golden(certify_small_json ARGS certify --config ${G}/small_2x4.toml --json)
+sjacert_golden(envelope_small ARGS envelope --config ${G}/small_2x4.toml --steps 3 --samples 2000)
+set(_analyze_keys
+  decomposition.exists decomposition.minors decomposition.pivots decomposition.pivot_threshold
+  decomposition.failed_minor decomposition.S decomposition.T decomposition.S_eigenvalues decomposition.residual
+  decomposition.relative_residual decomposition.message
+  assumption3.minors_positive assumption3.symmetric_part_min_eig assumption3.symmetric_part_positive_definite
+  assumption3.used
+  dominance.margins dominance.epsilon dominance.Q dominance.passed
+  beta.zeta_Nd1 beta.zeta_dNd1 beta.required beta.given beta.margins beta.passed beta.horizon beta.samples
+  beta.details
+  ks.rho2 ks.lambda0 ks.lambda_min_ks ks.required ks.margin ks.passed ks.W_min_eig ks.W_passed ks.M ks.W
+  ks.scaling.status ks.scaling.c_lower ks.scaling.c_upper ks.scaling.best_c ks.scaling.best_margin
+  ks.scaling.message ks.W_scaling.status
+  certified certified_with_W failing message warnings theta_star.theta1 theta_star.theta2 theta_star.lambda
+  Omega K X)
+add_test(NAME cli.analyze_documented_keys
+         COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=analyze;--json" "-DKEYS=${_analyze_keys}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/json_keys.cmake)
+set_tests_properties(cli.analyze_documented_keys PROPERTIES LABELS cli TIMEOUT 120)
+# Every JSON document names the program that produced it.
+sjacert_cli_test(json_names_version CODE 0 ARGS montecarlo --cases 1 --json
+  STDOUT "\"sjacert\": {[^}]*\"commit\": \"[^\"]+\",[^}]*\"version\": \"[0-9]+\\.[0-9]+\\.[0-9]+\"")

@@ -2,7 +2,7 @@
 #  - replay_regressions, in every build: a ctest replays the seed corpus and every input a
 #    fuzzer ever crashed on (tests/fuzz/regressions/), so each stays a regression test;
 #  - the libFuzzer targets, with clang and -DSJACERT_FUZZ=ON (see README, "Fuzzing").
-add_library(sjacert_fuzz_harness STATIC scenario_loader_harness.cpp)
+add_library(sjacert_fuzz_harness STATIC scenario_loader_harness.cpp csv_readers_harness.cpp)
 target_include_directories(sjacert_fuzz_harness PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(sjacert_fuzz_harness PUBLIC sjacert::model)
 
@@ -17,6 +17,10 @@ target_link_libraries(replay_regressions PRIVATE sjacert_fuzz_harness)
 add_test(NAME fuzz.scenario_loader_regressions
          COMMAND replay_regressions scenario_loader ${SJACERT_FUZZ_CORPUS} ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
 set_tests_properties(fuzz.scenario_loader_regressions PROPERTIES LABELS unit TIMEOUT 120)
+# The CSV readers: a bench file and a flight log as seeds (tests/fuzz/corpus/csv_readers/).
+add_test(NAME fuzz.csv_readers_regressions
+         COMMAND replay_regressions csv_readers ${CMAKE_CURRENT_SOURCE_DIR}/corpus/csv_readers)
+set_tests_properties(fuzz.csv_readers_regressions PROPERTIES LABELS unit TIMEOUT 120)
 
 if(SJACERT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -26,4 +30,8 @@ if(SJACERT_FUZZ)
   target_link_libraries(fuzz_scenario_loader PRIVATE sjacert_fuzz_harness)
   target_compile_options(fuzz_scenario_loader PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_scenario_loader PRIVATE -fsanitize=fuzzer)
+  add_executable(fuzz_csv_readers fuzz_csv_readers.cpp)
+  target_link_libraries(fuzz_csv_readers PRIVATE sjacert_fuzz_harness)
+  target_compile_options(fuzz_csv_readers PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_csv_readers PRIVATE -fsanitize=fuzzer)
 endif()

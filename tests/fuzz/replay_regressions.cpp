@@ -13,11 +13,15 @@
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s scenario_loader <file or directory>...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s scenario_loader|csv_readers <file or directory>...\n", argv[0]);
     return 2;
   }
   const std::string harness = argv[1];
-  if (harness != "scenario_loader") {
+  using Harness = int (*)(const std::uint8_t*, std::size_t);
+  Harness run = nullptr;
+  if (harness == "scenario_loader") run = sjacert::fuzz::scenario_loader_one;
+  if (harness == "csv_readers") run = sjacert::fuzz::csv_readers_one;
+  if (run == nullptr) {
     std::fprintf(stderr, "unknown harness '%s'\n", harness.c_str());
     return 2;
   }
@@ -34,7 +38,7 @@ int main(int argc, char** argv) {
   for (const fs::path& f : files) {
     std::ifstream in(f, std::ios::binary);
     const std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    sjacert::fuzz::scenario_loader_one(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
+    run(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
   }
   std::printf("%zu inputs replayed\n", files.size());
   return files.empty() ? 1 : 0;

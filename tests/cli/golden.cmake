@@ -1,0 +1,23 @@
+# Golden-file test of a report: runs one command and compares its standard output with a file
+# kept in tests/golden/, so that any change of a report shows up as a failing test with a diff.
+# Lines that name the build (version, commit) or a time are dropped from both.
+#   cmake -DEXE=... -DCMD="a;b" -DGOLDEN=file -DACTUAL=file -P golden.cmake
+# With the environment variable SJACERT_UPDATE_GOLDEN=1 the golden file is rewritten instead
+# (review the diff before committing it).
+set(args ${CMD})
+execute_process(COMMAND ${EXE} ${args} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE code)
+if(NOT code MATCHES "^[01]$")
+  message(FATAL_ERROR "exit code ${code}: ${err}")
+endif()
+string(REGEX REPLACE "[^\n]*(\"version\"|\"commit\"|\"git\"|seconds|elapsed|threads|sjacert [0-9]+\\.[0-9]+\\.[0-9]+)[^\n]*\n" "" out "${out}")
+if("$ENV{SJACERT_UPDATE_GOLDEN}" STREQUAL "1")
+  file(WRITE ${GOLDEN} "${out}")
+  message(STATUS "rewrote ${GOLDEN}")
+  return()
+endif()
+file(READ ${GOLDEN} expected)
+if(NOT out STREQUAL expected)
+  file(WRITE ${ACTUAL} "${out}")
+  message(FATAL_ERROR "the report differs from ${GOLDEN}:\n  diff ${GOLDEN} ${ACTUAL}\n"
+                      "(if the change is intended: SJACERT_UPDATE_GOLDEN=1 ctest -R golden, and review the diff)")
+endif()
