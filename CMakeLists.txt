@@ -39,6 +39,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of review certificates (reports/sha256)
 # PLplot's own CMake package references optional bindings that Debian splits into other
 # packages, so it is found through pkg-config instead.
 find_package(PkgConfig REQUIRED)

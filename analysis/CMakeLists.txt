@@ -12,5 +12,7 @@ sjacert_library(analysis
     certification.cpp
     simulation.cpp
     monte_carlo.cpp
-    step_stability.cpp)
+    step_stability.cpp
+    failure_probability.cpp
+    review.cpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

@@ -6,7 +6,8 @@ add_library(sjacert_cli STATIC
   common.cpp
   cmd_analyze.cpp
   cmd_scenario.cpp
-  cmd_simulate.cpp)
+  cmd_simulate.cpp
+  cmd_review.cpp)
 add_library(sjacert::cli ALIAS sjacert_cli)
 target_include_directories(sjacert_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(sjacert_cli PUBLIC sjacert::reports CLI11::CLI11 PRIVATE fmt::fmt)

@@ -102,5 +102,6 @@ void register_analyze(CLI::App& app);
 void register_certify(CLI::App& app);
 void register_envelope(CLI::App& app);
 void register_design(CLI::App& app);
+void register_review(CLI::App& app);
 
 }  // namespace sjacert::cli

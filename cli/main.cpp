@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::register_certify(app);
   cli::register_envelope(app);
   cli::register_design(app);
+  cli::register_review(app);
   try {
     app.parse(argc, argv);
   } catch (const cli::CommandExit& e) {

@@ -17,6 +17,9 @@ sjacert_library(reports
     json_util.cpp
     certification_report.cpp
     plot.cpp
+    sha256.cpp
+    certificate.cpp
+    review_report.cpp
     simulation_figures.cpp
     simulation_report.cpp)
 target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
@@ -25,4 +28,4 @@ if(SJACERT_INSTALL)
 endif()
 target_link_libraries(sjacert_reports
   PUBLIC sjacert::analysis nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt PkgConfig::PLPLOT)
+  PRIVATE fmt::fmt PkgConfig::PLPLOT OpenSSL::Crypto)

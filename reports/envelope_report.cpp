@@ -218,17 +218,22 @@ std::string envelope_csv(const EnvelopeResult& r) {
 }
 
 std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario& s, const EnvelopeResult& r) {
-  (void)s;
   std::vector<PlotMarker> markers;
   if (r.p_star && r.p_star->status != PStarStatus::FailsAtNominal)
     markers.push_back({r.p_star->p_star, fmt::format("p* = {:.4f} (verified)", r.p_star->p_star)});
   if (r.p_star_beta && r.p_star_beta->status != PStarStatus::FailsAtNominal)
-    markers.push_back({r.p_star_beta->p_star, fmt::format("p*_beta = {:.4f}", r.p_star_beta->p_star)});
-  markers.push_back({r.preset_deviation, fmt::format("preset box {:.3f}", r.preset_deviation)});
-  auto series = [&](const char* label, auto get, bool dashed = false) {
+    markers.push_back({r.p_star_beta->p_star, fmt::format("p*_β = {:.4f} (verified)", r.p_star_beta->p_star)});
+  markers.push_back({r.preset_deviation, fmt::format("box of '{}': p = {:.3f}", s.name, r.preset_deviation)});
+  std::vector<std::string> marker_notes;
+  if (r.p_star && r.p_star->status == PStarStatus::FailsAtNominal)
+    marker_notes.push_back("p* (minors and ε > 0): none, the condition fails already at p = 0");
+  if (r.p_star_beta && r.p_star_beta->status == PStarStatus::FailsAtNominal)
+    marker_notes.push_back("p*_β (β bound (33)): none, the bound fails already at p = 0");
+  auto series = [&](const char* label, auto get, LineStyle style, int color) {
     PlotSeries ps;
     ps.label = label;
-    ps.dashed = dashed;
+    ps.style = style;
+    ps.color = color;
     for (const EnvelopeLevel& l : r.levels) {
       const double v = get(l);
       if (std::isfinite(v)) {
@@ -238,37 +243,49 @@ std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario
     }
     return ps;
   };
+  /// Where a curve stops because its quantity is no longer finite, say so beside its end.
+  auto explain_end = [&](PlotSeries& ps, auto get, const char* why) {
+    for (std::size_t k = 1; k < r.levels.size(); ++k)
+      if (std::isfinite(get(r.levels[k - 1])) && !std::isfinite(get(r.levels[k]))) {
+        ps.end_note = fmt::format("{} from p = {:.3g} on", why, r.levels[k].p);
+        return;
+      }
+  };
   std::vector<std::pair<std::string, std::string>> figs;
   {
     PlotSpec p;
-    p.title = "Worst dominance margin epsilon (21) over the box";
+    p.title = fmt::format("Worst dominance margin ε (21) over the box Θ(p) ('{}')", s.name);
     p.x_label = "deviation p";
-    p.y_label = "epsilon";
-    p.series.push_back(series("verified lower bound", [](const EnvelopeLevel& l) {
-      return l.epsilon_verified ? l.epsilon_verified->worst : NAN;
-    }));
-    p.series.push_back(series("corners", [](const EnvelopeLevel& l) {
-      return l.epsilon_corners ? l.epsilon_corners->worst : NAN;
-    }, true));
-    p.series.push_back(series("sampled min", [](const EnvelopeLevel& l) { return l.sampled_min_epsilon; }, true));
+    p.y_label = "ε = min_i m_i";
+    auto verified = [](const EnvelopeLevel& l) { return l.epsilon_verified ? l.epsilon_verified->worst : NAN; };
+    auto corners = [](const EnvelopeLevel& l) { return l.epsilon_corners ? l.epsilon_corners->worst : NAN; };
+    p.series.push_back(series("verified lower bound (interval B&B)", verified, LineStyle::Solid, 2));
+    p.series.push_back(series("corners (2^m vertices; estimate)", corners, LineStyle::Dashed, 3));
+    p.series.push_back(series("sampled minimum", [](const EnvelopeLevel& l) { return l.sampled_min_epsilon; },
+                              LineStyle::Dotted, 4));
+    p.levels.push_back({0.0, "ε = 0: (21) fails below", 5});
     p.markers = markers;
+    p.notes = marker_notes;
     figs.emplace_back("envelope_epsilon.svg", render_svg(p));
   }
   {
     PlotSpec p;
-    p.title = "Worst beta_required (33) over the box (zeta sampled in time)";
+    p.title = fmt::format("Worst β_required (33) over the box ('{}'; ζ sampled in time)", s.name);
     p.x_label = "deviation p";
-    p.y_label = "beta_required";
+    p.y_label = "β_required";
     p.log_y = true;
-    p.series.push_back(series("verified upper bound", [](const EnvelopeLevel& l) {
-      return l.beta_verified ? l.beta_verified->worst : NAN;
-    }));
-    p.series.push_back(series("corners", [](const EnvelopeLevel& l) {
-      return l.beta_corners ? l.beta_corners->worst : NAN;
-    }, true));
-    p.series.push_back(series("sampled max", [](const EnvelopeLevel& l) { return l.sampled_max_beta; }, true));
-    p.series.push_back(series("beta_min (given)", [&](const EnvelopeLevel&) { return r.beta_given > 0 ? r.beta_given : NAN; }, true));
+    auto verified = [](const EnvelopeLevel& l) { return l.beta_verified ? l.beta_verified->worst : NAN; };
+    auto corners = [](const EnvelopeLevel& l) { return l.beta_corners ? l.beta_corners->worst : NAN; };
+    p.series.push_back(series("verified upper bound (interval B&B)", verified, LineStyle::Solid, 2));
+    explain_end(p.series.back(), verified, "ε <= 0, β_required infinite");
+    p.series.push_back(series("corners (estimate)", corners, LineStyle::Dashed, 3));
+    p.series.push_back(series("sampled maximum", [](const EnvelopeLevel& l) { return l.sampled_max_beta; },
+                              LineStyle::Dotted, 4));
+    if (r.beta_given > 0) p.levels.push_back({r.beta_given, fmt::format("β_min = min_i β_ii = {:g} (given)", r.beta_given), 5});
+    else p.notes.push_back("β_min = 0: (33) cannot hold at any p");
     p.markers = markers;
+    for (const std::string& n : marker_notes) p.notes.push_back(n);
+    p.notes.push_back("a curve ends where ε <= 0 at some point of the box: (33) divides by ε, so β_required is infinite there");
     // A log axis needs at least one positive finite value in some series.
     bool any = false;
     for (const PlotSeries& ps : p.series) any = any || !ps.x.empty();
@@ -276,15 +293,24 @@ std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario
   }
   {
     PlotSpec p;
-    p.title = "Fractions of sampled parameters satisfying each condition";
+    p.title = fmt::format("Fractions of sampled parameter points satisfying each condition ('{}')", s.name);
     p.x_label = "deviation p";
     p.y_label = "fraction";
-    p.series.push_back(series("minors > 0", [](const EnvelopeLevel& l) { return l.fraction_minors; }));
-    p.series.push_back(series("minors and epsilon > 0", [](const EnvelopeLevel& l) { return l.fraction_dominance; }));
-    p.series.push_back(series("beta bound (33)", [](const EnvelopeLevel& l) { return l.fraction_beta; }));
+    p.y_range = std::pair{-0.02, 1.05};
+    p.series.push_back(series("minors > 0", [](const EnvelopeLevel& l) { return l.fraction_minors; }, LineStyle::Solid, 2));
+    p.series.push_back(series("minors and ε > 0", [](const EnvelopeLevel& l) { return l.fraction_dominance; },
+                              LineStyle::Solid, 3));
+    p.series.push_back(series("β bound (33)", [](const EnvelopeLevel& l) { return l.fraction_beta; }, LineStyle::Solid, 4));
     if (!r.levels.empty() && r.levels.front().simulated > 0)
-      p.series.push_back(series("simulations converged", [](const EnvelopeLevel& l) { return l.fraction_converged; }, true));
+      p.series.push_back(series("simulations converged", [](const EnvelopeLevel& l) { return l.fraction_converged; },
+                                LineStyle::Dashed, 5));
+    const long samples = r.levels.empty() ? 0 : r.levels.front().samples;
+    p.notes.push_back(fmt::format("sampled: {} uniform points per level, seed {}{}", samples, r.seed,
+                                  !r.levels.empty() && r.levels.front().simulated > 0
+                                      ? fmt::format("; {} simulations per level", r.levels.front().simulated)
+                                      : std::string()));
     p.markers = markers;
+    for (const std::string& n : marker_notes) p.notes.push_back(n);
     figs.emplace_back("envelope_fractions.svg", render_svg(p));
   }
   return figs;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -21,107 +23,314 @@ std::vector<double> column(const Eigen::MatrixXd& M, Eigen::Index j) {
 
 std::vector<double> to_std(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
 
-std::vector<double> row_norms(const Eigen::MatrixXd& M) {
-  std::vector<double> v(static_cast<std::size_t>(M.rows()));
-  for (Eigen::Index k = 0; k < M.rows(); ++k) v[static_cast<std::size_t>(k)] = M.row(k).norm();
-  return v;
-}
-
 /// The simulations to draw (one for `simulate`, all cases for `montecarlo`).
 struct Run {
   const SimulationResult* result;
-  std::string name;
+  std::string name;     ///< "case 7" (or the scenario name for a single run)
+  double tail_error;    ///< for the choice of the worst cases
 };
+
+bool diverged(const Run& run) { return run.result->status != SimulationStatus::Completed; }
+
+std::string stop_note(const Run& run) {
+  const char* what = run.result->status == SimulationStatus::Diverged ? "diverged" : "stopped (step budget)";
+  return fmt::format("{} {} at t = {:.3g} s", run.name, what, run.result->summary.end_time);
+}
 
 std::string subtitle(const Scenario& sc, std::size_t runs) {
   return runs == 1 ? sc.name : fmt::format("{}, {} cases", sc.name, runs);
 }
 
-/// One figure of a signal (u or v) for arrays [first, last), every run overlaid.
+/// One scalar signal of a recorded series at sample k.
+using Signal = std::function<double(const TimeSeries&, Eigen::Index)>;
+
+/// Percentile bands over the completed runs, on the time grid of the first of them.
+struct Bands {
+  std::vector<double> t, min, p05, median, p95, max;
+  std::size_t runs = 0;
+};
+
+/// Linear interpolation between order statistics (the "type 7" quantile); `v` is reordered.
+double quantile(std::vector<double>& v, double q) {
+  const double h = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo), v.end());
+  const double a = v[lo];
+  if (lo + 1 >= v.size()) return a;
+  const double b = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(lo) + 1, v.end());
+  return a + (h - static_cast<double>(lo)) * (b - a);
+}
+
+Bands bands_of(const std::vector<Run>& runs, const Signal& signal) {
+  Bands b;
+  std::vector<const TimeSeries*> series;
+  for (const Run& r : runs)
+    if (!diverged(r) && r.result->series.samples() > 0) series.push_back(&r.result->series);
+  if (series.empty()) return b;
+  const TimeSeries& grid = *series.front();
+  Eigen::Index samples = grid.samples();
+  for (const TimeSeries* ts : series) samples = std::min(samples, ts->samples());
+  b.runs = series.size();
+  std::vector<double> values(series.size());
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    for (std::size_t i = 0; i < series.size(); ++i) values[i] = signal(*series[i], k);
+    b.t.push_back(grid.t(k));
+    b.min.push_back(*std::min_element(values.begin(), values.end()));
+    b.max.push_back(*std::max_element(values.begin(), values.end()));
+    b.p05.push_back(quantile(values, 0.05));
+    b.median.push_back(quantile(values, 0.5));
+    b.p95.push_back(quantile(values, 0.95));
+  }
+  return b;
+}
+
+/// The series of one run for one signal.
+PlotSeries trace(const Run& run, const Signal& signal) {
+  PlotSeries s;
+  const TimeSeries& ts = run.result->series;
+  s.x = to_std(ts.t);
+  s.y.resize(static_cast<std::size_t>(ts.samples()));
+  for (Eigen::Index k = 0; k < ts.samples(); ++k) s.y[static_cast<std::size_t>(k)] = signal(ts, k);
+  return s;
+}
+
+/// The y range of the completed runs (diverged traces would squash everything else; they are
+/// clipped at the frame and carry their note instead).  Nothing when every run diverged.
+std::optional<std::pair<double, double>> completed_range(const std::vector<Run>& runs, const Signal& signal,
+                                                         bool log_scale, const std::vector<double>& extra) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  bool any_diverged = false;
+  for (const Run& r : runs) {
+    if (diverged(r)) { any_diverged = true; continue; }
+    const TimeSeries& ts = r.result->series;
+    for (Eigen::Index k = 0; k < ts.samples(); ++k) {
+      const double v = signal(ts, k);
+      if (!std::isfinite(v) || (log_scale && v <= 0.0)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!any_diverged || !std::isfinite(lo)) return std::nullopt;
+  for (double v : extra) { lo = std::min(lo, v); hi = std::max(hi, v); }
+  if (log_scale) return std::pair{lo / 2.0, hi * 50.0};  // room above for the diverging traces
+  const double pad = 0.08 * std::max(hi - lo, 1e-12);
+  return std::pair{lo - pad, hi + pad};
+}
+
+/// Runs sorted by decreasing tail error among the completed ones.
+std::vector<const Run*> worst_runs(const std::vector<Run>& runs, int count) {
+  std::vector<const Run*> done;
+  for (const Run& r : runs)
+    if (!diverged(r)) done.push_back(&r);
+  std::stable_sort(done.begin(), done.end(), [](const Run* a, const Run* b) { return a->tail_error > b->tail_error; });
+  if (static_cast<int>(done.size()) > count) done.resize(static_cast<std::size_t>(count));
+  return done;
+}
+
+/// One signal group of a figure: the signals drawn in one colour each (e.g. u of arrays 1–3).
+struct Channel {
+  Signal signal;
+  std::string label;  ///< "array 1", "e1", ...
+  int color;
+};
+
+/// Adds every trace (trace mode) or the bands, worst and diverged cases (band mode) of each
+/// channel to `spec`.
+void add_runs(PlotSpec& spec, const std::vector<Run>& runs, const std::vector<Channel>& channels,
+              const MonteCarloFigureOptions& options) {
+  const bool band_mode = static_cast<std::int64_t>(runs.size()) > options.trace_limit;
+  int diverged_total = 0;
+  for (const Run& r : runs) diverged_total += diverged(r) ? 1 : 0;
+  if (!band_mode) {
+    for (const Channel& ch : channels) {
+      bool first = true;
+      int notes = 0;
+      for (const Run& run : runs) {
+        PlotSeries s = trace(run, ch.signal);
+        s.color = ch.color;
+        if (first && channels.size() > 1) s.label = ch.label;
+        first = false;
+        if (diverged(run) && notes < options.diverged_notes && &ch == &channels.front()) {
+          s.end_note = stop_note(run);
+          ++notes;
+        }
+        spec.series.push_back(std::move(s));
+      }
+    }
+    if (diverged_total > options.diverged_notes)
+      spec.notes.push_back(fmt::format("{} of {} cases diverged; the first {} are annotated", diverged_total, runs.size(),
+                                       options.diverged_notes));
+    return;
+  }
+  // Band mode.
+  const std::vector<const Run*> worst = worst_runs(runs, options.worst_cases);
+  std::size_t completed = 0;
+  for (const Channel& ch : channels) {
+    const Bands b = bands_of(runs, ch.signal);
+    completed = b.runs;
+    if (b.t.empty()) continue;
+    const std::string suffix = channels.size() > 1 ? ch.label + ": " : std::string();
+    spec.bands.push_back({b.t, b.min, b.max, suffix + "min-max", ch.color, 0.12});
+    spec.bands.push_back({b.t, b.p05, b.p95, suffix + "5-95 %", ch.color, 0.32});
+    PlotSeries med;
+    med.x = b.t;
+    med.y = b.median;
+    med.color = ch.color;
+    med.width = 1.6;
+    med.label = suffix + "median";
+    spec.series.push_back(std::move(med));
+  }
+  // The worst cases, solid and thin (a dashed line of a noisy signal becomes thousands of
+  // dashes): one colour per case when there is one channel; with several channels only the
+  // worst case, in each channel's colour.
+  const std::size_t shown = channels.size() > 1 ? std::min<std::size_t>(1, worst.size()) : worst.size();
+  for (std::size_t w = 0; w < shown; ++w) {
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      PlotSeries s = trace(*worst[w], channels[c].signal);
+      s.width = 0.8;
+      s.color = channels.size() > 1 ? channels[c].color : 5 + static_cast<int>(w);
+      if (c == 0)
+        s.label = fmt::format("{} (tail max ||e|| {:.3g}, rank {}{})", worst[w]->name, worst[w]->tail_error, w + 1,
+                              channels.size() > 1 ? "; thin lines" : "");
+      spec.series.push_back(std::move(s));
+    }
+  }
+  int drawn = 0;
+  for (const Run& run : runs) {
+    if (!diverged(run) || drawn >= options.diverged_notes) continue;
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      PlotSeries s = trace(run, channels[c].signal);
+      s.color = channels.size() > 1 ? channels[c].color : 13;
+      s.width = 1.0;
+      if (c == 0) s.end_note = stop_note(run);
+      spec.series.push_back(std::move(s));
+    }
+    ++drawn;
+  }
+  spec.notes.push_back(fmt::format(
+      "{} cases: bands over the {} that completed (min-max, 5-95 %, median per time); {} largest tail error(s) drawn{}",
+      runs.size(), completed, shown,
+      diverged_total > 0 ? fmt::format("; {} diverged ({} drawn)", diverged_total, drawn) : std::string()));
+}
+
+/// One figure of a signal (u or v) for arrays [first, last).
 std::string array_signal_figure(const Scenario& sc, const std::vector<Run>& runs,
                                 const Eigen::MatrixXd TimeSeries::*signal, int first, int last,
-                                const std::string& what, const std::string& unit, int figure) {
+                                const std::string& what, const std::string& unit, int figure,
+                                const MonteCarloFigureOptions& options, bool guard_limits) {
   PlotSpec spec;
   spec.title = fmt::format("Fig. {}: {} of arrays {}-{} ({})", figure, what, first + 1, last,
                            subtitle(sc, runs.size()));
   spec.x_label = "t [s]";
   spec.y_label = fmt::format("{} [{}]", what, unit);
+  std::vector<Channel> channels;
+  std::vector<double> limits;
   for (int j = first; j < last; ++j) {
-    bool first_run = true;
-    for (const Run& run : runs) {
-      const TimeSeries& ts = run.result->series;
-      PlotSeries s;
-      s.x = to_std(ts.t);
-      s.y = column(ts.*signal, j);
-      s.color = 2 + (j - first);
-      if (first_run) s.label = fmt::format("array {}", j + 1);
-      first_run = false;
-      spec.series.push_back(std::move(s));
+    channels.push_back({[signal, j](const TimeSeries& ts, Eigen::Index k) { return (ts.*signal)(k, j); },
+                        fmt::format("array {}", j + 1), 2 + (j - first)});
+    if (guard_limits) {
+      // (6) keeps θ̂2 − u_d ≥ ε_sat, so v = θ̂1/(θ̂2 − u_d) ≤ θ̂1/ε_sat.
+      const double limit = sc.theta_hat.theta1(j) / sc.controller.epsilon_sat;
+      spec.levels.push_back({limit, fmt::format("guard limit \u03b8\u03021/\u03b5_sat = {:.4g} (array {})", limit, j + 1),
+                             2 + (j - first)});
+      limits.push_back(limit);
     }
   }
+  add_runs(spec, runs, channels, options);
+  const Signal any = [&](const TimeSeries& ts, Eigen::Index k) {
+    double v = -std::numeric_limits<double>::infinity();
+    for (int j = first; j < last; ++j) v = std::max(v, (ts.*signal)(k, j));
+    return v;
+  };
+  const Signal low = [&](const TimeSeries& ts, Eigen::Index k) {
+    double v = std::numeric_limits<double>::infinity();
+    for (int j = first; j < last; ++j) v = std::min(v, (ts.*signal)(k, j));
+    return v;
+  };
+  auto hi = completed_range(runs, any, false, limits), lo = completed_range(runs, low, false, limits);
+  if (hi && lo) spec.y_range = std::pair{lo->first, hi->second};
   return render_svg(spec);
 }
 
-Figures figures_for(const Scenario& sc, double horizon, const std::vector<Run>& runs) {
+Figures figures_for(const Scenario& sc, double horizon, const std::vector<Run>& runs,
+                    const MonteCarloFigureOptions& options) {
   Figures out;
   out.emplace_back("fig2_sja_curve.svg", sja_curve_figure(sc));
   if (sc.gust.enabled) out.emplace_back("fig3_gust.svg", gust_figure(sc, horizon));
   if (runs.empty()) return out;
   const int n = sc.n(), m = sc.m();
 
-  {  // Fig. 4: tracking error norm of every run (log scale) and each component.
+  {  // Fig. 4: tracking error norm (log scale) and each component.
     PlotSpec spec;
     spec.title = fmt::format("Fig. 4: tracking error ||e|| ({})", subtitle(sc, runs.size()));
     spec.x_label = "t [s]";
     spec.y_label = fmt::format("||e|| [{}]", sc.state_units);
     spec.log_y = true;
-    for (const Run& run : runs) {
-      PlotSeries s;
-      s.x = to_std(run.result->series.t);
-      s.y = row_norms(run.result->series.e);
-      s.color = 3;
-      spec.series.push_back(std::move(s));
-    }
+    const Signal norm = [](const TimeSeries& ts, Eigen::Index k) { return ts.e.row(k).norm(); };
+    add_runs(spec, runs, {{norm, "||e||", 3}}, options);
+    spec.y_range = completed_range(runs, norm, true, {});
     out.emplace_back("fig4_error_norm.svg", render_svg(spec));
     for (int i = 0; i < n; ++i) {
       PlotSpec c;
       c.title = fmt::format("Fig. 4: tracking error e{} ({})", i + 1, subtitle(sc, runs.size()));
       c.x_label = "t [s]";
       c.y_label = fmt::format("e{} [{}]", i + 1, sc.state_units);
-      for (const Run& run : runs) {
-        PlotSeries s;
-        s.x = to_std(run.result->series.t);
-        s.y = column(run.result->series.e, i);
-        s.color = 2;
-        c.series.push_back(std::move(s));
-      }
+      const Signal comp = [i](const TimeSeries& ts, Eigen::Index k) { return ts.e(k, i); };
+      add_runs(c, runs, {{comp, fmt::format("e{}", i + 1), 2}}, options);
+      c.y_range = completed_range(runs, comp, false, {});
       out.emplace_back(fmt::format("fig4_error_e{}.svg", i + 1), render_svg(c));
     }
   }
   // Figs. 5-6 (u) and 7-8 (v): the first half of the arrays, then the rest.
   const int half = (m + 1) / 2;
-  out.emplace_back("fig5_u_first.svg", array_signal_figure(sc, runs, &TimeSeries::u, 0, half, "u", "deg", 5));
+  out.emplace_back("fig5_u_first.svg",
+                   array_signal_figure(sc, runs, &TimeSeries::u, 0, half, "u", "deg", 5, options, false));
   if (half < m)
-    out.emplace_back("fig6_u_last.svg", array_signal_figure(sc, runs, &TimeSeries::u, half, m, "u", "deg", 6));
-  out.emplace_back("fig7_v_first.svg", array_signal_figure(sc, runs, &TimeSeries::v, 0, half, "v", "V^2", 7));
+    out.emplace_back("fig6_u_last.svg",
+                     array_signal_figure(sc, runs, &TimeSeries::u, half, m, "u", "deg", 6, options, false));
+  out.emplace_back("fig7_v_first.svg",
+                   array_signal_figure(sc, runs, &TimeSeries::v, 0, half, "v", "V^2", 7, options, true));
   if (half < m)
-    out.emplace_back("fig8_v_last.svg", array_signal_figure(sc, runs, &TimeSeries::v, half, m, "v", "V^2", 8));
+    out.emplace_back("fig8_v_last.svg",
+                     array_signal_figure(sc, runs, &TimeSeries::v, half, m, "v", "V^2", 8, options, true));
 
   {  // Fig. 9: x against x_m for the first run.
-    const TimeSeries& ts = runs.front().result->series;
+    const Run& first = runs.front();
+    const TimeSeries& ts = first.result->series;
     for (int i = 0; i < n; ++i) {
       PlotSpec spec;
-      spec.title = fmt::format("Fig. 9: state x{} and reference x_m{} ({})", i + 1, i + 1, runs.front().name);
+      spec.title = fmt::format("Fig. 9: state x{} and reference x_m{} ({}{})", i + 1, i + 1,
+                               runs.size() == 1 ? sc.name : first.name, runs.size() == 1 ? "" : ", " + sc.name);
       spec.x_label = "t [s]";
       spec.y_label = fmt::format("x{} [{}]", i + 1, sc.state_units);
-      PlotSeries ref{to_std(ts.t), column(ts.xm, i), fmt::format("x_m{} (reference)", i + 1), 5, true};
-      PlotSeries act{to_std(ts.t), column(ts.x, i), fmt::format("x{} (actual)", i + 1), 2, false};
+      PlotSeries ref;
+      ref.x = to_std(ts.t);
+      ref.y = column(ts.xm, i);
+      ref.label = fmt::format("x_m{} (reference)", i + 1);
+      ref.color = 5;
+      ref.style = LineStyle::Dashed;
+      ref.width = 1.4;
+      PlotSeries act;
+      act.x = ref.x;
+      act.y = column(ts.x, i);
+      act.label = fmt::format("x{} (actual)", i + 1);
+      act.color = 2;
+      if (diverged(first)) act.end_note = stop_note(first);
       spec.series.push_back(std::move(ref));
       spec.series.push_back(std::move(act));
       out.emplace_back(fmt::format("fig9_state_x{}.svg", i + 1), render_svg(spec));
     }
   }
   return out;
+}
+
+std::vector<Run> recorded_runs(const Scenario& sc, const MonteCarloResult& r) {
+  (void)sc;
+  std::vector<Run> runs;
+  for (const MonteCarloCase& c : r.cases)
+    if (c.simulation.series.samples() > 0)
+      runs.push_back({&c.simulation, fmt::format("case {}", c.index), c.simulation.summary.tail_max_error});
+  return runs;
 }
 
 }  // namespace
@@ -133,16 +342,17 @@ std::string sja_curve_figure(const Scenario& sc, int array) {
   const double v_min = th1 / (2.0 * th2);
   const double v_max = th1 / sc.controller.epsilon_sat;
   PlotSpec spec;
-  spec.title = fmt::format("Fig. 2: SJA curve u = theta2 - theta1/v, array {} ({})", array + 1, sc.name);
+  spec.title = fmt::format("Fig. 2: SJA curve u = \u03b82 - \u03b81/v, array {} ({})", array + 1, sc.name);
   spec.x_label = "v [V^2]";
   spec.y_label = "u [deg]";
-  spec.legend_bottom = true;
   const double factors[] = {1.0, 1.0 - d_minus, 1.0 + d_plus, 1.0 - 0.5 * d_minus};
-  for (double factor : factors) {
+  const LineStyle styles[] = {LineStyle::Solid, LineStyle::Dashed, LineStyle::LongDashed, LineStyle::Dotted};
+  for (std::size_t f = 0; f < 4; ++f) {
+    const double factor = factors[f];
     PlotSeries s;
-    s.label = factor == 1.0 ? fmt::format("nominal theta1 = {:.4g}", th1)
-                            : fmt::format("theta1 x {:.3f}", factor);
-    s.dashed = factor != 1.0;
+    s.label = factor == 1.0 ? fmt::format("nominal \u03b81 = {:.4g}", th1) : fmt::format("\u03b81 x {:.3f}", factor);
+    s.style = styles[f];
+    s.width = factor == 1.0 ? 1.8 : 1.2;
     constexpr int kPoints = 400;
     for (int k = 0; k < kPoints; ++k) {
       const double v = v_min + (v_max - v_min) * k / (kPoints - 1);
@@ -151,6 +361,7 @@ std::string sja_curve_figure(const Scenario& sc, int array) {
     }
     spec.series.push_back(std::move(s));
   }
+  spec.notes.push_back(fmt::format("v ends at the guard limit \u03b8\u03021/\u03b5_sat = {:.4g} (6)", v_max));
   return render_svg(spec);
 }
 
@@ -174,16 +385,45 @@ std::string gust_figure(const Scenario& sc, double horizon) {
 }
 
 Figures simulation_figures(const Scenario& sc, const SimulationResult& result) {
-  return figures_for(sc, result.settings.horizon, {{&result, sc.name}});
+  return figures_for(sc, result.settings.horizon, {{&result, sc.name, result.summary.tail_max_error}}, {});
 }
 
-Figures monte_carlo_figures(const Scenario& sc, const MonteCarloResult& r) {
+Figures monte_carlo_figures(const Scenario& sc, const MonteCarloResult& r, const MonteCarloFigureOptions& options) {
+  return figures_for(sc, r.simulation.horizon, recorded_runs(sc, r), options);
+}
+
+std::string monte_carlo_bands_csv(const MonteCarloResult& r) {
   std::vector<Run> runs;
+  Eigen::Index n = 0, m = 0;
   for (const MonteCarloCase& c : r.cases)
-    if (c.simulation.series.samples() > 0)
-      runs.push_back({&c.simulation, fmt::format("{}, case {} (max deviation {:.1f} %)", sc.name, c.index,
-                                                 100.0 * c.max_relative_deviation)});
-  return figures_for(sc, r.simulation.horizon, runs);
+    if (c.simulation.series.samples() > 0) {
+      runs.push_back({&c.simulation, "", c.simulation.summary.tail_max_error});
+      n = c.simulation.series.e.cols();
+      m = c.simulation.series.u.cols();
+    }
+  if (runs.empty()) return {};
+  std::vector<std::pair<std::string, Signal>> signals;
+  signals.emplace_back("norm_e", [](const TimeSeries& ts, Eigen::Index k) { return ts.e.row(k).norm(); });
+  for (Eigen::Index i = 0; i < n; ++i)
+    signals.emplace_back(fmt::format("e{}", i + 1), [i](const TimeSeries& ts, Eigen::Index k) { return ts.e(k, i); });
+  for (Eigen::Index j = 0; j < m; ++j)
+    signals.emplace_back(fmt::format("u{}", j + 1), [j](const TimeSeries& ts, Eigen::Index k) { return ts.u(k, j); });
+  for (Eigen::Index j = 0; j < m; ++j)
+    signals.emplace_back(fmt::format("v{}", j + 1), [j](const TimeSeries& ts, Eigen::Index k) { return ts.v(k, j); });
+  std::vector<Bands> bands;
+  for (const auto& [name, signal] : signals) bands.push_back(bands_of(runs, signal));
+  std::string out = "t";
+  for (const auto& [name, signal] : signals)
+    for (const char* q : {"min", "p05", "median", "p95", "max"}) out += fmt::format(",{}_{}", name, q);
+  out += "\n";
+  const std::size_t rows = bands.front().t.size();
+  for (std::size_t k = 0; k < rows; ++k) {
+    out += fmt::format("{:.17g}", bands.front().t[k]);
+    for (const Bands& b : bands)
+      out += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", b.min[k], b.p05[k], b.median[k], b.p95[k], b.max[k]);
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace sjacert

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/failure_probability.hpp"
 #include "reports/json_util.hpp"
 
 namespace sjacert {
@@ -58,6 +59,24 @@ std::string monte_carlo_guarantee(const MonteCarloResult& r) {
       "guarantee.",
       r.total, r.seed, bounds_text(r.box.theta1), bounds_text(r.box.theta2), 100.0 * r.criterion.tail_fraction,
       r.criterion.tolerance);
+}
+
+FailureProbability monte_carlo_failure_probability(const MonteCarloResult& r) {
+  return failure_probability_bound(r.total - r.converged, r.total);
+}
+
+nlohmann::json failure_probability_json(const MonteCarloResult& r) {
+  const FailureProbability f = monte_carlo_failure_probability(r);
+  return {{"failures", f.failures},
+          {"trials", f.trials},
+          {"observed", f.observed},
+          {"confidence", f.confidence},
+          {"upper_bound", f.upper_bound},
+          {"method", "one-sided Clopper-Pearson (exact binomial) upper confidence bound; a failure is a case "
+                     "that did not converge"},
+          {"guarantee", fmt::format("sampled ({} cases, seed {}): evidence about the sampled distribution, not a proof",
+                                    r.total, r.seed)},
+          {"message", f.message}};
 }
 
 nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
@@ -126,6 +145,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"integrator", integrator_text(r.simulation)},
           {"horizon", r.simulation.horizon},
           {"worst", worst},
+          {"failure_probability", failure_probability_json(r)},
           {"guarantee", monte_carlo_guarantee(r)}};
 }
 
@@ -150,6 +170,7 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
                        r.worst_index, r.seed,
                        replay_deviation(r.box));
   out += fmt::format("\n{}\n", monte_carlo_guarantee(r));
+  out += fmt::format("failure probability (sampled): {}\n", monte_carlo_failure_probability(r).message);
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/failure_probability.hpp"
 #include "analysis/monte_carlo.hpp"
 #include "analysis/simulation.hpp"
 #include "model/scenario.hpp"
@@ -23,6 +24,12 @@ std::string time_series_csv(const TimeSeries& series);
 
 /// One row per Monte Carlo case with its drawn parameters and summary.
 std::string monte_carlo_cases_csv(const MonteCarloResult& result);
+
+/// The failure probability of a study: non-converged cases out of all, with the one-sided
+/// 95 % Clopper–Pearson upper bound (analysis/failure_probability.hpp).  Sampled evidence.
+FailureProbability monte_carlo_failure_probability(const MonteCarloResult& result);
+/// {"failures", "trials", "observed", "confidence", "upper_bound", "method", "guarantee", "message"}.
+nlohmann::json failure_probability_json(const MonteCarloResult& result);
 
 /// A sentence stating the convergence criterion and the kind of guarantee (sampled).
 std::string monte_carlo_guarantee(const MonteCarloResult& result);

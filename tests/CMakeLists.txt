@@ -37,6 +37,7 @@ sjacert_add_test(test_certification analysis/test_certification.cpp analysis/tes
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
   LIBS sjacert::analysis)
+sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
 # --- fuzz harnesses: the regression replay (and the libFuzzer targets with -DSJACERT_FUZZ=ON)

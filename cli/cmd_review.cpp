@@ -1,0 +1,206 @@
+// sjacert review: the whole chain on one scenario, a self-contained report and a certificate;
+// sjacert review --verify: recompute a certificate from its embedded scenario.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "analysis/review.hpp"
+#include "cli/common.hpp"
+#include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
+#include "reports/certificate.hpp"
+#include "reports/review_report.hpp"
+#include "reports/version.hpp"
+
+namespace sjacert::cli {
+
+namespace {
+
+struct ReviewCliOptions {
+  ScenarioOptions scenario;
+  OutputOptions out;
+  bool quick = false;
+  bool json = false;
+  std::string verify;  ///< certificate to check
+};
+
+/// The command line exactly as given (Linux: /proc/self/cmdline), else the subcommand alone.
+std::vector<std::string> command_line() {
+  std::vector<std::string> argv;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t from = 0;
+  for (std::size_t p; (p = all.find('\0', from)) != std::string::npos; from = p + 1) argv.push_back(all.substr(from, p - from));
+  if (argv.empty()) argv = {"sjacert", "review"};
+  return argv;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+/// Progress of the review on stderr: a live line on a terminal, one line per finished stage
+/// otherwise (a log keeps them); nothing with --json.
+class StageProgress {
+ public:
+  explicit StageProgress(ProgressDisplay display)
+      : enabled_(display == ProgressDisplay::Terminal), terminal_(isatty(STDERR_FILENO) != 0) {}
+
+  void operator()(const ReviewProgress& p) {
+    if (!enabled_) return;
+    const std::string stage(to_string(p.stage));
+    if (terminal_) {
+      std::fprintf(stderr, "\rreview [%d/%d] %-12s %3.0f %%  %5.1f s elapsed, ~%.0f s left   ", p.stage_index + 1, p.stages,
+                   stage.c_str(), 100.0 * p.stage_fraction, p.elapsed, p.seconds_left);
+      if (p.stage_fraction >= 1.0 && p.stage_index + 1 == p.stages) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+      return;
+    }
+    if (p.stage_fraction >= 1.0 && p.stage_index != last_done_) {
+      last_done_ = p.stage_index;
+      std::fprintf(stderr, "review [%d/%d] %s done, %.1f s elapsed, ~%.0f s left\n", p.stage_index + 1, p.stages,
+                   stage.c_str(), p.elapsed, p.seconds_left);
+    }
+  }
+
+ private:
+  bool enabled_, terminal_;
+  int last_done_ = -1;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void run_review_command(const ReviewCliOptions& o) {
+  check_output_target(o.out);
+  const Configuration c = load_configuration(o.scenario);
+  check_step(c.scenario, c.run.simulation, o.out.force);
+  StageProgress progress(progress_display(o.json));
+  ReviewOptions ro;
+  ro.depth = o.quick ? ReviewDepth::Quick : ReviewDepth::Full;
+  ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
+  const ReviewResult r = run_review(c, ro);
+
+  ReviewProvenance provenance;
+  provenance.argv = command_line();
+  provenance.date = utc_now();
+  const auto rendering = std::chrono::steady_clock::now();
+  std::vector<ReviewFigure> figures;
+  std::vector<std::pair<std::string, std::string>> data;
+  if (o.out.requested()) {
+    figures = review_figures(r);
+    data = review_data(r);
+  }
+  provenance.report_seconds = seconds_since(rendering);
+  const nlohmann::json certificate = certificate_json(r, provenance);
+  if (o.out.requested()) {
+    OutputFiles files{{"report.html", review_html(r, certificate, figures)}, {"certificate.json", certificate.dump(2) + "\n"}};
+    for (ReviewFigure& f : figures) files.emplace_back(f.file, std::move(f.svg));
+    for (auto& d : data) files.push_back(std::move(d));
+    write_outputs(o.out, files);
+  }
+  if (o.json) {
+    fmt::print("{}\n", certificate.dump(2));
+    return;
+  }
+  fmt::print("{}", review_text(certificate));
+  if (o.out.requested()) {
+    const std::string dir = o.out.directory;
+    fmt::print("\nreport: {}/report.html\ncertificate: {}/certificate.json (check it with: sjacert review --verify "
+               "{}/certificate.json)\n",
+               dir, dir, dir);
+  } else {
+    fmt::print("\n(no --out: nothing written; --out DIR writes report.html, certificate.json, figures/ and data/)\n");
+  }
+}
+
+void run_verify_command(const ReviewCliOptions& o) {
+  const std::string& path = o.verify;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("--verify " + path, "cannot open the certificate");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  nlohmann::json recorded;
+  try {
+    recorded = nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError("--verify " + path, fmt::format("not JSON (byte {}): {}", e.byte, e.what()));
+  }
+  const CertificateInput input = read_certificate_input(recorded, path);
+  Configuration c = parse_configuration(input.toml, path + ": scenario.toml");
+  // The scenario keeps the name of its original source (the resolved TOML states it).
+  if (!input.source.empty()) c.scenario.source = input.source;
+  StageProgress progress(progress_display(o.json));
+  ReviewOptions ro;
+  ro.depth = input.depth;
+  ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
+  const ReviewResult r = run_review(c, ro);
+  ReviewProvenance provenance;
+  provenance.argv = command_line();
+  provenance.date = utc_now();
+  const VerificationResult v = verify_certificate(recorded, certificate_json(r, provenance));
+  if (o.json) {
+    nlohmann::json d = nlohmann::json::array();
+    for (const FieldDifference& f : v.differences)
+      d.push_back({{"field", f.field}, {"rule", f.rule}, {"recorded", f.recorded}, {"recomputed", f.recomputed}});
+    fmt::print("{}\n", nlohmann::json{{"certificate", path},
+                                      {"status", v.status},
+                                      {"message", v.message},
+                                      {"exact_fields", v.exact_fields},
+                                      {"tolerance_fields", v.tolerance_fields},
+                                      {"ignored_fields", v.ignored_fields},
+                                      {"differences", d}}
+                           .dump(2));
+  } else {
+    fmt::print("verify {}: {}\n", path, v.message);
+    if (!input.sjacert_version.empty() && input.sjacert_version != kVersion)
+      fmt::print("note: the certificate was written by sjacert {}, this is {}\n", input.sjacert_version, kVersion);
+    constexpr std::size_t kShown = 50;
+    for (std::size_t i = 0; i < v.differences.size() && i < kShown; ++i) {
+      const FieldDifference& f = v.differences[i];
+      fmt::print("  {} ({}): recorded {}, recomputed {}\n", f.field, to_string(f.rule), f.recorded, f.recomputed);
+    }
+    if (v.differences.size() > kShown) fmt::print("  ... and {} more\n", v.differences.size() - kShown);
+  }
+  if (v.status != VerificationStatus::Reproduced) throw CommandExit{kNegativeVerdict};
+}
+
+}  // namespace
+
+void register_review(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "review", "The design review: every analysis on one scenario, a self-contained report.html and a "
+                "certificate.json that --verify recomputes");
+  auto o = std::make_shared<ReviewCliOptions>();
+  add_scenario_options(*cmd, o->scenario);
+  add_output_options(*cmd, o->out, "report.html, certificate.json, figures/*.svg and data/*.csv");
+  auto* quick = cmd->add_flag("--quick", o->quick,
+                              "Fewer samples, levels, evaluations and cases (labelled as such in the report): seconds");
+  cmd->add_flag("--json", o->json, "Print certificate.json (with --verify: the comparison) on stdout instead of the summary");
+  auto* verify = cmd->add_option("--verify", o->verify,
+                                 "Recompute the certificate FILE from its embedded scenario: exit 0 when every number "
+                                 "reproduces, 1 with the differing fields")
+                     ->check(CLI::ExistingFile);
+  verify->excludes(quick);
+  for (const char* name : {"--preset", "--config", "--out", "--force"})
+    if (CLI::Option* opt = cmd->get_option_no_throw(name)) verify->excludes(opt);
+  cmd->callback([o] {
+    if (!o->verify.empty()) run_verify_command(*o);
+    else run_review_command(*o);
+  });
+}
+
+}  // namespace sjacert::cli

@@ -1,0 +1,108 @@
+#pragma once
+/// certificate.json of `sjacert review`: every verdict and number of the review with its
+/// guarantee, the full resolved scenario, and how to reproduce it; and its verification
+/// (`sjacert review --verify`), which recomputes the review from the embedded scenario and
+/// compares the two documents field by field.
+///
+/// Comparison rules (each field of the recomputed document against the recorded one):
+///  * ignored: /reproduction/** (command, version, compiler, date, run times: provenance, not
+///    results) and every "threads" (the machine's thread count never changes a number);
+///  * within a relative tolerance (VerificationOptions::relative_tolerance, 1e-6 by default):
+///    floating-point numbers of sampled quantities — the Monte Carlo study, the simulations of
+///    the envelope and of the design validation, and everything derived from the ζ bounds
+///    (β_required at θ̂ and over the box, p*_β, the sampled fractions), i.e. the numbers that go
+///    through the C library's transcendental functions (the sine reference, the gust) or through
+///    a time integration with a discontinuous right-hand side, whose last bits may differ on
+///    another platform;
+///  * exactly (bit for bit): everything else — every string, boolean, integer and null, every
+///    count and verdict, and every other floating-point number (S, T, the margins, ε, the (46)
+///    and W tests, the interval-verified bounds, p*, the orderings and allocations).
+/// On the build that wrote a certificate every number reproduces bit for bit (every stage is
+/// seeded and independent of the thread count); the tolerance matters only across platforms.
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/review.hpp"
+
+namespace sjacert {
+
+inline constexpr std::string_view kCertificateFormat = "sjacert-review-certificate";
+inline constexpr int kCertificateFormatVersion = 1;
+
+/// Where and how a review was run; filled by the command line.
+struct ReviewProvenance {
+  std::vector<std::string> argv;  ///< the exact command line
+  std::string date;               ///< ISO 8601, UTC
+  double report_seconds = 0.0;    ///< rendering of figures, data and HTML
+};
+
+/// "gcc 12.2.0" or "clang 14.0.6": the compiler of this binary (__VERSION__).
+std::string compiler_description();
+
+/// The argument vector as one shell command line (arguments quoted where needed).
+std::string shell_command(const std::vector<std::string>& argv);
+
+/// The fully resolved configuration as TOML (model/scenario_io.hpp) and its SHA-256.
+std::string review_scenario_toml(const Configuration& configuration);
+
+/// The certificate (see the README for every field).
+nlohmann::json certificate_json(const ReviewResult& review, const ReviewProvenance& provenance);
+
+/// What a certificate says must be recomputed: the embedded configuration and the depth.
+/// Throws InputError naming `source` and the key for a document that is not a certificate.
+struct CertificateInput {
+  std::string toml;
+  std::string source;  ///< where the scenario was loaded from when the review ran ("preset:bantam")
+  std::string recorded_sha256;
+  ReviewDepth depth = ReviewDepth::Full;
+  std::string sjacert_version;  ///< of the build that wrote it
+};
+CertificateInput read_certificate_input(const nlohmann::json& certificate, const std::string& source);
+
+enum class FieldRule { Exact, Tolerance, Ignored };
+inline constexpr std::array<std::pair<FieldRule, std::string_view>, 3> kFieldRuleNames{
+    {{FieldRule::Exact, "exact"}, {FieldRule::Tolerance, "tolerance"}, {FieldRule::Ignored, "ignored"}}};
+constexpr const auto& enum_names(FieldRule) { return kFieldRuleNames; }
+
+struct VerificationOptions {
+  /// For the sampled floating-point fields (see the file comment): |a − b| ≤ tol·max(|a|, |b|).
+  double relative_tolerance = 1e-6;
+};
+
+struct FieldDifference {
+  std::string field;       ///< JSON pointer, e.g. "/results/point/dominance/epsilon"
+  FieldRule rule = FieldRule::Exact;
+  std::string recorded;    ///< the value in the certificate (JSON text, shortened)
+  std::string recomputed;  ///< the value recomputed now
+};
+
+enum class VerificationStatus { Reproduced, Differs };
+inline constexpr std::array<std::pair<VerificationStatus, std::string_view>, 2> kVerificationStatusNames{
+    {{VerificationStatus::Reproduced, "reproduced"}, {VerificationStatus::Differs, "differs"}}};
+constexpr const auto& enum_names(VerificationStatus) { return kVerificationStatusNames; }
+
+struct VerificationResult {
+  VerificationStatus status = VerificationStatus::Reproduced;
+  std::string message;
+  std::vector<FieldDifference> differences;
+  long exact_fields = 0;      ///< leaves compared bit for bit
+  long tolerance_fields = 0;  ///< leaves compared within the tolerance
+  long ignored_fields = 0;
+};
+
+/// Compares a recorded certificate with one recomputed from its scenario, and checks that the
+/// recorded scenario text hashes to its recorded SHA-256 (field /scenario/sha256).
+VerificationResult verify_certificate(const nlohmann::json& recorded, const nlohmann::json& recomputed,
+                                      const VerificationOptions& options = {});
+
+/// The rule for the leaf at `pointer` (the tolerance context is set by the enclosing objects:
+/// see the file comment).  Exposed for tests and for the README's field list.
+FieldRule field_rule(const std::string& pointer, bool in_sampled_context, const nlohmann::json& value);
+
+}  // namespace sjacert

@@ -1,0 +1,51 @@
+#pragma once
+/// The renderings of a design review (analysis/review.hpp): the self-contained HTML report,
+/// its figures and data, and the summary printed on a terminal.
+///
+/// report.html is one file: inline CSS and inline SVG figures, no script, no font, no request
+/// of any kind, printable to PDF.  Its sections are read from certificate.json (so the report
+/// and the certificate cannot disagree) and from the configuration (the scenario with the
+/// source comment of every key).  The verdict table carries, on each row, the certificate's
+/// condition, status and value as data attributes (data-condition, data-status, data-value:
+/// the shortest decimal of the double) for machine checks.  Nothing here prints or writes.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/review.hpp"
+
+namespace sjacert {
+
+struct ReviewFigure {
+  std::string file;     ///< "figures/envelope_epsilon.svg"
+  std::string section;  ///< the report section it belongs to: "envelope" or "monte_carlo"
+  std::string svg;
+};
+
+/// The envelope figures and the paper-style Figures 2–9 of the Monte Carlo study.
+std::vector<ReviewFigure> review_figures(const ReviewResult& review);
+
+/// (relative path, CSV): data/summary.csv, data/envelope.csv, data/orderings.csv,
+/// data/montecarlo_cases.csv, data/montecarlo_bands.csv, data/case_000.csv — the data of the
+/// summary and the figures.
+std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& review);
+
+/// The report (see the file comment).
+std::string review_html(const ReviewResult& review, const nlohmann::json& certificate,
+                        const std::vector<ReviewFigure>& figures);
+
+/// The verdict summary as text, for the terminal.
+std::string review_text(const nlohmann::json& certificate);
+
+/// Makes an SVG document embeddable in HTML: drops the XML declaration and DOCTYPE, lets it
+/// scale to the page width, and prefixes its ids (and their url(#…) references) with `prefix`,
+/// since several inline SVGs share one id namespace.
+std::string inline_svg(const std::string& svg, const std::string& prefix, const std::string& label);
+
+/// Text escaped for HTML content and attribute values.
+std::string html_escape(const std::string& text);
+
+}  // namespace sjacert
