@@ -2,6 +2,7 @@
 // sjacert review --verify: recompute a certificate from its embedded scenario.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -51,33 +52,25 @@ std::string utc_now() {
   return buffer;
 }
 
-/// Progress of the review on stderr: a live line on a terminal, one line per finished stage
-/// otherwise (a log keeps them); nothing with --json.
+/// Progress of the review on stderr, per stage with the time left: a live line, shown only on
+/// a terminal (as every command's progress; stderr of a redirected run holds errors only) and
+/// never with --json.
 class StageProgress {
  public:
   explicit StageProgress(ProgressDisplay display)
-      : enabled_(display == ProgressDisplay::Terminal), terminal_(isatty(STDERR_FILENO) != 0) {}
+      : enabled_(display == ProgressDisplay::Terminal && isatty(STDERR_FILENO) != 0) {}
 
-  void operator()(const ReviewProgress& p) {
+  void operator()(const ReviewProgress& p) const {
     if (!enabled_) return;
     const std::string stage(to_string(p.stage));
-    if (terminal_) {
-      std::fprintf(stderr, "\rreview [%d/%d] %-12s %3.0f %%  %5.1f s elapsed, ~%.0f s left   ", p.stage_index + 1, p.stages,
-                   stage.c_str(), 100.0 * p.stage_fraction, p.elapsed, p.seconds_left);
-      if (p.stage_fraction >= 1.0 && p.stage_index + 1 == p.stages) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-      return;
-    }
-    if (p.stage_fraction >= 1.0 && p.stage_index != last_done_) {
-      last_done_ = p.stage_index;
-      std::fprintf(stderr, "review [%d/%d] %s done, %.1f s elapsed, ~%.0f s left\n", p.stage_index + 1, p.stages,
-                   stage.c_str(), p.elapsed, p.seconds_left);
-    }
+    std::fprintf(stderr, "\rreview [%d/%d] %-12s %3.0f %%  %5.1f s elapsed, ~%.0f s left   ", p.stage_index + 1, p.stages,
+                 stage.c_str(), 100.0 * p.stage_fraction, p.elapsed, p.seconds_left);
+    if (p.stage_fraction >= 1.0 && p.stage_index + 1 == p.stages) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
   }
 
  private:
-  bool enabled_, terminal_;
-  int last_done_ = -1;
+  bool enabled_;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -112,8 +105,12 @@ void run_review_command(const ReviewCliOptions& o) {
     for (auto& d : data) files.push_back(std::move(d));
     write_outputs(o.out, files);
   }
+  // Exit 1 when a condition fails (after the output is written and printed).
+  const bool negative = std::any_of(r.verdicts.begin(), r.verdicts.end(),
+                                    [](const ConditionVerdict& v) { return v.status == VerdictStatus::Fails; });
   if (o.json) {
     fmt::print("{}\n", certificate.dump(2));
+    if (negative) throw CommandExit{kNegativeVerdict};
     return;
   }
   fmt::print("{}", review_text(certificate));
@@ -125,6 +122,7 @@ void run_review_command(const ReviewCliOptions& o) {
   } else {
     fmt::print("\n(no --out: nothing written; --out DIR writes report.html, certificate.json, figures/ and data/)\n");
   }
+  if (negative) throw CommandExit{kNegativeVerdict};
 }
 
 void run_verify_command(const ReviewCliOptions& o) {

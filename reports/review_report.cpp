@@ -659,6 +659,14 @@ std::string inline_svg(const std::string& svg, const std::string& prefix, const 
         head.replace(a, q - a + 1, "width=\"" + value + "\"");
       }
     }
+    // The namespace declarations are implied for <svg> in HTML (and would be the report's only
+    // "http" text): dropped.
+    for (const char* attribute : {" xmlns:xlink=\"", " xmlns=\""}) {
+      if (const auto a = head.find(attribute); a != std::string::npos) {
+        const auto q = head.find('"', a + std::char_traits<char>::length(attribute));
+        if (q != std::string::npos) head.erase(a, q - a + 1);
+      }
+    }
     head.insert(4, " role=\"img\" aria-label=\"" + html_escape(label) + "\"");
     s.replace(tag, close - tag, head);
   }
@@ -760,11 +768,18 @@ std::string review_text(const json& cert) {
   std::string o = fmt::format("Design review of '{}' ({}): {} hold, {} fail, {} not covered\n",
                               text(at(cert, {"scenario", "name"})), text(at(cert, {"review", "depth"})),
                               num(at(counts, {"holds"})), num(at(counts, {"fails"})), num(at(counts, {"not_covered"})));
+  // Columns: status, condition, guarantee, the deciding number (the widest of each column).
+  std::size_t title_width = 0, guarantee_width = 0;
+  for (const json& v : at(cert, {"summary"})) {
+    title_width = std::max(title_width, text(at(v, {"title"})).size());
+    guarantee_width = std::max(guarantee_width, text(at(v, {"guarantee"})).size());
+  }
   for (const json& v : at(cert, {"summary"})) {
     const std::string status = text(at(v, {"status"}));
-    o += fmt::format("  {:<58} {:<12} {:<44} {}\n", text(at(v, {"title"})),
+    o += fmt::format("  {:<11} {:<{}} {:<{}} {}\n",
                      status == "not_covered" ? "not covered" : status == "fails" ? "FAILS" : "holds",
-                     text(at(v, {"value_text"})), text(at(v, {"guarantee"})));
+                     text(at(v, {"title"})), title_width, text(at(v, {"guarantee"})), guarantee_width,
+                     text(at(v, {"value_text"})));
   }
   return o;
 }

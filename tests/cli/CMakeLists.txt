@@ -115,3 +115,4 @@ sjacert_cli_test(out_replaced CODE 0 ARGS montecarlo --cases 2 --per-case-csv --
   HAS_FILES out_replace/case_001.csv LACKS_FILES out_replace/case_002.csv)
 set_tests_properties(cli.out_refuses PROPERTIES DEPENDS cli.out_first)
 set_tests_properties(cli.out_replaced PROPERTIES DEPENDS cli.out_refuses)
+include(${CMAKE_CURRENT_SOURCE_DIR}/review_tests.cmake)

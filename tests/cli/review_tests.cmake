@@ -1,0 +1,54 @@
+# --- review (issue 11): the design review, its report and certificate, and --verify.
+# Included from tests/cli/CMakeLists.txt (uses sjacert_cli_test, D and O from there).
+# bantam fails some conditions (the beta bound, (46)), so a review of it exits 1.
+set(R ${O}/out_review)
+sjacert_cli_test(review_quick_out CODE 1 ARGS review --quick --out ${R} --force
+  STDOUT "Design review of 'bantam' \\(quick\\).*report: .*report.html"
+  HAS_FILES out_review/report.html out_review/certificate.json out_review/figures/envelope_epsilon.svg
+            out_review/figures/fig4_error_norm.svg out_review/data/summary.csv out_review/data/montecarlo_cases.csv)
+sjacert_cli_test(review_json CODE 1 ARGS review --quick --json
+  STDOUT "\"format\": \"sjacert-review-certificate\".*\"summary\"")
+sjacert_cli_test(review_bad_input CODE 2 ARGS review --quick --config ${D}/malformed.toml --out ${O}/out_review_bad
+  STDERR "malformed.toml:[0-9]+:[0-9]+: malformed TOML" NO_DIR ${O}/out_review_bad)
+sjacert_cli_test(review_refuses_nonempty CODE 2 ARGS review --quick --out ${R} STDERR "non-empty directory")
+sjacert_cli_test(review_cannot_write CODE 3 ARGS review --quick --out ${D}/a_file/out STDERR "cannot write output")
+sjacert_cli_test(review_verify_missing CODE 2 ARGS review --verify ${D}/does-not-exist.json STDERR "does-not-exist.json")
+file(WRITE ${SJACERT_CLI_DATA}/not_a_certificate.json "{\"format\": \"something else\"}\n")
+sjacert_cli_test(review_verify_not_certificate CODE 2 ARGS review --verify ${D}/not_a_certificate.json
+  STDERR "not_a_certificate.json")
+sjacert_cli_test(review_verify_fresh CODE 0 ARGS review --verify ${R}/certificate.json STDOUT "reproduced")
+# A diverged Monte Carlo study (the paper's mu1 sign) renders as such.
+set(RD ${O}/out_review_diverged)
+sjacert_cli_test(review_diverged CODE 1 ARGS review --quick --config ${D}/paper_sign.toml --out ${RD} --force
+  STDOUT "FAILS +every Monte Carlo case converges" HAS_FILES out_review_diverged/report.html)
+set_tests_properties(cli.review_refuses_nonempty cli.review_verify_fresh PROPERTIES DEPENDS cli.review_quick_out)
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/review_check.py)
+  set(EXE $<TARGET_FILE:sjacert>)
+  add_test(NAME cli.review_certificate_keys COMMAND ${CHECK} keys ${R}/certificate.json)
+  add_test(NAME cli.review_agrees_with_certify_analyze COMMAND ${CHECK} agree ${R}/certificate.json ${EXE})
+  add_test(NAME cli.review_html_self_contained COMMAND ${CHECK} html ${R}/report.html ${R}/certificate.json)
+  add_test(NAME cli.review_verify_changed_number
+    COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/point/dominance/epsilon)
+  add_test(NAME cli.review_verify_changed_p_star COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/box/p_star)
+  add_test(NAME cli.review_verify_edited_scenario COMMAND ${CHECK} edit-scenario ${R}/certificate.json ${EXE} text)
+  add_test(NAME cli.review_verify_edited_scenario_rehashed
+    COMMAND ${CHECK} edit-scenario ${R}/certificate.json ${EXE} rehash)
+  add_test(NAME cli.review_html_diverged COMMAND ${CHECK} html ${RD}/report.html ${RD}/certificate.json)
+  set(review_checks cli.review_certificate_keys cli.review_agrees_with_certify_analyze cli.review_html_self_contained
+      cli.review_verify_changed_number cli.review_verify_changed_p_star cli.review_verify_edited_scenario
+      cli.review_verify_edited_scenario_rehashed)
+  set_tests_properties(${review_checks} PROPERTIES DEPENDS cli.review_quick_out LABELS cli TIMEOUT 300)
+  set_tests_properties(cli.review_html_diverged PROPERTIES DEPENDS cli.review_diverged LABELS cli TIMEOUT 300)
+  # The report in a real headless browser: only where chromium is installed (.ci/install-deps
+  # installs it; without it the test is not registered, so it cannot fail for its absence).
+  find_program(SJACERT_CHROMIUM NAMES chromium chromium-browser)
+  if(SJACERT_CHROMIUM)
+    add_test(NAME cli.review_headless_browser
+      COMMAND ${CHECK} dom ${R}/report.html ${R}/certificate.json ${SJACERT_CHROMIUM})
+    set_tests_properties(cli.review_headless_browser PROPERTIES DEPENDS cli.review_quick_out LABELS "cli;browser"
+                         TIMEOUT 300)
+  endif()
+endif()
