@@ -1,45 +1,41 @@
 #include "analysis/design.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
-#include <thread>
 
 #include <fmt/format.h>
 
+#include "analysis/point_evaluator.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
-#include "solvers/interval_ldu.hpp"
+#include "solvers/parallel_for.hpp"
 
 namespace sjacert {
 
 namespace {
 
-int resolve_threads(int requested) {
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return requested > 0 ? requested : hw;
-}
-
-/// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices.
-/// Floating point; the workspace is reused, nothing allocates per vertex.
-bool vertex_test(IntervalLdu& ldu, int m, double p, std::vector<double>& x) {
+/// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices, by
+/// the point evaluator of the corners method (the same factorization and pivot rule, so the
+/// two cannot disagree at a vertex).  Floating point; nothing allocates per vertex.
+bool vertex_test(PointEvaluator& ev, int m, double p, Eigen::VectorXd& x) {
   const std::uint64_t count = 1ull << m;
   for (std::uint64_t v = 0; v < count; ++v) {
-    for (int j = 0; j < m; ++j) x[static_cast<std::size_t>(j)] = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
-    const LduPointValues& r = ldu.evaluate(x.data(), false);
-    if (r.first_bad_pivot >= 0 || !(r.epsilon > 0.0)) return false;
+    for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
+    const PointAnalysis& r = ev.evaluate(x);
+    if (!r.dominance_passed()) return false;
   }
   return true;
 }
 
 }  // namespace
 
-const char* to_string(DesignStatus s) {
-  switch (s) {
-    case DesignStatus::Improved: return "improved";
-    case DesignStatus::NoImprovement: return "no_improvement";
-    case DesignStatus::NotCertifiable: return "not_certifiable";
+std::string_view describe(DesignKind kind) {
+  switch (kind) {
+    case DesignKind::AsGiven: return "as given";
+    case DesignKind::Ordering: return "ordering";
+    case DesignKind::Allocation: return "allocation";
   }
   return "?";
 }
@@ -77,23 +73,22 @@ Scenario permute_scenario(const Scenario& s, const std::vector<int>& order) {
 }
 
 Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat) {
-  const Eigen::Index n = B_hat.rows(), m = B_hat.cols();
+  const Eigen::Index m = B_hat.cols();
   const int r = numerical_rank(B_hat);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(B_hat, Eigen::ComputeFullV);
-  (void)n;
   return svd.matrixV().rightCols(m - r);
 }
 
 double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance) {
-  IntervalLdu ldu(B, K);
+  PointEvaluator ev(B, K);
   const int m = static_cast<int>(B.cols());
-  std::vector<double> x(static_cast<std::size_t>(m));
-  if (!vertex_test(ldu, m, 0.0, x)) return 0.0;
-  if (vertex_test(ldu, m, max_deviation, x)) return max_deviation;
+  Eigen::VectorXd x(m);
+  if (!vertex_test(ev, m, 0.0, x)) return 0.0;
+  if (vertex_test(ev, m, max_deviation, x)) return max_deviation;
   double lo = 0.0, hi = max_deviation;
   while (hi - lo > tolerance) {
     const double mid = 0.5 * (lo + hi);
-    (vertex_test(ldu, m, mid, x) ? lo : hi) = mid;
+    (vertex_test(ev, m, mid, x) ? lo : hi) = mid;
   }
   return lo;
 }
@@ -118,7 +113,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   const PStarResult nominal = p_star_dominance(s.B, K0, po);
   res.nominal_p_star = nominal.status == PStarStatus::FailsAtNominal ? 0.0 : nominal.p_star;
   res.best_p_star = res.nominal_p_star;
-  res.best_kind = "as given";
+  res.best_kind = DesignKind::AsGiven;
   res.best_order.resize(static_cast<std::size_t>(n));
   std::iota(res.best_order.begin(), res.best_order.end(), 0);
   res.best_K = K0;
@@ -132,19 +127,15 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     do orders.push_back(order);
     while (std::next_permutation(order.begin(), order.end()));
     res.orderings.resize(orders.size());
-    std::atomic<int> next{0};
-    auto worker = [&] {
-      for (int k; (k = next.fetch_add(1)) < static_cast<int>(orders.size());) {
-        const Eigen::MatrixXd P = permutation_matrix(orders[static_cast<std::size_t>(k)]);
-        OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
-        o.order = orders[static_cast<std::size_t>(k)];
-        o.p_star = p_star_dominance(P * s.B, K0 * P.transpose(), po);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < std::min<int>(threads, static_cast<int>(orders.size())); ++i) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    parallel_for(
+        static_cast<std::int64_t>(orders.size()),
+        [&](std::int64_t k, int) {
+          const Eigen::MatrixXd P = permutation_matrix(orders[static_cast<std::size_t>(k)]);
+          OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
+          o.order = orders[static_cast<std::size_t>(k)];
+          o.p_star = p_star_dominance(P * s.B, K0 * P.transpose(), po);
+        },
+        {threads, {}});
     for (std::size_t k = 0; k < orders.size(); ++k) tick();
     double best = -1.0;
     for (std::size_t k = 0; k < res.orderings.size(); ++k) {
@@ -157,7 +148,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     }
     if (best > res.best_p_star) {
       res.best_p_star = best;
-      res.best_kind = "ordering";
+      res.best_kind = DesignKind::Ordering;
       res.best_order = res.orderings[static_cast<std::size_t>(res.best_ordering)].order;
     }
   }
@@ -202,7 +193,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     const double v = a.p_star.status == PStarStatus::FailsAtNominal ? 0.0 : a.p_star.p_star;
     if (v > res.best_p_star) {
       res.best_p_star = v;
-      res.best_kind = "allocation";
+      res.best_kind = DesignKind::Allocation;
       res.best_K = a.K;
     }
     res.allocation = a;
@@ -236,7 +227,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     res.message = "no design is certified even at the nominal point";
   } else if (res.best_p_star > res.nominal_p_star) {
     res.status = DesignStatus::Improved;
-    res.message = fmt::format("best p* = {:.5f} ({}) vs {:.5f} as given", res.best_p_star, res.best_kind,
+    res.message = fmt::format("best p* = {:.5f} ({}) vs {:.5f} as given", res.best_p_star, describe(res.best_kind),
                               res.nominal_p_star);
   } else {
     res.status = DesignStatus::NoImprovement;

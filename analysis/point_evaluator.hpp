@@ -3,17 +3,19 @@
 /// certificate — X = Ω·K, its S·T factorization (Lemma 1, (20)), the dominance margins (21),
 /// ε and Q — without the ζ bounds, and without allocating.
 ///
-/// Usage (one evaluator per thread; the Scenario and the DisturbanceSamples must outlive it):
+/// Usage (one evaluator per thread; the Scenario and the ZetaBlocks must outlive it):
 ///     PointEvaluator ev(scenario);                     // allocates once
 ///     const PointAnalysis& p = ev.evaluate(lambda);    // λ_j = θ1*_j/θ̂1_j; no allocation
-///     if (p.exists && p.epsilon > 0) {
-///       double beta = ev.beta_required(samples);       // O(#samples), no allocation
+///     if (p.dominance_passed()) {
+///       double beta = ev.beta_required(blocks);        // ζ of analysis/zeta.hpp, no allocation
 ///     }
 /// The numbers are the same as those of certify() at the same point (same code paths).
 
 #include <Eigen/Dense>
 
-#include "analysis/disturbance_bounds.hpp"
+#include <optional>
+
+#include "analysis/zeta.hpp"
 #include "model/scenario.hpp"
 #include "solvers/st_decomposition.hpp"
 
@@ -23,17 +25,21 @@ namespace sjacert {
 /// next evaluate().
 struct PointAnalysis {
   StStatus status = StStatus::NonPositiveMinor;
-  bool exists = false;      ///< all leading minors of X positive
   int failed_minor = -1;    ///< 0-based index of the first non-positive pivot
-  double epsilon = 0.0;     ///< min dominance margin (21); −∞ when !exists
+  double epsilon = 0.0;     ///< min dominance margin (21); −∞ when !exists()
   double Q = 0.0;           ///< max dominance margin
-  bool dominance_passed = false;  ///< exists && ε > 0
+
+  bool exists() const { return status == StStatus::Exists; }  ///< all leading minors of X positive
+  bool dominance_passed() const { return exists() && epsilon > 0.0; }
 };
 
 class PointEvaluator {
  public:
   /// Precomputes K = allocation_matrix(scenario) (throws InputError for a rank-deficient B̂).
   explicit PointEvaluator(const Scenario& scenario, const StDecompositionOptions& options = {});
+  /// The algebraic part only, for X(λ) = B·diag(λ)·K with any B (n×m) and K (m×n): evaluate()
+  /// but not evaluate_theta1() or the β bound (no scenario: no θ̂1, no γ).
+  PointEvaluator(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const StDecompositionOptions& options = {});
 
   /// Analysis at λ = θ1*/θ̂1 (size m).  No allocation.
   const PointAnalysis& evaluate(const Eigen::Ref<const Eigen::VectorXd>& lambda);
@@ -42,10 +48,10 @@ class PointEvaluator {
 
   /// β bound (33) at the last evaluated point, from precomputed samples: (ζ_Nd1 + ζ_Ṅd1/γ)/ε,
   /// +∞ when the factorization does not exist or ε ≤ 0.  No allocation after the first call
-  /// with a given `samples` (its ZetaEvaluator buffer is kept).
-  double beta_required(const DisturbanceSamples& samples);
+  /// with a given `blocks` (its ZetaEvaluator workspace is kept).
+  double beta_required(const ZetaBlocks& blocks);
   /// ζ_Nd1, ζ_Ṅd1 at the last evaluated point (requires exists).
-  ZetaEvaluator::Values zeta(const DisturbanceSamples& samples);
+  ZetaEvaluator::Values zeta(const ZetaBlocks& blocks);
 
   const PointAnalysis& last() const { return result_; }
   const Eigen::MatrixXd& X() const { return X_; }
@@ -60,9 +66,7 @@ class PointEvaluator {
   Eigen::VectorXd theta1_hat_inv_, lambda_, margins_;
   StWorkspace st_;
   PointAnalysis result_;
-  DisturbanceSamples empty_samples_;  // placeholder target of zeta_ before the first use
-  const DisturbanceSamples* zeta_samples_ = nullptr;
-  ZetaEvaluator zeta_;
+  std::optional<ZetaEvaluator> zeta_;  // for the last ZetaBlocks used
 };
 
 }  // namespace sjacert

@@ -109,7 +109,7 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   }
   const CertificationResult& p = *r.point;
   const StDecomposition& d = p.decomposition;
-  const bool exists = d.exists;
+  const bool exists = d.exists();
   dec.status = exists ? VerdictStatus::Holds : VerdictStatus::Fails;
   dec.guarantee = GuaranteeKind::Exact;
   dec.guarantee_text = kExact;
@@ -124,7 +124,7 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
     }
     return;
   }
-  dom.status = p.dominance.passed ? VerdictStatus::Holds : VerdictStatus::Fails;
+  dom.status = p.dominance.passed() ? VerdictStatus::Holds : VerdictStatus::Fails;
   dom.guarantee = GuaranteeKind::Exact;
   dom.guarantee_text = kExact;
   set_value(dom, "epsilon", p.dominance.epsilon, "epsilon = " + num(p.dominance.epsilon));
@@ -292,7 +292,7 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
   out.push_back(step);
 }
 
-void later_verdicts(const ReviewResult&, std::vector<ConditionVerdict>& out) {
+void later_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   const struct {
     ReviewCondition c;
     ReviewStage s;
@@ -303,7 +303,17 @@ void later_verdicts(const ReviewResult&, std::vector<ConditionVerdict>& out) {
                {ReviewCondition::Identification, ReviewStage::Identification, "SJA parameter identification", "(2)"}};
   for (const auto& l : later) {
     ConditionVerdict v = verdict(l.c, l.title, l.eq);
-    not_covered(v, review_stage_available(l.s) ? "not run" : "not available in this build of sjacert");
+    if (l.s == ReviewStage::Identification) {
+      // Identification needs measured data, which a scenario does not hold; an identified box
+      // enters the review as the configured box (`sjacert identify --box-out`, then --config).
+      const std::string& box_source = r.configuration.scenario.uncertainty.source;
+      not_covered(v, box_source.empty()
+                         ? "not run: identification needs bench or flight data (sjacert identify); the box is the "
+                           "configured one"
+                         : "not run here; the configured box comes from: " + box_source);
+    } else {
+      not_covered(v, review_stage_available(l.s) ? "not run" : "not available in this build of sjacert");
+    }
     out.push_back(v);
   }
 }
@@ -325,8 +335,7 @@ std::vector<ConditionVerdict> verdicts_of(const ReviewResult& r) {
 bool review_stage_available(ReviewStage stage) {
   switch (stage) {
     case ReviewStage::Region:
-    case ReviewStage::Optimization:
-    case ReviewStage::Identification: return false;
+    case ReviewStage::Optimization: return false;
     default: return true;
   }
 }

@@ -199,8 +199,9 @@ struct ReviewResult {
 /// configuration (as the commands do); every mathematical outcome is a verdict.
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options = {});
 
-/// Whether a stage can run in this build: false for the region, optimization and
-/// identification stages until those analyses exist.
+/// Whether a stage's analysis exists in this build: false for the region and optimization
+/// stages until those analyses exist.  (Identification exists, as `sjacert identify`, but runs
+/// on measured data, so the review reports it as not run.)
 bool review_stage_available(ReviewStage stage);
 
 }  // namespace sjacert

@@ -7,6 +7,7 @@ add_library(sjacert_cli STATIC
   cmd_analyze.cpp
   cmd_scenario.cpp
   cmd_simulate.cpp
+  cmd_identify.cpp
   cmd_review.cpp)
 add_library(sjacert::cli ALIAS sjacert_cli)
 target_include_directories(sjacert_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -21,6 +21,9 @@ sjacert_library(model
     scenario_writer.cpp
     toml_reader.cpp
     validation.cpp
+    csv_table.cpp
+    bench_data.cpp
+    flight_log.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp
   INTERNAL_HEADERS toml_reader.hpp)
 target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

@@ -231,7 +231,14 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["point"] = r.point ? certification_json(s, *r.point) : not_run(ReviewStage::Point, skipped);
   results["step_stability"] = r.step ? step_json(*r.step) : not_run(ReviewStage::StepCheck, skipped);
   if (r.box) {
-    CertifyReport report{r.box->analysis, r.box->p_star, r.box->p_star_beta, r.box->disturbance_samples};
+    CertifyReport report;
+    report.box = r.box->analysis;
+    report.p_star = r.box->p_star;
+    report.p_star_beta = r.box->p_star_beta;
+    report.disturbance_samples = r.box->disturbance_samples;
+    // The configured box, named as `sjacert certify` names it.
+    report.box_source = !s.uncertainty.source.empty() ? s.uncertainty.source
+                                                      : fmt::format("the [uncertainty] section of {}", s.source);
     results["box"] = certify_json(s, report);
   } else {
     results["box"] = not_run(ReviewStage::Box, skipped);
@@ -241,7 +248,11 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["monte_carlo"] = r.monte_carlo ? monte_carlo_json(s, *r.monte_carlo) : not_run(ReviewStage::MonteCarlo, skipped);
   results["region"] = not_run(ReviewStage::Region, skipped);
   results["optimization"] = not_run(ReviewStage::Optimization, skipped);
-  results["identification"] = not_run(ReviewStage::Identification, skipped);
+  // Identification runs on measured data (`sjacert identify`), not on a scenario: the verdict
+  // says why it was not run and where the configured box came from.
+  results["identification"] = {{"status", "not_run"}, {"message", "not run"}};
+  for (const ConditionVerdict& v : r.verdicts)
+    if (v.condition == ReviewCondition::Identification) results["identification"]["message"] = v.message;
 
   json run_times = json::object();
   for (const StageTiming& t : r.timings) run_times[std::string(to_string(t.stage))] = t.seconds;

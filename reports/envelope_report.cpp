@@ -35,7 +35,7 @@ std::string p_star_line(const char* name, const PStarResult& p) {
       return fmt::format("{} >= {:.6f} (proven up to the search limit)", name, p.p_star);
     case PStarStatus::Bracketed:
       return fmt::format("{} = {:.6f}  (proven; {} at p = {:.6f} by {}; bisection tolerance {}; {} rigorous tests)",
-                         name, p.p_star, p.p_fail_refuted ? "refuted" : "undecided", p.p_fail, p.failing, p.tolerance,
+                         name, p.p_star, p.p_fail_refuted ? "refuted" : "undecided", p.p_fail, to_string(p.failing), p.tolerance,
                          p.tests);
   }
   return "";
@@ -89,7 +89,8 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   nlohmann::json j;
   j["scenario"] = s.name;
   j["deviation"] = r.box.box.p;
-  j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)}};
+  j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)},
+              {"source", r.box_source}};
   nlohmann::json conds = nlohmann::json::array();
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
     for (const BoxWorstCase& w : *list) conds.push_back(worst_case_json(s, w));
@@ -111,8 +112,17 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
 
 std::string certify_text(const Scenario& s, const CertifyReport& r) {
   std::string out;
-  out += fmt::format("Box certification of '{}' at deviation p = {:.4g} (theta1*/theta1_hat in [1-p, 1+p] per array)\n\n",
-                     s.name, r.box.box.p);
+  const ParameterBox& b = r.box.box;
+  const bool symmetric = ((1.0 - b.lambda_lo.array()) - (b.lambda_hi.array() - 1.0)).abs().maxCoeff() < 1e-12 &&
+                         (b.lambda_hi.array() == b.lambda_hi(0)).all();
+  if (symmetric)
+    out += fmt::format("Box certification of '{}' at deviation p = {:.4g} (theta1*/theta1_hat in [1-p, 1+p] per array)\n",
+                       s.name, b.p);
+  else
+    out += fmt::format("Box certification of '{}' over theta1*/theta1_hat in [{}] .. [{}] per array (largest deviation {:.4g})\n",
+                       s.name, fmt::join(std::vector<double>(b.lambda_lo.data(), b.lambda_lo.data() + b.lambda_lo.size()), ", "),
+                       fmt::join(std::vector<double>(b.lambda_hi.data(), b.lambda_hi.data() + b.lambda_hi.size()), ", "), b.p);
+  out += fmt::format("box from: {}\n\n", r.box_source);
   out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", "quantity", "method", "worst", "attained", "verdict",
                      "guarantee");
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
@@ -387,7 +397,7 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
     K << a.K.format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]"));
     out += "  K (in the original state order, usable as controller.allocation) =\n" + K.str() + "\n";
   }
-  out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", r.best_kind, r.best_p_star,
+  out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", describe(r.best_kind), r.best_p_star,
                      order_text(r.best_order));
   if (r.validation) out += fmt::format("validation (sampled): {}\n", r.validation->message);
   return out;

@@ -3,9 +3,17 @@ sjacert_library(solvers
     interval.cpp
     st_decomposition.cpp
     interval_ldu.cpp
+    lyapunov.cpp
+    matrix_exponential.cpp
     branch_and_bound.cpp
     global_minimize.cpp
     ode.cpp
     parallel_for.cpp
-    random_stream.cpp)
-target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIVATE NLopt::nlopt fmt::fmt)
+    random_stream.cpp
+    student_t.cpp
+    least_squares.cpp
+    identification_residuals.cpp)
+target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)
+# The RK4 stepper is the reference for the batched kernel (analysis/batch_kernel_impl.hpp),
+# which does not fuse multiply-adds; neither may the stepper.
+set_source_files_properties(ode.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -3,7 +3,8 @@
 /// positive definite and T unit upper triangular.
 ///
 /// It exists exactly when every leading principal minor of X is positive.  It is built from the
-/// unpivoted LDU factorization X = L·D·U (L unit lower, U unit upper, D diagonal):
+/// unpivoted LDU factorization X = L·D·U (L unit lower, U unit upper, D diagonal; the
+/// recurrence of solvers/ldu_recurrence.hpp, which the interval enclosures share):
 ///     S = L·D·Lᵀ,   T = L⁻ᵀ·U,
 /// since S·T = L·D·Lᵀ·L⁻ᵀ·U = L·D·U = X, and it is unique (PAPER-NOTES §3).  Pivoting would
 /// change which minors are tested, so Eigen's LU (partial/full pivoting) cannot be used.
@@ -17,7 +18,10 @@
 /// built on it would have an S that is numerically singular.  A non-positive pivot is a
 /// mathematical outcome (status NonPositiveMinor), never an exception.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -27,6 +31,9 @@ enum class StStatus {
   Exists,            ///< all leading minors positive: S and T are valid
   NonPositiveMinor,  ///< pivot `failed_minor` ≤ τ: no S·T factorization (not certified)
 };
+inline constexpr std::array<std::pair<StStatus, std::string_view>, 2> kStStatusNames{
+    {{StStatus::Exists, "exists"}, {StStatus::NonPositiveMinor, "non_positive_minor"}}};
+constexpr const auto& enum_names(StStatus) { return kStStatusNames; }
 
 struct StDecompositionOptions {
   /// Multiplies τ = n·ε_mach·‖X‖_∞ (see the file comment).  1 is the rounding-error level;
@@ -41,7 +48,6 @@ double st_pivot_threshold(const Eigen::Ref<const Eigen::MatrixXd>& X,
 /// Full result for one matrix (allocates; use StWorkspace in hot loops).
 struct StDecomposition {
   StStatus status = StStatus::NonPositiveMinor;
-  bool exists = false;
   std::string message;      ///< one line: why it does not exist, or the residual when it does
   int failed_minor = -1;    ///< 0-based index k of the first pivot ≤ τ (−1 when it exists)
   double pivot_threshold = 0.0;  ///< τ
@@ -56,13 +62,16 @@ struct StDecomposition {
   Eigen::VectorXd S_eigenvalues;  ///< ascending; only when exists
   double residual = 0.0;          ///< ‖X − S·T‖_F (only when exists)
   double relative_residual = 0.0; ///< ‖X − S·T‖_F / ‖X‖_F
+
+  bool exists() const { return status == StStatus::Exists; }
 };
 
 /// S·T factorization of a square matrix, eqs. (19)–(20).  Asserts that X is square.
 StDecomposition st_decompose(const Eigen::MatrixXd& X, const StDecompositionOptions& options = {});
 
-/// Allocation-free S·T factorization for repeated use at one size (the box analysis calls it
-/// millions of times).  All storage is allocated by the constructor; factor() never allocates.
+/// The point LDU of sjacert: the allocation-free S·T factorization for repeated use at one size
+/// (st_decompose, the point evaluator of the box analysis and the design vertex test, millions
+/// of times).  All storage is allocated by the constructor; factor() never allocates.
 class StWorkspace {
  public:
   explicit StWorkspace(Eigen::Index n);

@@ -23,23 +23,31 @@ endfunction()
 sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp model/test_reference.cpp
   model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
 # --- solvers ---
-sjacert_add_test(test_solvers solvers/test_ode.cpp LIBS sjacert::solvers)
+sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
+  LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
   analysis/test_step_stability.cpp LIBS sjacert::analysis)
+sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)
-sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_disturbance_bounds.cpp
+sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_zeta.cpp analysis/test_enum_names.cpp
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
   LIBS sjacert::analysis)
 sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
+# --- identification (issue 10) ---
+sjacert_add_test(test_identification_solvers solvers/test_student_t.cpp solvers/test_least_squares.cpp
+  solvers/test_identification_residuals.cpp LIBS sjacert::solvers)
+sjacert_add_test(test_identification_model model/test_csv_table.cpp LIBS sjacert::model)
+sjacert_add_test(test_identification analysis/test_bench_identification.cpp analysis/test_flight_identification.cpp
+  analysis/test_identified_box.cpp LIBS sjacert::reports tomlplusplus::tomlplusplus)
 # --- fuzz harnesses: the regression replay (and the libFuzzer targets with -DSJACERT_FUZZ=ON)
 add_subdirectory(fuzz)
 # --- the installed package: install into the build tree and build examples/consumer against it

@@ -10,19 +10,22 @@
 #include "analysis/certification.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "model/scenario_io.hpp"
+#include "support/scenarios.hpp"
 
 
 using namespace sjacert;
 
 TEST_CASE("the point evaluator and its beta bound do not allocate", "[analysis][alloc][fast]") {
-  const Scenario s = load_preset("bantam");
-  const DisturbanceSamples samples = sample_disturbances(s);
+  // The paper's n = 3 (fixed-size ζ kernel) and n = 2 (dynamic kernel and eigenvalue solver).
+  const Scenario s = GENERATE(as<Scenario>{}, load_preset("bantam"), testing::small_2x4());
+  INFO(s.name);
+  const ZetaBlocks samples(sample_disturbances(s));
   PointEvaluator ev(s);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> d(0.8, 1.2);
   Eigen::VectorXd lambda = Eigen::VectorXd::Ones(s.m());
   ev.evaluate(lambda);
-  ev.beta_required(samples);  // first use with these samples sizes the buffer
+  ev.beta_required(samples);  // first use with these blocks sizes the workspace
   double sink = 0.0;
   const long before = heap_allocations();
   for (int k = 0; k < 1000; ++k) {
