@@ -187,6 +187,23 @@ def check_html(report_path, cert_path):
     if html.count("<svg") < 5:
         fail(f"report.html inlines {html.count('<svg')} SVG figures, expected the envelope and Monte Carlo figures")
     compare_rows(verdict_rows(html), cert, "report.html")
+    # Every section is there; an optional section that was not run says so (not an empty section).
+    sections = dict(re.findall(r'<section id="([a-z_]+)">(.*?)</section>', html, re.DOTALL))
+    for name in ("summary", "scenario", "point", "box", "envelope", "design", "montecarlo", "region",
+                 "optimization", "identification", "reproduction"):
+        if name not in sections:
+            fail(f"report.html has no section '{name}'")
+    for name in ("region", "optimization", "identification"):
+        status = cert["results"][name].get("status")
+        if status in ("not_run", "not_available") and f'class="absent" data-status="{status}"' not in sections[name]:
+            fail(f"section '{name}' ({status}) does not say so")
+    # The Monte Carlo section states the counts of the certificate (a failing study included).
+    mc = cert["results"]["monte_carlo"]
+    counts = f"{mc['converged']} of {mc['total']} cases converged, {mc['diverged']} diverged"
+    if counts not in re.sub(r"<[^>]+>", "", sections["montecarlo"]):
+        fail(f"the Monte Carlo section does not state '{counts}'")
+    if cert["scenario"]["sha256"] not in sections["reproduction"]:
+        fail("the reproduction section does not give the scenario's SHA-256")
 
 
 def run_verify(exe, cert, extra=()):
