@@ -11,8 +11,9 @@
   review_check.py edit-scenario CERT EXE MODE  --verify of a copy whose embedded scenario was edited
                                              (MODE: text = the TOML only, rehash = TOML and its SHA-256)
                                              exits 1 and names the differing field
-  review_check.py dom REPORT CERT CHROMIUM   the report loaded in headless chromium: the DOM holds the
-                                             verdict table with the certificate's statuses and values
+  review_check.py dom REPORT CERT CHROMIUM   the report loaded in headless chromium: no console message, the
+                                             DOM holds the verdict table with the certificate's statuses and
+                                             values and non-empty figures (CHROMIUM 'none': exit 77, skipped)
 Exit 0 when the check holds; otherwise a message on stderr and exit 1.
 """
 import hashlib
@@ -256,6 +257,9 @@ def check_edit_scenario(cert_path, exe, mode):
 
 
 def check_dom(report_path, cert_path, chromium):
+    if chromium == "none" or not os.access(chromium, os.X_OK):
+        sys.stderr.write("chromium is not installed: skipped\n")
+        sys.exit(77)  # ctest SKIP_RETURN_CODE
     cert = load(cert_path)
     p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr", "--v=0", "--dump-dom",
                         "file://" + os.path.abspath(report_path)], capture_output=True, text=True, timeout=120)

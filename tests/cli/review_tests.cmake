@@ -42,13 +42,14 @@ if(Python3_Interpreter_FOUND)
       cli.review_verify_edited_scenario_rehashed)
   set_tests_properties(${review_checks} PROPERTIES DEPENDS cli.review_quick_out LABELS cli TIMEOUT 300)
   set_tests_properties(cli.review_html_diverged PROPERTIES DEPENDS cli.review_diverged LABELS cli TIMEOUT 300)
-  # The report in a real headless browser: only where chromium is installed (.ci/install-deps
-  # installs it; without it the test is not registered, so it cannot fail for its absence).
+  # The report in a real headless browser (Debian's chromium, which .ci/install-deps installs):
+  # reported as skipped, not failed, where chromium is not installed.
   find_program(SJACERT_CHROMIUM NAMES chromium chromium-browser)
-  if(SJACERT_CHROMIUM)
-    add_test(NAME cli.review_headless_browser
-      COMMAND ${CHECK} dom ${R}/report.html ${R}/certificate.json ${SJACERT_CHROMIUM})
-    set_tests_properties(cli.review_headless_browser PROPERTIES DEPENDS cli.review_quick_out LABELS "cli;browser"
-                         TIMEOUT 300)
+  set(chromium ${SJACERT_CHROMIUM})
+  if(NOT SJACERT_CHROMIUM)
+    set(chromium none)
   endif()
+  add_test(NAME cli.review_headless_browser COMMAND ${CHECK} dom ${R}/report.html ${R}/certificate.json ${chromium})
+  set_tests_properties(cli.review_headless_browser PROPERTIES DEPENDS cli.review_quick_out LABELS "cli;browser"
+                       TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
