@@ -40,6 +40,8 @@ sjacert_add_test(test_certification analysis/test_certification.cpp analysis/tes
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
   LIBS sjacert::analysis)
 sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
+# --- reports ---
+sjacert_add_test(test_certificate reports/test_certificate.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
 # --- identification (issue 10) ---

@@ -1,0 +1,110 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "model/input_error.hpp"
+#include "reports/certificate.hpp"
+#include "reports/sha256.hpp"
+
+using namespace sjacert;
+using nlohmann::json;
+
+TEST_CASE("SHA-256 of the FIPS 180-4 example messages", "[reports][certificate]") {
+  CHECK(sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(sha256_hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+namespace {
+
+/// A minimal certificate: a scenario with its hash, one exact and one sampled number.
+json small_certificate() {
+  const std::string toml = "[scenario]\nname = 'x'\n";
+  return {{"format", std::string(kCertificateFormat)},
+          {"format_version", kCertificateFormatVersion},
+          {"review", {{"depth", "quick"}}},
+          {"scenario", {{"toml", toml}, {"sha256", sha256_hex(toml)}, {"source", "preset:x"}}},
+          {"results",
+           {{"point", {{"dominance", {{"epsilon", 0.25}}}, {"threads", 2}}},
+            {"monte_carlo", {{"cases", json::array({{{"rms_error", 1.0}}})}, {"converged", 20}}}}},
+          {"reproduction", {{"date", "2026-01-01T00:00:00Z"}}}};
+}
+
+bool names(const VerificationResult& v, const std::string& field) {
+  for (const FieldDifference& d : v.differences)
+    if (d.field == field) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("verification: identical documents reproduce; provenance and thread counts are ignored",
+          "[reports][certificate]") {
+  const json recorded = small_certificate();
+  json recomputed = recorded;
+  recomputed["reproduction"]["date"] = "2030-06-01T12:00:00Z";
+  recomputed["results"]["point"]["threads"] = 64;
+  const VerificationResult v = verify_certificate(recorded, recomputed);
+  CHECK(v.status == VerificationStatus::Reproduced);
+  CHECK(v.differences.empty());
+  CHECK(v.ignored_fields >= 2);
+  CHECK(v.tolerance_fields >= 1);
+}
+
+TEST_CASE("verification: an exact number must agree bit for bit", "[reports][certificate]") {
+  const json recorded = small_certificate();
+  json recomputed = recorded;
+  // The next double after 0.25: one ulp is a difference for a deterministic number.
+  recomputed["results"]["point"]["dominance"]["epsilon"] = std::nextafter(0.25, 1.0);
+  const VerificationResult v = verify_certificate(recorded, recomputed);
+  CHECK(v.status == VerificationStatus::Differs);
+  REQUIRE(v.differences.size() == 1);
+  CHECK(v.differences[0].field == "/results/point/dominance/epsilon");
+  CHECK(v.differences[0].rule == FieldRule::Exact);
+}
+
+TEST_CASE("verification: a sampled number agrees within the relative tolerance", "[reports][certificate]") {
+  const json recorded = small_certificate();
+  json recomputed = recorded;
+  const VerificationOptions options;  // relative 1e-6
+  recomputed["results"]["monte_carlo"]["cases"][0]["rms_error"] = 1.0 + 0.5 * options.relative_tolerance;
+  CHECK(verify_certificate(recorded, recomputed, options).status == VerificationStatus::Reproduced);
+  recomputed["results"]["monte_carlo"]["cases"][0]["rms_error"] = 1.0 + 2.0 * options.relative_tolerance;
+  const VerificationResult v = verify_certificate(recorded, recomputed, options);
+  CHECK(v.status == VerificationStatus::Differs);
+  CHECK(names(v, "/results/monte_carlo/cases/0/rms_error"));
+  // Counts of a sampled study are integers: exact even there.
+  recomputed = recorded;
+  recomputed["results"]["monte_carlo"]["converged"] = 19;
+  const VerificationResult c = verify_certificate(recorded, recomputed, options);
+  REQUIRE(c.differences.size() == 1);
+  CHECK(c.differences[0].rule == FieldRule::Exact);
+}
+
+TEST_CASE("verification: an edited scenario no longer matches its SHA-256", "[reports][certificate]") {
+  json recorded = small_certificate();
+  const json recomputed = recorded;
+  recorded["scenario"]["toml"] = "[scenario]\nname = 'y'\n";
+  const VerificationResult v = verify_certificate(recorded, recomputed);
+  CHECK(v.status == VerificationStatus::Differs);
+  CHECK(names(v, "/scenario/sha256"));
+}
+
+TEST_CASE("a document that is not a certificate is bad input naming the key", "[reports][certificate]") {
+  json c = small_certificate();
+  CHECK(read_certificate_input(c, "c.json").depth == ReviewDepth::Quick);
+  CHECK(read_certificate_input(c, "c.json").source == "preset:x");
+  c["format"] = "something else";
+  CHECK_THROWS_AS(read_certificate_input(c, "c.json"), InputError);
+  c = small_certificate();
+  c["review"]["depth"] = "thorough";
+  CHECK_THROWS_WITH(read_certificate_input(c, "c.json"), Catch::Matchers::Contains("review.depth"));
+  c = small_certificate();
+  c["scenario"].erase("toml");
+  CHECK_THROWS_WITH(read_certificate_input(c, "c.json"), Catch::Matchers::Contains("scenario.toml"));
+}
