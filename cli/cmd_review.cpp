@@ -149,7 +149,11 @@ void run_verify_command(const ReviewCliOptions& o) {
   ReviewProvenance provenance;
   provenance.argv = command_line();
   provenance.date = utc_now();
-  const VerificationResult v = verify_certificate(recorded, certificate_json(r, provenance));
+  VerificationResult v = verify_certificate(recorded, certificate_json(r, provenance));
+  // The scenario hash and the verdicts first: what a reviewer reads before the numbers behind them.
+  std::stable_partition(v.differences.begin(), v.differences.end(), [](const FieldDifference& f) {
+    return f.field.rfind("/scenario", 0) == 0 || f.field.rfind("/summary", 0) == 0 || f.field.rfind("/counts", 0) == 0;
+  });
   if (o.json) {
     nlohmann::json d = nlohmann::json::array();
     for (const FieldDifference& f : v.differences)
