@@ -118,7 +118,7 @@ template <bool Observe, int N, int M, int W>
   Mask<W> any_clipped{};
   for (int i = 0; i < n; ++i) {
     w.e[i] = x[i] - xm[i];
-    // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (PAPER-NOTES §2)
+    // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (docs/paper-notes.md §2)
     w.mu[i] = -md.ks_plus_one[i] * (w.e[i] - md.e0[i] + md.gamma * int_e[i]) - mu1[i];
   }
   for (int j = 0; j < m; ++j) {

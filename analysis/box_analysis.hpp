@@ -90,7 +90,9 @@ struct BoxAnalysis {
   bool verified_minors = false;       ///< proven over the whole box
   bool verified_dominance = false;
   bool verified_beta = false;
-  bool certified = false;             ///< all three proven (beta only when analysed)
+  bool certified = false;             ///< all three proven (beta only when analysed) and the
+                                      ///< controller's sign the one the proof assumes
+  bool controller_sign_ok = true;     ///< controller.mu1_sign = "convergent"
   std::string message;
 };
 

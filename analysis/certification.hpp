@@ -59,7 +59,8 @@ struct BetaConditionResult {
 
 enum class CertificationStatus {
   Certified,     ///< decomposition ∧ dominance ∧ β (33) ∧ k_s (46)
-  NotCertified,  ///< some condition fails (CertificationResult::failing)
+  NotCertified,  ///< some condition fails (CertificationResult::failing), or the controller's
+                 ///< sign is not the one the proof assumes
 };
 inline constexpr std::array<std::pair<CertificationStatus, std::string_view>, 2> kCertificationStatusNames{
     {{CertificationStatus::Certified, "certified"}, {CertificationStatus::NotCertified, "not_certified"}}};
@@ -67,17 +68,27 @@ constexpr const auto& enum_names(CertificationStatus) { return kCertificationSta
 
 /// The sufficient conditions of the certificate.
 enum class CertificationCondition {
+  /// The controller integrates μ̇1 = +β sgn(e) (controller.mu1_sign = "convergent"); Theorem 1
+  /// is proven for that sign only, so with the sign printed in (16) no condition certifies
+  /// (docs/paper-notes.md §5.1).
+  ControllerSign,
   Decomposition,  ///< the S·T factorization exists (Lemma 1, (20))
   Dominance,      ///< ε > 0, (21)
   Beta,           ///< β_ii > (ζ_Nd1 + ζ_Ṅd1/γ)/ε for every i, (33)
   Ks,             ///< λ0 > ρ2²/(4 λ_min(k_s)), (46)
 };
-inline constexpr std::array<std::pair<CertificationCondition, std::string_view>, 4> kCertificationConditionNames{
-    {{CertificationCondition::Decomposition, "decomposition"},
+inline constexpr std::array<std::pair<CertificationCondition, std::string_view>, 5> kCertificationConditionNames{
+    {{CertificationCondition::ControllerSign, "controller_sign"},
+     {CertificationCondition::Decomposition, "decomposition"},
      {CertificationCondition::Dominance, "dominance"},
      {CertificationCondition::Beta, "beta"},
      {CertificationCondition::Ks, "ks"}}};
 constexpr const auto& enum_names(CertificationCondition) { return kCertificationConditionNames; }
+
+/// Why a scenario with controller.mu1_sign = "paper" is never certified.
+inline constexpr std::string_view kPaperSignMessage =
+    "controller.mu1_sign = \"paper\": Theorem 1 is proven for mu1' = +beta sgn(e) only; with the sign printed "
+    "in (16) nothing is certified (docs/paper-notes.md section 5.1)";
 
 struct CertificationResult {
   CertificationStatus status = CertificationStatus::NotCertified;

@@ -85,7 +85,7 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
 
   for (int i = 0; i < n; ++i) {
     e[i] = x[i] - xm[i];
-    // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (PAPER-NOTES §2)
+    // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (docs/paper-notes.md §2)
     mu[i] = -ks1[i] * (e[i] - e0[i] + gamma * int_e[i]) - mu1[i];
   }
   for (int j = 0; j < m; ++j) {

@@ -88,6 +88,7 @@ double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double 
   double lo = 0.0, hi = max_deviation;
   while (hi - lo > tolerance) {
     const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // adjacent doubles: no tolerance below their spacing
     (vertex_test(ev, m, mid, x) ? lo : hi) = mid;
   }
   return lo;

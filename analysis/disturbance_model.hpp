@@ -1,6 +1,6 @@
 #pragma once
 /// The exact reference trajectory x_m(t) of (7) from x_m(0) = scenario.xm0 and the disturbance
-/// terms of (12) on it (PAPER-NOTES §3):
+/// terms of (12) on it (docs/paper-notes.md §3):
 ///     N_d = A ẋ_m − ẍ_m + ḟ(t),   Ṅ_d = A ẍ_m − x⃛_m + f̈(t),
 /// with the gust (4), which depends on t only (ḟ(x_m, t) = ḟ(t)).
 ///

@@ -18,6 +18,7 @@
 ///    one (bisection) at which that tail bound is below tail_tolerance·max‖·‖, capped at
 ///    max_horizon: τ = ‖C‖₂·√(…) bounds ‖N_d(t) − N_p(t)‖ for every t ≥ T.
 
+#include <cstdint>
 #include <array>
 #include <string>
 #include <string_view>
@@ -39,6 +40,11 @@ struct DisturbanceSamplingOptions {
   double max_horizon = 1000.0;  ///< s; a cap, the tail bound stays rigorous (only larger)
   int max_refinement_depth = 30;  ///< bisection levels below the base grid
   bool include_gust = true;       ///< false: the same analysis with the gust switched off
+  /// Bound on the samples (memory: 2n+1 doubles each).  A scenario whose base grid alone
+  /// would exceed it is rejected (InputError naming the key that sets the spacing or the
+  /// window); the adaptive refinement stops refining once it is reached (flagged in the
+  /// message as "refinement limited").
+  std::int64_t max_samples = 2'000'000;
 };
 
 enum class DisturbanceStatus {

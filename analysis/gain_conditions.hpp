@@ -1,5 +1,5 @@
 #pragma once
-/// The k_s condition (46) for the linear plant with a time-only disturbance (PAPER-NOTES §3).
+/// The k_s condition (46) for the linear plant with a time-only disturbance (docs/paper-notes.md §3).
 ///
 /// With z = [e; r], (12), (23) and (27)–(31) give Ñ2 = M z exactly, with
 ///     M = [ I − γS⁻¹(A + γI) ,  S⁻¹(A + γI) − T̄(k_s + I) ] = [M_e, M_r],   T̄ = T − I,
@@ -74,7 +74,7 @@ struct KsConditionResult {
   ScalingWindow W_scaling;  ///< for W ≻ 0
 };
 
-/// M of Ñ2 = M z (PAPER-NOTES §3).  k_s is the diagonal of the gain matrix.
+/// M of Ñ2 = M z (docs/paper-notes.md §3).  k_s is the diagonal of the gain matrix.
 Eigen::MatrixXd ntilde2_matrix(const Eigen::MatrixXd& A, double gamma, const Eigen::VectorXd& k_s,
                                const Eigen::MatrixXd& S_inv, const Eigen::MatrixXd& T);
 

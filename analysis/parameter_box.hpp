@@ -3,7 +3,7 @@
 ///
 /// Θ(p) = { θ* : θ1_i*/θ̂1_i ∈ [1 − p·w⁻_i, 1 + p·w⁺_i] } (one common p; the weights w± default
 /// to 1, giving the symmetric ±p box; θ2 ranges by the same p — it matters only for
-/// simulation, since θ2 does not enter Ω = B·diag(λ), PAPER-NOTES §1).  In λ = θ1*/θ̂1
+/// simulation, since θ2 does not enter Ω = B·diag(λ), docs/paper-notes.md §1).  In λ = θ1*/θ̂1
 /// coordinates the box is [1 − p w⁻, 1 + p w⁺].
 
 #include <Eigen/Dense>

@@ -1,6 +1,6 @@
 #pragma once
 /// The "actual" SJA parameter point θ* at which the certification is evaluated, and the
-/// matrices it determines: λ = θ1*/θ̂1, Ω = B·diag(λ) (PAPER-NOTES §1), X = Ω·K (eq. (18)).
+/// matrices it determines: λ = θ1*/θ̂1, Ω = B·diag(λ) (docs/paper-notes.md §1), X = Ω·K (eq. (18)).
 /// θ2* does not enter Ω (only the constant offset that (10) differentiates away, and the guard).
 
 #include <string>

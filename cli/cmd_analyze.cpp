@@ -56,6 +56,7 @@ void register_analyze(CLI::App& app) {
     const CertificationResult r = certify(s, theta);
     if (o->json) fmt::print("{}\n", certification_json(s, r).dump(2));
     else fmt::print("{}", certification_text(s, r));
+    if (!r.certified()) throw CommandExit{kNegativeVerdict};
   });
 }
 

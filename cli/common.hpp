@@ -104,6 +104,7 @@ void register_envelope(CLI::App& app);
 void register_design(CLI::App& app);
 void register_identify(CLI::App& app);
 void register_bench_data(CLI::App& app);
+void register_region(CLI::App& app);
 void register_review(CLI::App& app);
 
 }  // namespace sjacert::cli

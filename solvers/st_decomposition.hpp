@@ -6,7 +6,7 @@
 /// unpivoted LDU factorization X = L·D·U (L unit lower, U unit upper, D diagonal; the
 /// recurrence of solvers/ldu_recurrence.hpp, which the interval enclosures share):
 ///     S = L·D·Lᵀ,   T = L⁻ᵀ·U,
-/// since S·T = L·D·Lᵀ·L⁻ᵀ·U = L·D·U = X, and it is unique (PAPER-NOTES §3).  Pivoting would
+/// since S·T = L·D·Lᵀ·L⁻ᵀ·U = L·D·U = X, and it is unique (docs/paper-notes.md §3).  Pivoting would
 /// change which minors are tested, so Eigen's LU (partial/full pivoting) cannot be used.
 ///
 /// Pivot test.  The k-th pivot d_k = Δ_k/Δ_{k−1} (Δ_k the k-th leading minor) counts as

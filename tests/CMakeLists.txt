@@ -39,6 +39,8 @@ sjacert_add_test(test_certification analysis/test_certification.cpp analysis/tes
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp
   LIBS sjacert::analysis)
+sjacert_add_test(test_region analysis/test_attraction_region.cpp analysis/test_basin.cpp
+  LIBS sjacert::analysis fmt::fmt)
 sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
 # --- reports ---
 sjacert_add_test(test_certificate reports/test_certificate.cpp LIBS sjacert::reports)

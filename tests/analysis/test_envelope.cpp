@@ -1,6 +1,7 @@
 // The uncertainty envelope: closed-form worst cases, soundness of the verified bounds against
 // dense sampling, p* with known answers, the fast ζ against the reference evaluator, thread
 // independence of the sweep.
+#include <cmath>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -73,6 +74,17 @@ TEST_CASE("2x2 closed form: corners, optimized and verified agree", "[envelope]"
   CHECK(by_method(a.epsilon, BoxMethod::Verified).worst <= eps + 1e-12);
   CHECK(by_method(a.epsilon, BoxMethod::Verified).attained >= eps - 1e-12);
   CHECK(a.verified_dominance);
+  CHECK(a.certified);
+  CHECK(a.controller_sign_ok);
+  {
+    // The same box with the sign printed in (16): the conditions still hold, the verdict does not.
+    Scenario paper = s;
+    paper.controller.mu1_sign = Mu1Sign::Paper;
+    const BoxAnalysis ap = EnvelopeAnalyzer(paper).analyze(scenario_box(paper), o);
+    CHECK(ap.verified_dominance);
+    CHECK_FALSE(ap.controller_sign_ok);
+    CHECK_FALSE(ap.certified);
+  }
   // p*: 1 − c (1+p)/(1−p) + b = 0 on the side where c r − b > 0.
   const double p_star = (1 + b - c) / (1 + b + c);
   PStarOptions po;
@@ -242,4 +254,21 @@ TEST_CASE("p*_beta with a large beta: below p*, and the counterexample really vi
   PointEvaluator ev(s);
   const PointAnalysis& p = ev.evaluate(pb.counterexample);
   CHECK((!p.dominance_passed() || ev.beta_required(an.zeta_blocks()) >= an.beta_given() * (1 - 1e-9)));
+}
+
+TEST_CASE("p* bisection ends for a tolerance below the spacing of doubles", "[envelope]") {
+  // A condition proven exactly for p <= 0.3: with tolerance 1e-300 the bracket stops at two
+  // adjacent doubles around 0.3 (about 54 halvings), not in an endless loop.
+  const double edge = 0.3;
+  PStarOptions o;
+  o.tolerance = 1e-300;
+  const PStarResult r = bisect_p_star(BoxCondition::Dominance, o, [&](double p) {
+    VerifyResult v;
+    v.status = p <= edge ? VerifyStatus::Proved : VerifyStatus::Counterexample;
+    return v;
+  });
+  CHECK(r.status == PStarStatus::Bracketed);
+  CHECK(r.p_star == edge);
+  CHECK(r.p_fail == std::nextafter(edge, 1.0));
+  CHECK(r.tests < 70);
 }

@@ -117,4 +117,33 @@ set_tests_properties(cli.out_refuses PROPERTIES DEPENDS cli.out_first)
 set_tests_properties(cli.out_replaced PROPERTIES DEPENDS cli.out_refuses)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/identify_tests.cmake)
+
+# --- region (issue 8): exit 0 a certified set at some scale, 1 none at any scale, 2 bad input
+sjacert_edited_preset(no_gust.toml "\nenabled = true" "\nenabled = false")
+sjacert_edited_preset(negative_rho_f.toml "\n\\[montecarlo\\]" "\n[region]\nrho_f = [0.0, -1.0]\n\n[montecarlo]")
+sjacert_cli_test(region_bad_scale CODE 2 ARGS region --ks-scale 1:0.5:3 STDERR "--ks-scale 1:0.5:3: the last scale")
+sjacert_cli_test(region_bad_axis CODE 2 ARGS region --axis 4 --out ${O}/out_region_bad STDERR "--axis: 4 is not a state"
+  NO_DIR ${O}/out_region_bad)
+sjacert_cli_test(region_bad_margin CODE 2 ARGS region --beta-margin 0.5 STDERR "--beta-margin")
+sjacert_cli_test(region_bad_rho_f CODE 2 ARGS region --config ${D}/negative_rho_f.toml
+  STDERR "negative_rho_f.toml:[0-9]+: region.rho_f\\[1\\] = -1")
+sjacert_cli_test(region_not_certified CODE 1 ARGS region --ks-scale 1e5:1e5:1 --beta-margin 1.1 --no-basin
+  STDOUT "guard_exceeded.*no certified set at any scale")
+sjacert_cli_test(region_certified CODE 0 ARGS region --config ${D}/no_gust.toml --ks-scale 1e5:1e5:1 --beta-margin 1.1
+  --no-basin --json STDOUT "\"certified_radius_W\": [0-9]")
+sjacert_cli_test(region_out CODE 0 ARGS region --config ${D}/no_gust.toml --ks-scale 1:1e5:2 --beta-margin 1.1
+  --directions 2 --out ${O}/out_region --force
+  HAS_FILES out_region/region.json out_region/region.csv out_region/region_radius.svg out_region/region_basin.svg)
+
+# --- never a silent wrong answer (issue 13)
+# The sign printed in (16): the conditions hold, the proof does not apply; certify and analyze say so.
+sjacert_edited_preset(paper_sign.toml "\nmu1_sign = \"convergent\"" "\nmu1_sign = \"paper\"")
+sjacert_cli_test(certify_paper_sign CODE 1 ARGS certify --config ${D}/paper_sign.toml
+  STDOUT "NOT CERTIFIED.*mu1_sign = \"paper\"")
+sjacert_cli_test(analyze_paper_sign CODE 1 ARGS analyze --config ${D}/paper_sign.toml STDOUT "controller_sign")
+# A gust far in the future would need billions of disturbance samples: rejected, the key named.
+sjacert_edited_preset(far_onset.toml "\nonset = [^\n]*" "\nonset = 1e7")
+sjacert_cli_test(analyze_far_onset CODE 2 ARGS analyze --config ${D}/far_onset.toml STDERR "gust.onset = 1e\\+07")
+# Zero envelope samples: fractions are not numbers.
+sjacert_cli_test(envelope_no_samples CODE 0 ARGS envelope --samples 0 --steps 2 STDOUT " n/a ")
 include(${CMAKE_CURRENT_SOURCE_DIR}/review_tests.cmake)

@@ -43,7 +43,7 @@ TEST_CASE("every embedded preset loads and is general in n and m", "[model][conf
     CHECK(s.B.rows() == s.n());
     CHECK(s.theta_hat.theta1.size() == s.m());
   }
-  // The two presets differ in exactly one entry of B (PAPER-NOTES §5.2).
+  // The two presets differ in exactly one entry of B (docs/paper-notes.md §5.2).
   const Scenario a = load_preset("bantam"), b = load_preset("bantam-b33");
   const Eigen::MatrixXd diff = (a.B - b.B).cwiseAbs();
   CHECK((diff.array() > 0.0).count() == 1);

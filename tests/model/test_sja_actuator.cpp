@@ -30,7 +30,7 @@ TEST_CASE("guard (6) clips u_d at theta2_hat - epsilon and bounds v", "[model][s
 
 TEST_CASE("the inverse with wrong theta1 scales the deflection change by lambda = theta1*/theta1_hat",
           "[model][sja]") {
-  // PAPER-NOTES §1: u = c + λ u_d with λ = θ1*/θ̂1 and c = θ2* − λ θ̂2.
+  // docs/paper-notes.md §1: u = c + λ u_d with λ = θ1*/θ̂1 and c = θ2* − λ θ̂2.
   const double th1_hat = 20.0, th2_hat = 10.0, th1 = 26.0, th2 = 8.0;
   const double lambda = th1 / th1_hat, c = th2 - lambda * th2_hat;
   for (double ud : {-10.0, -1.0, 0.0, 4.0, 8.5}) {
