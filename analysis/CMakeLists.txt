@@ -32,6 +32,8 @@ sjacert_library(analysis
     attraction_region.cpp
     basin.cpp
     region_sweep.cpp
+    gain_cost.cpp
+    gain_optimization.cpp
     failure_probability.cpp
     review.cpp
   INTERNAL_HEADERS

@@ -311,8 +311,10 @@ void later_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
                          ? "not run: identification needs bench or flight data (sjacert identify); the box is the "
                            "configured one"
                          : "not run here; the configured box comes from: " + box_source);
+    } else if (l.s == ReviewStage::Region) {
+      not_covered(v, "not run by the review: see sjacert region (the attraction region versus k_s)");
     } else {
-      not_covered(v, review_stage_available(l.s) ? "not run" : "not available in this build of sjacert");
+      not_covered(v, "not run by the review: see sjacert optimize (gain optimization, validated on held-out cases)");
     }
     out.push_back(v);
   }
@@ -332,13 +334,7 @@ std::vector<ConditionVerdict> verdicts_of(const ReviewResult& r) {
 
 }  // namespace
 
-bool review_stage_available(ReviewStage stage) {
-  switch (stage) {
-    case ReviewStage::Region:
-    case ReviewStage::Optimization: return false;
-    default: return true;
-  }
-}
+bool review_stage_available(ReviewStage) { return true; }
 
 ReviewPlan review_plan(const Configuration& c, ReviewDepth depth) {
   ReviewPlan p;

@@ -199,9 +199,9 @@ struct ReviewResult {
 /// configuration (as the commands do); every mathematical outcome is a verdict.
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options = {});
 
-/// Whether a stage's analysis exists in this build: false for the region and optimization
-/// stages until those analyses exist.  (Identification exists, as `sjacert identify`, but runs
-/// on measured data, so the review reports it as not run.)
+/// Whether a stage's analysis exists in this build: every one does.  The region, optimization
+/// and identification stages are not run by the review yet (identification needs measured
+/// data); their sections and verdicts say "not run" and name the command that runs them.
 bool review_stage_available(ReviewStage stage);
 
 }  // namespace sjacert

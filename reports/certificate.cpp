@@ -246,13 +246,15 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["envelope"] = r.envelope ? envelope_json(s, *r.envelope) : not_run(ReviewStage::Envelope, skipped);
   results["design"] = r.design ? design_json(s, *r.design) : not_run(ReviewStage::Design, skipped);
   results["monte_carlo"] = r.monte_carlo ? monte_carlo_json(s, *r.monte_carlo) : not_run(ReviewStage::MonteCarlo, skipped);
-  results["region"] = not_run(ReviewStage::Region, skipped);
-  results["optimization"] = not_run(ReviewStage::Optimization, skipped);
-  // Identification runs on measured data (`sjacert identify`), not on a scenario: the verdict
-  // says why it was not run and where the configured box came from.
-  results["identification"] = {{"status", "not_run"}, {"message", "not run"}};
-  for (const ConditionVerdict& v : r.verdicts)
-    if (v.condition == ReviewCondition::Identification) results["identification"]["message"] = v.message;
+  // Stages the review does not run yet: the verdict says why and names the command that runs it
+  // (identification needs measured data and names where the configured box came from).
+  for (const auto& [key, condition] : {std::pair{"region", ReviewCondition::Region},
+                                       std::pair{"optimization", ReviewCondition::Optimization},
+                                       std::pair{"identification", ReviewCondition::Identification}}) {
+    results[key] = {{"status", "not_run"}, {"message", "not run"}};
+    for (const ConditionVerdict& v : r.verdicts)
+      if (v.condition == condition) results[key]["message"] = v.message;
+  }
 
   json run_times = json::object();
   for (const StageTiming& t : r.timings) run_times[std::string(to_string(t.stage))] = t.seconds;
