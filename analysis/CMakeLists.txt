@@ -34,6 +34,8 @@ sjacert_library(analysis
     region_sweep.cpp
     gain_cost.cpp
     gain_optimization.cpp
+    failure_probability.cpp
+    review.cpp
   INTERNAL_HEADERS
     batch_kernel_impl.hpp)
 target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

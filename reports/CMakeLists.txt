@@ -19,6 +19,9 @@ sjacert_library(reports
     json_util.cpp
     certification_report.cpp
     plot.cpp
+    sha256.cpp
+    certificate.cpp
+    review_report.cpp
     simulation_figures.cpp
     simulation_report.cpp
     identification_report.cpp)

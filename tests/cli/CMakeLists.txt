@@ -209,3 +209,4 @@ set_tests_properties(cli.analyze_documented_keys PROPERTIES LABELS cli TIMEOUT 1
 # Every JSON document names the program that produced it.
 sjacert_cli_test(json_names_version CODE 0 ARGS montecarlo --cases 1 --json
   STDOUT "\"sjacert\": {[^}]*\"commit\": \"[^\"]+\",[^}]*\"version\": \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+include(${CMAKE_CURRENT_SOURCE_DIR}/review_tests.cmake)
