@@ -356,9 +356,15 @@ nlohmann::json design_json(const Scenario& s, const DesignResult& r) {
                        {"p_star_estimate_guarantee", "optimized (vertex test inside NLopt; not a proof)"},
                        {"p_star_detail", p_star_json(a.p_star)},
                        {"p_star_pseudoinverse_same_order", a.nominal_p_star},
-                       {"search", {{"status", to_string(a.search.status)},
-                                   {"evaluations", a.search.evaluations},
-                                   {"message", a.search.message}}}};
+                       {"null_space_dimension", a.Z.rows()},
+                       {"search", a.Z.rows() == 0
+                                      ? nlohmann::json{{"status", "not_run"},
+                                                       {"evaluations", 0},
+                                                       {"message", "B_hat is square: K = B_hat^-1 is the only right "
+                                                                   "inverse, there is no null-space freedom to search"}}
+                                      : nlohmann::json{{"status", to_string(a.search.status)},
+                                                       {"evaluations", a.search.evaluations},
+                                                       {"message", a.search.message}}}};
   } else {
     j["allocation"] = nullptr;
   }
@@ -394,8 +400,13 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
   }
   if (r.allocation) {
     const AllocationResult& a = *r.allocation;
-    out += fmt::format("\nallocation K = pinv(B_hat) + N Z in order {} (NLopt, {} evaluations, {}):\n", order_text(a.order),
-                       a.search.evaluations, to_string(a.search.status));
+    if (a.Z.rows() == 0)
+      out += fmt::format("\nallocation: B_hat is square ({0} x {0}), so K = B_hat^-1 is the only right inverse: there is "
+                         "no null-space freedom to search (order {1}):\n",
+                         a.K.rows(), order_text(a.order));
+    else
+      out += fmt::format("\nallocation K = pinv(B_hat) + N Z in order {} (NLopt, {} evaluations, {}):\n",
+                         order_text(a.order), a.search.evaluations, to_string(a.search.status));
     out += fmt::format("  p* estimate (vertex test, optimized) = {:.6f}; verified p* = {:.6f} (pseudoinverse in the same "
                        "order: {:.6f})\n",
                        a.p_star_estimate, a.p_star.p_star, a.nominal_p_star);
