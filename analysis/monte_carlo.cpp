@@ -1,5 +1,6 @@
 #include "analysis/monte_carlo.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #include "analysis/batch_simulation.hpp"
@@ -139,6 +140,20 @@ MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& opt
     }
   }
   return result;
+}
+
+MonteCarloWork estimate_work(const Scenario& scenario, const MonteCarloOptions& options) {
+  MonteCarloWork w;
+  const double cases = static_cast<double>(options.settings.cases);
+  const SimulationSettings& sim = options.simulation;
+  w.case_steps = cases * std::ceil(sim.horizon / sim.step);
+  if (options.recording == SeriesRecording::Record) {
+    // Per sample: t, x, x_m, e, f (n each), u_d, u, v (m each) as doubles, the clip flags as bytes.
+    const double n = static_cast<double>(scenario.n()), m = static_cast<double>(scenario.m());
+    const double samples = std::floor(sim.horizon / sim.record_interval) + 2.0;
+    w.series_bytes = cases * samples * (8.0 * (1.0 + 4.0 * n + 3.0 * m) + m);
+  }
+  return w;
 }
 
 }  // namespace sjacert

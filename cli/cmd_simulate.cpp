@@ -123,6 +123,15 @@ void register_montecarlo(CLI::App& app) {
     if (o->deviation) mo.box = symmetric_box(s, *o->deviation);
     mo.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
     check_step(s, mo.simulation, o->out.force);
+    const MonteCarloWork work = estimate_work(s, mo);
+    if (work.series_bytes > kMaxSeriesBytes)
+      throw InputError("--out", fmt::format("{} cases would keep {:.3g} GB of time series in memory for the figures "
+                                            "(at most {:.3g} GB): use fewer cases, a larger "
+                                            "simulation.record_interval, or no --out",
+                                            mo.settings.cases, work.series_bytes / 1e9, kMaxSeriesBytes / 1e9));
+    if (work.case_steps > kLargeStudyCaseSteps)
+      fmt::print(stderr, "montecarlo: a large study: {} cases, about {:.3g} integration steps in all\n",
+                 mo.settings.cases, work.case_steps);
     Progress progress("montecarlo", progress_display(o->json));
     mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
     const MonteCarloResult r = run_monte_carlo(s, mo);

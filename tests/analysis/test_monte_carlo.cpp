@@ -74,3 +74,31 @@ TEST_CASE("invalid Monte Carlo options are input errors", "[analysis][montecarlo
   o.box = DeviationBox{wrong_size, wrong_size};
   CHECK_THROWS_AS(run_monte_carlo(s, o), InputError);
 }
+
+TEST_CASE("the work of a study is known before it runs", "[analysis][montecarlo]") {
+  const Scenario s = load_preset("bantam");
+  MonteCarloOptions o;
+  o.settings.cases = 3;
+  o.simulation.horizon = 2.0;
+  o.simulation.step = 1e-3;
+  o.simulation.record_interval = 0.05;
+  o.recording = SeriesRecording::Off;
+  CHECK(estimate_work(s, o).case_steps == 3.0 * 2000.0);
+  CHECK(estimate_work(s, o).series_bytes == 0.0);
+  // Recorded: the estimate bounds what the run keeps, and by little.
+  o.recording = SeriesRecording::Record;
+  const MonteCarloWork w = estimate_work(s, o);
+  const MonteCarloResult r = run_monte_carlo(s, o);
+  double bytes = 0.0, steps = 0.0;
+  for (const MonteCarloCase& c : r.cases) {
+    const TimeSeries& ts = c.simulation.series;
+    bytes += 8.0 * static_cast<double>(ts.t.size() + ts.x.size() + ts.xm.size() + ts.e.size() + ts.u_d.size() +
+                                       ts.u.size() + ts.v.size() + ts.f.size()) +
+             static_cast<double>(ts.clipped.size());
+    steps += static_cast<double>(c.simulation.summary.steps);
+  }
+  CHECK(steps == w.case_steps);
+  CHECK(bytes > 0.0);
+  CHECK(w.series_bytes >= bytes);
+  CHECK(w.series_bytes <= 1.05 * bytes);
+}

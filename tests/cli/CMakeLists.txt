@@ -217,3 +217,7 @@ B_m = [1.0, 1.0]\n[gains]\nk_s = 1.5\nbeta = [0.5, 0.5]\ngamma = 1.0\n[uncertain
 theta2_deviation = 0.3\n[initial]\nx0 = [0.5, -0.5]\n")
 sjacert_cli_test(design_square_B CODE 0 ARGS design --config ${D}/square_B.toml --no-validate
   STDOUT "no null-space freedom")
+# Memory does not grow without bound: a study whose figures would keep too many time series is
+# refused before it starts, and a large one is announced.
+sjacert_cli_test(montecarlo_series_memory CODE 2 ARGS montecarlo --cases 1000000 --out ${O}/out_huge
+  STDERR "--out: 1000000 cases would keep .* GB of time series" NO_DIR ${O}/out_huge)
