@@ -261,7 +261,7 @@ def check_dom(report_path, cert_path, chromium):
         sys.stderr.write("chromium is not installed: skipped\n")
         sys.exit(77)  # ctest SKIP_RETURN_CODE
     cert = load(cert_path)
-    p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr", "--v=0", "--dump-dom",
+    p = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--enable-logging=stderr", "--v=0", "--dump-dom",
                         "file://" + os.path.abspath(report_path)], capture_output=True, text=True, timeout=120)
     if p.returncode != 0:
         fail(f"chromium exited {p.returncode}: {p.stderr}")
