@@ -32,8 +32,7 @@ void BasinOptions::validate() const {
     fail_constraint("", "max_radius", max_radius,
                     fmt::format("must be at least initial_radius = {}", format_value(initial_radius)));
   simulation.validate("");
-  require_in("", "tail_fraction", criterion.tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
-  require_positive("", "converged_tolerance", criterion.tolerance);
+  criterion.validate("", "");
   require_at_least("", "max_run_steps", static_cast<double>(max_run_steps), 1.0);
   require_at_least("", "stability_safety", stability_safety, 1.0);
   require_at_least("", "max_step_halvings", max_step_halvings, 0.0);

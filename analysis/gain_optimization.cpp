@@ -432,8 +432,7 @@ CertificateSummary summarize_certificate(const Scenario& tuned, const std::vecto
 void GainOptimizationOptions::validate(const Scenario& s) const {
   problem.validate("");
   simulation.validate("");
-  require_in("", "tail_fraction", criterion.tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
-  require_positive("", "converged_tolerance", criterion.tolerance);
+  criterion.validate("", "");
   if (global == GlobalAlgorithm::None && local == LocalAlgorithm::None)
     throw InputError("--algorithm", "none+none: at least one of the global and local stages is needed");
   const double minimum_budget = global == GlobalAlgorithm::None || local == LocalAlgorithm::None ? 2.0 : 3.0;

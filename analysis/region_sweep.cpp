@@ -29,8 +29,7 @@ struct Task {
 void RegionSweepOptions::validate(const Scenario& s) const {
   settings.validate("");
   simulation.validate("");
-  require_in("", "tail_fraction", criterion.tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
-  require_positive("", "converged_tolerance", criterion.tolerance);
+  criterion.validate("", "");
   require_positive("", "scale_min", scale_min);
   require_positive("", "scale_max", scale_max);
   if (!(scale_max >= scale_min))

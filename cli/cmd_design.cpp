@@ -36,7 +36,7 @@ void register_design(CLI::App& app) {
   cmd->add_option("--evaluations", d.optimizer.global_max_evaluations, "Global optimizer budget of the allocation search")
       ->check(CLI::Range(1, 10'000'000))
       ->capture_default_str();
-  cmd->add_option("--threads", d.threads, "Worker threads (0 = every core)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  add_threads_option(*cmd, d.threads);
   cmd->add_flag("--force", o->force, "Validate even with a step outside RK4's stability region (with a warning)");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {

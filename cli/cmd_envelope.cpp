@@ -33,9 +33,7 @@ void register_envelope(CLI::App& app) {
       ->check(CLI::Range(0L, 1'000'000'000L))
       ->capture_default_str();
   cmd->add_option("--seed", e.seed, "Seed; sample block c uses the stream (seed, c)")->capture_default_str();
-  cmd->add_option("--threads", e.threads, "Worker threads (0 = every core); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  add_threads_option(*cmd, e.threads);
   auto* simulate = cmd->add_flag("--simulate", e.simulate, "Also the fraction of converging Monte Carlo simulations per level");
   cmd->add_option("--cases", o->cases, fmt::format("Simulations per level with --simulate (default {})", e.simulation_cases))
       ->check(CLI::Range(1, 1'000'000))

@@ -122,9 +122,7 @@ void register_optimize(CLI::App& app) {
                               enum_choices<LocalAlgorithm>()))
       ->check([](const std::string& t) { return algorithm_pair(t) ? std::string() : algorithm_error(t); });
   cmd->add_option("--seed", g.seed, "Seed of NLopt's generator (CRS2, ISRES)")->capture_default_str();
-  cmd->add_option("--threads", g.threads, "Worker threads (0 = every core); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  add_threads_option(*cmd, g.threads);
   add_output_options(*cmd, o->out, "gains.toml, optimize.json, optimize.txt and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {

@@ -69,9 +69,7 @@ void register_region(CLI::App& app) {
                   "default theta_hat")
       ->delimiter(',')
       ->check(kFinite);
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = every core); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  add_threads_option(*cmd, o->threads);
   cmd->add_flag("--no-basin", o->no_basin, "Certificates and the reference run only (no basin simulations)");
   add_output_options(*cmd, o->out, "region.json, region.csv and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");

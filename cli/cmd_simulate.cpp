@@ -104,9 +104,7 @@ void register_montecarlo(CLI::App& app) {
   add_deviation_option(*cmd, o->deviation,
                        "Relative deviation bound for theta1 and theta2, e.g. 0.357 (default: the scenario's box)");
   cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)");
-  cmd->add_option("--threads", o->run.threads, "Worker threads (0 = every core); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  add_threads_option(*cmd, o->run.threads);
   add_output_options(*cmd, o->out, "montecarlo_cases.csv and the SVG figures");
   cmd->add_flag("--per-case-csv", o->per_case_csv, "With --out, also one case_NNN.csv time series per case");
   cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");

@@ -201,4 +201,10 @@ std::string json_text(nlohmann::json j) {
   return j.dump(2);
 }
 
+void add_threads_option(CLI::App& command, int& threads) {
+  command.add_option("--threads", threads, "Worker threads (0 = every core); results do not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 }  // namespace sjacert::cli

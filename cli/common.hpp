@@ -34,6 +34,8 @@ struct ScenarioOptions {
   std::vector<std::string> configs;
 };
 void add_scenario_options(CLI::App& command, ScenarioOptions& options);
+/// --threads bound to `threads` (0 = every core; no result depends on it).
+void add_threads_option(CLI::App& command, int& threads);
 Configuration load_configuration(const ScenarioOptions& options);
 
 /// Finite numbers only (CLI11's ranges let NaN through).

@@ -36,6 +36,11 @@ void SimulationSettings::validate(std::string_view where) const {
                                 format_value(records), format_value(horizon), max_steps));
 }
 
+void ConvergenceCriterion::validate(std::string_view where, std::string_view prefix) const {
+  require_in(where, fmt::format("{}tail_fraction", prefix), tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
+  require_positive(where, fmt::format("{}converged_tolerance", prefix), tolerance);
+}
+
 void MonteCarloSettings::validate(std::string_view where) const {
   require_at_least(where, "montecarlo.cases", static_cast<double>(cases), 1.0);
   if (cases > kMaxCases)
@@ -43,8 +48,7 @@ void MonteCarloSettings::validate(std::string_view where) const {
                     fmt::format("at most {} cases per run (one summary per case is kept in memory); split a larger "
                                 "study by seed",
                                 kMaxCases));
-  require_in(where, "montecarlo.tail_fraction", criterion.tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
-  require_positive(where, "montecarlo.converged_tolerance", criterion.tolerance);
+  criterion.validate(where, "montecarlo.");
 }
 
 void RegionSettings::validate(std::string_view where) const {

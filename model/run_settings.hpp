@@ -44,6 +44,10 @@ struct SimulationSettings {
 struct ConvergenceCriterion {
   double tail_fraction = 0.1;  ///< the "tail" is the last fraction of the horizon
   double tolerance = 1e-2;     ///< converged iff max ‖e‖ over the tail is below this
+
+  /// Throws InputError "where: <prefix>tail_fraction = ...: must lie in (0, 1]" (or
+  /// <prefix>converged_tolerance) for the first violated constraint.
+  void validate(std::string_view where, std::string_view prefix) const;
 };
 
 /// A Monte Carlo study: how many cases, from which seed, judged how.

@@ -18,7 +18,7 @@ namespace sjacert {
 
 /// Parameters of m SJA arrays, u_i = theta2_i - theta1_i / v_i, eq. (2).
 struct SjaParameters {
-  Eigen::VectorXd theta1;  ///< volt·deg (Table 1 row θ1; see docs/errata.md for the units)
+  Eigen::VectorXd theta1;  ///< volt·deg (Table 1 row θ1; see docs/paper-notes.md §5.3 for the units)
   Eigen::VectorXd theta2;  ///< deg
 };
 
@@ -60,7 +60,7 @@ struct Gains {
   double gamma = 1.0;
 };
 
-/// Sign of μ1' in (16): the convergent one (+β sgn e with u_d = K(μ0 − μ1), docs/errata.md)
+/// Sign of μ1' in (16): the convergent one (+β sgn e with u_d = K(μ0 − μ1), docs/paper-notes.md §5.1)
 /// or the one printed in the paper (−β sgn e).
 enum class Mu1Sign { Convergent, Paper };
 inline constexpr std::array<std::pair<Mu1Sign, std::string_view>, 2> kMu1SignNames{

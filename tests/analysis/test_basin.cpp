@@ -20,7 +20,7 @@ namespace {
 /// ẋ = x + u (unstable), zero reference, no gust.  The guard caps u at θ2 − λ ε_sat = 4 while u
 /// is unbounded below, so an error e(0) < −4 cannot be recovered: the basin along −1 is finite
 /// (along +1 it is too, but only through the overshoot of the linear loop below −4).
-Configuration unstable_scalar() {
+Configuration guard_limited_scalar() {
   return parse_configuration(R"(
 [scenario]
 name = "unstable"
@@ -85,7 +85,7 @@ horizon = 10.0
 
 TEST_CASE("the bisected basin radius brackets the boundary along a direction with a finite basin",
           "[analysis][basin]") {
-  const Configuration c = unstable_scalar();
+  const Configuration c = guard_limited_scalar();
   BasinOptions o = basin_options(c.run);
   o.threads = 1;
   const BasinResult r = simulated_basin(c.scenario, c.scenario.theta_hat, o);

@@ -199,26 +199,13 @@ TEST_CASE("the fast point path agrees with the full certification", "[analysis][
 
 TEST_CASE("the sign of mu1' printed in (16) certifies nothing, and the simulation agrees", "[analysis][certification]") {
   // The 1x1 loop of the regression report: A = -2, B = 1, k_s = 5, beta = 20, gamma = 0.5.
-  Scenario s = parse_scenario(R"(
-[scenario]
-name = "scalar_sign"
-[plant]
-A = [[-2.0]]
-B = [[1.0]]
-[sja]
-theta1_hat = [10.0]
-theta2_hat = [5.0]
-[reference]
-A_m = [[-2.0]]
-B_m = [1.0]
-[gains]
-k_s = [5.0]
-beta = [20.0]
-gamma = 0.5
-[initial]
-x0 = [1.0]
-)",
-                              "scalar_sign.toml");
+  Scenario s = scalar_certifiable();
+  s.A(0, 0) = -2.0;
+  s.B(0, 0) = s.B_hat(0, 0) = 1.0;
+  s.gains.k_s(0) = 5.0;
+  s.gains.beta(0) = 20.0;
+  s.gains.gamma = 0.5;
+  s.x0(0) = 1.0;
   const SimulationOptions sim = testing::simulation_for(10.0);
   // With the convergent sign every condition holds and the error decays.
   s.controller.mu1_sign = Mu1Sign::Convergent;
