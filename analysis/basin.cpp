@@ -40,15 +40,20 @@ void BasinOptions::validate() const {
 }
 
 BasinOptions basin_options(const RunSettings& run) {
+  return basin_options(run.region, run.simulation, run.montecarlo.criterion);
+}
+
+BasinOptions basin_options(const RegionSettings& region, const SimulationSettings& simulation,
+                           const ConvergenceCriterion& criterion) {
   BasinOptions o;
-  o.directions = run.region.directions;
-  o.seed = run.region.seed;
-  o.relative_tolerance = run.region.relative_tolerance;
-  o.initial_radius = run.region.initial_radius;
-  o.max_radius = run.region.max_radius;
-  o.max_run_steps = run.region.max_run_steps;
-  o.simulation = run.simulation;
-  o.criterion = run.montecarlo.criterion;
+  o.directions = region.directions;
+  o.seed = region.seed;
+  o.relative_tolerance = region.relative_tolerance;
+  o.initial_radius = region.initial_radius;
+  o.max_radius = region.max_radius;
+  o.max_run_steps = region.max_run_steps;
+  o.simulation = simulation;
+  o.criterion = criterion;
   return o;
 }
 

@@ -72,6 +72,9 @@ struct BasinOptions {
 
 /// The options of a configuration's run settings.
 BasinOptions basin_options(const RunSettings& run);
+/// The same from its parts: the [region] settings, how each run is integrated and judged.
+BasinOptions basin_options(const RegionSettings& region, const SimulationSettings& simulation,
+                           const ConvergenceCriterion& criterion);
 
 /// The closed loop's fastest linear mode and the RK4 step chosen for it.
 struct StableStep {

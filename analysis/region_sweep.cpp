@@ -161,15 +161,8 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   }
 
   // Simulations: the reference run and both basins of every scale, flattened.
-  BasinOptions bo;
+  BasinOptions bo = basin_options(o.settings, o.simulation, o.criterion);
   bo.directions = D;
-  bo.seed = o.settings.seed;
-  bo.relative_tolerance = o.settings.relative_tolerance;
-  bo.initial_radius = o.settings.initial_radius;
-  bo.max_radius = o.settings.max_radius;
-  bo.max_run_steps = o.settings.max_run_steps;
-  bo.simulation = o.simulation;
-  bo.criterion = o.criterion;
   bo.threads = threads;
   r.basin_options = bo;
   const bool rk4 = o.simulation.integrator == Integrator::Rk4;

@@ -12,6 +12,7 @@
 #include "analysis/basin.hpp"
 #include "analysis/region_sweep.hpp"
 #include "model/scenario_io.hpp"
+#include "support/scenarios.hpp"
 
 using namespace sjacert;
 
@@ -21,35 +22,24 @@ namespace {
 /// is unbounded below, so an error e(0) < −4 cannot be recovered: the basin along −1 is finite
 /// (along +1 it is too, but only through the overshoot of the linear loop below −4).
 Configuration guard_limited_scalar() {
-  return parse_configuration(R"(
-[scenario]
-name = "unstable"
-[plant]
-A = [[1.0]]
-B = [[1.0]]
-[sja]
-theta1_hat = [10.0]
-theta2_hat = [5.0]
-[reference]
-A_m = [[-1.0]]
-B_m = [1.0]
-input = { kind = "zero" }
-[gains]
-k_s = [2.0]
-beta = [0.1]
-gamma = 1.0
-[controller]
-epsilon_sat = 1.0
-[simulation]
-horizon = 10.0
-divergence_bound = 1e4
-[region]
-directions = 2
-relative_tolerance = 0.01
-initial_radius = 0.5
-max_radius = 50.0
-)",
-                             "unstable.toml");
+  // testing::unstable_scalar() (10 s horizon, divergence bound 1e4) with gains that stabilize
+  // the plant while the guard is inactive.
+  Configuration c = testing::unstable_scalar();
+  Scenario& s = c.scenario;
+  s.name = "guard_limited";
+  s.A(0, 0) = 1.0;
+  s.B(0, 0) = s.B_hat(0, 0) = 1.0;
+  s.reference.input.kind = ReferenceInput::Kind::Zero;
+  s.gains.k_s(0) = 2.0;
+  s.gains.beta(0) = 0.1;
+  s.gains.gamma = 1.0;
+  s.controller.epsilon_sat = 1.0;
+  s.x0(0) = 0.0;
+  c.run.region.directions = 2;
+  c.run.region.relative_tolerance = 0.01;
+  c.run.region.initial_radius = 0.5;
+  c.run.region.max_radius = 50.0;
+  return c;
 }
 
 /// A stable scalar loop with a sine reference (A = A_m).
