@@ -7,6 +7,7 @@ option(SJACERT_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL}
 option(SJACERT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_IS_TOP_LEVEL})
 option(SJACERT_INSTALL "Generate the install rules and the CMake package" ON)
 option(SJACERT_FUZZ "Build the libFuzzer targets (clang); the whole build gets -fsanitize=fuzzer-no-link" OFF)
+option(SJACERT_MPI "Use MPI when it is found: under mpirun the ranks share the Monte Carlo cases" ON)
 set(SJACERT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (adds float-cast-overflow)")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -51,6 +52,16 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(Threads REQUIRED)
+# Optional: without MPI (or with SJACERT_MPI=OFF) a run is always one process.
+set(SJACERT_WITH_MPI OFF)
+if(SJACERT_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(SJACERT_WITH_MPI ON)
+  endif()
+endif()
+message(STATUS "sjacert: MPI ${SJACERT_WITH_MPI}")
 
 include(GNUInstallDirs)
 set(SJACERT_INCLUDE_INSTALL_DIR ${CMAKE_INSTALL_INCLUDEDIR}/sjacert)

@@ -21,6 +21,7 @@ sjacert_library(analysis
     batch_closed_loop.cpp
     batch_simulation.cpp
     batch_kernel_generic.cpp
+    distributed_items.cpp
     monte_carlo.cpp
     step_stability.cpp
     bench_identification.cpp
@@ -35,6 +36,7 @@ sjacert_library(analysis
     gain_cost.cpp
     gain_optimization.cpp
     failure_probability.cpp
+    failure_demonstration.cpp
     review.cpp
   INTERNAL_HEADERS
     batch_kernel_impl.hpp)

@@ -4,8 +4,11 @@
 #include <fmt/format.h>
 
 #include "analysis/batch_simulation.hpp"
+#include "analysis/distributed_items.hpp"
 #include "model/input_error.hpp"
 #include "model/validation.hpp"
+#include "solvers/byte_codec.hpp"
+#include "solvers/distributed.hpp"
 #include "solvers/parallel_for.hpp"
 #include "solvers/random_stream.hpp"
 
@@ -32,6 +35,11 @@ double draw_ratio(double minus, double plus, RandomStream& stream) {
 }
 
 }  // namespace
+
+CaseRange shard_cases(std::int64_t cases, std::int64_t shard, std::int64_t shards) {
+  const std::int64_t base = cases / shards, extra = cases % shards;
+  return {shard * base + std::min(shard, extra), base + (shard < extra ? 1 : 0)};
+}
 
 DeviationBox scenario_deviation_box(const Scenario& s) { return {s.uncertainty.theta1, s.uncertainty.theta2}; }
 
@@ -63,17 +71,14 @@ SjaParameters draw_case(const Scenario& s, const DeviationBox& box, std::uint64_
   return p;
 }
 
-MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& options) {
-  options.validate(s);
-  const std::int64_t cases = options.settings.cases;
-  MonteCarloResult result;
-  result.total = cases;
-  result.seed = options.settings.seed;
-  result.box = options.box ? *options.box : scenario_deviation_box(s);
-  result.criterion = options.settings.criterion;
-  result.simulation = options.simulation;
-  result.cases.resize(static_cast<std::size_t>(cases));
+namespace {
 
+/// Cases [first, first + count) of the study, computed in this process.
+std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions& options, const DeviationBox& box,
+                                      std::int64_t first, std::int64_t count, int threads, int& threads_used) {
+  std::vector<MonteCarloCase> out(static_cast<std::size_t>(count));
+  const std::uint64_t seed = options.settings.seed;
+  const ConvergenceCriterion& criterion = options.settings.criterion;
   auto describe = [&](MonteCarloCase& c, std::int64_t k, const SjaParameters& theta) {
     c.index = k;
     c.theta1_ratio = theta.theta1.cwiseQuotient(s.theta_hat.theta1);
@@ -83,53 +88,112 @@ MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& opt
   };
   auto judge = [&](MonteCarloCase& c) {
     c.converged = c.simulation.status == SimulationStatus::Completed &&
-                  c.simulation.summary.tail_max_error < result.criterion.tolerance;
+                  c.simulation.summary.tail_max_error < criterion.tolerance;
   };
 
   if (options.simulation.integrator == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
     // Summaries only, at a fixed step: the batched kernel, one case per SIMD lane, which gives
-    // each case the numbers simulate() gives it (analysis/batch_simulation.hpp).
-    std::vector<SjaParameters> thetas(static_cast<std::size_t>(cases));
-    result.threads_used = parallel_for(
-        cases,
-        [&](std::int64_t k, int) {
-          thetas[static_cast<std::size_t>(k)] = draw_case(s, result.box, result.seed, static_cast<std::uint64_t>(k));
+    // each case the numbers simulate() gives it (analysis/batch_simulation.hpp), whatever the
+    // other cases of its batch.
+    std::vector<SjaParameters> thetas(static_cast<std::size_t>(count));
+    threads_used = parallel_for(
+        count,
+        [&](std::int64_t i, int) {
+          thetas[static_cast<std::size_t>(i)] = draw_case(s, box, seed, static_cast<std::uint64_t>(first + i));
         },
-        {.threads = options.threads, .progress = {}});
+        {.threads = threads, .progress = {}});
     BatchSimulationOptions batch;
     batch.simulation = options.simulation;
-    batch.tail_fraction = options.settings.criterion.tail_fraction;
-    batch.threads = options.threads;
+    batch.tail_fraction = criterion.tail_fraction;
+    batch.threads = threads;
     batch.progress = options.progress;
     const BatchSimulationResult simulated = simulate_batch(s, thetas, batch);
-    for (std::int64_t k = 0; k < cases; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      MonteCarloCase& c = result.cases[i];
-      describe(c, k, thetas[i]);
-      c.simulation = to_simulation_result(simulated.cases[i], thetas[i], options.simulation);
+    for (std::int64_t i = 0; i < count; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      MonteCarloCase& c = out[j];
+      describe(c, first + i, thetas[j]);
+      c.simulation = to_simulation_result(simulated.cases[j], thetas[j], options.simulation);
       judge(c);
     }
-  } else {
-    SimulationOptions sim_options;
-    sim_options.settings = options.simulation;
-    sim_options.recording = options.recording;
-    sim_options.tail_fraction = options.settings.criterion.tail_fraction;
-
-    ParallelForOptions po;
-    po.threads = options.threads;
-    po.progress = options.progress;
-    result.threads_used = parallel_for(
-        cases,
-        [&](std::int64_t k, int) {
-          MonteCarloCase& c = result.cases[static_cast<std::size_t>(k)];
-          const SjaParameters theta = draw_case(s, result.box, result.seed, static_cast<std::uint64_t>(k));
-          describe(c, k, theta);
-          c.simulation = simulate(s, theta, sim_options);
-          judge(c);
-        },
-        po);
+    return out;
   }
+  SimulationOptions sim_options;
+  sim_options.settings = options.simulation;
+  sim_options.recording = options.recording;
+  sim_options.tail_fraction = criterion.tail_fraction;
 
+  ParallelForOptions po;
+  po.threads = threads;
+  po.progress = options.progress;
+  threads_used = parallel_for(
+      count,
+      [&](std::int64_t i, int) {
+        MonteCarloCase& c = out[static_cast<std::size_t>(i)];
+        const SjaParameters theta = draw_case(s, box, seed, static_cast<std::uint64_t>(first + i));
+        describe(c, first + i, theta);
+        c.simulation = simulate(s, theta, sim_options);
+        judge(c);
+      },
+      po);
+  return out;
+}
+
+void put_bounds(ByteWriter& w, const RelativeBounds& b) {
+  w.put_array(b.minus);
+  w.put_array(b.plus);
+}
+RelativeBounds get_bounds(ByteReader& r) {
+  RelativeBounds b;
+  r.get_array(b.minus);
+  r.get_array(b.plus);
+  return b;
+}
+
+template <typename E>
+E get_enum(ByteReader& r) {
+  const std::int64_t v = r.get_i64();
+  if (v < 0 || v >= static_cast<std::int64_t>(enum_names(E{}).size())) throw ByteCodecError("malformed enumeration value");
+  return static_cast<E>(v);
+}
+
+}  // namespace
+
+MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& options) {
+  options.validate(s);
+  const std::int64_t cases = options.settings.cases;
+  const CaseRange range = options.range.value_or(CaseRange{0, cases});
+  if (range.first < 0 || range.count < 0 || range.first > cases || range.count > cases - range.first)
+    throw InputError("", fmt::format("cases {}..{} are not within the study's {} cases", range.first,
+                                     range.first + range.count - 1, cases));
+  MonteCarloResult result;
+  result.study_cases = cases;
+  result.seed = options.settings.seed;
+  result.box = options.box ? *options.box : scenario_deviation_box(s);
+  result.criterion = options.settings.criterion;
+  result.simulation = options.simulation;
+
+  const bool spread = options.distribution == CaseDistribution::AcrossProcesses && process_count() > 1;
+  const int threads = spread ? threads_per_process(options.threads) : options.threads;
+  result.processes = spread ? process_count() : 1;
+  if (!spread) {
+    result.cases = run_cases(s, options, result.box, range.first, range.count, threads, result.threads_used);
+  } else {
+    const std::vector<std::string> slices =
+        compute_across_processes(range.count, [&](std::int64_t first, std::int64_t count) {
+          return encode_cases(run_cases(s, options, result.box, range.first + first, count, threads, result.threads_used));
+        });
+    result.cases.reserve(static_cast<std::size_t>(range.count));
+    for (const std::string& bytes : slices)
+      for (MonteCarloCase& c : decode_cases(bytes, options.simulation)) result.cases.push_back(std::move(c));
+  }
+  tally_cases(result);
+  return result;
+}
+
+void tally_cases(MonteCarloResult& result) {
+  result.total = static_cast<std::int64_t>(result.cases.size());
+  result.converged = result.diverged = 0;
+  result.worst_index = -1;
   double worst = -1.0;
   for (const MonteCarloCase& c : result.cases) {
     if (c.converged) ++result.converged;
@@ -139,12 +203,103 @@ MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& opt
       result.worst_index = c.index;
     }
   }
+}
+
+std::string encode_cases(const std::vector<MonteCarloCase>& cases) {
+  ByteWriter w;
+  w.put_u64(cases.size());
+  for (const MonteCarloCase& c : cases) {
+    w.put_i64(c.index);
+    w.put_array(c.theta1_ratio);
+    w.put_array(c.theta2_ratio);
+    w.put_double(c.max_relative_deviation);
+    w.put_i64(c.converged ? 1 : 0);
+    const SimulationResult& r = c.simulation;
+    w.put_i64(static_cast<std::int64_t>(r.status));
+    w.put_string(r.message);
+    w.put_array(r.theta.theta1);
+    w.put_array(r.theta.theta2);
+    const SimulationSummary& m = r.summary;
+    for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
+                     m.end_time})
+      w.put_double(v);
+    for (std::int64_t v : {m.steps, m.rejected_steps, m.forced_steps}) w.put_i64(v);
+    const TimeSeries& t = r.series;
+    w.put_array(t.t);
+    for (const Eigen::MatrixXd* a : {&t.x, &t.xm, &t.e, &t.u_d, &t.u, &t.v, &t.f}) w.put_array(*a);
+    w.put_array(t.clipped);
+  }
+  return w.take();
+}
+
+std::vector<MonteCarloCase> decode_cases(std::string_view bytes, const SimulationSettings& settings) {
+  ByteReader r(bytes);
+  const std::uint64_t n = r.get_u64();
+  if (n > r.remaining()) throw ByteCodecError("malformed case count");
+  std::vector<MonteCarloCase> cases(static_cast<std::size_t>(n));
+  for (MonteCarloCase& c : cases) {
+    c.index = r.get_i64();
+    r.get_array(c.theta1_ratio);
+    r.get_array(c.theta2_ratio);
+    c.max_relative_deviation = r.get_double();
+    c.converged = r.get_i64() != 0;
+    SimulationResult& s = c.simulation;
+    s.status = get_enum<SimulationStatus>(r);
+    s.message = r.get_string();
+    r.get_array(s.theta.theta1);
+    r.get_array(s.theta.theta2);
+    s.settings = settings;
+    SimulationSummary& m = s.summary;
+    for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,
+                      &m.clipped_time, &m.end_time})
+      *v = r.get_double();
+    for (std::int64_t* v : {&m.steps, &m.rejected_steps, &m.forced_steps}) *v = r.get_i64();
+    TimeSeries& t = s.series;
+    r.get_array(t.t);
+    for (Eigen::MatrixXd* a : {&t.x, &t.xm, &t.e, &t.u_d, &t.u, &t.v, &t.f}) r.get_array(*a);
+    r.get_array(t.clipped);
+  }
+  if (!r.done()) throw ByteCodecError("trailing bytes after the cases");
+  return cases;
+}
+
+std::string encode_study(const MonteCarloResult& result) {
+  ByteWriter w;
+  w.put_i64(result.study_cases);
+  w.put_u64(result.seed);
+  put_bounds(w, result.box.theta1);
+  put_bounds(w, result.box.theta2);
+  w.put_double(result.criterion.tail_fraction);
+  w.put_double(result.criterion.tolerance);
+  const SimulationSettings& g = result.simulation;
+  w.put_i64(static_cast<std::int64_t>(g.integrator));
+  for (double v : {g.horizon, g.step, g.abs_tol, g.rel_tol, g.min_step, g.record_interval, g.divergence_bound})
+    w.put_double(v);
+  w.put_i64(g.max_steps);
+  return w.take();
+}
+
+MonteCarloResult decode_study(std::string_view bytes) {
+  ByteReader r(bytes);
+  MonteCarloResult result;
+  result.study_cases = r.get_i64();
+  result.seed = r.get_u64();
+  result.box.theta1 = get_bounds(r);
+  result.box.theta2 = get_bounds(r);
+  result.criterion.tail_fraction = r.get_double();
+  result.criterion.tolerance = r.get_double();
+  SimulationSettings& g = result.simulation;
+  g.integrator = get_enum<Integrator>(r);
+  for (double* v : {&g.horizon, &g.step, &g.abs_tol, &g.rel_tol, &g.min_step, &g.record_interval, &g.divergence_bound})
+    *v = r.get_double();
+  g.max_steps = r.get_i64();
+  if (!r.done()) throw ByteCodecError("trailing bytes after the study");
   return result;
 }
 
 MonteCarloWork estimate_work(const Scenario& scenario, const MonteCarloOptions& options) {
   MonteCarloWork w;
-  const double cases = static_cast<double>(options.settings.cases);
+  const double cases = static_cast<double>(options.range ? options.range->count : options.settings.cases);
   const SimulationSettings& sim = options.simulation;
   w.case_steps = cases * std::ceil(sim.horizon / sim.step);
   if (options.recording == SeriesRecording::Record) {

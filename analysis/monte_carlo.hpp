@@ -4,11 +4,16 @@
 /// Case k draws, per array i, θ1_i* = θ̂1_i·r1_i and θ2_i* = θ̂2_i·r2_i with each ratio r
 /// uniform on its relative bounds [1 − minus_i, 1 + plus_i] (the box of the scenario, or the
 /// one given), from RandomStream(seed, k) alone: results are bit-identical for any thread count
-/// and scheduling, and any case can be replayed alone (draw_case).
+/// and scheduling, and any case can be replayed alone (draw_case).  The same holds for any
+/// split of the study: a slice of it (CaseRange, a shard) or its distribution over the ranks
+/// of an MPI run gives every case the numbers the whole run gives it.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/simulation.hpp"
@@ -25,11 +30,34 @@ struct DeviationBox {
 /// The box of a scenario's [uncertainty] section.
 DeviationBox scenario_deviation_box(const Scenario& scenario);
 
+/// Cases [first, first + count) of a study.
+struct CaseRange {
+  std::int64_t first = 0;
+  std::int64_t count = 0;
+};
+
+/// Shard `shard` of `shards` of a study of `cases` cases: contiguous, in shard order, sizes
+/// differing by at most one (0 ≤ shard < shards).
+CaseRange shard_cases(std::int64_t cases, std::int64_t shard, std::int64_t shards);
+
+/// Where the cases of one run are computed.
+enum class CaseDistribution {
+  AcrossProcesses,  ///< shared by the ranks of an MPI run (solvers/distributed.hpp); alone: here
+  ThisProcess,      ///< all here, even under MPI (a computation that is itself distributed)
+};
+inline constexpr std::array<std::pair<CaseDistribution, std::string_view>, 2> kCaseDistributionNames{
+    {{CaseDistribution::AcrossProcesses, "across_processes"}, {CaseDistribution::ThisProcess, "this_process"}}};
+constexpr const auto& enum_names(CaseDistribution) { return kCaseDistributionNames; }
+
 struct MonteCarloOptions {
   MonteCarloSettings settings;        ///< cases, seed, convergence criterion
   SimulationSettings simulation;      ///< how each case is integrated
   std::optional<DeviationBox> box;    ///< nullopt: the scenario's uncertainty box
-  int threads = 0;                    ///< 0: every hardware thread
+  /// Only these cases of the study of settings.cases (a shard); nullopt: every case.
+  std::optional<CaseRange> range;
+  CaseDistribution distribution = CaseDistribution::AcrossProcesses;
+  /// 0: every hardware thread, shared by the ranks of an MPI run on the same machine
+  int threads = 0;
   SeriesRecording recording = SeriesRecording::Off;  ///< keep each case's time series (figures, CSV)
   /// Called after each finished case with (finished, total); from any worker, never concurrently.
   std::function<void(std::int64_t, std::int64_t)> progress;
@@ -55,20 +83,39 @@ struct MonteCarloCase {
 };
 
 struct MonteCarloResult {
-  std::vector<MonteCarloCase> cases;
+  std::vector<MonteCarloCase> cases;  ///< in index order
   std::int64_t converged = 0;
   std::int64_t diverged = 0;  ///< simulations stopped by the divergence test
-  std::int64_t total = 0;
+  std::int64_t total = 0;     ///< the cases held here (the study's, unless a range was asked for)
+  std::int64_t study_cases = 0;  ///< the cases of the whole study (settings.cases)
   std::int64_t worst_index = -1;  ///< the case with the largest tail error
   std::uint64_t seed = 0;
-  int threads_used = 0;
+  int threads_used = 0;  ///< per process
+  int processes = 1;     ///< the ranks that computed the cases
   DeviationBox box;
   ConvergenceCriterion criterion;
   SimulationSettings simulation;  ///< how every case was integrated
 };
 
-/// Runs the study in parallel.  Throws InputError for invalid options.
+/// Runs the study (or options.range of it) in parallel, over the ranks of an MPI run too:
+/// every rank returns the whole result.  Throws InputError for invalid options; a failure on
+/// any rank is rethrown on every rank as a RankFailure naming the rank.
 MonteCarloResult run_monte_carlo(const Scenario& scenario, const MonteCarloOptions& options);
+
+/// Recounts converged, diverged, total and the worst case from result.cases (in index order;
+/// the first of equal tail errors is the worst): how the result of merged slices is completed.
+void tally_cases(MonteCarloResult& result);
+
+/// The cases bit for bit (solvers/byte_codec.hpp), for exchange between ranks and shard files.
+std::string encode_cases(const std::vector<MonteCarloCase>& cases);
+/// The inverse of encode_cases; each case's simulation settings become `settings` (one study
+/// integrates every case alike).  Throws ByteCodecError on malformed bytes.
+std::vector<MonteCarloCase> decode_cases(std::string_view bytes, const SimulationSettings& settings);
+
+/// Everything about a study but its cases (seed, box, criterion, integration), bit for bit.
+std::string encode_study(const MonteCarloResult& result);
+/// A result with no cases from encode_study's bytes.  Throws ByteCodecError on malformed bytes.
+MonteCarloResult decode_study(std::string_view bytes);
 
 /// What a study will cost, known before it runs: the integration steps over all cases (fixed
 /// steps for RK4; the initial-step count, a nominal figure, for DP5(4)) and the bytes of the

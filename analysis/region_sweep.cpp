@@ -6,9 +6,12 @@
 
 #include <fmt/format.h>
 
+#include "analysis/distributed_items.hpp"
 #include "analysis/parameter_point.hpp"
 #include "model/input_error.hpp"
 #include "model/validation.hpp"
+#include "solvers/byte_codec.hpp"
+#include "solvers/distributed.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -23,6 +26,59 @@ struct Task {
   enum Kind { Reference, Nominal, Worst } kind = Reference;
   int direction = 0;
 };
+
+void encode_reference(ByteWriter& w, const SimulationResult& r) {
+  w.put_i64(static_cast<std::int64_t>(r.status));
+  w.put_string(r.message);
+  const SimulationSummary& m = r.summary;
+  for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
+                   m.end_time})
+    w.put_double(v);
+  for (std::int64_t v : {m.steps, m.rejected_steps, m.forced_steps}) w.put_i64(v);
+}
+
+SimulationResult decode_reference(ByteReader& in, const SimulationSettings& settings) {
+  SimulationResult r;
+  const std::int64_t status = in.get_i64();
+  if (status < 0 || status >= static_cast<std::int64_t>(kSimulationStatusNames.size()))
+    throw ByteCodecError("malformed simulation status");
+  r.status = static_cast<SimulationStatus>(status);
+  r.message = in.get_string();
+  r.settings = settings;
+  SimulationSummary& m = r.summary;
+  for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,
+                    &m.clipped_time, &m.end_time})
+    *v = in.get_double();
+  for (std::int64_t* v : {&m.steps, &m.rejected_steps, &m.forced_steps}) *v = in.get_i64();
+  return r;
+}
+
+void encode_direction(ByteWriter& w, const BasinDirection& d) {
+  w.put_array(d.direction);
+  w.put_i64(static_cast<std::int64_t>(d.status));
+  w.put_double(d.radius);
+  w.put_double(d.failing);
+  w.put_i64(d.simulations);
+  w.put_double(d.step);
+  w.put_i64(d.step_halvings);
+  w.put_i64(d.confirmed ? 1 : 0);
+}
+
+BasinDirection decode_direction(ByteReader& in) {
+  BasinDirection d;
+  in.get_array(d.direction);
+  const std::int64_t status = in.get_i64();
+  if (status < 0 || status >= static_cast<std::int64_t>(kBasinDirectionStatusNames.size()))
+    throw ByteCodecError("malformed basin status");
+  d.status = static_cast<BasinDirectionStatus>(status);
+  d.radius = in.get_double();
+  d.failing = in.get_double();
+  d.simulations = static_cast<int>(in.get_i64());
+  d.step = in.get_double();
+  d.step_halvings = static_cast<int>(in.get_i64());
+  d.confirmed = in.get_i64() != 0;
+  return d;
+}
 
 }  // namespace
 
@@ -73,7 +129,7 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   AttractionRegionOptions ao;
   ao.rho_f = o.settings.rho_f;
   const AttractionRegionAnalyzer analyzer(scenario, ao);
-  const int threads = resolve_threads(o.threads);
+  const int threads = resolve_threads(threads_per_process(o.threads));
 
   RegionSweepResult r;
   r.seed = o.settings.seed;
@@ -190,26 +246,48 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   total = offset + static_cast<std::int64_t>(tasks.size());
   std::vector<BasinDirection> found(tasks.size());
   std::vector<SimulationResult> reference(scales.size());
-  parallel_for(
-      static_cast<std::int64_t>(tasks.size()),
-      [&](std::int64_t i, int) {
-        const Task& t = tasks[static_cast<std::size_t>(i)];
-        const Scenario& sc = gains[t.scale];
-        if (t.kind == Task::Reference) {
-          SimulationOptions so;
-          so.settings = o.simulation;
-          if (rk4) so.settings.step = step_nominal[t.scale].step;
-          so.recording = SeriesRecording::Off;
-          so.tail_fraction = o.criterion.tail_fraction;
-          reference[t.scale] = simulate(sc, r.theta, so);
-          return;
+  // The tasks are shared by the processes of an MPI run (analysis/distributed_items.hpp): each
+  // computes its slice, and every process decodes every slice into the same places.
+  auto run_task = [&](std::int64_t i) {
+    const Task& t = tasks[static_cast<std::size_t>(i)];
+    const Scenario& sc = gains[t.scale];
+    if (t.kind == Task::Reference) {
+      SimulationOptions so;
+      so.settings = o.simulation;
+      if (rk4) so.settings.step = step_nominal[t.scale].step;
+      so.recording = SeriesRecording::Off;
+      so.tail_fraction = o.criterion.tail_fraction;
+      reference[t.scale] = simulate(sc, r.theta, so);
+      return;
+    }
+    const bool worst = t.kind == Task::Worst;
+    found[static_cast<std::size_t>(i)] =
+        search_direction(sc, worst ? r.points[t.scale].worst_theta : r.theta, directions.col(t.direction), bo,
+                         (worst ? step_worst : step_nominal)[t.scale].step);
+  };
+  const std::vector<std::string> slices = compute_across_processes(
+      static_cast<std::int64_t>(tasks.size()), [&](std::int64_t first, std::int64_t count) {
+        parallel_for(count, [&](std::int64_t i, int) { run_task(first + i); }, po);
+        if (process_count() == 1) return std::string();  // alone: the results are in place
+        ByteWriter w;
+        for (std::int64_t i = first; i < first + count; ++i) {
+          const Task& t = tasks[static_cast<std::size_t>(i)];
+          if (t.kind == Task::Reference) encode_reference(w, reference[t.scale]);
+          else encode_direction(w, found[static_cast<std::size_t>(i)]);
         }
-        const bool worst = t.kind == Task::Worst;
-        found[static_cast<std::size_t>(i)] =
-            search_direction(sc, worst ? r.points[t.scale].worst_theta : r.theta, directions.col(t.direction), bo,
-                             (worst ? step_worst : step_nominal)[t.scale].step);
-      },
-      po);
+        return w.take();
+      });
+  if (process_count() > 1) {
+    std::int64_t i = 0;
+    for (const std::string& bytes : slices) {
+      ByteReader in(bytes);
+      for (; !in.done(); ++i) {
+        const Task& t = tasks[static_cast<std::size_t>(i)];
+        if (t.kind == Task::Reference) reference[t.scale] = decode_reference(in, o.simulation);
+        else found[static_cast<std::size_t>(i)] = decode_direction(in);
+      }
+    }
+  }
 
   // Assemble (the tasks are in scale order: reference, nominal directions, worst directions).
   std::size_t next = 0;

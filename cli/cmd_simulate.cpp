@@ -1,12 +1,21 @@
 // sjacert simulate | montecarlo
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "analysis/batch_simulation.hpp"
+#include "analysis/failure_demonstration.hpp"
 #include "analysis/monte_carlo.hpp"
 #include "analysis/simulation.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "solvers/distributed.hpp"
 #include "reports/simulation_figures.hpp"
+#include "reports/shard_file.hpp"
 #include "reports/simulation_report.hpp"
 
 namespace sjacert::cli {
@@ -31,8 +40,30 @@ struct MonteCarloCliOptions {
   std::optional<std::int64_t> cases;
   std::optional<double> deviation;
   std::optional<std::uint64_t> seed;
+  std::string shard;       ///< "K/S"
+  std::string shard_file;
+  std::optional<double> target_pfail;
+  std::optional<double> confidence;
   MonteCarloOptions run;  ///< threads bound directly
 };
+
+/// "K/S" with 0 <= K < S.
+ShardSpec parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  ShardSpec spec;
+  try {
+    std::size_t used = 0, used2 = 0;
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    spec.index = std::stoll(text.substr(0, slash), &used);
+    spec.count = std::stoll(text.substr(slash + 1), &used2);
+    if (used != slash || used2 != text.size() - slash - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw InputError("--shard " + text, "expected K/S (shard K of S, 0 <= K < S)");
+  }
+  if (spec.count < 1 || spec.index < 0 || spec.index >= spec.count)
+    throw InputError("--shard " + text, "expected K/S with 0 <= K < S");
+  return spec;
+}
 
 CLI::Option* add_deviation_option(CLI::App& cmd, std::optional<double>& deviation, const std::string& help) {
   return cmd.add_option("--deviation", deviation, help)->check(CLI::Range(0.0, 1.0))->check(kFinite)->check(
@@ -109,9 +140,31 @@ void register_montecarlo(CLI::App& app) {
   cmd->add_flag("--per-case-csv", o->per_case_csv, "With --out, also one case_NNN.csv time series per case");
   cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  cmd->add_option("--shard", o->shard,
+                  "Run only shard K of S of the study (K/S, 0 <= K < S) and write it to --shard-file; "
+                  "'sjacert merge' joins the shards");
+  cmd->add_option("--shard-file", o->shard_file, "The shard file --shard writes (refused if it exists, unless --force)")
+      ->check([](const std::string& f) { return f.empty() ? "an empty file name" : std::string(); });
+  cmd->add_option("--target-pfail", o->target_pfail,
+                  "Run in rounds until the one-sided Clopper-Pearson bound on the failure probability is below P, "
+                  "or a case fails (exit 1); the case count follows from P and --confidence")
+      ->check(CLI::Range(0.0, 1.0))->check(kFinite);
+  cmd->add_option("--confidence", o->confidence, "Confidence of the --target-pfail bound (default 0.95)")
+      ->check(CLI::Range(0.0, 1.0))->check(kFinite);
   cmd->callback([o] {
+    const bool sharded = !o->shard.empty();
     if (o->per_case_csv && !o->out.requested()) throw InputError("--per-case-csv", "needs --out");
+    if (sharded && o->shard_file.empty()) throw InputError("--shard", "needs --shard-file (where the shard is written)");
+    if (!sharded && !o->shard_file.empty()) throw InputError("--shard-file", "needs --shard");
+    if (sharded && o->out.requested())
+      throw InputError("--out", "not with --shard: a shard holds the case summaries; 'sjacert merge SHARDS --out DIR' "
+                                "writes the study's files");
+    if (sharded && o->target_pfail) throw InputError("--target-pfail", "not with --shard (the rounds need the whole study)");
+    if (o->target_pfail && o->cases) throw InputError("--cases", "not with --target-pfail (the target decides the cases)");
+    if (o->confidence && !o->target_pfail) throw InputError("--confidence", "needs --target-pfail");
+    const ShardSpec spec = sharded ? parse_shard(o->shard) : ShardSpec{};
     check_output_target(o->out);
+    if (sharded) check_output_file("--shard-file", o->shard_file, o->out.force);
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
     MonteCarloOptions mo = monte_carlo_options(c.run);
@@ -119,31 +172,124 @@ void register_montecarlo(CLI::App& app) {
     if (o->cases) mo.settings.cases = *o->cases;
     if (o->seed) mo.settings.seed = *o->seed;
     if (o->deviation) mo.box = symmetric_box(s, *o->deviation);
+    if (sharded) mo.range = shard_cases(mo.settings.cases, spec.index, spec.count);
     mo.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
     check_step(s, mo.simulation, o->out.force);
+
+    FailureDemonstrationOptions demo;
+    if (o->target_pfail) {
+      demo.target = *o->target_pfail;
+      demo.confidence = o->confidence.value_or(demo.confidence);
+      demo.validate(s);
+      mo.settings.cases = cases_to_demonstrate(demo.target, demo.confidence);
+    }
     const MonteCarloWork work = estimate_work(s, mo);
     if (work.series_bytes > kMaxSeriesBytes)
       throw InputError("--out", fmt::format("{} cases would keep {:.3g} GB of time series in memory for the figures "
                                             "(at most {:.3g} GB): use fewer cases, a larger "
                                             "simulation.record_interval, or no --out",
                                             mo.settings.cases, work.series_bytes / 1e9, kMaxSeriesBytes / 1e9));
-    if (work.case_steps > kLargeStudyCaseSteps)
-      fmt::print(stderr, "montecarlo: a large study: {} cases, about {:.3g} integration steps in all\n",
-                 mo.settings.cases, work.case_steps);
+    if (work.case_steps > kLargeStudyCaseSteps && process_rank() == 0)
+      fmt::print(stderr, "montecarlo: a large study: {} cases, about {:.3g} integration steps in all{}\n",
+                 mo.range ? mo.range->count : mo.settings.cases, work.case_steps,
+                 process_count() > 1 ? fmt::format(", over {} processes", process_count()) : std::string());
     Progress progress("montecarlo", progress_display(o->json));
     mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
-    const MonteCarloResult r = run_monte_carlo(s, mo);
+
+    std::optional<FailureDemonstration> demonstration;
+    MonteCarloResult r;
+    if (o->target_pfail) {
+      demo.monte_carlo = mo;
+      demonstration = demonstrate_failure_probability(s, demo);
+      r = std::move(demonstration->study);
+    } else {
+      r = run_monte_carlo(s, mo);
+    }
+
+    if (sharded) {
+      write_output_file("--shard-file", o->shard_file, shard_file_text(c, r, spec), o->out.force);
+      const std::string line = fmt::format("shard {}/{} of '{}' ({} cases, seed {}): cases {}..{}, converged {}/{}, "
+                                           "diverged {}; written to {}",
+                                           spec.index, spec.count, s.name, r.study_cases, r.seed, mo.range->first,
+                                           mo.range->first + mo.range->count - 1, r.converged, r.total, r.diverged,
+                                           o->shard_file);
+      if (o->json)
+        fmt::print("{}\n", json_text({{"shard", {{"index", spec.index}, {"count", spec.count}}},
+                                      {"first_case", mo.range->first},
+                                      {"cases", r.total},
+                                      {"converged", r.converged},
+                                      {"diverged", r.diverged},
+                                      {"shard_file", o->shard_file},
+                                      {"message", line}}));
+      else fmt::print("{}\n", line);
+      if (o->fail_on_diverge && r.converged < r.total) throw CommandExit{kNegativeVerdict};
+      return;
+    }
+    nlohmann::json j = monte_carlo_json(s, r);
+    if (demonstration) j["demonstration"] = failure_demonstration_json(*demonstration);
     if (o->out.requested()) {
-      OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}};
+      OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}, {"montecarlo.json", json_text(j) + "\n"}};
       if (o->per_case_csv)
         for (const MonteCarloCase& k : r.cases)
           files.emplace_back(fmt::format("case_{:03d}.csv", k.index), time_series_csv(k.simulation.series));
       for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", json_text(monte_carlo_json(s, r)));
-    else fmt::print("{}", monte_carlo_text(s, r));
+    if (o->json) {
+      fmt::print("{}\n", json_text(j));
+    } else {
+      fmt::print("{}", monte_carlo_text(s, r));
+      if (demonstration) fmt::print("target failure probability: {}\n", demonstration->message);
+    }
+    if (demonstration && demonstration->status != DemonstrationStatus::Demonstrated) throw CommandExit{kNegativeVerdict};
     if (o->fail_on_diverge && r.converged < r.total) throw CommandExit{kNegativeVerdict};
+  });
+}
+
+namespace {
+
+struct MergeCliOptions {
+  std::vector<std::string> files;
+  OutputOptions out;
+  bool json = false;
+  bool fail_on_diverge = false;
+};
+
+std::string read_shard_text(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a shard file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, fmt::format("cannot read: {}", std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, "cannot read");
+  return text.str();
+}
+
+}  // namespace
+
+void register_merge(CLI::App& app) {
+  auto* cmd = app.add_subcommand("merge",
+                                 "Join the shard files of one Monte Carlo study (montecarlo --shard K/S) into its result");
+  auto o = std::make_shared<MergeCliOptions>();
+  cmd->add_option("files", o->files, "The shard files, every shard 0..S-1 of one study exactly once, in any order")
+      ->required();
+  add_output_options(*cmd, o->out, "montecarlo_cases.csv and montecarlo.json (as the unsharded run writes them)");
+  cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");
+  cmd->add_flag("--json", o->json, "One JSON document on stdout (as montecarlo --json) instead of the table");
+  cmd->callback([o] {
+    check_output_target(o->out);
+    std::vector<ShardFile> shards;
+    for (const std::string& f : o->files) shards.push_back(parse_shard_file(read_shard_text(f), f));
+    const MergedStudy merged = merge_shards(std::move(shards));
+    const Scenario& s = merged.configuration.scenario;
+    const nlohmann::json j = monte_carlo_json(s, merged.result);
+    if (o->out.requested())
+      write_outputs(o->out, {{"montecarlo_cases.csv", monte_carlo_cases_csv(merged.result)},
+                             {"montecarlo.json", json_text(j) + "\n"}});
+    if (o->json) fmt::print("{}\n", json_text(j));
+    else fmt::print("{}", monte_carlo_text(s, merged.result));
+    if (o->fail_on_diverge && merged.result.converged < merged.result.total) throw CommandExit{kNegativeVerdict};
   });
 }
 

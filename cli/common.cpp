@@ -17,6 +17,7 @@
 
 #include "analysis/step_stability.hpp"
 #include "model/input_error.hpp"
+#include "solvers/distributed.hpp"
 #include "model/scenario_io.hpp"
 
 namespace sjacert::cli {
@@ -120,6 +121,7 @@ fs::path temporary_sibling(const fs::path& target) {
 }  // namespace
 
 void write_outputs(const OutputOptions& options, const OutputFiles& files) {
+  if (process_rank() != 0) return;  // under MPI rank 0 alone writes
   check_output_target(options);
   fs::path target = fs::path(options.directory);
   if (target.filename().empty()) target = target.parent_path();  // "dir/" → "dir"
@@ -173,6 +175,38 @@ void write_outputs(const OutputOptions& options, const OutputFiles& files) {
   }
 }
 
+void check_output_file(const std::string& option, const std::string& path, bool force) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(option + " " + path, "is a directory");
+  if (!force && fs::exists(path, ec)) throw InputError(option + " " + path, "exists; use --force to replace it");
+}
+
+void write_output_file(const std::string& option, const std::string& path, const std::string& content, bool force) {
+  if (process_rank() != 0) return;
+  check_output_file(option, path, force);
+  const fs::path target(path);
+  std::error_code ec;
+  if (!target.parent_path().empty()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw OutputError(fmt::format("{}: cannot create the parent directory: {}", path, ec.message()));
+  }
+  const fs::path tmp = temporary_sibling(target);
+  const SignalGuard guard({tmp.string()});
+  std::ofstream out(tmp, std::ios::binary);
+  out << content;
+  out.close();
+  if (!out) {
+    const std::string why = std::strerror(errno);
+    fs::remove(tmp, ec);
+    throw OutputError(fmt::format("{}: cannot write: {}", path, why));
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw OutputError(fmt::format("{}: cannot rename the file into place: {}", path, ec.message()));
+  }
+}
+
 namespace {
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -183,7 +217,7 @@ ProgressDisplay progress_display(bool json) { return json ? ProgressDisplay::Off
 
 Progress::Progress(std::string label, ProgressDisplay display)
     : label_(std::move(label)),
-      enabled_(display == ProgressDisplay::Terminal && isatty(STDERR_FILENO)),
+      enabled_(display == ProgressDisplay::Terminal && process_rank() == 0 && isatty(STDERR_FILENO)),
       start_(now_seconds()) {}
 
 void Progress::operator()(std::int64_t done, std::int64_t total) {

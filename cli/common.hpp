@@ -64,8 +64,13 @@ using OutputFiles = std::vector<std::pair<std::string, std::string>>;
 /// Writes every file into one temporary directory beside the target and renames that
 /// directory into place once; with --force an existing target is replaced whole.  On failure
 /// nothing is left behind and OutputError is thrown; on SIGINT/SIGTERM the temporary directory
-/// is removed and the process exits 130/143.
+/// is removed and the process exits 130/143.  Under MPI only rank 0 writes (the others return).
 void write_outputs(const OutputOptions& options, const OutputFiles& files);
+
+/// One file (`option` names it in messages), written to a temporary sibling and renamed into
+/// place; an existing file is refused (exit 2) unless `force`.  Under MPI only rank 0 writes.
+void check_output_file(const std::string& option, const std::string& path, bool force);
+void write_output_file(const std::string& option, const std::string& path, const std::string& content, bool force);
 
 /// A JSON document as printed or written: `j` with the version and commit of the program that
 /// produced it ("sjacert": {"version", "commit"}), indented.
@@ -105,6 +110,7 @@ void register_presets(CLI::App& app);
 void register_show_config(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_montecarlo(CLI::App& app);
+void register_merge(CLI::App& app);
 void register_analyze(CLI::App& app);
 void register_certify(CLI::App& app);
 void register_envelope(CLI::App& app);

@@ -20,6 +20,7 @@ sjacert_library(reports
     certification_report.cpp
     plot.cpp
     sha256.cpp
+    shard_file.cpp
     certificate.cpp
     review_report.cpp
     simulation_figures.cpp

@@ -130,7 +130,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
   }
   nlohmann::json worst = nullptr;
   if (r.worst_index >= 0) worst = {{"index", r.worst_index}, {"seed", r.seed},
-                                   {"tail_max_error", number_or_null(r.cases[static_cast<std::size_t>(r.worst_index)].simulation.summary.tail_max_error)}};
+                                   {"tail_max_error", number_or_null(r.cases[static_cast<std::size_t>(r.worst_index - r.cases.front().index)].simulation.summary.tail_max_error)}};
   return {{"scenario", sc.name},
           {"cases", cases},
           {"converged", r.converged},
@@ -138,6 +138,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"total", r.total},
           {"seed", r.seed},
           {"threads", r.threads_used},
+          {"processes", r.processes},
           {"theta1_deviation", bounds_json(r.box.theta1)},
           {"theta2_deviation", bounds_json(r.box.theta2)},
           {"criterion", {{"tail_fraction", r.criterion.tail_fraction},
@@ -155,7 +156,17 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
                                 r.simulation.horizon);
   out += fmt::format("{:>5} {:>9} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>10}\n", "case", "max dev",
                      "final|e|", "tail max|e|", "RMS |e|", "peak|u|", "peak v", "clipped", "verdict");
+  // A large study lists the cases that did not converge and the worst one (at most
+  // kListedCases rows); --json and the CSV hold every case.
+  constexpr std::size_t kListedCases = 100;
+  const bool all = r.cases.size() <= kListedCases;
+  std::size_t listed = 0, unlisted = 0;
   for (const MonteCarloCase& c : r.cases) {
+    if (!all && ((c.converged && c.index != r.worst_index) || listed >= kListedCases)) {
+      ++unlisted;
+      continue;
+    }
+    ++listed;
     const SimulationSummary& s = c.simulation.summary;
     const char* verdict = c.simulation.status == SimulationStatus::Diverged              ? "DIVERGED"
                           : c.simulation.status == SimulationStatus::StepBudgetExhausted ? "STOPPED"
@@ -164,6 +175,7 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
                        c.index, 100.0 * c.max_relative_deviation, s.final_error, s.tail_max_error,
                        s.rms_error, s.peak_u, s.peak_v, s.clipped_time, verdict);
   }
+  if (unlisted) out += fmt::format("({} more cases not listed: --json or --out for every case)\n", unlisted);
   out += fmt::format("converged {}/{}, diverged {}", r.converged, r.total, r.diverged);
   if (r.worst_index >= 0)
     out += fmt::format("; worst case {} (replay: sjacert simulate --case {} --seed {}{})", r.worst_index,
@@ -172,6 +184,19 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
   out += fmt::format("\n{}\n", monte_carlo_guarantee(r));
   out += fmt::format("failure probability (sampled): {}\n", monte_carlo_failure_probability(r).message);
   return out;
+}
+
+nlohmann::json failure_demonstration_json(const FailureDemonstration& d) {
+  return {{"status", d.status},
+          {"message", d.message},
+          {"target", d.target},
+          {"confidence", d.bound.confidence},
+          {"cases_needed", d.cases_needed},
+          {"cases_run", d.study.total},
+          {"rounds", d.rounds},
+          {"failures", d.bound.failures},
+          {"upper_bound", d.bound.upper_bound},
+          {"guarantee", fmt::format("sampled ({} cases, seed {})", d.study.total, d.study.seed)}};
 }
 
 std::string time_series_csv(const TimeSeries& ts) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/failure_probability.hpp"
+#include "analysis/failure_demonstration.hpp"
 #include "analysis/monte_carlo.hpp"
 #include "analysis/simulation.hpp"
 #include "model/scenario.hpp"
@@ -30,6 +31,8 @@ std::string monte_carlo_cases_csv(const MonteCarloResult& result);
 FailureProbability monte_carlo_failure_probability(const MonteCarloResult& result);
 /// {"failures", "trials", "observed", "confidence", "upper_bound", "method", "guarantee", "message"}.
 nlohmann::json failure_probability_json(const MonteCarloResult& result);
+/// The verdict of `montecarlo --target-pfail` (the cases themselves are in monte_carlo_json).
+nlohmann::json failure_demonstration_json(const FailureDemonstration& demonstration);
 
 /// A sentence stating the convergence criterion and the kind of guarantee (sampled).
 std::string monte_carlo_guarantee(const MonteCarloResult& result);

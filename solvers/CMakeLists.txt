@@ -9,6 +9,7 @@ sjacert_library(solvers
     global_minimize.cpp
     ode.cpp
     parallel_for.cpp
+    distributed.cpp
     random_stream.cpp
     student_t.cpp
     least_squares.cpp
@@ -17,3 +18,7 @@ target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIV
 # The RK4 stepper is the reference for the batched kernel (analysis/batch_kernel_impl.hpp),
 # which does not fuse multiply-adds; neither may the stepper.
 set_source_files_properties(ode.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(SJACERT_WITH_MPI)
+  target_link_libraries(sjacert_solvers PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(distributed.cpp PROPERTIES COMPILE_DEFINITIONS SJACERT_HAVE_MPI)
+endif()

@@ -1,0 +1,219 @@
+#include "reports/shard_file.hpp"
+
+#include <algorithm>
+#include <array>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
+#include "reports/json_util.hpp"
+#include "reports/sha256.hpp"
+#include "reports/version.hpp"
+#include "solvers/byte_codec.hpp"
+
+namespace sjacert {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr std::string_view kFormat = "sjacert-montecarlo-shard";
+constexpr int kFormatVersion = 1;
+constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/// RFC 4648 base64 with padding.
+std::string base64_encode(std::string_view in) {
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, in.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? static_cast<unsigned char>(in[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 63u] : '=';
+  }
+  return out;
+}
+
+/// Its inverse; nullopt for anything that is not canonical base64.
+std::optional<std::string> base64_decode(std::string_view in) {
+  if (in.size() % 4) return std::nullopt;
+  std::array<int, 256> value;
+  value.fill(-1);
+  for (std::size_t k = 0; k < kAlphabet.size(); ++k) value[static_cast<unsigned char>(kAlphabet[k])] = static_cast<int>(k);
+  std::string out;
+  out.reserve(in.size() / 4 * 3);
+  for (std::size_t i = 0; i < in.size(); i += 4) {
+    std::uint32_t v = 0;
+    int pad = 0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const char c = in[i + k];
+      if (c == '=' && i + 4 == in.size() && k >= 2) {
+        ++pad;
+        v <<= 6;
+        continue;
+      }
+      if (pad || value[static_cast<unsigned char>(c)] < 0) return std::nullopt;
+      v = (v << 6) | static_cast<std::uint32_t>(value[static_cast<unsigned char>(c)]);
+    }
+    for (int k = 0; k < 3 - pad; ++k) out += static_cast<char>((v >> (16 - 8 * k)) & 255u);
+  }
+  return out;
+}
+
+/// What every shard of one study shares: its identity is the SHA-256 of these bytes.
+std::string identity_bytes(const std::string& toml, const std::string& study) {
+  ByteWriter w;
+  w.put_string(kFormat);
+  w.put_string(kVersion);
+  w.put_string(kGitCommit);
+  w.put_string(toml);
+  w.put_string(study);
+  return w.take();
+}
+
+json bounds(const RelativeBounds& b) { return {{"minus", to_json(b.minus)}, {"plus", to_json(b.plus)}}; }
+
+}  // namespace
+
+std::string shard_file_text(const Configuration& c, const MonteCarloResult& r, ShardSpec spec) {
+  const std::string toml = configuration_to_toml(c);
+  const std::string study = encode_study(r);
+  const std::string cases = encode_cases(r.cases);
+  const CaseRange range = shard_cases(r.study_cases, spec.index, spec.count);
+  const json j = {
+      {"format", kFormat},
+      {"format_version", kFormatVersion},
+      {"sjacert", {{"version", kVersion}, {"commit", kGitCommit}}},
+      {"study",
+       {{"identity_sha256", sha256_hex(identity_bytes(toml, study))},
+        {"scenario", c.scenario.name},
+        {"configuration_sha256", sha256_hex(toml)},
+        {"cases", r.study_cases},
+        {"seed", r.seed},
+        {"theta1_deviation", bounds(r.box.theta1)},
+        {"theta2_deviation", bounds(r.box.theta2)},
+        {"horizon", r.simulation.horizon},
+        {"step", r.simulation.step},
+        {"integrator", r.simulation.integrator},
+        {"configuration", toml},
+        {"settings", base64_encode(study)}}},
+      {"shard",
+       {{"index", spec.index},
+        {"count", spec.count},
+        {"first_case", range.first},
+        {"cases", range.count},
+        {"converged", r.converged},
+        {"diverged", r.diverged}}},
+      {"payload", {{"encoding", "base64"}, {"sha256", sha256_hex(cases)}, {"cases", base64_encode(cases)}}}};
+  return j.dump(1) + "\n";
+}
+
+ShardFile parse_shard_file(const std::string& text, const std::string& path) {
+  auto bad = [&](const std::string& key, const std::string& what) -> InputError {
+    return InputError(key.empty() ? path : path + ": " + key, what);
+  };
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw bad("", "not a shard file (not a JSON object)");
+  if (!j.contains("format") || j["format"] != kFormat) throw bad("format", fmt::format("not a shard file (expected \"{}\")", kFormat));
+  if (!j.contains("format_version") || j["format_version"] != kFormatVersion)
+    throw bad("format_version", fmt::format("unsupported shard format (this sjacert reads version {})", kFormatVersion));
+  auto field = [&](const char* section, const char* key) -> const json& {
+    if (!j.contains(section) || !j[section].is_object() || !j[section].contains(key))
+      throw bad(fmt::format("{}.{}", section, key), "missing");
+    return j[section][key];
+  };
+  auto text_of = [&](const char* section, const char* key) {
+    const json& v = field(section, key);
+    if (!v.is_string()) throw bad(fmt::format("{}.{}", section, key), "must be a string");
+    return v.get<std::string>();
+  };
+  auto integer_of = [&](const char* section, const char* key) {
+    const json& v = field(section, key);
+    if (!v.is_number_integer()) throw bad(fmt::format("{}.{}", section, key), "must be an integer");
+    return v.get<std::int64_t>();
+  };
+  auto decoded = [&](const char* section, const char* key) {
+    const auto bytes = base64_decode(text_of(section, key));
+    if (!bytes) throw bad(fmt::format("{}.{}", section, key), "is not base64");
+    return *bytes;
+  };
+
+  ShardFile f;
+  f.path = path;
+  f.configuration = text_of("study", "configuration");
+  const std::string study = decoded("study", "settings");
+  f.identity = sha256_hex(identity_bytes(f.configuration, study));
+  if (text_of("study", "identity_sha256") != f.identity)
+    throw bad("study.identity_sha256", "does not match the study it describes (the file was edited or damaged)");
+  f.spec = {integer_of("shard", "index"), integer_of("shard", "count")};
+  if (f.spec.count < 1 || f.spec.index < 0 || f.spec.index >= f.spec.count)
+    throw bad("shard", fmt::format("{}/{} is not a shard (0 <= K < S)", f.spec.index, f.spec.count));
+  const std::string cases = decoded("payload", "cases");
+  if (sha256_hex(cases) != text_of("payload", "sha256"))
+    throw bad("payload.sha256", "does not match the cases (the file was edited or damaged)");
+  try {
+    const MonteCarloResult header = decode_study(study);
+    f.result = header;
+    f.result.cases = decode_cases(cases, header.simulation);
+  } catch (const ByteCodecError& e) {
+    throw bad("payload", std::string("malformed: ") + e.what());
+  }
+  const CaseRange range = shard_cases(f.result.study_cases, f.spec.index, f.spec.count);
+  bool in_order = static_cast<std::int64_t>(f.result.cases.size()) == range.count;
+  for (std::size_t i = 0; in_order && i < f.result.cases.size(); ++i)
+    in_order = f.result.cases[i].index == range.first + static_cast<std::int64_t>(i);
+  if (!in_order)
+    throw bad("payload", fmt::format("does not hold cases {}..{} of shard {}/{}", range.first,
+                                     range.first + range.count - 1, f.spec.index, f.spec.count));
+  tally_cases(f.result);
+  return f;
+}
+
+MergedStudy merge_shards(std::vector<ShardFile> shards) {
+  if (shards.empty()) throw InputError("merge", "no shard files given");
+  const ShardFile& first = shards.front();
+  auto differs = [&](const ShardFile& f) {
+    const MonteCarloResult &a = first.result, &b = f.result;
+    if (f.configuration != first.configuration) return std::string("the configuration differs");
+    if (a.seed != b.seed) return fmt::format("seed {} instead of {}", b.seed, a.seed);
+    if (a.study_cases != b.study_cases) return fmt::format("a study of {} cases instead of {}", b.study_cases, a.study_cases);
+    if (f.spec.count != first.spec.count) return fmt::format("one of {} shards instead of {}", f.spec.count, first.spec.count);
+    return std::string("the sjacert version or the box, criterion or integration differs");
+  };
+  for (const ShardFile& f : shards)
+    if (f.identity != first.identity || f.spec.count != first.spec.count)
+      throw InputError(f.path, fmt::format("belongs to another study than {}: {}", first.path, differs(f)));
+  std::sort(shards.begin(), shards.end(), [](const ShardFile& a, const ShardFile& b) { return a.spec.index < b.spec.index; });
+  for (std::size_t i = 1; i < shards.size(); ++i)
+    if (shards[i].spec.index == shards[i - 1].spec.index)
+      throw InputError(shards[i].path, fmt::format("shard {}/{} is given twice (also {})", shards[i].spec.index,
+                                                   shards[i].spec.count, shards[i - 1].path));
+  const std::int64_t count = first.spec.count;
+  if (static_cast<std::int64_t>(shards.size()) != count) {
+    std::string missing;
+    std::size_t at = 0;
+    int listed = 0;
+    for (std::int64_t k = 0; k < count && listed < 10; ++k) {
+      if (at < shards.size() && shards[at].spec.index == k) { ++at; continue; }
+      missing += fmt::format("{}{}/{}", listed ? ", " : "", k, count);
+      ++listed;
+    }
+    throw InputError("merge", fmt::format("{} of {} shards given; missing {}{}", shards.size(), count, missing,
+                                          count - static_cast<std::int64_t>(shards.size()) > listed ? ", ..." : ""));
+  }
+  MergedStudy merged;
+  merged.configuration = parse_configuration(shards.front().configuration, shards.front().path + " (study.configuration)");
+  merged.result = shards.front().result;
+  merged.result.cases.clear();
+  merged.result.cases.reserve(static_cast<std::size_t>(merged.result.study_cases));
+  for (ShardFile& f : shards) {
+    merged.result.threads_used = std::max(merged.result.threads_used, f.result.threads_used);
+    for (MonteCarloCase& c : f.result.cases) merged.result.cases.push_back(std::move(c));
+  }
+  merged.result.processes = static_cast<int>(std::min<std::int64_t>(count, 1 << 30));
+  tally_cases(merged.result);
+  return merged;
+}
+
+}  // namespace sjacert
