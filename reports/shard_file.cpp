@@ -22,7 +22,8 @@ constexpr std::string_view kFormat = "sjacert-montecarlo-shard";
 constexpr int kFormatVersion = 1;
 constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
-/// RFC 4648 base64 with padding.
+}  // namespace
+
 std::string base64_encode(std::string_view in) {
   std::string out;
   out.reserve((in.size() + 2) / 3 * 4);
@@ -35,7 +36,6 @@ std::string base64_encode(std::string_view in) {
   return out;
 }
 
-/// Its inverse; nullopt for anything that is not canonical base64.
 std::optional<std::string> base64_decode(std::string_view in) {
   if (in.size() % 4) return std::nullopt;
   std::array<int, 256> value;
@@ -60,6 +60,8 @@ std::optional<std::string> base64_decode(std::string_view in) {
   }
   return out;
 }
+
+namespace {
 
 /// What every shard of one study shares: its identity is the SHA-256 of these bytes.
 std::string identity_bytes(const std::string& toml, const std::string& study) {

@@ -10,13 +10,20 @@
 /// computed alike whatever slice holds it.
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/monte_carlo.hpp"
 #include "model/configuration.hpp"
 
 namespace sjacert {
+
+/// RFC 4648 base64 (with padding) of bytes, and its inverse: nullopt for anything that is not
+/// canonical base64 (a wrong length, a foreign character, padding inside).
+std::string base64_encode(std::string_view bytes);
+std::optional<std::string> base64_decode(std::string_view text);
 
 /// Shard `index` of `count` (0 ≤ index < count).
 struct ShardSpec {

@@ -221,3 +221,4 @@ sjacert_cli_test(design_square_B CODE 0 ARGS design --config ${D}/square_B.toml 
 # refused before it starts, and a large one is announced.
 sjacert_cli_test(montecarlo_series_memory CODE 2 ARGS montecarlo --cases 1000000 --out ${O}/out_huge
   STDERR "--out: 1000000 cases would keep .* GB of time series" NO_DIR ${O}/out_huge)
+include(${CMAKE_CURRENT_SOURCE_DIR}/scale_tests.cmake)
