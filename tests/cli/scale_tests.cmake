@@ -25,3 +25,27 @@ if(Python3_Interpreter_FOUND)
   endif()
   set_tests_properties(${scale_tests} PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
+
+# Shard and demonstration options: refused when they cannot mean anything, and a failing shard
+# leaves no shard file.
+sjacert_cli_test(shard_needs_file CODE 2 ARGS montecarlo --shard 0/3 STDERR "--shard: needs --shard-file")
+sjacert_cli_test(shard_out_of_range CODE 2 ARGS montecarlo --shard 3/3 --shard-file ${O}/shard_range.json
+  STDERR "--shard 3/3: expected K/S with 0 <= K < S" LACKS_FILES shard_range.json)
+sjacert_cli_test(shard_malformed CODE 2 ARGS montecarlo --shard 1of3 --shard-file ${O}/shard_bad.json
+  STDERR "--shard 1of3: expected K/S" LACKS_FILES shard_bad.json)
+sjacert_cli_test(shard_not_with_out CODE 2 ARGS montecarlo --shard 0/2 --shard-file ${O}/shard_out.json --out ${O}/out_shard
+  STDERR "--out: not with --shard" NO_DIR ${O}/out_shard LACKS_FILES shard_out.json)
+sjacert_cli_test(shard_bad_input CODE 2 ARGS montecarlo --config ${D}/nan.toml --shard 0/2 --shard-file ${O}/shard_nan.json
+  STDERR "nan.toml:[0-9]+: gains.gamma" LACKS_FILES shard_nan.json)
+sjacert_cli_test(shard_cannot_write CODE 3 ARGS montecarlo --cases 2 --shard 0/2 --shard-file ${D}/nan.toml/shard.json
+  STDERR "cannot write output: .*nan.toml/shard.json")
+sjacert_cli_test(merge_needs_files CODE 2 ARGS merge STDERR "files is required")
+sjacert_cli_test(merge_not_a_shard CODE 2 ARGS merge ${D}/nan.toml STDERR "nan.toml: not a shard file")
+sjacert_cli_test(target_pfail_demonstrated CODE 0 ARGS montecarlo --target-pfail 0.2 --json
+  STDOUT "\"status\": \"demonstrated\"")
+sjacert_cli_test(target_pfail_failure_found CODE 1 ARGS montecarlo --config ${D}/paper_sign.toml --target-pfail 0.2
+  STDOUT "target failure probability: not demonstrated")
+sjacert_cli_test(target_pfail_too_many_cases CODE 2 ARGS montecarlo --target-pfail 1e-9 STDERR "--target-pfail: .* needs about")
+sjacert_cli_test(target_pfail_not_with_cases CODE 2 ARGS montecarlo --target-pfail 0.1 --cases 5
+  STDERR "--cases: not with --target-pfail")
+sjacert_cli_test(confidence_needs_target CODE 2 ARGS montecarlo --confidence 0.9 STDERR "--confidence: needs --target-pfail")
