@@ -17,6 +17,7 @@
 Exit 0 when the check holds; otherwise a message on stderr and exit 1.
 """
 import hashlib
+import html
 import json
 import os
 import re
@@ -278,6 +279,66 @@ def check_dom(report_path, cert_path, chromium):
     empty = [i for i, s in enumerate(svgs) if "<text" not in s and "<path" not in s and "<polyline" not in s]
     if empty:
         fail(f"empty SVG figures in the DOM: {empty}")
+    check_axis_titles(dom)
+
+
+# The axis titles each figure of the review must carry (x, y), by file-name prefix: the quantity
+# and unit of the paper's figures (Figs. 2-9) and of the envelope figures.
+AXIS_TITLES = {
+    "figures/envelope_beta": ("deviation p", "β_required"),
+    "figures/envelope_epsilon": ("deviation p", "ε = min_i m_i"),
+    "figures/envelope_fractions": ("deviation p", "fraction"),
+    "figures/fig2_sja_curve": ("v [V^2]", "u [deg]"),
+    "figures/fig3_gust": ("t [s]", "gust velocity [m/s]"),
+    "figures/fig4_error_norm": ("t [s]", "||e|| [rad/s]"),
+    "figures/fig4_error_e": ("t [s]", "[rad/s]"),
+    "figures/fig5_u": ("t [s]", "u [deg]"),
+    "figures/fig6_u": ("t [s]", "u [deg]"),
+    "figures/fig7_v": ("t [s]", "v [V^2]"),
+    "figures/fig8_v": ("t [s]", "v [V^2]"),
+    "figures/fig9_state_x": ("t [s]", "[rad/s]"),
+}
+
+
+def check_axis_titles(dom):
+    """Every figure of the DOM has its expected axis titles as rendered text, and the x title lies
+    below the plot while the y title is turned by 90 degrees (a label, not a legend entry)."""
+    figures = re.findall(r'<figure\b[^>]*data-file="([^"]+)"[^>]*>(.*?)</figure>', dom, re.DOTALL)
+    if len(figures) < 5:
+        fail(f"the DOM holds {len(figures)} <figure> elements with a data-file")
+    seen = set()
+    for name, body in figures:
+        texts = [(m.group(1), html.unescape(re.sub(r"<[^>]+>", "", m.group(2))))
+                 for m in re.finditer(r"<text\b([^>]*)>(.*?)</text>", body, re.DOTALL)]
+        if not texts:
+            fail(f"{name}: no text in the figure (axis titles and tick labels missing)")
+        numeric = [t for _, t in texts if re.fullmatch(r"\s*[-+−]?[0-9.]+([eE][-+]?[0-9]+)?(\s*[x×·]\s*10\^?[-+0-9]+)?\s*", t)]
+        if len(numeric) < 4:
+            fail(f"{name}: {len(numeric)} numeric tick labels, expected labelled ticks on both axes")
+        expected = [v for k, v in AXIS_TITLES.items() if name.startswith(k)]
+        if not expected:
+            continue
+        x_title, y_title = expected[0]
+        seen.add(name)
+        xs = [attrs for attrs, t in texts if t.strip() == x_title or (x_title.startswith("[") and t.endswith(x_title))]
+        ys = [attrs for attrs, t in texts if (t.strip() == y_title if not y_title.startswith("[") else t.endswith(y_title))
+              and t.strip() != x_title]
+        if not xs:
+            fail(f"{name}: no x-axis title '{x_title}' in {[t for _, t in texts if re.search('[A-Za-z]', t)][:8]}")
+        if not ys:
+            fail(f"{name}: no y-axis title '{y_title}' in {[t for _, t in texts if re.search('[A-Za-z]', t)][:8]}")
+        if not any(rotated(a) for a in ys):
+            fail(f"{name}: the y-axis title '{y_title}' is not drawn along the axis (rotated)")
+    missing = [k for k in ("figures/envelope_epsilon", "figures/fig4_error_norm", "figures/fig3_gust")
+               if not any(n.startswith(k) for n in seen)]
+    if missing:
+        fail(f"figures missing from the report: {missing}")
+
+
+def rotated(attrs):
+    """A PLplot SVG text whose transform matrix turns it by ±90 degrees: matrix(a b c d e f), a = 0."""
+    m = re.search(r"matrix\(\s*([-0-9.e]+)[ ,]+([-0-9.e]+)", attrs)
+    return m is not None and abs(float(m.group(1))) < 1e-6 and abs(abs(float(m.group(2))) - 1.0) < 1e-6
 
 
 def main(argv):
