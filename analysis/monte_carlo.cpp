@@ -205,6 +205,26 @@ void tally_cases(MonteCarloResult& result) {
   }
 }
 
+void put_simulation_outcome(ByteWriter& w, const SimulationResult& r) {
+  w.put_i64(static_cast<std::int64_t>(r.status));
+  w.put_string(r.message);
+  const SimulationSummary& m = r.summary;
+  for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
+                   m.end_time})
+    w.put_double(v);
+  for (std::int64_t v : {m.steps, m.rejected_steps, m.forced_steps}) w.put_i64(v);
+}
+
+void get_simulation_outcome(ByteReader& r, SimulationResult& s) {
+  s.status = get_enum<SimulationStatus>(r);
+  s.message = r.get_string();
+  SimulationSummary& m = s.summary;
+  for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,
+                    &m.clipped_time, &m.end_time})
+    *v = r.get_double();
+  for (std::int64_t* v : {&m.steps, &m.rejected_steps, &m.forced_steps}) *v = r.get_i64();
+}
+
 std::string encode_cases(const std::vector<MonteCarloCase>& cases) {
   ByteWriter w;
   w.put_u64(cases.size());
@@ -215,15 +235,9 @@ std::string encode_cases(const std::vector<MonteCarloCase>& cases) {
     w.put_double(c.max_relative_deviation);
     w.put_i64(c.converged ? 1 : 0);
     const SimulationResult& r = c.simulation;
-    w.put_i64(static_cast<std::int64_t>(r.status));
-    w.put_string(r.message);
+    put_simulation_outcome(w, r);
     w.put_array(r.theta.theta1);
     w.put_array(r.theta.theta2);
-    const SimulationSummary& m = r.summary;
-    for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
-                     m.end_time})
-      w.put_double(v);
-    for (std::int64_t v : {m.steps, m.rejected_steps, m.forced_steps}) w.put_i64(v);
     const TimeSeries& t = r.series;
     w.put_array(t.t);
     for (const Eigen::MatrixXd* a : {&t.x, &t.xm, &t.e, &t.u_d, &t.u, &t.v, &t.f}) w.put_array(*a);
@@ -244,16 +258,10 @@ std::vector<MonteCarloCase> decode_cases(std::string_view bytes, const Simulatio
     c.max_relative_deviation = r.get_double();
     c.converged = r.get_i64() != 0;
     SimulationResult& s = c.simulation;
-    s.status = get_enum<SimulationStatus>(r);
-    s.message = r.get_string();
+    get_simulation_outcome(r, s);
     r.get_array(s.theta.theta1);
     r.get_array(s.theta.theta2);
     s.settings = settings;
-    SimulationSummary& m = s.summary;
-    for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,
-                      &m.clipped_time, &m.end_time})
-      *v = r.get_double();
-    for (std::int64_t* v : {&m.steps, &m.rejected_steps, &m.forced_steps}) *v = r.get_i64();
     TimeSeries& t = s.series;
     r.get_array(t.t);
     for (Eigen::MatrixXd* a : {&t.x, &t.xm, &t.e, &t.u_d, &t.u, &t.v, &t.f}) r.get_array(*a);

@@ -19,6 +19,7 @@
 #include "analysis/simulation.hpp"
 #include "model/configuration.hpp"
 #include "model/scenario.hpp"
+#include "solvers/byte_codec.hpp"
 
 namespace sjacert {
 
@@ -105,6 +106,11 @@ MonteCarloResult run_monte_carlo(const Scenario& scenario, const MonteCarloOptio
 /// Recounts converged, diverged, total and the worst case from result.cases (in index order;
 /// the first of equal tail errors is the worst): how the result of merged slices is completed.
 void tally_cases(MonteCarloResult& result);
+
+/// A simulation's status, message and summary bit for bit (not θ, settings or series).
+void put_simulation_outcome(ByteWriter& writer, const SimulationResult& result);
+/// Reads what put_simulation_outcome wrote into `result`.  Throws ByteCodecError.
+void get_simulation_outcome(ByteReader& reader, SimulationResult& result);
 
 /// The cases bit for bit (solvers/byte_codec.hpp), for exchange between ranks and shard files.
 std::string encode_cases(const std::vector<MonteCarloCase>& cases);

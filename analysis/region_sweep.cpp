@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "analysis/distributed_items.hpp"
+#include "analysis/monte_carlo.hpp"
 #include "analysis/parameter_point.hpp"
 #include "model/input_error.hpp"
 #include "model/validation.hpp"
@@ -26,32 +27,6 @@ struct Task {
   enum Kind { Reference, Nominal, Worst } kind = Reference;
   int direction = 0;
 };
-
-void encode_reference(ByteWriter& w, const SimulationResult& r) {
-  w.put_i64(static_cast<std::int64_t>(r.status));
-  w.put_string(r.message);
-  const SimulationSummary& m = r.summary;
-  for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
-                   m.end_time})
-    w.put_double(v);
-  for (std::int64_t v : {m.steps, m.rejected_steps, m.forced_steps}) w.put_i64(v);
-}
-
-SimulationResult decode_reference(ByteReader& in, const SimulationSettings& settings) {
-  SimulationResult r;
-  const std::int64_t status = in.get_i64();
-  if (status < 0 || status >= static_cast<std::int64_t>(kSimulationStatusNames.size()))
-    throw ByteCodecError("malformed simulation status");
-  r.status = static_cast<SimulationStatus>(status);
-  r.message = in.get_string();
-  r.settings = settings;
-  SimulationSummary& m = r.summary;
-  for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,
-                    &m.clipped_time, &m.end_time})
-    *v = in.get_double();
-  for (std::int64_t* v : {&m.steps, &m.rejected_steps, &m.forced_steps}) *v = in.get_i64();
-  return r;
-}
 
 void encode_direction(ByteWriter& w, const BasinDirection& d) {
   w.put_array(d.direction);
@@ -272,7 +247,7 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
         ByteWriter w;
         for (std::int64_t i = first; i < first + count; ++i) {
           const Task& t = tasks[static_cast<std::size_t>(i)];
-          if (t.kind == Task::Reference) encode_reference(w, reference[t.scale]);
+          if (t.kind == Task::Reference) put_simulation_outcome(w, reference[t.scale]);
           else encode_direction(w, found[static_cast<std::size_t>(i)]);
         }
         return w.take();
@@ -283,7 +258,10 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
       ByteReader in(bytes);
       for (; !in.done(); ++i) {
         const Task& t = tasks[static_cast<std::size_t>(i)];
-        if (t.kind == Task::Reference) reference[t.scale] = decode_reference(in, o.simulation);
+        if (t.kind == Task::Reference) {
+          reference[t.scale].settings = o.simulation;
+          get_simulation_outcome(in, reference[t.scale]);
+        }
         else found[static_cast<std::size_t>(i)] = decode_direction(in);
       }
     }
