@@ -18,6 +18,7 @@
 #include "model/scenario.hpp"
 #include "model/scenario_io.hpp"
 #include "model/sja_actuator.hpp"
+#include "model/state_order.hpp"
 #include "solvers/st_decomposition.hpp"
 #include "analysis/batch_simulation.hpp"
 #include "analysis/certification.hpp"

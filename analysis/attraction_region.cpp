@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "model/enum_names.hpp"
+#include "model/state_order.hpp"
 #include "model/validation.hpp"
 #include "solvers/random_stream.hpp"
 
@@ -110,7 +111,11 @@ double InitialLevel::value(const Eigen::VectorXd& e) const {
 }
 
 AttractionRegionAnalyzer::AttractionRegionAnalyzer(const Scenario& scenario, const AttractionRegionOptions& options)
-    : scenario_(scenario), options_((options.validate(), options)), certifier_(scenario), guard_model_(scenario) {
+    : order_(analysis_order(scenario)),
+      scenario_(in_state_order(scenario)),
+      options_((options.validate(), options)),
+      certifier_(scenario),
+      guard_model_(scenario_) {
   for (std::size_t k = 0; k < options_.rho_f.size(); ++k) has_rho_f_ = has_rho_f_ || options_.rho_f[k] > 0.0;
   method_ = scenario.n() <= kMaxSignPatternStates ? RadiusMethod::SignPatterns : RadiusMethod::CauchySchwarz;
 }
@@ -147,6 +152,7 @@ RegionPoint AttractionRegionAnalyzer::prepare(const SjaParameters& theta_star, c
   RegionPoint p;
   p.certificate = certifier_.evaluate(theta_star);
   p.beta = beta;
+  const Eigen::VectorXd beta_ordered = permute_vector(beta, order_);  // the certificate's order
   const PointCertificate& c = p.certificate;
   p.guard = guard_model_.evaluate(theta_star, certifier_.K(), c.X);
 
@@ -226,7 +232,7 @@ RegionPoint AttractionRegionAnalyzer::prepare(const SjaParameters& theta_star, c
   v.H0 = Eigen::MatrixXd::Identity(n, n) + G.transpose() * SG;
   v.H0 = 0.5 * (v.H0 + v.H0.transpose());
   v.g0 = SG.transpose() * p.guard.N0 - S_inv * p.guard.Nd0;
-  v.beta_Q = c.Q * beta;
+  v.beta_Q = c.Q * beta_ordered;
   v.c0 = 0.5 * p.guard.N0.dot(S_inv * p.guard.N0);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(v.H0);
   v.H0_eigenvalues = es.eigenvalues();
@@ -237,7 +243,7 @@ RegionPoint AttractionRegionAnalyzer::prepare(const SjaParameters& theta_star, c
                           p.guard_array + 1);
   auto [R, point] = radius_for_level(v, p.guard_level, method_);
   p.guard_radius = R;
-  p.guard_radius_point = std::move(point);
+  if (point.size() > 0) p.guard_radius_point = unpermute_vector(point, order_);
   return p;
 }
 
@@ -370,7 +376,7 @@ CertifiedSet AttractionRegionAnalyzer::certified_set(const RegionPoint& p, const
   if (lyapunov_binds) {
     auto [R, point] = radius_for_level(p.initial, cs.level, method_);
     cs.radius = R;
-    cs.boundary_point = std::move(point);
+    if (point.size() > 0) cs.boundary_point = unpermute_vector(point, order_);
   } else {
     cs.radius = p.guard_radius;
     cs.boundary_point = p.guard_radius_point;

@@ -156,7 +156,8 @@ struct AttractionRegionOptions {
   void validate() const;
 };
 
-/// V(0) as a function of e(0) (see the file comment).
+/// V(0) as a function of e(0) (see the file comment), in the certificate's state order
+/// (controller.state_order): value() takes e(0) permuted to it.
 struct InitialLevel {
   Eigen::MatrixXd H0;          ///< I + GᵀS⁻¹G
   Eigen::VectorXd g0;          ///< GᵀS⁻¹N(0) − S⁻¹N_d(0)
@@ -173,7 +174,7 @@ struct InitialLevel {
 struct RegionPoint {
   PointCertificate certificate;
   GuardBound guard;
-  Eigen::VectorXd beta;          ///< diagonal of the β analysed
+  Eigen::VectorXd beta;          ///< diagonal of the β analysed (configured order)
   /// The first failing k_s-independent condition (Certified: all of decomposition, (21),
   /// Assumption 2, (33), the guard headroom hold).
   RegionStatus status = RegionStatus::NoDecomposition;
@@ -185,7 +186,7 @@ struct RegionPoint {
   double S_inv_norm = 0.0;       ///< ‖S⁻¹‖₂
   /// The radius at c* = c_guard (cached: with ρ_f = 0 it is the certified radius).
   double guard_radius = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd guard_radius_point;
+  Eigen::VectorXd guard_radius_point;  ///< configured order
 };
 
 /// The certified set for one test at one k_s.
@@ -204,12 +205,15 @@ struct CertifiedSet {
   RegionLimit binding = RegionLimit::None;
   /// The certified radius of ‖e(0)‖ (NaN unless Certified).
   double radius = std::numeric_limits<double>::quiet_NaN();
-  /// An e(0) with ‖e(0)‖ = radius where V(0) reaches c* (the direction that limits it).
+  /// An e(0) with ‖e(0)‖ = radius where V(0) reaches c* (the direction that limits it), in
+  /// the configured state order.
   Eigen::VectorXd boundary_point;
 };
 
 /// The scenario-constant data (the certifier's K and N_d samples, the reference
-/// decomposition), built once; all methods are const and thread-safe.
+/// decomposition), built once; all methods are const and thread-safe.  The certificate is
+/// computed in the scenario's state order (controller.state_order, model/state_order.hpp);
+/// gains passed in and points handed back are in the configured order.
 class AttractionRegionAnalyzer {
  public:
   /// Throws InputError for invalid options or a rank-deficient B̂.
@@ -234,6 +238,7 @@ class AttractionRegionAnalyzer {
   double rho_f(double s) const;
   bool has_rho_f() const { return has_rho_f_; }
 
+  /// The scenario as analysed: in its state order (in_state_order).
   const Scenario& scenario() const { return scenario_; }
   const PointCertifier& certifier() const { return certifier_; }
   const AttractionRegionOptions& options() const { return options_; }
@@ -243,7 +248,8 @@ class AttractionRegionAnalyzer {
   /// s with ρ_f(s) = target (+∞ when ρ_f stays below it), ρ_f(0) < target.
   double rho_f_inverse(double target) const;
 
-  Scenario scenario_;
+  std::vector<int> order_;  ///< the configured state order
+  Scenario scenario_;       ///< in its state order
   AttractionRegionOptions options_;
   PointCertifier certifier_;
   GuardBoundModel guard_model_;

@@ -8,6 +8,7 @@
 #include "analysis/parameter_point.hpp"
 #include "model/allocation.hpp"
 #include "model/enum_names.hpp"
+#include "model/state_order.hpp"
 
 namespace sjacert {
 
@@ -25,11 +26,12 @@ DisturbanceSamplingOptions gust_off(DisturbanceSamplingOptions o) {
 }  // namespace
 
 Certifier::Certifier(const Scenario& scenario, const CertificationOptions& options)
-    : scenario_(scenario),
+    : order_(analysis_order(scenario)),
+      scenario_(in_state_order(scenario)),
       options_(options),
-      K_(allocation_matrix(scenario)),
-      samples_(sample_disturbances(scenario, gust_on(options.sampling))),
-      samples_no_gust_(sample_disturbances(scenario, gust_off(options.sampling))),
+      K_(allocation_matrix(scenario_)),
+      samples_(sample_disturbances(scenario_, gust_on(options.sampling))),
+      samples_no_gust_(sample_disturbances(scenario_, gust_off(options.sampling))),
       zeta_blocks_(samples_),
       zeta_blocks_no_gust_(samples_no_gust_) {}
 
@@ -39,6 +41,7 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   CertificationResult r;
   r.theta = theta_star;
   r.lambda = parameter_ratios(sc, theta_star);
+  r.state_order = order_;
   r.Omega = omega_matrix(sc, theta_star);
   r.K = K_;
   r.X = r.Omega * r.K;

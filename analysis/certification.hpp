@@ -10,6 +10,10 @@
 ///   β_ii > (ζ_Nd1 + ζ_Ṅd1/γ)/ε for every diagonal entry of β                 (33)
 ///   λ0 > ρ2²/(4λ_min(k_s)) with ρ2 = ‖M‖₂, and W ≻ 0                        (46)
 ///
+/// The conditions are evaluated in the scenario's state order (`controller.state_order`,
+/// model/state_order.hpp): X, S, T, the margins, ζ per component, β and the k_s tests of the
+/// result are stated in that order (CertificationResult::state_order).
+///
 /// certified = decomposition exists ∧ ε > 0 ∧ β bound ∧ (46).  W ≻ 0 is reported as the less
 /// conservative alternative (certified_with_W).  A failing condition is a result, never an
 /// exception; only bad input (sizes, non-positive θ*, rank-deficient B̂) throws InputError.
@@ -98,6 +102,10 @@ struct CertificationResult {
 
   SjaParameters theta;       ///< θ*
   Eigen::VectorXd lambda;    ///< θ1*/θ̂1
+  /// The state order of every state-indexed quantity below: analysis state i is configured
+  /// state state_order[i] (Omega = P Ω, K = K Pᵀ, X = P X Pᵀ; the identity without
+  /// controller.state_order).
+  std::vector<int> state_order;
   Eigen::MatrixXd Omega, K, X;
 
   StDecomposition decomposition;
@@ -122,11 +130,13 @@ struct CertificationResult {
 /// off), built once; certify() can then be called for many θ* (thread-safe: const).
 class Certifier {
  public:
-  /// Throws InputError for a rank-deficient B̂ (through allocation_matrix).
+  /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ (through
+  /// allocation_matrix).
   explicit Certifier(const Scenario& scenario, const CertificationOptions& options = {});
 
   CertificationResult certify(const SjaParameters& theta_star) const;
 
+  /// The scenario as analysed: in its state order (in_state_order).
   const Scenario& scenario() const { return scenario_; }
   const Eigen::MatrixXd& K() const { return K_; }
   const DisturbanceSamples& samples() const { return samples_; }
@@ -135,6 +145,7 @@ class Certifier {
   const CertificationOptions& options() const { return options_; }
 
  private:
+  std::vector<int> order_;  ///< the configured state order (analysis_order)
   Scenario scenario_;
   CertificationOptions options_;
   Eigen::MatrixXd K_;

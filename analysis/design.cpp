@@ -10,6 +10,8 @@
 #include "analysis/point_evaluator.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
+#include "model/state_order.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -38,38 +40,6 @@ std::string_view describe(DesignKind kind) {
     case DesignKind::Allocation: return "allocation";
   }
   return "?";
-}
-
-Eigen::MatrixXd permutation_matrix(const std::vector<int>& order) {
-  const int n = static_cast<int>(order.size());
-  std::vector<int> sorted = order;
-  std::sort(sorted.begin(), sorted.end());
-  for (int i = 0; i < n; ++i)
-    if (sorted[static_cast<std::size_t>(i)] != i)
-      throw InputError("ordering", fmt::format("'{}' is not a permutation of 0..{}", fmt::join(order, ","), n - 1));
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) P(i, order[static_cast<std::size_t>(i)]) = 1.0;
-  return P;
-}
-
-Scenario permute_scenario(const Scenario& s, const std::vector<int>& order) {
-  if (static_cast<int>(order.size()) != s.n())
-    throw InputError("ordering", fmt::format("expected {} entries (one per state)", s.n()));
-  const Eigen::MatrixXd P = permutation_matrix(order);
-  Scenario t = s;
-  t.A = P * s.A * P.transpose();
-  t.B = P * s.B;
-  t.B_hat = P * s.B_hat;
-  t.reference.A_m = P * s.reference.A_m * P.transpose();
-  t.reference.B_m = P * s.reference.B_m;
-  if (s.gust.direction.size() == s.n()) t.gust.direction = P * s.gust.direction;
-  t.gains.k_s = P * s.gains.k_s;
-  t.gains.beta = P * s.gains.beta;
-  if (s.x0.size() == s.n()) t.x0 = P * s.x0;
-  if (s.xm0.size() == s.n()) t.xm0 = P * s.xm0;
-  if (s.controller.allocation) t.controller.allocation = *s.controller.allocation * P.transpose();
-  t.name = s.name + fmt::format("[order {}]", fmt::join(order, ","));
-  return t;
 }
 
 Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat) {
@@ -111,12 +81,18 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     if (options.progress) options.progress(done, steps);
   };
 
-  const PStarResult nominal = p_star_dominance(s.B, K0, po);
+  // B' = P B and K' = K Pᵀ of an ordering, by moving entries: exactly the matrices the
+  // certification of a scenario with that controller.state_order analyses (in_state_order).
+  auto p_star_in = [&](const std::vector<int>& order, const Eigen::MatrixXd& K) {
+    return p_star_dominance(permute_rows(s.B, order), permute_columns(K, order), po);
+  };
+
+  // As given: in the scenario's own state order (the identity when it sets none).
+  res.best_order = analysis_order(s);
+  const PStarResult nominal = p_star_in(res.best_order, K0);
   res.nominal_p_star = nominal.status == PStarStatus::FailsAtNominal ? 0.0 : nominal.p_star;
   res.best_p_star = res.nominal_p_star;
   res.best_kind = DesignKind::AsGiven;
-  res.best_order.resize(static_cast<std::size_t>(n));
-  std::iota(res.best_order.begin(), res.best_order.end(), 0);
   res.best_K = K0;
   tick();
 
@@ -131,10 +107,9 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     parallel_for(
         static_cast<std::int64_t>(orders.size()),
         [&](std::int64_t k, int) {
-          const Eigen::MatrixXd P = permutation_matrix(orders[static_cast<std::size_t>(k)]);
           OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
           o.order = orders[static_cast<std::size_t>(k)];
-          o.p_star = p_star_dominance(P * s.B, K0 * P.transpose(), po);
+          o.p_star = p_star_in(o.order, K0);
         },
         {threads, {}});
     for (std::size_t k = 0; k < orders.size(); ++k) tick();
@@ -158,9 +133,8 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   if (options.allocation) {
     AllocationResult a;
     a.order = res.best_order;
-    const Eigen::MatrixXd P = permutation_matrix(a.order);
-    const Eigen::MatrixXd Bp = P * s.B, Bhp = P * s.B_hat;
-    const Eigen::MatrixXd Kp0 = K0 * P.transpose();
+    const Eigen::MatrixXd Bp = permute_rows(s.B, a.order), Bhp = permute_rows(s.B_hat, a.order);
+    const Eigen::MatrixXd Kp0 = permute_columns(K0, a.order);
     const Eigen::MatrixXd N = null_space_basis(Bhp);
     const Eigen::Index dz = N.cols() * n;
     a.nominal_p_star = p_star_dominance(Bp, Kp0, po).p_star;
@@ -188,7 +162,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
       a.Z = Eigen::Map<const Eigen::MatrixXd>(a.search.x.data(), N.cols(), n);
       a.p_star_estimate = -a.search.f;
       a.p_star = p_star_dominance(Bp, Kp, po);
-      a.K = Kp * P;  // back to the original state order: K = K' P
+      a.K = permute_columns(Kp, inverse_order(a.order));  // back to the original state order: K = K' P
     }
     tick();
     const double v = a.p_star.status == PStarStatus::FailsAtNominal ? 0.0 : a.p_star.p_star;
@@ -204,6 +178,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   if (options.validate && res.best_p_star > 0.0) {
     Scenario sim = s;  // the ordering does not change the controller: simulate in the original order
     sim.controller.allocation = res.best_K;
+    sim.controller.state_order = res.best_order;
     MonteCarloOptions mo = monte_carlo_options(options.run);
     mo.settings.cases = options.validation_cases;
     mo.settings.seed = options.seed;
@@ -235,6 +210,22 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     res.message = fmt::format("no design beats the scenario as given (p* = {:.5f})", res.nominal_p_star);
   }
   return res;
+}
+
+Configuration design_configuration(const Configuration& configuration, const DesignResult& r) {
+  Configuration c = configuration;
+  Scenario& s = c.scenario;
+  s.controller.state_order = r.best_order;
+  s.controller.allocation = r.best_K;
+  c.comments["controller.allocation"] =
+      fmt::format("# Found by `sjacert design`: the best design ({}), verified p* = {} (minors and dominance (21)).\n"
+                  "# Its allocation K, in the original state order, at full precision:\n",
+                  describe(r.best_kind), r.best_p_star);
+  c.comments["controller.state_order"] =
+      "# and the state order in which it is certified (analysis state i is state state_order[i]; the controller\n"
+      "# is the same in every order, the S*T factorization (20) and the margins (21) are not):\n";
+  validate_scenario(s);
+  return c;
 }
 
 }  // namespace sjacert

@@ -2,12 +2,15 @@
 /// Designs that enlarge the certified range p* (issue 4, beyond the paper).
 ///
 /// Orderings.  The conditions of Lemma 1 and (21) are stated in one coordinate order, but the
-/// same controller can be analysed in any of the n! orderings of the states: with the
-/// permutation matrix P (new state i = old state order[i]) the closed loop in x' = P x has
-/// A' = P A Pᵀ, B' = P B, K' = K Pᵀ, k_s' = P k_s, β' = P β (diagonal gains permuted alike), so
-/// X' = P X Pᵀ and the controller is unchanged.  Each ordering that certifies Θ(p) certifies the
-/// one controller, so the certified range is the best p* over the orderings.  (ζ of (24) is
-/// invariant: S' = P S Pᵀ, N_d' = P N_d; only ε changes.)
+/// same controller can be analysed in any of the n! orderings of the states
+/// (model/state_order.hpp): with the permutation matrix P (new state i = old state order[i])
+/// the closed loop in x' = P x has A' = P A Pᵀ, B' = P B, K' = K Pᵀ, k_s' = P k_s, β' = P β
+/// (diagonal gains permuted alike), so X' = P X Pᵀ and the controller is unchanged.  Each
+/// ordering that certifies Θ(p) certifies the one controller, so the certified range is the
+/// best p* over the orderings.  The unpivoted factorization of P X Pᵀ is not the permuted
+/// factorization of X, so S, T and ε change with the order (and with S, ζ of (24) and the β
+/// bound); p* of minors and dominance depends on B' and K' only.  The order found is the
+/// configuration key `controller.state_order`, which every certification then uses.
 ///
 /// Allocation.  Any right inverse of B̂ keeps X = I at the nominal point when B = B̂:
 /// K = B̂⁺ + N Z with N an orthonormal basis of the null space of B̂ (m×(m−n)) and Z free
@@ -29,19 +32,12 @@
 
 #include "analysis/envelope.hpp"
 #include "analysis/monte_carlo.hpp"
+#include "model/configuration.hpp"
 #include "model/scenario.hpp"
+#include "model/state_order.hpp"
 #include "solvers/global_minimize.hpp"
 
 namespace sjacert {
-
-/// The permutation matrix with P(i, order[i]) = 1.  Throws InputError if `order` is not a
-/// permutation of 0..n−1.
-Eigen::MatrixXd permutation_matrix(const std::vector<int>& order);
-
-/// The same closed loop written in the state order `order` (new state i = old order[i]):
-/// A, B, B̂, the reference model, the gust vector, gains, initial states and an explicit
-/// allocation are permuted as described in the file comment.
-Scenario permute_scenario(const Scenario& scenario, const std::vector<int>& order);
 
 /// An orthonormal basis of the null space of B̂ (m×(m−n)), from the SVD.
 Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat);
@@ -104,7 +100,7 @@ constexpr const auto& enum_names(DesignStatus) { return kDesignStatusNames; }
 
 /// Which design is best.
 enum class DesignKind {
-  AsGiven,     ///< the scenario as given (identity order, its K)
+  AsGiven,     ///< the scenario as given (its state order, its K)
   Ordering,    ///< another state ordering of the same controller
   Allocation,  ///< an optimized allocation K
 };
@@ -120,10 +116,10 @@ struct DesignResult {
   std::vector<OrderingResult> orderings;  ///< all n! (empty when not requested)
   int best_ordering = -1;                 ///< index into orderings
   std::optional<AllocationResult> allocation;
-  double nominal_p_star = 0.0;            ///< the scenario as given (identity order, its K)
+  double nominal_p_star = 0.0;            ///< the scenario as given (its state order, its K)
   double best_p_star = 0.0;
   DesignKind best_kind = DesignKind::AsGiven;
-  std::vector<int> best_order;
+  std::vector<int> best_order;            ///< in the configured coordinates (controller.state_order)
   Eigen::MatrixXd best_K;                 ///< the allocation of the best design (original order)
   std::optional<DesignValidation> validation;
 };
@@ -133,6 +129,16 @@ struct DesignResult {
 /// vertex).  Used inside the allocation search only.
 double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance);
 
+/// The scenario as given is analysed in its `controller.state_order` (the identity when it
+/// sets none); the orderings are all n! orders of its states, and best_order names the states
+/// as the configuration does, so that it is the `controller.state_order` of the best design.
 DesignResult design(const Scenario& scenario, const DesignOptions& options = {});
+
+/// The best design as a complete configuration: `configuration` with
+/// `controller.state_order` = best_order and `controller.allocation` = best_K (both always
+/// written, so that the file does not depend on a default), each with a comment that says
+/// where it comes from.  certify on it reproduces best_p_star bit for bit: the permuted B and
+/// K it analyses are the numbers design analysed (a permutation only moves entries).
+Configuration design_configuration(const Configuration& configuration, const DesignResult& result);
 
 }  // namespace sjacert

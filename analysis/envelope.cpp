@@ -4,15 +4,17 @@
 
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
+#include "model/state_order.hpp"
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/interval_ldu.hpp"
 
 namespace sjacert {
 
 EnvelopeAnalyzer::EnvelopeAnalyzer(const Scenario& scenario, const DisturbanceSamplingOptions& sampling)
-    : scenario_(scenario),
-      K_(allocation_matrix(scenario)),
-      samples_(sample_disturbances(scenario, sampling)),
+    : configured_(scenario),
+      scenario_(in_state_order(scenario)),
+      K_(allocation_matrix(scenario_)),
+      samples_(sample_disturbances(scenario_, sampling)),
       zeta_blocks_(samples_) {
   if (scenario.n() > kMaxIntervalStates || scenario.m() > kMaxIntervalParameters ||
       scenario.m() > kMaxBranchDimension)

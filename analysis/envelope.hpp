@@ -30,10 +30,13 @@
 namespace sjacert {
 
 /// The scenario-constant data (K, N_d samples and their ζ blocks), built once; all methods are
-/// const and thread-safe (each call makes its own workspaces).
+/// const and thread-safe (each call makes its own workspaces).  Every certification quantity
+/// is computed in the scenario's state order (controller.state_order, model/state_order.hpp);
+/// the simulations of the sweep run the scenario as configured.
 class EnvelopeAnalyzer {
  public:
-  /// Throws InputError for a rank-deficient B̂ or sizes beyond the interval capacities.
+  /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ or sizes
+  /// beyond the interval capacities.
   explicit EnvelopeAnalyzer(const Scenario& scenario, const DisturbanceSamplingOptions& sampling = {});
 
   /// Worst cases over one box by the requested methods (analysis/box_analysis.cpp).
@@ -50,14 +53,16 @@ class EnvelopeAnalyzer {
   /// do not depend on it.
   EnvelopeResult sweep(const EnvelopeOptions& options) const;
 
+  /// The scenario as analysed: in its state order (in_state_order).
   const Scenario& scenario() const { return scenario_; }
-  const Eigen::MatrixXd& K() const { return K_; }
+  const Eigen::MatrixXd& K() const { return K_; }  ///< in the state order
   const DisturbanceSamples& samples() const { return samples_; }
   const ZetaBlocks& zeta_blocks() const { return zeta_blocks_; }
   double beta_given() const { return beta_min_; }
 
  private:
-  Scenario scenario_;
+  Scenario configured_;  ///< as given (simulated)
+  Scenario scenario_;    ///< in its state order (analysed)
   Eigen::MatrixXd K_;
   DisturbanceSamples samples_;
   ZetaBlocks zeta_blocks_;

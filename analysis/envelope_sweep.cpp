@@ -161,7 +161,7 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
       if (std::abs(plus(j) - minus(j)) <= 1e-12) minus(j) = plus(j) = std::min(0.999, std::max(minus(j), plus(j)));
     }
     mo.box = DeviationBox{{minus, plus}, box.theta2_deviation};
-    const MonteCarloResult mc = run_monte_carlo(scenario_, mo);
+    const MonteCarloResult mc = run_monte_carlo(configured_, mo);  // the controller in its own coordinates
     lv.simulated = mc.total;
     lv.simulated_converged = mc.converged;
     lv.fraction_converged = mc.total ? static_cast<double>(mc.converged) / mc.total : 0.0;

@@ -14,6 +14,7 @@
 #include "model/allocation.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
+#include "model/state_order.hpp"
 #include "model/validation.hpp"
 
 namespace sjacert {
@@ -103,7 +104,10 @@ PointCheck check_point(const PointData& d, const Scenario& tuned) {
   c.dominance = d.epsilon > 0.0;
   KsConditionOptions ko;
   ko.compute_scalings = false;
-  const KsConditionResult ks = ks_condition(tuned.A, tuned.gains.gamma, tuned.gains.k_s, d.S_inv, d.T, ko);
+  // S⁻¹ and T are in the certificate's state order (Certifier): A and k_s are taken to it.
+  const std::vector<int> order = analysis_order(tuned);
+  const KsConditionResult ks = ks_condition(permute_symmetric(tuned.A, order), tuned.gains.gamma,
+                                            permute_vector(tuned.gains.k_s, order), d.S_inv, d.T, ko);
   c.ks_required = ks.required;
   c.W_min_eig = ks.W_min_eig;
   for (int g = 0; g < 2; ++g)
@@ -112,14 +116,16 @@ PointCheck check_point(const PointData& d, const Scenario& tuned) {
   return c;
 }
 
-/// The rigorous p* of minors and dominance for (B, K); 0 when it fails at the nominal point.
+/// The rigorous p* of minors and dominance for (B, K) (K in the configured order), in the
+/// scenario's state order; 0 when it fails at the nominal point.
 double verified_p_star(const Scenario& s, const Eigen::MatrixXd& K) {
-  const PStarResult r = p_star_dominance(s.B, K);
+  const PStarResult r = p_star_dominance(ordered_B(s), permute_columns(K, analysis_order(s)));
   return r.status == PStarStatus::FailsAtNominal ? 0.0 : r.p_star;
 }
 
 double estimated_p_star(const Scenario& s, const Eigen::MatrixXd& K) {
-  return vertex_p_star(s.B, K, PStarOptions{}.max_deviation, kVertexPStarTolerance);
+  return vertex_p_star(ordered_B(s), permute_columns(K, analysis_order(s)), PStarOptions{}.max_deviation,
+                       kVertexPStarTolerance);
 }
 
 /// The certificate points: θ̂, or the 2^m corners of the θ1 box (θ2 = θ̂2: it does not enter Ω).

@@ -6,13 +6,15 @@
 #include "analysis/parameter_point.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "model/allocation.hpp"
+#include "model/state_order.hpp"
 
 namespace sjacert {
 
 PointCertifier::PointCertifier(const Scenario& scenario)
-    : scenario_(scenario),
-      K_(allocation_matrix(scenario)),
-      samples_(sample_disturbances(scenario, DisturbanceSamplingOptions{})),
+    : order_(analysis_order(scenario)),
+      scenario_(in_state_order(scenario)),
+      K_(allocation_matrix(scenario_)),
+      samples_(sample_disturbances(scenario_, DisturbanceSamplingOptions{})),
       blocks_(samples_) {}
 
 PointCertificate PointCertifier::evaluate(const SjaParameters& theta_star) const {
@@ -50,7 +52,8 @@ PointCertificate PointCertifier::evaluate(const SjaParameters& theta_star) const
 LyapunovTests PointCertifier::lyapunov_tests(const PointCertificate& p, const Eigen::VectorXd& k_s) const {
   KsConditionOptions o;
   o.compute_scalings = false;
-  const KsConditionResult r = ks_condition(scenario_.A, scenario_.gains.gamma, k_s, p.S_inv, p.T, o);
+  const KsConditionResult r =
+      ks_condition(scenario_.A, scenario_.gains.gamma, permute_vector(k_s, order_), p.S_inv, p.T, o);
   LyapunovTests t;
   t.rho2 = r.rho2;
   t.lambda0 = r.lambda0;
@@ -61,7 +64,8 @@ LyapunovTests PointCertifier::lyapunov_tests(const PointCertificate& p, const Ei
 }
 
 TestWindows PointCertifier::scaling_windows(const PointCertificate& p, const Eigen::VectorXd& k_s0) const {
-  const KsConditionResult r = ks_condition(scenario_.A, scenario_.gains.gamma, k_s0, p.S_inv, p.T, KsConditionOptions{});
+  const KsConditionResult r = ks_condition(scenario_.A, scenario_.gains.gamma, permute_vector(k_s0, order_), p.S_inv,
+                                           p.T, KsConditionOptions{});
   auto convert = [](const ScalingWindow& w) {
     TestWindow t;
     t.none = w.status == ScalingStatus::None;

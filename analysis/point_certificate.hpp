@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -68,24 +69,32 @@ struct TestWindows {
 };
 
 /// Built once per scenario (K and the N_d samples); evaluate() is const and thread-safe.
+/// The certificate is stated in the scenario's state order (controller.state_order,
+/// model/state_order.hpp): X, S, S⁻¹ and T of a PointCertificate are in that order, while the
+/// gains passed in are in the configured order (they are permuted here).
 class PointCertifier {
  public:
-  /// Throws InputError for a rank-deficient B̂ (through the allocation).
+  /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ (through
+  /// the allocation).
   explicit PointCertifier(const Scenario& scenario);
 
   PointCertificate evaluate(const SjaParameters& theta_star) const;
-  /// (46) and W at k_s (diagonal) for a Decomposed certificate.
+  /// (46) and W at k_s (diagonal, configured order) for a Decomposed certificate.
   LyapunovTests lyapunov_tests(const PointCertificate& point, const Eigen::VectorXd& k_s) const;
-  /// The exact scaling windows of (46) and W for c·k_s0 (Decomposed certificate).
+  /// The exact scaling windows of (46) and W for c·k_s0 (configured order; Decomposed
+  /// certificate).
   TestWindows scaling_windows(const PointCertificate& point, const Eigen::VectorXd& k_s0) const;
 
-  const Eigen::MatrixXd& K() const { return K_; }
+  const Eigen::MatrixXd& K() const { return K_; }  ///< in the state order
+  /// The configured state order (analysis state i is configured state order()[i]).
+  const std::vector<int>& order() const { return order_; }
   /// How ζ was sampled (horizon, samples, tolerances), for the reports.
   const std::string& sampling_message() const;
   Eigen::Index time_samples() const;
 
  private:
-  Scenario scenario_;
+  std::vector<int> order_;
+  Scenario scenario_;  ///< in its state order
   Eigen::MatrixXd K_;
   DisturbanceSamples samples_;
   ZetaBlocks blocks_;  ///< of samples_ (declared after it: built from it)

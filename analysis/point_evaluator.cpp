@@ -5,15 +5,15 @@
 #include <limits>
 
 #include "analysis/dominance.hpp"
-#include "model/allocation.hpp"
+#include "model/state_order.hpp"
 
 namespace sjacert {
 
 PointEvaluator::PointEvaluator(const Scenario& scenario, const StDecompositionOptions& options)
     : gamma_(scenario.gains.gamma),
       options_(options),
-      B_(scenario.B),
-      K_(allocation_matrix(scenario)),
+      B_(ordered_B(scenario)),
+      K_(ordered_allocation(scenario)),
       B_scaled_(scenario.n(), scenario.m()),
       X_(scenario.n(), scenario.n()),
       theta1_hat_inv_(scenario.theta_hat.theta1.cwiseInverse()),

@@ -35,7 +35,8 @@ struct PointAnalysis {
 
 class PointEvaluator {
  public:
-  /// Precomputes K = allocation_matrix(scenario) (throws InputError for a rank-deficient B̂).
+  /// Precomputes B and K in the scenario's state order (ordered_B, ordered_allocation of
+  /// model/state_order.hpp; throws InputError for a rank-deficient B̂).
   explicit PointEvaluator(const Scenario& scenario, const StDecompositionOptions& options = {});
   /// The algebraic part only, for X(λ) = B·diag(λ)·K with any B (n×m) and K (m×n): evaluate()
   /// but not evaluate_theta1() or the β bound (no scenario: no θ̂1, no γ).

@@ -4,6 +4,7 @@
 #include "analysis/design.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
 #include "reports/envelope_report.hpp"
 
 namespace sjacert::cli {
@@ -16,7 +17,7 @@ struct DesignCliOptions {
   bool allocation = false;
   bool no_validate = false;
   std::optional<int> cases;
-  bool force = false;
+  OutputOptions out;
   bool json = false;
 };
 }  // namespace
@@ -37,9 +38,12 @@ void register_design(CLI::App& app) {
       ->check(CLI::Range(1, 10'000'000))
       ->capture_default_str();
   add_threads_option(*cmd, d.threads);
-  cmd->add_flag("--force", o->force, "Validate even with a step outside RK4's stability region (with a warning)");
+  add_output_options(*cmd, o->out,
+                     "scenario.toml (the complete configuration of the best design: its state order and K) and "
+                     "design.json");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
+    check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
     DesignOptions d = o->design;
@@ -49,10 +53,13 @@ void register_design(CLI::App& app) {
     d.validate = !o->no_validate;
     if (o->cases) d.validation_cases = *o->cases;
     d.run = c.run;
-    if (d.validate) check_step(s, d.run.simulation, o->force);
+    if (d.validate) check_step(s, d.run.simulation, o->out.force);
     Progress progress("design", progress_display(o->json));
     d.progress = [&progress](int done, int total) { progress(done, total); };
     const DesignResult r = design(s, d);
+    if (o->out.requested())
+      write_outputs(o->out, {{"scenario.toml", configuration_to_toml(design_configuration(c, r))},
+                             {"design.json", json_text(design_json(s, r))}});
     if (o->json) fmt::print("{}\n", json_text(design_json(s, r)));
     else fmt::print("{}", design_text(s, r));
   });

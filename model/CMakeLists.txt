@@ -14,6 +14,7 @@ sjacert_library(model
     gust.cpp
     reference.cpp
     allocation.cpp
+    state_order.cpp
     presets.cpp
     run_settings.cpp
     scenario_reader.cpp

@@ -72,6 +72,10 @@ struct ControllerSettings {
   Mu1Sign mu1_sign = Mu1Sign::Convergent;
   /// Allocation K (m×n); when absent K = B̂⁺ (Moore–Penrose), eq. (15).
   std::optional<Eigen::MatrixXd> allocation;
+  /// The state order in which the certificate is stated (model/state_order.hpp): analysis
+  /// state i is state order[i], a permutation of 0..n−1; absent: the identity.  It changes
+  /// the S·T factorization (20) and everything computed from it, not the controller.
+  std::optional<std::vector<int>> state_order;
 };
 
 /// Relative bounds of a ratio r_j = θ_j*/θ̂_j per array: r_j ∈ [1 − minus_j, 1 + plus_j]

@@ -95,6 +95,10 @@ Scenario read_scenario(const TomlReader& r) {
   s.controller.epsilon_sat = r.positive("controller.epsilon_sat", controller.epsilon_sat);
   s.controller.mu1_sign = r.enumeration("controller.mu1_sign", controller.mu1_sign);
   if (r.has("controller.allocation")) s.controller.allocation = r.matrix("controller.allocation", m, n);
+  if (r.has("controller.state_order")) {
+    const std::vector<std::int64_t> order = r.integers("controller.state_order", n, 0, n - 1);
+    s.controller.state_order = std::vector<int>(order.begin(), order.end());
+  }
 
   s.uncertainty.theta1 = read_bounds(r, "uncertainty.theta1_deviation", m);
   s.uncertainty.theta2 = read_bounds(r, "uncertainty.theta2_deviation", m);

@@ -1,6 +1,8 @@
 #include "model/scenario_validation.hpp"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -127,6 +129,26 @@ void validate_scenario(const Scenario& s, const KeyLocator& where) {
   } else if (numerical_rank(s.B_hat) < n) {
     throw InputError(where("plant.B_hat") + ": plant.B_hat",
                      "rank-deficient (rank < n); the pseudoinverse allocation cannot invert it");
+  }
+
+  if (s.controller.state_order) {
+    // A permutation of the states (model/state_order.hpp): every index once.
+    const std::string key = "controller.state_order";
+    const std::vector<int>& order = *s.controller.state_order;
+    require_size(where, key, static_cast<Eigen::Index>(order.size()), n, "entries (one per state)");
+    std::vector<Eigen::Index> first(static_cast<std::size_t>(n), -1);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const int k = order[static_cast<std::size_t>(i)];
+      const std::string ki = indexed(key, i);
+      if (k < 0 || k >= n)
+        fail_constraint(where(ki), ki, std::to_string(k), fmt::format("must be a state index in [0, {}]", n - 1));
+      Eigen::Index& seen = first[static_cast<std::size_t>(k)];
+      if (seen >= 0)
+        fail_constraint(where(ki), ki, std::to_string(k),
+                        fmt::format("state {} is already at {}[{}]: the order must be a permutation of 0..{}", k, key,
+                                    seen, n - 1));
+      seen = i;
+    }
   }
 
   const std::pair<std::string, const RelativeBounds*> bounds[] = {{"uncertainty.theta1_deviation", &s.uncertainty.theta1},

@@ -166,6 +166,7 @@ std::string configuration_to_toml(const Configuration& c) {
   w.entry("epsilon_sat", number(s.controller.epsilon_sat));
   w.entry("mu1_sign", quoted(to_string(s.controller.mu1_sign)));
   if (s.controller.allocation) w.matrix_entry("allocation", *s.controller.allocation);
+  if (s.controller.state_order) w.entry("state_order", fmt::format("[{}]", fmt::join(*s.controller.state_order, ", ")));
 
   w.table("uncertainty");
   for (const auto& [key, b] : {std::pair{"theta1_deviation", &s.uncertainty.theta1},

@@ -169,6 +169,25 @@ std::int64_t TomlReader::integer(const std::string& key, std::int64_t fallback, 
   return *v;
 }
 
+std::vector<std::int64_t> TomlReader::integers(const std::string& key, Eigen::Index size, std::int64_t min,
+                                               std::int64_t max) const {
+  schema_.insert(key);
+  const toml::node* node = find(key).first;
+  if (!node) fail(key, "missing key");
+  const toml::array* arr = node->as_array();
+  if (!arr || arr->empty()) fail(key, "expected a non-empty array of integers");
+  if (static_cast<Eigen::Index>(arr->size()) != size) fail(key, fmt::format("expected {} entries, got {}", size, arr->size()));
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const std::string k = fmt::format("{}[{}]", key, i);
+    const auto v = arr->get(i)->value_exact<std::int64_t>();
+    if (!v) fail(k, "expected an integer");
+    if (*v < min || *v > max) fail(k, fmt::format("{} must lie in [{}, {}]", *v, min, max));
+    out.push_back(*v);
+  }
+  return out;
+}
+
 bool TomlReader::boolean(const std::string& key, bool fallback) const {
   if (!has(key)) return fallback;
   if (auto v = find(key).first->value_exact<bool>()) return *v;

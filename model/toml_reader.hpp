@@ -66,6 +66,10 @@ class TomlReader {
     fail(key, "unknown value '" + name + "' (expected " + enum_choices<E>() + ")");
   }
 
+  /// An array of exactly `size` integers, each within [min, max] (a float such as 1.0 is not
+  /// an integer).
+  std::vector<std::int64_t> integers(const std::string& key, Eigen::Index size, std::int64_t min,
+                                     std::int64_t max) const;
   /// A vector of exactly `size` numbers (size < 0: any non-empty length).
   Eigen::VectorXd vector(const std::string& key, Eigen::Index size) const;
   /// A vector, or one number broadcast to `size` entries.

@@ -17,6 +17,7 @@ sjacert_library(reports
     region_report.cpp
     gain_optimization_report.cpp
     json_util.cpp
+    state_order_report.cpp
     certification_report.cpp
     plot.cpp
     sha256.cpp

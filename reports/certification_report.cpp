@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "model/state_order.hpp"
 #include "reports/json_util.hpp"
+#include "reports/state_order_report.hpp"
 
 namespace sjacert {
 
@@ -163,7 +165,10 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
     const json na = nullptr;
     dominance = {{"margins", na}, {"epsilon", na}, {"Q", na}, {"passed", false},
                  {"message", "not evaluated: no S*T factorization"}};
-    beta = {{"zeta_Nd1", na}, {"zeta_dNd1", na}, {"required", na}, {"given", to_json(sc.gains.beta)},
+    beta = {{"zeta_Nd1", na}, {"zeta_dNd1", na}, {"required", na},
+            {"given", to_json(r.state_order.size() == static_cast<std::size_t>(sc.gains.beta.size())
+                                  ? permute_vector(sc.gains.beta, r.state_order)
+                                  : sc.gains.beta)},
             {"passed", false}, {"message", "not evaluated: no S*T factorization"}};
     ks = {{"rho2", na}, {"lambda0", std::min(sc.gains.gamma, 1.0)}, {"passed", false}, {"W_min_eig", na},
           {"W_passed", false}, {"message", "not evaluated: no S*T factorization"}};
@@ -172,7 +177,7 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
   for (const std::string& w : certification_warnings(sc)) warnings.push_back(w);
   json failing = json::array();
   for (const CertificationCondition f : r.failing) failing.push_back(f);
-  return {{"scenario", sc.name},
+  json j = {{"scenario", sc.name},
           {"source", sc.source},
           {"theta_star", {{"theta1", to_json(r.theta.theta1)},
                           {"theta2", to_json(r.theta.theta2)},
@@ -190,6 +195,8 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
           {"failing", failing},
           {"message", r.message},
           {"warnings", warnings}};
+  add_state_order(j, sc);
+  return j;
 }
 
 std::string certification_text(const Scenario& sc, const CertificationResult& r) {
@@ -197,6 +204,7 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   o += fmt::format("  theta1*            {}\n  theta2*            {} (does not enter Omega)\n",
                    vector_text(r.theta.theta1), vector_text(r.theta.theta2));
   o += fmt::format("  lambda = th1*/th1^ {}\n", vector_text(r.lambda));
+  o += state_order_line(sc, "  ");
   o += matrix_text("X = Omega K", r.X);
 
   const StDecomposition& d = r.decomposition;

@@ -10,6 +10,7 @@
 #include "analysis/certification.hpp"
 #include "reports/json_util.hpp"
 #include "reports/plot.hpp"
+#include "reports/state_order_report.hpp"
 
 namespace sjacert {
 
@@ -109,6 +110,7 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   j["disturbance_time_samples"] = r.disturbance_samples;
   j["not_covered"] = "the k_s condition (46) is not part of the box analysis";
   j["message"] = r.box.message;
+  add_state_order(j, s);
   return j;
 }
 
@@ -124,7 +126,8 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
     out += fmt::format("Box certification of '{}' over theta1*/theta1_hat in [{}] .. [{}] per array (largest deviation {:.4g})\n",
                        s.name, fmt::join(std::vector<double>(b.lambda_lo.data(), b.lambda_lo.data() + b.lambda_lo.size()), ", "),
                        fmt::join(std::vector<double>(b.lambda_hi.data(), b.lambda_hi.data() + b.lambda_hi.size()), ", "), b.p);
-  out += fmt::format("box from: {}\n\n", r.box_source);
+  out += fmt::format("box from: {}\n", r.box_source);
+  out += state_order_line(s) + "\n";
   out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", "quantity", "method", "worst", "attained", "verdict",
                      "guarantee");
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
@@ -157,6 +160,7 @@ nlohmann::json envelope_json(const Scenario& s, const EnvelopeResult& r) {
   j["preset_deviation"] = r.preset_deviation;
   j["beta_given"] = r.beta_given;
   j["disturbance_time_samples"] = r.disturbance_samples;
+  add_state_order(j, s);
   nlohmann::json levels = nlohmann::json::array();
   for (const EnvelopeLevel& l : r.levels) {
     nlohmann::json v;
@@ -194,6 +198,7 @@ nlohmann::json envelope_json(const Scenario& s, const EnvelopeResult& r) {
 
 std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
   std::string out = fmt::format("Uncertainty envelope of '{}' ({}).\n", s.name, r.message);
+  out += state_order_line(s);
   out += "columns: eps C = worst epsilon at the corners (estimate), eps V = proven lower bound (verified), "
          "beta V = proven upper bound of beta_required (verified over the box, zeta sampled in time), "
          "f_* = sampled fractions";
@@ -338,6 +343,7 @@ nlohmann::json design_json(const Scenario& s, const DesignResult& r) {
   j["status"] = to_string(r.status);
   j["message"] = r.message;
   j["nominal_p_star"] = r.nominal_p_star;
+  add_state_order(j, s);
   nlohmann::json ords = nlohmann::json::array();
   for (const OrderingResult& o : r.orderings)
     ords.push_back({{"order", o.order},
@@ -388,6 +394,7 @@ nlohmann::json design_json(const Scenario& s, const DesignResult& r) {
 
 std::string design_text(const Scenario& s, const DesignResult& r) {
   std::string out = fmt::format("Designs for '{}': {}\n\n", s.name, r.message);
+  out += state_order_line(s);
   out += fmt::format("as given: p* = {:.6f} (verified)\n", r.nominal_p_star);
   if (!r.orderings.empty()) {
     out += "\nstate orderings (the same controller analysed in another coordinate order; verified p*):\n";
@@ -412,7 +419,9 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
                        a.p_star_estimate, a.p_star.p_star, a.nominal_p_star);
     std::stringstream K;
     K << a.K.format(Eigen::IOFormat(6, 0, ", ", "\n", "    [", "]"));
-    out += "  K (in the original state order, usable as controller.allocation) =\n" + K.str() + "\n";
+    out += "  K (in the original state order, 6 digits; design --out DIR writes it at full precision with its state "
+           "order to DIR/scenario.toml) =\n" +
+           K.str() + "\n";
   }
   out += fmt::format("\nbest: {} with p* = {:.6f} (verified), order {}\n", describe(r.best_kind), r.best_p_star,
                      order_text(r.best_order));

@@ -8,6 +8,7 @@
 #include "model/enum_names.hpp"
 #include "reports/json_util.hpp"
 #include "reports/plot.hpp"
+#include "reports/state_order_report.hpp"
 
 namespace sjacert {
 
@@ -118,6 +119,7 @@ nlohmann::json region_json(const Scenario& s, const RegionSweepResult& r) {
   j["message"] = r.message;
   j["k_s0"] = to_json(r.k_s0);
   j["axis"] = r.axis ? nlohmann::json(*r.axis + 1) : nlohmann::json(nullptr);
+  add_state_order(j, s);
   j["theta_star"] = {{"theta1", to_json(r.theta.theta1)},
                      {"theta2", to_json(r.theta.theta2)},
                      {"lambda", to_json(Eigen::VectorXd(r.theta.theta1.cwiseQuotient(s.theta_hat.theta1)))}};
@@ -233,6 +235,7 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
   const Eigen::VectorXd lambda = r.theta.theta1.cwiseQuotient(s.theta_hat.theta1);
   out += fmt::format("analysis point: theta1*/theta1_hat = {}, theta2*/theta2_hat = {}\n", vec(lambda),
                      vec(Eigen::VectorXd(r.theta.theta2.cwiseQuotient(s.theta_hat.theta2))));
+  out += state_order_line(s);
   if (r.beta_source == BetaSource::Margin)
     out += fmt::format("beta = diag{} = {:g} * beta_required ({}) at the analysis point: NOT the paper's beta\n",
                        vec(r.beta), r.beta_margin, num(r.beta_required));

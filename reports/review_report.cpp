@@ -207,6 +207,9 @@ std::vector<Parameter> scenario_parameters(const Configuration& c) {
   p.push_back({"controller.allocation",
                (s.controller.allocation ? std::string("given: ") : std::string("K = pinv(B_hat) (eq. (15)): ")) +
                    m(allocation_matrix(s))});
+  if (s.controller.state_order)
+    p.push_back({"controller.state_order",
+                 h(fmt::format("{} (the state order of the certificate)", fmt::join(*s.controller.state_order, ", ")))});
   if (s.uncertainty.theta1.is_symmetric()) p.push_back({"uncertainty.theta1_deviation", v(s.uncertainty.theta1.minus)});
   else {
     p.push_back({"uncertainty.theta1_deviation_minus", v(s.uncertainty.theta1.minus)});

@@ -217,6 +217,27 @@ B_m = [1.0, 1.0]\n[gains]\nk_s = 1.5\nbeta = [0.5, 0.5]\ngamma = 1.0\n[uncertain
 theta2_deviation = 0.3\n[initial]\nx0 = [0.5, -0.5]\n")
 sjacert_cli_test(design_square_B CODE 0 ARGS design --config ${D}/square_B.toml --no-validate
   STDOUT "no null-space freedom")
+# The state order is a configuration key; design --out writes the best design (its order and K
+# at full precision) as a complete scenario, and certify of that file gives design's p*.
+add_test(NAME cli.design_out_certify
+         COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/design_roundtrip
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/design_roundtrip.cmake)
+set_tests_properties(cli.design_out_certify PROPERTIES LABELS cli TIMEOUT 300)
+sjacert_cli_test(design_out_refuses CODE 2 ARGS design --no-validate --out ${D} STDERR "non-empty directory")
+sjacert_edited_preset(state_order.toml "\nmu1_sign = [^\n]*" "\\0\nstate_order = [2, 0, 1]")
+sjacert_cli_test(certify_state_order CODE 1 ARGS certify --config ${D}/state_order.toml --json
+  STDOUT "\"state_order\": \\[[ \n]*2,[ \n]*0,[ \n]*1[ \n]*\\]")
+sjacert_cli_test(analyze_state_order CODE 1 ARGS analyze --config ${D}/state_order.toml
+  STDOUT "state order: 2, 0, 1")
+sjacert_edited_preset(state_order_repeated.toml "\nmu1_sign = [^\n]*" "\\0\nstate_order = [2, 0, 2]")
+sjacert_cli_test(state_order_repeated CODE 2 ARGS certify --config ${D}/state_order_repeated.toml
+  STDERR "state_order_repeated.toml:[0-9]+: controller.state_order\\[2\\] = 2: state 2 is already at controller.state_order\\[0\\]")
+sjacert_edited_preset(state_order_short.toml "\nmu1_sign = [^\n]*" "\\0\nstate_order = [1, 0]")
+sjacert_cli_test(state_order_short CODE 2 ARGS analyze --config ${D}/state_order_short.toml
+  STDERR "state_order_short.toml:[0-9]+: controller.state_order: expected 3 entries, got 2")
+sjacert_edited_preset(state_order_range.toml "\nmu1_sign = [^\n]*" "\\0\nstate_order = [0, 1, 3]")
+sjacert_cli_test(state_order_range CODE 2 ARGS envelope --config ${D}/state_order_range.toml
+  STDERR "state_order_range.toml:[0-9]+: controller.state_order\\[2\\]: 3 must lie in \\[0, 2\\]")
 # Memory does not grow without bound: a study whose figures would keep too many time series is
 # refused before it starts, and a large one is announced.
 sjacert_cli_test(montecarlo_series_memory CODE 2 ARGS montecarlo --cases 1000000 --out ${O}/out_huge

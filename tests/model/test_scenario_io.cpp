@@ -318,3 +318,48 @@ validate_deviation = 0.5
   require_rejected(base + "\n[optimize]\nks_condition = \"yes\"\n", "optimize.ks_condition");
   require_rejected(base + "\n[optimize]\nk_s_bound = [1.0, 2.0]\n", "optimize.k_s_bounds");  // did you mean
 }
+
+TEST_CASE("controller.state_order is read strictly, written back, and absent by default", "[model][config]") {
+  auto with_order = [](const std::string& value) {
+    return edited_preset("^mu1_sign = .*$", "$&\nstate_order = " + value);
+  };
+  auto without_source_line = [](const std::string& t) {
+    return std::regex_replace(t, std::regex("# Fully resolved configuration[^\n]*\n"), "");
+  };
+  const Configuration plain = load_preset_configuration("bantam");
+  CHECK_FALSE(plain.scenario.controller.state_order);
+  CHECK(configuration_to_toml(plain).find("state_order") == std::string::npos);  // the default is not written
+
+  const Configuration c = parse_configuration(with_order("[2, 0, 1]"), "ordered.toml");
+  REQUIRE(c.scenario.controller.state_order);
+  CHECK(*c.scenario.controller.state_order == std::vector<int>{2, 0, 1});
+  const std::string text = configuration_to_toml(c);
+  CHECK(text.find("\nstate_order = [2, 0, 1]\n") != std::string::npos);
+  const Configuration r = parse_configuration(text, "roundtrip.toml");
+  CHECK(r.scenario.controller.state_order == c.scenario.controller.state_order);
+  CHECK(without_source_line(configuration_to_toml(r)) == without_source_line(text));
+  // A later layer overrides it like any key.
+  const Configuration layered = parse_configuration(
+      {{with_order("[2, 0, 1]"), "a.toml"}, {"[controller]\nstate_order = [0, 2, 1]\n", "b.toml"}});
+  CHECK(*layered.scenario.controller.state_order == std::vector<int>{0, 2, 1});
+
+  SECTION("not a permutation of the states") {
+    require_rejected(with_order("[0, 0, 1]"), "controller.state_order[1] = 0");
+    require_rejected(with_order("[1, 0]"), "controller.state_order: expected 3 entries, got 2");
+    require_rejected(with_order("[0, 1, 2, 3]"), "controller.state_order: expected 3 entries, got 4");
+    require_rejected(with_order("[0, 1, 3]"), "controller.state_order[2]: 3 must lie in [0, 2]");
+    require_rejected(with_order("[0, -1, 2]"), "controller.state_order[1]: -1 must lie in [0, 2]");
+  }
+  SECTION("not integers") {
+    require_rejected(with_order("[0, 1.0, 2]"), "controller.state_order[1]: expected an integer");
+    require_rejected(with_order("1"), "controller.state_order: expected a non-empty array of integers");
+    require_rejected(with_order("[]"), "controller.state_order: expected a non-empty array of integers");
+  }
+  SECTION("a scenario built in code is validated too") {
+    Scenario s = c.scenario;
+    s.controller.state_order = std::vector<int>{2, 2, 1};
+    CHECK_THROWS_AS(validate_scenario(s), InputError);
+    s.controller.state_order = std::vector<int>{2, 0, 5};
+    CHECK_THROWS_AS(validate_scenario(s), InputError);
+  }
+}
