@@ -8,6 +8,7 @@ option(SJACERT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ${PROJECT_I
 option(SJACERT_INSTALL "Generate the install rules and the CMake package" ON)
 option(SJACERT_FUZZ "Build the libFuzzer targets (clang); the whole build gets -fsanitize=fuzzer-no-link" OFF)
 set(SJACERT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (adds float-cast-overflow)")
+option(SJACERT_WERROR "Treat compiler warnings as errors (the CI builds: .ci/run, .ci/sanitize, .ci/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,6 +20,9 @@ if(PROJECT_IS_TOP_LEVEL)
   # The executable lands at build/sjacert.
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   add_compile_options(-Wall -Wextra -Wpedantic)
+  if(SJACERT_WERROR)
+    add_compile_options(-Werror)
+  endif()
   if(SJACERT_SANITIZE)
     set(_sanitize "-fsanitize=${SJACERT_SANITIZE}")
     if(SJACERT_SANITIZE MATCHES "undefined")
