@@ -225,21 +225,24 @@ void register_montecarlo(CLI::App& app) {
       if (o->fail_on_diverge && r.converged < r.total) throw CommandExit{kNegativeVerdict};
       return;
     }
-    nlohmann::json j = monte_carlo_json(s, r);
-    if (demonstration) j["demonstration"] = failure_demonstration_json(*demonstration);
-    if (o->out.requested()) {
-      OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}, {"montecarlo.json", json_text(j) + "\n"}};
-      if (o->per_case_csv)
-        for (const MonteCarloCase& k : r.cases)
-          files.emplace_back(fmt::format("case_{:03d}.csv", k.index), time_series_csv(k.simulation.series));
-      for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
-      write_outputs(o->out, files);
-    }
-    if (o->json) {
-      fmt::print("{}\n", json_text(j));
-    } else {
-      fmt::print("{}", monte_carlo_text(s, r));
-      if (demonstration) fmt::print("target failure probability: {}\n", demonstration->message);
+    // Under MPI every rank holds the result; rank 0 alone renders and writes it.
+    if (process_rank() == 0) {
+      nlohmann::json j = monte_carlo_json(s, r);
+      if (demonstration) j["demonstration"] = failure_demonstration_json(*demonstration);
+      if (o->out.requested()) {
+        OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}, {"montecarlo.json", json_text(j) + "\n"}};
+        if (o->per_case_csv)
+          for (const MonteCarloCase& k : r.cases)
+            files.emplace_back(fmt::format("case_{:03d}.csv", k.index), time_series_csv(k.simulation.series));
+        for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
+        write_outputs(o->out, files);
+      }
+      if (o->json) {
+        fmt::print("{}\n", json_text(j));
+      } else {
+        fmt::print("{}", monte_carlo_text(s, r));
+        if (demonstration) fmt::print("target failure probability: {}\n", demonstration->message);
+      }
     }
     if (demonstration && demonstration->status != DemonstrationStatus::Demonstrated) throw CommandExit{kNegativeVerdict};
     if (o->fail_on_diverge && r.converged < r.total) throw CommandExit{kNegativeVerdict};
