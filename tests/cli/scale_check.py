@@ -6,8 +6,9 @@
   scale_check.py reject EXE DIR           merge refuses (exit 2, naming the file) two copies of one shard,
                                           a shard of another seed, a set with one missing, an edited shard,
                                           and leaves no --out behind
-  scale_check.py mpi EXE DIR MPIEXEC NP   `MPIEXEC -np NP EXE montecarlo --json` and `region --json` equal the
-                                          single-process runs (MPIEXEC 'none': exit 77, skipped)
+  scale_check.py mpi EXE DIR MPIEXEC NP   `MPIEXEC -np NP EXE` montecarlo, region, envelope --simulate and
+                                          optimize (--json) equal the single-process runs (MPIEXEC 'none':
+                                          exit 77, skipped)
 Results are compared apart from the fields that describe the execution (threads, processes).
 Exit 0 when the check holds; otherwise a message on stderr and exit 1.
 """
@@ -131,7 +132,9 @@ def mpi(exe, d, mpiexec, np):
                OMPI_MCA_rmaps_base_oversubscribe="1")
     launch = [mpiexec, "-np", str(np)]
     for args in (["montecarlo", *STUDY, "--json"],
-                 ["region", "--ks-scale", "1:100:3", "--directions", "3", "--json"]):
+                 ["region", "--ks-scale", "1:100:3", "--directions", "3", "--json"],
+                 ["envelope", "--simulate", "--steps", "3", "--cases", "5", "--json"],
+                 ["optimize", "--budget", "12", "--train-cases", "5", "--validate-cases", "3", "--json"]):
         code = 1 if args[0] == "region" else 0  # bantam's region is not certified at these scales
         alone = run([exe, *args], code=code)
         spread = run([*launch, exe, *args], code=code, env=env)
