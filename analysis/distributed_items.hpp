@@ -20,6 +20,8 @@ int threads_per_process(int requested);
 /// Calls compute(first, count) for this process's slice and returns the encoded slices of all
 /// processes in rank order (their concatenation is items 0..n−1).  An exception on any rank
 /// is rethrown on every rank as RankFailure naming it (kind BadInput for an InputError).
+/// Collective (solvers/distributed.hpp): call it from the main thread, the same calls in the
+/// same order on every rank; `compute` may use parallel_for but must not call it again.
 std::vector<std::string> compute_across_processes(
     std::int64_t n, const std::function<std::string(std::int64_t first, std::int64_t count)>& compute);
 

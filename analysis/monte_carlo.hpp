@@ -100,7 +100,8 @@ struct MonteCarloResult {
 
 /// Runs the study (or options.range of it) in parallel, over the ranks of an MPI run too:
 /// every rank returns the whole result.  Throws InputError for invalid options; a failure on
-/// any rank is rethrown on every rank as a RankFailure naming the rank.
+/// any rank is rethrown on every rank as a RankFailure naming the rank.  Under MPI it is
+/// collective (analysis/distributed_items.hpp): call it from the main thread only.
 MonteCarloResult run_monte_carlo(const Scenario& scenario, const MonteCarloOptions& options);
 
 /// Recounts converged, diverged, total and the worst case from result.cases (in index order;

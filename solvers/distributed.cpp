@@ -48,7 +48,9 @@ void broadcast(std::string& bytes, int root) {
 ProcessGroupSession::ProcessGroupSession([[maybe_unused]] int* argc, [[maybe_unused]] char*** argv) {
 #ifdef SJACERT_HAVE_MPI
   if (!started_by_launcher()) return;
-  MPI_Init(argc, argv);
+  // Worker threads (parallel_for) never call MPI; the main thread alone does: FUNNELED.
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
   group.mpi = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &group.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &group.size);

@@ -45,7 +45,8 @@ int processes_on_this_node();
 std::pair<std::int64_t, std::int64_t> rank_slice(std::int64_t n, int rank, int ranks);
 
 /// Every process passes its bytes; every process receives every process's bytes, in rank
-/// order (itself included).  Collective: every process must call it, the same number of times.
+/// order (itself included).  Collective: every process must call it, the same number of times,
+/// from its main thread (never inside a parallel_for body: MPI runs FUNNELED).
 std::vector<std::string> all_gather(const std::string& mine);
 
 /// Ends every process of the run at once with `code` (MPI_Abort): for a failure that the other
