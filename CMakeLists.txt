@@ -30,6 +30,15 @@ if(PROJECT_IS_TOP_LEVEL)
       string(APPEND _sanitize ",float-cast-overflow")
     endif()
     add_compile_options(${_sanitize} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12 under -fsanitize=address warns -Wmaybe-uninitialized inside libstdc++'s <regex>
+      # (a std::function moved out of a _State temporary, bits/regex_automaton.h), reached from
+      # Catch2's main and the scenario tests: a false positive,
+      # https://gcc.gnu.org/bugzilla/show_bug.cgi?id=105616.  The sanitizers' instrumentation
+      # defeats the warning's flow analysis, so it is off in this configuration only; the
+      # Release build keeps it, as an error with SJACERT_WERROR.
+      add_compile_options(-Wno-maybe-uninitialized)
+    endif()
     if(SJACERT_SANITIZE MATCHES "address")
       # Under __SANITIZE_ADDRESS__ Eigen stops trusting malloc's 16-byte alignment and offsets its
       # blocks by hand, while the prebuilt (uninstrumented) Ceres library frees them with plain

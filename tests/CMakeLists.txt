@@ -22,13 +22,6 @@ endfunction()
 # --- model ---
 sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp model/test_reference.cpp
   model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
-# GCC 12 to 14 under -fsanitize (address) warn -Wmaybe-uninitialized inside libstdc++'s <regex>
-# (a std::function moved out of a _State temporary in bits/regex_automaton.h), a false positive:
-# https://gcc.gnu.org/bugzilla/show_bug.cgi?id=105616.  This is the one file that includes
-# <regex>; the warning is off for it alone and only in a sanitizer build, so -Werror stays on.
-if(SJACERT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(model/test_scenario_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-endif()
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
   LIBS sjacert::solvers)
