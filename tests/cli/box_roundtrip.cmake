@@ -4,16 +4,7 @@
 # precision, and that certify accepts the box (exit 0 or 1, a verdict, never 2) and names its source.
 #   cmake -DEXE=path -DWORKDIR=dir [-DCERTIFY_NAMES_SOURCE=ON] -P box_roundtrip.cmake
 cmake_minimum_required(VERSION 3.25)
-file(REMOVE_RECURSE ${WORKDIR})
-file(MAKE_DIRECTORY ${WORKDIR})
-function(run expected_codes)
-  execute_process(COMMAND ${EXE} ${ARGN} WORKING_DIRECTORY ${WORKDIR}
-    RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT code IN_LIST expected_codes)
-    message(FATAL_ERROR "${ARGN}: exit ${code}, expected one of ${expected_codes}\n${out}\n${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_steps.cmake)
 run("0" bench-data --seed 3 --out bench.csv)
 run("0" identify --bench bench.csv --box-out box.toml)
 file(READ ${WORKDIR}/box.toml box)

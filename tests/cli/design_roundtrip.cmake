@@ -5,16 +5,7 @@
 # (the same double prints as the same JSON text), and checks that the order and K are written.
 #   cmake -DEXE=path -DWORKDIR=dir -P design_roundtrip.cmake
 cmake_minimum_required(VERSION 3.25)
-file(REMOVE_RECURSE ${WORKDIR})
-file(MAKE_DIRECTORY ${WORKDIR})
-function(run expected_codes)
-  execute_process(COMMAND ${EXE} ${ARGN} WORKING_DIRECTORY ${WORKDIR}
-    RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT code IN_LIST expected_codes)
-    message(FATAL_ERROR "${ARGN}: exit ${code}, expected one of ${expected_codes}\n${out}\n${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_steps.cmake)
 run("0" design --no-validate --evaluations 120 --threads 2 --out out)
 foreach(f scenario.toml design.json)
   if(NOT EXISTS ${WORKDIR}/out/${f})
