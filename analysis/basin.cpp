@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <map>
 #include <numbers>
 
 #include <fmt/format.h>
 
+#include "analysis/batch_simulation.hpp"
 #include "analysis/step_stability.hpp"
 #include "model/validation.hpp"
 #include "solvers/parallel_for.hpp"
@@ -20,6 +22,11 @@ namespace {
 constexpr double kOriginFactor = 1e-6;
 /// Expansion / contraction factor of the bracket search.
 constexpr double kSearchFactor = 4.0;
+
+/// The Monte Carlo criterion: the run completed and max ‖e‖ over the tail is below the tolerance.
+bool converged_by(const SimulationStatus status, const SimulationSummary& summary, const ConvergenceCriterion& c) {
+  return status == SimulationStatus::Completed && summary.tail_max_error < c.tolerance;
+}
 
 }  // namespace
 
@@ -114,81 +121,218 @@ BasinRun simulate_initial_error(const Scenario& scenario, const SjaParameters& t
   so.tail_fraction = o.criterion.tail_fraction;
   BasinRun run;
   run.simulation = simulate(with_initial_error(scenario, e0), theta, so);
-  run.converged = run.simulation.status == SimulationStatus::Completed &&
-                  run.simulation.summary.tail_max_error < o.criterion.tolerance;
+  run.converged = converged_by(run.simulation.status, run.simulation.summary, o.criterion);
   return run;
 }
 
+namespace {
+
+/// The search along one direction (the file comment of basin.hpp) as a sequence of runs: the
+/// search names the next run it needs (radius() along its direction with step()), is told
+/// whether that run converged (report()), and so on until done().  The scalar and the batched
+/// drivers below feed it the same outcomes, so they find the same result.
+class DirectionSearch {
+ public:
+  DirectionSearch(const Eigen::VectorXd& direction, const BasinOptions& o, double step)
+      : o_(o), rk4_(o.simulation.integrator == Integrator::Rk4), h_(step) {
+    out_.direction = direction;
+    begin_attempt();
+  }
+
+  bool done() const { return phase_ == Phase::Done; }
+  double radius() const { return s_run_; }  ///< the next run starts at e(0) = radius()·d...
+  double step() const { return h_run_; }    ///< ...and is integrated with this RK4 step
+  const Eigen::VectorXd& direction() const { return out_.direction; }
+
+  void report(bool converged) {
+    ++out_.simulations;
+    switch (phase_) {
+      case Phase::First:  // s = initial_radius
+        if (converged) {
+          lo_ = s_;
+          expand();
+        } else {
+          hi_ = s_;
+          shrink();
+        }
+        break;
+      case Phase::Expand:
+        if (converged) {
+          lo_ = s_;
+          expand();
+        } else {
+          hi_ = s_;
+          bisect();
+        }
+        break;
+      case Phase::Shrink:
+        if (converged) {
+          lo_ = s_;
+          bisect();
+        } else {
+          hi_ = s_;
+          shrink();
+        }
+        break;
+      case Phase::Bisect:
+        (converged ? lo_ : hi_) = s_run_;
+        bisect();
+        break;
+      case Phase::Confirm:
+        // A failure caused by the step is not a basin boundary: the failing end converged with
+        // half the step, so search again with that step.
+        if (converged) {
+          h_ *= 0.5;
+          ++attempt_;
+          begin_attempt();
+        } else {
+          out_.confirmed = true;
+          phase_ = Phase::Done;
+        }
+        break;
+      case Phase::Done: break;
+    }
+  }
+
+  BasinDirection take() { return std::move(out_); }
+
+ private:
+  enum class Phase { First, Expand, Shrink, Bisect, Confirm, Done };
+
+  void run(Phase p, double s, double h) {
+    phase_ = p;
+    s_run_ = s;
+    h_run_ = h;
+  }
+  void begin_attempt() {
+    lo_ = 0.0;
+    hi_ = std::numeric_limits<double>::infinity();
+    out_.status = BasinDirectionStatus::Bracketed;
+    s_ = o_.initial_radius;
+    run(Phase::First, s_, h_);
+  }
+  // s was found to converge: multiply by 4 up to max_radius.
+  void expand() {
+    if (s_ >= o_.max_radius) {
+      out_.status = BasinDirectionStatus::BeyondLimit;
+      return finish_attempt();
+    }
+    s_ = std::min(kSearchFactor * s_, o_.max_radius);
+    run(Phase::Expand, s_, h_);
+  }
+  // s was found to fail: divide by 4 down to initial_radius·kOriginFactor.
+  void shrink() {
+    s_ /= kSearchFactor;
+    if (s_ < o_.initial_radius * kOriginFactor) {
+      out_.status = BasinDirectionStatus::FailsNearOrigin;
+      return finish_attempt();
+    }
+    run(Phase::Shrink, s_, h_);
+  }
+  // Geometric bisection of [lo, hi] to the relative tolerance (or adjacent doubles).
+  void bisect() {
+    if (hi_ - lo_ > o_.relative_tolerance * hi_) {
+      const double mid = std::sqrt(lo_ * hi_);
+      if (mid > lo_ && mid < hi_) return run(Phase::Bisect, mid, h_);
+    }
+    finish_attempt();
+  }
+  // The bracket of this attempt; then re-run the failing end with half the step (RK4).
+  void finish_attempt() {
+    out_.radius = lo_;
+    out_.failing = hi_;
+    out_.step = rk4_ ? h_ : o_.simulation.step;
+    out_.step_halvings = attempt_;
+    out_.confirmed = false;
+    if (!rk4_ || std::isinf(hi_)) {
+      phase_ = Phase::Done;
+      return;
+    }
+    const bool may_halve = attempt_ < o_.max_step_halvings && run_steps(o_.simulation, 0.5 * h_) <= o_.max_run_steps;
+    if (may_halve) return run(Phase::Confirm, hi_, 0.5 * h_);
+    phase_ = Phase::Done;
+  }
+
+  const BasinOptions& o_;
+  bool rk4_;
+  double h_;
+  int attempt_ = 0;
+  double lo_ = 0.0, hi_ = 0.0, s_ = 0.0;  // the bracket and the expanding / shrinking radius
+  Phase phase_ = Phase::First;
+  double s_run_ = 0.0, h_run_ = 0.0;      // the run asked for
+  BasinDirection out_;
+};
+
+}  // namespace
+
 BasinDirection search_direction(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& d,
                                 const BasinOptions& o, double step) {
-  BasinDirection out;
-  out.direction = d;
-  const bool rk4 = o.simulation.integrator == Integrator::Rk4;
-  double h = step;
-  for (int attempt = 0;; ++attempt) {
-    auto converges = [&](double s, double hh) {
-      ++out.simulations;
-      return simulate_initial_error(scenario, theta, s * d, o, hh).converged;
-    };
-    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
-    out.status = BasinDirectionStatus::Bracketed;
-    double s = o.initial_radius;
-    if (converges(s, h)) {
-      lo = s;
-      while (true) {
-        if (s >= o.max_radius) {
-          out.status = BasinDirectionStatus::BeyondLimit;
-          break;
-        }
-        s = std::min(kSearchFactor * s, o.max_radius);
-        if (converges(s, h)) {
-          lo = s;
-        } else {
-          hi = s;
-          break;
-        }
-      }
-    } else {
-      hi = s;
-      const double s_min = o.initial_radius * kOriginFactor;
-      while (true) {
-        s /= kSearchFactor;
-        if (s < s_min) {
-          out.status = BasinDirectionStatus::FailsNearOrigin;
-          break;
-        }
-        if (converges(s, h)) {
-          lo = s;
-          break;
-        }
-        hi = s;
-      }
-    }
-    if (out.status == BasinDirectionStatus::Bracketed) {
-      while (hi - lo > o.relative_tolerance * hi) {
-        const double mid = std::sqrt(lo * hi);
-        if (!(mid > lo && mid < hi)) break;  // adjacent doubles
-        (converges(mid, h) ? lo : hi) = mid;
-      }
-    }
-    out.radius = lo;
-    out.failing = hi;
-    out.step = rk4 ? h : o.simulation.step;
-    out.step_halvings = attempt;
-    // A failure caused by the step is not a basin boundary: re-run the failing end with half
-    // the step; if it converges there, search again with that step.
-    if (!rk4 || std::isinf(hi)) {
-      out.confirmed = false;
-      return out;
-    }
-    const bool may_halve = attempt < o.max_step_halvings && run_steps(o.simulation, 0.5 * h) <= o.max_run_steps;
-    if (may_halve && converges(hi, 0.5 * h)) {
-      h *= 0.5;
-      continue;
-    }
-    out.confirmed = may_halve;
+  DirectionSearch search(d, o, step);
+  while (!search.done())
+    search.report(simulate_initial_error(scenario, theta, search.radius() * d, o, search.step()).converged);
+  return search.take();
+}
+
+std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tasks, const BasinOptions& o) {
+  std::vector<BasinDirection> out(tasks.size());
+  const auto total = static_cast<std::int64_t>(tasks.size());
+  if (o.simulation.integrator != Integrator::Rk4 || !o.batched) {
+    ParallelForOptions po;
+    po.threads = o.threads;
+    po.progress = o.progress;
+    parallel_for(
+        total,
+        [&](std::int64_t k, int) {
+          const DirectionTask& t = tasks[static_cast<std::size_t>(k)];
+          out[static_cast<std::size_t>(k)] = search_direction(*t.scenario, *t.theta, t.direction, o, t.step);
+        },
+        po);
     return out;
   }
+
+  // Rounds: every unfinished search asks for one run; the runs of one (scenario, step) form
+  // one batch.  A simulator (its closed loop and input table) is built once per pair.
+  std::vector<DirectionSearch> searches;
+  searches.reserve(tasks.size());
+  for (const DirectionTask& t : tasks) searches.emplace_back(t.direction, o, t.step);
+  std::map<std::pair<const Scenario*, double>, BatchSimulator> simulators;
+  auto simulator = [&](const Scenario* scenario, double step) -> const BatchSimulator& {
+    auto it = simulators.find({scenario, step});
+    if (it != simulators.end()) return it->second;
+    BatchSimulationOptions bo;
+    bo.simulation = o.simulation;
+    bo.simulation.step = step;
+    bo.tail_fraction = o.criterion.tail_fraction;
+    bo.threads = o.threads;
+    return simulators.try_emplace({scenario, step}, *scenario, bo).first->second;
+  };
+  std::int64_t finished = 0;
+  while (true) {
+    std::map<std::pair<const Scenario*, double>, std::vector<std::size_t>> batches;
+    for (std::size_t k = 0; k < searches.size(); ++k)
+      if (!searches[k].done()) batches[{tasks[k].scenario, searches[k].step()}].push_back(k);
+    if (batches.empty()) break;
+    for (const auto& [key, members] : batches) {
+      std::vector<SjaParameters> thetas;
+      std::vector<Eigen::VectorXd> x0;
+      thetas.reserve(members.size());
+      x0.reserve(members.size());
+      for (std::size_t k : members) {
+        thetas.push_back(*tasks[k].theta);
+        // x(0) = x_m(0) + s·d, as with_initial_error forms it.
+        x0.push_back(key.first->xm0 + searches[k].radius() * searches[k].direction());
+      }
+      const BatchSimulationResult r = simulator(key.first, key.second).run(thetas, x0);
+      for (std::size_t i = 0; i < members.size(); ++i)
+        searches[members[i]].report(converged_by(r.cases[i].status, r.cases[i].summary, o.criterion));
+    }
+    std::int64_t now = 0;
+    for (const DirectionSearch& s : searches) now += s.done() ? 1 : 0;
+    if (o.progress && now != finished) o.progress(now, total);
+    finished = now;
+  }
+  for (std::size_t k = 0; k < searches.size(); ++k) out[k] = searches[k].take();
+  return out;
 }
 
 std::int64_t run_steps(const SimulationSettings& simulation, double step) {
@@ -258,16 +402,9 @@ BasinResult simulated_basin(const Scenario& scenario, const SjaParameters& theta
   if (o.simulation.integrator == Integrator::Rk4 && run_steps(o.simulation, step.step) > o.max_run_steps)
     return skipped_basin(theta, step, o);
   const Eigen::MatrixXd D = basin_directions(scenario.n(), o.directions, o.seed);
-  std::vector<BasinDirection> dirs(static_cast<std::size_t>(o.directions));
-  ParallelForOptions po;
-  po.threads = o.threads;
-  po.progress = o.progress;
-  parallel_for(
-      o.directions,
-      [&](std::int64_t k, int) {
-        dirs[static_cast<std::size_t>(k)] = search_direction(scenario, theta, D.col(k), o, step.step);
-      },
-      po);
+  std::vector<DirectionTask> tasks(static_cast<std::size_t>(o.directions));
+  for (int k = 0; k < o.directions; ++k) tasks[static_cast<std::size_t>(k)] = {&scenario, &theta, D.col(k), step.step};
+  std::vector<BasinDirection> dirs = search_directions(tasks, o);
   return summarize_basin(theta, std::move(dirs), step, o);
 }
 

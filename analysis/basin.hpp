@@ -27,13 +27,23 @@
 /// with half the step (at most max_step_halvings times).  With integrator dp54 the configured
 /// adaptive integrator is used as it is (no step selection, no confirmation).
 ///
-/// Parallel over directions with sjacert::parallel_for; each direction's result depends only
-/// on (scenario, θ*, direction, options), so results are identical for any thread count.
+/// Batched.  With RK4 the searches of all directions advance together: each round collects the
+/// one run every unfinished search asks for next and simulates them on the batched kernel
+/// (analysis/batch_simulation.hpp), one run per SIMD lane, each with its own x(0).  A search is
+/// a sequence of runs whose next s depends only on the outcomes before it, and a lane's numbers
+/// are those of simulate() (the batched kernel's guarantee), so every direction's result is the
+/// one the scalar search (search_direction, one simulate() per run) finds.  With dp54, or with
+/// BasinOptions::batched off, the directions are searched one by one with simulate(), in
+/// parallel over directions.
+///
+/// Each direction's result depends only on (scenario, θ*, direction, options), so results are
+/// identical for any thread count, batch size and instruction set.
 
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -63,6 +73,9 @@ struct BasinOptions {
   double stability_safety = 1.2;
   int max_step_halvings = 4;       ///< confirmations that may halve the step
   int threads = 0;                 ///< 0: every hardware thread
+  /// RK4 runs on the batched kernel (the default); false: one simulate() per run, the reference
+  /// path (same results; for tests and benchmarks).
+  bool batched = true;
   /// (finished, total) directions; from any worker, never concurrently.
   std::function<void(std::int64_t, std::int64_t)> progress;
 
@@ -143,6 +156,21 @@ struct BasinResult {
 /// Searches one direction (see the file comment) with the given starting RK4 step.
 BasinDirection search_direction(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& direction,
                                 const BasinOptions& options, double step);
+
+/// One direction to search: from the scenario's gains at θ*, along the unit vector
+/// `direction`, starting with the RK4 step `step`.  The pointers must outlive the search.
+struct DirectionTask {
+  const Scenario* scenario = nullptr;
+  const SjaParameters* theta = nullptr;
+  Eigen::VectorXd direction;
+  double step = 0.0;
+};
+
+/// Searches every task (each as search_direction would) and returns the results in task order.
+/// With RK4 and options.batched the searches advance together on the batched kernel, tasks of
+/// the same scenario and step sharing batches (see the file comment); otherwise one by one in
+/// parallel.  options.progress counts finished tasks.
+std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tasks, const BasinOptions& options);
 
 /// RK4 steps of one run with step h over the horizon (what the simulator takes).
 std::int64_t run_steps(const SimulationSettings& simulation, double step);

@@ -55,6 +55,13 @@ void BatchClosedLoop::append_case(const SjaParameters& theta, std::vector<double
   }
 }
 
+void BatchClosedLoop::append_initial_state(const Eigen::VectorXd& x0, std::vector<double>& y0,
+                                           std::vector<double>& e0) const {
+  assert(x0.size() == n_);
+  for (int c = 0; c < 4 * n_; ++c) y0.push_back(c < n_ ? x0(c) : y0_[static_cast<std::size_t>(c)]);
+  for (int i = 0; i < n_; ++i) e0.push_back(x0(i) - y0_[static_cast<std::size_t>(n_ + i)]);
+}
+
 batch_kernel::Model BatchClosedLoop::view() const {
   batch_kernel::Model v;
   v.n = n_;

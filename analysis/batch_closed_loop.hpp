@@ -9,6 +9,8 @@
 
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "analysis/batch_kernel.hpp"
 #include "model/scenario.hpp"
 
@@ -25,6 +27,10 @@ class BatchClosedLoop {
   /// Appends case `theta`'s per-lane parameters: λ_j = θ1*_j/θ̂1_j and θ2*_j (m each).
   void append_case(const SjaParameters& theta, std::vector<double>& lambda,
                    std::vector<double>& theta2) const;
+
+  /// Appends the per-lane initial state of a case that starts at x(0) = `x0` instead of the
+  /// scenario's x0: y0 = [x0; x_m0; 0; 0] (4n) and e(0) = x0 − x_m0 (n), as ClosedLoop forms them.
+  void append_initial_state(const Eigen::VectorXd& x0, std::vector<double>& y0, std::vector<double>& e0) const;
 
   /// Pointers into this object for the kernel (valid while it lives).
   batch_kernel::Model view() const;

@@ -22,14 +22,14 @@ struct Model {
   const double* B_m = nullptr;            ///< n, (7)
   const double* K = nullptr;              ///< m×n allocation, (15)
   const double* ks_plus_one = nullptr;    ///< n, diagonal of k_s + I
-  const double* e0 = nullptr;             ///< n, e(0) = x0 − x_m0
+  const double* e0 = nullptr;             ///< n, e(0) = x0 − x_m0 (unless Lanes::e0 is set)
   const double* signed_beta = nullptr;    ///< n, ±β with the μ1 sign of (16) applied
   const double* signed_beta_zero = nullptr;  ///< n, (±β)·0, the value of (±β)·sgn(0)
   const double* gust_direction = nullptr; ///< n, g of (4); zeros when the gust is disabled
   const double* ceiling = nullptr;        ///< m, θ̂2 − ε_sat, the guard (6)
   const double* theta1_hat = nullptr;     ///< m
   const double* theta2_hat = nullptr;     ///< m
-  const double* y0 = nullptr;             ///< 4n, the initial state [x0; x_m0; 0; 0]
+  const double* y0 = nullptr;             ///< 4n, the initial state [x0; x_m0; 0; 0] (unless Lanes::y0)
   double gamma = 0.0;
 };
 
@@ -53,13 +53,17 @@ struct LaneSummary {
 };
 
 /// Simulates `count` cases.  Case c has the true parameters θ1*, θ2*; the kernel reads
-/// lambda[c·m + j] = θ1*_j/θ̂1_j and theta2[c·m + j] = θ2*_j and writes out[c].
+/// lambda[c·m + j] = θ1*_j/θ̂1_j and theta2[c·m + j] = θ2*_j and writes out[c].  Its initial
+/// state is the model's, or, when y0 is set, y0[c·4n + k] (k < 4n) with e(0) = e0[c·n + i]
+/// (the basin search: a different x(0) per case).
 /// Every lane performs the same operations whatever its position, the group width and the
 /// instruction set, so a case's numbers depend only on the case.
 struct Lanes {
   int count = 0;
   const double* lambda = nullptr;
   const double* theta2 = nullptr;
+  const double* y0 = nullptr;  ///< count·4n, or null: every case starts at Model::y0
+  const double* e0 = nullptr;  ///< count·n, with y0: e(0) = x0 − x_m0 of each case
   LaneSummary* out = nullptr;
 };
 

@@ -77,7 +77,7 @@ template <int N, int M, int W>
 struct Workspace {
   Pack<W> y[4 * N], stage[4 * N], k[4 * N], acc[4 * N];  // RK4
   Pack<W> e[N], mu[N], u[M];                             // right-hand side
-  Pack<W> lambda[M], theta2[M];                          // per-lane parameters
+  Pack<W> lambda[M], theta2[M], e0[N];                   // per-lane parameters, e(0)
   Pack<W> ud[M], max_ud[M];  // u_d of the observed evaluation and its running maximum
   Workspace(int, int) {}
 };
@@ -86,8 +86,8 @@ struct Workspace {
 template <int W>
 struct Workspace<0, 0, W> {
   Pack<W>* block;
-  Pack<W>*y, *stage, *k, *acc, *e, *mu, *u, *lambda, *theta2, *ud, *max_ud;
-  Workspace(int n, int m) : block(new Pack<W>[18 * n + 6 * m]) {
+  Pack<W>*y, *stage, *k, *acc, *e, *mu, *u, *lambda, *theta2, *e0, *ud, *max_ud;
+  Workspace(int n, int m) : block(new Pack<W>[19 * n + 6 * m]) {
     Pack<W>* p = block;
     auto take = [&p](int count) {
       Pack<W>* q = p;
@@ -96,7 +96,7 @@ struct Workspace<0, 0, W> {
     };
     y = take(4 * n), stage = take(4 * n), k = take(4 * n), acc = take(4 * n);
     e = take(n), mu = take(n), u = take(m);
-    lambda = take(m), theta2 = take(m), ud = take(m), max_ud = take(m);
+    lambda = take(m), theta2 = take(m), e0 = take(n), ud = take(m), max_ud = take(m);
   }
   ~Workspace() { delete[] block; }
   Workspace(const Workspace&) = delete;
@@ -119,7 +119,7 @@ template <bool Observe, int N, int M, int W>
   for (int i = 0; i < n; ++i) {
     w.e[i] = x[i] - xm[i];
     // μ0 − μ1 with μ0 = −(k_s + I)[e − e(0) + γ ∫e]  (docs/paper-notes.md §2)
-    w.mu[i] = -md.ks_plus_one[i] * (w.e[i] - md.e0[i] + md.gamma * int_e[i]) - mu1[i];
+    w.mu[i] = -md.ks_plus_one[i] * (w.e[i] - w.e0[i] + md.gamma * int_e[i]) - mu1[i];
   }
   for (int j = 0; j < m; ++j) {
     // (15).  ClosedLoop starts the sum at 0.0; that changes at most the sign of a zero u_d,
@@ -180,7 +180,18 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
       w.lambda[j][l] = lanes.lambda[c * m + j];
       w.theta2[j][l] = lanes.theta2[c * m + j];
     }
-  for (int c = 0; c < S; ++c) w.y[c] = splat<W>(md.y0[c]);
+  // The initial state: the model's for every lane, or each case's own (Lanes::y0).
+  auto initial = [&](int l, int c) {
+    const int cs = first + (l < count ? l : count - 1);
+    return lanes.y0 ? lanes.y0[cs * S + c] : md.y0[c];
+  };
+  for (int c = 0; c < S; ++c)
+    for (int l = 0; l < W; ++l) w.y[c][l] = initial(l, c);
+  for (int i = 0; i < n; ++i)
+    for (int l = 0; l < W; ++l) {
+      const int cs = first + (l < count ? l : count - 1);
+      w.e0[i][l] = lanes.e0 ? lanes.e0[cs * n + i] : md.e0[i];
+    }
 
   // The summary: simulate()'s definitions from the signals at the start of each step (the k1
   // evaluation), with its operations, so the same bits (for n ≤ 3, where Eigen's squared norm
@@ -188,7 +199,8 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
   // guard θ̂2 − u_d ≥ ε_sat > 0, v = θ̂1/(θ̂2 − u_d) is increasing in u_d, and so is its rounded
   // value (rounding is monotone), hence max_t v = θ̂1/(θ̂2 − max_t u_d), division form, exactly.
   // A lane that diverges has its summary copied out at that step (later steps cannot change
-  // it) and its state reset to y0, so that no lane computes with non-finite values.
+  // it) and its state reset to its initial state, so that no lane computes with non-finite
+  // values.
   P max_error = splat<W>(0.0), tail_error = max_error, sum_sq = max_error, peak_u = max_error,
     clipped_time = max_error;
   for (int j = 0; j < m; ++j) w.max_ud[j] = splat<W>(-__DBL_MAX__);
@@ -268,7 +280,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
         running[l] = false;
         --live;
       }
-      for (int c = 0; c < S; ++c) w.y[c][l] = md.y0[c];
+      for (int c = 0; c < S; ++c) w.y[c][l] = initial(l, c);
     }
   }
 

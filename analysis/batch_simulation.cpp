@@ -118,7 +118,10 @@ BatchSimulator::BatchSimulator(const Scenario& scenario, const BatchSimulationOp
       {.threads = options_.threads, .progress = {}});
 }
 
-BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) const {
+BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) const { return run(cases, {}); }
+
+BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
+                                          std::span<const Eigen::VectorXd> initial_states) const {
   BatchSimulationResult result;
   result.kernel = kernel_;
   const int count = static_cast<int>(cases.size());
@@ -133,6 +136,22 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) 
                        fmt::format("theta1/theta2 have {}/{} entries, expected {} (one per SJA array)",
                                    p.theta1.size(), p.theta2.size(), m));
     loop_.append_case(p, lambda, theta2);
+  }
+  std::vector<double> y0, e0;
+  if (!initial_states.empty()) {
+    if (initial_states.size() != cases.size())
+      throw InputError("batch initial states", fmt::format("{} initial states for {} cases (one per case expected)",
+                                                           initial_states.size(), cases.size()));
+    y0.reserve(static_cast<std::size_t>(count * 4 * loop_.n()));
+    e0.reserve(static_cast<std::size_t>(count * loop_.n()));
+    for (int c = 0; c < count; ++c) {
+      const Eigen::VectorXd& x0 = initial_states[static_cast<std::size_t>(c)];
+      if (x0.size() != loop_.n())
+        throw InputError(fmt::format("batch case {}", c),
+                         fmt::format("initial state has {} entries, expected {} (one per plant state)", x0.size(),
+                                     loop_.n()));
+      loop_.append_initial_state(x0, y0, e0);
+    }
   }
   std::vector<batch_kernel::LaneSummary> lanes(static_cast<std::size_t>(count));
 
@@ -159,6 +178,10 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) 
         ln.count = std::min(width, count - first);
         ln.lambda = lambda.data() + first * m;
         ln.theta2 = theta2.data() + first * m;
+        if (!y0.empty()) {
+          ln.y0 = y0.data() + first * 4 * loop_.n();
+          ln.e0 = e0.data() + first * loop_.n();
+        }
         ln.out = lanes.data() + first;
         kernel(model, grid, ln);
         if (options_.progress) {

@@ -86,6 +86,12 @@ class BatchSimulator {
   /// Simulates every case.  Throws InputError when a case's parameter vectors do not have
   /// one entry per SJA array.
   BatchSimulationResult run(std::span<const SjaParameters> cases) const;
+  /// The same with case c starting at x(0) = initial_states[c] (one per case, n entries each)
+  /// instead of the scenario's x0, the reference model and controller states as configured:
+  /// each case's numbers are those of simulate() on the scenario with x0 replaced.  An empty
+  /// span: the scenario's x0 for every case.  Throws InputError when the counts or sizes differ.
+  BatchSimulationResult run(std::span<const SjaParameters> cases,
+                            std::span<const Eigen::VectorXd> initial_states) const;
 
   BatchKernel kernel() const { return kernel_; }
   std::int64_t steps() const { return steps_; }

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
+#include "analysis/batch_simulation.hpp"
 #include "analysis/distributed_items.hpp"
 #include "analysis/monte_carlo.hpp"
 #include "analysis/parameter_point.hpp"
@@ -223,26 +225,53 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   std::vector<SimulationResult> reference(scales.size());
   // The tasks are shared by the processes of an MPI run (analysis/distributed_items.hpp): each
   // computes its slice, and every process decodes every slice into the same places.
-  auto run_task = [&](std::int64_t i) {
-    const Task& t = tasks[static_cast<std::size_t>(i)];
-    const Scenario& sc = gains[t.scale];
-    if (t.kind == Task::Reference) {
-      SimulationOptions so;
-      so.settings = o.simulation;
-      if (rk4) so.settings.step = step_nominal[t.scale].step;
-      so.recording = SeriesRecording::Off;
-      so.tail_fraction = o.criterion.tail_fraction;
-      reference[t.scale] = simulate(sc, r.theta, so);
-      return;
+  // The reference runs one by one (one per scale, each a batch of one with RK4); the direction
+  // searches of the slice all together, batched where they share a scale and step
+  // (search_directions).
+  auto run_slice = [&](std::int64_t first, std::int64_t count) {
+    std::vector<std::int64_t> runs, searched;
+    std::vector<DirectionTask> searches;
+    for (std::int64_t i = first; i < first + count; ++i) {
+      const Task& t = tasks[static_cast<std::size_t>(i)];
+      if (t.kind == Task::Reference) {
+        runs.push_back(i);
+        continue;
+      }
+      const bool worst = t.kind == Task::Worst;
+      searched.push_back(i);
+      searches.push_back({&gains[t.scale], worst ? &r.points[t.scale].worst_theta : &r.theta,
+                          directions.col(t.direction), (worst ? step_worst : step_nominal)[t.scale].step});
     }
-    const bool worst = t.kind == Task::Worst;
-    found[static_cast<std::size_t>(i)] =
-        search_direction(sc, worst ? r.points[t.scale].worst_theta : r.theta, directions.col(t.direction), bo,
-                         (worst ? step_worst : step_nominal)[t.scale].step);
+    parallel_for(
+        static_cast<std::int64_t>(runs.size()),
+        [&](std::int64_t k, int) {
+          const Task& t = tasks[static_cast<std::size_t>(runs[static_cast<std::size_t>(k)])];
+          if (rk4) {  // on the batched kernel, a batch of one: simulate()'s numbers
+            BatchSimulationOptions bs;
+            bs.simulation = o.simulation;
+            bs.simulation.step = step_nominal[t.scale].step;
+            bs.tail_fraction = o.criterion.tail_fraction;
+            reference[t.scale] = simulate_batched(gains[t.scale], r.theta, bs);
+            reference[t.scale].settings = o.simulation;
+            return;
+          }
+          SimulationOptions so;
+          so.settings = o.simulation;
+          so.recording = SeriesRecording::Off;
+          so.tail_fraction = o.criterion.tail_fraction;
+          reference[t.scale] = simulate(gains[t.scale], r.theta, so);
+        },
+        po);
+    offset += static_cast<std::int64_t>(runs.size());
+    BasinOptions search = bo;
+    search.progress = po.progress;
+    std::vector<BasinDirection> results = search_directions(searches, search);
+    for (std::size_t k = 0; k < searched.size(); ++k)
+      found[static_cast<std::size_t>(searched[k])] = std::move(results[k]);
   };
   const std::vector<std::string> slices = compute_across_processes(
       static_cast<std::int64_t>(tasks.size()), [&](std::int64_t first, std::int64_t count) {
-        parallel_for(count, [&](std::int64_t i, int) { run_task(first + i); }, po);
+        run_slice(first, count);
         if (process_count() == 1) return std::string();  // alone: the results are in place
         ByteWriter w;
         for (std::int64_t i = first; i < first + count; ++i) {

@@ -202,3 +202,81 @@ TEST_CASE("the sweep reports what the derivation gives: none below the threshold
     CHECK(one.points[k].box_W.worst_index == r.points[k].box_W.worst_index);
   }
 }
+
+namespace {
+
+/// Every field of two direction results, exactly.
+void check_same_search(const BasinDirection& a, const BasinDirection& b) {
+  CHECK(a.direction == b.direction);
+  CHECK(a.status == b.status);
+  CHECK(a.radius == b.radius);
+  CHECK(a.failing == b.failing);
+  CHECK(a.simulations == b.simulations);
+  CHECK(a.step == b.step);
+  CHECK(a.step_halvings == b.step_halvings);
+  CHECK(a.confirmed == b.confirmed);
+}
+
+}  // namespace
+
+TEST_CASE("batched direction searches find what the scalar searches find", "[analysis][basin][batch]") {
+  // The bantam loop (n = 3: the batched kernel reproduces simulate() to the bit) without the
+  // gust (whose transient alone fails the tail criterion of short runs), 6 s runs, the 6 axes
+  // and 4 random directions.
+  Configuration c = load_preset_configuration("bantam");
+  c.scenario.gust.enabled = false;
+  c.run.simulation.horizon = 6.0;
+  BasinOptions o = basin_options(c.run);
+  o.directions = 10;
+  o.max_radius = 64.0;
+  o.relative_tolerance = 0.05;
+  o.batched = false;
+  const BasinResult scalar = simulated_basin(c.scenario, c.scenario.theta_hat, o);
+  o.batched = true;
+  const BasinResult batched = simulated_basin(c.scenario, c.scenario.theta_hat, o);
+  REQUIRE(scalar.directions.size() == 10);
+  REQUIRE(batched.directions.size() == 10);
+  int bracketed = 0;
+  for (std::size_t k = 0; k < 10; ++k) {
+    INFO("direction " << k);
+    check_same_search(batched.directions[k], scalar.directions[k]);
+    bracketed += scalar.directions[k].status == BasinDirectionStatus::Bracketed ? 1 : 0;
+  }
+  CHECK(bracketed > 0);  // the comparison covers the bisection, not only the search limit
+  CHECK(batched.min_radius == scalar.min_radius);
+  CHECK(batched.simulations == scalar.simulations);
+}
+
+TEST_CASE("batched searches of several scenarios and steps in one call: the scalar results, in task order",
+          "[analysis][basin][batch]") {
+  // Two loops in one call: the stiff one started with an unstable step (its searches halve
+  // the step, so batches of two steps coexist) and a benign one; parameters differ per task.
+  const Configuration stiff = stable_scalar(5000.0, 1e4);
+  const Configuration benign = stable_scalar(3.0);
+  BasinOptions o = basin_options(benign.run);
+  o.max_run_steps = 10'000'000;
+  o.max_radius = 8.0;
+  o.relative_tolerance = 0.02;
+  SjaParameters weak = benign.scenario.theta_hat;
+  weak.theta1 *= 0.8;
+  const Eigen::VectorXd plus = Eigen::VectorXd::Constant(1, 1.0), minus = Eigen::VectorXd::Constant(1, -1.0);
+  const std::vector<DirectionTask> tasks = {
+      {&stiff.scenario, &stiff.scenario.theta_hat, plus, 1e-3},
+      {&benign.scenario, &benign.scenario.theta_hat, minus, 1e-3},
+      {&stiff.scenario, &stiff.scenario.theta_hat, minus, 1e-3},
+      {&benign.scenario, &weak, plus, 1e-3},
+      {&benign.scenario, &weak, minus, 5e-4},
+  };
+  const std::vector<BasinDirection> found = search_directions(tasks, o);
+  REQUIRE(found.size() == tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    INFO("task " << k);
+    const DirectionTask& t = tasks[k];
+    check_same_search(found[k], search_direction(*t.scenario, *t.theta, t.direction, o, t.step));
+  }
+  CHECK(found[0].step_halvings >= 1);  // the confirmation path ran in the batch
+  // The scalar driver (batched off) gives the same.
+  o.batched = false;
+  const std::vector<BasinDirection> one_by_one = search_directions(tasks, o);
+  for (std::size_t k = 0; k < tasks.size(); ++k) check_same_search(one_by_one[k], found[k]);
+}

@@ -331,6 +331,63 @@ TEST_CASE("the 1-state loop (dynamic size) diverges as in simulate()", "[analysi
   check_same_bits(one.summary, expected.summary);
 }
 
+/// The scenario with x(0) replaced, as the basin search forms it (x_m(0) + e0).
+Scenario starting_at(const Scenario& s, const Eigen::VectorXd& x0) {
+  Scenario out = s;
+  out.x0 = x0;
+  return out;
+}
+
+TEST_CASE("per-case initial states: each lane is simulate() from its own x(0)", "[analysis][batch][basin]") {
+  // The basin search runs one initial error per lane (analysis/basin.hpp).
+  for (const bool specialized : {true, false}) {
+    DYNAMIC_SECTION((specialized ? "bantam (n = 3, specialized)" : "2x3 (dynamic size)")) {
+      const Scenario s = specialized ? testing::bantam() : small_2x3();
+      const BatchSimulationOptions o = batch_for(4.0);
+      const std::vector<SjaParameters> thetas = monte_carlo_draws(s, 7, 3);
+      std::vector<Eigen::VectorXd> x0;
+      for (int c = 0; c < 7; ++c) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(s.n());
+        e(c % s.n()) = (c % 2 == 0 ? 1.0 : -1.0) * 0.05 * (c + 1);
+        x0.push_back(s.xm0 + e);
+      }
+      const BatchSimulationResult r = BatchSimulator(s, o).run(thetas, x0);
+      for (std::size_t c = 0; c < thetas.size(); ++c) {
+        INFO("case " << c);
+        const SimulationResult expected = scalar(starting_at(s, x0[c]), thetas[c], o);
+        CHECK(r.cases[c].status == expected.status);
+        check_close(r.cases[c].summary, expected.summary);
+        if (specialized) check_same_bits(r.cases[c].summary, expected.summary);
+        // The scenario's own x(0) gives other numbers: the lanes do use theirs.
+        CHECK(r.cases[c].summary.max_error != scalar(s, thetas[c], o).summary.max_error);
+      }
+      // An empty span is the scenario's x(0) for every case.
+      const BatchSimulationResult plain = BatchSimulator(s, o).run(thetas, {});
+      for (std::size_t c = 0; c < thetas.size(); ++c)
+        check_same_bits(plain.cases[c].summary, scalar(s, thetas[c], o).summary);
+    }
+  }
+}
+
+TEST_CASE("a lane diverging from its own x(0) restarts from it; the other lanes are unaffected",
+          "[analysis][batch][basin]") {
+  const Scenario s = testing::bantam();
+  const BatchSimulationOptions o = batch_for(3.0);
+  const std::vector<SjaParameters> thetas(5, s.theta_hat);
+  std::vector<Eigen::VectorXd> x0(5, s.xm0);
+  x0[1](0) += 0.1;
+  x0[2](1) += 1e7;  // beyond the divergence bound after one step
+  x0[4](2) -= 0.2;
+  const BatchSimulationResult r = BatchSimulator(s, o).run(thetas, x0);
+  for (std::size_t c = 0; c < 5; ++c) {
+    INFO("case " << c);
+    const SimulationResult expected = scalar(starting_at(s, x0[c]), thetas[c], o);
+    CHECK(expected.status == (c == 2 ? SimulationStatus::Diverged : SimulationStatus::Completed));
+    CHECK(r.cases[c].status == expected.status);
+    check_same_bits(r.cases[c].summary, expected.summary);
+  }
+}
+
 TEST_CASE("invalid batch options and cases are input errors", "[analysis][batch]") {
   const Scenario s = testing::bantam();
   BatchSimulationOptions o = batch_for(1.0);
@@ -349,6 +406,10 @@ TEST_CASE("invalid batch options and cases are input errors", "[analysis][batch]
   SjaParameters wrong{Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2)};
   CHECK_THROWS_AS(sim.run(std::span(&wrong, 1)), InputError);
   CHECK(sim.run({}).cases.empty());
+  // One initial state per case, n entries each.
+  const std::vector<SjaParameters> two(2, s.theta_hat);
+  CHECK_THROWS_AS(sim.run(two, std::vector<Eigen::VectorXd>(1, s.x0)), InputError);
+  CHECK_THROWS_AS(sim.run(two, std::vector<Eigen::VectorXd>(2, Eigen::VectorXd::Zero(2))), InputError);
 }
 
 TEST_CASE("the Monte Carlo study runs the batched kernel; case K replays alone", "[analysis][batch][montecarlo]") {

@@ -38,7 +38,9 @@ void BM_CertifiedRadiusPoint(benchmark::State& state) {
 }
 BENCHMARK(BM_CertifiedRadiusPoint)->Unit(benchmark::kMicrosecond);
 
-/// The basin with 16 directions at the configured k_s (c = 1), all cores.
+/// The basin with 16 directions at the configured k_s (c = 1), all cores: batched:0 runs one
+/// simulate() per run (the reference path), batched:1 advances the 16 searches together on the
+/// batched kernel (the default).  Same results (tests/analysis/test_basin.cpp).
 void BM_Basin16Directions(benchmark::State& state) {
   const Configuration c = bantam_without_gust();
   Scenario s = c.scenario;
@@ -47,6 +49,7 @@ void BM_Basin16Directions(benchmark::State& state) {
   BasinOptions o = basin_options(c.run);
   o.directions = 16;
   o.threads = all_threads();
+  o.batched = state.range(0) != 0;
   std::int64_t simulations = 0;
   for (auto _ : state) {
     const BasinResult r = simulated_basin(s, s.theta_hat, o);
@@ -55,7 +58,7 @@ void BM_Basin16Directions(benchmark::State& state) {
   }
   state.counters["simulations"] = static_cast<double>(simulations);
 }
-BENCHMARK(BM_Basin16Directions)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Basin16Directions)->ArgName("batched")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The default sweep: 13 scales 1..1e6, box analysis, 16 directions at the analysis point and at
 /// the box's worst point, all cores.
