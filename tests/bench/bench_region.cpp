@@ -50,13 +50,20 @@ void BM_Basin16Directions(benchmark::State& state) {
   o.directions = 16;
   o.threads = all_threads();
   o.batched = state.range(0) != 0;
-  std::int64_t simulations = 0;
+  std::int64_t simulations = 0, case_steps = 0;
   for (auto _ : state) {
     const BasinResult r = simulated_basin(s, s.theta_hat, o);
     simulations = r.simulations;
+    // Runs × RK4 steps per run (every run at the chosen step unless a confirmation halved it).
+    case_steps = 0;
+    for (const BasinDirection& d : r.directions) case_steps += d.simulations * run_steps(o.simulation, d.step);
     benchmark::DoNotOptimize(r.min_radius);
   }
   state.counters["simulations"] = static_cast<double>(simulations);
+  // Wall time per run and RK4 step (both cores).
+  state.counters["case_step"] = benchmark::Counter(static_cast<double>(case_steps),
+                                                   benchmark::Counter::kIsIterationInvariantRate |
+                                                       benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Basin16Directions)->ArgName("batched")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
