@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -250,5 +251,43 @@ BENCHMARK(BM_MonteCarlo)
     ->UseRealTime();
 
 }  // namespace
+
+#if defined(__x86_64__)
+/// The speed of the arithmetic on one core: independent 512-bit multiplies and adds (8 chains
+/// of each, no fused multiply-add, as the batched kernel is compiled), counted per lane.  The
+/// batched kernel performs about 740 such operations per case and RK4 step for n = 3, m = 6
+/// (README, Speed), so `lane_op` × 740 is the floor of its case_step.
+[[gnu::target("avx512f"), gnu::noipa]] double independent_adds_and_multiplies(std::int64_t rounds) {
+  typedef double Pack __attribute__((vector_size(64)));
+  Pack a[8], b[8];
+  for (int i = 0; i < 8; ++i) {
+    a[i] = Pack{} + (1.0 + i * 1e-9);
+    b[i] = Pack{} + (1.0 - i * 1e-9);
+  }
+  const Pack factor = Pack{} + 0.9999999, increment = Pack{} + 1e-12;
+  for (std::int64_t k = 0; k < rounds; ++k)
+    for (int i = 0; i < 8; ++i) {
+      a[i] = a[i] * factor;
+      b[i] = b[i] + increment;
+    }
+  double sum = 0.0;
+  for (int i = 0; i < 8; ++i)
+    for (int l = 0; l < 8; ++l) sum += a[i][l] + b[i][l];
+  return sum;
+}
+
+void BM_ArithmeticPeak(benchmark::State& state) {
+  if (!__builtin_cpu_supports("avx512f")) {
+    state.SkipWithError("no AVX-512 on this processor");
+    return;
+  }
+  constexpr std::int64_t kRounds = 1 << 20;
+  for (auto _ : state) benchmark::DoNotOptimize(independent_adds_and_multiplies(kRounds));
+  state.counters["lane_op"] = benchmark::Counter(static_cast<double>(kRounds) * 16 * 8,
+                                                 benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ArithmeticPeak)->Unit(benchmark::kMillisecond);
+#endif
 
 BENCHMARK_MAIN();
