@@ -338,26 +338,88 @@ std::string render_svg(const PlotSpec& spec) {
   // Marker labels above the frame, beside their line: rows assigned greedily by overlap.
   L.vx0 = 0.10 * W;
   L.vx1 = 0.95 * W;
-  struct MarkerLabel { double x_px; double x0, x1; bool left; int row; const PlotMarker* m; };
+  struct MarkerLabel { double x_px, w, x0 = 0.0, x1 = 0.0; bool left = false; int row = 0; const PlotMarker* m; };
   std::vector<MarkerLabel> labels;
   for (const PlotMarker& mk : spec.markers) {
     const double x = transform(mk.x, spec.log_x);
     if (!std::isfinite(x) || x < xmin || x > xmax || mk.label.empty()) continue;
     const double xp = L.vx0 + (x - xmin) / (xmax - xmin) * (L.vx1 - L.vx0);
-    const double w = text_width_px(mk.label, kSmall);
-    const bool left = xp + 6.0 + w > W - 4.0;  // no room on the right: write it left of the line
-    labels.push_back({xp, left ? xp - 6.0 - w : xp, left ? xp : xp + 6.0 + w, left, 0, &mk});
+    labels.push_back({.x_px = xp, .w = text_width_px(mk.label, kSmall), .m = &mk});
   }
-  std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x_px < b.x_px; });
-  std::vector<double> row_end;
-  for (MarkerLabel& ml : labels) {
-    int row = 0;
-    while (row < static_cast<int>(row_end.size()) && row_end[static_cast<std::size_t>(row)] + 8.0 > ml.x0) ++row;
-    if (row == static_cast<int>(row_end.size())) row_end.push_back(0.0);
-    row_end[static_cast<std::size_t>(row)] = ml.x1;
+  // The strip spans the page, the legend column included (the legend starts below the strip).
+  const double strip_right = (legend_right ? W + legend_w + 10.0 : W) - 4.0;
+  // Rows of the strip, bottom up.  A marker's line rises from the frame to its label's row, so
+  // besides keeping labels of one row apart, a label must not lie across the line of a marker
+  // whose label is in a higher row.  Each label goes right or left of its line (where the strip
+  // has room); the rows and sides are found by a depth-first search for the fewest rows with
+  // no label crossed by a line (markers are few; the search is capped), and where none exists,
+  // greedily with labels merely kept apart.
+  std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x_px > b.x_px; });
+  const std::size_t k_labels = labels.size();
+  std::vector<std::vector<bool>> sides(k_labels);
+  for (std::size_t i = 0; i < k_labels; ++i) {
+    const MarkerLabel& ml = labels[i];
+    if (ml.x_px + 6.0 + ml.w <= strip_right) sides[i].push_back(false);
+    if (ml.x_px - 6.0 - ml.w >= 4.0) sides[i].push_back(true);
+    if (sides[i].empty()) sides[i].push_back(ml.x_px - L.vx0 > strip_right - ml.x_px);  // too long: the wider side
+  }
+  auto place = [&](std::size_t i, bool left, int row) {
+    MarkerLabel& ml = labels[i];
+    ml.left = left;
+    ml.x0 = left ? ml.x_px - 6.0 - ml.w : ml.x_px;
+    ml.x1 = left ? ml.x_px : ml.x_px + 6.0 + ml.w;
     ml.row = row;
+  };
+  // Whether label i (placed) clashes with none of labels 0..i-1.
+  auto fits = [&](std::size_t i, bool lines) {
+    const MarkerLabel& ml = labels[i];
+    for (std::size_t q = 0; q < i; ++q) {
+      const MarkerLabel& p = labels[q];
+      if (p.row == ml.row && p.x1 + 8.0 > ml.x0 && ml.x1 + 8.0 > p.x0) return false;  // one row: apart
+      if (!lines) continue;
+      if (p.row > ml.row && p.x_px > ml.x0 - 4.0 && p.x_px < ml.x1 + 4.0) return false;  // p's line crosses ml
+      if (p.row < ml.row && ml.x_px > p.x0 - 4.0 && ml.x_px < p.x1 + 4.0) return false;  // ml's line crosses p
+    }
+    return true;
+  };
+  std::vector<MarkerLabel> best;
+  int rows = std::numeric_limits<int>::max();
+  long nodes = 0;
+  auto search = [&](auto&& self, std::size_t i, int used) -> void {
+    if (++nodes > 100000 || used >= rows) return;
+    if (i == k_labels) {
+      rows = used;
+      best = labels;
+      return;
+    }
+    // Any row below the best count so far (a row left empty for now may be filled by a later
+    // label; rows that stay empty are removed below without changing any relation).
+    for (int r = 0; r < static_cast<int>(k_labels) && r + 1 < rows; ++r)
+      for (const bool left : sides[i]) {
+        place(i, left, r);
+        if (fits(i, true)) self(self, i + 1, std::max(used, r + 1));
+      }
+  };
+  if (k_labels > 0) search(search, 0, 0);
+  if (rows != std::numeric_limits<int>::max()) {
+    labels = best;
+    std::vector<int> used_rows;
+    for (const MarkerLabel& ml : labels) used_rows.push_back(ml.row);
+    std::sort(used_rows.begin(), used_rows.end());
+    used_rows.erase(std::unique(used_rows.begin(), used_rows.end()), used_rows.end());
+    for (MarkerLabel& ml : labels)
+      ml.row = static_cast<int>(std::lower_bound(used_rows.begin(), used_rows.end(), ml.row) - used_rows.begin());
+    rows = static_cast<int>(used_rows.size());
+  } else {
+    rows = 0;
+    for (std::size_t i = 0; i < k_labels; ++i) {
+      int row = 0;
+      for (place(i, sides[i].front(), row); !fits(i, false);) place(i, sides[i].front(), ++row);
+      rows = std::max(rows, row + 1);
+    }
   }
-  L.marker_rows = static_cast<int>(row_end.size());
+  if (k_labels == 0) rows = 0;
+  L.marker_rows = rows;
   const double strip_h = L.marker_rows * kRowPx + (L.marker_rows ? 6.0 : 0.0);
 
   L.page_w = W + (legend_right ? legend_w + 10.0 : 0.0);
@@ -540,8 +602,9 @@ std::string render_svg(const PlotSpec& spec) {
     const double cx[1] = {px}, cy[1] = {py};
     plpoin(1, cx, cy, 5);
     const double w = text_width_px(e.text, kSmall);
-    const bool left = px + 10.0 + w > L.vx1;
-    const double x0 = left ? px - 10.0 - w : px + 8.0;
+    // The text starts clear of the cross's glyph (about 10 px wide).
+    const bool left = px + 14.0 + w > L.vx1;
+    const double x0 = left ? px - 14.0 - w : px + 12.0;
     const double ty = std::clamp(py, L.vy0 + kRowPx, L.vy1 - kRowPx);
     white_box(x0 - 2.0, ty - 0.5 * kRowPx, x0 + w + 2.0, ty + 0.5 * kRowPx);
     plcol0(1);

@@ -210,6 +210,7 @@ set_tests_properties(cli.analyze_documented_keys PROPERTIES LABELS cli TIMEOUT 1
 sjacert_cli_test(json_names_version CODE 0 ARGS montecarlo --cases 1 --json
   STDOUT "\"sjacert\": {[^}]*\"commit\": \"[^\"]+\",[^}]*\"version\": \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
 include(${CMAKE_CURRENT_SOURCE_DIR}/review_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/figure_tests.cmake)
 # design on a square B: no null-space freedom, said so (not "NLopt, 0 evaluations, failed").
 file(WRITE ${SJACERT_CLI_DATA}/square_B.toml "[scenario]\nname = \"square\"\n[plant]\nA = [[-1.0, 0.5], [0.0, -2.0]]\n\
 B = [[1.0, 0.2], [0.1, 1.0]]\n[sja]\ntheta1_hat = [10, 11]\ntheta2_hat = [5, 5]\n[reference]\nA_m = [[-2.0, 0.0], [0.0, -3.0]]\n\
