@@ -19,6 +19,7 @@
 #include "model/flight_log.hpp"
 #include "model/input_error.hpp"
 #include "reports/identification_report.hpp"
+#include "solvers/distributed.hpp"
 
 namespace sjacert::cli {
 
@@ -51,11 +52,13 @@ E parse_enum(const std::string& option, const std::string& text, const char* wha
 
 /// One output file written whole or not at all: the content goes to a temporary sibling that
 /// is renamed over `path` by commit(); a FileOutput not committed removes its temporary file.
-/// (The directory counterpart is write_outputs.)  Failures throw OutputError (exit 3).
+/// (The directory counterpart is write_outputs.)  Failures throw OutputError (exit 3).  Under
+/// MPI only rank 0 writes, as write_outputs (the other ranks' FileOutput does nothing).
 class FileOutput {
  public:
   FileOutput(const std::string& option, const std::string& path, const std::string& content)
-      : option_(option), path_(path) {
+      : option_(option), path_(path), active_(process_rank() == 0) {
+    if (!active_) return;
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::path parent = path_.parent_path();
@@ -78,9 +81,10 @@ class FileOutput {
   FileOutput& operator=(const FileOutput&) = delete;
   ~FileOutput() {
     std::error_code ec;
-    if (!committed_) std::filesystem::remove(tmp_, ec);
+    if (active_ && !committed_) std::filesystem::remove(tmp_, ec);
   }
   void commit() {
+    if (!active_) return;
     std::error_code ec;
     std::filesystem::rename(tmp_, path_, ec);
     if (ec) throw OutputError(fmt::format("{} {}: cannot rename into place: {}", option_, path_.string(), ec.message()));
@@ -90,6 +94,7 @@ class FileOutput {
  private:
   std::string option_;
   std::filesystem::path path_, tmp_;
+  bool active_;
   bool committed_ = false;
 };
 
