@@ -12,6 +12,7 @@
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "reports/gain_optimization_report.hpp"
+#include "solvers/distributed.hpp"
 
 namespace sjacert::cli {
 
@@ -64,6 +65,7 @@ class OptimizeProgress {
 
   void operator()(const GainOptimizationProgress& p) {
     const double elapsed = now_seconds() - start_;
+    if (process_rank() != 0) return;  // under MPI rank 0 alone reports
     if (p.stage == GainOptimizationStage::Start) {
       per_evaluation_ = elapsed;
       const double validation = 2.0 * elapsed * static_cast<double>(validate_) / static_cast<double>(train_);

@@ -57,7 +57,8 @@ void check_step(const Scenario& scenario, const SimulationSettings& settings, bo
   const StepStabilityResult r = check_rk4_step(scenario, settings);
   if (r.status != StepStability::Unstable) return;
   if (!force) throw InputError(scenario.source + ": simulation.step", r.message + " (or --force to run anyway)");
-  std::fprintf(stderr, "sjacert: warning: %s; running anyway (--force): a divergence is numerical, not evidence "
+  if (process_rank() == 0)
+    std::fprintf(stderr, "sjacert: warning: %s; running anyway (--force): a divergence is numerical, not evidence "
                "against the gains\n", r.message.c_str());
 }
 
