@@ -1,6 +1,7 @@
 // controller.state_order: certifying a scenario in a state order is certifying the scenario
 // whose matrices were permuted by hand, and design's best design, written as a configuration
 // and read back, certifies to the p* design reported.
+#include <cmath>
 #include <numeric>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "analysis/certification.hpp"
 #include "analysis/design.hpp"
 #include "analysis/envelope.hpp"
+#include "analysis/gain_optimization.hpp"
 #include "analysis/parameter_point.hpp"
 #include "model/allocation.hpp"
 #include "model/scenario_io.hpp"
@@ -204,4 +206,60 @@ TEST_CASE("design's best design, written out and read back, certifies to design'
   // certify's p* (the box analyzer of the written scenario) against design's own.
   const PStarResult p = EnvelopeAnalyzer(written.scenario).p_star(BoxCondition::Dominance, o.p_star);
   CHECK(p.p_star == r.best_p_star);
+}
+
+TEST_CASE("optimize's certificate constraints with a state order are those of the scenario permuted by hand",
+          "[state_order][optimize]") {
+  const Configuration c = load_preset_configuration("bantam");
+  const std::vector<int> order{2, 0, 1};
+  Scenario keyed = c.scenario;
+  keyed.controller.state_order = order;
+  validate_scenario(keyed);
+  const Scenario hand = permuted_by_hand(c.scenario, order, allocation_matrix(c.scenario));
+  GainOptimizationOptions o = gain_optimization_options(c.run);
+  o.simulation.horizon = 3.0;
+  o.problem.train_cases = 3;
+  o.problem.validate_cases = 3;
+  o.budget = 3;
+  // Every certificate constraint, at the corners of the training box.
+  o.problem.ks_condition = KsConstraint::W;
+  o.problem.beta_condition = BetaConstraint::WithoutGust;
+  o.problem.certificate_points = CertificatePoints::Corners;
+  o.problem.min_p_star = 0.1;
+  const GainOptimizationResult a = optimize_gains(keyed, o), b = optimize_gains(hand, o);
+  // The start is the same controller in both coordinates: the same certificate rows ...
+  const CertificateSummary& x = a.certificate_start;
+  const CertificateSummary& y = b.certificate_start;
+  CHECK(x.points == y.points);
+  CHECK(x.points == 1 << c.scenario.m());
+  CHECK(x.decomposition == y.decomposition);
+  CHECK(x.dominance == y.dominance);
+  CHECK(x.beta_with_gust == y.beta_with_gust);
+  CHECK(x.beta_without_gust == y.beta_without_gust);
+  CHECK(x.ks_paper == y.ks_paper);
+  CHECK(x.ks_W == y.ks_W);
+  auto close = [](double p, double q) {
+    return (std::isinf(p) && p == q) || std::abs(p - q) <= 1e-9 * std::max(1.0, std::abs(q));
+  };
+  CHECK(close(x.beta_required_with_gust, y.beta_required_with_gust));
+  CHECK(close(x.beta_required_without_gust, y.beta_required_without_gust));
+  CHECK(close(x.ks_margin, y.ks_margin));
+  CHECK(close(x.W_min_eig, y.W_min_eig));
+  REQUIRE(x.p_star);
+  REQUIRE(y.p_star);
+  CHECK(*x.p_star == *y.p_star);  // B' and K' are the same numbers by either route
+  // ... the same constraint values at the start ...
+  REQUIRE(a.constraints.size() == b.constraints.size());
+  for (std::size_t k = 0; k < a.constraints.size(); ++k) {
+    INFO(a.constraints[k].description);
+    CHECK(a.constraints[k].kind == b.constraints[k].kind);
+    CHECK(close(a.constraints[k].start, b.constraints[k].start));
+  }
+  // ... and the same simulations, up to the rounding of the permuted products.
+  CHECK(close(a.training_start.cost, b.training_start.cost));
+  // Without the key the order-dependent rows differ (the unpivoted S·T depends on the order).
+  const GainOptimizationResult plain = optimize_gains(c.scenario, o);
+  CHECK_FALSE((close(plain.certificate_start.ks_margin, x.ks_margin) &&
+               close(plain.certificate_start.W_min_eig, x.W_min_eig) &&
+               close(plain.certificate_start.beta_required_without_gust, x.beta_required_without_gust)));
 }
