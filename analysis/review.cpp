@@ -186,11 +186,9 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
                                  "(21) over the box");
   ConditionVerdict beta = verdict(ReviewCondition::BoxBeta, "beta bound over the configured box (p*_beta)",
                                   "(33) over the box");
-  ConditionVerdict ks = verdict(ReviewCondition::BoxKs, "k_s condition over the box", "(46) over the box");
-  not_covered(ks, "the k_s condition (46) is not part of the box analysis (it is checked at theta_hat above)");
   if (!r.box) {
     for (ConditionVerdict* v : {&a3, &dom, &beta}) not_covered(*v, "not run: the box stage was skipped");
-    for (ConditionVerdict* v : {&a3, &dom, &beta, &ks}) out.push_back(*v);
+    for (ConditionVerdict* v : {&a3, &dom, &beta}) out.push_back(*v);
     return;
   }
   const BoxReview& b = *r.box;
@@ -233,7 +231,6 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
                                num(b.analysis.beta_given), b.p_star_beta.message);
   }
   out.push_back(beta);
-  out.push_back(ks);
 }
 
 void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
@@ -244,6 +241,8 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
   if (!r.monte_carlo) {
     not_covered(guard, "not run: the Monte Carlo stage was skipped");
     not_covered(mc, "not run: the Monte Carlo stage was skipped");
+    out.push_back(guard);
+    out.push_back(mc);
   } else {
     const MonteCarloResult& m = *r.monte_carlo;
     const std::string sampled = fmt::format("sampled ({} cases, seed {})", m.total, m.seed);
@@ -292,47 +291,175 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
   out.push_back(step);
 }
 
-void later_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
-  const struct {
-    ReviewCondition c;
-    ReviewStage s;
-    const char* title;
-    const char* eq;
-  } later[] = {{ReviewCondition::Region, ReviewStage::Region, "attraction region versus k_s", "(48)-(49)"},
-               {ReviewCondition::Optimization, ReviewStage::Optimization, "gain optimization", "-"},
-               {ReviewCondition::Identification, ReviewStage::Identification, "SJA parameter identification", "(2)"}};
-  for (const auto& l : later) {
-    ConditionVerdict v = verdict(l.c, l.title, l.eq);
-    if (l.s == ReviewStage::Identification) {
-      // Identification needs measured data, which a scenario does not hold; an identified box
-      // enters the review as the configured box (`sjacert identify --box-out`, then --config).
-      const std::string& box_source = r.configuration.scenario.uncertainty.source;
-      not_covered(v, box_source.empty()
-                         ? "not run: identification needs bench or flight data (sjacert identify); the box is the "
-                           "configured one"
-                         : "not run here; the configured box comes from: " + box_source);
-    } else if (l.s == ReviewStage::Region) {
-      not_covered(v, "not run by the review: see sjacert region (the attraction region versus k_s)");
-    } else {
-      not_covered(v, "not run by the review: see sjacert optimize (gain optimization, validated on held-out cases)");
-    }
-    out.push_back(v);
-  }
+/// The guarantee of a region failure: the conditions decided algebraically are exact; (33)
+/// rests on ζ sampled in time; the guard bound and V(0) at the origin are rigorous bounds, so
+/// "no certified set" is exact for the method (the proof cannot be made), not a claim that the
+/// loop leaves a set.
+GuaranteeKind region_failure_guarantee(RegionStatus status) {
+  return status == RegionStatus::BetaFails ? GuaranteeKind::SampledInTime : GuaranteeKind::Exact;
 }
 
-std::vector<ConditionVerdict> verdicts_of(const ReviewResult& r) {
+std::string basin_sentence(const RegionScalePoint& p, const RegionSweepResult& r) {
+  if (!p.basin) return "basins not simulated";
+  const BasinResult& b = *p.basin;
+  if (b.status == BasinStatus::NotSimulated) return "basin not simulated (the stable RK4 step exceeds region.max_run_steps)";
+  if (b.status == BasinStatus::OriginFails) return "simulated basin: the loop fails near the origin";
+  return fmt::format("simulated basin at theta_hat: min ||e(0)|| {}{} over {} directions (sampled, seed {})",
+                     b.min_beyond_limit ? ">= " : "", num(b.min_radius), b.directions.size(), r.seed);
+}
+
+void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
+  ConditionVerdict reg = verdict(ReviewCondition::Region, "certified attraction region at the configured gains (c = 1)",
+                                 "(46)-(49) with the guard (6)");
+  ConditionVerdict ks = verdict(ReviewCondition::BoxKs, "k_s condition over the box", "(46) over the box");
+  if (!r.region || r.region->points.empty() || r.region->points.front().scale != 1.0) {
+    not_covered(reg, "not run: the region stage was skipped");
+    not_covered(ks, "not run: the region stage (whose box points decide (46) over the box) was skipped");
+    if (r.point && r.point->conditions_evaluated && !r.point->ks.passed) {
+      // theta_hat lies in every box (lambda = 1 is inside [1 - p-, 1 + p+]).
+      ks.status = VerdictStatus::Fails;
+      ks.guarantee = GuaranteeKind::Exact;
+      ks.guarantee_text = "exact (algebraic) at theta_hat, a point of the box";
+      set_value(ks, "margin_at_theta_hat", r.point->ks.margin,
+                fmt::format("fails at theta_hat: margin {}", num(r.point->ks.margin)));
+      ks.message = "(46) fails at theta_hat, which lies in the box (see the row at theta_hat); the region stage, "
+                   "which samples the rest of the box, was skipped";
+    }
+    out.push_back(reg);
+    out.push_back(ks);
+    return;
+  }
+  const RegionSweepResult& g = *r.region;
+  const RegionScalePoint& c1 = g.points.front();  // c = 1: the configured k_s
+
+  // The region at theta_hat for the configured gains: either test gives a certified set.
+  const bool paper = c1.point_paper.status == RegionStatus::Certified;
+  const bool W = c1.point_W.status == RegionStatus::Certified;
+  const auto first = [](const std::optional<double>& c) { return c ? num(*c) : std::string("none"); };
+  const std::string grid = g.points.size() == 1 ? std::string("c = 1 only")
+                                                : fmt::format("c in [{}, {}], {} scales", num(g.points.front().scale),
+                                                              num(g.points.back().scale), g.points.size());
+  if ((paper || W) && r.configuration.scenario.controller.mu1_sign != Mu1Sign::Convergent) {
+    // The sets rest on the proof, whose premise the printed sign of (16) breaks.
+    reg.status = VerdictStatus::Fails;
+    reg.guarantee = GuaranteeKind::Exact;
+    reg.guarantee_text = kExact;
+    set_value(reg, "certified_radius", kNaN, "no certificate (controller.mu1_sign = \"paper\")");
+    reg.message = std::string(kPaperSignMessage) + "; " + basin_sentence(c1, g);
+  } else if (paper || W) {
+    const CertifiedSet& best = W && (!paper || c1.point_W.radius >= c1.point_paper.radius) ? c1.point_W : c1.point_paper;
+    reg.status = VerdictStatus::Holds;
+    reg.guarantee = GuaranteeKind::SampledInTime;
+    reg.guarantee_text = "certified by the Lyapunov argument with the guard (exact radius for V(0) over the ball); "
+                         "beta_required (33) rests on zeta sampled in time with a rigorous tail bound";
+    set_value(reg, "certified_radius", best.radius,
+              fmt::format("||e(0)|| < {} ({} test, {} limit)", num(best.radius), best.test == LyapunovTest::W ? "W" : "(46)",
+                          to_string(best.binding)));
+    reg.message = fmt::format("(46): {}; W: {}; {}", paper ? "R = " + num(c1.point_paper.radius) : c1.point_paper.message,
+                              W ? "R = " + num(c1.point_W.radius) : c1.point_W.message, basin_sentence(c1, g));
+  } else {
+    reg.status = VerdictStatus::Fails;
+    reg.guarantee = region_failure_guarantee(c1.point_W.status);
+    reg.guarantee_text = reg.guarantee == GuaranteeKind::SampledInTime
+                             ? "beta_required (33) rests on zeta sampled in time with a rigorous tail bound"
+                             : kExact;
+    set_value(reg, "certified_radius", kNaN, fmt::format("no certified set ({})", to_string(c1.point_W.status)));
+    reg.message = fmt::format("{}; first certified scale on the grid ({}): (46) {}, W {}; {}", c1.point_W.message, grid,
+                              first(g.first_certified_scale), first(g.first_certified_scale_W), basin_sentence(c1, g));
+  }
+  out.push_back(reg);
+
+  // (46) over the box, from the region's box points at c = 1: every sampled point certified
+  // (then (46) holds at each: sampled evidence), or a sampled point where (46) itself fails (a
+  // counterexample: exact).  Where the worst point stops at an earlier condition the region
+  // does not decide (46) there; theta_hat, which lies in the box, may still refute it.
+  const BoxRegionResult& b = c1.box_paper;
+  const std::string points = fmt::format("{} cases: {} vertices and {} uniform points of the box, seed {}", b.points,
+                                         g.box_vertices, g.box_uniform, g.seed);
+  if (b.points > 0 && b.status == RegionStatus::Certified) {
+    ks.status = VerdictStatus::Holds;
+    ks.guarantee = GuaranteeKind::Sampled;
+    ks.guarantee_text = "sampled (" + points + "); not a bound over the box";
+    set_value(ks, "box_points_certified", static_cast<double>(b.certified_points),
+              fmt::format("(46) holds at {}/{} sampled box points", b.certified_points, b.points));
+    ks.message = b.message;
+  } else if (b.status == RegionStatus::KsFails) {
+    ks.status = VerdictStatus::Fails;
+    ks.guarantee = GuaranteeKind::Exact;
+    ks.guarantee_text = fmt::format("exact (algebraic) at box point {} of the region's samples ({})", b.worst_index, points);
+    set_value(ks, "box_points_certified", static_cast<double>(b.certified_points),
+              fmt::format("(46) fails at sampled box point {}", b.worst_index));
+    ks.message = b.message;
+  } else if (r.point && r.point->conditions_evaluated && !r.point->ks.passed) {
+    ks.status = VerdictStatus::Fails;
+    ks.guarantee = GuaranteeKind::Exact;
+    ks.guarantee_text = "exact (algebraic) at theta_hat, a point of the box";
+    set_value(ks, "margin_at_theta_hat", r.point->ks.margin,
+              fmt::format("fails at theta_hat: margin {}", num(r.point->ks.margin)));
+    ks.message = fmt::format("(46) fails at theta_hat, which lies in the box (see the row at theta_hat); the region's "
+                             "box points ({}) stop at {} before (46): {}",
+                             points, to_string(b.status), b.message);
+  } else {
+    not_covered(ks, fmt::format("undecided: the region's box points at c = 1 ({}) stop at {} before (46) is decisive: {}",
+                                points, to_string(b.status), b.message));
+  }
+  out.push_back(ks);
+}
+
+void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
+  ConditionVerdict v = verdict(ReviewCondition::Optimization,
+                               "gain optimization: the best gains no worse than the start on held-out cases", "-");
+  if (!r.optimization) {
+    not_covered(v, "not run: the optimization stage was skipped");
+    out.push_back(v);
+    return;
+  }
+  const GainOptimizationResult& o = *r.optimization;
+  const CaseSetCost& vs = o.validation_start;
+  const CaseSetCost& vb = o.validation_best;
+  switch (o.status) {
+    case GainOptimizationStatus::Improved:
+    case GainOptimizationStatus::NoImprovement: v.status = VerdictStatus::Holds; break;
+    case GainOptimizationStatus::WorseOnValidation:
+    case GainOptimizationStatus::Infeasible: v.status = VerdictStatus::Fails; break;
+  }
+  v.guarantee = GuaranteeKind::Optimized;
+  v.guarantee_text = fmt::format("optimized ({} evaluations of {} training cases, seed {}; no claim of global "
+                                 "optimality); validated: sampled ({} cases, seed {})",
+                                 o.evaluations, o.training_start.total, o.training_start.seed, vs.total, vs.seed);
+  set_value(v, "validation_cost_best", vb.cost,
+            fmt::format("validation cost {} vs start {} ({})", num(vb.cost), num(vs.cost), to_string(o.status)));
+  v.message = o.message + (o.generalization == GeneralizationVerdict::Overfit ? "; " + o.generalization_message : "");
+  out.push_back(v);
+}
+
+void identification_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
+  ConditionVerdict v = verdict(ReviewCondition::Identification, "SJA parameter identification", "(2)");
+  // Identification needs measured data, which a scenario does not hold; an identified box
+  // enters the review as the configured box (`sjacert identify --box-out`, then --config).
+  const std::string& box_source = r.configuration.scenario.uncertainty.source;
+  not_covered(v, box_source.empty()
+                     ? "not run: identification needs bench or flight data (sjacert identify); the box is the "
+                       "configured one"
+                     : "not run here; the configured box comes from: " + box_source);
+  out.push_back(v);
+}
+
+}  // namespace
+
+std::vector<ConditionVerdict> review_verdicts(const ReviewResult& r) {
   std::vector<ConditionVerdict> v;
   point_verdicts(r, v);
   box_verdicts(r, v);
   simulation_verdicts(r, v);
-  later_verdicts(r, v);
+  region_verdicts(r, v);
+  optimization_verdict(r, v);
+  identification_verdict(r, v);
   std::stable_sort(v.begin(), v.end(), [](const ConditionVerdict& a, const ConditionVerdict& b) {
     return static_cast<int>(a.condition) < static_cast<int>(b.condition);
   });
   return v;
 }
-
-}  // namespace
 
 bool review_stage_available(ReviewStage) { return true; }
 
@@ -362,6 +489,21 @@ ReviewPlan review_plan(const Configuration& c, ReviewDepth depth) {
   p.monte_carlo = monte_carlo_options(c.run);
   p.monte_carlo.recording = SeriesRecording::Record;
   if (!quick) p.monte_carlo.settings.cases = std::max<std::int64_t>(p.monte_carlo.settings.cases, 1000);
+  // Region: `sjacert region` with the [region] settings (c = 1 first: the configured gains);
+  // quick: c = 1 and the first directions only.
+  p.region = region_sweep_options(c.run);
+  if (quick) {
+    p.region.scale_min = p.region.scale_max = 1.0;
+    p.region.scale_steps = 1;
+    p.region.settings.directions = std::min(p.region.settings.directions, kQuickRegionDirections);
+  }
+  // Optimization: `sjacert optimize` (quick: a few evaluations on a few cases).
+  p.optimization = gain_optimization_options(c.run);
+  if (quick) {
+    p.optimization.budget = kQuickOptimizationBudget;
+    p.optimization.problem.train_cases = std::min(p.optimization.problem.train_cases, kQuickTrainCases);
+    p.optimization.problem.validate_cases = std::min(p.optimization.problem.validate_cases, kQuickValidateCases);
+  }
   return p;
 }
 
@@ -378,7 +520,19 @@ std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPla
                                             p.envelope.simulation_cases * per_simulation) + 0.3},
           {ReviewStage::Design, (p.design.optimizer.global_max_evaluations + p.design.optimizer.local_max_evaluations) * 1.5e-3 +
                                     p.design.validation_cases * per_simulation + 0.3},
-          {ReviewStage::MonteCarlo, static_cast<double>(p.monte_carlo.settings.cases) * per_simulation}};
+          {ReviewStage::MonteCarlo, static_cast<double>(p.monte_carlo.settings.cases) * per_simulation},
+          // Box points (certificates), then about 15 bisection runs per direction at theta_hat
+          // and at the box's worst point for each simulated scale (for bantam the scales above
+          // c ~ 10^3 are too stiff to simulate, and stop at the certificates).
+          {ReviewStage::Region, static_cast<double>(p.region.settings.box_samples) * 2e-4 +
+                                    std::min(p.region.scale_steps, 7) * 2.0 * p.region.settings.directions * 15.0 *
+                                        per_simulation},
+          // Every evaluation simulates the training set, the validation both tunings, on the
+          // batched kernel (README "Speed": about 1/16 of a recorded scalar run per case).
+          {ReviewStage::Optimization,
+           (static_cast<double>(p.optimization.budget) * static_cast<double>(p.optimization.problem.train_cases) +
+            2.0 * static_cast<double>(p.optimization.problem.validate_cases)) *
+               per_simulation / 16.0}};
 }
 
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options) {
@@ -389,6 +543,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   r.threads = resolve_threads(options.threads);
   ReviewPlan& plan = r.plan;
   plan.envelope.threads = plan.design.threads = plan.monte_carlo.threads = options.threads;
+  plan.region.threads = plan.optimization.threads = options.threads;
   const Scenario& s = r.configuration.scenario;
 
   std::vector<std::pair<ReviewStage, double>> stages;
@@ -442,7 +597,25 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     r.failure = failure_probability_bound(r.monte_carlo->total - r.monte_carlo->converged, r.monte_carlo->total,
                                           plan.failure);
   });
-  r.verdicts = verdicts_of(r);
+  run(ReviewStage::Region, [&] {
+    RegionSweepOptions ro = plan.region;
+    ro.progress = [&](std::int64_t done, std::int64_t total) {
+      clock.report(static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
+    };
+    r.region = sweep_region(s, ro);
+  });
+  run(ReviewStage::Optimization, [&] {
+    GainOptimizationOptions go = plan.optimization;
+    const double per_evaluation = 1.0 / (go.budget + 2.0 * static_cast<double>(go.problem.validate_cases) /
+                                                         static_cast<double>(std::max<std::int64_t>(go.problem.train_cases, 1)));
+    go.progress = [&](const GainOptimizationProgress& p) {
+      clock.report(p.stage == GainOptimizationStage::Validation
+                       ? 1.0 - (2 - p.validation_done) * (1.0 - go.budget * per_evaluation) / 2.0
+                       : p.evaluations * per_evaluation);
+    };
+    r.optimization = optimize_gains(s, go);
+  });
+  r.verdicts = review_verdicts(r);
   r.total_seconds = clock.elapsed();
   return r;
 }

@@ -8,13 +8,16 @@
 ///   design     state orderings and allocations that enlarge p*, validated       (analysis/design)
 ///   montecarlo the Monte Carlo study and its failure probability                (analysis/monte_carlo,
 ///                                                                                analysis/failure_probability)
+///   region     the attraction region versus k_s: certified radius and basin      (analysis/region_sweep)
+///   optimization  gains optimized on training cases, validated on held-out ones (analysis/gain_optimization)
 ///
 /// and one verdict per condition (holds / fails / not covered, with its guarantee), the
 /// summary a reviewer reads first.  What each stage runs is a pure function of the
 /// configuration and the depth (review_plan), so a second reviewer who re-runs the plan gets
 /// the same numbers: every stage is deterministic (seeded, thread-count independent).
-/// Stages that sjacert cannot run yet (attraction region, gain optimization, identification)
-/// are reported as not available rather than left out, so the report says what was not done.
+/// Identification needs measured data, which a configuration does not hold: it is reported as
+/// not run (naming where the configured box came from) rather than left out, so the report
+/// says what was not done.
 
 #include <array>
 #include <chrono>
@@ -31,7 +34,9 @@
 #include "analysis/design.hpp"
 #include "analysis/envelope.hpp"
 #include "analysis/failure_probability.hpp"
+#include "analysis/gain_optimization.hpp"
 #include "analysis/monte_carlo.hpp"
+#include "analysis/region_sweep.hpp"
 #include "analysis/step_stability.hpp"
 #include "model/configuration.hpp"
 #include "model/enum_names.hpp"
@@ -68,14 +73,32 @@ struct ReviewPlan {
   DesignOptions design;           ///< orderings, allocation search and its validation
   MonteCarloOptions monte_carlo;  ///< the study (series recorded for the figures)
   FailureProbabilityOptions failure;
+  RegionSweepOptions region;      ///< the sweep of `sjacert region` with the [region] settings
+  GainOptimizationOptions optimization;  ///< `sjacert optimize` with the [optimize] settings
 };
 
 /// The plan of `depth` for a configuration.  Full: the envelope of `sjacert envelope`
-/// (12 levels, 10⁵ samples) with 20 simulations per level, the design of `sjacert design`, and
+/// (12 levels, 10⁵ samples) with 20 simulations per level, the design of `sjacert design`,
 /// max(configured, 1000) Monte Carlo cases (0 of 1000 failed bounds the failure probability by
-/// 0.3 % at 95 %); Quick: 6 levels of 5000 samples with 5 simulations, a design search of 120
-/// evaluations validated by 10 cases, and the configured Monte Carlo cases (the paper's 20).
+/// 0.3 % at 95 %), the region sweep of `sjacert region` (13 scales c in [1, 10⁶], the
+/// configured region.directions) and the optimization of `sjacert optimize` (300 evaluations on
+/// the configured training and validation sets).  Quick: 6 levels of 5000 samples with 5
+/// simulations, a design search of 120 evaluations validated by 10 cases, the configured Monte
+/// Carlo cases (the paper's 20), the region at c = 1 alone with at most kQuickRegionDirections
+/// basin directions, and an optimization of kQuickOptimizationBudget evaluations on at most
+/// kQuickTrainCases training and kQuickValidateCases validation cases.  The region and
+/// optimization settings are ones that `sjacert region` (--ks-scale, --directions) and
+/// `sjacert optimize` (--budget, --train-cases, --validate-cases) accept, so either command
+/// reproduces the review's numbers on the same configuration (review.plan names the command).
 ReviewPlan review_plan(const Configuration& configuration, ReviewDepth depth);
+
+/// The quick review's region: the configured gains (c = 1) and the first two directions (±e1).
+inline constexpr int kQuickRegionDirections = 2;
+/// The quick review's optimization: a few evaluations on a few cases (well under a second);
+/// the numbers show the stage working, not an optimum.
+inline constexpr int kQuickOptimizationBudget = 6;
+inline constexpr std::int64_t kQuickTrainCases = 4;
+inline constexpr std::int64_t kQuickValidateCases = 8;
 
 /// The planned stages, in order, each with its estimated share of the run time.
 std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPlan& plan);
@@ -125,12 +148,12 @@ enum class ReviewCondition {
   WTest,              ///< W ≻ 0 at θ̂
   BoxDominance,       ///< minors and ε > 0 over the configured box (p*)
   BoxBeta,            ///< the β bound over the configured box (p*_β)
-  BoxKs,              ///< (46) over the box: not part of the box analysis
+  BoxKs,              ///< (46) over the box: from the region stage's box points at c = 1
   GuardClipping,      ///< the guard (6) never clips in the Monte Carlo study
   MonteCarlo,         ///< every Monte Carlo case converges
   StepStability,      ///< the RK4 step is stable for the closed loop's linear part
-  Region,             ///< attraction region (48)–(49)
-  Optimization,       ///< gain optimization
+  Region,             ///< a certified attraction region (48)–(49) for the configured gains
+  Optimization,       ///< gain optimization: the best gains no worse than the start on validation
   Identification,     ///< SJA parameter identification
 };
 inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 15> kReviewConditionNames{
@@ -189,6 +212,8 @@ struct ReviewResult {
   std::optional<DesignResult> design;
   std::optional<MonteCarloResult> monte_carlo;
   std::optional<FailureProbability> failure;     ///< of the Monte Carlo study
+  std::optional<RegionSweepResult> region;       ///< the attraction region versus k_s
+  std::optional<GainOptimizationResult> optimization;
   std::vector<ConditionVerdict> verdicts;        ///< the summary, in ReviewCondition order
   std::vector<StageTiming> timings;
   double total_seconds = 0.0;
@@ -199,9 +224,13 @@ struct ReviewResult {
 /// configuration (as the commands do); every mathematical outcome is a verdict.
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options = {});
 
-/// Whether a stage's analysis exists in this build: every one does.  The region, optimization
-/// and identification stages are not run by the review yet (identification needs measured
-/// data); their sections and verdicts say "not run" and name the command that runs them.
+/// The verdict summary of a review's results, one per ReviewCondition in order (run_review
+/// fills ReviewResult::verdicts with it).  A stage that did not run gives "not covered".
+std::vector<ConditionVerdict> review_verdicts(const ReviewResult& review);
+
+/// Whether a stage's analysis exists in this build: every one does.  Identification is not run
+/// by the review (it needs measured data); its section and verdict say "not run" and name the
+/// command that runs it.
 bool review_stage_available(ReviewStage stage);
 
 }  // namespace sjacert

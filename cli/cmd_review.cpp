@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 
 #include "analysis/review.hpp"
 #include "cli/common.hpp"
+#include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
 #include "reports/certificate.hpp"
@@ -29,8 +31,20 @@ struct ReviewCliOptions {
   OutputOptions out;
   bool quick = false;
   bool json = false;
+  std::vector<std::string> skip;  ///< stage names
   std::string verify;  ///< certificate to check
 };
+
+std::set<ReviewStage> skipped_stages(const std::vector<std::string>& names) {
+  std::set<ReviewStage> out;
+  for (const std::string& name : names) {
+    const auto stage = enum_from_string<ReviewStage>(name);
+    if (!stage)
+      throw InputError("--skip " + name, fmt::format("not a stage of the review (expected {})", enum_choices<ReviewStage>()));
+    out.insert(*stage);
+  }
+  return out;
+}
 
 /// The command line exactly as given (Linux: /proc/self/cmdline), else the subcommand alone.
 std::vector<std::string> command_line() {
@@ -84,6 +98,7 @@ void run_review_command(const ReviewCliOptions& o) {
   StageProgress progress(progress_display(o.json));
   ReviewOptions ro;
   ro.depth = o.quick ? ReviewDepth::Quick : ReviewDepth::Full;
+  ro.skip = skipped_stages(o.skip);
   ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
   const ReviewResult r = run_review(c, ro);
 
@@ -144,6 +159,7 @@ void run_verify_command(const ReviewCliOptions& o) {
   StageProgress progress(progress_display(o.json));
   ReviewOptions ro;
   ro.depth = input.depth;
+  ro.skip = input.skipped;
   ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
   const ReviewResult r = run_review(c, ro);
   ReviewProvenance provenance;
@@ -192,11 +208,17 @@ void register_review(CLI::App& app) {
   auto* quick = cmd->add_flag("--quick", o->quick,
                               "Fewer samples, levels, evaluations and cases (labelled as such in the report): seconds");
   cmd->add_flag("--json", o->json, "Print certificate.json (with --verify: the comparison) on stdout instead of the summary");
+  auto* skip = cmd->add_option("--skip", o->skip,
+                               fmt::format("Stages not to run, comma-separated ({}); their sections and verdicts say "
+                                           "\"not run\"",
+                                           enum_choices<ReviewStage>()))
+                   ->delimiter(',');
   auto* verify = cmd->add_option("--verify", o->verify,
                                  "Recompute the certificate FILE from its embedded scenario: exit 0 when every number "
                                  "reproduces, 1 with the differing fields")
                      ->check(CLI::ExistingFile);
   verify->excludes(quick);
+  verify->excludes(skip);
   for (const char* name : {"--preset", "--config", "--out", "--force"})
     if (CLI::Option* opt = cmd->get_option_no_throw(name)) verify->excludes(opt);
   cmd->callback([o] {

@@ -11,7 +11,9 @@
 #include "model/scenario_io.hpp"
 #include "reports/certification_report.hpp"
 #include "reports/envelope_report.hpp"
+#include "reports/gain_optimization_report.hpp"
 #include "reports/json_util.hpp"
+#include "reports/region_report.hpp"
 #include "reports/sha256.hpp"
 #include "reports/simulation_report.hpp"
 #include "reports/version.hpp"
@@ -54,6 +56,20 @@ json verdict_json(const ConditionVerdict& v) {
           {"message", v.message}};
 }
 
+/// The command that runs the review's region stage alone on the same configuration.
+std::string region_command(const ReviewPlan& p) {
+  return fmt::format("sjacert region --ks-scale {:g}:{:g}:{} --directions {}", p.region.scale_min, p.region.scale_max,
+                     p.region.scale_steps, p.region.settings.directions);
+}
+
+/// The command that runs the review's optimization stage alone on the same configuration.
+std::string optimization_command(const ReviewPlan& p) {
+  const GainOptimizationOptions& o = p.optimization;
+  return fmt::format("sjacert optimize --budget {} --train-cases {} --validate-cases {} --algorithm {}+{} --seed {}",
+                     o.budget, o.problem.train_cases, o.problem.validate_cases, to_string(o.global), to_string(o.local),
+                     o.seed);
+}
+
 json plan_json(const ReviewPlan& p) {
   return {{"depth", p.depth},
           {"box", {{"max_boxes", p.box.max_boxes},
@@ -76,7 +92,26 @@ json plan_json(const ReviewPlan& p) {
                            {"seed", p.monte_carlo.settings.seed},
                            {"tail_fraction", p.monte_carlo.settings.criterion.tail_fraction},
                            {"converged_tolerance", p.monte_carlo.settings.criterion.tolerance}}},
-          {"failure_probability_confidence", p.failure.confidence}};
+          {"failure_probability_confidence", p.failure.confidence},
+          {"region", {{"scale_min", p.region.scale_min},
+                      {"scale_max", p.region.scale_max},
+                      {"scale_steps", p.region.scale_steps},
+                      {"directions", p.region.settings.directions},
+                      {"box_samples", p.region.settings.box_samples},
+                      {"seed", p.region.settings.seed},
+                      {"relative_tolerance", p.region.settings.relative_tolerance},
+                      {"max_radius", p.region.settings.max_radius},
+                      {"max_run_steps", p.region.settings.max_run_steps},
+                      {"command", region_command(p)}}},
+          {"optimization", {{"budget", p.optimization.budget},
+                            {"algorithm", fmt::format("{}+{}", to_string(p.optimization.global),
+                                                      to_string(p.optimization.local))},
+                            {"seed", p.optimization.seed},
+                            {"train_cases", p.optimization.problem.train_cases},
+                            {"train_seed", p.optimization.problem.train_seed},
+                            {"validate_cases", p.optimization.problem.validate_cases},
+                            {"validate_seed", p.optimization.problem.validate_seed},
+                            {"command", optimization_command(p)}}}};
 }
 
 // --- comparison ---------------------------------------------------------------------------
@@ -120,6 +155,21 @@ bool enters_sampled(const std::string& key, const json& child) {
   return false;
 }
 
+/// Path-dependent sampled subtrees.  Optimization: every number there is a simulated cost or a
+/// minimiser of one.  Region: the numbers that rest on ζ (β_required), on the rigorous signal
+/// bound of the guard (the sine reference and the gust go through the C library), or on the
+/// basin simulations; S, T, ε, ρ2, the (46) and W margins, the scales and the exact scaling
+/// windows stay bit for bit.
+bool enters_sampled_at(const std::string& pointer, const std::string& key) {
+  static const std::set<std::string> kRegionSampledKeys = {
+      "beta_required", "beta_required_box_max", "zeta_Nd1", "zeta_dNd1", "guard_level", "guard", "origin_level",
+      "certified_radius", "certified_radius_W", "radius", "level", "lyapunov_level", "lyapunov_radius",
+      "standard_radius", "boundary_point", "box", "basin", "basin_min", "basin_worst", "basin_worst_min",
+      "best_basin_min", "peak_u", "clipped_time"};
+  if (pointer.rfind("/results/optimization/", 0) == 0) return true;
+  return pointer.rfind("/results/region/", 0) == 0 && kRegionSampledKeys.count(key) > 0;
+}
+
 struct Comparer {
   const VerificationOptions& options;
   VerificationResult& result;
@@ -148,7 +198,7 @@ struct Comparer {
           differ(child, FieldRule::Exact, ia == a.end() ? nullptr : &*ia, ib == b.end() ? nullptr : &*ib);
           continue;
         }
-        walk(child, *ia, *ib, sampled || enters_sampled(k, *ia));
+        walk(child, *ia, *ib, sampled || enters_sampled(k, *ia) || enters_sampled_at(child, k));
       }
       return;
     }
@@ -246,15 +296,16 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["envelope"] = r.envelope ? envelope_json(s, *r.envelope) : not_run(ReviewStage::Envelope, skipped);
   results["design"] = r.design ? design_json(s, *r.design) : not_run(ReviewStage::Design, skipped);
   results["monte_carlo"] = r.monte_carlo ? monte_carlo_json(s, *r.monte_carlo) : not_run(ReviewStage::MonteCarlo, skipped);
-  // Stages the review does not run yet: the verdict says why and names the command that runs it
-  // (identification needs measured data and names where the configured box came from).
-  for (const auto& [key, condition] : {std::pair{"region", ReviewCondition::Region},
-                                       std::pair{"optimization", ReviewCondition::Optimization},
-                                       std::pair{"identification", ReviewCondition::Identification}}) {
-    results[key] = {{"status", "not_run"}, {"message", "not run"}};
-    for (const ConditionVerdict& v : r.verdicts)
-      if (v.condition == condition) results[key]["message"] = v.message;
-  }
+  // The region and the optimization blocks are what `sjacert region --json` and `sjacert optimize
+  // --json` print for the plan's settings (review.plan.region.command, .optimization.command).
+  results["region"] = r.region ? region_json(s, *r.region) : not_run(ReviewStage::Region, skipped);
+  results["optimization"] =
+      r.optimization ? gain_optimization_json(s, *r.optimization) : not_run(ReviewStage::Optimization, skipped);
+  // Identification needs measured data: the verdict says so and names where the configured box
+  // came from.
+  results["identification"] = {{"status", "not_run"}, {"message", "not run"}};
+  for (const ConditionVerdict& v : r.verdicts)
+    if (v.condition == ReviewCondition::Identification) results["identification"]["message"] = v.message;
 
   json run_times = json::object();
   for (const StageTiming& t : r.timings) run_times[std::string(to_string(t.stage))] = t.seconds;
@@ -262,7 +313,11 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   run_times["total"] = r.total_seconds + provenance.report_seconds;
   json seeds = {{"monte_carlo", r.plan.monte_carlo.settings.seed},
                 {"envelope", r.plan.envelope.seed},
-                {"design_validation", r.plan.design.seed}};
+                {"design_validation", r.plan.design.seed},
+                {"region", r.plan.region.settings.seed},
+                {"optimization_search", r.plan.optimization.seed},
+                {"optimization_training", r.plan.optimization.problem.train_seed},
+                {"optimization_validation", r.plan.optimization.problem.validate_seed}};
 
   json notes = json::array();
   for (const std::string& n : certification_warnings(s)) notes.push_back(n);
@@ -300,7 +355,8 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                                       "floating-point number not listed under 'tolerance', bit for bit"},
                             {"tolerance", fmt::format("relative {:g}: floating-point numbers of sampled quantities "
                                                       "(Monte Carlo, simulations, the zeta-based beta bound and what "
-                                                      "depends on it, sampled fractions)",
+                                                      "depends on it, sampled fractions, the region's radii, guard "
+                                                      "levels and basins, every number of the gain optimization)",
                                                       VerificationOptions{}.relative_tolerance)},
                             {"ignored", "/reproduction (provenance and run times) and every 'threads'"}}}};
 }
@@ -331,6 +387,17 @@ CertificateInput read_certificate_input(const json& c, const std::string& source
   const auto depth = enum_from_string<ReviewDepth>((*review)["depth"].get<std::string>());
   if (!depth) bad_certificate(source, "review.depth", fmt::format("unknown value (expected {})", enum_choices<ReviewDepth>()));
   in.depth = *depth;
+  if (review->contains("skipped")) {
+    const json& skipped = (*review)["skipped"];
+    if (!skipped.is_array()) bad_certificate(source, "review.skipped", "not an array of stage names");
+    for (const json& name : skipped) {
+      const auto stage = name.is_string() ? enum_from_string<ReviewStage>(name.get<std::string>()) : std::nullopt;
+      if (!stage)
+        bad_certificate(source, "review.skipped",
+                        fmt::format("{} is not a stage (expected {})", name.dump(), enum_choices<ReviewStage>()));
+      in.skipped.insert(*stage);
+    }
+  }
   if (c.contains("reproduction") && c["reproduction"].is_object() && c["reproduction"].contains("sjacert_version") &&
       c["reproduction"]["sjacert_version"].is_string())
     in.sjacert_version = c["reproduction"]["sjacert_version"];

@@ -10,17 +10,21 @@
 ///  * within a relative tolerance (VerificationOptions::relative_tolerance, 1e-6 by default):
 ///    floating-point numbers of sampled quantities — the Monte Carlo study, the simulations of
 ///    the envelope and of the design validation, and everything derived from the ζ bounds
-///    (β_required at θ̂ and over the box, p*_β, the sampled fractions), i.e. the numbers that go
-///    through the C library's transcendental functions (the sine reference, the gust) or through
-///    a time integration with a discontinuous right-hand side, whose last bits may differ on
-///    another platform;
+///    (β_required at θ̂ and over the box, p*_β, the sampled fractions); in the region block the
+///    certified radii and levels, the guard bound, the box points and the basins; every number
+///    of the optimization block (simulated costs, and the gains that minimise them) — i.e. the
+///    numbers that go through the C library's transcendental functions (the sine reference,
+///    the gust) or through a time integration with a discontinuous right-hand side, whose last
+///    bits may differ on another platform;
 ///  * exactly (bit for bit): everything else — every string, boolean, integer and null, every
 ///    count and verdict, and every other floating-point number (S, T, the margins, ε, the (46)
-///    and W tests, the interval-verified bounds, p*, the orderings and allocations).
+///    and W tests — in the region block too —, the interval-verified bounds, p*, the orderings
+///    and allocations, the region's scales and exact scaling windows).
 /// On the build that wrote a certificate every number reproduces bit for bit (every stage is
 /// seeded and independent of the thread count); the tolerance matters only across platforms.
 
 #include <array>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -61,6 +65,7 @@ struct CertificateInput {
   std::string source;  ///< where the scenario was loaded from when the review ran ("preset:bantam")
   std::string recorded_sha256;
   ReviewDepth depth = ReviewDepth::Full;
+  std::set<ReviewStage> skipped;  ///< stages the review skipped on request (review.skipped)
   std::string sjacert_version;  ///< of the build that wrote it
 };
 CertificateInput read_certificate_input(const nlohmann::json& certificate, const std::string& source);

@@ -8,6 +8,8 @@
 
 #include "model/allocation.hpp"
 #include "reports/envelope_report.hpp"
+#include "reports/gain_optimization_report.hpp"
+#include "reports/region_report.hpp"
 #include "reports/simulation_figures.hpp"
 #include "reports/simulation_report.hpp"
 
@@ -531,9 +533,99 @@ std::string monte_carlo_section(const json& cert, const std::vector<ReviewFigure
   return o + "</section>\n";
 }
 
-std::string later_section(const json& cert, const char* id, const char* key, const char* title, int number) {
-  const json& r = at(cert, {"results", key});
-  std::string o = fmt::format("<section id=\"{}\">\n<h2>{}. {}</h2>\n", id, number, title);
+/// The verdict row of a condition, for the sections that repeat it.
+const json& verdict_of(const json& cert, const std::string& condition) {
+  static const json kNull = nullptr;
+  for (const json& v : at(cert, {"summary"}))
+    if (text(at(v, {"condition"})) == condition) return v;
+  return kNull;
+}
+
+std::string verdict_line(const json& cert, const std::string& condition) {
+  const json& v = verdict_of(cert, condition);
+  if (v.is_null()) return std::string();
+  return fmt::format("<p class=\"stage-verdict\" data-condition=\"{}\" data-status=\"{}\">{} <strong>{}</strong>: {} "
+                     "<span class=\"muted\">[{}]</span></p>\n",
+                     h(condition), h(text(at(v, {"status"}))), badge(text(at(v, {"status"}))),
+                     h(pretty(text(at(v, {"title"})))), h(pretty(text(at(v, {"value_text"})))),
+                     h(text(at(v, {"guarantee_text"}))));
+}
+
+/// A text rendering of the stage (the one its own command prints), folded.
+std::string text_block(const std::string& summary, const std::string& body) {
+  return "<details class=\"text\"><summary>" + h(summary) + "</summary><pre>" + h(body) + "</pre></details>\n";
+}
+
+std::string region_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
+  const json& g = at(cert, {"results", "region"});
+  std::string o = "<section id=\"region\">\n<h2>8. Attraction region versus k<sub>s</sub></h2>\n";
+  if (!present(g) || !r.region) return o + absent_section(g) + "</section>\n";
+  const json& plan = at(cert, {"review", "plan", "region"});
+  o += verdict_line(cert, "region") + verdict_line(cert, "box_ks");
+  o += fmt::format("<p>k<sub>s</sub> = c&middot;k<sub>s0</sub> for {} scale(s) c in [{}, {}] at &theta;&#770;, with "
+                   "&beta; = {} ({}); {} basin direction(s), {} box points. {}</p>\n",
+                   hnum(at(plan, {"scale_steps"})), hnum(at(plan, {"scale_min"})), hnum(at(plan, {"scale_max"})),
+                   vector_html(at(g, {"beta"})), h(text(at(g, {"beta_note"}))), hnum(at(plan, {"directions"})),
+                   hnum(at(plan, {"box_samples"})), h(text(at(g, {"message"}))));
+  o += "<table class=\"data\"><thead><tr><th>c</th><th>R (46)</th><th>R (W)</th><th>box R (46)</th><th>box R (W)</th>"
+       "<th>basin min at &theta;&#770;</th><th>basin min at the box's worst point</th><th>peak |u| [deg]</th></tr>"
+       "</thead><tbody>\n";
+  auto radius = [](const json& value, const json& status) {
+    return value.is_number() ? hnum(value) : "<span class=\"na\">" + h(text(status)) + "</span>";
+  };
+  for (const json& p : at(g, {"points"})) {
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     hnum(at(p, {"scale"})), radius(at(p, {"certified_radius"}), at(p, {"certified", "paper", "status"})),
+                     radius(at(p, {"certified_radius_W"}), at(p, {"certified", "W", "status"})),
+                     radius(at(p, {"box", "paper", "radius"}), at(p, {"box", "paper", "status"})),
+                     radius(at(p, {"box", "W", "radius"}), at(p, {"box", "W", "status"})),
+                     radius(at(p, {"basin_min"}), at(p, {"basin_status"})),
+                     radius(at(p, {"basin_worst_min"}), at(p, {"basin_status"})), hnum(at(p, {"peak_u"}), 4));
+  }
+  o += "</tbody></table>\n<ul class=\"muted\">\n";
+  for (const auto& [label, key] : {std::pair{"certified radius", "certified_radius"}, std::pair{"box", "box"},
+                                   std::pair{"basin", "basin"}})
+    o += fmt::format("<li>{}: {}</li>\n", label, h(text(at(g, {"guarantees", key}))));
+  o += "</ul>\n";
+  o += figures_html(figures, "region");
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  region_text(r.configuration.scenario, *r.region));
+  return o + "</section>\n";
+}
+
+std::string optimization_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
+  const json& g = at(cert, {"results", "optimization"});
+  std::string o = "<section id=\"optimization\">\n<h2>9. Gain optimization</h2>\n";
+  if (!present(g) || !r.optimization) return o + absent_section(g) + "</section>\n";
+  const json& plan = at(cert, {"review", "plan", "optimization"});
+  o += verdict_line(cert, "optimization");
+  o += fmt::format("<p>{} <span class=\"muted\">({}: {} of {} evaluations)</span></p>\n", h(text(at(g, {"message"}))),
+                   h(text(at(g, {"algorithm"}))), hnum(at(g, {"evaluations"})), hnum(at(plan, {"budget"})));
+  o += fmt::format("<p>Generalization: <strong>{}</strong> &mdash; {}</p>\n", h(text(at(g, {"generalization", "verdict"}))),
+                   h(text(at(g, {"generalization", "message"}))));
+  o += "<table class=\"data\"><thead><tr><th></th><th>start (configured)</th><th>best (optimized)</th></tr></thead>"
+       "<tbody>\n";
+  auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
+    o += "<tr><th>" + name + "</th><td>" + a + "</td><td>" + b + "</td></tr>\n";
+  };
+  row("k<sub>s</sub>", vector_html(at(g, {"start", "ks"}), 4), vector_html(at(g, {"best", "ks"}), 4));
+  row("&beta;", vector_html(at(g, {"start", "beta"}), 4), vector_html(at(g, {"best", "beta"}), 4));
+  row("&gamma;", hnum(at(g, {"start", "gamma"}), 4), hnum(at(g, {"best", "gamma"}), 4));
+  for (const auto& [set, label] : {std::pair{"training", "training"}, std::pair{"validation", "validation (held out)"}})
+    row(fmt::format("{} cost ({} cases, seed {})", label, num(at(g, {set, "cases"})), num(at(g, {set, "seed"}))),
+        hnum(at(g, {set, "start", "cost"}), 5), hnum(at(g, {set, "best", "cost"}), 5));
+  o += "</tbody></table>\n";
+  o += fmt::format("<p class=\"muted\">best gains: {}; costs: sampled (case k of a set draws stream (seed, k)).</p>\n",
+                   h(text(at(g, {"best", "guarantee"}))));
+  o += figures_html(figures, "optimization");
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  gain_optimization_text(r.configuration.scenario, *r.optimization));
+  return o + "</section>\n";
+}
+
+std::string identification_section(const json& cert) {
+  const json& r = at(cert, {"results", "identification"});
+  std::string o = "<section id=\"identification\">\n<h2>10. SJA parameter identification</h2>\n";
   if (!present(r)) return o + absent_section(r) + "</section>\n";
   return o + "<pre>" + h(r.dump(2)) + "</pre>\n</section>\n";
 }
@@ -700,6 +792,11 @@ std::vector<ReviewFigure> review_figures(const ReviewResult& r) {
   if (r.monte_carlo)
     for (auto& [name, svg] : monte_carlo_figures(s, *r.monte_carlo))
       out.push_back({"figures/" + name, "monte_carlo", std::move(svg)});
+  if (r.region)
+    for (auto& [name, svg] : region_figures(s, *r.region)) out.push_back({"figures/" + name, "region", std::move(svg)});
+  if (r.optimization)
+    for (auto& [name, svg] : gain_optimization_figures(s, *r.optimization))
+      out.push_back({"figures/optimize_" + name, "optimization", std::move(svg)});
   return out;
 }
 
@@ -730,6 +827,8 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
     if (!r.monte_carlo->cases.empty() && r.monte_carlo->cases.front().simulation.series.samples() > 0)
       out.emplace_back("data/case_000.csv", time_series_csv(r.monte_carlo->cases.front().simulation.series));
   }
+  if (r.region) out.emplace_back("data/region.csv", region_csv(*r.region));
+  if (r.optimization) out.emplace_back("data/optimized_gains.toml", gains_toml(r.configuration.scenario, *r.optimization));
   return out;
 }
 
@@ -745,8 +844,12 @@ std::string review_html(const ReviewResult& r, const json& cert, const std::vect
                    h(text(at(cert, {"reproduction", "git_commit"}))), h(text(at(cert, {"reproduction", "date"}))),
                    quick ? "quick" : "full");
   if (quick)
-    o += "<p class=\"banner\" id=\"quick-banner\">Quick review: fewer envelope levels and samples, a shorter design "
-         "search and the configured Monte Carlo cases only. Sign off on a full review.</p>\n";
+    o += fmt::format("<p class=\"banner\" id=\"quick-banner\">Quick review: fewer envelope levels and samples, a "
+                     "shorter design search, the configured Monte Carlo cases only, the attraction region at c = 1 alone "
+                     "with {} basin direction(s), and a gain optimization of {} evaluations on {} training and {} "
+                     "validation cases. Sign off on a full review.</p>\n",
+                     r.plan.region.settings.directions, r.plan.optimization.budget,
+                     r.plan.optimization.problem.train_cases, r.plan.optimization.problem.validate_cases);
   o += "<nav><a href=\"#summary\">summary</a><a href=\"#scenario\">scenario</a><a href=\"#point\">point</a>"
        "<a href=\"#box\">box</a><a href=\"#envelope\">envelope</a><a href=\"#design\">design</a>"
        "<a href=\"#montecarlo\">Monte Carlo</a><a href=\"#region\">region</a><a href=\"#optimization\">optimization</a>"
@@ -758,9 +861,9 @@ std::string review_html(const ReviewResult& r, const json& cert, const std::vect
   o += envelope_section(cert, figures);
   o += design_section(cert);
   o += monte_carlo_section(cert, figures, quick);
-  o += later_section(cert, "region", "region", "Attraction region versus k<sub>s</sub>", 8);
-  o += later_section(cert, "optimization", "optimization", "Gain optimization", 9);
-  o += later_section(cert, "identification", "identification", "SJA parameter identification", 10);
+  o += region_section(r, cert, figures);
+  o += optimization_section(r, cert, figures);
+  o += identification_section(cert);
   o += reproduction_section(cert);
   o += "</body>\n</html>\n";
   return o;

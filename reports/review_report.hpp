@@ -21,16 +21,19 @@ namespace sjacert {
 
 struct ReviewFigure {
   std::string file;     ///< "figures/envelope_epsilon.svg"
-  std::string section;  ///< the report section it belongs to: "envelope" or "monte_carlo"
+  std::string section;  ///< the report section: "envelope", "monte_carlo", "region" or "optimization"
   std::string svg;
 };
 
-/// The envelope figures and the paper-style Figures 2–9 of the Monte Carlo study.
+/// The envelope figures, the paper-style Figures 2–9 of the Monte Carlo study, the region's
+/// figures (figures/region_*.svg, as `sjacert region --out`) and the optimization's
+/// (figures/optimize_*.svg, as `sjacert optimize --out`).
 std::vector<ReviewFigure> review_figures(const ReviewResult& review);
 
-/// (relative path, CSV): data/summary.csv, data/envelope.csv, data/orderings.csv,
-/// data/montecarlo_cases.csv, data/montecarlo_bands.csv, data/case_000.csv — the data of the
-/// summary and the figures.
+/// (relative path, text): data/summary.csv, data/envelope.csv, data/orderings.csv,
+/// data/montecarlo_cases.csv, data/montecarlo_bands.csv, data/case_000.csv, data/region.csv —
+/// the data of the summary and the figures — and data/optimized_gains.toml (the optimized gains
+/// as a fragment to layer with --config).
 std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& review);
 
 /// The report (see the file comment).

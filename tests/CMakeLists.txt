@@ -45,7 +45,7 @@ sjacert_add_test(test_gain_optimization analysis/test_gain_optimization.cpp LIBS
 sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_distributed analysis/test_distributed.cpp LIBS sjacert::analysis)
 # --- reports ---
-sjacert_add_test(test_certificate reports/test_certificate.cpp LIBS sjacert::reports)
+sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp LIBS sjacert::reports)
 sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)

@@ -118,3 +118,59 @@ TEST_CASE("a document that is not a certificate is bad input naming the key", "[
   c["scenario"].erase("toml");
   CHECK_THROWS_WITH(read_certificate_input(c, "c.json"), Catch::Matchers::Contains("scenario.toml"));
 }
+
+TEST_CASE("verification: the region's algebraic numbers are exact, its radii and basins within the tolerance",
+          "[reports][certificate]") {
+  json recorded = small_certificate();
+  recorded["results"]["region"] = {
+      {"points", json::array({{{"scale", 1.0},
+                               {"certified", {{"paper", {{"test_margin", -2.5}, {"radius", 0.5}}}}},
+                               {"basin_min", 37.0}}})},
+      {"point", {{"epsilon", 1.0}, {"zeta_Nd1", 0.125}}}};
+  const VerificationOptions options;
+  const double close = 1.0 + 0.5 * options.relative_tolerance;
+  json recomputed = recorded;
+  recomputed["results"]["region"]["points"][0]["certified"]["paper"]["radius"] = 0.5 * close;
+  recomputed["results"]["region"]["points"][0]["basin_min"] = 37.0 * close;
+  recomputed["results"]["region"]["point"]["zeta_Nd1"] = 0.125 * close;
+  CHECK(verify_certificate(recorded, recomputed, options).status == VerificationStatus::Reproduced);
+  // One ulp of the (46) margin, of epsilon or of a scale is a difference.
+  for (const char* pointer : {"/results/region/points/0/certified/paper/test_margin", "/results/region/point/epsilon",
+                              "/results/region/points/0/scale"}) {
+    json changed = recorded;
+    double& x = changed[json::json_pointer(pointer)].get_ref<double&>();
+    x = std::nextafter(x, 10.0);
+    const VerificationResult v = verify_certificate(recorded, changed, options);
+    REQUIRE(v.differences.size() == 1);
+    CHECK(v.differences[0].field == pointer);
+    CHECK(v.differences[0].rule == FieldRule::Exact);
+  }
+}
+
+TEST_CASE("verification: the optimization's numbers are sampled, its counts and statuses exact",
+          "[reports][certificate]") {
+  json recorded = small_certificate();
+  recorded["results"]["optimization"] = {{"status", "improved"},
+                                         {"evaluations", 6},
+                                         {"best", {{"gamma", 0.3}}},
+                                         {"training", {{"best", {{"cost", 1.25}}}}}};
+  const VerificationOptions options;
+  json recomputed = recorded;
+  recomputed["results"]["optimization"]["best"]["gamma"] = 0.3 * (1.0 + 0.5 * options.relative_tolerance);
+  recomputed["results"]["optimization"]["training"]["best"]["cost"] = 1.25 * (1.0 + 0.5 * options.relative_tolerance);
+  CHECK(verify_certificate(recorded, recomputed, options).status == VerificationStatus::Reproduced);
+  recomputed["results"]["optimization"]["evaluations"] = 7;
+  recomputed["results"]["optimization"]["status"] = "no_improvement";
+  const VerificationResult v = verify_certificate(recorded, recomputed, options);
+  CHECK(v.differences.size() == 2);
+  for (const FieldDifference& d : v.differences) CHECK(d.rule == FieldRule::Exact);
+}
+
+TEST_CASE("a certificate's skipped stages are read back for --verify", "[reports][certificate]") {
+  json c = small_certificate();
+  CHECK(read_certificate_input(c, "c.json").skipped.empty());
+  c["review"]["skipped"] = json::array({"region", "optimization"});
+  CHECK(read_certificate_input(c, "c.json").skipped == std::set<ReviewStage>{ReviewStage::Region, ReviewStage::Optimization});
+  c["review"]["skipped"] = json::array({"regoin"});
+  CHECK_THROWS_WITH(read_certificate_input(c, "c.json"), Catch::Matchers::Contains("review.skipped"));
+}

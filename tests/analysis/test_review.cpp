@@ -1,0 +1,189 @@
+// The verdicts of the review's region, (46)-over-the-box and optimization rows, from results
+// built by hand: each case states what the row must say for a given outcome of the stage, so
+// the mapping is checked without running the stages (their numbers are compared with
+// `sjacert region --json` and `sjacert optimize --json` by tests/cli/review_check.py).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "analysis/review.hpp"
+
+using namespace sjacert;
+
+namespace {
+
+ConditionVerdict row(const std::vector<ConditionVerdict>& verdicts, ReviewCondition c) {
+  for (const ConditionVerdict& v : verdicts)
+    if (v.condition == c) return v;
+  FAIL("no verdict for condition " << to_string(c));
+  return {};
+}
+
+CertifiedSet certified(LyapunovTest test, double radius) {
+  CertifiedSet s;
+  s.test = test;
+  s.status = RegionStatus::Certified;
+  s.radius = radius;
+  s.binding = RegionLimit::Guard;
+  return s;
+}
+
+CertifiedSet refused(LyapunovTest test, RegionStatus status, const std::string& message) {
+  CertifiedSet s;
+  s.test = test;
+  s.status = status;
+  s.message = message;
+  return s;
+}
+
+/// A region sweep at c = 1 whose box points (16 vertices and 48 uniform points, seed 5) end
+/// with `box_status`.
+RegionSweepResult sweep(CertifiedSet paper, CertifiedSet W, RegionStatus box_status) {
+  RegionSweepResult r;
+  r.seed = 5;
+  r.box_vertices = 16;
+  r.box_uniform = 48;
+  RegionScalePoint p;
+  p.scale = 1.0;
+  p.point_paper = std::move(paper);
+  p.point_W = std::move(W);
+  p.box_paper.status = box_status;
+  p.box_paper.points = 64;
+  p.box_paper.certified_points = box_status == RegionStatus::Certified ? 64 : 10;
+  p.box_paper.worst_index = 7;
+  p.box_paper.message = "box message";
+  r.points.push_back(p);
+  return r;
+}
+
+/// A point certification whose (46) test fails (or holds) at theta_hat.
+CertificationResult point_with_ks(bool passed) {
+  CertificationResult p;
+  p.conditions_evaluated = true;
+  p.ks.passed = passed;
+  p.ks.margin = passed ? 2.0 : -3.0;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("review verdicts: stages that did not run are not covered, never a verdict", "[review]") {
+  const ReviewResult r;  // nothing run
+  const std::vector<ConditionVerdict> v = review_verdicts(r);
+  REQUIRE(v.size() == kReviewConditionNames.size());
+  for (ReviewCondition c : {ReviewCondition::Region, ReviewCondition::BoxKs, ReviewCondition::Optimization,
+                            ReviewCondition::Identification}) {
+    CHECK(row(v, c).status == VerdictStatus::NotCovered);
+    CHECK(row(v, c).guarantee == GuaranteeKind::None);
+    CHECK(std::isnan(row(v, c).value));
+  }
+  CHECK_THAT(row(v, ReviewCondition::Region).message, Catch::Matchers::Contains("skipped"));
+  CHECK_THAT(row(v, ReviewCondition::Identification).message, Catch::Matchers::Contains("sjacert identify"));
+}
+
+TEST_CASE("review verdicts: a certified set at c = 1 holds, with the larger radius of the two tests", "[review]") {
+  ReviewResult r;
+  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::Certified);
+  const std::vector<ConditionVerdict> v = review_verdicts(r);
+  const ConditionVerdict reg = row(v, ReviewCondition::Region);
+  CHECK(reg.status == VerdictStatus::Holds);
+  CHECK(reg.guarantee == GuaranteeKind::SampledInTime);  // (33) rests on zeta sampled in time
+  CHECK(reg.value == 0.75);
+  // Every sampled box point certified: (46) holds at each, as sampled evidence with its count
+  // and seed (the form tests/cli/review_check.py requires of every sampled row).
+  const ConditionVerdict ks = row(v, ReviewCondition::BoxKs);
+  CHECK(ks.status == VerdictStatus::Holds);
+  CHECK(ks.guarantee == GuaranteeKind::Sampled);
+  CHECK(std::regex_search(ks.guarantee_text, std::regex(R"(64 cases.*seed 5)")));
+  CHECK(ks.value == 64.0);
+}
+
+TEST_CASE("review verdicts: no certified set at c = 1 fails, with the reason", "[review]") {
+  ReviewResult r;
+  r.region = sweep(refused(LyapunovTest::Paper, RegionStatus::BetaFails, "beta fails (paper)"),
+                   refused(LyapunovTest::W, RegionStatus::BetaFails, "beta fails (W)"), RegionStatus::BetaFails);
+  r.region->first_certified_scale_W = 1e4;  // a larger k_s would be certified: the design is not
+  const std::vector<ConditionVerdict> v = review_verdicts(r);
+  const ConditionVerdict reg = row(v, ReviewCondition::Region);
+  CHECK(reg.status == VerdictStatus::Fails);
+  CHECK(reg.guarantee == GuaranteeKind::SampledInTime);
+  CHECK(std::isnan(reg.value));
+  CHECK_THAT(reg.message, Catch::Matchers::Contains("beta fails (W)"));
+  CHECK_THAT(reg.message, Catch::Matchers::Contains("W 10000"));
+  // An algebraic refusal is exact.
+  r.region = sweep(refused(LyapunovTest::Paper, RegionStatus::NotDominant, "eps <= 0"),
+                   refused(LyapunovTest::W, RegionStatus::NotDominant, "eps <= 0"), RegionStatus::NotDominant);
+  CHECK(row(review_verdicts(r), ReviewCondition::Region).guarantee == GuaranteeKind::Exact);
+}
+
+TEST_CASE("review verdicts: the printed sign of (16) certifies no region", "[review]") {
+  ReviewResult r;
+  r.configuration.scenario.controller.mu1_sign = Mu1Sign::Paper;
+  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::Certified);
+  const ConditionVerdict reg = row(review_verdicts(r), ReviewCondition::Region);
+  CHECK(reg.status == VerdictStatus::Fails);
+  CHECK_THAT(reg.message, Catch::Matchers::Contains("mu1_sign"));
+}
+
+TEST_CASE("review verdicts: (46) over the box fails at a sampled counterexample or at theta_hat", "[review]") {
+  ReviewResult r;
+  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::KsFails);
+  {
+    const ConditionVerdict ks = row(review_verdicts(r), ReviewCondition::BoxKs);
+    CHECK(ks.status == VerdictStatus::Fails);
+    CHECK(ks.guarantee == GuaranteeKind::Exact);  // the test is algebraic at the point that refutes it
+    CHECK_THAT(ks.guarantee_text, Catch::Matchers::Contains("box point 7"));
+  }
+  // The worst box point stops before (46) (here at (21)): the region does not decide it ...
+  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::NotDominant);
+  {
+    const ConditionVerdict ks = row(review_verdicts(r), ReviewCondition::BoxKs);
+    CHECK(ks.status == VerdictStatus::NotCovered);
+    CHECK_THAT(ks.message, Catch::Matchers::Contains("not_dominant"));
+  }
+  // ... unless (46) holds there while failing at theta_hat, a point of every box.
+  r.point = point_with_ks(false);
+  {
+    const ConditionVerdict ks = row(review_verdicts(r), ReviewCondition::BoxKs);
+    CHECK(ks.status == VerdictStatus::Fails);
+    CHECK(ks.guarantee == GuaranteeKind::Exact);
+    CHECK(ks.value == -3.0);
+  }
+  r.point = point_with_ks(true);
+  CHECK(row(review_verdicts(r), ReviewCondition::BoxKs).status == VerdictStatus::NotCovered);
+  // With the region skipped, theta_hat alone can still refute it, never prove it.
+  r.region.reset();
+  CHECK(row(review_verdicts(r), ReviewCondition::BoxKs).status == VerdictStatus::NotCovered);
+  r.point = point_with_ks(false);
+  CHECK(row(review_verdicts(r), ReviewCondition::BoxKs).status == VerdictStatus::Fails);
+}
+
+TEST_CASE("review verdicts: the optimization row is its validation verdict", "[review]") {
+  ReviewResult r;
+  r.optimization.emplace();
+  GainOptimizationResult& o = *r.optimization;
+  o.evaluations = 6;
+  o.training_start.total = 4;
+  o.training_start.seed = 1;
+  o.validation_start.total = o.validation_best.total = 8;
+  o.validation_start.seed = o.validation_best.seed = 2;
+  o.validation_start.cost = 1.5;
+  o.validation_best.cost = 1.25;
+  const struct {
+    GainOptimizationStatus status;
+    VerdictStatus expected;
+  } cases[] = {{GainOptimizationStatus::Improved, VerdictStatus::Holds},
+               {GainOptimizationStatus::NoImprovement, VerdictStatus::Holds},
+               {GainOptimizationStatus::WorseOnValidation, VerdictStatus::Fails},
+               {GainOptimizationStatus::Infeasible, VerdictStatus::Fails}};
+  for (const auto& c : cases) {
+    o.status = c.status;
+    const ConditionVerdict v = row(review_verdicts(r), ReviewCondition::Optimization);
+    CHECK(v.status == c.expected);
+    CHECK(v.guarantee == GuaranteeKind::Optimized);
+    CHECK(v.value == 1.25);
+    CHECK(std::regex_search(v.guarantee_text, std::regex(R"(8 cases, seed 2)")));
+  }
+}
