@@ -6,8 +6,12 @@
                                              and `analyze --json` print for the embedded scenario
   review_check.py html REPORT CERT           report.html is self-contained (no script, no http URL)
                                              and its verdict table carries the certificate's verdicts
-  review_check.py tamper CERT EXE POINTER    --verify of a copy with the number at POINTER changed
-                                             exits 1 and names POINTER
+  review_check.py stages CERT EXE            the region and optimization blocks equal what `region --json` and
+                                             `optimize --json` print for the embedded scenario with the settings
+                                             the plan states (the quick ones as documented), and their verdict
+                                             rows follow from those outputs
+  review_check.py tamper CERT EXE POINTER... --verify of a copy with the numbers at the POINTERs changed
+                                             exits 1 and names every POINTER
   review_check.py edit-scenario CERT EXE MODE  --verify of a copy whose embedded scenario was edited
                                              (MODE: text = the TOML only, rehash = TOML and its SHA-256)
                                              exits 1 and names the differing field
@@ -38,11 +42,35 @@ NESTED = {
                      "scenario_sha256", "threads", "run_times", "verify_command"],
     "verification": ["exact", "tolerance", "ignored"],
 }
+# Deeper fields documented in README.md, checked where their stage ran.
+DEEP = {
+    None: ["review.plan.region.scale_min", "review.plan.region.scale_max", "review.plan.region.scale_steps",
+           "review.plan.region.directions", "review.plan.region.box_samples", "review.plan.region.seed",
+           "review.plan.region.relative_tolerance", "review.plan.region.max_radius",
+           "review.plan.region.max_run_steps", "review.plan.region.command", "review.plan.optimization.budget",
+           "review.plan.optimization.algorithm", "review.plan.optimization.seed",
+           "review.plan.optimization.train_cases", "review.plan.optimization.train_seed",
+           "review.plan.optimization.validate_cases", "review.plan.optimization.validate_seed",
+           "review.plan.optimization.command", "reproduction.seeds.monte_carlo", "reproduction.seeds.envelope",
+           "reproduction.seeds.design_validation", "reproduction.seeds.region",
+           "reproduction.seeds.optimization_search", "reproduction.seeds.optimization_training",
+           "reproduction.seeds.optimization_validation"],
+    "region": ["results.region.status", "results.region.points", "results.region.guarantees.certified_radius",
+               "results.region.guarantees.box", "results.region.guarantees.basin"],
+    "optimization": ["results.optimization.status", "results.optimization.start", "results.optimization.best.guarantee",
+                     "results.optimization.training", "results.optimization.validation",
+                     "results.optimization.generalization", "results.optimization.certificate",
+                     "results.optimization.history"],
+}
 VERDICT_KEYS = ["condition", "title", "equation", "status", "guarantee", "guarantee_text", "value_name", "value",
                 "value_text", "message"]
 # The conditions the verdict table must list (issue 11).
-CONDITIONS = ["decomposition", "assumption3", "dominance", "beta_bound", "ks_condition", "box_dominance",
-              "monte_carlo"]
+CONDITIONS = ["decomposition", "assumption3", "dominance", "beta_bound", "ks_condition", "w_test", "box_dominance",
+              "box_beta", "box_ks", "guard_clipping", "monte_carlo", "step_stability", "region", "optimization",
+              "identification"]
+# The quick review's region and optimization settings (README, "review").
+QUICK_REGION = ["--ks-scale", "1:1:1", "--directions", "2"]
+QUICK_OPTIMIZE = ["--budget", "6", "--train-cases", "4", "--validate-cases", "8"]
 GUARANTEES = {"exact", "verified", "optimized", "sampled_in_time", "sampled", "none"}
 
 
@@ -78,6 +106,20 @@ def check_keys(cert_path):
     missing = [k for k in TOP_LEVEL if k not in cert]
     for section, keys in NESTED.items():
         missing += [f"{section}.{k}" for k in keys if k not in cert.get(section, {})]
+    for stage, paths in DEEP.items():
+        if stage and cert.get("results", {}).get(stage, {}).get("status") in ("not_run", "not_available", None):
+            continue
+        for path in paths:
+            node = cert
+            for part in path.split("."):
+                node = node.get(part) if isinstance(node, dict) else None
+            if node is None:
+                missing.append(path)
+    for stage, where in (("region", "results.region.guarantees.basin"), ("region", "results.region.guarantees.box")):
+        text = cert.get("results", {}).get(stage, {}).get("guarantees", {}).get(where.split(".")[-1], "")
+        if cert["results"].get(stage, {}).get("status") not in ("not_run", None) and not (
+                text.startswith("sampled") and re.search(r"seed \d+", text)):
+            missing.append(f"{where} is not labelled sampled with its seed")
     if cert.get("format") != "sjacert-review-certificate":
         missing.append("format = sjacert-review-certificate")
     summary = cert.get("summary", [])
@@ -145,6 +187,91 @@ def check_agree(cert_path, exe):
         fail("certificate disagrees with certify/analyze: " + "; ".join(differing))
 
 
+def strip_provenance(doc):
+    """A command's JSON without what only says where it ran (the version block and thread counts)."""
+    if isinstance(doc, dict):
+        return {k: strip_provenance(v) for k, v in doc.items() if k not in ("sjacert", "threads")}
+    if isinstance(doc, list):
+        return [strip_provenance(v) for v in doc]
+    return doc
+
+
+def first_difference(a, b, where=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            if k not in a or k not in b:
+                return f"{where}/{k} only in one"
+            d = first_difference(a[k], b[k], f"{where}/{k}")
+            if d:
+                return d
+        return None
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return f"{where}: {len(a)} vs {len(b)} entries"
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = first_difference(x, y, f"{where}/{i}")
+            if d:
+                return d
+        return None
+    return None if a == b else f"{where}: {a!r} vs {b!r}"
+
+
+def check_stages(cert_path, exe):
+    cert = load(cert_path)
+    plan = cert["review"]["plan"]
+    quick = cert["review"]["depth"] == "quick"
+    by_condition = {v["condition"]: v for v in cert["summary"]}
+    problems = []
+    region_args = plan["region"]["command"].split()[2:]
+    optimize_args = plan["optimization"]["command"].split()[2:]
+    if quick:
+        if region_args != QUICK_REGION:
+            problems.append(f"quick region settings {region_args}, documented {QUICK_REGION}")
+        if optimize_args[:len(QUICK_OPTIMIZE)] != QUICK_OPTIMIZE:
+            problems.append(f"quick optimize settings {optimize_args}, documented {QUICK_OPTIMIZE}")
+    with tempfile.TemporaryDirectory() as tmp:
+        toml = os.path.join(tmp, "scenario.toml")
+        with open(toml, "w", encoding="utf-8") as f:
+            f.write(cert["scenario"]["toml"])
+        region = run_json(exe, ["region", "--config", toml, *region_args, "--json"])
+        optimize = run_json(exe, ["optimize", "--config", toml, *optimize_args, "--json"])
+    for name, own in (("region", region), ("optimization", optimize)):
+        d = first_difference(strip_provenance(own), strip_provenance(cert["results"][name]))
+        if d:
+            problems.append(f"results.{name} differs from the command's --json at {d}")
+    # The region row: a certified set at c = 1 (either test) holds, none fails.
+    c1 = region["points"][0]
+    if c1["scale"] != 1:
+        problems.append(f"the region's first scale is {c1['scale']}, not the configured gains")
+    certified = c1["certified_radius"] is not None or c1["certified_radius_W"] is not None
+    # With the sign printed in (16) nothing is certified, whatever the sets.
+    paper_sign = re.search(r'(?m)^mu1_sign\s*=\s*"paper"', cert["scenario"]["toml"]) is not None
+    certified = certified and not paper_sign
+    expected = "holds" if certified else "fails"
+    if by_condition["region"]["status"] != expected:
+        problems.append(f"region row {by_condition['region']['status']}, region --json says {expected}")
+    radii = [r for r in (c1["certified_radius"], c1["certified_radius_W"]) if r is not None]
+    if by_condition["region"]["value"] != (max(radii) if certified else None):
+        problems.append(f"region row value {by_condition['region']['value']} vs radii {radii}")
+    # (46) over the box: every sampled box point certified holds, a (46) failure there or at
+    # theta_hat fails, anything else is not covered.
+    box = c1["box"]["paper"]["status"]
+    ks_at_theta_hat = cert["results"]["point"]["ks"]["passed"]
+    expected = ("holds" if box == "certified" else "fails" if box == "ks_fails" or not ks_at_theta_hat
+                else "not_covered")
+    if by_condition["box_ks"]["status"] != expected:
+        problems.append(f"box_ks row {by_condition['box_ks']['status']}, expected {expected} (box {box})")
+    # The optimization row: its validation verdict.
+    expected = "holds" if optimize["status"] in ("improved", "no_improvement") else "fails"
+    if by_condition["optimization"]["status"] != expected or \
+            by_condition["optimization"]["value"] != optimize["validation"]["best"]["cost"]:
+        problems.append(f"optimization row {by_condition['optimization']['status']} "
+                        f"{by_condition['optimization']['value']}, optimize --json: {optimize['status']} "
+                        f"{optimize['validation']['best']['cost']}")
+    if problems:
+        fail("review stages disagree with region/optimize: " + "; ".join(problems))
+
+
 def verdict_rows(html):
     rows = {}
     for m in re.finditer(r"<tr\b[^>]*\bdata-condition=\"([^\"]+)\"[^>]*>", html):
@@ -186,7 +313,8 @@ def check_html(report_path, cert_path):
         fail("report.html references an external resource")
     if 'id="verdicts"' not in html:
         fail("report.html has no verdict table (id=verdicts)")
-    if html.count("<svg") < 5:
+    ran = {k for k, v in cert["results"].items() if v.get("status") not in ("not_run", "not_available")}
+    if {"envelope", "monte_carlo"} <= ran and html.count("<svg") < 5:
         fail(f"report.html inlines {html.count('<svg')} SVG figures, expected the envelope and Monte Carlo figures")
     compare_rows(verdict_rows(html), cert, "report.html")
     # Every section is there; an optional section that was not run says so (not an empty section).
@@ -195,14 +323,30 @@ def check_html(report_path, cert_path):
                  "optimization", "identification", "reproduction"):
         if name not in sections:
             fail(f"report.html has no section '{name}'")
-    for name in ("region", "optimization", "identification"):
-        status = cert["results"][name].get("status")
+    for name, key in (("envelope", "envelope"), ("design", "design"), ("montecarlo", "monte_carlo"),
+                      ("region", "region"), ("optimization", "optimization"), ("identification", "identification")):
+        status = cert["results"][key].get("status")
         if status in ("not_run", "not_available") and f'class="absent" data-status="{status}"' not in sections[name]:
             fail(f"section '{name}' ({status}) does not say so")
+    # A section that ran repeats its verdict rows and carries its figures.
+    by_condition = {v["condition"]: v for v in cert["summary"]}
+    for name, conditions, figures in (("region", ["region", "box_ks"], ["figures/region_radius.svg",
+                                                                        "figures/region_basin.svg"]),
+                                      ("optimization", ["optimization"], ["figures/optimize_convergence.svg",
+                                                                          "figures/optimize_validation_cases.svg"])):
+        if cert["results"][name].get("status") in ("not_run", "not_available"):
+            continue
+        for c in conditions:
+            line = re.search(rf'class="stage-verdict" data-condition="{c}" data-status="([a-z_]+)"', sections[name])
+            if not line or line.group(1) != by_condition[c]["status"]:
+                fail(f"section '{name}' does not repeat the {c} verdict ({by_condition[c]['status']})")
+        for f in figures:
+            if f'data-file="{f}"' not in sections[name]:
+                fail(f"section '{name}' lacks the figure {f}")
     # The Monte Carlo section states the counts of the certificate (a failing study included).
     mc = cert["results"]["monte_carlo"]
-    counts = f"{mc['converged']} of {mc['total']} cases converged, {mc['diverged']} diverged"
-    if counts not in re.sub(r"<[^>]+>", "", sections["montecarlo"]):
+    counts = f"{mc.get('converged')} of {mc.get('total')} cases converged, {mc.get('diverged')} diverged"
+    if "monte_carlo" in ran and counts not in re.sub(r"<[^>]+>", "", sections["montecarlo"]):
         fail(f"the Monte Carlo section does not state '{counts}'")
     if cert["scenario"]["sha256"] not in sections["reproduction"]:
         fail("the reproduction section does not give the scenario's SHA-256")
@@ -223,13 +367,16 @@ def expect_differs(p, field):
         fail(f"--verify does not name {field}:\n{p.stdout}")
 
 
-def check_tamper(cert_path, exe, pointer):
+def check_tamper(cert_path, exe, *pointers):
     cert = load(cert_path)
-    value = pointer_get(cert, pointer)
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        fail(f"{pointer} is not a number: {value!r}")
-    pointer_set(cert, pointer, value * (1.0 + 1e-3) + 1e-3)
-    expect_differs(run_verify(exe, cert), pointer)
+    for pointer in pointers:
+        value = pointer_get(cert, pointer)
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            fail(f"{pointer} is not a number: {value!r}")
+        pointer_set(cert, pointer, value * (1.0 + 1e-3) + 1e-3)
+    p = run_verify(exe, cert)
+    for pointer in pointers:
+        expect_differs(p, pointer)
 
 
 def check_edit_scenario(cert_path, exe, mode):
@@ -297,6 +444,11 @@ AXIS_TITLES = {
     "figures/fig7_v": ("t [s]", "v [V^2]"),
     "figures/fig8_v": ("t [s]", "v [V^2]"),
     "figures/fig9_state_x": ("t [s]", "[rad/s]"),
+    "figures/region_radius": ("scale c", "radius of ||e(0)|| [rad/s]"),
+    "figures/region_basin": ("scale c", "radius along the direction [rad/s]"),
+    "figures/optimize_convergence": ("evaluation", "cost (start = about the sum of the weights)"),
+    "figures/optimize_validation_cases": ("case rank", "int ||e||^2 dt [(rad/s)^2 s]"),
+    "figures/optimize_validation_error": ("t [s]", "||e|| [rad/s]"),
 }
 
 
@@ -329,7 +481,8 @@ def check_axis_titles(dom):
             fail(f"{name}: no y-axis title '{y_title}' in {[t for _, t in texts if re.search('[A-Za-z]', t)][:8]}")
         if not any(rotated(a) for a in ys):
             fail(f"{name}: the y-axis title '{y_title}' is not drawn along the axis (rotated)")
-    missing = [k for k in ("figures/envelope_epsilon", "figures/fig4_error_norm", "figures/fig3_gust")
+    missing = [k for k in ("figures/envelope_epsilon", "figures/fig4_error_norm", "figures/fig3_gust",
+                           "figures/region_radius", "figures/optimize_convergence")
                if not any(n.startswith(k) for n in seen)]
     if missing:
         fail(f"figures missing from the report: {missing}")
@@ -351,6 +504,8 @@ def main(argv):
         check_agree(*args)
     elif command == "html":
         check_html(*args)
+    elif command == "stages":
+        check_stages(*args)
     elif command == "tamper":
         check_tamper(*args)
     elif command == "edit-scenario":

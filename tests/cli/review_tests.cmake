@@ -22,6 +22,15 @@ set(RD ${O}/out_review_diverged)
 sjacert_cli_test(review_diverged CODE 1 ARGS review --quick --config ${D}/paper_sign.toml --out ${RD} --force
   STDOUT "FAILS +every Monte Carlo case converges" HAS_FILES out_review_diverged/report.html)
 set_tests_properties(cli.review_refuses_nonempty cli.review_verify_fresh PROPERTIES DEPENDS cli.review_quick_out)
+# Stages skipped on request say so, and --verify reruns the review with the same stages skipped.
+set(RS ${O}/out_review_skipped)
+sjacert_cli_test(review_skip CODE 1 ARGS review --quick --skip envelope,design,monte_carlo,region,optimization --out ${RS}
+  --force STDOUT "not covered +certified attraction region" HAS_FILES out_review_skipped/report.html)
+sjacert_cli_test(review_verify_skipped CODE 0 ARGS review --verify ${RS}/certificate.json STDOUT "reproduced")
+set_tests_properties(cli.review_verify_skipped PROPERTIES DEPENDS cli.review_skip)
+sjacert_cli_test(review_skip_unknown CODE 2 ARGS review --quick --skip regoin STDERR "--skip regoin: not a stage")
+sjacert_cli_test(review_verify_with_skip CODE 2 ARGS review --verify ${R}/certificate.json --skip region
+  STDERR "excludes")
 
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
@@ -30,16 +39,23 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.review_certificate_keys COMMAND ${CHECK} keys ${R}/certificate.json)
   add_test(NAME cli.review_agrees_with_certify_analyze COMMAND ${CHECK} agree ${R}/certificate.json ${EXE})
   add_test(NAME cli.review_html_self_contained COMMAND ${CHECK} html ${R}/report.html ${R}/certificate.json)
+  # Deterministic numbers (epsilon; the region's (46) margin), bit for bit, and a sampled one (a
+  # validation cost of the optimization), within the tolerance: all changed in one copy, each named.
   add_test(NAME cli.review_verify_changed_number
-    COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/point/dominance/epsilon)
+    COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/point/dominance/epsilon
+            /results/region/points/0/certified/paper/test_margin /results/optimization/validation/best/cost)
   add_test(NAME cli.review_verify_changed_p_star COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/box/p_star)
+  add_test(NAME cli.review_stages_agree_with_region_optimize COMMAND ${CHECK} stages ${R}/certificate.json ${EXE})
+  add_test(NAME cli.review_html_skipped COMMAND ${CHECK} html ${RS}/report.html ${RS}/certificate.json)
+  set_tests_properties(cli.review_html_skipped PROPERTIES DEPENDS cli.review_skip LABELS cli TIMEOUT 300)
   add_test(NAME cli.review_verify_edited_scenario COMMAND ${CHECK} edit-scenario ${R}/certificate.json ${EXE} text)
   add_test(NAME cli.review_verify_edited_scenario_rehashed
     COMMAND ${CHECK} edit-scenario ${R}/certificate.json ${EXE} rehash)
   add_test(NAME cli.review_html_diverged COMMAND ${CHECK} html ${RD}/report.html ${RD}/certificate.json)
   set(review_checks cli.review_certificate_keys cli.review_agrees_with_certify_analyze cli.review_html_self_contained
       cli.review_verify_changed_number cli.review_verify_changed_p_star cli.review_verify_edited_scenario
-      cli.review_verify_edited_scenario_rehashed)
+      cli.review_verify_edited_scenario_rehashed
+      cli.review_stages_agree_with_region_optimize)
   set_tests_properties(${review_checks} PROPERTIES DEPENDS cli.review_quick_out LABELS cli TIMEOUT 300)
   set_tests_properties(cli.review_html_diverged PROPERTIES DEPENDS cli.review_diverged LABELS cli TIMEOUT 300)
   # The report in a real headless browser (Debian's chromium, which .ci/install-deps installs):
