@@ -308,6 +308,19 @@ std::string basin_sentence(const RegionScalePoint& p, const RegionSweepResult& r
                      b.min_beyond_limit ? ">= " : "", num(b.min_radius), b.directions.size(), r.seed);
 }
 
+/// (46) over the box fails when it fails at θ̂, which lies in every box (λ = 1 is inside
+/// [1 − p−, 1 + p+]); `why` says what the region could not decide.  False (ks untouched) when
+/// the point stage did not refute it.
+bool refute_at_theta_hat(const ReviewResult& r, ConditionVerdict& ks, const std::string& why) {
+  if (!r.point || !r.point->conditions_evaluated || r.point->ks.passed) return false;
+  ks.status = VerdictStatus::Fails;
+  ks.guarantee = GuaranteeKind::Exact;
+  ks.guarantee_text = "exact (algebraic) at theta_hat, a point of the box";
+  set_value(ks, "margin_at_theta_hat", r.point->ks.margin, fmt::format("fails at theta_hat: margin {}", num(r.point->ks.margin)));
+  ks.message = "(46) fails at theta_hat, which lies in the box (see the row at theta_hat); " + why;
+  return true;
+}
+
 void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict reg = verdict(ReviewCondition::Region, "certified attraction region at the configured gains (c = 1)",
                                  "(46)-(49) with the guard (6)");
@@ -315,16 +328,7 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
   if (!r.region || r.region->points.empty() || r.region->points.front().scale != 1.0) {
     not_covered(reg, "not run: the region stage was skipped");
     not_covered(ks, "not run: the region stage (whose box points decide (46) over the box) was skipped");
-    if (r.point && r.point->conditions_evaluated && !r.point->ks.passed) {
-      // theta_hat lies in every box (lambda = 1 is inside [1 - p-, 1 + p+]).
-      ks.status = VerdictStatus::Fails;
-      ks.guarantee = GuaranteeKind::Exact;
-      ks.guarantee_text = "exact (algebraic) at theta_hat, a point of the box";
-      set_value(ks, "margin_at_theta_hat", r.point->ks.margin,
-                fmt::format("fails at theta_hat: margin {}", num(r.point->ks.margin)));
-      ks.message = "(46) fails at theta_hat, which lies in the box (see the row at theta_hat); the region stage, "
-                   "which samples the rest of the box, was skipped";
-    }
+    refute_at_theta_hat(r, ks, "the region stage, which samples the rest of the box, was skipped");
     out.push_back(reg);
     out.push_back(ks);
     return;
@@ -390,16 +394,8 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
     set_value(ks, "box_points_certified", static_cast<double>(b.certified_points),
               fmt::format("(46) fails at sampled box point {}", b.worst_index));
     ks.message = b.message;
-  } else if (r.point && r.point->conditions_evaluated && !r.point->ks.passed) {
-    ks.status = VerdictStatus::Fails;
-    ks.guarantee = GuaranteeKind::Exact;
-    ks.guarantee_text = "exact (algebraic) at theta_hat, a point of the box";
-    set_value(ks, "margin_at_theta_hat", r.point->ks.margin,
-              fmt::format("fails at theta_hat: margin {}", num(r.point->ks.margin)));
-    ks.message = fmt::format("(46) fails at theta_hat, which lies in the box (see the row at theta_hat); the region's "
-                             "box points ({}) stop at {} before (46): {}",
-                             points, to_string(b.status), b.message);
-  } else {
+  } else if (!refute_at_theta_hat(r, ks, fmt::format("the region's box points ({}) stop at {} before (46): {}", points,
+                                                       to_string(b.status), b.message))) {
     not_covered(ks, fmt::format("undecided: the region's box points at c = 1 ({}) stop at {} before (46) is decisive: {}",
                                 points, to_string(b.status), b.message));
   }

@@ -563,7 +563,7 @@ std::string region_section(const ReviewResult& r, const json& cert, const std::v
   const json& plan = at(cert, {"review", "plan", "region"});
   o += verdict_line(cert, "region") + verdict_line(cert, "box_ks");
   o += fmt::format("<p>k<sub>s</sub> = c&middot;k<sub>s0</sub> for {} scale(s) c in [{}, {}] at &theta;&#770;, with "
-                   "&beta; = {} ({}); {} basin direction(s), {} box points. {}</p>\n",
+                   "&beta; = {} ({}); {} basin direction(s), {} uniform box points besides the vertices. {}</p>\n",
                    hnum(at(plan, {"scale_steps"})), hnum(at(plan, {"scale_min"})), hnum(at(plan, {"scale_max"})),
                    vector_html(at(g, {"beta"})), h(text(at(g, {"beta_note"}))), hnum(at(plan, {"directions"})),
                    hnum(at(plan, {"box_samples"})), h(text(at(g, {"message"}))));
