@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/certification.hpp"
 #include "model/enum_names.hpp"
 #include "model/state_order.hpp"
 #include "model/validation.hpp"
@@ -90,6 +91,7 @@ const char* status_text(RegionStatus s) {
     case RegionStatus::KsFails: return "the k_s condition fails";
     case RegionStatus::GuardExceeded: return "the guard (6) is reached by the reference, gust and offset alone";
     case RegionStatus::OriginOutside: return "V(0) at e(0) = 0 is not below the certified level";
+    case RegionStatus::ControllerSign: return "the mu1 sign printed in (16) (controller.mu1_sign = \"paper\")";
   }
   return "?";
 }
@@ -194,6 +196,11 @@ RegionPoint AttractionRegionAnalyzer::prepare(const SjaParameters& theta_star, c
     p.status = st;
     p.message = std::string(kNoSet) + why;
   };
+  // The proof's premise (as certify): with the sign printed in (16) nothing is certified.
+  if (s.controller.mu1_sign != Mu1Sign::Convergent) {
+    fail(RegionStatus::ControllerSign, std::string(kPaperSignMessage));
+    return p;
+  }
   if (!(c.epsilon > 0.0)) {
     fail(RegionStatus::NotDominant, fmt::format("T is not diagonally dominant (21): epsilon = {:.6g}", c.epsilon));
     return p;
@@ -309,7 +316,8 @@ CertifiedSet AttractionRegionAnalyzer::certified_set(const RegionPoint& p, const
   cs.method = method_;
   cs.guard_level = p.guard_level;
   const bool early = p.status == RegionStatus::NoDecomposition || p.status == RegionStatus::NotDominant ||
-                     p.status == RegionStatus::ReferenceUnstable || p.status == RegionStatus::BetaFails;
+                     p.status == RegionStatus::ReferenceUnstable || p.status == RegionStatus::BetaFails ||
+                     p.status == RegionStatus::ControllerSign;
   if (p.certificate.status != PointCertificateStatus::Decomposed) {
     cs.status = p.status;
     cs.message = p.message;

@@ -104,8 +104,9 @@ enum class RegionStatus {
   KsFails,            ///< (46) (or W ≻ 0), at z → 0 when ρ_f(0) > 0
   GuardExceeded,      ///< (6): h_i ≤ b_i — the reference, gust and offset alone reach the guard
   OriginOutside,      ///< V(0) at e(0) = 0 is already ≥ c* (r(0) = N(0) is too large)
+  ControllerSign,     ///< controller.mu1_sign = "paper": the proof needs the convergent sign of (16)
 };
-inline constexpr std::array<std::pair<RegionStatus, std::string_view>, 8> kRegionStatusNames{
+inline constexpr std::array<std::pair<RegionStatus, std::string_view>, 9> kRegionStatusNames{
     {{RegionStatus::Certified, "certified"},
      {RegionStatus::NoDecomposition, "no_decomposition"},
      {RegionStatus::NotDominant, "not_dominant"},
@@ -113,7 +114,8 @@ inline constexpr std::array<std::pair<RegionStatus, std::string_view>, 8> kRegio
      {RegionStatus::BetaFails, "beta_fails"},
      {RegionStatus::KsFails, "ks_fails"},
      {RegionStatus::GuardExceeded, "guard_exceeded"},
-     {RegionStatus::OriginOutside, "origin_outside"}}};
+     {RegionStatus::OriginOutside, "origin_outside"},
+     {RegionStatus::ControllerSign, "controller_sign"}}};
 constexpr const auto& enum_names(RegionStatus) { return kRegionStatusNames; }
 
 /// Which limit sets the certified level c*.

@@ -179,14 +179,18 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   // Exact windows of the tests at the analysis point (uniform scaling, ρ_f(0) = 0).
   if (r.point.certificate.status == PointCertificateStatus::Decomposed) {
     const TestWindows w = analyzer.certifier().scaling_windows(r.point.certificate, scenario.gains.k_s);
-    const bool exact = !o.axis && analyzer.rho_f(0.0) == 0.0;
+    // With the μ1 sign printed in (16) no scale certifies anything, whatever the k_s tests say.
+    const bool convergent = scenario.controller.mu1_sign == Mu1Sign::Convergent;
+    const bool exact = !o.axis && analyzer.rho_f(0.0) == 0.0 && convergent;
     auto convert = [&](const TestWindow& t) {
       ScaleThreshold s;
       s.available = exact;
       s.none = t.none;
       s.lower = t.lower;
       s.upper = t.upper;
-      s.message = exact ? t.message : "not available (scaling one axis, or rho_f(0) > 0): see the grid";
+      s.message = exact        ? t.message
+                  : convergent ? "not available (scaling one axis, or rho_f(0) > 0): see the grid"
+                               : "not available: controller.mu1_sign = \"paper\" certifies nothing at any scale";
       return s;
     };
     r.threshold_paper = convert(w.paper);

@@ -43,6 +43,7 @@ double text_width_px(const std::string& text, double scale) {
   return static_cast<double>(glyphs) * 0.55 * (4.0 / 3.0) * kCharPx * scale;
 }
 constexpr double kRowPx = 1.9 * kCharPx * kSmall;  // one line of small text
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 double transform(double v, bool log_scale) {
   return log_scale ? (v > 0.0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN()) : v;
@@ -463,20 +464,31 @@ std::string render_svg(const PlotSpec& spec) {
   const bool small_y = spec.log_y && needs_small_log_ticks(ymin, ymax);
   plbox(small_x ? "bc" : spec.log_x ? "bcnstl" : "bcnst", 0.0, 0, small_y ? "bcv" : spec.log_y ? "bcnstlv" : "bcnstv",
         0.0, 0);
+  // Linear ticks crowd towards the top of a log axis: every tick is drawn, but a label only
+  // where it clears the one before it.
   if (small_y) {
+    double last_px = -kInfinity;
     for (double v : small_log_ticks(ymin, ymax)) {
       const double y = std::log10(v), tick = 0.012 * (xmax - xmin);
       pljoin(xmin, y, xmin + tick, y);
       pljoin(xmax, y, xmax - tick, y);
+      const double px = (y - ymin) / (ymax - ymin) * (L.vy1 - L.vy0);
+      if (px - last_px < 1.6 * kCharPx) continue;
+      last_px = px;
       plmtex("lv", 0.6, (y - ymin) / (ymax - ymin), 1.0, fmt::format("{:g}", v).c_str());
     }
   }
   if (small_x) {
+    double last_right = -kInfinity;
     for (double v : small_log_ticks(xmin, xmax)) {
       const double x = std::log10(v), tick = 0.018 * (ymax - ymin);
       pljoin(x, ymin, x, ymin + tick);
       pljoin(x, ymax, x, ymax - tick);
-      plmtex("b", 1.5, (x - xmin) / (xmax - xmin), 0.5, fmt::format("{:g}", v).c_str());
+      const std::string label = fmt::format("{:g}", v);
+      const double px = (x - xmin) / (xmax - xmin) * (L.vx1 - L.vx0), half = 0.5 * text_width_px(label, 1.0);
+      if (px - half < last_right + kCharPx) continue;
+      last_right = px + half;
+      plmtex("b", 1.5, (x - xmin) / (xmax - xmin), 0.5, label.c_str());
     }
   }
   pllab(spec.x_label.c_str(), spec.y_label.c_str(), "");

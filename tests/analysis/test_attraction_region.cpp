@@ -177,6 +177,22 @@ TEST_CASE("scalar problem: each failing condition is named", "[analysis][region]
     CHECK(p.status == RegionStatus::GuardExceeded);
     CHECK(p.message.find("guard (6)") != std::string::npos);
   }
+  // The μ1 sign printed in (16): the matrices certify a set at θ̂ (the first case above), but the
+  // proof needs the convergent sign, so nothing is certified, at any k_s and by either test.
+  {
+    Scenario printed = s;
+    printed.controller.mu1_sign = Mu1Sign::Paper;
+    const AttractionRegionAnalyzer ap(printed);
+    const RegionPoint p = ap.prepare(printed.theta_hat, Eigen::VectorXd::Constant(1, c.beta));
+    CHECK(an.prepare(s.theta_hat, Eigen::VectorXd::Constant(1, c.beta)).status == RegionStatus::Certified);
+    CHECK(p.status == RegionStatus::ControllerSign);
+    CHECK(p.message.find("mu1_sign") != std::string::npos);
+    for (const LyapunovTest test : {LyapunovTest::Paper, LyapunovTest::W}) {
+      const CertifiedSet set = ap.certified_set(p, ks, test);
+      CHECK(set.status == RegionStatus::ControllerSign);
+      CHECK_FALSE(std::isfinite(set.radius));
+    }
+  }
   // k_s too small for (46) but not for W (the closed forms say which).
   {
     ScalarCase small = c;

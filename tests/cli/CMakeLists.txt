@@ -131,6 +131,10 @@ sjacert_cli_test(region_not_certified CODE 1 ARGS region --ks-scale 1e5:1e5:1 --
   STDOUT "guard_exceeded.*no certified set at any scale")
 sjacert_cli_test(region_certified CODE 0 ARGS region --config ${D}/no_gust.toml --ks-scale 1e5:1e5:1 --beta-margin 1.1
   --no-basin --json STDOUT "\"certified_radius_W\": [0-9]")
+# The same scenario with the mu1 sign printed in (16): nothing is certified (the proof's premise).
+file(WRITE ${SJACERT_CLI_DATA}/paper_sign_layer.toml "[controller]\nmu1_sign = \"paper\"\n")
+sjacert_cli_test(region_paper_sign CODE 1 ARGS region --config ${D}/no_gust.toml --config ${D}/paper_sign_layer.toml
+  --ks-scale 1e5:1e5:1 --beta-margin 1.1 --no-basin STDOUT "controller_sign.*no certified set at any scale")
 sjacert_cli_test(region_out CODE 0 ARGS region --config ${D}/no_gust.toml --ks-scale 1:1e5:2 --beta-margin 1.1
   --directions 2 --out ${O}/out_region --force
   HAS_FILES out_region/region.json out_region/region.csv out_region/region_radius.svg out_region/region_basin.svg)

@@ -15,7 +15,7 @@ which --dump-dom returns.  The checks, per figure:
     the frame: the legend is not over the data;
   - no line crosses a text (a marker label beside its dashed line, not along it), except the
     white-boxed texts' own box edges;
-  - no two texts overlap.
+  - no two texts overlap (on one line; see texts_overlap).
 Exit 0 when every figure passes, 1 otherwise (naming the figure and the text), 77 without chromium.
 """
 import html
@@ -89,6 +89,15 @@ def overlap(a, b, shrink=SHRINK):
     return min(a[2], b[2]) - max(a[0], b[0]) > shrink and min(a[3], b[3]) - max(a[1], b[1]) > shrink
 
 
+def texts_overlap(a, b):
+    """Two texts collide when their boxes overlap across more than 40 % of the lower one's height
+    (a box holds the font's whole line height, superscripts included, so two labels stacked at a
+    corner touch boxes while their ink stays apart) and by more than SHRINK horizontally."""
+    wide = min(a[2], b[2]) - max(a[0], b[0])
+    tall = min(a[3], b[3]) - max(a[1], b[1])
+    return wide > SHRINK and tall > 0.4 * min(a[3] - a[1], b[3] - b[1])
+
+
 def segment_hits_rect(p, q, r):
     """Whether segment pq passes through the interior of rectangle r (Liang-Barsky clipping)."""
     x0, y0, x1, y1 = r[0] + SHRINK, r[1] + SHRINK, r[2] - SHRINK, r[3] - SHRINK
@@ -160,7 +169,9 @@ def problems_of(g):
     texts = g["texts"]
     for i in range(len(texts)):
         for j in range(i + 1, len(texts)):
-            if overlap(texts[i]["r"], texts[j]["r"]):
+            if is_point_glyph(texts[i]) and is_point_glyph(texts[j]):
+                continue  # two data points drawn on each other
+            if texts_overlap(texts[i]["r"], texts[j]["r"]):
                 out.append(f"texts '{texts[i]['s']}' and '{texts[j]['s']}' overlap")
     return out
 
@@ -171,7 +182,9 @@ def figures_in(dirs):
         for name in sorted(os.listdir(d)):
             if name.endswith(".svg"):
                 with open(os.path.join(d, name), encoding="utf-8") as f:
-                    found.append((os.path.join(os.path.basename(os.path.normpath(d)), name), f.read()))
+                    # The last two components name the figure (review/figures/x.svg).
+                    where = os.path.normpath(d).split(os.sep)[-2:]
+                    found.append((os.path.join(*where, name), f.read()))
     if not found:
         fail(f"no SVG figure in {dirs}")
     return found
