@@ -20,8 +20,13 @@ std::string number(double v) {
 }
 
 std::string quoted(std::string_view s) {
+  // A one-line basic string, newlines escaped: toml++ writes a string holding a newline as a
+  // multi-line literal string, and a newline right after its opening delimiter is dropped when
+  // read (TOML 1.0), so a leading newline did not survive the round trip.
   std::ostringstream out;
-  out << toml::value<std::string>(std::string(s));
+  out << toml::toml_formatter{toml::value<std::string>(std::string(s)),
+                              toml::toml_formatter::default_flags & ~toml::format_flags::allow_multi_line_strings &
+                                  ~toml::format_flags::allow_literal_strings};
   return out.str();
 }
 
