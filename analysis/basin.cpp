@@ -148,31 +148,14 @@ class DirectionSearch {
     ++out_.simulations;
     switch (phase_) {
       case Phase::First:  // s = initial_radius
-        if (converged) {
-          lo_ = s_;
-          expand();
-        } else {
-          hi_ = s_;
-          shrink();
-        }
-        break;
       case Phase::Expand:
-        if (converged) {
-          lo_ = s_;
-          expand();
-        } else {
-          hi_ = s_;
-          bisect();
-        }
-        break;
       case Phase::Shrink:
-        if (converged) {
-          lo_ = s_;
-          bisect();
-        } else {
-          hi_ = s_;
-          shrink();
-        }
+        // The bracket search: a converging s is the new lower end, a failing one the upper.
+        // Growing goes on while s converges and shrinking while it fails; the first change of
+        // outcome closes the bracket, which is then bisected.
+        (converged ? lo_ : hi_) = s_;
+        if (converged) phase_ == Phase::Shrink ? bisect() : expand();
+        else phase_ == Phase::Expand ? bisect() : shrink();
         break;
       case Phase::Bisect:
         (converged ? lo_ : hi_) = s_run_;
