@@ -58,7 +58,7 @@
 /// a rigorous but smaller radius (method CauchySchwarz).
 ///
 /// Guarantee of the radius: exact for the stated V(0) and c* (up to the bisection tolerance);
-/// c_guard uses the rigorous signal bound b; ζ (hence β_required and (33)) is sampled in time
+/// c_guard uses the rigorous signal bound b; ζ (hence β_required and (33)) is a proven bound in time
 /// with a rigorous tail (analysis/disturbance_sampling.hpp, analysis/zeta.hpp).  The certificate is the paper's
 /// Lemma 2 as stated; its proof handles the off-diagonal terms of T loosely (see the report).
 ///

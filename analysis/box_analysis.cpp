@@ -11,6 +11,7 @@
 
 #include "analysis/certification.hpp"
 #include "analysis/envelope.hpp"
+#include "analysis/gain_conditions.hpp"
 #include "analysis/point_evaluator.hpp"
 #include "analysis/rigorous_bounders.hpp"
 #include "model/enum_names.hpp"
@@ -62,10 +63,28 @@ struct MethodInputs {
   double beta_min;
 };
 
-/// The worst cases of one method (beta only when options.beta).
+/// The worst cases of one method (beta only when options.beta, ks and W only when options.ks).
 struct MethodResult {
-  BoxWorstCase minors, epsilon, beta;
+  BoxWorstCase minors, epsilon, beta, ks, W;
 };
+
+/// The two Lyapunov margins at the evaluator's last point, at the configured k_s (the point
+/// formulas of analysis/gain_conditions.hpp); −∞ where no S·T exists.
+struct LyapunovMargins {
+  double paper = -kInf;  ///< λ0 − ρ2²/(4λ_min(k_s)), (46)
+  double W = -kInf;      ///< λ_min(W)
+};
+LyapunovMargins lyapunov_margins(const MethodInputs& in, const PointEvaluator& ev) {
+  LyapunovMargins r;
+  if (!ev.last().exists()) return r;
+  KsConditionOptions o;
+  o.compute_scalings = false;
+  const Scenario& s = in.scenario;
+  const KsConditionResult k = ks_condition(s.A, s.gains.gamma, s.gains.k_s, ev.st().S_inv(), ev.st().T(), o);
+  r.paper = k.margin;
+  r.W = k.W_min_eig;
+  return r;
+}
 
 MethodResult corners(const MethodInputs& in, const ParameterBox& box, const BoxAnalysisOptions& options,
                      PointEvaluator& ev) {
@@ -73,8 +92,10 @@ MethodResult corners(const MethodInputs& in, const ParameterBox& box, const BoxA
   if (m > 24) throw InputError("corners", "more than 2^24 vertices");
   BoxWorstCase cm = make_worst(BoxQuantity::MinLeadingMinor, BoxMethod::Corners),
                ce = make_worst(BoxQuantity::Epsilon, BoxMethod::Corners),
-               cb = make_worst(BoxQuantity::BetaRequired, BoxMethod::Corners);
-  cm.worst = ce.worst = kInf;
+               cb = make_worst(BoxQuantity::BetaRequired, BoxMethod::Corners),
+               ck = make_worst(BoxQuantity::KsMargin, BoxMethod::Corners),
+               cw = make_worst(BoxQuantity::WMinEig, BoxMethod::Corners);
+  cm.worst = ce.worst = ck.worst = cw.worst = kInf;
   cb.worst = -kInf;
   const std::uint64_t count = 1ull << m;
   Eigen::VectorXd x(m);
@@ -88,22 +109,33 @@ MethodResult corners(const MethodInputs& in, const ParameterBox& box, const BoxA
       const double b = ev.beta_required(in.blocks);
       if (b > cb.worst || cb.at.size() == 0) { cb.worst = b; cb.at = x; }
     }
+    if (options.ks) {
+      const LyapunovMargins l = lyapunov_margins(in, ev);
+      if (l.paper < ck.worst || ck.at.size() == 0) { ck.worst = l.paper; ck.at = x; }
+      if (l.W < cw.worst || cw.at.size() == 0) { cw.worst = l.W; cw.at = x; }
+    }
   }
-  for (BoxWorstCase* w : {&cm, &ce, &cb}) {
+  for (BoxWorstCase* w : {&cm, &ce, &cb, &ck, &cw}) {
     w->attained = w->worst;
     w->evaluations = static_cast<long>(count);
   }
   cm.holds = cm.worst > 0.0;
   ce.holds = ce.worst > 0.0;
   cb.holds = cb.worst < in.beta_min;
+  ck.holds = ck.worst > 0.0;
+  cw.holds = cw.worst > 0.0;
   cm.counterexample = !cm.holds;
   ce.counterexample = !ce.holds;
   cb.counterexample = !cb.holds;
+  ck.counterexample = !ck.holds;
+  cw.counterexample = !cw.holds;
   cm.guarantee = fmt::format("corners ({} vertices; exact for the minors: multilinear in lambda)", count);
   ce.guarantee = fmt::format("corners ({} vertices; an estimate: epsilon is rational in lambda)", count);
-  cb.guarantee = fmt::format("corners ({} vertices; an estimate; zeta sampled in time, {} samples)", count,
+  cb.guarantee = fmt::format("corners ({} vertices; an estimate; zeta: proven bounds in time from {} samples)", count,
                              in.blocks.samples());
-  return {cm, ce, cb};
+  ck.guarantee = fmt::format("corners ({} vertices; an estimate: rho2 depends on lambda through S and T)", count);
+  cw.guarantee = fmt::format("corners ({} vertices; an estimate: W depends on lambda through S and T)", count);
+  return {cm, ce, cb, ck, cw};
 }
 
 MethodResult optimized(const MethodInputs& in, const ParameterBox& box, const BoxAnalysisOptions& options,
@@ -120,14 +152,25 @@ MethodResult optimized(const MethodInputs& in, const ParameterBox& box, const Bo
           const double b = ev.beta_required(in.blocks);
           return std::isfinite(b) ? -b : -kUndefinedPenalty;
         }
+        case BoxQuantity::KsMargin: {
+          const double v = lyapunov_margins(in, ev).paper;
+          return std::isfinite(v) ? v : -kUndefinedPenalty;
+        }
+        case BoxQuantity::WMinEig: {
+          const double v = lyapunov_margins(in, ev).W;
+          return std::isfinite(v) ? v : -kUndefinedPenalty;
+        }
       }
       return 0.0;
     };
     GlobalMinimizeOptions go = options.optimizer;
     // Start the polish also from the worst corner when available.
     if (corners) {
-      const BoxWorstCase& prior =
-          q == BoxQuantity::MinLeadingMinor ? corners->minors : q == BoxQuantity::Epsilon ? corners->epsilon : corners->beta;
+      const BoxWorstCase& prior = q == BoxQuantity::MinLeadingMinor ? corners->minors
+                                  : q == BoxQuantity::Epsilon       ? corners->epsilon
+                                  : q == BoxQuantity::BetaRequired  ? corners->beta
+                                  : q == BoxQuantity::KsMargin      ? corners->ks
+                                                                    : corners->W;
       if (prior.at.size() == m) go.extra_starts.push_back(prior.at);
     }
     const GlobalMinimizeResult r = global_minimize(f, box.lambda_lo, box.lambda_hi, go);
@@ -138,6 +181,8 @@ MethodResult optimized(const MethodInputs& in, const ParameterBox& box, const Bo
       case BoxQuantity::MinLeadingMinor: w.worst = min_valid_minor(ev); w.holds = w.worst > 0.0; break;
       case BoxQuantity::Epsilon: w.worst = p.epsilon; w.holds = w.worst > 0.0; break;
       case BoxQuantity::BetaRequired: w.worst = ev.beta_required(in.blocks); w.holds = w.worst < in.beta_min; break;
+      case BoxQuantity::KsMargin: w.worst = lyapunov_margins(in, ev).paper; w.holds = w.worst > 0.0; break;
+      case BoxQuantity::WMinEig: w.worst = lyapunov_margins(in, ev).W; w.holds = w.worst > 0.0; break;
     }
     w.attained = w.worst;
     w.counterexample = !w.holds;
@@ -151,6 +196,10 @@ MethodResult optimized(const MethodInputs& in, const ParameterBox& box, const Bo
   r.minors = run(BoxQuantity::MinLeadingMinor);
   r.epsilon = run(BoxQuantity::Epsilon);
   if (options.beta) r.beta = run(BoxQuantity::BetaRequired);
+  if (options.ks) {
+    r.ks = run(BoxQuantity::KsMargin);
+    r.W = run(BoxQuantity::WMinEig);
+  }
   return r;
 }
 
@@ -242,10 +291,44 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       vb.undecided = !vb.holds && !vb.counterexample;
       vb.message = fmt::format("max beta_required in [{:.9g}, {:.9g}] ({})", vb.attained, vb.worst, b.message);
     }
-    vb.guarantee = fmt::format("verified over the parameter box (interval branch and bound, {} boxes); "
-                               "zeta sampled in time ({} samples)",
+    vb.guarantee = fmt::format("verified over the parameter box and in time (interval branch and bound, {} boxes; "
+                               "zeta: proven bounds from {} samples)",
                                vb.evaluations, in.blocks.samples());
     r.beta = vb;
+  }
+  if (options.ks) {
+    // The Lyapunov margins: minimisation, then the decision at 0 when the bracket straddles it.
+    auto lyapunov = [&](BoxQuantity q, LyapunovMargin which) {
+      BoxWorstCase w = make_worst(q, BoxMethod::Verified);
+      if (vm.counterexample) {  // the margins need S and T, not ε > 0
+        w.worst = w.attained = -kInf;
+        w.at = vm.at;
+        w.counterexample = true;
+        w.message = "undefined where no S*T factorization exists";
+        w.guarantee = boxes_label(0);
+        return w;
+      }
+      // The decision at 0 only (a proof of margin > 0 or a proven counterexample): the verdict
+      // needs no more, and the interval M and W widen with k_s, which would make a tight
+      // bracket of the minimum costly.
+      LyapunovBounder h(in.scenario.B, in.K, in.scenario.A, in.scenario.gains.gamma, in.scenario.gains.k_s, which);
+      BranchAndBoundOptions od = o;
+      od.threshold = 0.0;
+      const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, od);
+      w.worst = b.lower;
+      w.attained = b.upper;
+      w.at = b.point;
+      w.evaluations = b.boxes;
+      w.holds = b.status == BranchAndBoundStatus::Proved || w.worst > 0.0;
+      w.counterexample = w.attained <= 0.0;
+      w.undecided = !w.holds && !w.counterexample;
+      w.message = fmt::format("min {} in [{:.9g}, {:.9g}] (decision at 0: {})", to_string(q), w.worst, w.attained,
+                              b.message);
+      w.guarantee = boxes_label(w.evaluations);
+      return w;
+    };
+    r.ks = lyapunov(BoxQuantity::KsMargin, LyapunovMargin::Paper);
+    r.W = lyapunov(BoxQuantity::WMinEig, LyapunovMargin::W);
   }
   r.minors = vm;
   r.epsilon = ve;
@@ -259,6 +342,8 @@ BoxCheck condition_of(BoxQuantity q) {
     case BoxQuantity::MinLeadingMinor: return BoxCheck::Minors;
     case BoxQuantity::Epsilon: return BoxCheck::Dominance;
     case BoxQuantity::BetaRequired: return BoxCheck::Beta;
+    case BoxQuantity::KsMargin: return BoxCheck::Ks;
+    case BoxQuantity::WMinEig: return BoxCheck::W;
   }
   return BoxCheck::None;
 }
@@ -276,6 +361,10 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
     a.minors.push_back(r.minors);
     a.epsilon.push_back(r.epsilon);
     if (options.beta) a.beta.push_back(r.beta);
+    if (options.ks) {
+      a.ks.push_back(r.ks);
+      a.W.push_back(r.W);
+    }
   };
   if (options.corners) {
     c = corners(in, box, options, ev);
@@ -288,16 +377,22 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
     a.verified_minors = v.minors.holds;
     a.verified_dominance = v.minors.holds && v.epsilon.holds;
     a.verified_beta = options.beta && a.verified_dominance && v.beta.holds;
-    a.certified = a.verified_dominance && (!options.beta || a.verified_beta);
+    a.verified_ks = options.ks && a.verified_dominance && v.ks.holds;
+    a.verified_W = options.ks && a.verified_dominance && v.W.holds;
+    a.certified = a.verified_beta && a.verified_ks;
+    a.certified_with_W = a.verified_beta && a.verified_W;
   }
-  a.message = options.verified
-                  ? (a.certified ? "every analysed condition is proven on the whole box"
-                                 : "not every condition is proven on the box")
-                  : "no verified method run: nothing is proven";
+  a.message = !options.verified ? "no verified method run: nothing is proven"
+              : a.certified     ? "every condition of Theorem 1 is proven on the whole box"
+              : a.certified_with_W
+                  ? "every condition is proven on the whole box with W > 0 in place of (46); (46) itself is not"
+              : !options.beta || !options.ks ? "not certified: not every condition was analysed"
+                                             : "not every condition is proven on the box";
   // The conditions are properties of the matrices; the proof that they imply convergence holds
   // for the convergent sign of mu1' only.
   if (scenario_.controller.mu1_sign != Mu1Sign::Convergent) {
     a.certified = false;
+    a.certified_with_W = false;
     a.controller_sign_ok = false;
     a.message += "; not certified: " + std::string(kPaperSignMessage);
   }

@@ -9,8 +9,8 @@
 ///   "verified"  — branch and bound with interval arithmetic (analysis/rigorous_bounders): a
 ///                 bound proven for every λ in the box (for the minors: the Cauchy–Binet vertex
 ///                 minimum evaluated in interval arithmetic).  For β_required the bound is
-///                 rigorous over the parameter box but the sup over time uses the N_d samples
-///                 (sampled in time).
+///                 rigorous over the parameter box and in time (ζ⁺ of analysis/zeta.hpp: the
+///                 samples plus a proven interpolation bound and the Lyapunov tail).
 
 #include <array>
 #include <string>
@@ -31,16 +31,20 @@ inline constexpr std::array<std::pair<BoxMethod, std::string_view>, 3> kBoxMetho
     {{BoxMethod::Corners, "corners"}, {BoxMethod::Optimized, "optimized"}, {BoxMethod::Verified, "verified"}}};
 constexpr const auto& enum_names(BoxMethod) { return kBoxMethodNames; }
 
-enum class BoxQuantity { MinLeadingMinor, Epsilon, BetaRequired };
-inline constexpr std::array<std::pair<BoxQuantity, std::string_view>, 3> kBoxQuantityNames{
+/// KsMargin: λ0 − ρ2²/(4λ_min(k_s)) of (46) at the configured k_s (> 0 passes); WMinEig:
+/// λ_min(W) (> 0 passes).
+enum class BoxQuantity { MinLeadingMinor, Epsilon, BetaRequired, KsMargin, WMinEig };
+inline constexpr std::array<std::pair<BoxQuantity, std::string_view>, 5> kBoxQuantityNames{
     {{BoxQuantity::MinLeadingMinor, "min_leading_minor"},
      {BoxQuantity::Epsilon, "epsilon"},
-     {BoxQuantity::BetaRequired, "beta_required"}}};
+     {BoxQuantity::BetaRequired, "beta_required"},
+     {BoxQuantity::KsMargin, "ks_margin"},
+     {BoxQuantity::WMinEig, "w_min_eig"}}};
 constexpr const auto& enum_names(BoxQuantity) { return kBoxQuantityNames; }
 
-/// The condition a quantity decides: minors, dominance, beta.
+/// The condition a quantity decides: minors, dominance, beta, ks, w.
 BoxCheck condition_of(BoxQuantity quantity);
-/// Its identifier ("minors", "dominance", "beta").
+/// Its identifier ("minors", "dominance", "beta", "ks", "w").
 std::string_view condition_name(BoxQuantity quantity);
 
 /// The worst case of one quantity over a box by one method.
@@ -48,8 +52,9 @@ struct BoxWorstCase {
   BoxQuantity quantity = BoxQuantity::Epsilon;
   BoxMethod method = BoxMethod::Corners;
   /// corners / optimized: the worst value found (attained at `at`).
-  /// verified: the proven bound — a lower bound for the minors and ε, an upper bound for
-  /// β_required (−∞ / +∞ when a counterexample makes the quantity undefined there).
+  /// verified: the proven bound — a lower bound for the minors, ε and the two Lyapunov margins,
+  /// an upper bound for β_required (−∞ / +∞ when a counterexample makes the quantity undefined
+  /// there).
   double worst = 0.0;
   /// verified: the value attained at `at` (the other end of the bracket); else = worst.
   double attained = 0.0;
@@ -71,6 +76,7 @@ struct BoxAnalysisOptions {
   bool optimized = true;
   bool verified = true;
   bool beta = true;  ///< also β_required (needs the N_d samples)
+  bool ks = true;    ///< also the (46) margin and λ_min(W) at the configured k_s
   GlobalMinimizeOptions optimizer;
   /// Verified minimisation stops when the bracket [proven bound, attained value] is this
   /// narrow (absolute, for ε; the margins are O(1) quantities, ε = 1 at X = I).
@@ -86,12 +92,18 @@ struct BoxAnalysis {
   std::vector<BoxWorstCase> minors;   ///< one entry per method run, in the order C, O, V
   std::vector<BoxWorstCase> epsilon;
   std::vector<BoxWorstCase> beta;     ///< empty when !options.beta
+  std::vector<BoxWorstCase> ks;       ///< (46) margin; empty when !options.ks
+  std::vector<BoxWorstCase> W;        ///< λ_min(W); empty when !options.ks
   double beta_given = 0.0;            ///< β_min = min_i β_ii
   bool verified_minors = false;       ///< proven over the whole box
   bool verified_dominance = false;
   bool verified_beta = false;
-  bool certified = false;             ///< all three proven (beta only when analysed) and the
-                                      ///< controller's sign the one the proof assumes
+  bool verified_ks = false;           ///< (46) proven over the whole box (with minors and ε)
+  bool verified_W = false;            ///< W ≻ 0 proven over the whole box (with minors and ε)
+  /// Every condition of Theorem 1 proven over the whole box — minors, dominance, (33), (46) —
+  /// and the controller's sign the one the proof assumes.  False whenever one was not analysed.
+  bool certified = false;
+  bool certified_with_W = false;      ///< the same with W ≻ 0 in place of (46)
   bool controller_sign_ok = true;     ///< controller.mu1_sign = "convergent"
   std::string message;
 };

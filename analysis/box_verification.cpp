@@ -22,6 +22,7 @@ std::string_view describe(BoxCondition c) {
   switch (c) {
     case BoxCondition::Dominance: return "minors and dominance (21)";
     case BoxCondition::Beta: return "beta bound (33)";
+    case BoxCondition::Certificate: return "every condition ((20), (21), (33), (46))";
   }
   return "?";
 }
@@ -87,7 +88,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
     r.boxes += b.boxes;
     if (b.status == BranchAndBoundStatus::Proved) {
       r.status = VerifyStatus::Proved;
-      r.message = fmt::format("beta_min = {:.6g} > beta_required on the whole box ({} boxes; zeta sampled in time)",
+      r.message = fmt::format("beta_min = {:.6g} > beta_required on the whole box ({} boxes; zeta: proven bounds in time)",
                               beta_min_, r.boxes);
     } else if (b.status == BranchAndBoundStatus::Counterexample) {
       r.status = VerifyStatus::Counterexample;
@@ -100,6 +101,30 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
       r.failing = BoxCheck::Beta;
       r.counterexample = b.point;
       r.message = fmt::format("beta undecided: {}", b.message);
+    }
+  }
+  if (condition == BoxCondition::Beta || r.status != VerifyStatus::Proved) return r;
+  // 4. (46) at the configured k_s: prove λ0 − ρ2²/(4λ_min(k_s)) > 0.
+  {
+    LyapunovBounder h(scenario_.B, K_, scenario_.A, scenario_.gains.gamma, scenario_.gains.k_s, LyapunovMargin::Paper);
+    o.threshold = 0.0;
+    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, o);
+    r.boxes += b.boxes;
+    if (b.status == BranchAndBoundStatus::Proved) {
+      r.status = VerifyStatus::Proved;
+      r.message = fmt::format("every condition proven on the whole box: minors, epsilon > 0, beta (33) and (46) at the "
+                              "configured k_s ({} boxes)",
+                              r.boxes);
+    } else if (b.status == BranchAndBoundStatus::Counterexample) {
+      r.status = VerifyStatus::Counterexample;
+      r.failing = BoxCheck::Ks;
+      r.counterexample = b.point;
+      r.message = fmt::format("(46) fails at a point (proven): lambda0 - rho2^2/(4 lambda_min(k_s)) <= {:.6g}", b.upper);
+    } else {
+      r.status = VerifyStatus::Undecided;
+      r.failing = BoxCheck::Ks;
+      r.counterexample = b.point;
+      r.message = fmt::format("(46) undecided: {}", b.message);
     }
   }
   return r;

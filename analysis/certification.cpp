@@ -92,19 +92,27 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   b.required = beta_required(b.zeta.Nd1.value, b.zeta.Nd1_dot.value, gamma, r.dominance.epsilon);
   b.required_no_gust =
       beta_required(b.zeta_no_gust.Nd1.value, b.zeta_no_gust.Nd1_dot.value, gamma, r.dominance.epsilon);
+  b.required_sampled = beta_required(b.zeta.Nd1.sampled, b.zeta.Nd1_dot.sampled, gamma, r.dominance.epsilon);
+  b.required_lower = beta_required(b.zeta.Nd1.lower, b.zeta.Nd1_dot.lower, gamma, r.dominance.epsilon);
   b.given = sc.gains.beta;
   b.margins = b.given / b.required;
   b.passed = std::isfinite(b.required) && b.given.size() > 0 && (b.given.array() > b.required).all();
+  b.refuted = !r.dominance.passed() || (b.given.size() > 0 && b.given.minCoeff() <= b.required_lower);
   if (!std::isfinite(b.required))
     b.message = r.dominance.passed() ? "beta bound infinite: " + samples_.message
                                    : "beta bound undefined: the dominance margin epsilon is not positive";
   else {
     Eigen::Index worst = 0;
     b.margins.minCoeff(&worst);
-    b.message = fmt::format("beta_ii > {:.6g} needed (zeta_Nd1 = {:.6g}, zeta_dNd1 = {:.6g}, gamma = {:g}, "
-                            "epsilon = {:.6g}); smallest margin beta_{}{} / required = {:.4g}",
+    b.message = fmt::format("beta_ii > {:.6g} needed (zeta_Nd1 <= {:.6g}, zeta_dNd1 <= {:.6g}, proven bounds; gamma = {:g}, "
+                            "epsilon = {:.6g}); smallest margin beta_{}{} / required = {:.4g}{}",
                             b.required, b.zeta.Nd1.value, b.zeta.Nd1_dot.value, gamma, r.dominance.epsilon,
-                            worst + 1, worst + 1, b.margins(worst));
+                            worst + 1, worst + 1, b.margins(worst),
+                            b.passed    ? ""
+                            : b.refuted ? " (the failure is proven: beta_min <= the lower bound " +
+                                              fmt::format("{:.6g})", b.required_lower)
+                                        : fmt::format(" (undecided between the lower bound {:.6g} and the upper bound)",
+                                                      b.required_lower));
   }
 
   // (46) and W.

@@ -53,11 +53,17 @@ struct Assumption3Result {
 struct BetaConditionResult {
   ZetaBounds zeta;          ///< with the gust (the scenario's disturbance)
   ZetaBounds zeta_no_gust;  ///< the same with the gust switched off
-  double required = 0.0;          ///< (ζ_Nd1 + ζ_Ṅd1/γ)/ε, eq. (33)
+  /// (ζ⁺_Nd1 + ζ⁺_Ṅd1/γ)/ε, eq. (33), with the proven upper bounds ζ⁺ (analysis/zeta.hpp): what
+  /// the verdict uses.
+  double required = 0.0;
+  double required_sampled = 0.0;  ///< the same from the sampled maxima (reported beside it)
+  /// from the proven lower bounds ζ⁻: β_ii ≤ this proves that (33) fails for that entry
+  double required_lower = 0.0;
   double required_no_gust = 0.0;
   Eigen::VectorXd given;          ///< diagonal of β
   Eigen::VectorXd margins;        ///< β_ii / required
-  bool passed = false;            ///< every β_ii > required
+  bool passed = false;            ///< every β_ii > required (proven)
+  bool refuted = false;           ///< some β_ii ≤ required_lower (the failure is proven)
   std::string message;
 };
 

@@ -84,6 +84,17 @@ double DisturbanceModel::events_end() const {
 
 Eigen::VectorXd DisturbanceModel::final_transient(double t) const { return prop_.apply(t - final_t0_, final_x0_); }
 
+Eigen::VectorXd DisturbanceModel::transient(double t, const DisturbanceSegment& seg) const {
+  if (input_.kind == ReferenceInput::Kind::Step && (seg.after_step || step_time_ <= 0.0))
+    return prop_.apply(t - final_t0_, final_x0_);
+  return prop_.apply(t, transient0_);
+}
+
+double DisturbanceModel::gust_derivative_bound(int k) const {
+  if (!gust()) return 0.0;
+  return g_.norm() * a_ * std::pow(w_, k);
+}
+
 Eigen::VectorXd DisturbanceModel::evaluate(double t, const DisturbanceSegment& seg) const {
   Eigen::VectorXd x;
   double d = 0.0, d1 = 0.0, d2 = 0.0;

@@ -53,6 +53,14 @@ class DisturbanceModel {
 
   /// The transient x_m − x_p at a time t ≥ events_end().
   Eigen::VectorXd final_transient(double t) const;
+  /// The transient x_tr = x_m − x_p at t with the formulas of `segment` (which contains t), x_p
+  /// the steady state of the segment's input (the sinusoid, the constant after a step, zero
+  /// before it or without input).  On the segment N_d = N_p + C_N x_tr + ḟ and Ṅ_d = Ṅ_p +
+  /// C_Ṅ x_tr + f̈, with ẋ_tr = A_m x_tr.
+  Eigen::VectorXd transient(double t, const DisturbanceSegment& segment) const;
+  /// Bounds of the gust's time derivatives on a segment where it acts: sup_t ‖f⁽ᵏ⁾(t)‖ =
+  /// ‖g‖·a·wᵏ for f = g·a·(1 − cos w(t − onset)); 0 when the gust is off.
+  double gust_derivative_bound(int k) const;
 
   /// [N_d; Ṅ_d] (size 2n) at t, with the formulas of `segment` (which contains t).
   Eigen::VectorXd evaluate(double t, const DisturbanceSegment& segment) const;

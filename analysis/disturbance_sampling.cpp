@@ -29,8 +29,41 @@ constexpr double kBaseStepTimesFastestRate = 4.0;
 constexpr double kHorizonRelativeTolerance = 1e-9;
 constexpr int kMaxHorizonBisections = 60;
 
+/// Relative headroom on the curvature bounds (norms computed in floating point, relative errors
+/// ~1e-15): far above the rounding, far below anything that matters.
+constexpr double kCurvatureHeadroom = 1e-9;
+
+/// Rigorous bounds of the second time derivatives of N_d and Ṅ_d on an interval [t, t + h] of
+/// a segment.  On a segment N_d = N_p + C_N x_tr + ḟ (DisturbanceModel::transient), so
+///     N̈_d = N̈_p + C_N y + f⁽³⁾,   y = A_m² x_tr,   ẏ = A_m y,
+///     ‖N̈_p‖ ≤ ω² σ_max(N_p)   (N_p is a sinusoid),   ‖f⁽³⁾‖ ≤ ‖g‖ a w³ (in the gust),
+///     ‖C_N y(t + s)‖ ≤ min( ‖C_N‖₂ g ‖y(t)‖ ,  ‖C_N y(t)‖ + ‖C_N‖₂ ‖A_m‖₂ h g ‖y(t)‖ ),
+/// for 0 ≤ s ≤ h, with g = e^{μ⁺h} ≥ ‖e^{A_m s}‖₂ (μ⁺ the logarithmic norm of A_m, clamped at 0)
+/// and y(t + s) − y(t) = ∫ A_m y; the same for Ṅ_d with C_Ṅ and f⁽⁴⁾.
+struct CurvatureBound {
+  const DisturbanceModel* model = nullptr;
+  Eigen::MatrixXd Am2;                         // A_m²
+  double mu_plus = 0.0;                        // max(0, λ_max(½(A_m + A_mᵀ)))
+  double norm_Am = 0.0, norm_CN = 0.0, norm_CdN = 0.0;
+  double periodic_N = 0.0, periodic_dN = 0.0;  // ω² σ_max(N_p), ω² σ_max(Ṅ_p)
+  double gust_N = 0.0, gust_dN = 0.0;          // ‖f⁽³⁾‖, ‖f⁽⁴⁾‖ bounds
+
+  /// sup over [t, t + h] ⊂ `seg` of ‖N̈_d‖ and ‖Ṅ̈_d‖.
+  std::pair<double, double> over(double t, double h, const DisturbanceSegment& seg) const {
+    const Eigen::VectorXd y = Am2 * model->transient(t, seg);
+    const double g = std::exp(mu_plus * h), ny = y.norm();
+    auto transient = [&](const Eigen::MatrixXd& C, double norm_C) {
+      return std::min(norm_C * g * ny, (C * y).norm() + norm_C * norm_Am * h * g * ny);
+    };
+    const double bN = periodic_N + transient(model->C_N(), norm_CN) + (seg.in_gust ? gust_N : 0.0);
+    const double bdN = periodic_dN + transient(model->C_dN(), norm_CdN) + (seg.in_gust ? gust_dN : 0.0);
+    return {bN * (1.0 + kCurvatureHeadroom), bdN * (1.0 + kCurvatureHeadroom)};
+  }
+};
+
 struct Sampler {
   const DisturbanceModel& model;
+  const CurvatureBound& curvature;
   Eigen::Index n;
   double tol_N = 0.0, tol_dN = 0.0;
   int max_depth = 30;
@@ -39,6 +72,7 @@ struct Sampler {
   std::vector<double> values;  // 2n per sample
   std::vector<unsigned char> final_level;
   double chord_N = 0.0, chord_dN = 0.0;
+  double interpolation_N = 0.0, interpolation_dN = 0.0;  // E: max over intervals of h²/8·sup‖v̈‖
   bool limited = false;
 
   void push(double t, const Eigen::VectorXd& v, unsigned char fin) {
@@ -53,7 +87,12 @@ struct Sampler {
     const Eigen::VectorXd chord = 0.5 * (va + vb);
     const double eN = (vm.head(n) - chord.head(n)).norm();
     const double edN = (vm.tail(n) - chord.tail(n)).norm();
-    const bool fine = eN <= tol_N && edN <= tol_dN;
+    // The rigorous interpolation bound of the two halves: |v(t) − chord(t)| ≤ h²/8·sup‖v̈‖ on
+    // an interval of length h (Peano kernel of linear interpolation).
+    const auto [cN, cdN] = curvature.over(ta, tb - ta, seg);
+    const double h = 0.5 * (tb - ta);
+    const double iN = h * h / 8.0 * cN, idN = h * h / 8.0 * cdN;
+    const bool fine = eN <= tol_N && edN <= tol_dN && iN <= tol_N && idN <= tol_dN;
     if (!fine && depth < max_depth && times.size() < max_samples) {
       refine(ta, va, tm, vm, seg, depth + 1);
       refine(tm, vm, tb, vb, seg, depth + 1);
@@ -62,6 +101,8 @@ struct Sampler {
     if (!fine) limited = true;
     chord_N = std::max(chord_N, eN);
     chord_dN = std::max(chord_dN, edN);
+    interpolation_N = std::max(interpolation_N, iN);
+    interpolation_dN = std::max(interpolation_dN, idN);
     push(tm, vm, 1);
     push(tb, vb, 0);
   }
@@ -229,7 +270,23 @@ DisturbanceSamples sample_disturbances(const Scenario& scenario, const Disturban
       scale_N = std::max(scale_N, v.head(n).norm());
       scale_dN = std::max(scale_dN, v.tail(n).norm());
     }
-  Sampler sampler{model, n, 0.0, 0.0, 30, 0, {}, {}, {}, 0.0, 0.0, false};
+  CurvatureBound curvature;
+  curvature.model = &model;
+  {
+    const Eigen::MatrixXd& Am = scenario.reference.A_m;
+    curvature.Am2 = Am * Am;
+    const Eigen::MatrixXd sym = 0.5 * (Am + Am.transpose());
+    curvature.mu_plus =
+        std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+    curvature.norm_Am = Am.jacobiSvd().singularValues()(0);
+    curvature.norm_CN = norm_CN;
+    curvature.norm_CdN = norm_CdN;
+  }
+  curvature.periodic_N = out.omega * out.omega * amp_N;
+  curvature.periodic_dN = out.omega * out.omega * amp_dN;
+  curvature.gust_N = model.gust_derivative_bound(3);
+  curvature.gust_dN = model.gust_derivative_bound(4);
+  Sampler sampler{model, curvature, n, 0.0, 0.0, 30, 0, {}, {}, {}, 0.0, 0.0, 0.0, 0.0, false};
   sampler.max_samples = static_cast<std::size_t>(options.max_samples);
   sampler.tol_N = options.relative_tolerance * scale_N;
   sampler.tol_dN = options.relative_tolerance * scale_dN;
@@ -253,6 +310,8 @@ DisturbanceSamples sample_disturbances(const Scenario& scenario, const Disturban
   out.final_level = std::move(sampler.final_level);
   out.chord_error_Nd = sampler.chord_N;
   out.chord_error_Nd_dot = sampler.chord_dN;
+  out.interpolation_bound_Nd = sampler.interpolation_N;
+  out.interpolation_bound_Nd_dot = sampler.interpolation_dN;
   out.refinement_limited = sampler.limited;
   out.min_step = kInf;
   out.max_step = 0.0;

@@ -5,12 +5,16 @@
 ///
 /// What it guarantees.
 ///  * On [0, T] the samples are taken on an adaptive grid: every base interval is bisected until
-///    the midpoint deviates from the chord by at most relative_tolerance·max‖·‖, for N_d and Ṅ_d
-///    alike.  The norm being convex, the max of ‖S⁻¹v‖ over the piecewise-linear interpolant is
-///    attained at a sample, so for EVERY S the sampled max is within ‖S⁻¹‖·δ of the sup over
-///    the interpolant (δ the largest accepted chord deviation, an estimate from the samples, not
-///    a proof).  Discontinuities (gust onset and end, a step of δ) are segment boundaries,
-///    sampled from both sides, so their one-sided limits are included.
+///    both the midpoint's deviation from the chord (an estimate) and the rigorous interpolation
+///    bound h²/8·sup‖v̈‖ of each half are at most relative_tolerance·max‖·‖, for N_d and Ṅ_d
+///    alike.  sup‖v̈‖ on an interval is bounded in closed form from its left end (the periodic
+///    part's ω²·amplitude, the transient through the Lyapunov matrix P of A_m, the gust's
+///    derivatives: analysis/disturbance_sampling.cpp, CurvatureBound).  The norm being convex,
+///    ‖S⁻¹·chord‖ is at most the larger end value, so for EVERY S
+///        sup_{t ∈ [0, T]} ‖S⁻¹v(t)‖ ≤ max_k ‖S⁻¹v(t_k)‖ + ‖S⁻¹‖₂·E,
+///    E = interpolation_bound (the largest h²/8·sup‖v̈‖ over the intervals): a proven upper bound
+///    from the samples, not an estimate.  Discontinuities (gust onset and end, a step of δ) are
+///    segment boundaries, sampled from both sides, so their one-sided limits are included.
 ///  * For t ≥ T (after the gust and any step), N_d(t) = N_p(t) + C x_tr(t) with the periodic
 ///    part N_p, whose sup is exact (sinusoid_amplitude), and the transient bounded rigorously
 ///    with the Lyapunov matrix P of A_m (A_mᵀP + PA_m = −I, solvers/lyapunov.hpp):
@@ -79,6 +83,10 @@ struct DisturbanceSamples {
   double tail_bound_Nd_dot = 0.0;
   double chord_error_Nd = 0.0;     ///< δ: largest accepted midpoint deviation from the chord
   double chord_error_Nd_dot = 0.0;
+  /// E: the largest rigorous interpolation bound h²/8·sup‖v̈‖ over the sample intervals (see
+  /// the file comment): ‖v(t) − chord(t)‖ ≤ E for every t ∈ [0, T].
+  double interpolation_bound_Nd = 0.0;
+  double interpolation_bound_Nd_dot = 0.0;
   double min_step = 0.0, max_step = 0.0;  ///< smallest / largest sample spacing, s
   bool refinement_limited = false; ///< some interval hit max_refinement_depth before tolerance
   bool horizon_capped = false;     ///< T = max_horizon before the tail tolerance was met

@@ -5,20 +5,41 @@
 
 #include <fmt/format.h>
 
+#include "solvers/ldu_recurrence.hpp"
+
 namespace sjacert {
+
+namespace {
+
+/// Doubles for dominance_recurrence (solvers/ldu_recurrence.hpp); min and max propagate NaN.
+struct PointArithmetic {
+  using S = double;
+  static double constant(double x) { return x; }
+  static double abs(double a) { return std::abs(a); }
+  static double add(double a, double b) { return a + b; }
+  static double sub(double a, double b) { return a - b; }
+  static double min(double a, double b) { return std::isnan(b) || b < a ? b : a; }
+  static double max(double a, double b) { return std::isnan(b) || b > a ? b : a; }
+};
+
+struct MarginStore {
+  const Eigen::Ref<const Eigen::MatrixXd>& t;
+  Eigen::Ref<Eigen::VectorXd>& margins;
+  DominanceMargins& result;
+  double T(int i, int k) const { return t(i, k); }
+  double& margin(int i) { return margins(i); }
+  double& epsilon() { return result.epsilon; }
+  double& Q() { return result.Q; }
+};
+
+}  // namespace
 
 DominanceMargins dominance_margins(const Eigen::Ref<const Eigen::MatrixXd>& T, Eigen::Ref<Eigen::VectorXd> margins) {
   const Eigen::Index n = T.rows();
   assert(T.cols() == n && margins.size() == (n > 0 ? n - 1 : 0));
   DominanceMargins r;
-  for (Eigen::Index i = 0; i + 1 < n; ++i) {
-    double off = 0.0;
-    for (Eigen::Index k = i + 1; k < n; ++k) off += std::abs(T(i, k));
-    const double m = std::abs(T(i, i)) - off;
-    margins(i) = m;
-    if (i == 0 || m < r.epsilon) r.epsilon = m;
-    if (i == 0 || m > r.Q) r.Q = m;
-  }
+  MarginStore store{T, margins, r};
+  dominance_recurrence(PointArithmetic{}, store, static_cast<int>(n));
   return r;
 }
 

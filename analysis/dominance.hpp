@@ -5,6 +5,8 @@
 /// equality at T = I, so the paper's ε ∈ (0, 1) is any constant at or below this margin; the
 /// analysis uses the margin itself (the largest admissible ε, the smallest β bound (33)).
 /// For n = 1 there are no margins and ε = Q = 1 (the margin of the last row, |T_nn| = 1).
+/// The formulas are those of dominance_recurrence (solvers/ldu_recurrence.hpp), which the
+/// interval enclosures of the box analysis use too: one definition of m_i, ε and Q.
 
 #include <array>
 #include <string>
@@ -31,7 +33,7 @@ struct DominanceResult {
   bool passed() const { return status == DominanceStatus::Dominant; }  ///< ε > 0
 };
 
-/// Margins, ε and Q of eq. (21) for a square T.
+/// Margins, ε and Q of eq. (21) for a square unit upper triangular T.
 DominanceResult diagonal_dominance(const Eigen::MatrixXd& T);
 
 struct DominanceMargins {

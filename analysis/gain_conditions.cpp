@@ -165,25 +165,21 @@ ScalingWindow find_window(const ConcaveMargin& margin, const KsConditionOptions&
 
 Eigen::MatrixXd ntilde2_matrix(const Eigen::MatrixXd& A, double gamma, const Eigen::VectorXd& k_s,
                                const Eigen::MatrixXd& S_inv, const Eigen::MatrixXd& T) {
-  const Eigen::Index n = A.rows();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd SA = S_inv * (A + gamma * I);
+  const int n = static_cast<int>(A.rows());
+  const Eigen::VectorXd ks1 = (k_s.array() + 1.0).matrix();
   Eigen::MatrixXd M(n, 2 * n);
-  M.leftCols(n) = I - gamma * SA;
-  M.rightCols(n) = SA - (T - I) * (k_s.array() + 1.0).matrix().asDiagonal();
+  ntilde2_entries<double>(
+      n, gamma, 1.0, [&](int i, int j) { return A(i, j); }, [&](int i, int j) { return S_inv(i, j); },
+      [&](int i, int j) { return T(i, j); }, ks1.data(), [&](int i, int j, double v) { M(i, j) = v; });
   return M;
 }
 
 Eigen::MatrixXd lyapunov_derivative_matrix(const Eigen::MatrixXd& M, double gamma, const Eigen::VectorXd& k_s) {
-  const Eigen::Index n = M.rows();
-  const Eigen::MatrixXd Me = M.leftCols(n), Mr = M.rightCols(n);
+  const int n = static_cast<int>(M.rows());
   Eigen::MatrixXd W(2 * n, 2 * n);
-  W.topLeftCorner(n, n) = gamma * Eigen::MatrixXd::Identity(n, n);
-  W.bottomLeftCorner(n, n) = -0.5 * Me;
-  W.topRightCorner(n, n) = -0.5 * Me.transpose();
-  Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n) - 0.5 * (Mr + Mr.transpose());
-  R.diagonal() += k_s;
-  W.bottomRightCorner(n, n) = R;
+  lyapunov_derivative_entries<double>(
+      n, gamma, 1.0, 0.5, [&](int i, int j) { return M(i, j); }, k_s.data(),
+      [&](int i, int j, double v) { W(i, j) = v; });
   return W;
 }
 

@@ -74,6 +74,42 @@ struct KsConditionResult {
   ScalingWindow W_scaling;  ///< for W ≻ 0
 };
 
+/// The formulas of M and W, entry by entry, once for every arithmetic (doubles at a point,
+/// outward-rounded intervals over a box of λ: analysis/rigorous_bounders.cpp).  `A(i, j)`,
+/// `S_inv(i, j)`, `T(i, j)` (unit upper triangular: only i < j is read) return Scalar; `ks1[j]`
+/// = k_s,j + 1; `one`, `half` and `gamma` are the constants in the arithmetic; the results go to
+/// `M(i, j)` (n×2n) and `W(i, j)` (2n×2n), called once per entry.
+///     SA = S⁻¹(A + γI),   M = [ I − γ SA ,  SA − T̄ diag(k_s + 1) ],   T̄ = T − I,
+///     W = [[γI, −½M_eᵀ], [−½M_e, I + k_s − ½(M_r + M_rᵀ)]].
+template <class Scalar, class AEntry, class SEntry, class TEntry, class MOut>
+void ntilde2_entries(int n, const Scalar& gamma, const Scalar& one, AEntry A, SEntry S_inv, TEntry T,
+                     const Scalar* ks1, MOut M) {
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      Scalar sa = S_inv(i, 0) * (j == 0 ? A(0, j) + gamma : A(0, j));
+      for (int p = 1; p < n; ++p) sa = sa + S_inv(i, p) * (p == j ? A(p, j) + gamma : A(p, j));
+      const Scalar me = (i == j ? one : one - one) - gamma * sa;
+      const Scalar mr = i < j ? sa - T(i, j) * ks1[j] : sa;
+      M(i, j, me);
+      M(i, n + j, mr);
+    }
+}
+template <class Scalar, class MEntry, class WOut>
+void lyapunov_derivative_entries(int n, const Scalar& gamma, const Scalar& one, const Scalar& half, MEntry M,
+                                 const Scalar* ks, WOut W) {
+  const Scalar zero = one - one;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      W(i, j, i == j ? gamma : zero);
+      const Scalar me = zero - half * M(i, j);  // −½ M_e(i, j)
+      W(n + i, j, me);
+      W(j, n + i, me);
+      Scalar r = zero - half * (M(i, n + j) + M(j, n + i));
+      if (i == j) r = r + one + ks[i];
+      W(n + i, n + j, r);
+    }
+}
+
 /// M of Ñ2 = M z (docs/paper-notes.md §3).  k_s is the diagonal of the gain matrix.
 Eigen::MatrixXd ntilde2_matrix(const Eigen::MatrixXd& A, double gamma, const Eigen::VectorXd& k_s,
                                const Eigen::MatrixXd& S_inv, const Eigen::MatrixXd& T);

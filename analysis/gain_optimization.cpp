@@ -315,8 +315,8 @@ class Constraints {
                    : fmt::format("sampled ({} corners), exact at each", points_.size());
       case ConstraintKind::BetaCondition:
         return o_.certificate_points == CertificatePoints::Nominal
-                   ? "at the nominal point; zeta sampled in time"
-                   : fmt::format("sampled ({} corners); zeta sampled in time", points_.size());
+                   ? "at the nominal point; zeta by proven bounds in time"
+                   : fmt::format("sampled ({} corners); zeta by proven bounds in time", points_.size());
       case ConstraintKind::PStar:
         return o_.vary_allocation ? "estimate in the search (vertex test); the result's p* is verified"
                                   : "verified (interval branch and bound; p* depends on K only)";

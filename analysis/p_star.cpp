@@ -83,7 +83,7 @@ PStarResult EnvelopeAnalyzer::p_star(BoxCondition condition, const PStarOptions&
   PStarResult r = bisect_p_star(condition, options, [&](double p) {
     return verify(deviation_box(scenario_, p, options.shape), condition, options.max_boxes);
   });
-  if (r.status == PStarStatus::FailsAtNominal && condition == BoxCondition::Beta && beta_min_ <= 0.0)
+  if (r.status == PStarStatus::FailsAtNominal && condition != BoxCondition::Dominance && beta_min_ <= 0.0)
     r.message += " (the configured beta is zero)";
   return r;
 }

@@ -8,7 +8,7 @@
 /// of analysis/gain_conditions.hpp) — the same code paths as certify(), so the same numbers;
 /// this file is the only one of the region analysis (analysis/attraction_region.hpp) that calls
 /// them, so that changes of their interfaces are adapted in one place.  The guarantees are
-/// theirs: exact algebra, ζ sampled in time with a rigorous tail.
+/// theirs: exact algebra, ζ by proven bounds in time (samples, interpolation bound, tail).
 
 #include <array>
 #include <string>

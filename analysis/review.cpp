@@ -135,9 +135,11 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
 
   const BetaConditionResult& b = p.beta;
   beta.status = b.passed ? VerdictStatus::Holds : VerdictStatus::Fails;
-  beta.guarantee = GuaranteeKind::SampledInTime;
-  beta.guarantee_text = fmt::format("zeta sampled in time on [0, {:.4g}] s ({} samples) with a rigorous tail bound",
-                                    p.horizon, p.samples);
+  beta.guarantee = GuaranteeKind::Verified;
+  beta.guarantee_text = fmt::format(
+      "zeta by proven bounds in time: {} samples on [0, {:.4g}] s, a rigorous interpolation bound between them and a "
+      "rigorous tail bound after",
+      p.samples, p.horizon);
   const double beta_min = b.given.size() ? b.given.minCoeff() : kNaN;
   set_value(beta, "beta_required", b.required,
             fmt::format("beta_required = {} vs min beta_ii = {}", num(b.required), num(beta_min)));
@@ -186,9 +188,11 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
                                  "(21) over the box");
   ConditionVerdict beta = verdict(ReviewCondition::BoxBeta, "beta bound over the configured box (p*_beta)",
                                   "(33) over the box");
+  ConditionVerdict ks = verdict(ReviewCondition::BoxKs, "k_s condition over the configured box (p*_cert)",
+                                "(46) over the box");
   if (!r.box) {
-    for (ConditionVerdict* v : {&a3, &dom, &beta}) not_covered(*v, "not run: the box stage was skipped");
-    for (ConditionVerdict* v : {&a3, &dom, &beta}) out.push_back(*v);
+    for (ConditionVerdict* v : {&a3, &dom, &beta, &ks}) not_covered(*v, "not run: the box stage was skipped");
+    for (ConditionVerdict* v : {&a3, &dom, &beta, &ks}) out.push_back(*v);
     return;
   }
   const BoxReview& b = *r.box;
@@ -224,13 +228,28 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   const BoxWorstCase* vb = verified_of(b.analysis.beta);
   decide(beta, vb);
   if (vb) {
-    beta.guarantee = GuaranteeKind::SampledInTime;  // verified over the box, zeta sampled in time
+    beta.guarantee = GuaranteeKind::Verified;  // verified over the box and in time
     set_value(beta, "p_star_beta", p_star_value(b.p_star_beta),
               fmt::format("{} vs box {:.4g}", p_star_text("p*_beta", b.p_star_beta), p_box));
     beta.message = fmt::format("worst beta_required over the box <= {} against min beta_ii = {}; {}", num(vb->worst),
                                num(b.analysis.beta_given), b.p_star_beta.message);
   }
   out.push_back(beta);
+
+  // (46) at the configured k_s, proven over the box by interval branch and bound (or refuted).
+  const BoxWorstCase* vk = verified_of(b.analysis.ks);
+  const BoxWorstCase* vw = verified_of(b.analysis.W);
+  decide(ks, vk);
+  if (vk) {
+    set_value(ks, "p_star_certificate", p_star_value(b.p_star_certificate),
+              fmt::format("{} vs box {:.4g}", p_star_text("p*_cert", b.p_star_certificate), p_box));
+    ks.message = fmt::format("worst (46) margin lambda0 - rho2^2/(4 lambda_min(k_s)) over the box >= {}; W > 0 over the "
+                             "box: {}; {}",
+                             num(vk->worst),
+                             !vw ? "not analysed" : vw->holds ? "proven" : vw->counterexample ? "refuted" : "undecided",
+                             b.p_star_certificate.message);
+  }
+  out.push_back(ks);
 }
 
 void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
@@ -292,11 +311,11 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
 }
 
 /// The guarantee of a region failure: the conditions decided algebraically are exact; (33)
-/// rests on ζ sampled in time; the guard bound and V(0) at the origin are rigorous bounds, so
-/// "no certified set" is exact for the method (the proof cannot be made), not a claim that the
-/// loop leaves a set.
+/// rests on the proven bounds of ζ in time (verified); the guard bound and V(0) at the origin
+/// are rigorous bounds, so "no certified set" is exact for the method (the proof cannot be
+/// made), not a claim that the loop leaves a set.
 GuaranteeKind region_failure_guarantee(RegionStatus status) {
-  return status == RegionStatus::BetaFails ? GuaranteeKind::SampledInTime : GuaranteeKind::Exact;
+  return status == RegionStatus::BetaFails ? GuaranteeKind::Verified : GuaranteeKind::Exact;
 }
 
 std::string basin_sentence(const RegionScalePoint& p, const RegionSweepResult& r) {
@@ -308,29 +327,12 @@ std::string basin_sentence(const RegionScalePoint& p, const RegionSweepResult& r
                      b.min_beyond_limit ? ">= " : "", num(b.min_radius), b.directions.size(), r.seed);
 }
 
-/// (46) over the box fails when it fails at θ̂, which lies in every box (λ = 1 is inside
-/// [1 − p−, 1 + p+]); `why` says what the region could not decide.  False (ks untouched) when
-/// the point stage did not refute it.
-bool refute_at_theta_hat(const ReviewResult& r, ConditionVerdict& ks, const std::string& why) {
-  if (!r.point || !r.point->conditions_evaluated || r.point->ks.passed) return false;
-  ks.status = VerdictStatus::Fails;
-  ks.guarantee = GuaranteeKind::Exact;
-  ks.guarantee_text = "exact (algebraic) at theta_hat, a point of the box";
-  set_value(ks, "margin_at_theta_hat", r.point->ks.margin, fmt::format("fails at theta_hat: margin {}", num(r.point->ks.margin)));
-  ks.message = "(46) fails at theta_hat, which lies in the box (see the row at theta_hat); " + why;
-  return true;
-}
-
 void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict reg = verdict(ReviewCondition::Region, "certified attraction region at the configured gains (c = 1)",
                                  "(46)-(49) with the guard (6)");
-  ConditionVerdict ks = verdict(ReviewCondition::BoxKs, "k_s condition over the box", "(46) over the box");
   if (!r.region || r.region->points.empty() || r.region->points.front().scale != 1.0) {
     not_covered(reg, "not run: the region stage was skipped");
-    not_covered(ks, "not run: the region stage (whose box points decide (46) over the box) was skipped");
-    refute_at_theta_hat(r, ks, "the region stage, which samples the rest of the box, was skipped");
     out.push_back(reg);
-    out.push_back(ks);
     return;
   }
   const RegionSweepResult& g = *r.region;
@@ -353,9 +355,9 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
   } else if (paper || W) {
     const CertifiedSet& best = W && (!paper || c1.point_W.radius >= c1.point_paper.radius) ? c1.point_W : c1.point_paper;
     reg.status = VerdictStatus::Holds;
-    reg.guarantee = GuaranteeKind::SampledInTime;
+    reg.guarantee = GuaranteeKind::Verified;
     reg.guarantee_text = "certified by the Lyapunov argument with the guard (exact radius for V(0) over the ball); "
-                         "beta_required (33) rests on zeta sampled in time with a rigorous tail bound";
+                         "beta_required (33) rests on proven bounds of zeta in time";
     set_value(reg, "certified_radius", best.radius,
               fmt::format("||e(0)|| < {} ({} test, {} limit)", num(best.radius), best.test == LyapunovTest::W ? "W" : "(46)",
                           to_string(best.binding)));
@@ -364,42 +366,14 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
   } else {
     reg.status = VerdictStatus::Fails;
     reg.guarantee = region_failure_guarantee(c1.point_W.status);
-    reg.guarantee_text = reg.guarantee == GuaranteeKind::SampledInTime
-                             ? "beta_required (33) rests on zeta sampled in time with a rigorous tail bound"
+    reg.guarantee_text = reg.guarantee == GuaranteeKind::Verified
+                             ? "beta_required (33) rests on proven bounds of zeta in time"
                              : kExact;
     set_value(reg, "certified_radius", kNaN, fmt::format("no certified set ({})", to_string(c1.point_W.status)));
     reg.message = fmt::format("{}; first certified scale on the grid ({}): (46) {}, W {}; {}", c1.point_W.message, grid,
                               first(g.first_certified_scale), first(g.first_certified_scale_W), basin_sentence(c1, g));
   }
   out.push_back(reg);
-
-  // (46) over the box, from the region's box points at c = 1: every sampled point certified
-  // (then (46) holds at each: sampled evidence), or a sampled point where (46) itself fails (a
-  // counterexample: exact).  Where the worst point stops at an earlier condition the region
-  // does not decide (46) there; theta_hat, which lies in the box, may still refute it.
-  const BoxRegionResult& b = c1.box_paper;
-  const std::string points = fmt::format("{} cases: {} vertices and {} uniform points of the box, seed {}", b.points,
-                                         g.box_vertices, g.box_uniform, g.seed);
-  if (b.points > 0 && b.status == RegionStatus::Certified) {
-    ks.status = VerdictStatus::Holds;
-    ks.guarantee = GuaranteeKind::Sampled;
-    ks.guarantee_text = "sampled (" + points + "); not a bound over the box";
-    set_value(ks, "box_points_certified", static_cast<double>(b.certified_points),
-              fmt::format("(46) holds at {}/{} sampled box points", b.certified_points, b.points));
-    ks.message = b.message;
-  } else if (b.status == RegionStatus::KsFails) {
-    ks.status = VerdictStatus::Fails;
-    ks.guarantee = GuaranteeKind::Exact;
-    ks.guarantee_text = fmt::format("exact (algebraic) at box point {} of the region's samples ({})", b.worst_index, points);
-    set_value(ks, "box_points_certified", static_cast<double>(b.certified_points),
-              fmt::format("(46) fails at sampled box point {}", b.worst_index));
-    ks.message = b.message;
-  } else if (!refute_at_theta_hat(r, ks, fmt::format("the region's box points ({}) stop at {} before (46): {}", points,
-                                                       to_string(b.status), b.message))) {
-    not_covered(ks, fmt::format("undecided: the region's box points at c = 1 ({}) stop at {} before (46) is decisive: {}",
-                                points, to_string(b.status), b.message));
-  }
-  out.push_back(ks);
 }
 
 void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
@@ -568,10 +542,12 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     b.analysis = a.analyze(scenario_box(s), plan.box);
     b.disturbance_samples = a.samples().samples();
     PStarOptions po = plan.p_star;
-    po.progress = [&](int done, int total) { clock.report(0.3 + 0.35 * done / std::max(total, 1)); };
+    po.progress = [&](int done, int total) { clock.report(0.3 + 0.25 * done / std::max(total, 1)); };
     b.p_star = a.p_star(BoxCondition::Dominance, po);
-    po.progress = [&](int done, int total) { clock.report(0.65 + 0.35 * done / std::max(total, 1)); };
+    po.progress = [&](int done, int total) { clock.report(0.55 + 0.25 * done / std::max(total, 1)); };
     b.p_star_beta = a.p_star(BoxCondition::Beta, po);
+    po.progress = [&](int done, int total) { clock.report(0.8 + 0.2 * done / std::max(total, 1)); };
+    b.p_star_certificate = a.p_star(BoxCondition::Certificate, po);
     r.box = std::move(b);
   });
   run(ReviewStage::Envelope, [&] {

@@ -129,12 +129,11 @@ inline constexpr std::array<std::pair<VerdictStatus, std::string_view>, 3> kVerd
 constexpr const auto& enum_names(VerdictStatus) { return kVerdictStatusNames; }
 
 /// The kind of guarantee behind a verdict (README "Methods and what each guarantees").
-enum class GuaranteeKind { Exact, Verified, Optimized, SampledInTime, Sampled, None };
-inline constexpr std::array<std::pair<GuaranteeKind, std::string_view>, 6> kGuaranteeKindNames{
+enum class GuaranteeKind { Exact, Verified, Optimized, Sampled, None };
+inline constexpr std::array<std::pair<GuaranteeKind, std::string_view>, 5> kGuaranteeKindNames{
     {{GuaranteeKind::Exact, "exact"},
      {GuaranteeKind::Verified, "verified"},
      {GuaranteeKind::Optimized, "optimized"},
-     {GuaranteeKind::SampledInTime, "sampled_in_time"},
      {GuaranteeKind::Sampled, "sampled"},
      {GuaranteeKind::None, "none"}}};
 constexpr const auto& enum_names(GuaranteeKind) { return kGuaranteeKindNames; }
@@ -148,7 +147,7 @@ enum class ReviewCondition {
   WTest,              ///< W ≻ 0 at θ̂
   BoxDominance,       ///< minors and ε > 0 over the configured box (p*)
   BoxBeta,            ///< the β bound over the configured box (p*_β)
-  BoxKs,              ///< (46) over the box: from the region stage's box points at c = 1
+  BoxKs,              ///< (46) at the configured k_s over the box: interval branch and bound (box stage)
   GuardClipping,      ///< the guard (6) never clips in the Monte Carlo study
   MonteCarlo,         ///< every Monte Carlo case converges
   StepStability,      ///< the RK4 step is stable for the closed loop's linear part
@@ -198,6 +197,7 @@ struct BoxReview {
   BoxAnalysis analysis;
   PStarResult p_star;       ///< minors and dominance
   PStarResult p_star_beta;  ///< with the configured β
+  PStarResult p_star_certificate;  ///< every condition of Theorem 1, (46) at the configured k_s
   long disturbance_samples = 0;
 };
 

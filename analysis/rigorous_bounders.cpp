@@ -1,7 +1,10 @@
 #include "analysis/rigorous_bounders.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+
+#include "analysis/gain_conditions.hpp"
 
 namespace sjacert {
 
@@ -53,12 +56,14 @@ Interval BetaBounder::beta_range(const LduBoxEnclosure& e) {
     }
   const Interval rf = sqrt(rf2);
   const ZetaEvaluator::Values z = zeta_(Mc_);
-  const Interval rel(1.0 - kZetaRoundingAllowance, 1.0 + kZetaRoundingAllowance);
-  const Interval z1 = Interval(z.zeta_Nd1) * rel + Interval(-1.0, 1.0) * (rf * Interval(zeta_.blocks().Nd.lipschitz));
-  const Interval z2 =
-      Interval(z.zeta_Nd1_dot) * rel + Interval(-1.0, 1.0) * (rf * Interval(zeta_.blocks().Nd_dot.lipschitz));
-  const Interval zz1{std::max(0.0, z1.lo), z1.hi}, zz2{std::max(0.0, z2.lo), z2.hi};
-  return (zz1 + zz2 / gamma_) / e.epsilon;
+  // ζ over the box: [ζ⁻(M_c) − Lip‖R‖_F, ζ⁺(M_c) + Lip‖R‖_F], outward rounded, clamped at 0.
+  auto range = [&](double lower, double upper, double lipschitz) {
+    const Interval spread = rf * Interval(lipschitz);
+    return Interval{std::max(0.0, (Interval(lower) - spread).lo), (Interval(upper) + spread).hi};
+  };
+  const Interval z1 = range(z.zeta_Nd1_lower, z.zeta_Nd1, zeta_.blocks().Nd.lipschitz);
+  const Interval z2 = range(z.zeta_Nd1_dot_lower, z.zeta_Nd1_dot, zeta_.blocks().Nd_dot.lipschitz);
+  return beta_required_formula(z1, z2, gamma_, e.epsilon);
 }
 
 void BetaBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
@@ -70,6 +75,81 @@ void BetaBounder::operator()(const double* lo, const double* hi, BoxBound& out) 
   else if (p.epsilon.hi <= 0.0) out.upper = -kInf;  // ε ≤ 0 proven: β_required undefined
   else if (p.epsilon.lo <= 0.0) out.upper = kInf;
   else out.upper = -beta_range(p).lo;
+}
+
+namespace {
+
+/// Relative allowance on the floating-point spectral norm and extreme eigenvalue of the centre
+/// matrix (backward-stable solvers: relative errors of a few ε_mach·‖C‖): three orders of
+/// magnitude of headroom.
+constexpr double kSpectralAllowance = 1e-12;
+
+/// Centre and Frobenius norm of the entrywise radius of an interval matrix (rows × cols,
+/// row-major), the radius rounded up.
+double centre_and_radius(const std::vector<Interval>& X, int rows, int cols, Eigen::MatrixXd& C) {
+  C.resize(rows, cols);
+  Interval r2(0.0);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
+      const Interval& x = X[static_cast<std::size_t>(i * cols + j)];
+      const double c = x.mid();
+      C(i, j) = c;
+      r2 += sqr(Interval(next_up(std::max(x.hi - c, c - x.lo))));
+    }
+  return sqrt(r2).hi;
+}
+
+}  // namespace
+
+LyapunovBounder::LyapunovBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::MatrixXd& A,
+                                 double gamma, const Eigen::VectorXd& k_s, LyapunovMargin margin)
+    : ldu_(B, K), which_(margin), n_(static_cast<int>(B.rows())), gamma_(gamma),
+      lambda0_(std::min(gamma, 1.0)), lambda_min_ks_(k_s.size() ? k_s.minCoeff() : 0.0) {
+  const auto un = static_cast<std::size_t>(n_);
+  A_.resize(un * un);
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) A_[static_cast<std::size_t>(i * n_ + j)] = Interval(A(i, j));
+  ks_.resize(un);
+  ks1_.resize(un);
+  for (int j = 0; j < n_; ++j) {
+    ks_[static_cast<std::size_t>(j)] = Interval(k_s(j));
+    ks1_[static_cast<std::size_t>(j)] = Interval(k_s(j)) + Interval(1.0);
+  }
+  M_.resize(un * 2 * un);
+  W_.resize(4 * un * un);
+}
+
+Interval LyapunovBounder::margin_range(const LduBoxEnclosure& e) {
+  const int n = n_;
+  ntilde2_entries<Interval>(
+      n, gamma_, Interval(1.0), [&](int i, int j) { return A_[static_cast<std::size_t>(i * n + j)]; },
+      [&](int i, int j) { return e.S_inv_at(i, j); }, [&](int i, int j) { return e.T_at(i, j); }, ks1_.data(),
+      [&](int i, int j, const Interval& v) { M_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
+  if (which_ == LyapunovMargin::Paper) {
+    const double rf = centre_and_radius(M_, n, 2 * n, C_);
+    const double c = C_.jacobiSvd().singularValues()(0);
+    const Interval rho2{std::max(0.0, (Interval(c * (1.0 - kSpectralAllowance)) - Interval(rf)).lo),
+                        (Interval(c * (1.0 + kSpectralAllowance)) + Interval(rf)).hi};
+    if (!(lambda_min_ks_.lo > 0.0)) return Interval(-kInf, -kInf);
+    return lambda0_ - sqr(rho2) / (Interval(4.0) * lambda_min_ks_);
+  }
+  lyapunov_derivative_entries<Interval>(
+      n, gamma_, Interval(1.0), Interval(0.5), [&](int i, int j) { return M_[static_cast<std::size_t>(i * 2 * n + j)]; },
+      ks_.data(), [&](int i, int j, const Interval& v) { W_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
+  const double rf = centre_and_radius(W_, 2 * n, 2 * n, C_);
+  const double lmin =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C_, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  const double allowance = kSpectralAllowance * C_.norm();
+  return Interval((Interval(lmin) - Interval(allowance) - Interval(rf)).lo,
+                  (Interval(lmin) + Interval(allowance) + Interval(rf)).hi);
+}
+
+void LyapunovBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
+  out.lower = e.pivots == PivotStatus::Positive ? margin_range(e).lo : -kInf;
+  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Enclose);
+  out.upper = p.pivots == PivotStatus::Positive ? margin_range(p).hi
+              : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
 }
 
 }  // namespace sjacert

@@ -6,10 +6,20 @@
 ///   DominanceBounder:  F(λ) = ε(λ), (21), where all leading minors are positive, −∞ elsewhere.
 ///   BetaBounder:       G(λ) = −β_required(λ), (33) (its minimum is the worst β), −∞ where ε ≤ 0
 ///                      or no S·T.  ζ over the box: for M = S⁻¹ in the interval matrix
-///                      [M] = M_c ± R,  ζ(M) ≤ ζ(M_c) + Lip·‖R‖_F  (Lip = ZetaSignal::lipschitz,
-///                      analysis/zeta.hpp).  Rigorous over the parameter box; the time samples are
-///                      what they are (sampled in time).
+///                      [M] = M_c ± R,  ζ⁻(M_c) − Lip·‖R‖_F ≤ ζ(M) ≤ ζ⁺(M_c) + Lip·‖R‖_F
+///                      (Lip = ZetaSignal::lipschitz, ζ± the proven bounds of analysis/zeta.hpp,
+///                      which include the time between samples): rigorous over the box and in t.
+///   LyapunovBounder:   H(λ) = the margin of one Lyapunov test at the configured k_s, −∞ where no
+///                      S·T exists: (46) φ = λ0 − ρ2²/(4λ_min(k_s)) with ρ2 = ‖M(λ)‖₂, or
+///                      ψ = λ_min(W(λ)).  M and W are formed from the S⁻¹ and T enclosures by
+///                      the point formulas (ntilde2_entries, lyapunov_derivative_entries of
+///                      analysis/gain_conditions.hpp) in interval arithmetic; for the interval
+///                      matrix C ± R (centre, entrywise radius) ‖C‖₂ − ‖R‖_F ≤ ‖M‖₂ ≤ ‖C‖₂ +
+///                      ‖R‖_F and λ_min(C) − ‖R‖_F ≤ λ_min(W) ≤ λ_min(C) + ‖R‖_F (Weyl), the
+///                      floating-point ‖C‖₂ and λ_min(C) with a relative allowance.
 /// One instance per thread (each holds workspaces).
+
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -19,11 +29,6 @@
 #include "solvers/interval_ldu.hpp"
 
 namespace sjacert {
-
-/// Relative allowance for the floating-point evaluation of ζ at the centre matrix (a max of
-/// Euclidean norms of n-term products: relative error ≤ (n + 3)·2⁻⁵³ ≈ 1e-15 for n ≤ 6); three
-/// orders of magnitude of headroom.
-inline constexpr double kZetaRoundingAllowance = 1e-12;
 
 class DominanceBounder {
  public:
@@ -51,6 +56,30 @@ class BetaBounder {
   ZetaEvaluator zeta_;
   Interval gamma_;
   Eigen::MatrixXd Mc_;
+};
+
+/// The Lyapunov test a LyapunovBounder bounds.
+enum class LyapunovMargin {
+  Paper,  ///< (46): λ0 − ρ2²/(4 λ_min(k_s))
+  W,      ///< λ_min(W)
+};
+
+class LyapunovBounder {
+ public:
+  /// A (n×n), γ and k_s (diagonal) in the state order of B and K.
+  LyapunovBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::MatrixXd& A, double gamma,
+                  const Eigen::VectorXd& k_s, LyapunovMargin margin);
+  void operator()(const double* lo, const double* hi, BoxBound& out);
+  /// Rigorous enclosure of the margin over an enclosure whose pivots are positive.
+  Interval margin_range(const LduBoxEnclosure& e);
+
+ private:
+  IntervalLdu ldu_;
+  LyapunovMargin which_;
+  int n_;
+  std::vector<Interval> A_, ks_, ks1_, M_, W_;
+  Interval gamma_, lambda0_, lambda_min_ks_;
+  Eigen::MatrixXd C_;
 };
 
 }  // namespace sjacert

@@ -37,7 +37,8 @@ void ranges(const Eigen::MatrixXd& V, Eigen::Index size, Eigen::MatrixXd& centre
   }
 }
 
-ZetaSignal make_signal(const Eigen::MatrixXd& V, const Eigen::MatrixXd& P, double tau, double chord) {
+ZetaSignal make_signal(const Eigen::MatrixXd& V, const Eigen::MatrixXd& P, double tau, double chord,
+                       double interpolation) {
   ZetaSignal s;
   s.samples = V;
   s.norms = V.colwise().norm().transpose();
@@ -46,10 +47,13 @@ ZetaSignal make_signal(const Eigen::MatrixXd& V, const Eigen::MatrixXd& P, doubl
   s.periodic = P;
   s.tail_bound = tau;
   s.chord_error = chord;
+  s.interpolation_bound = interpolation;
   double vmax = 0.0;
   for (Eigen::Index k = 0; k < V.cols(); ++k) vmax = std::max(vmax, V.col(k).norm());
   const double p2 = P.size() ? Eigen::JacobiSVD<Eigen::MatrixXd>(P).singularValues()(0) : 0.0;
-  s.lipschitz = std::max(vmax, p2 + tau) * (1.0 + kNormRoundUp) + std::numeric_limits<double>::min();
+  s.lipschitz =
+      std::max(vmax * (1.0 + kZetaRoundingAllowance) + interpolation, p2 + tau) * (1.0 + kNormRoundUp) +
+      std::numeric_limits<double>::min();
   return s;
 }
 
@@ -74,8 +78,9 @@ ZetaBlocks::ZetaBlocks(const DisturbanceSamples& s)
     : status(s.status),
       t(s.t),
       final_level(s.final_level),
-      Nd(make_signal(s.Nd, s.Nd_periodic, s.tail_bound_Nd, s.chord_error_Nd)),
-      Nd_dot(make_signal(s.Nd_dot, s.Nd_dot_periodic, s.tail_bound_Nd_dot, s.chord_error_Nd_dot)) {}
+      Nd(make_signal(s.Nd, s.Nd_periodic, s.tail_bound_Nd, s.chord_error_Nd, s.interpolation_bound_Nd)),
+      Nd_dot(make_signal(s.Nd_dot, s.Nd_dot_periodic, s.tail_bound_Nd_dot, s.chord_error_Nd_dot,
+                         s.interpolation_bound_Nd_dot)) {}
 
 ZetaEvaluator::ZetaEvaluator(const ZetaBlocks& blocks)
     : blocks_(&blocks),
@@ -182,15 +187,20 @@ ZetaEvaluator::Values ZetaEvaluator::operator()(const Eigen::MatrixXd& S_inv) {
     return v;
   }
   prepare(S_inv);
-  auto one = [&](const ZetaSignal& signal) {
-    // The tail is part of ζ anyway: samples below it need not be scanned.
-    const double tl = periodic_amplitude(signal, S_inv) + norm_F_ * signal.tail_bound;
-    const Scan s = scan(signal, S_inv, tl, Track::ValueOnly);
+  constexpr double up = 1.0 + kZetaRoundingAllowance, down = 1.0 - kZetaRoundingAllowance;
+  auto one = [&](const ZetaSignal& signal, double& lower) {
+    // The tail is part of ζ⁺ anyway: samples whose bound stays below it need not be scanned.
+    const double amplitude = periodic_amplitude(signal, S_inv);
+    const double tl = amplitude + norm_F_ * signal.tail_bound;
+    const double interpolation = sigma_ * signal.interpolation_bound;
+    const Scan s = scan(signal, S_inv, std::max(0.0, tl - interpolation), Track::ValueOnly);
     v.visited = std::max(v.visited, s.visited);
-    return std::max(std::sqrt(s.max_squared), tl);
+    const double sampled = std::sqrt(s.max_squared);
+    lower = std::max(sampled, amplitude) * down;
+    return std::max(sampled * up + interpolation, tl * up);
   };
-  v.zeta_Nd1 = one(blocks_->Nd);
-  v.zeta_Nd1_dot = one(blocks_->Nd_dot);
+  v.zeta_Nd1 = one(blocks_->Nd, v.zeta_Nd1_lower);
+  v.zeta_Nd1_dot = one(blocks_->Nd_dot, v.zeta_Nd1_dot_lower);
   return v;
 }
 
@@ -199,7 +209,7 @@ ZetaBound ZetaEvaluator::report_one(const ZetaSignal& signal, const Eigen::Matri
   const Eigen::Index n = S_inv.rows();
   const ZetaBlocks& b = *blocks_;
   if (b.status != DisturbanceStatus::Bounded) {
-    z.value = z.sampled = z.tail = z.upper_estimate = kInf;
+    z.value = z.lower = z.sampled = z.tail = z.interpolation = kInf;
     z.per_component = Eigen::VectorXd::Constant(n, kInf);
     return z;
   }
@@ -210,10 +220,12 @@ ZetaBound ZetaEvaluator::report_one(const ZetaSignal& signal, const Eigen::Matri
   z.attained_at = any ? b.t(s.arg) : 0.0;
   z.steady_state_amplitude = periodic_amplitude(signal, S_inv);
   z.tail = z.steady_state_amplitude + norm_F_ * signal.tail_bound;
-  z.value = std::max(z.sampled, z.tail);
-  z.tail_dominates = z.tail > z.sampled;
+  z.interpolation = sigma_ * signal.interpolation_bound;
+  constexpr double up = 1.0 + kZetaRoundingAllowance, down = 1.0 - kZetaRoundingAllowance;
+  z.value = std::max(z.sampled * up + z.interpolation, z.tail * up);
+  z.lower = std::max(z.sampled, z.steady_state_amplitude) * down;
+  z.tail_dominates = z.tail * up > z.sampled * up + z.interpolation;
   z.sampling_error_estimate = norm_F_ * signal.chord_error;
-  z.upper_estimate = std::max(z.sampled + z.sampling_error_estimate, z.tail);
   // Per component, and the max before the final refinement level: every sample.
   const Eigen::MatrixXd Y = S_inv * signal.samples;
   z.per_component = Eigen::VectorXd::Zero(n);
@@ -225,7 +237,9 @@ ZetaBound ZetaEvaluator::report_one(const ZetaSignal& signal, const Eigen::Matri
   z.last_refinement_change = z.sampled - coarse;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double amp_i = std::hypot(MP_(i, 0), MP_(i, 1));
-    z.per_component(i) = std::max(z.per_component(i), amp_i + S_inv.row(i).norm() * signal.tail_bound);
+    const double row = S_inv.row(i).norm();
+    z.per_component(i) = std::max(z.per_component(i) * (1.0 + kZetaRoundingAllowance) + row * signal.interpolation_bound,
+                                  amp_i + row * signal.tail_bound);
   }
   return z;
 }
@@ -248,7 +262,7 @@ ZetaBounds zeta_bounds(const DisturbanceSamples& samples, const Eigen::MatrixXd&
 
 double beta_required(double zeta_Nd1, double zeta_Nd1_dot, double gamma, double epsilon) {
   if (!(epsilon > 0.0) || !(gamma > 0.0)) return kInf;
-  return (zeta_Nd1 + zeta_Nd1_dot / gamma) / epsilon;
+  return beta_required_formula(zeta_Nd1, zeta_Nd1_dot, gamma, epsilon);
 }
 
 }  // namespace sjacert

@@ -2,10 +2,14 @@
 /// The disturbance bounds ζ_Nd1, ζ_Ṅd1 of eq. (24) for a matrix S (given as S⁻¹):
 ///     ζ_Nd1 = sup_{t≥0} ‖S⁻¹N_d(t)‖,   ζ_Ṅd1 = sup_{t≥0} ‖S⁻¹Ṅ_d(t)‖   (Euclidean norm),
 /// from the time samples of analysis/disturbance_sampling.hpp, one formula for both:
-///     ζ = max( max_k ‖M v_k‖ ,  σ_max(M P) + ‖M‖_F τ ),   M = S⁻¹,
-/// the sampled max over [0, T] and the tail bound for t ≥ T (P the periodic part, exact; τ the
-/// rigorous bound of the transient).  What the samples guarantee is stated there: the sampled
-/// max is a max over samples in time, the tail term is rigorous.
+///     ζ ≤ ζ⁺ = max( max_k ‖M v_k‖ + ‖M‖₂ E ,  σ_max(M P) + ‖M‖_F τ ),   M = S⁻¹,
+/// the sampled max over [0, T] plus the rigorous interpolation bound E of the samples (the sup
+/// between samples exceeds the larger end value by at most ‖M‖₂ E), and the tail bound for
+/// t ≥ T (P the periodic part, exact; τ the rigorous bound of the transient).  ζ⁺ is a proven
+/// upper bound (up to the floating-point evaluation of the closed-form samples, covered by the
+/// relative allowance kZetaRoundingAllowance); ζ⁻ = max(max_k ‖M v_k‖, σ_max(M P)) is a proven
+/// lower bound (the samples are values of the signal, σ_max(M P) its limit superior).  Every
+/// verdict uses ζ⁺; the sampled max is reported beside it.
 ///
 /// One evaluator, ZetaEvaluator, computes every ζ of sjacert (the certification report, the
 /// corners and the optimizer of the box analysis, the envelope sampler and the verified β
@@ -27,6 +31,11 @@
 
 namespace sjacert {
 
+/// Relative allowance for the floating-point evaluation of the closed-form samples and of the
+/// norms of n-term products (relative errors ≤ (n + 3)·2⁻⁵³ ≈ 1e-15 for n ≤ 6 on the products,
+/// a few ulps of the matrix exponential on the samples): three orders of magnitude of headroom.
+inline constexpr double kZetaRoundingAllowance = 1e-12;
+
 /// Samples per block and blocks per group of the branch and bound: blocks small enough that a
 /// visited block wastes little, groups large enough that the first level prunes most blocks.
 inline constexpr Eigen::Index kZetaBlockSamples = 32;
@@ -42,9 +51,10 @@ struct ZetaSignal {
   Eigen::VectorXd group_radii;
   Eigen::MatrixXd periodic;        ///< n×2, N_p = col0 sin ωt + col1 cos ωt
   double tail_bound = 0.0;         ///< τ
-  double chord_error = 0.0;        ///< δ of the adaptive grid
-  /// Lipschitz constant of ζ(M) in ‖M‖_F: max(max_k ‖v_k‖, ‖P‖₂ + τ), rounded up; each term of
-  /// ζ is Lipschitz with it since ‖E v‖ ≤ ‖E‖_F ‖v‖ and σ_max(E P) ≤ ‖E‖_F ‖P‖₂.
+  double chord_error = 0.0;        ///< δ of the adaptive grid (an estimate, reported)
+  double interpolation_bound = 0.0;  ///< E: ‖v(t) − chord(t)‖ ≤ E on [0, T] (rigorous)
+  /// Lipschitz constant of the true ζ(M) = sup_t ‖M v(t)‖ in ‖M‖_F: max(max_k ‖v_k‖ + E,
+  /// ‖P‖₂ + τ) ≥ sup_t ‖v(t)‖, rounded up, since ‖Δ v‖ ≤ ‖Δ‖_F ‖v‖.
   double lipschitz = 0.0;
 };
 
@@ -62,19 +72,21 @@ struct ZetaBlocks {
 
 /// One ζ of (24) for one S, with what the report states about it.
 struct ZetaBound {
-  double value = 0.0;    ///< ζ = max(sampled, tail)
+  /// ζ⁺ = max(sampled + interpolation, tail), with the rounding allowance: a proven upper bound
+  /// of sup_t ‖S⁻¹v(t)‖, what every verdict uses.
+  double value = 0.0;
+  double lower = 0.0;    ///< ζ⁻: a proven lower bound (the sampled max or the periodic amplitude)
   double sampled = 0.0;  ///< max_k ‖S⁻¹v(t_k)‖ over [0, T]
+  double interpolation = 0.0;  ///< ‖S⁻¹‖₂·E: the most the sup between samples can exceed them
   /// t of the sampled max, s; among samples with the same ‖S⁻¹v‖, the one with the largest
   /// ‖v‖, then the earliest.
   double attained_at = 0.0;
   double steady_state_amplitude = 0.0;  ///< exact sup_t ‖S⁻¹v_p(t)‖ of the periodic part
   double tail = 0.0;     ///< amplitude + ‖S⁻¹‖_F·τ: rigorous bound for t ≥ T
-  double sampling_error_estimate = 0.0;  ///< ‖S⁻¹‖_F·δ
-  /// max(sampled + sampling_error_estimate, tail): the sup allowing for the estimated
-  /// between-sample excess (an estimate from the chord deviations, not a proof).
-  double upper_estimate = 0.0;
+  double sampling_error_estimate = 0.0;  ///< ‖S⁻¹‖_F·δ: the chord deviations (an estimate)
   double last_refinement_change = 0.0;   ///< sampled max minus the max before the final level
-  Eigen::VectorXd per_component;  ///< sup_t |(S⁻¹v(t))_i| (sampled on [0,T], bounded beyond)
+  /// sup_t |(S⁻¹v(t))_i| ≤ this (sampled on [0,T] plus the interpolation bound, bounded beyond)
+  Eigen::VectorXd per_component;
   bool tail_dominates = false;    ///< the value is the tail bound, not a sample
 };
 
@@ -89,11 +101,14 @@ class ZetaEvaluator {
   explicit ZetaEvaluator(const ZetaBlocks& blocks);
 
   struct Values {
-    double zeta_Nd1 = 0.0;
-    double zeta_Nd1_dot = 0.0;
+    double zeta_Nd1 = 0.0;      ///< ζ⁺_Nd1 (proven upper bound)
+    double zeta_Nd1_dot = 0.0;  ///< ζ⁺_Ṅd1
+    double zeta_Nd1_lower = 0.0;      ///< ζ⁻_Nd1 (proven lower bound)
+    double zeta_Nd1_dot_lower = 0.0;  ///< ζ⁻_Ṅd1
     long visited = 0;  ///< time samples scanned (max over the two signals)
   };
-  /// ζ_Nd1 and ζ_Ṅd1 for S⁻¹ (symmetric positive definite, n×n).  No allocation.
+  /// ζ_Nd1 and ζ_Ṅd1 for S⁻¹ (symmetric positive definite, n×n): the proven upper bounds and
+  /// the proven lower bounds (the file comment).  No allocation.
   Values operator()(const Eigen::MatrixXd& S_inv);
 
   /// The same values with the full report (allocates: per-component vectors, one pass over
@@ -133,6 +148,13 @@ class ZetaEvaluator {
 ZetaBounds zeta_bounds(const ZetaBlocks& blocks, const Eigen::MatrixXd& S_inv);
 /// The same from the samples directly (builds the blocks: for one-off use).
 ZetaBounds zeta_bounds(const DisturbanceSamples& samples, const Eigen::MatrixXd& S_inv);
+
+/// The formula of the β bound (33), (ζ_Nd1 + ζ_Ṅd1/γ)/ε, once for every arithmetic (doubles at a
+/// point, outward-rounded intervals over a box: analysis/rigorous_bounders.cpp).
+template <class T>
+T beta_required_formula(const T& zeta_Nd1, const T& zeta_Nd1_dot, const T& gamma, const T& epsilon) {
+  return (zeta_Nd1 + zeta_Nd1_dot / gamma) / epsilon;
+}
 
 /// β bound (33): (ζ_Nd1 + ζ_Ṅd1/γ)/ε; +∞ when ε ≤ 0 or a ζ is infinite.
 double beta_required(double zeta_Nd1, double zeta_Nd1_dot, double gamma, double epsilon);

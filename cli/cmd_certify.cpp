@@ -49,10 +49,12 @@ void register_certify(CLI::App& app) {
     report.disturbance_samples = analyzer.samples().samples();
     PStarOptions po = o->p_star;
     Progress progress("certify p*", progress_display(o->json));
-    po.progress = [&progress](int done, int total) { progress(done, 2 * total); };
+    po.progress = [&progress](int done, int total) { progress(done, 3 * total); };
     report.p_star = analyzer.p_star(BoxCondition::Dominance, po);
-    po.progress = [&progress](int done, int total) { progress(total + done, 2 * total); };
+    po.progress = [&progress](int done, int total) { progress(total + done, 3 * total); };
     report.p_star_beta = analyzer.p_star(BoxCondition::Beta, po);
+    po.progress = [&progress](int done, int total) { progress(2 * total + done, 3 * total); };
+    report.p_star_certificate = analyzer.p_star(BoxCondition::Certificate, po);
     if (o->json) fmt::print("{}\n", json_text(certify_json(s, report)));
     else fmt::print("{}", certify_text(s, report));
     if (!report.box.certified) throw CommandExit{kNegativeVerdict};

@@ -143,7 +143,8 @@ bool enters_sampled(const std::string& key, const json& child) {
   // simulations, the β bound (it rests on the ζ bounds) and the envelope's sampled fractions.
   static const std::set<std::string> kSampledKeys = {
       "monte_carlo", "simulation", "validation", "failure_probability", "sampled", "beta",
-      "beta_corners", "beta_verified", "p_star_beta", "p_star_beta_detail"};
+      "beta_corners", "beta_verified", "p_star_beta", "p_star_beta_detail", "p_star_certificate",
+      "p_star_certificate_detail"};
   if (kSampledKeys.count(key)) return true;
   if (!child.is_object()) return false;
   if (guarantee_is_sampled(child)) return true;
@@ -285,6 +286,7 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
     report.box = r.box->analysis;
     report.p_star = r.box->p_star;
     report.p_star_beta = r.box->p_star_beta;
+    report.p_star_certificate = r.box->p_star_certificate;
     report.disturbance_samples = r.box->disturbance_samples;
     // The configured box, named as `sjacert certify` names it.
     report.box_source = !s.uncertainty.source.empty() ? s.uncertainty.source

@@ -62,13 +62,14 @@ nlohmann::json scaling_json(const ScalingWindow& w) {
 
 nlohmann::json zeta_json(const CertificationResult& r, const ZetaBound& z) {
   return {{"value", number_or_null(z.value)},
+          {"lower_bound", number_or_null(z.lower)},
           {"sampled_max", number_or_null(z.sampled)},
+          {"interpolation_bound", number_or_null(z.interpolation)},
           {"attained_at", z.attained_at},
           {"steady_state_amplitude", number_or_null(z.steady_state_amplitude)},
           {"tail_bound", number_or_null(z.tail)},
           {"tail_dominates", z.tail_dominates},
           {"sampling_error_estimate", number_or_null(z.sampling_error_estimate)},
-          {"upper_estimate", number_or_null(z.upper_estimate)},
           {"last_refinement_change", number_or_null(z.last_refinement_change)},
           {"per_component", to_json(z.per_component)},
           {"guarantee", zeta_guarantee(r, z)}};
@@ -85,16 +86,22 @@ std::vector<std::string> certification_warnings(const Scenario& sc) {
   return w;
 }
 
+std::string_view point_verdict(const CertificationResult& r) {
+  if (r.certified()) return "certified";
+  const bool only_beta = r.failing.size() == 1 && r.failing[0] == CertificationCondition::Beta;
+  return only_beta && !r.beta.refuted ? "undecided" : "not_certified";
+}
+
 std::string zeta_guarantee(const CertificationResult& r, const ZetaBound& z) {
   if (!std::isfinite(z.value)) return "not bounded: the reference model is not Hurwitz";
   const std::string tail = fmt::format(
       "for t > {:.4g} s: exact steady-state amplitude {} plus a rigorous Lyapunov bound on the transient",
       r.horizon, num(z.steady_state_amplitude));
-  if (z.tail_dominates) return "exact steady-state amplitude (the tail bound is the max; " + tail + ")";
+  if (z.tail_dominates) return "proven upper bound: the tail bound is the max (" + tail + ")";
   return fmt::format(
-      "sampled in time on [0, {:.4g}] s, adaptive grid refined to a chord tolerance of {:.0e} relative "
-      "(estimated sampling error {}; the last refinement changed the max by {}); {}",
-      r.horizon, r.chord_tolerance, num(z.sampling_error_estimate), num(z.last_refinement_change), tail);
+      "proven upper bound: the sampled max {} on [0, {:.4g}] s (adaptive grid, tolerance {:.0e} relative) plus "
+      "the rigorous interpolation bound {} between samples (closed-form bounds of the second derivative); {}",
+      num(z.sampled), r.horizon, r.chord_tolerance, num(z.interpolation), tail);
 }
 
 nlohmann::json certification_json(const Scenario& sc, const CertificationResult& r) {
@@ -130,6 +137,11 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
     beta = {{"zeta_Nd1", number_or_null(b.zeta.Nd1.value)},
             {"zeta_dNd1", number_or_null(b.zeta.Nd1_dot.value)},
             {"required", number_or_null(b.required)},
+            {"required_sampled", number_or_null(b.required_sampled)},
+            {"required_lower", number_or_null(b.required_lower)},
+            {"zeta_Nd1_sampled", number_or_null(b.zeta.Nd1.sampled)},
+            {"zeta_dNd1_sampled", number_or_null(b.zeta.Nd1_dot.sampled)},
+            {"refuted", b.refuted},
             {"given", to_json(b.given)},
             {"margins", to_json(b.margins)},
             {"passed", b.passed},
@@ -190,6 +202,7 @@ nlohmann::json certification_json(const Scenario& sc, const CertificationResult&
           {"dominance", dominance},
           {"beta", beta},
           {"ks", ks},
+          {"verdict", point_verdict(r)},
           {"certified", r.certified()},
           {"certified_with_W", r.certified_with_W},
           {"failing", failing},
@@ -227,16 +240,17 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
 
     const BetaConditionResult& b = r.beta;
     o += fmt::format("\nbeta bound (33)               {}\n", pass_text(b.passed));
-    o += fmt::format("  zeta_Nd1  = {:<12}  (gust off: {})\n", num(b.zeta.Nd1.value), num(b.zeta_no_gust.Nd1.value));
-    o += fmt::format("  zeta_dNd1 = {:<12}  (gust off: {})\n", num(b.zeta.Nd1_dot.value),
-                     num(b.zeta_no_gust.Nd1_dot.value));
+    o += fmt::format("  zeta_Nd1  <= {:<12}  (sampled max {}; gust off: <= {})\n", num(b.zeta.Nd1.value),
+                     num(b.zeta.Nd1.sampled), num(b.zeta_no_gust.Nd1.value));
+    o += fmt::format("  zeta_dNd1 <= {:<12}  (sampled max {}; gust off: <= {})\n", num(b.zeta.Nd1_dot.value),
+                     num(b.zeta.Nd1_dot.sampled), num(b.zeta_no_gust.Nd1_dot.value));
     o += fmt::format("  per component: |S^-1 N_d|_i <= {}, |S^-1 dN_d|_i <= {}\n",
                      vector_text(b.zeta.Nd1.per_component), vector_text(b.zeta.Nd1_dot.per_component));
     o += fmt::format("  sup attained at t = {:.4g} s (N_d), {:.4g} s (dN_d); steady-state amplitudes {}, {}\n",
                      b.zeta.Nd1.attained_at, b.zeta.Nd1_dot.attained_at, num(b.zeta.Nd1.steady_state_amplitude),
                      num(b.zeta.Nd1_dot.steady_state_amplitude));
-    o += fmt::format("  required beta > (zeta_Nd1 + zeta_dNd1/gamma)/epsilon = {}   (gust off: {})\n",
-                     num(b.required), num(b.required_no_gust));
+    o += fmt::format("  required beta > (zeta_Nd1 + zeta_dNd1/gamma)/epsilon = {}   (from the sampled maxima {}; gust off: {})\n",
+                     num(b.required), num(b.required_sampled), num(b.required_no_gust));
     o += fmt::format("  given diag(beta)   {}\n  margins beta_ii/required {}\n", vector_text(b.given),
                      vector_text(b.margins));
     o += fmt::format("  [{}]\n  [grid: {}]\n", zeta_guarantee(r, b.zeta.Nd1), r.sampling_message);
@@ -252,7 +266,10 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   } else {
     o += "\nDominance, beta and k_s conditions: not evaluated (no S*T factorization).\n";
   }
-  o += fmt::format("\nVerdict: {}\n", r.certified() ? "CERTIFIED" : "NOT CERTIFIED");
+  const std::string_view v = point_verdict(r);
+  o += fmt::format("\nverdict: {} at this point\n", v == "certified"       ? "CERTIFIED"
+                                                     : v == "undecided"     ? "UNDECIDED"
+                                                                            : "NOT CERTIFIED");
   o += "  " + r.message + "\n";
   if (!r.certified()) o += fmt::format("  with W > 0 in place of (46): {}\n", r.certified_with_W ? "certified" : "not certified");
   for (const std::string& w : certification_warnings(sc)) o += "  warning: " + w + "\n";

@@ -4,6 +4,7 @@
 /// of guarantee behind the number.  Nothing here prints.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,11 @@ std::string zeta_guarantee(const CertificationResult& result, const ZetaBound& z
 
 /// JSON: {"decomposition": {...}, "dominance": {...}, "beta": {...}, "ks": {...}, "certified", ...}
 /// with matrices as arrays of rows and non-finite numbers as null.
+/// The point verdict in the words every command uses (README "Verdicts"): "certified" (every
+/// condition of Theorem 1 holds at the point), "undecided" (only (33) fails, and β_min lies
+/// between the proven lower and upper bounds of β_required), "not_certified" otherwise.
+std::string_view point_verdict(const CertificationResult& result);
+
 nlohmann::json certification_json(const Scenario& scenario, const CertificationResult& result);
 
 /// Readable report: matrices, then each condition with value, pass/fail, margin, guarantee.

@@ -43,7 +43,51 @@ std::string p_star_line(const char* name, const PStarResult& p) {
   return "";
 }
 
+/// The verified entry of a list of worst cases, or null when the verified method was not run.
+const BoxWorstCase* verified_entry(const std::vector<BoxWorstCase>& list) {
+  for (const BoxWorstCase& w : list)
+    if (w.method == BoxMethod::Verified) return &w;
+  return nullptr;
+}
+
+/// The conditions of Theorem 1 in order, with their verified entries (null: not analysed).
+std::vector<std::pair<std::string_view, const BoxWorstCase*>> theorem_conditions(const BoxAnalysis& a) {
+  return {{"minors (20)", verified_entry(a.minors)},
+          {"dominance (21)", verified_entry(a.epsilon)},
+          {"beta (33)", verified_entry(a.beta)},
+          {"(46)", verified_entry(a.ks)}};
+}
+
 }  // namespace
+
+std::string_view box_verdict(const BoxAnalysis& a) {
+  if (a.certified) return "certified";
+  if (!a.controller_sign_ok) return "not_certified";
+  for (const auto& [name, w] : theorem_conditions(a))
+    if (w && !w->holds && w->counterexample) return "not_certified";
+  return "undecided";
+}
+
+std::string box_verdict_line(const BoxAnalysis& a) {
+  std::vector<std::string> proven, refuted, open;
+  for (const auto& [name, w] : theorem_conditions(a)) {
+    if (!w) open.push_back(std::string(name) + " not analysed");
+    else if (w->holds) proven.push_back(std::string(name));
+    else if (w->counterexample) refuted.push_back(std::string(name));
+    else open.push_back(std::string(name) + " undecided");
+  }
+  const std::string_view v = box_verdict(a);
+  std::string line = v == "certified" ? "CERTIFIED over the whole box" : v == "not_certified" ? "NOT CERTIFIED over the box"
+                                                                                           : "UNDECIDED over the box";
+  std::vector<std::string> parts;
+  if (!proven.empty()) parts.push_back(fmt::format("proven: {}", fmt::join(proven, ", ")));
+  if (!refuted.empty()) parts.push_back(fmt::format("refuted: {}", fmt::join(refuted, ", ")));
+  if (!open.empty()) parts.push_back(fmt::format("{}", fmt::join(open, ", ")));
+  line += " (" + fmt::format("{}", fmt::join(parts, "; ")) + ")";
+  if (!a.certified && a.certified_with_W) line += "; every condition holds with W > 0 in place of (46)";
+  if (!a.controller_sign_ok) line += std::string("; ") + std::string(kPaperSignMessage);
+  return line;
+}
 
 nlohmann::json p_star_json(const PStarResult& p) {
   nlohmann::json j;
@@ -94,7 +138,7 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)},
               {"source", r.box_source}};
   nlohmann::json conds = nlohmann::json::array();
-  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
+  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
     for (const BoxWorstCase& w : *list) conds.push_back(worst_case_json(s, w));
   j["conditions"] = conds;
   j["beta_given"] = r.box.beta_given;
@@ -102,13 +146,21 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   j["p_star"] = r.p_star.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(r.p_star.p_star);
   j["p_star_beta"] =
       r.p_star_beta.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(r.p_star_beta.p_star);
+  j["p_star_certificate"] = r.p_star_certificate.status == PStarStatus::FailsAtNominal
+                              ? nlohmann::json(nullptr)
+                              : nlohmann::json(r.p_star_certificate.p_star);
   j["p_star_detail"] = p_star_json(r.p_star);
   j["p_star_beta_detail"] = p_star_json(r.p_star_beta);
+  j["p_star_certificate_detail"] = p_star_json(r.p_star_certificate);
+  j["verdict"] = box_verdict(r.box);
+  j["verdict_line"] = box_verdict_line(r.box);
   j["certified"] = r.box.certified;
+  j["certified_with_W"] = r.box.certified_with_W;
   j["controller_sign_ok"] = r.box.controller_sign_ok;
-  j["verified"] = {{"minors", r.box.verified_minors}, {"dominance", r.box.verified_dominance}, {"beta", r.box.verified_beta}};
+  j["verified"] = {{"minors", r.box.verified_minors}, {"dominance", r.box.verified_dominance},
+                   {"beta", r.box.verified_beta},     {"ks", r.box.verified_ks},
+                   {"W", r.box.verified_W}};
   j["disturbance_time_samples"] = r.disturbance_samples;
-  j["not_covered"] = "the k_s condition (46) is not part of the box analysis";
   j["message"] = r.box.message;
   add_state_order(j, s);
   return j;
@@ -130,25 +182,25 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
   out += state_order_line(s) + "\n";
   out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", "quantity", "method", "worst", "attained", "verdict",
                      "guarantee");
-  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
+  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
     for (const BoxWorstCase& w : *list)
       out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", to_string(w.quantity), to_string(w.method),
                          num(w.worst), num(w.attained), verdict(w), w.guarantee);
-  out += "\nworst = proven bound for 'verified' (lower for minors/epsilon, upper for beta_required), "
-         "the worst value found otherwise.\n";
+  out += "\nworst = proven bound for 'verified' (lower for minors, epsilon and the k_s margins, upper for "
+         "beta_required), the worst value found otherwise; ks_margin = lambda0 - rho2^2/(4 lambda_min(k_s)) of "
+         "(46), w_min_eig = lambda_min(W), both at the configured k_s.\n";
   out += fmt::format("beta condition: beta_min = min_i beta_ii = {} must exceed beta_required (33); zeta from {} "
-                     "time samples of N_d (sampled in time).\n",
+                     "time samples of N_d with a proven interpolation bound and tail.\n",
                      num(r.box.beta_given), r.disturbance_samples);
-  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta})
+  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
     for (const BoxWorstCase& w : *list)
       if (w.method == BoxMethod::Verified && w.counterexample && w.at.size())
         out += fmt::format("counterexample ({}): lambda = [{}]\n", condition_name(w.quantity),
                            fmt::join(std::vector<double>(w.at.data(), w.at.data() + w.at.size()), ", "));
   out += "\n" + p_star_line("p*   (minors and epsilon > 0)", r.p_star) + "\n";
   out += p_star_line("p*_beta (beta bound (33))", r.p_star_beta) + "\n";
-  out += fmt::format("\nverdict: {} (the k_s condition (46) is not part of the box analysis)\n",
-                     r.box.certified ? "CERTIFIED over the whole box" : "NOT CERTIFIED over the box");
-  if (!r.box.controller_sign_ok) out += fmt::format("  because {}\n", kPaperSignMessage);
+  out += p_star_line("p*_cert (every condition, (46) at the configured k_s)", r.p_star_certificate) + "\n";
+  out += fmt::format("\nverdict: {}\n", box_verdict_line(r.box));
   return out;
 }
 
@@ -200,7 +252,7 @@ std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
   std::string out = fmt::format("Uncertainty envelope of '{}' ({}).\n", s.name, r.message);
   out += state_order_line(s);
   out += "columns: eps C = worst epsilon at the corners (estimate), eps V = proven lower bound (verified), "
-         "beta V = proven upper bound of beta_required (verified over the box, zeta sampled in time), "
+         "beta V = proven upper bound of beta_required (verified over the box and in time), "
          "f_* = sampled fractions";
   const bool sim = !r.levels.empty() && r.levels.front().simulated > 0;
   out += sim ? ", f_sim = converged simulations.\n\n" : ".\n\n";
@@ -291,7 +343,7 @@ std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario
   }
   {
     PlotSpec p;
-    p.title = fmt::format("Worst β_required (33) over the box ('{}'; ζ sampled in time)", s.name);
+    p.title = fmt::format("Worst β_required (33) over the box ('{}'; ζ proven in time)", s.name);
     p.x_label = "deviation p";
     p.y_label = "β_required";
     p.log_y = true;

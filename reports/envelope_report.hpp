@@ -2,10 +2,11 @@
 /// Renderings of the uncertainty-envelope results (analysis/envelope.hpp, analysis/design.hpp):
 /// text tables, JSON and SVG figures.  Every number carries its guarantee label: "corners"
 /// (exact for the minors), "optimized", "verified" (interval branch and bound; for β_required
-/// rigorous over the parameter box, sampled in time), "sampled" (count, seed).
+/// rigorous over the parameter box and in time), "sampled" (count, seed).
 /// Nothing here prints or writes files; the command line does.
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,11 +23,20 @@ struct CertifyReport {
   BoxAnalysis box;
   PStarResult p_star;       ///< minors and dominance
   PStarResult p_star_beta;  ///< with the configured β
+  /// every condition of Theorem 1 ((20), (21), (33), (46) at the configured k_s)
+  PStarResult p_star_certificate;
   long disturbance_samples = 0;
   /// Where the box came from: "--deviation 0.2", an identification ("identify --bench …: 95 %
   /// confidence intervals"), or the configuration's [uncertainty] section.
   std::string box_source;
 };
+
+/// The box verdict in the words every command uses (README "Verdicts"): "certified" when every
+/// condition of Theorem 1 is proven over the box, "not_certified" when one is refuted (a proven
+/// counterexample) or the controller's sign is the printed one, "undecided" otherwise.
+std::string_view box_verdict(const BoxAnalysis& box);
+/// One line: the verdict word in capitals and what holds, fails or is undecided.
+std::string box_verdict_line(const BoxAnalysis& box);
 
 nlohmann::json certify_json(const Scenario& scenario, const CertifyReport& report);
 std::string certify_text(const Scenario& scenario, const CertifyReport& report);

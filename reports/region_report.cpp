@@ -31,8 +31,8 @@ nlohmann::json optional_number(const std::optional<double>& v) { return v ? nloh
 std::string certified_guarantee(const RegionSweepResult& r) {
   return fmt::format(
       "certified: the Lyapunov argument (34)-(47) with the guard (6); the radius is exact for V(0) over the ball "
-      "({}), c_guard uses a rigorous bound of the reference/gust/offset signal; beta_required (33) rests on zeta "
-      "sampled in time ({} samples, rigorous tail)",
+      "({}), c_guard uses a rigorous bound of the reference/gust/offset signal; beta_required (33) rests on proven "
+      "bounds of zeta in time ({} samples, a rigorous interpolation bound and tail)",
       r.radius_method == RadiusMethod::SignPatterns ? "2^n sign patterns x trust-region dual, bisection 1e-10"
                                                      : "Cauchy-Schwarz bound of the |e|_1 term, bisection 1e-10",
       r.time_samples);

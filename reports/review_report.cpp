@@ -111,7 +111,6 @@ std::string pretty(std::string t) {
 /// The summary's label of a guarantee kind.
 std::string guarantee_label(const std::string& kind) {
   if (kind == "verified") return "interval-verified";
-  if (kind == "sampled_in_time") return "sampled in time";
   if (kind == "none") return "—";
   return kind;
 }

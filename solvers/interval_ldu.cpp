@@ -99,11 +99,18 @@ struct CentredArith {
     tighten(r);
     return r;
   }
-  /// min is only used for ε, whose gradient is not needed.
+  /// min and max are only used for ε and Q, whose gradients are not needed.
   S min(const S& a, const S& b) const {
     S r;
     r.v = sjacert::min(a.v, b.v);
     r.c = sjacert::min(a.c, b.c);
+    for (int j = 0; j < m; ++j) r.g[static_cast<std::size_t>(j)] = Interval::entire();
+    return r;
+  }
+  S max(const S& a, const S& b) const {
+    S r;
+    r.v = sjacert::max(a.v, b.v);
+    r.c = sjacert::max(a.c, b.c);
     for (int j = 0; j < m; ++j) r.g[static_cast<std::size_t>(j)] = Interval::entire();
     return r;
   }
@@ -121,7 +128,7 @@ struct CentredArith {
 struct Nodes {
   std::array<CNode, NS * NS> x, up, l, u, w, t, s_inv;
   std::array<CNode, NS> d, m, margins;
-  CNode epsilon;
+  CNode eps, q;
 
   static std::size_t at(int i, int j) { return static_cast<std::size_t>(i * NS + j); }
   const CNode& X(int i, int j) const { return x[at(i, j)]; }
@@ -133,31 +140,10 @@ struct Nodes {
   CNode& D(int k) { return d[static_cast<std::size_t>(k)]; }
   CNode& minors(int k) { return m[static_cast<std::size_t>(k)]; }
 
-  /// Margins (21), m_i = |T_ii| − Σ_{k>i} |T_ik| with T_ii = 1, and ε = min m_i.
-  void dominance(const CentredArith& ar, int n) {
-    for (int i = 0; i + 1 < n; ++i) {
-      CNode s = ar.constant(1.0);
-      for (int k = i + 1; k < n; ++k) s = ar.sub(s, ar.abs(T(i, k)));
-      margins[static_cast<std::size_t>(i)] = s;
-      epsilon = i == 0 ? s : ar.min(epsilon, s);
-    }
-    if (n == 1) epsilon = ar.constant(kInf);
-  }
-
-  /// S⁻¹ = Wᵀ D⁻¹ W: S⁻¹(a,b) = Σ_{p ≥ max(a,b)} W(p,a) W(p,b) / D_p.
-  void s_inverse(const CentredArith& ar, int n) {
-    for (int a = 0; a < n; ++a)
-      for (int b = a; b < n; ++b) {
-        CNode s = ar.constant(0.0);
-        for (int p = b; p < n; ++p) {
-          const CNode wa = p == a ? ar.constant(1.0) : W(p, a);
-          const CNode wb = p == b ? ar.constant(1.0) : W(p, b);
-          s = ar.add(s, ar.div(ar.mul(wa, wb), D(p)));
-        }
-        s_inv[at(a, b)] = s;
-        s_inv[at(b, a)] = s;
-      }
-  }
+  CNode& margin(int i) { return margins[static_cast<std::size_t>(i)]; }
+  CNode& epsilon() { return eps; }
+  CNode& Q() { return q; }
+  CNode& S_inv(int a, int b) { return s_inv[at(a, b)]; }
 };
 
 }  // namespace
@@ -230,8 +216,8 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
     out.minors[static_cast<std::size_t>(i)] = r.minors(i).v;
   }
   if (outcome.pivots != PivotStatus::Positive) return out;
-  r.dominance(ar, n_);
-  if (s_inverse == SInverse::Enclose) r.s_inverse(ar, n_);
+  dominance_recurrence(ar, r, n_);
+  if (s_inverse == SInverse::Enclose) s_inverse_recurrence(ar, r, n_);
   for (int i = 0; i < n_; ++i)
     for (int kk = i + 1; kk < n_; ++kk) out.T[Nodes::at(i, kk)] = r.T(i, kk).v;
   for (int i = 0; i + 1 < n_; ++i) {
@@ -241,7 +227,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
       out.margin_gradient[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
           ar.point ? Interval::entire() : mi.g[static_cast<std::size_t>(j)];
   }
-  out.epsilon = r.epsilon.v;
+  out.epsilon = r.eps.v;
   if (s_inverse == SInverse::Enclose)
     for (int a = 0; a < n_; ++a)
       for (int b = 0; b < n_; ++b) out.S_inv[Nodes::at(a, b)] = r.s_inv[Nodes::at(a, b)].v;

@@ -53,7 +53,9 @@ struct LduBoxEnclosure {
   std::array<Interval, kMaxIntervalStates> margins{};
   /// ∂m_i/∂λ_j over the box (Clarke gradient enclosure), row i.
   std::array<std::array<Interval, kMaxIntervalParameters>, kMaxIntervalStates> margin_gradient{};
-  Interval epsilon;  ///< min_i m_i (only when pivots == Positive; n = 1: [+∞, +∞])
+  /// ε = min(1, m_0, …, m_{n−2}) of (21) (only when pivots == Positive; n = 1: [1, 1]);
+  /// the definition of solvers/ldu_recurrence.hpp (dominance_recurrence).
+  Interval epsilon;
   /// S⁻¹(a, b), row-major (only when pivots == Positive and SInverse::Enclose).
   std::array<Interval, kMaxIntervalStates * kMaxIntervalStates> S_inv{};
 

@@ -6,6 +6,9 @@
 ///     factorization StWorkspace: S·T, the corners, the sampler, the design vertex test);
 ///   * centred-form intervals (solvers/interval_ldu.hpp: enclosures over a box of λ).
 /// So the point values and the interval enclosures come from the same formulas in the same order.
+/// The quantities the certificate derives from the factorization are written once here too:
+/// S⁻¹ = L⁻ᵀD⁻¹L⁻¹ (s_inverse_recurrence) and the dominance margins m_i, ε and Q of (21)
+/// (dominance_recurrence).
 ///
 /// Policy (an arithmetic `A` with scalar type `A::S`):
 ///     S add(S, S), sub(S, S), mul(S, S), negate(S)
@@ -77,6 +80,54 @@ LduOutcome ldu_recurrence(const A& ar, Store& st, int n) {
       st.T(i, k) = ar.add(s, st.W(k, i));  // p = k
     }
   return {PivotStatus::Positive, -1};
+}
+
+/// S⁻¹ = Wᵀ D⁻¹ W (W = L⁻¹ unit lower triangular), after a successful ldu_recurrence:
+///     S⁻¹(a, b) = Σ_{p ≥ max(a, b)} (W(p, a) / d_p) · W(p, b),   W(p, p) = 1,
+/// summed in increasing p; the upper triangle is computed and mirrored (exactly symmetric).
+/// Store: additionally S_inv(a, b); the policy: constant(double) besides the operations above.
+template <class A, class Store>
+void s_inverse_recurrence(const A& ar, Store& st, int n) {
+  using S = typename A::S;
+  const S one = ar.constant(1.0);
+  for (int a = 0; a < n; ++a)
+    for (int b = a; b < n; ++b) {
+      S s = ar.constant(0.0);
+      for (int p = b; p < n; ++p) {
+        const S& wa = p == a ? one : st.W(p, a);
+        const S& wb = p == b ? one : st.W(p, b);
+        s = ar.add(s, ar.mul(ar.divide(wa, ar.pivot(st.D(p))), wb));
+      }
+      st.S_inv(a, b) = s;
+      st.S_inv(b, a) = s;
+    }
+}
+
+/// The diagonal-dominance margins of T of eq. (21), ε and Q, the one definition every
+/// arithmetic uses (the point certificate, the corners, the optimizer, the sampler and the
+/// interval enclosures).  T is unit upper triangular (|T_ii| = 1):
+///     m_i = |T_ii| − Σ_{k>i} |T_ik| = 1 − Σ_{k>i} |T_ik|,   i = 0..n−2   (the sum left to right);
+///     ε = min(1, m_0, …, m_{n−2}),   Q = max(m_0, …, m_{n−2}), and Q = 1 when n = 1.
+/// The 1 in ε is the margin of the last row, |T_nn| = 1 with nothing to its right: (A.8)–(A.12)
+/// bound Σ_{j ≥ i} T_ij β sgn(e_j) from below by ε β for every row i = 1..n, the last included.
+/// Hence ε ≤ 1 always, ε = 1 for n = 1, and for n ≥ 2 ε = min_i m_i (each m_i ≤ 1).
+/// Policy: additionally constant(double), abs(S), min(S, S), max(S, S).  Store: T(i, k) (read,
+/// i < k), margin(i), epsilon(), Q().
+template <class A, class Store>
+void dominance_recurrence(const A& ar, Store& st, int n) {
+  using S = typename A::S;
+  S epsilon = ar.constant(1.0);
+  S q = ar.constant(1.0);
+  for (int i = 0; i + 1 < n; ++i) {
+    S off = ar.abs(st.T(i, i + 1));
+    for (int k = i + 2; k < n; ++k) off = ar.add(off, ar.abs(st.T(i, k)));
+    const S m = ar.sub(ar.constant(1.0), off);
+    st.margin(i) = m;
+    epsilon = ar.min(epsilon, m);
+    q = i == 0 ? m : ar.max(q, m);
+  }
+  st.epsilon() = epsilon;
+  st.Q() = q;
 }
 
 }  // namespace sjacert

@@ -48,6 +48,7 @@ struct ThresholdArithmetic {
   static double sub(double a, double b) { return a - b; }
   static double mul(double a, double b) { return a * b; }
   static double negate(double a) { return -a; }
+  static double constant(double x) { return x; }
   static double pivot(double d) { return 1.0 / d; }
   static double divide(double a, double inverse_pivot) { return a * inverse_pivot; }
   PivotStatus accept(double d) const { return d > tau ? PivotStatus::Positive : PivotStatus::NotPositive; }  // NaN fails
@@ -66,6 +67,16 @@ struct MatrixStore {
   double& T(int i, int j) { return t(i, j); }
   double& D(int k) { return d(k); }
   double& minors(int k) { return m(k); }
+};
+
+/// S⁻¹ as the storage of s_inverse_recurrence (W = L⁻¹ and the pivots from the recurrence).
+struct InverseStore {
+  const Eigen::MatrixXd &w;
+  const Eigen::VectorXd &d;
+  Eigen::MatrixXd& s_inv;
+  double W(int i, int j) const { return w(i, j); }
+  double D(int k) const { return d(k); }
+  double& S_inv(int a, int b) { return s_inv(a, b); }
 };
 
 }  // namespace
@@ -87,18 +98,16 @@ StStatus StWorkspace::factor(const Eigen::Ref<const Eigen::MatrixXd>& X,
     status_ = StStatus::NonPositiveMinor;
     return status_;
   }
-  // S = L·D·Lᵀ, S⁻¹ = L⁻ᵀ·D⁻¹·L⁻¹ (T = L⁻ᵀ·U comes from the recurrence).
+  // S = L·D·Lᵀ; S⁻¹ = L⁻ᵀ·D⁻¹·L⁻¹ by the recurrence the interval enclosures use
+  // (solvers/ldu_recurrence.hpp); T = L⁻ᵀ·U comes from the factorization.
   tmp_.noalias() = L_ * d_.asDiagonal();
   S_.noalias() = tmp_ * L_.transpose();
-  tmp_.noalias() = L_inv_.transpose() * d_.cwiseInverse().asDiagonal();
-  S_inv_.noalias() = tmp_ * L_inv_;
-  // Exact symmetry (the products above are symmetric up to rounding).
+  InverseStore inverse{L_inv_, d_, S_inv_};
+  s_inverse_recurrence(ThresholdArithmetic{tau_}, inverse, static_cast<int>(n_));
+  // Exact symmetry (the product above is symmetric up to rounding).
   const Eigen::Index n = n_;
   for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      S_(j, i) = S_(i, j) = 0.5 * (S_(i, j) + S_(j, i));
-      S_inv_(j, i) = S_inv_(i, j) = 0.5 * (S_inv_(i, j) + S_inv_(j, i));
-    }
+    for (Eigen::Index i = j + 1; i < n; ++i) S_(j, i) = S_(i, j) = 0.5 * (S_(i, j) + S_(j, i));
   status_ = StStatus::Exists;
   return status_;
 }

@@ -74,7 +74,7 @@ TEST_CASE("2x2 closed form: corners, optimized and verified agree", "[envelope]"
   CHECK(by_method(a.epsilon, BoxMethod::Verified).worst <= eps + 1e-12);
   CHECK(by_method(a.epsilon, BoxMethod::Verified).attained >= eps - 1e-12);
   CHECK(a.verified_dominance);
-  CHECK(a.certified);
+  CHECK_FALSE(a.certified);  // β was not analysed: not every condition of Theorem 1 is proven
   CHECK(a.controller_sign_ok);
   {
     // The same box with the sign printed in (16): the conditions still hold, the verdict does not.

@@ -58,15 +58,6 @@ RegionSweepResult sweep(CertifiedSet paper, CertifiedSet W, RegionStatus box_sta
   return r;
 }
 
-/// A point certification whose (46) test fails (or holds) at theta_hat.
-CertificationResult point_with_ks(bool passed) {
-  CertificationResult p;
-  p.conditions_evaluated = true;
-  p.ks.passed = passed;
-  p.ks.margin = passed ? 2.0 : -3.0;
-  return p;
-}
-
 }  // namespace
 
 TEST_CASE("review verdicts: stages that did not run are not covered, never a verdict", "[review]") {
@@ -89,15 +80,10 @@ TEST_CASE("review verdicts: a certified set at c = 1 holds, with the larger radi
   const std::vector<ConditionVerdict> v = review_verdicts(r);
   const ConditionVerdict reg = row(v, ReviewCondition::Region);
   CHECK(reg.status == VerdictStatus::Holds);
-  CHECK(reg.guarantee == GuaranteeKind::SampledInTime);  // (33) rests on zeta sampled in time
+  CHECK(reg.guarantee == GuaranteeKind::Verified);  // (33) rests on proven bounds of zeta in time
   CHECK(reg.value == 0.75);
-  // Every sampled box point certified: (46) holds at each, as sampled evidence with its count
-  // and seed (the form tests/cli/review_check.py requires of every sampled row).
-  const ConditionVerdict ks = row(v, ReviewCondition::BoxKs);
-  CHECK(ks.status == VerdictStatus::Holds);
-  CHECK(ks.guarantee == GuaranteeKind::Sampled);
-  CHECK(std::regex_search(ks.guarantee_text, std::regex(R"(64 cases.*seed 5)")));
-  CHECK(ks.value == 64.0);
+  // The region's sampled box points decide nothing over the box: that row is the box stage's.
+  CHECK(row(v, ReviewCondition::BoxKs).status == VerdictStatus::NotCovered);
 }
 
 TEST_CASE("review verdicts: no certified set at c = 1 fails, with the reason", "[review]") {
@@ -108,7 +94,7 @@ TEST_CASE("review verdicts: no certified set at c = 1 fails, with the reason", "
   const std::vector<ConditionVerdict> v = review_verdicts(r);
   const ConditionVerdict reg = row(v, ReviewCondition::Region);
   CHECK(reg.status == VerdictStatus::Fails);
-  CHECK(reg.guarantee == GuaranteeKind::SampledInTime);
+  CHECK(reg.guarantee == GuaranteeKind::Verified);
   CHECK(std::isnan(reg.value));
   CHECK_THAT(reg.message, Catch::Matchers::Contains("beta fails (W)"));
   CHECK_THAT(reg.message, Catch::Matchers::Contains("W 10000"));
@@ -127,37 +113,34 @@ TEST_CASE("review verdicts: the printed sign of (16) certifies no region", "[rev
   CHECK_THAT(reg.message, Catch::Matchers::Contains("mu1_sign"));
 }
 
-TEST_CASE("review verdicts: (46) over the box fails at a sampled counterexample or at theta_hat", "[review]") {
+TEST_CASE("review verdicts: (46) over the box is the box stage's interval proof or refutation", "[review]") {
+  // A box stage whose verified (46) entry holds, is refuted or is undecided: the row follows it,
+  // with the verified guarantee; sampled region points never decide it.
   ReviewResult r;
-  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::KsFails);
-  {
+  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::Certified);
+  r.box.emplace();
+  BoxWorstCase w;
+  w.quantity = BoxQuantity::KsMargin;
+  w.method = BoxMethod::Verified;
+  w.guarantee = "verified (interval branch and bound, 9 boxes)";
+  r.box->analysis.ks = {w};
+  r.box->p_star_certificate.status = PStarStatus::Bracketed;
+  r.box->p_star_certificate.p_star = 0.125;
+  const struct {
+    bool holds, counterexample;
+    VerdictStatus expected;
+  } cases[] = {{true, false, VerdictStatus::Holds}, {false, true, VerdictStatus::Fails}, {false, false, VerdictStatus::NotCovered}};
+  for (const auto& c : cases) {
+    r.box->analysis.ks[0].holds = c.holds;
+    r.box->analysis.ks[0].counterexample = c.counterexample;
     const ConditionVerdict ks = row(review_verdicts(r), ReviewCondition::BoxKs);
-    CHECK(ks.status == VerdictStatus::Fails);
-    CHECK(ks.guarantee == GuaranteeKind::Exact);  // the test is algebraic at the point that refutes it
-    CHECK_THAT(ks.guarantee_text, Catch::Matchers::Contains("box point 7"));
+    CHECK(ks.status == c.expected);
+    CHECK(ks.guarantee == GuaranteeKind::Verified);
+    CHECK(ks.value == 0.125);
   }
-  // The worst box point stops before (46) (here at (21)): the region does not decide it ...
-  r.region = sweep(certified(LyapunovTest::Paper, 0.25), certified(LyapunovTest::W, 0.75), RegionStatus::NotDominant);
-  {
-    const ConditionVerdict ks = row(review_verdicts(r), ReviewCondition::BoxKs);
-    CHECK(ks.status == VerdictStatus::NotCovered);
-    CHECK_THAT(ks.message, Catch::Matchers::Contains("not_dominant"));
-  }
-  // ... unless (46) holds there while failing at theta_hat, a point of every box.
-  r.point = point_with_ks(false);
-  {
-    const ConditionVerdict ks = row(review_verdicts(r), ReviewCondition::BoxKs);
-    CHECK(ks.status == VerdictStatus::Fails);
-    CHECK(ks.guarantee == GuaranteeKind::Exact);
-    CHECK(ks.value == -3.0);
-  }
-  r.point = point_with_ks(true);
+  // Without the box stage the row is not covered.
+  r.box.reset();
   CHECK(row(review_verdicts(r), ReviewCondition::BoxKs).status == VerdictStatus::NotCovered);
-  // With the region skipped, theta_hat alone can still refute it, never prove it.
-  r.region.reset();
-  CHECK(row(review_verdicts(r), ReviewCondition::BoxKs).status == VerdictStatus::NotCovered);
-  r.point = point_with_ks(false);
-  CHECK(row(review_verdicts(r), ReviewCondition::BoxKs).status == VerdictStatus::Fails);
 }
 
 TEST_CASE("review verdicts: the optimization row is its validation verdict", "[review]") {

@@ -111,8 +111,16 @@ TEST_CASE("zeta after a step includes the one-sided limit at the step", "[analys
   const DisturbanceSamples samples = sample_disturbances(s);
   const ZetaBounds z = zeta_bounds(samples, mat1(1.0));
   const double sup_N = std::abs(b * h * (alpha + a));
-  CHECK(z.Nd1.value == Approx(sup_N).epsilon(1e-12));
-  CHECK(z.Nd1_dot.value == Approx(a * sup_N).epsilon(1e-12));
+  // The sup is a sample (t_s⁺); the proven bound lies above it by at most the interpolation
+  // bound, which the grid keeps below its tolerance (1e-6 of max ‖N_d‖, here the sup itself).
+  CHECK(z.Nd1.sampled == Approx(sup_N).epsilon(1e-12));
+  CHECK(z.Nd1_dot.sampled == Approx(a * sup_N).epsilon(1e-12));
+  CHECK(z.Nd1.value >= sup_N);
+  CHECK(z.Nd1_dot.value >= a * sup_N);
+  CHECK(z.Nd1.value <= sup_N * (1.0 + 1.01e-6));
+  CHECK(z.Nd1_dot.value <= a * sup_N * (1.0 + 1.01e-6));
+  CHECK(z.Nd1.lower <= sup_N);
+  CHECK(z.Nd1.lower >= sup_N * (1.0 - 1e-11));
   CHECK(z.Nd1.attained_at == Approx(ts));
   CHECK(z.Nd1.steady_state_amplitude == 0.0);
 }
@@ -135,9 +143,18 @@ TEST_CASE("zeta of the gust alone is the closed-form peak of its derivatives", "
 
   const DisturbanceSamples samples = sample_disturbances(s);
   const ZetaBounds z = zeta_bounds(samples, S_inv);
-  CHECK(z.Nd1.value <= g * amp * w * (1.0 + 1e-12));
-  CHECK(z.Nd1.value >= g * amp * w * (1.0 - 1e-5));
-  CHECK(z.Nd1_dot.value == Approx(g * amp * w * w).epsilon(1e-12));
+  // Sampled maxima below (or at) the closed-form sups, the proven bounds above them, and both
+  // within the grid's tolerance.
+  const double sup_N = g * amp * w, sup_dN = g * amp * w * w;
+  CHECK(z.Nd1.sampled <= sup_N * (1.0 + 1e-12));
+  CHECK(z.Nd1.sampled >= sup_N * (1.0 - 1e-5));
+  CHECK(z.Nd1.value >= sup_N);
+  CHECK(z.Nd1.value <= sup_N * (1.0 + 1e-5));
+  CHECK(z.Nd1_dot.sampled == Approx(sup_dN).epsilon(1e-12));
+  CHECK(z.Nd1_dot.value >= sup_dN);
+  CHECK(z.Nd1_dot.value <= sup_dN * (1.0 + 1e-5));
+  CHECK(z.Nd1.lower <= sup_N);
+  CHECK(z.Nd1_dot.lower <= sup_dN);
   CHECK(samples.horizon >= s.gust.onset + 2.0 * s.gust.H / s.gust.V0);
 
   DisturbanceSamplingOptions off;

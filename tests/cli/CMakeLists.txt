@@ -66,6 +66,7 @@ sjacert_cli_test(montecarlo_json CODE 0 ARGS montecarlo --cases 4 --json
 sjacert_cli_test(replay_case CODE 0 ARGS simulate --case 3 --seed 5 --json STDOUT "\"status\": \"completed\"")
 sjacert_cli_test(seed_without_case CODE 2 ARGS simulate --seed 5 STDERR "--seed requires --case")
 include(${CMAKE_CURRENT_SOURCE_DIR}/analyze_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/verdict_tests.cmake)
 
 add_test(NAME cli.readme_examples
   COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md "-DEXE=$<TARGET_FILE:sjacert>"

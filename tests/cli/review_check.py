@@ -71,7 +71,7 @@ CONDITIONS = ["decomposition", "assumption3", "dominance", "beta_bound", "ks_con
 # The quick review's region and optimization settings (README, "review").
 QUICK_REGION = ["--ks-scale", "1:1:1", "--directions", "2"]
 QUICK_OPTIMIZE = ["--budget", "6", "--train-cases", "4", "--validate-cases", "8"]
-GUARANTEES = {"exact", "verified", "optimized", "sampled_in_time", "sampled", "none"}
+GUARANTEES = {"exact", "verified", "optimized", "sampled", "none"}
 
 
 def fail(message):
