@@ -8,15 +8,18 @@ add_library(sjacert_test_support INTERFACE)
 target_include_directories(sjacert_test_support INTERFACE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 
 # sjacert_add_test(NAME source... [LIBS lib...]): a Catch2 executable registered with ctest,
-# test by test (catch_discover_tests), label "unit", with a timeout; a test case without
+# test by test (catch_discover_tests), label "unit" (or LABEL), with a timeout; a test case without
 # assertions fails (--warn NoAssertions).  `ctest -L unit` runs the unit tests only.
 set(SJACERT_UNIT_TEST_TIMEOUT 300 CACHE STRING "Timeout of one unit test case, s")
 function(sjacert_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:sjacert_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 sjacert_test_support ${ARG_LIBS})
   catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions
-                       PROPERTIES LABELS unit TIMEOUT ${SJACERT_UNIT_TEST_TIMEOUT})
+                       PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${SJACERT_UNIT_TEST_TIMEOUT})
 endfunction()
 
 # --- model ---
@@ -44,6 +47,9 @@ sjacert_add_test(test_region analysis/test_attraction_region.cpp analysis/test_b
 sjacert_add_test(test_gain_optimization analysis/test_gain_optimization.cpp LIBS sjacert::reports)
 sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_distributed analysis/test_distributed.cpp LIBS sjacert::analysis)
+# --- the claims suite: every printed claim against an independent method over random
+#     scenarios (label "claims"; the README's test command runs it, the sanitizer build does not)
+sjacert_add_test(test_claims claims/test_claims.cpp LABEL claims LIBS sjacert::analysis)
 # --- reports ---
 sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp LIBS sjacert::reports)
 sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::reports)
