@@ -60,7 +60,7 @@
 /// Guarantee of the radius: exact for the stated V(0) and c* (up to the bisection tolerance);
 /// c_guard uses the rigorous signal bound b; ζ (hence β_required and (33)) is a proven bound in time
 /// with a rigorous tail (analysis/disturbance_sampling.hpp, analysis/zeta.hpp).  The certificate is the paper's
-/// Lemma 2 as stated; its proof handles the off-diagonal terms of T loosely (see the report).
+/// Lemma 2 as stated; its appendix proof is complete for T = I only (docs/paper-notes.md §5.7).
 ///
 /// Worst case over the box: the scenario's uncertainty box (θ1 and θ2 ratios; θ2 enters
 /// through d0) is sampled — its 2^(2m) vertices (when 2m ≤ 16) and `box_samples` uniform points,

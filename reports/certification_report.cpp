@@ -83,6 +83,8 @@ std::vector<std::string> certification_warnings(const Scenario& sc) {
     w.push_back("controller.mu1_sign = \"paper\": the sign printed in (16) pushes e away from zero; the proof "
                 "assumes the convergent sign, so no condition below can certify this loop (docs/paper-notes.md §5.1)");
   w.push_back("the certificate is for the unsaturated loop: it holds only while the guard (6) does not clip u_d");
+  w.push_back("the certificate rests on Lemma 2 as stated; its appendix proof is complete for T = I only "
+              "(docs/paper-notes.md §5.7)");
   return w;
 }
 

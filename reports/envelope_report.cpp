@@ -201,6 +201,8 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
   out += p_star_line("p*_beta (beta bound (33))", r.p_star_beta) + "\n";
   out += p_star_line("p*_cert (every condition, (46) at the configured k_s)", r.p_star_certificate) + "\n";
   out += fmt::format("\nverdict: {}\n", box_verdict_line(r.box));
+  out += "  note: the certificate rests on Lemma 2 as stated; its appendix proof is complete for T = I only "
+         "(docs/paper-notes.md §5.7)\n";
   return out;
 }
 

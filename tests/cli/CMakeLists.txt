@@ -74,8 +74,10 @@ add_test(NAME cli.readme_examples
 set_tests_properties(cli.readme_examples PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 # --- certify / envelope / design (issue 4): exit 0 certified, 1 not certified, 2 bad input
 sjacert_edited_preset(large_beta.toml "\nbeta = [^\n]*" "\nbeta = [1.0e5, 1.0e5, 1.0e5]")
-sjacert_cli_test(certify_certified CODE 0 ARGS certify --config ${D}/large_beta.toml --deviation 0.1
-  STDOUT "CERTIFIED over the whole box")
+# A large beta proves (33) over the box, but the paper's k_s fails (46): not certified (the box
+# verdict once left (46) out and said "CERTIFIED over the whole box" here).
+sjacert_cli_test(certify_large_beta_ks_refuted CODE 1 ARGS certify --config ${D}/large_beta.toml --deviation 0.1
+  STDOUT "verdict: NOT CERTIFIED over the box \\(proven: minors \\(20\\), dominance \\(21\\), beta \\(33\\); refuted: \\(46\\)\\)")
 sjacert_cli_test(certify_not_certified CODE 1 ARGS certify STDOUT "counterexample \\(dominance\\)")
 sjacert_cli_test(certify_bad_deviation CODE 2 ARGS certify --deviation 1.5 STDERR "--deviation")
 sjacert_cli_test(envelope_bad_steps CODE 2 ARGS envelope --steps 0 --out ${O}/out_env_bad STDERR "--steps"
