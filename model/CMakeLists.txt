@@ -21,6 +21,7 @@ sjacert_library(model
     scenario_validation.cpp
     scenario_writer.cpp
     toml_reader.cpp
+    edit_distance.cpp
     validation.cpp
     csv_table.cpp
     bench_data.cpp

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
@@ -17,6 +18,9 @@ struct Configuration {
   /// the source text, so that show-config can keep every source reference and ASSUMPTION
   /// marker.  Key: the dotted path ("gains.k_s"); "" holds the file's leading comment.
   std::map<std::string, std::string> comments;
+  /// Keys that are valid but change nothing (an amplitude with reference.input.kind = "zero"),
+  /// one line each naming the file, line and key; the command line prints them as warnings.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace sjacert

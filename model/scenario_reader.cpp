@@ -13,6 +13,7 @@
 #include "model/scenario_io.hpp"
 #include "model/scenario_validation.hpp"
 #include "model/toml_reader.hpp"
+#include "model/validation.hpp"
 
 namespace sjacert {
 
@@ -273,6 +274,28 @@ std::map<std::string, std::string> collect_comments(const TomlReader& r, const s
   return out;
 }
 
+/// Keys of the reference input that its kind does not use: with kind = "zero" the input is 0
+/// whatever its amplitude, frequency, phase and step time.  Only keys set in the layer of the
+/// kind or a later one: a file that sets kind = "zero" over a preset's sine is not warned about
+/// the preset's amplitude.
+std::vector<std::string> unused_key_warnings(const TomlReader& r, const Scenario& s) {
+  std::vector<std::string> out;
+  if (s.reference.input.kind != ReferenceInput::Kind::Zero) return out;
+  const auto kind_layer = r.layer_of("reference.input.kind");
+  if (!kind_layer) return out;
+  const ReferenceInput& in = s.reference.input;
+  for (const auto& [key, v] : {std::pair{"reference.input.amplitude", in.amplitude},
+                               std::pair{"reference.input.frequency", in.frequency},
+                               std::pair{"reference.input.phase", in.phase},
+                               std::pair{"reference.input.step_time", in.step_time}}) {
+    const auto layer = r.layer_of(key);
+    if (layer && *layer >= *kind_layer)
+      out.push_back(fmt::format("{}: {} = {}: not used with reference.input.kind = \"zero\" (the reference input is 0)",
+                                r.where(key), key, format_value(v)));
+  }
+  return out;
+}
+
 }  // namespace
 
 Configuration parse_configuration(const std::vector<ConfigurationText>& texts) {
@@ -294,6 +317,7 @@ Configuration parse_configuration(const std::vector<ConfigurationText>& texts) {
     throw InputError(r.where(key), what);
   }
   c.comments = collect_comments(r, texts);
+  c.warnings = unused_key_warnings(r, c.scenario);
   return c;
 }
 

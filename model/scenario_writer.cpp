@@ -148,9 +148,13 @@ std::string configuration_to_toml(const Configuration& c) {
   w.matrix_entry("A_m", s.reference.A_m);
   w.entry("B_m", vector(s.reference.B_m));
   const ReferenceInput& in = s.reference.input;
-  w.inline_table("input", fmt::format("kind = {}, amplitude = {}, frequency = {}, phase = {}, step_time = {}",
-                                      quoted(to_string(in.kind)), number(in.amplitude), number(in.frequency),
-                                      number(in.phase), number(in.step_time)));
+  // kind = "zero" uses none of the other keys (the reader warns about them).
+  if (in.kind == ReferenceInput::Kind::Zero)
+    w.inline_table("input", fmt::format("kind = {}", quoted(to_string(in.kind))));
+  else
+    w.inline_table("input", fmt::format("kind = {}, amplitude = {}, frequency = {}, phase = {}, step_time = {}",
+                                        quoted(to_string(in.kind)), number(in.amplitude), number(in.frequency),
+                                        number(in.phase), number(in.step_time)));
 
   w.table("gust");
   w.entry("enabled", s.gust.enabled ? "true" : "false");

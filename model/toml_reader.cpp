@@ -44,21 +44,76 @@ std::optional<std::string> nearest(const std::set<std::string>& candidates, cons
   return std::nullopt;
 }
 
-}  // namespace
+/// "  [gust]  # c" → "gust"; "[[a.b]]" → "a.b"; not a header → "".
+std::string table_header(std::string_view line) {
+  const auto first = line.find_first_not_of(" \t");
+  if (first == std::string_view::npos || line[first] != '[') return {};
+  const bool array = line.substr(first, 2) == "[[";
+  const auto open = first + (array ? 2 : 1);
+  const auto close = line.find(']', open);
+  if (close == std::string_view::npos) return {};
+  std::string name(line.substr(open, close - open));
+  name.erase(std::remove_if(name.begin(), name.end(), [](char c) { return c == ' ' || c == '\t' || c == '"'; }), name.end());
+  return name;
+}
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-      diagonal = up;
+/// The dotted keys assigned before `column` of one line, outside strings: "input = { kind = ..., amplitude = " →
+/// {"input", "amplitude"} (inline tables nest).
+std::vector<std::string> keys_before(std::string_view line, std::size_t column) {
+  std::vector<std::string> stack, keys;
+  std::string last;
+  std::size_t token_start = 0;
+  char quote = 0;
+  for (std::size_t i = 0; i < line.size() && i + 1 < column; ++i) {
+    const char c = line[i];
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') quote = c;
+    else if (c == '#') break;
+    else if (c == '{') {
+      stack.push_back(last);
+      token_start = i + 1;
+    } else if (c == '}') {
+      if (!stack.empty()) stack.pop_back();
+    } else if (c == ',') {
+      token_start = i + 1;
+    } else if (c == '=') {
+      std::string key(line.substr(token_start, i - token_start));
+      key.erase(std::remove_if(key.begin(), key.end(), [](char ch) { return ch == ' ' || ch == '\t' || ch == '"'; }), key.end());
+      last = key;
+      keys = stack;
+      keys.push_back(key);
     }
   }
-  return row[b.size()];
+  return keys;
+}
+
+}  // namespace
+
+std::string TomlReader::key_at(std::string_view text, std::size_t line, std::size_t column) {
+  std::string table, key;
+  std::size_t number = 1, from = 0;
+  while (from <= text.size() && number <= line) {
+    const auto end = std::min(text.find('\n', from), text.size());
+    const std::string_view l = text.substr(from, end - from);
+    if (const std::string header = table_header(l); !header.empty()) {
+      table = header;
+      key.clear();
+    } else {
+      // A value continued from an earlier line (a multi-line array) belongs to that line's key.
+      const std::vector<std::string> keys = keys_before(l, number == line ? column : l.size() + 1);
+      if (!keys.empty()) {
+        key.clear();
+        for (const std::string& k : keys) key += (key.empty() ? "" : ".") + k;
+      }
+    }
+    from = end + 1;
+    ++number;
+  }
+  if (key.empty()) return {};
+  return table.empty() ? key : table + "." + key;
 }
 
 TomlReader::TomlReader(std::vector<Layer> layers) : layers_(std::move(layers)) {}
@@ -68,8 +123,20 @@ TomlReader::Layer TomlReader::parse(std::string_view text, std::string source) {
     return Layer{source, toml::parse(text, source)};
   } catch (const toml::parse_error& e) {
     const auto& at = e.source().begin;
+    const std::string_view description = e.description();
+    // toml++ reads every integer as int64: a larger one (a seed above 2^63 - 1, say) is its
+    // parse error, which names neither key nor range; say both.
+    constexpr std::string_view kTooLarge = "' is not representable in 64 bits";
+    const auto end = description.find(kTooLarge);
+    const auto open = end == std::string_view::npos || end == 0 ? std::string_view::npos : description.rfind('\'', end - 1);
+    if (open != std::string_view::npos) {
+      const std::string key = key_at(text, at.line, at.column);
+      throw InputError(fmt::format("{}:{}: {}", source, at.line, key.empty() ? std::string("(value)") : key),
+                       fmt::format("{} is outside the range of a TOML integer [{}, {}]", description.substr(open + 1, end - open - 1),
+                                   std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()));
+    }
     throw InputError(fmt::format("{}:{}:{}", source, at.line, at.column),
-                     std::string("malformed TOML: ") + std::string(e.description()));
+                     std::string("malformed TOML: ") + std::string(description));
   }
 }
 
@@ -86,6 +153,12 @@ bool TomlReader::has(const std::string& key) const {
 
 void TomlReader::declare(std::initializer_list<std::string> keys) const {
   for (const std::string& k : keys) schema_.insert(k);
+}
+
+std::optional<std::size_t> TomlReader::layer_of(const std::string& key) const {
+  const auto [node, layer] = find(strip_index(key));
+  if (!node) return std::nullopt;
+  return layer;
 }
 
 std::string TomlReader::source_of(const std::string& key) const {

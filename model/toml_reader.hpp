@@ -25,6 +25,7 @@
 #include <Eigen/Dense>
 #include <toml++/toml.h>
 
+#include "model/edit_distance.hpp"
 #include "model/enum_names.hpp"
 
 namespace sjacert {
@@ -38,7 +39,12 @@ class TomlReader {
   explicit TomlReader(std::vector<Layer> layers);
 
   /// Parses one document; a syntax error is InputError "<source>:<line>:<col>: malformed TOML: …".
+  /// An integer beyond 64 bits is "<source>:<line>: <key>: <value> is outside the range of a
+  /// TOML integer [...]" instead.
   static Layer parse(std::string_view text, std::string source);
+  /// The dotted key whose value is at (line, column) of `text` (1-based), found from the table
+  /// headers and `key =` assignments before it; "" when there is none.
+  static std::string key_at(std::string_view text, std::size_t line, std::size_t column);
 
   bool has(const std::string& key) const;
   /// Adds keys to the schema without reading them (keys of a disabled section, say).
@@ -81,6 +87,8 @@ class TomlReader {
   /// "<file>:<line>" of the value of `key` (an index suffix "[2]" is ignored), or the last
   /// layer's source when the key is absent.
   std::string where(const std::string& key) const;
+  /// The index of the layer that provides `key` (the last one that has it), if any.
+  std::optional<std::size_t> layer_of(const std::string& key) const;
   /// The source of the layer that provides `key` (file names only, no line).
   std::string source_of(const std::string& key) const;
 
@@ -100,8 +108,5 @@ class TomlReader {
   std::vector<Layer> layers_;
   mutable std::set<std::string> schema_;
 };
-
-/// Levenshtein distance, for "did you mean" suggestions.
-std::size_t edit_distance(std::string_view a, std::string_view b);
 
 }  // namespace sjacert

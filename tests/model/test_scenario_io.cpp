@@ -363,3 +363,49 @@ TEST_CASE("controller.state_order is read strictly, written back, and absent by 
     CHECK_THROWS_AS(validate_scenario(s), InputError);
   }
 }
+
+namespace {
+/// The message of the InputError that parsing the bantam preset with `layer` on top throws.
+std::string layered_error(const std::string& layer) {
+  try {
+    parse_configuration({preset_layer("bantam"), {layer, "layer.toml"}});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST_CASE("an integer beyond 64 bits names the file, line and key", "[model][config]") {
+  // toml++ fails to parse such an integer; the reader finds the key from the text itself.
+  const std::string range = "is outside the range of a TOML integer [-9223372036854775808, 9223372036854775807]";
+  CHECK(layered_error("[montecarlo]\ncases = 2\nseed = 18446744073709551616\n") ==
+        "layer.toml:3: montecarlo.seed: 18446744073709551616 " + range);
+  CHECK(layered_error("montecarlo.seed = 99999999999999999999 # a comment\n") ==
+        "layer.toml:1: montecarlo.seed: 99999999999999999999 " + range);
+  CHECK(layered_error("[reference]\ninput = { kind = \"step\", amplitude = 99999999999999999999 }\n") ==
+        "layer.toml:2: reference.input.amplitude: 99999999999999999999 " + range);
+  // A multi-line array: the value belongs to the key of the line that opened it.
+  CHECK(layered_error("[gains]\nk_s = [1.0,\n  2.0,\n  99999999999999999999]\n") ==
+        "layer.toml:4: gains.k_s: 99999999999999999999 " + range);
+  // The largest integer TOML holds is read (and seeds accept it).
+  const Configuration c = parse_configuration({preset_layer("bantam"), {"[montecarlo]\nseed = 9223372036854775807\n", "l"}});
+  CHECK(c.run.montecarlo.seed == 9223372036854775807ULL);
+}
+
+TEST_CASE("keys that reference.input.kind = \"zero\" does not use are warnings, and not written", "[model][config]") {
+  const Configuration warned =
+      parse_configuration({preset_layer("bantam"), {"[reference]\ninput = { kind = \"zero\", phase = 0.5 }\n", "z.toml"}});
+  REQUIRE(warned.warnings.size() == 1);
+  CHECK(warned.warnings[0] ==
+        "z.toml:2: reference.input.phase = 0.5: not used with reference.input.kind = \"zero\" (the reference input is 0)");
+  // The preset's sine amplitude is under the file's kind = "zero": not the file's doing.
+  const Configuration quiet =
+      parse_configuration({preset_layer("bantam"), {"[reference]\ninput = { kind = \"zero\" }\n", "z.toml"}});
+  CHECK(quiet.warnings.empty());
+  // Written back, the kind stands alone, and reading that gives no warning.
+  const std::string text = configuration_to_toml(quiet);
+  CHECK(text.find("input = { kind = \"zero\" }") != std::string::npos);
+  CHECK(parse_configuration(text, "written.toml").warnings.empty());
+  CHECK(load_preset_configuration("bantam").warnings.empty());
+}
