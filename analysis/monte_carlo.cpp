@@ -316,6 +316,13 @@ MonteCarloWork estimate_work(const Scenario& scenario, const MonteCarloOptions& 
     const double samples = std::floor(sim.horizon / sim.record_interval) + 2.0;
     w.series_bytes = cases * samples * (8.0 * (1.0 + 4.0 * n + 3.0 * m) + m);
   }
+  // Per case: the MonteCarloCase, the drawn SjaParameters and the kernel's BatchCaseResult,
+  // six heap vectors of m doubles (θ1, θ2 drawn and kept, the two ratios) and the status
+  // message, each heap block with malloc's 16-byte header, rounded to 16 bytes.
+  const auto block = [](double bytes) { return 16.0 * std::ceil((bytes + 8.0) / 16.0); };
+  const double m = static_cast<double>(scenario.m());
+  w.result_bytes = cases * (static_cast<double>(sizeof(MonteCarloCase) + sizeof(SjaParameters) + sizeof(BatchCaseResult)) +
+                            6.0 * block(8.0 * m) + block(80.0));
   return w;
 }
 

@@ -125,17 +125,15 @@ std::string encode_study(const MonteCarloResult& result);
 MonteCarloResult decode_study(std::string_view bytes);
 
 /// What a study will cost, known before it runs: the integration steps over all cases (fixed
-/// steps for RK4; the initial-step count, a nominal figure, for DP5(4)) and the bytes of the
-/// recorded time series that are kept in memory (0 unless options.recording == Record).
+/// steps for RK4; the initial-step count, a nominal figure, for DP5(4)), the bytes of the
+/// recorded time series that are kept in memory (0 unless options.recording == Record) and
+/// the bytes of the case summaries at their peak (the result, with the drawn parameters and
+/// the kernel's results while it is assembled).
 struct MonteCarloWork {
   double case_steps = 0.0;
   double series_bytes = 0.0;
+  double result_bytes = 0.0;
 };
 MonteCarloWork estimate_work(const Scenario& scenario, const MonteCarloOptions& options);
-
-/// The most series memory a study may keep (bytes); a larger one is refused before it starts.
-inline constexpr double kMaxSeriesBytes = 4e9;
-/// Studies of more case-steps than this are announced before they start.
-inline constexpr double kLargeStudyCaseSteps = 1e10;
 
 }  // namespace sjacert

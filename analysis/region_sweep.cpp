@@ -127,6 +127,11 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
     r.beta_source = BetaSource::Margin;
     r.beta_margin = *o.beta_margin;
     r.beta = Eigen::VectorXd::Constant(scenario.n(), *o.beta_margin * cert.beta_required);
+    // A margin near the largest double overflows: refused rather than a table of infinite gains.
+    if (!r.beta.allFinite())
+      throw InputError("--beta-margin", fmt::format("{} x beta_required {} = {} is not a finite gain",
+                                                    format_value(*o.beta_margin), format_value(cert.beta_required),
+                                                    format_value(*o.beta_margin * cert.beta_required)));
   }
   r.point = analyzer.prepare(r.theta, r.beta);
 

@@ -6,6 +6,9 @@ add_library(sjacert_cli STATIC
   cmd_region.cpp
   cmd_optimize.cpp
   common.cpp
+  numbers.cpp
+  usage.cpp
+  work.cpp
   cmd_analyze.cpp
   cmd_scenario.cpp
   cmd_simulate.cpp

@@ -30,7 +30,7 @@ void register_certify(CLI::App& app) {
       ->check(CLI::Range(1e-12, 0.5))
       ->capture_default_str();
   cmd->add_option("--max-boxes", o->p_star.max_boxes, "Box budget of one rigorous branch and bound")
-      ->check(CLI::Range(1L, 1'000'000'000L))
+      ->check(integer_in(1, 1'000'000'000))
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {

@@ -1,4 +1,7 @@
 // sjacert design: state orderings and allocations that enlarge p*.
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "analysis/design.hpp"
@@ -31,18 +34,26 @@ void register_design(CLI::App& app) {
   cmd->add_flag("--allocation", o->allocation, "Optimize K = pinv(B_hat) + N Z (default: both searches)");
   auto* no_validate = cmd->add_flag("--no-validate", o->no_validate, "Skip the Monte Carlo validation of the best design");
   cmd->add_option("--cases", o->cases, fmt::format("Monte Carlo cases of the validation (default {})", d.validation_cases))
-      ->check(CLI::Range(1, 1'000'000))
+      ->check(integer_in(1, 1'000'000))
       ->excludes(no_validate);
-  cmd->add_option("--seed", d.seed, "Seed of the validation and of stochastic optimizers")->capture_default_str();
-  cmd->add_option("--evaluations", d.optimizer.global_max_evaluations, "Global optimizer budget of the allocation search")
-      ->check(CLI::Range(1, 10'000'000))
+  // The allocation search (DIRECT-L, then Nelder-Mead) is deterministic: the seed is the validation's.
+  cmd->add_option("--seed", d.seed, "Seed of the Monte Carlo validation")
+      ->check(seed_range())
+      ->excludes(no_validate)
+      ->capture_default_str();
+  auto* evaluations =
+      cmd->add_option("--evaluations", d.optimizer.global_max_evaluations, "Global optimizer budget of the allocation search")
+      ->check(integer_in(1, 10'000'000))
       ->capture_default_str();
   add_threads_option(*cmd, d.threads);
   add_output_options(*cmd, o->out,
                      "scenario.toml (the complete configuration of the best design: its state order and K) and "
                      "design.json");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
-  cmd->callback([o] {
+  cmd->callback([o, evaluations] {
+    if (evaluations->count() > 0 && o->orderings && !o->allocation)
+      throw InputError("--evaluations", "only with the allocation search (--allocation, or neither flag): --orderings "
+                                        "alone makes no evaluations");
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
@@ -54,6 +65,22 @@ void register_design(CLI::App& app) {
     if (o->cases) d.validation_cases = *o->cases;
     d.run = c.run;
     if (d.validate) check_step(s, d.run.simulation, o->out.force);
+    {
+      // The allocation search evaluates one vertex p* after another (serial); the validation
+      // is a Monte Carlo study.
+      const double run_steps = std::ceil(d.run.simulation.horizon / d.run.simulation.step);
+      WorkEstimate w;
+      w.seconds = (d.allocation ? (d.optimizer.global_max_evaluations + d.optimizer.local_max_evaluations) *
+                                      kDesignEvaluationSeconds
+                                : 0.0) +
+                  (d.validate ? d.validation_cases * run_steps * kCaseStepSeconds / run_cores(d.threads) : 0.0);
+      w.what = fmt::format("{} allocation-search evaluations{}",
+                           d.allocation ? d.optimizer.global_max_evaluations + d.optimizer.local_max_evaluations : 0,
+                           d.validate ? fmt::format(" and {} validation cases", d.validation_cases) : std::string());
+      w.option = "--evaluations";
+      w.reduce = "fewer --evaluations (or --orderings alone)";
+      check_work("design", w);
+    }
     Progress progress("design", progress_display(o->json));
     d.progress = [&progress](int done, int total) { progress(done, total); };
     const DesignResult r = design(s, d);

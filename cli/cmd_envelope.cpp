@@ -1,4 +1,7 @@
 // sjacert envelope: the sweep over the deviation p.
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "analysis/envelope.hpp"
@@ -28,15 +31,17 @@ void register_envelope(CLI::App& app) {
       ->check(kFinite)
       ->check(CLI::Range(0.0, 0.999999))
       ->capture_default_str();
-  cmd->add_option("--steps", e.steps, "Levels p = max*k/steps, k = 0..steps")->check(CLI::Range(1, 10'000))->capture_default_str();
+  cmd->add_option("--steps", e.steps, "Levels p = max*k/steps, k = 0..steps")->check(integer_in(1, 10'000))->capture_default_str();
   cmd->add_option("--samples", e.samples, "Uniform parameter samples per level")
-      ->check(CLI::Range(0L, 1'000'000'000L))
+      ->check(integer_in(0, 1'000'000'000))
       ->capture_default_str();
-  cmd->add_option("--seed", e.seed, "Seed; sample block c uses the stream (seed, c)")->capture_default_str();
+  cmd->add_option("--seed", e.seed, "Seed; sample block c uses the stream (seed, c)")
+      ->check(seed_range())
+      ->capture_default_str();
   add_threads_option(*cmd, e.threads);
   auto* simulate = cmd->add_flag("--simulate", e.simulate, "Also the fraction of converging Monte Carlo simulations per level");
   cmd->add_option("--cases", o->cases, fmt::format("Simulations per level with --simulate (default {})", e.simulation_cases))
-      ->check(CLI::Range(1, 1'000'000))
+      ->check(integer_in(1, 1'000'000))
       ->needs(simulate);
   add_output_options(*cmd, o->out, "envelope.json, envelope.csv and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
@@ -50,6 +55,20 @@ void register_envelope(CLI::App& app) {
     eo.run = c.run;
     if (eo.simulate) check_step(s, eo.run.simulation, o->out.force);
     eo.p_star.max_deviation = std::max(eo.p_star.max_deviation, eo.max_deviation);
+    {
+      // The samples of every level, and the simulations of --simulate; the samples are reduced
+      // as they are drawn (nothing per sample is kept).
+      const double levels = eo.steps + 1.0, cores = run_cores(eo.threads);
+      const double run_steps = std::ceil(eo.run.simulation.horizon / eo.run.simulation.step);
+      WorkEstimate w;
+      w.seconds = levels * static_cast<double>(eo.samples) * kEnvelopeSampleSeconds / cores +
+                  (eo.simulate ? levels * eo.simulation_cases * run_steps * kCaseStepSeconds / cores : 0.0);
+      w.what = fmt::format("{} levels x {} samples{} on {:.0f} cores", eo.steps + 1, eo.samples,
+                           eo.simulate ? fmt::format(" and {} simulations", eo.simulation_cases) : std::string(), cores);
+      w.option = "--samples";
+      w.reduce = eo.simulate ? "fewer --samples, --steps or --cases" : "fewer --samples or --steps";
+      check_work("envelope", w);
+    }
     Progress progress("envelope", progress_display(o->json));
     eo.progress = [&progress](int done, int total) { progress(done, total); };
     const EnvelopeResult r = analyzer.sweep(eo);

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <random>
 
@@ -38,7 +39,7 @@ struct IdentifyOptions {
 
 struct BenchDataCliOptions {
   ScenarioOptions scenario;
-  std::optional<long long> seed;
+  std::optional<std::uint64_t> seed;
   std::optional<double> noise, voltage_noise, outliers;
   std::optional<int> points;
   std::string out;
@@ -216,27 +217,37 @@ void register_bench_data(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench-data", "Synthetic bench data (array,v,u) from the scenario's true theta");
   auto o = std::make_shared<BenchDataCliOptions>();
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--seed", o->seed, fmt::format("Seed; array j draws from (seed, j) only (default {})", BenchDataOptions{}.seed));
+  cmd->add_option("--seed", o->seed, fmt::format("Seed; array j draws from (seed, j) only (default {})", BenchDataOptions{}.seed))
+      ->check(seed_range());
   cmd->add_option("--noise", o->noise, fmt::format("Standard deviation of the deflection noise, deg (default {:g})", BenchDataOptions{}.noise))->check(kFinite);
   cmd->add_option("--voltage-noise", o->voltage_noise, fmt::format("Standard deviation of the voltage noise (default {:g})", BenchDataOptions{}.voltage_noise))
       ->check(kFinite);
   cmd->add_option("--outliers", o->outliers, fmt::format("Fraction of samples per array with a gross error of +{:g} theta2 (default {:g})",
                               BenchDataOptions{}.outlier_offset, BenchDataOptions{}.outlier_fraction))
       ->check(kFinite);
-  cmd->add_option("--points", o->points, fmt::format("Samples per array (default {})", BenchDataOptions{}.points));
+  cmd->add_option("--points", o->points, fmt::format("Samples per array (default {})", BenchDataOptions{}.points))
+      ->check(integer_in(1, std::numeric_limits<int>::max()));
   cmd->add_option("--out", o->out, "The CSV file to write")->required();
   cmd->callback([o] {
     check_file_path("--out", o->out);
     const Scenario s = load_configuration(o->scenario).scenario;
     BenchDataOptions bo;
-    if (o->seed) {
-      if (*o->seed < 0) throw InputError("--seed", "must be non-negative");
-      bo.seed = static_cast<std::uint64_t>(*o->seed);
-    }
+    if (o->seed) bo.seed = *o->seed;
     if (o->noise) bo.noise = *o->noise;
     if (o->voltage_noise) bo.voltage_noise = *o->voltage_noise;
     if (o->outliers) bo.outlier_fraction = *o->outliers;
     if (o->points) bo.points = *o->points;
+    {
+      // The samples and their CSV text are held in memory until the file is written.
+      const double lines = static_cast<double>(s.m()) * bo.points;
+      WorkEstimate w;
+      w.seconds = lines * kCsvLineSeconds;
+      w.bytes = lines * (sizeof(BenchSample) + kCsvBytesPerBenchSample);
+      w.what = fmt::format("{} arrays x {} samples", s.m(), bo.points);
+      w.option = "--points";
+      w.reduce = "fewer --points";
+      check_work("bench-data", w);
+    }
     const BenchData data = generate_bench_data(s, bo);
     FileOutput("--out", o->out, bench_data_csv(data)).commit();
     fmt::print("{}: {} arrays x {} samples from the true theta of {} (seed {}, noise {:g} deg, voltage noise {:g}, "

@@ -1,7 +1,9 @@
 // sjacert optimize: gains optimized on training cases, validated on held-out cases (issue 9).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
@@ -42,6 +44,10 @@ std::optional<std::pair<GlobalAlgorithm, LocalAlgorithm>> algorithm_pair(const s
     if (const auto l = enum_from_string<LocalAlgorithm>(text)) return std::pair{GlobalAlgorithm::None, *l};
   }
   return std::nullopt;
+}
+
+std::string seeded_algorithms() {
+  return fmt::format("{}, {}", to_string(GlobalAlgorithm::Crs2), to_string(GlobalAlgorithm::Isres));
 }
 
 std::string algorithm_error(const std::string& text) {
@@ -96,6 +102,25 @@ class OptimizeProgress {
   double start_, search_start_ = 0.0, per_evaluation_ = 0.0;
 };
 
+/// The search (budget evaluations of the training set) and the validation (the start and the
+/// best on the validation set, both studies held at once).
+WorkEstimate optimize_work(const Scenario& s, const GainOptimizationOptions& go) {
+  const OptimizeSettings& p = go.problem;
+  const MonteCarloWork train = estimate_work(s, case_set_options(s, go, p.train_cases, p.train_seed, p.train_deviation));
+  const MonteCarloWork validate =
+      estimate_work(s, case_set_options(s, go, p.validate_cases, p.validate_seed, p.validate_deviation));
+  const double cores = run_cores(go.threads);
+  WorkEstimate w;
+  w.seconds = (go.budget * train.case_steps + 2.0 * validate.case_steps) * kCaseStepSeconds / cores;
+  w.bytes = std::max(train.result_bytes, 2.0 * validate.result_bytes);
+  w.what = fmt::format("{} evaluations x {} training cases and 2 x {} validation cases on {:.0f} cores", go.budget,
+                       p.train_cases, p.validate_cases, cores);
+  const bool validation = 2.0 * validate.result_bytes > train.result_bytes;
+  w.option = validation ? "--validate-cases" : "--train-cases";
+  w.reduce = "fewer --train-cases or --validate-cases, or a smaller --budget";
+  return w;
+}
+
 }  // namespace
 
 void register_optimize(CLI::App& app) {
@@ -104,30 +129,36 @@ void register_optimize(CLI::App& app) {
   auto o = std::make_shared<OptimizeCliOptions>();
   GainOptimizationOptions& g = o->run;
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--budget", g.budget, "Objective evaluations, the start included (each simulates the training set)")
-      ->check(CLI::Range(2, 10'000'000))
+  cmd->add_option("--budget", g.budget,
+                  "Objective evaluations, the start included (each simulates the training set); at least 3 with a "
+                  "global and a local stage, 2 with one stage")
+      ->check(integer_in(2, 10'000'000, "[3 (2 with one stage), 10000000]"))
       ->capture_default_str();
   cmd->add_option("--train-cases", o->train_cases, "Training cases (default: optimize.train_cases)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1'000'000}));
+      ->check(integer_in(1, 1'000'000));
   cmd->add_option("--validate-cases", o->validate_cases, "Validation cases (default: optimize.validate_cases)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000}));
+      ->check(integer_in(1, 10'000'000));
   cmd->add_option("--validate-seed", o->validate_seed,
-                  "Seed of the validation set; must differ from optimize.train_seed (default: optimize.validate_seed)");
+                  "Seed of the validation set; must differ from optimize.train_seed (default: optimize.validate_seed)")
+      ->check(seed_range());
   cmd->add_option("--deviation", o->deviation,
                   "Deviation bound of the validation set for theta1 and theta2, e.g. 0.5 (default: the training box)")
       ->check(CLI::Range(0.0, 1.0))
       ->check(kFinite)
-      ->check([](const std::string& t) { return std::stod(t) < 1.0 ? std::string() : "must be below 1 (100 %)"; });
+      ->check(number_below(1.0, "must be below 1 (100 %)"));
   cmd->add_option("--algorithm", o->algorithm,
                   fmt::format("GLOBAL+LOCAL (default {}+{}), or one stage alone; GLOBAL: {}; LOCAL: {}",
                               to_string(g.global), to_string(g.local), enum_choices<GlobalAlgorithm>(),
                               enum_choices<LocalAlgorithm>()))
       ->check([](const std::string& t) { return algorithm_pair(t) ? std::string() : algorithm_error(t); });
-  cmd->add_option("--seed", g.seed, "Seed of NLopt's generator (CRS2, ISRES)")->capture_default_str();
+  auto* seed = cmd->add_option("--seed", g.seed, "Seed of NLopt's generator (CRS2, ISRES; the other algorithms are "
+                                                "deterministic and refuse it)")
+                   ->check(seed_range())
+                   ->capture_default_str();
   add_threads_option(*cmd, g.threads);
   add_output_options(*cmd, o->out, "gains.toml, optimize.json, optimize.txt and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
-  cmd->callback([o] {
+  cmd->callback([o, seed] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
@@ -140,10 +171,14 @@ void register_optimize(CLI::App& app) {
       if (!pair) throw InputError("--algorithm", algorithm_error(*o->algorithm));
       std::tie(go.global, go.local) = *pair;
     }
+    if (seed->count() > 0 && !uses_seed(go.global))
+      throw InputError("--seed", fmt::format("{}+{} is deterministic: the seed changes nothing (it seeds {})",
+                                             to_string(go.global), to_string(go.local), seeded_algorithms()));
     if (o->train_cases) go.problem.train_cases = *o->train_cases;
     if (o->validate_cases) go.problem.validate_cases = *o->validate_cases;
     if (o->validate_seed) go.problem.validate_seed = *o->validate_seed;
     if (o->deviation) go.problem.validate_deviation = *o->deviation;
+    check_work("optimize", optimize_work(s, go));
     OptimizeProgress progress(go, progress_display(o->json));
     go.progress = [&progress](const GainOptimizationProgress& p) { progress(p); };
     const GainOptimizationResult r = optimize_gains(s, go);

@@ -1,4 +1,8 @@
 // sjacert region: the attraction region versus k_s (no mathematics here).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <fmt/format.h>
 
 #include "analysis/region_sweep.hpp"
@@ -23,22 +27,52 @@ struct RegionCliOptions {
   bool json = false;
 };
 
-/// "a:b:steps" with 0 < a <= b and steps >= 1; the same format errors name the option.
-void parse_ks_scale(const std::string& text, RegionSweepOptions& o) {
+/// "a:b:steps" with 0 < a <= b, steps in [1, 10000] (a = b with one step), and b·k_s finite;
+/// the same format errors name the option.
+void parse_ks_scale(const std::string& text, const Eigen::VectorXd& k_s, RegionSweepOptions& o) {
   const auto c1 = text.find(':'), c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
   auto bad = [&](const std::string& why) { throw InputError("--ks-scale " + text, why); };
-  if (c2 == std::string::npos) bad("expected a:b:steps, e.g. 1:1e6:13");
-  double a = 0.0, b = 0.0;
-  long steps = 0;
-  if (!CLI::detail::lexical_cast(text.substr(0, c1), a) || !CLI::detail::lexical_cast(text.substr(c1 + 1, c2 - c1 - 1), b) ||
-      !CLI::detail::lexical_cast(text.substr(c2 + 1), steps))
-    bad("expected a:b:steps with numbers a, b and an integer steps");
-  if (!(std::isfinite(a) && a > 0.0)) bad("the first scale a must be positive and finite");
-  if (!(std::isfinite(b) && b >= a)) bad("the last scale b must be finite and at least a");
-  if (steps < 1 || steps > 10'000) bad("steps must lie in [1, 10000]");
-  o.scale_min = a;
-  o.scale_max = b;
-  o.scale_steps = static_cast<int>(steps);
+  if (c2 == std::string::npos || text.find(':', c2 + 1) != std::string::npos) bad("expected a:b:steps, e.g. 1:1e6:13");
+  std::string why;
+  const auto a = parse_number(text.substr(0, c1), &why);
+  if (!a) bad("the first scale a: " + why);
+  const auto b = parse_number(text.substr(c1 + 1, c2 - c1 - 1), &why);
+  if (!b) bad("the last scale b: " + why);
+  const auto steps = parse_integer(text.substr(c2 + 1), &why);
+  if (!steps) bad("steps: " + why);
+  if (!(*a > 0.0)) bad("the first scale a must be positive");
+  if (!(*b >= *a)) bad("the last scale b must be at least a");
+  if (*steps < 1 || *steps > 10'000) bad(fmt::format("steps = {} must lie in [1, 10000]", *steps));
+  if (*steps == 1 && *b != *a)
+    bad(fmt::format("one step is the scale a alone: b = {} would change nothing (give {}:{}:1, or steps >= 2)", *b,
+                    *a, *a));
+  // The scaled gains must be numbers: c·k_s overflows for c near the largest double.
+  if (!(*b * k_s.cwiseAbs().maxCoeff() < std::numeric_limits<double>::infinity()))
+    bad(fmt::format("the last scale b = {} times k_s (max {}) is not a finite number", *b, k_s.cwiseAbs().maxCoeff()));
+  o.scale_min = *a;
+  o.scale_max = *b;
+  o.scale_steps = static_cast<int>(*steps);
+}
+
+/// The certificates of every scale over the box samples, and per scale the reference run and
+/// 2 x directions basin searches; the searches of all scales advance together, each scale
+/// holding two input tables.  Runs at the configured step (larger gains need smaller steps: a
+/// lower bound).
+WorkEstimate region_work(const RegionSweepOptions& ro) {
+  const double scales = ro.scale_steps, cores = run_cores(ro.threads);
+  const double run_steps = std::ceil(ro.simulation.horizon / ro.simulation.step);
+  const bool basins = ro.basins == RegionBasins::Simulate;
+  const double searches = basins ? 2.0 * ro.settings.directions : 0.0;
+  WorkEstimate w;
+  w.seconds = (scales * (ro.settings.box_samples + 1.0) * kRegionBoxPointSeconds +
+               scales * (1.0 + searches * kRunsPerBasinSearch) * run_steps * kCaseStepSeconds) /
+              cores;
+  w.bytes = basins ? scales * 2.0 * 1.5 * kInputTableBytesPerStep * run_steps : 0.0;
+  w.what = fmt::format("{} scales x {} basin searches of about {:.0f} runs of {:.0f} RK4 steps on {:.0f} cores",
+                       ro.scale_steps, searches, kRunsPerBasinSearch, run_steps, cores);
+  w.option = basins && w.bytes > kAnnounceBytes ? "--ks-scale" : "--directions";
+  w.reduce = "fewer scales (--ks-scale a:b:steps), fewer --directions, or --no-basin";
+  return w;
 }
 
 }  // namespace
@@ -54,23 +88,24 @@ void register_region(CLI::App& app) {
                   fmt::format("Scales c of k_s = c*k_s0, log-spaced: a:b:steps (default {:g}:{:g}:{})", defaults.scale_min,
                               defaults.scale_max, defaults.scale_steps));
   cmd->add_option("--axis", o->axis, "Scale only the diagonal entry i of k_s (1-based); default: all of k_s")
-      ->check(CLI::Range(1, 1'000'000));
-  cmd->add_option("--directions", o->directions,
+      ->check(integer_in(1, 1'000'000));
+  auto* directions = cmd->add_option("--directions", o->directions,
                   fmt::format("Basin search directions: the +-axes, then random unit vectors (default: region.directions "
                               "= {})",
                               RegionSettings{}.directions))
-      ->check(CLI::Range(1, 100'000));
+      ->check(integer_in(1, 100'000));
   cmd->add_option("--beta-margin", o->beta_margin,
                   "Use beta_ii = F * beta_required (33) at the analysis point (F > 1; not the paper's beta)")
       ->check(kFinite)
-      ->check([](const std::string& t) { return std::stod(t) > 1.0 ? std::string() : "must be above 1"; });
+      ->check(number_above(1.0, "must be above 1"));
   cmd->add_option("--deviation", o->deviation,
                   "Analysis point theta* = theta_hat*(1+d): relative deviations d1,...,dm, one per array (each > -1); "
                   "default theta_hat")
       ->delimiter(',')
       ->check(kFinite);
   add_threads_option(*cmd, o->threads);
-  cmd->add_flag("--no-basin", o->no_basin, "Certificates and the reference run only (no basin simulations)");
+  cmd->add_flag("--no-basin", o->no_basin, "Certificates and the reference run only (no basin simulations)")
+      ->excludes(directions);
   add_output_options(*cmd, o->out, "region.json, region.csv and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
@@ -78,7 +113,7 @@ void register_region(CLI::App& app) {
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
     RegionSweepOptions ro = region_sweep_options(c.run);
-    if (o->ks_scale) parse_ks_scale(*o->ks_scale, ro);
+    if (o->ks_scale) parse_ks_scale(*o->ks_scale, s.gains.k_s, ro);
     if (o->axis) {
       if (*o->axis > s.n()) throw InputError("--axis", fmt::format("{} is not a state index (1..{})", *o->axis, s.n()));
       ro.axis = *o->axis - 1;
@@ -89,6 +124,7 @@ void register_region(CLI::App& app) {
       ro.deviation = Eigen::Map<const Eigen::VectorXd>(o->deviation.data(), static_cast<Eigen::Index>(o->deviation.size()));
     ro.threads = o->threads;
     ro.basins = o->no_basin ? RegionBasins::Skip : RegionBasins::Simulate;
+    check_work("region", region_work(ro));
     Progress progress("region", progress_display(o->json));
     ro.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
     const RegionSweepResult r = sweep_region(s, ro);

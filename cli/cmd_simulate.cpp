@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -47,27 +48,48 @@ struct MonteCarloCliOptions {
   MonteCarloOptions run;  ///< threads bound directly
 };
 
-/// "K/S" with 0 <= K < S.
+/// "K/S" with 0 <= K < S, both decimal integers.
 ShardSpec parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   ShardSpec spec;
-  try {
-    std::size_t used = 0, used2 = 0;
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    spec.index = std::stoll(text.substr(0, slash), &used);
-    spec.count = std::stoll(text.substr(slash + 1), &used2);
-    if (used != slash || used2 != text.size() - slash - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw InputError("--shard " + text, "expected K/S (shard K of S, 0 <= K < S)");
-  }
+  const auto index = slash == std::string::npos ? std::nullopt : parse_integer(text.substr(0, slash));
+  const auto count = slash == std::string::npos ? std::nullopt : parse_integer(text.substr(slash + 1));
+  if (!index || !count) throw InputError("--shard " + text, "expected K/S (shard K of S, 0 <= K < S)");
+  spec.index = *index;
+  spec.count = *count;
   if (spec.count < 1 || spec.index < 0 || spec.index >= spec.count)
     throw InputError("--shard " + text, "expected K/S with 0 <= K < S");
   return spec;
 }
 
 CLI::Option* add_deviation_option(CLI::App& cmd, std::optional<double>& deviation, const std::string& help) {
-  return cmd.add_option("--deviation", deviation, help)->check(CLI::Range(0.0, 1.0))->check(kFinite)->check(
-      [](const std::string& text) { return std::stod(text) < 1.0 ? std::string() : "must be below 1 (100 %)"; });
+  return cmd.add_option("--deviation", deviation, help)
+      ->check(CLI::Range(0.0, 1.0))
+      ->check(kFinite)
+      ->check(number_below(1.0, "must be below 1 (100 %)"));
+}
+
+/// The cost of a study: its integration steps, the case summaries, the time series kept for
+/// the figures (--out), their CSV text (--per-case-csv: a sample's line at full precision is
+/// about three times its binary size) and the JSON document (--json, --out).
+WorkEstimate montecarlo_work(const Scenario& s, const MonteCarloOptions& mo, bool json, bool out, bool per_case_csv) {
+  const MonteCarloWork work = estimate_work(s, mo);
+  const double cases = static_cast<double>(mo.range ? mo.range->count : mo.settings.cases);
+  const double cores = run_cores(mo.threads);
+  WorkEstimate w;
+  w.seconds = work.case_steps * kCaseStepSeconds / cores;
+  w.bytes = work.result_bytes + work.series_bytes * (per_case_csv ? 4.0 : 1.0) + (json ? cases * kJsonBytesPerCase : 0.0) +
+            (out ? cases * kCsvBytesPerCase : 0.0);
+  w.what = fmt::format("{} cases x {:.0f} RK4 steps on {:.0f} cores", static_cast<long long>(cases),
+                       work.case_steps / std::max(1.0, cases), cores);
+  if (work.series_bytes > 0.0) w.what += fmt::format(", {:.3g} GB of time series for the figures", work.series_bytes / 1e9);
+  const bool series = work.series_bytes * (per_case_csv ? 4.0 : 1.0) > 0.5 * w.bytes;
+  w.option = series ? "--out" : mo.range ? "--shard" : "--cases";
+  w.reduce = series
+                 ? "use fewer cases, a larger simulation.record_interval, or no --out"
+                 : "use fewer --cases (a larger study is split by seed), or raise SJACERT_MEMORY_BUDGET where the "
+                   "memory is there";
+  return w;
 }
 
 /// The symmetric box ±d for θ1 and θ2 of every array.
@@ -86,8 +108,10 @@ void register_simulate(CLI::App& app) {
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   auto* replay = cmd->add_option("--case", o->replay_case,
                                  "Replay Monte Carlo case K (with the same --seed and --deviation as the study)")
-                     ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", o->seed, "Seed of the study to replay (default: the configuration's)")->needs(replay);
+                     ->check(integer_in(0, std::numeric_limits<std::int64_t>::max(), "[0, 2^63-1]"));
+  cmd->add_option("--seed", o->seed, "Seed of the study to replay (default: the configuration's)")
+      ->check(seed_range())
+      ->needs(replay);
   add_deviation_option(*cmd, o->deviation, "Deviation bound of the study to replay (default: the scenario's box)")
       ->needs(replay);
   cmd->callback([o] {
@@ -100,9 +124,21 @@ void register_simulate(CLI::App& app) {
     so.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
     check_step(s, so.settings, o->out.force);
     SjaParameters theta = s.theta_true;
+    nlohmann::json replay;  // which study the case is of
     if (o->replay_case) {
       const DeviationBox box = o->deviation ? symmetric_box(s, *o->deviation) : scenario_deviation_box(s);
-      theta = draw_case(s, box, o->seed.value_or(c.run.montecarlo.seed), static_cast<std::uint64_t>(*o->replay_case));
+      const std::uint64_t seed = o->seed.value_or(c.run.montecarlo.seed);
+      theta = draw_case(s, box, seed, static_cast<std::uint64_t>(*o->replay_case));
+      const std::string box_text = o->deviation ? fmt::format("--deviation {}", *o->deviation)
+                                                : "the box of the configuration's [uncertainty]";
+      replay = {{"case", *o->replay_case},
+                {"seed", seed},
+                {"deviation", o->deviation ? nlohmann::json(*o->deviation) : nlohmann::json(nullptr)},
+                {"configuration", s.source},
+                {"message", fmt::format("replay of Monte Carlo case {} of the study of seed {}{} over {}, configuration "
+                                        "{}",
+                                        *o->replay_case, seed, o->seed ? "" : " (the configuration's)", box_text,
+                                        s.source)}};
     }
     // Without a time series a fixed-step run goes through the batched kernel (a batch of one),
     // so that a replayed Monte Carlo case gives that case's numbers bit for bit.
@@ -120,8 +156,14 @@ void register_simulate(CLI::App& app) {
       for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));
       write_outputs(o->out, files);
     }
-    if (o->json) fmt::print("{}\n", json_text(simulation_json(s, r)));
-    else fmt::print("{}", simulation_text(s, r));
+    if (o->json) {
+      nlohmann::json j = simulation_json(s, r);
+      if (!replay.is_null()) j["replay"] = replay;
+      fmt::print("{}\n", json_text(j));
+    } else {
+      if (!replay.is_null()) fmt::print("{}\n", replay["message"].get<std::string>());
+      fmt::print("{}", simulation_text(s, r));
+    }
   });
 }
 
@@ -131,10 +173,11 @@ void register_montecarlo(CLI::App& app) {
   auto o = std::make_shared<MonteCarloCliOptions>();
   add_scenario_options(*cmd, o->scenario);
   cmd->add_option("--cases", o->cases, "Number of cases (default: the configuration's montecarlo.cases)")
-      ->check(CLI::Range(std::int64_t{1}, MonteCarloSettings::kMaxCases));
+      ->check(integer_in(1, MonteCarloSettings::kMaxCases));
   add_deviation_option(*cmd, o->deviation,
                        "Relative deviation bound for theta1 and theta2, e.g. 0.357 (default: the scenario's box)");
-  cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)");
+  cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)")
+      ->check(seed_range());
   add_threads_option(*cmd, o->run.threads);
   add_output_options(*cmd, o->out, "montecarlo_cases.csv and the SVG figures");
   cmd->add_flag("--per-case-csv", o->per_case_csv, "With --out, also one case_NNN.csv time series per case");
@@ -183,16 +226,7 @@ void register_montecarlo(CLI::App& app) {
       demo.validate(s);
       mo.settings.cases = cases_to_demonstrate(demo.target, demo.confidence);
     }
-    const MonteCarloWork work = estimate_work(s, mo);
-    if (work.series_bytes > kMaxSeriesBytes)
-      throw InputError("--out", fmt::format("{} cases would keep {:.3g} GB of time series in memory for the figures "
-                                            "(at most {:.3g} GB): use fewer cases, a larger "
-                                            "simulation.record_interval, or no --out",
-                                            mo.settings.cases, work.series_bytes / 1e9, kMaxSeriesBytes / 1e9));
-    if (work.case_steps > kLargeStudyCaseSteps && process_rank() == 0)
-      fmt::print(stderr, "montecarlo: a large study: {} cases, about {:.3g} integration steps in all{}\n",
-                 mo.range ? mo.range->count : mo.settings.cases, work.case_steps,
-                 process_count() > 1 ? fmt::format(", over {} processes", process_count()) : std::string());
+    check_work("montecarlo", montecarlo_work(s, mo, o->json || o->out.requested(), o->out.requested(), o->per_case_csv));
     Progress progress("montecarlo", progress_display(o->json));
     mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
 
@@ -227,8 +261,10 @@ void register_montecarlo(CLI::App& app) {
     }
     // Under MPI every rank holds the result; rank 0 alone renders and writes it.
     if (process_rank() == 0) {
-      nlohmann::json j = monte_carlo_json(s, r);
-      if (demonstration) j["demonstration"] = failure_demonstration_json(*demonstration);
+      // The JSON document (several kB a case) only when it is printed or written.
+      nlohmann::json j;
+      if (o->json || o->out.requested()) j = monte_carlo_json(s, r);
+      if (demonstration && !j.is_null()) j["demonstration"] = failure_demonstration_json(*demonstration);
       if (o->out.requested()) {
         OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}, {"montecarlo.json", json_text(j) + "\n"}};
         if (o->per_case_csv)
@@ -240,7 +276,7 @@ void register_montecarlo(CLI::App& app) {
       if (o->json) {
         fmt::print("{}\n", json_text(j));
       } else {
-        fmt::print("{}", monte_carlo_text(s, r));
+        fmt::print("{}", monte_carlo_text(s, r, scenario_arguments(o->scenario)));
         if (demonstration) fmt::print("target failure probability: {}\n", demonstration->message);
       }
     }
@@ -281,6 +317,7 @@ void register_merge(CLI::App& app) {
   cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");
   cmd->add_flag("--json", o->json, "One JSON document on stdout (as montecarlo --json) instead of the table");
   cmd->callback([o] {
+    if (o->out.force && !o->out.requested()) throw InputError("--force", "needs --out (merge writes nothing else)");
     check_output_target(o->out);
     std::vector<ShardFile> shards;
     for (const std::string& f : o->files) shards.push_back(parse_shard_file(read_shard_text(f), f));
@@ -291,7 +328,10 @@ void register_merge(CLI::App& app) {
       write_outputs(o->out, {{"montecarlo_cases.csv", monte_carlo_cases_csv(merged.result)},
                              {"montecarlo.json", json_text(j) + "\n"}});
     if (o->json) fmt::print("{}\n", json_text(j));
-    else fmt::print("{}", monte_carlo_text(s, merged.result));
+    else
+      fmt::print("{}(replay: STUDY.toml is the study's resolved configuration, the \"configuration\" string of the "
+                 "\"study\" object of any of the shard files)\n",
+                 monte_carlo_text(s, merged.result, " --config STUDY.toml"));
     if (o->fail_on_diverge && merged.result.converged < merged.result.total) throw CommandExit{kNegativeVerdict};
   });
 }

@@ -35,7 +35,30 @@ void add_scenario_options(CLI::App& command, ScenarioOptions& options) {
 }
 
 Configuration load_configuration(const ScenarioOptions& options) {
-  return sjacert::load_configuration(options.preset, options.configs);
+  Configuration c = sjacert::load_configuration(options.preset, options.configs);
+  if (process_rank() == 0)
+    for (const std::string& w : c.warnings) std::fprintf(stderr, "sjacert: warning: %s\n", w.c_str());
+  return c;
+}
+
+namespace {
+/// A word as a POSIX shell reads it back: as is when it holds only safe characters, else in
+/// single quotes.
+std::string shell_word(const std::string& w) {
+  const bool safe = !w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                                      "_-+=./:,@%") == std::string::npos;
+  if (safe) return w;
+  std::string out = "'";
+  for (char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
+std::string scenario_arguments(const ScenarioOptions& options) {
+  std::string out;
+  if (!options.preset.empty()) out += " --preset " + shell_word(options.preset);
+  for (const std::string& f : options.configs) out += " --config " + shell_word(f);
+  return out;
 }
 
 const CLI::Validator kFinite(
@@ -45,6 +68,26 @@ const CLI::Validator kFinite(
       return std::isfinite(v) ? std::string() : "'" + text + "' is not a finite number";
     },
     "FINITE");
+
+CLI::Validator number_below(double limit, std::string why) {
+  return CLI::Validator(
+      [limit, why](std::string& text) {
+        std::string bad;
+        const auto v = parse_number(text, &bad);
+        return !v ? bad : *v < limit ? std::string() : why;
+      },
+      "");
+}
+
+CLI::Validator number_above(double limit, std::string why) {
+  return CLI::Validator(
+      [limit, why](std::string& text) {
+        std::string bad;
+        const auto v = parse_number(text, &bad);
+        return !v ? bad : *v > limit ? std::string() : why;
+      },
+      "");
+}
 
 void add_output_options(CLI::App& command, OutputOptions& options, const std::string& what) {
   command.add_option("--out", options.directory, "Directory for " + what + " (written all or nothing)")
@@ -238,7 +281,7 @@ std::string json_text(nlohmann::json j) {
 
 void add_threads_option(CLI::App& command, int& threads) {
   command.add_option("--threads", threads, "Worker threads (0 = every core); results do not depend on it")
-      ->check(CLI::NonNegativeNumber)
+      ->check(integer_in(0, kMaxThreads))
       ->capture_default_str();
 }
 

@@ -22,6 +22,8 @@
 #include "model/configuration.hpp"
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
+#include "cli/numbers.hpp"
+#include "cli/work.hpp"
 
 namespace sjacert::cli {
 
@@ -34,12 +36,20 @@ struct ScenarioOptions {
   std::vector<std::string> configs;
 };
 void add_scenario_options(CLI::App& command, ScenarioOptions& options);
-/// --threads bound to `threads` (0 = every core; no result depends on it).
+/// --threads bound to `threads` (0 = every core; no result depends on it), at most kMaxThreads.
+inline constexpr int kMaxThreads = 4096;
 void add_threads_option(CLI::App& command, int& threads);
+/// Loads the configuration; its warnings (keys that change nothing) go to stderr.
 Configuration load_configuration(const ScenarioOptions& options);
+/// The options as a command repeats them: " --preset P --config F..." (shell-quoted where
+/// needed; "" with neither), so that a printed replay command loads the same configuration.
+std::string scenario_arguments(const ScenarioOptions& options);
 
 /// Finite numbers only (CLI11's ranges let NaN through).
 extern const CLI::Validator kFinite;
+/// A number below / above `limit`, else `why` (for bounds CLI::Range cannot state: open ones).
+CLI::Validator number_below(double limit, std::string why);
+CLI::Validator number_above(double limit, std::string why);
 
 /// --out DIR [--force]: where a command writes its files, all or nothing.  --force overrides
 /// the refusals: an existing non-empty --out is replaced whole, and a run goes ahead with a

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/common.hpp"
+#include "cli/numbers.hpp"
+#include "cli/usage.hpp"
 #include "model/input_error.hpp"
 #include "solvers/distributed.hpp"
 #include "reports/version.hpp"
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
   cli::register_region(app);
   cli::register_optimize(app);
   cli::register_review(app);
+  cli::exact_numbers(app);
+  if (const auto code = cli::handle_command_word(app, argc, argv)) return *code;
   // Parsing and input checks are the same on every rank: their errors are collective.
   try {
     app.parse(argc, argv);
@@ -59,7 +63,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return sjacert::process_rank() == 0 ? app.exit(e) : cli::kSuccess;
   } catch (const CLI::ParseError& e) {
-    return finish(cli::kBadInput, e.what(), true);
+    return finish(cli::kBadInput, cli::parse_error_message(app, e).c_str(), true);
   } catch (const sjacert::InputError& e) {
     return finish(cli::kBadInput, e.what(), true);
   } catch (const sjacert::RankFailure& e) {

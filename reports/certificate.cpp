@@ -65,9 +65,10 @@ std::string region_command(const ReviewPlan& p) {
 /// The command that runs the review's optimization stage alone on the same configuration.
 std::string optimization_command(const ReviewPlan& p) {
   const GainOptimizationOptions& o = p.optimization;
-  return fmt::format("sjacert optimize --budget {} --train-cases {} --validate-cases {} --algorithm {}+{} --seed {}",
-                     o.budget, o.problem.train_cases, o.problem.validate_cases, to_string(o.global), to_string(o.local),
-                     o.seed);
+  // --seed only where the algorithm uses it (optimize refuses a seed that changes nothing).
+  return fmt::format("sjacert optimize --budget {} --train-cases {} --validate-cases {} --algorithm {}+{}{}", o.budget,
+                     o.problem.train_cases, o.problem.validate_cases, to_string(o.global), to_string(o.local),
+                     uses_seed(o.global) ? fmt::format(" --seed {}", o.seed) : std::string());
 }
 
 json plan_json(const ReviewPlan& p) {

@@ -41,7 +41,7 @@ std::string replay_deviation(const DeviationBox& box) {
   const Eigen::VectorXd& d = box.theta1.minus;
   const bool uniform = box.theta1.is_symmetric() && box.theta2.is_symmetric() && box.theta2.minus == d &&
                        d.size() > 0 && (d.array() == d(0)).all();
-  return uniform ? fmt::format(" --deviation {:g}", d(0)) : std::string();
+  return uniform ? fmt::format(" --deviation {}", d(0)) : std::string();
 }
 
 nlohmann::json bounds_json(const RelativeBounds& b) {
@@ -150,7 +150,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"guarantee", monte_carlo_guarantee(r)}};
 }
 
-std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
+std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r, std::string_view replay_options) {
   std::string out = fmt::format("Monte Carlo of '{}': {} cases, seed {}, {} thread(s), {}, horizon {:g} s\n",
                                 sc.name, r.total, r.seed, r.threads_used, integrator_text(r.simulation),
                                 r.simulation.horizon);
@@ -178,9 +178,8 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
   if (unlisted) out += fmt::format("({} more cases not listed: --json or --out for every case)\n", unlisted);
   out += fmt::format("converged {}/{}, diverged {}", r.converged, r.total, r.diverged);
   if (r.worst_index >= 0)
-    out += fmt::format("; worst case {} (replay: sjacert simulate --case {} --seed {}{})", r.worst_index,
-                       r.worst_index, r.seed,
-                       replay_deviation(r.box));
+    out += fmt::format("; worst case {} (replay: sjacert simulate{} --case {} --seed {}{})", r.worst_index,
+                       replay_options, r.worst_index, r.seed, replay_deviation(r.box));
   out += fmt::format("\n{}\n", monte_carlo_guarantee(r));
   out += fmt::format("failure probability (sampled): {}\n", monte_carlo_failure_probability(r).message);
   return out;

@@ -3,6 +3,7 @@
 /// Nothing here prints or writes files; the command line does.
 
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -18,7 +19,11 @@ nlohmann::json simulation_json(const Scenario& scenario, const SimulationResult&
 std::string simulation_text(const Scenario& scenario, const SimulationResult& result);
 
 nlohmann::json monte_carlo_json(const Scenario& scenario, const MonteCarloResult& result);
-std::string monte_carlo_text(const Scenario& scenario, const MonteCarloResult& result);
+/// `replay_options`: the configuration options that the printed replay command of the worst
+/// case repeats (" --preset bantam --config my.toml", as the study was given them), so that the
+/// command reproduces the case.
+std::string monte_carlo_text(const Scenario& scenario, const MonteCarloResult& result,
+                             std::string_view replay_options = {});
 
 /// One CSV table of a time series: t, x_i, xm_i, e_i, u_d_j, u_j, v_j, f_i, clipped_j.
 std::string time_series_csv(const TimeSeries& series);

@@ -51,6 +51,10 @@ inline constexpr std::array<std::pair<GlobalAlgorithm, std::string_view>, 5> kGl
      {GlobalAlgorithm::Crs2, "crs2"},
      {GlobalAlgorithm::Isres, "isres"},
      {GlobalAlgorithm::None, "none"}}};
+/// Whether the global stage draws from NLopt's generator (GlobalMinimizeOptions::seed): CRS2
+/// and ISRES; DIRECT-L is deterministic, MLSL-LDS uses a low-discrepancy sequence, and the local
+/// algorithms are deterministic.
+constexpr bool uses_seed(GlobalAlgorithm g) { return g == GlobalAlgorithm::Crs2 || g == GlobalAlgorithm::Isres; }
 constexpr const auto& enum_names(GlobalAlgorithm) { return kGlobalAlgorithmNames; }
 
 enum class LocalAlgorithm {

@@ -22,12 +22,13 @@ sjacert_edited_preset(theta2_guard.toml "\nepsilon_sat = [^\n]*" "\nepsilon_sat 
 sjacert_edited_preset(negative_gain.toml "\nbeta = \\[([^,]*), [^,]*," "\nbeta = [\\1, -0.3,")
 sjacert_edited_preset(singular_B.toml "\nB = \\[\\[[^]]*\\]" "\nB = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]")
 
-# sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...])
+# sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...]
+#                  [KILL_AFTER seconds])
 function(sjacert_cli_test name)
-  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR" "ARGS;HAS_FILES;LACKS_FILES" ${ARGN})
+  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR;KILL_AFTER" "ARGS;HAS_FILES;LACKS_FILES" ${ARGN})
   add_test(NAME cli.${name}
     COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" "-DCODE=${ARG_CODE}"
-            "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}"
+            "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}" "-DKILL_AFTER=${ARG_KILL_AFTER}"
             "-DHAS_FILES=${ARG_HAS_FILES}" "-DLACKS_FILES=${ARG_LACKS_FILES}" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -P ${SJACERT_EXPECT})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
@@ -37,7 +38,7 @@ set(O ${CMAKE_CURRENT_BINARY_DIR})
 
 sjacert_cli_test(presets CODE 0 ARGS presets STDOUT "bantam-b33")
 sjacert_cli_test(help CODE 0 ARGS montecarlo --help STDOUT "--seed")
-sjacert_cli_test(no_command CODE 2 ARGS "" STDERR "subcommand")
+sjacert_cli_test(no_command CODE 2 ARGS "" STDERR "a command is required; the commands are presets, show-config, .*review")
 sjacert_cli_test(unknown_option CODE 2 ARGS simulate --frobnicate STDERR "frobnicate")
 sjacert_cli_test(unknown_preset CODE 2 ARGS simulate --preset nope STDERR "unknown preset 'nope'")
 sjacert_cli_test(unreadable_file CODE 2 ARGS simulate --config ${D}/does-not-exist.toml
@@ -246,5 +247,7 @@ sjacert_cli_test(state_order_range CODE 2 ARGS envelope --config ${D}/state_orde
 # Memory does not grow without bound: a study whose figures would keep too many time series is
 # refused before it starts, and a large one is announced.
 sjacert_cli_test(montecarlo_series_memory CODE 2 ARGS montecarlo --cases 1000000 --out ${O}/out_huge
-  STDERR "--out: 1000000 cases would keep .* GB of time series" NO_DIR ${O}/out_huge)
+  STDERR "--out: 1000000 cases .* GB of time series for the figures would need about .* GB of memory, above the memory budget"
+  NO_DIR ${O}/out_huge)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scale_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/command_line_tests.cmake)

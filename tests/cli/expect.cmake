@@ -4,15 +4,24 @@
 # NO_DIR: a directory that must not exist afterwards (no partial output on failure).
 # HAS_FILES: files (relative to WORKDIR) that must exist afterwards.
 # LACKS_FILES: files (relative to WORKDIR) that must not exist afterwards.
+# KILL_AFTER: seconds after which the program is stopped (CODE "timeout": it was still running),
+#   to check what a long run says before it starts.
 if(NOT WORKDIR)
   set(WORKDIR ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 if(NO_DIR)
   file(REMOVE_RECURSE ${NO_DIR})
 endif()
+set(timeout_args)
+if(KILL_AFTER)
+  set(timeout_args TIMEOUT ${KILL_AFTER})
+endif()
 execute_process(COMMAND ${EXE} ${CMD}
-  WORKING_DIRECTORY ${WORKDIR}
+  WORKING_DIRECTORY ${WORKDIR} ${timeout_args}
   RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(KILL_AFTER AND code MATCHES "timeout")
+  set(code timeout)
+endif()
 if(NOT code STREQUAL CODE)
   message(FATAL_ERROR "exit code ${code}, expected ${CODE}\nstdout: ${out}\nstderr: ${err}")
 endif()
