@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -157,17 +158,32 @@ class Variables {
     lo_.resize(d);
     hi_.resize(d);
     int k = 0;
-    auto positive = [&](const GainBounds& b, const std::string& name) {
-      lo_(k) = to_search(b.min);
-      hi_(k) = to_search(b.max);
-      bounds_.push_back(b);
+    auto positive = [&](const std::optional<GainBounds>& given, const char* key, const std::string& name,
+                        double start) {
+      VariableRange r;
+      r.name = name;
+      r.start = start;
+      if (given) {
+        r.min = given->min;
+        r.max = given->max;
+        r.source = fmt::format("optimize.{}", key);
+      } else {
+        r.min = start / o.bound_factor;
+        r.max = start * o.bound_factor;
+        r.source = fmt::format("start/{0:g} .. start*{0:g} (optimize.bound_factor)", o.bound_factor);
+      }
+      // A fixed entry (zero width, e.g. a start of 0 with relative bounds) is not searched: its
+      // coordinate is the constant 0 (log 0 would not be a finite side).
+      lo_(k) = r.fixed() ? 0.0 : to_search(r.min);
+      hi_(k) = r.fixed() ? 0.0 : to_search(r.max);
+      ranges_.push_back(std::move(r));
       names_.push_back(o.scale == GainScale::Log ? "log(" + name + ")" : name);
       ++k;
     };
-    for (int i = 0; i < n_; ++i) positive(o.k_s, fmt::format("k_s[{}]", i + 1));
-    for (int i = 0; i < n_; ++i) positive(o.beta, fmt::format("beta[{}]", i + 1));
-    positive(o.gamma, "gamma");
-    if (o.vary_epsilon_sat) positive(o.epsilon_sat, "epsilon_sat");
+    for (int i = 0; i < n_; ++i) positive(o.k_s, "k_s_bounds", fmt::format("k_s[{}]", i + 1), s.gains.k_s(i));
+    for (int i = 0; i < n_; ++i) positive(o.beta, "beta_bounds", fmt::format("beta[{}]", i + 1), s.gains.beta(i));
+    positive(o.gamma, "gamma_bounds", "gamma", s.gains.gamma);
+    if (o.vary_epsilon_sat) positive(o.epsilon_sat, "epsilon_sat_bounds", "epsilon_sat", s.controller.epsilon_sat);
     for (Eigen::Index c = 0; c < n_; ++c)
       for (Eigen::Index r = 0; r < N_.cols(); ++r) {
         lo_(k) = -z_scale_;
@@ -183,6 +199,7 @@ class Variables {
   const Eigen::VectorXd& lower() const { return lo_; }
   const Eigen::VectorXd& upper() const { return hi_; }
   const std::vector<std::string>& names() const { return names_; }
+  const std::vector<VariableRange>& ranges() const { return ranges_; }
 
   /// The tuning of the scenario as given (Z = 0 when the allocation is searched).
   Tuning start(const Scenario& s) const {
@@ -195,40 +212,36 @@ class Variables {
   Eigen::VectorXd encode(const Tuning& t) const {
     Eigen::VectorXd x(size());
     int k = 0;
-    for (int i = 0; i < n_; ++i) x(k++) = to_search(t.gains.k_s(i));
-    for (int i = 0; i < n_; ++i) x(k++) = to_search(t.gains.beta(i));
-    x(k++) = to_search(t.gains.gamma);
-    if (o_.vary_epsilon_sat) x(k++) = to_search(t.epsilon_sat);
+    const std::vector<double> v = positive_values(t);
+    for (double g : v) {
+      x(k) = ranges_[static_cast<std::size_t>(k)].fixed() ? 0.0 : to_search(g);
+      ++k;
+    }
     for (Eigen::Index c = 0; c < t.Z.cols(); ++c)
       for (Eigen::Index r = 0; r < t.Z.rows(); ++r) x(k++) = t.Z(r, c);
     return x.cwiseMax(lo_).cwiseMin(hi_);
   }
 
-  /// The tuning at search point x.  A coordinate equal to `exact_x` maps back to `exact`'s
-  /// value bit for bit (exp(log g) need not be g), so the start point is the start tuning.
   /// Names of the coordinates where the tuning lies outside the box (encode clamps them).
   std::vector<std::string> outside(const Tuning& t) const {
-    const Eigen::VectorXd x = encode(t);
-    Eigen::VectorXd raw(size());
-    int k = 0;
-    for (int i = 0; i < n_; ++i) raw(k++) = to_search(t.gains.k_s(i));
-    for (int i = 0; i < n_; ++i) raw(k++) = to_search(t.gains.beta(i));
-    raw(k++) = to_search(t.gains.gamma);
-    if (o_.vary_epsilon_sat) raw(k++) = to_search(t.epsilon_sat);
     std::vector<std::string> out;
-    for (int j = 0; j < k; ++j)
-      if (!(raw(j) == x(j))) out.push_back(names_[static_cast<std::size_t>(j)]);
+    const std::vector<double> v = positive_values(t);
+    for (std::size_t j = 0; j < v.size(); ++j)
+      if (!(v[j] >= ranges_[j].min && v[j] <= ranges_[j].max)) out.push_back(names_[j]);
     return out;
   }
 
+  /// The tuning at search point x.  A coordinate equal to `exact_x` maps back to `exact`'s
+  /// value bit for bit (exp(log g) need not be g), so the start point is the start tuning.
   Tuning decode(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::VectorXd& exact_x, const Tuning& exact) const {
     Tuning t = exact;
     int k = 0;
     // Only where `exact` lies inside the box (its encoding was not clamped).
     // On a bound, the bound itself (exp(log b) need not be b).
     auto value = [&](double given) {
-      const GainBounds& b = bounds_[static_cast<std::size_t>(k)];
-      const double v = x(k) == exact_x(k) && to_search(given) == x(k) ? given
+      const VariableRange& b = ranges_[static_cast<std::size_t>(k)];
+      const double v = b.fixed()                                       ? b.min
+                       : x(k) == exact_x(k) && to_search(given) == x(k) ? given
                        : x(k) == lo_(k)                                ? b.min
                        : x(k) == hi_(k)                                ? b.max
                                                                        : from_search(x(k));
@@ -251,12 +264,21 @@ class Variables {
   double to_search(double v) const { return o_.scale == GainScale::Log ? std::log(v) : v; }
   double from_search(double x) const { return o_.scale == GainScale::Log ? std::exp(x) : x; }
 
+  /// k_s, β, γ (and ε_sat) of a tuning, in coordinate order.
+  std::vector<double> positive_values(const Tuning& t) const {
+    std::vector<double> v(t.gains.k_s.data(), t.gains.k_s.data() + n_);
+    v.insert(v.end(), t.gains.beta.data(), t.gains.beta.data() + n_);
+    v.push_back(t.gains.gamma);
+    if (o_.vary_epsilon_sat) v.push_back(t.epsilon_sat);
+    return v;
+  }
+
   const OptimizeSettings& o_;
   int n_;
   Eigen::MatrixXd K0_, N_;
   double z_scale_ = 0.0;
   Eigen::VectorXd lo_, hi_;
-  std::vector<GainBounds> bounds_;  ///< of the positive coordinates, in their own units
+  std::vector<VariableRange> ranges_;  ///< of the positive coordinates, in their own units
   std::vector<std::string> names_;
 };
 
@@ -268,55 +290,70 @@ bool same_tuning(const Tuning& a, const Tuning& b) {
 // ------------------------------------------------------------------------------------------
 // Constraints.
 
+/// A certificate condition is a strict inequality (β_ii > β_required, λ0 > ρ2²/(4λ_min(k_s)),
+/// λ_min(W) > 0, ε > 0): its c = 0 counts as violated, so that a feasible tuning satisfies the
+/// condition exactly as the certificate summary counts it.
+double strict(double c) { return c == 0.0 ? std::numeric_limits<double>::denorm_min() : c; }
+
+struct ConstraintSpec {
+  ConstraintKind kind = ConstraintKind::PeakVoltage;
+  ConstraintOrigin origin = ConstraintOrigin::Requested;
+};
+
+bool is_certificate_kind(ConstraintKind k) {
+  return k == ConstraintKind::Dominance || k == ConstraintKind::KsPaper || k == ConstraintKind::KsW ||
+         k == ConstraintKind::BetaWithGust || k == ConstraintKind::BetaWithoutGust;
+}
+
 class Constraints {
  public:
-  Constraints(const Scenario& s, const GainOptimizationOptions& o, const DeviationBox& train_box)
-      : o_(o.problem), criterion_(o.criterion), simulation_(o.simulation) {
-    if (o_.v_max) kinds_.push_back(ConstraintKind::PeakVoltage);
-    if (o_.require_convergence) kinds_.push_back(ConstraintKind::Convergence);
-    if (o_.ks_condition != KsConstraint::Off) kinds_.push_back(ConstraintKind::KsCondition);
-    if (o_.beta_condition != BetaConstraint::Off) kinds_.push_back(ConstraintKind::BetaCondition);
-    if (o_.min_p_star) kinds_.push_back(ConstraintKind::PStar);
-    points_ = certificate_points(s, o_.certificate_points, train_box);
-  }
+  /// `specs` in ConstraintKind order, each kind once; `points` where the certificate kinds are
+  /// imposed.
+  Constraints(const GainOptimizationOptions& o, std::vector<ConstraintSpec> specs, std::vector<SjaParameters> points)
+      : o_(o.problem), criterion_(o.criterion), simulation_(o.simulation), specs_(std::move(specs)),
+        points_(std::move(points)) {}
 
-  const std::vector<ConstraintKind>& kinds() const { return kinds_; }
+  const std::vector<ConstraintSpec>& specs() const { return specs_; }
+  int size() const { return static_cast<int>(specs_.size()); }
   const std::vector<SjaParameters>& points() const { return points_; }
   bool needs_certificate() const {
-    return o_.ks_condition != KsConstraint::Off || o_.beta_condition != BetaConstraint::Off;
+    return std::any_of(specs_.begin(), specs_.end(), [](const ConstraintSpec& c) { return is_certificate_kind(c.kind); });
   }
 
-  std::string description(ConstraintKind k) const {
+  std::string description(const ConstraintSpec& spec) const {
     const std::string where = o_.certificate_points == CertificatePoints::Nominal
                                   ? "at the nominal point"
                                   : fmt::format("at the {} corners of the training box", points_.size());
-    switch (k) {
+    const std::string kept = spec.origin == ConstraintOrigin::Kept ? " (kept: the start satisfies it)" : "";
+    switch (spec.kind) {
       case ConstraintKind::PeakVoltage: return fmt::format("peak v <= {} in every training case", *o_.v_max);
       case ConstraintKind::Convergence:
         return fmt::format("every training case converges (max ||e|| on the last {:g} % below {:g})",
                            100.0 * criterion_.tail_fraction, criterion_.tolerance);
-      case ConstraintKind::KsCondition:
-        return (o_.ks_condition == KsConstraint::Paper ? "k_s condition (46) " : "k_s condition W > 0 ") + where;
-      case ConstraintKind::BetaCondition:
-        return std::string("beta bound (33) ") +
-               (o_.beta_condition == BetaConstraint::WithGust ? "with the gust " : "with the gust off ") + where;
+      case ConstraintKind::Dominance: return "dominance epsilon > 0 (21) " + where + kept;
+      case ConstraintKind::KsPaper: return "k_s condition (46) " + where + kept;
+      case ConstraintKind::KsW: return "k_s condition W > 0 " + where + kept;
+      case ConstraintKind::BetaWithGust: return "beta bound (33) with the gust " + where + kept;
+      case ConstraintKind::BetaWithoutGust: return "beta bound (33) with the gust off " + where + kept;
       case ConstraintKind::PStar: return fmt::format("certified range p* >= {}", *o_.min_p_star);
     }
     return "?";
   }
 
   std::string guarantee(ConstraintKind k, std::int64_t cases, std::uint64_t seed) const {
+    const bool nominal = o_.certificate_points == CertificatePoints::Nominal;
     switch (k) {
       case ConstraintKind::PeakVoltage:
       case ConstraintKind::Convergence: return fmt::format("sampled ({} training cases, seed {})", cases, seed);
-      case ConstraintKind::KsCondition:
-        return o_.certificate_points == CertificatePoints::Nominal
-                   ? "exact (algebraic) at the nominal point"
-                   : fmt::format("sampled ({} corners), exact at each", points_.size());
-      case ConstraintKind::BetaCondition:
-        return o_.certificate_points == CertificatePoints::Nominal
-                   ? "at the nominal point; zeta sampled in time"
-                   : fmt::format("sampled ({} corners); zeta sampled in time", points_.size());
+      case ConstraintKind::Dominance:
+      case ConstraintKind::KsPaper:
+      case ConstraintKind::KsW:
+        return nominal ? "exact (algebraic) at the nominal point"
+                       : fmt::format("sampled ({} corners), exact at each", points_.size());
+      case ConstraintKind::BetaWithGust:
+      case ConstraintKind::BetaWithoutGust:
+        return nominal ? "at the nominal point; zeta sampled in time"
+                       : fmt::format("sampled ({} corners); zeta sampled in time", points_.size());
       case ConstraintKind::PStar:
         return o_.vary_allocation ? "estimate in the search (vertex test); the result's p* is verified"
                                   : "verified (interval branch and bound; p* depends on K only)";
@@ -328,13 +365,26 @@ class Constraints {
   /// `p_star` its p* (estimate or verified).
   Eigen::VectorXd values(const Scenario& tuned, const MonteCarloResult& study, const std::vector<PointData>& data,
                          double p_star) const {
-    Eigen::VectorXd c(static_cast<Eigen::Index>(kinds_.size()));
+    Eigen::VectorXd c(static_cast<Eigen::Index>(specs_.size()));
     std::vector<PointCheck> checks;
     if (needs_certificate())
       for (const PointData& d : data) checks.push_back(check_point(d, tuned));
-    for (std::size_t j = 0; j < kinds_.size(); ++j) {
+    // The worst over the certificate points of a per-point value (undefined points count 1).
+    auto worst = [&](auto per_point) {
+      double v = -kInf;
+      for (std::size_t i = 0; i < checks.size(); ++i)
+        v = std::max(v, checks[i].defined ? per_point(checks[i], data[i]) : kUndefinedCondition);
+      return strict(v);
+    };
+    const double beta_min = tuned.gains.beta.size() ? tuned.gains.beta.minCoeff() : 0.0;
+    auto beta = [&](int g) {
+      return worst([&](const PointCheck& p, const PointData&) {
+        return std::isfinite(p.beta_required[g]) ? relative_excess(p.beta_required[g], beta_min) : kUndefinedCondition;
+      });
+    };
+    for (std::size_t j = 0; j < specs_.size(); ++j) {
       double v = 0.0;
-      switch (kinds_[j]) {
+      switch (specs_[j].kind) {
         case ConstraintKind::PeakVoltage: {
           double peak = 0.0;
           for (const MonteCarloCase& k : study.cases) peak = std::max(peak, k.simulation.summary.peak_v);
@@ -355,27 +405,19 @@ class Constraints {
           }
           break;
         }
-        case ConstraintKind::KsCondition:
-          v = -kInf;
-          for (const PointCheck& p : checks) {
-            double h = kUndefinedCondition;
-            if (p.defined)
-              h = o_.ks_condition == KsConstraint::Paper
-                      ? relative_excess(p.ks_required, p.lambda0)
-                      : -p.W_min_eig / (std::abs(p.W_min_eig) + p.lambda0);
-            v = std::max(v, h);
-          }
+        case ConstraintKind::Dominance:
+          v = worst([](const PointCheck&, const PointData& d) { return -d.epsilon / (1.0 + std::abs(d.epsilon)); });
           break;
-        case ConstraintKind::BetaCondition: {
-          v = -kInf;
-          const int g = o_.beta_condition == BetaConstraint::WithGust ? 0 : 1;
-          const double beta_min = tuned.gains.beta.minCoeff();
-          for (const PointCheck& p : checks)
-            v = std::max(v, p.defined && std::isfinite(p.beta_required[g])
-                                ? relative_excess(p.beta_required[g], beta_min)
-                                : kUndefinedCondition);
+        case ConstraintKind::KsPaper:
+          v = worst([](const PointCheck& p, const PointData&) { return relative_excess(p.ks_required, p.lambda0); });
           break;
-        }
+        case ConstraintKind::KsW:
+          v = worst([](const PointCheck& p, const PointData&) {
+            return -p.W_min_eig / (std::abs(p.W_min_eig) + p.lambda0);
+          });
+          break;
+        case ConstraintKind::BetaWithGust: v = beta(0); break;
+        case ConstraintKind::BetaWithoutGust: v = beta(1); break;
         case ConstraintKind::PStar: v = (*o_.min_p_star - p_star) / *o_.min_p_star; break;
       }
       c(static_cast<Eigen::Index>(j)) = v;
@@ -387,16 +429,15 @@ class Constraints {
   const OptimizeSettings& o_;
   ConvergenceCriterion criterion_;
   SimulationSettings simulation_;
-  std::vector<ConstraintKind> kinds_;
+  std::vector<ConstraintSpec> specs_;
   std::vector<SjaParameters> points_;
 };
 
-/// Which conditions hold, at the nominal point (and at the constraint's corners when used).
-CertificateSummary summarize_certificate(const Scenario& tuned, const std::vector<SjaParameters>& points,
+/// Which conditions hold for one tuning at the points of `data` (certificate_points order).
+CertificateSummary summarize_certificate(const Scenario& tuned, const std::vector<PointData>& data,
                                          CertificatePoints which, std::optional<double> p_star) {
   CertificateSummary c;
-  const std::vector<PointData> data = point_data(tuned, points);
-  c.points = static_cast<int>(points.size());
+  c.points = static_cast<int>(data.size());
   c.beta_required_with_gust = c.beta_required_without_gust = 0.0;
   c.ks_margin = kInf;
   c.W_min_eig = kInf;
@@ -423,7 +464,7 @@ CertificateSummary summarize_certificate(const Scenario& tuned, const std::vecto
                     ? "exact (algebraic) at the nominal point; the beta bound samples N_d in time"
                     : fmt::format("sampled ({} corners of the training box of theta1, not a proof over the box); "
                                   "exact at each corner, the beta bound samples N_d in time",
-                                  points.size());
+                                  data.size());
   if (p_star) {
     c.p_star = p_star;
     c.p_star_guarantee = "verified (interval branch and bound, minors and dominance over the box)";
@@ -431,9 +472,41 @@ CertificateSummary summarize_certificate(const Scenario& tuned, const std::vecto
   return c;
 }
 
+/// The conditions `start` satisfies at every point and `best` does not (p*: at least
+/// min_p_star, when set), in CertificateCondition order.
+std::vector<CertificateCondition> lost_conditions(const CertificateSummary& start, const CertificateSummary& best,
+                                                  const std::optional<double>& min_p_star) {
+  std::vector<CertificateCondition> out;
+  const int n = start.points;
+  for (const auto& [condition, a, b] :
+       {std::tuple{CertificateCondition::Decomposition, start.decomposition, best.decomposition},
+        std::tuple{CertificateCondition::Dominance, start.dominance, best.dominance},
+        std::tuple{CertificateCondition::BetaWithGust, start.beta_with_gust, best.beta_with_gust},
+        std::tuple{CertificateCondition::BetaWithoutGust, start.beta_without_gust, best.beta_without_gust},
+        std::tuple{CertificateCondition::KsPaper, start.ks_paper, best.ks_paper},
+        std::tuple{CertificateCondition::KsW, start.ks_W, best.ks_W}})
+    if (n > 0 && a == n && b < n) out.push_back(condition);
+  if (min_p_star && start.p_star && best.p_star && *start.p_star >= *min_p_star && *best.p_star < *min_p_star)
+    out.push_back(CertificateCondition::PStar);
+  return out;
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------------------
+
+std::string_view certificate_condition_label(CertificateCondition c) {
+  switch (c) {
+    case CertificateCondition::Decomposition: return "the S*T decomposition (Lemma 1)";
+    case CertificateCondition::Dominance: return "dominance epsilon > 0 (21)";
+    case CertificateCondition::BetaWithGust: return "the beta bound (33) with the gust";
+    case CertificateCondition::BetaWithoutGust: return "the beta bound (33) with the gust off";
+    case CertificateCondition::KsPaper: return "the k_s condition (46)";
+    case CertificateCondition::KsW: return "the k_s condition W > 0";
+    case CertificateCondition::PStar: return "p* >= optimize.min_p_star";
+  }
+  return "?";
+}
 
 void GainOptimizationOptions::validate(const Scenario& s) const {
   problem.validate("");
@@ -527,9 +600,8 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
   res.validate_box = validate.box ? *validate.box : scenario_deviation_box(s);
 
   const Variables vars(s, o);
-  const Constraints constraints(s, options, res.train_box);
-  const auto nc = static_cast<int>(constraints.kinds().size());
   res.variable_names = vars.names();
+  res.ranges = vars.ranges();
   res.start = vars.start(s);
   const Eigen::VectorXd x_start = vars.encode(res.start);
 
@@ -557,16 +629,50 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
   progress.best_cost = res.training_start.cost;
   report(GainOptimizationStage::Start);
 
-  // Certificate data and p* depend on K only: computed once unless the allocation is searched.
+  // --- the certificate of the start, at the points where the conditions are imposed; with
+  // keep_certificate the conditions it satisfies there become constraints.  Certificate data
+  // and p* depend on K only: computed once unless the allocation is searched.
   const bool vary_K = o.vary_allocation;
-  const std::vector<PointData> fixed_data = constraints.needs_certificate() && !vary_K
-                                                ? point_data(start_scenario, constraints.points())
-                                                : std::vector<PointData>{};
+  const bool requested_certificate = o.ks_condition != KsConstraint::Off || o.beta_condition != BetaConstraint::Off;
+  const CertificatePoints which =
+      requested_certificate || o.keep_certificate ? o.certificate_points : CertificatePoints::Nominal;
+  const std::vector<SjaParameters> points = certificate_points(s, which, res.train_box);
+  const std::vector<PointData> start_data = point_data(start_scenario, points);
   const double p_star_start = verified_p_star(s, res.start.K);
+  res.certificate_start = summarize_certificate(start_scenario, start_data, which, p_star_start);
+
+  std::vector<ConstraintSpec> specs;
+  auto add = [&](ConstraintKind k, ConstraintOrigin origin) {
+    for (const ConstraintSpec& c : specs)
+      if (c.kind == k) return;
+    specs.push_back({k, origin});
+  };
+  if (o.v_max) add(ConstraintKind::PeakVoltage, ConstraintOrigin::Requested);
+  if (o.require_convergence) add(ConstraintKind::Convergence, ConstraintOrigin::Requested);
+  if (o.ks_condition == KsConstraint::Paper) add(ConstraintKind::KsPaper, ConstraintOrigin::Requested);
+  if (o.ks_condition == KsConstraint::W) add(ConstraintKind::KsW, ConstraintOrigin::Requested);
+  if (o.beta_condition == BetaConstraint::WithGust) add(ConstraintKind::BetaWithGust, ConstraintOrigin::Requested);
+  if (o.beta_condition == BetaConstraint::WithoutGust)
+    add(ConstraintKind::BetaWithoutGust, ConstraintOrigin::Requested);
+  if (o.min_p_star) add(ConstraintKind::PStar, ConstraintOrigin::Requested);
+  if (o.keep_certificate) {
+    const CertificateSummary& a = res.certificate_start;
+    const int n = a.points;
+    // ε > 0 depends on K only: it can be lost only when K is searched.
+    if (vary_K && a.dominance == n) add(ConstraintKind::Dominance, ConstraintOrigin::Kept);
+    if (a.ks_paper == n) add(ConstraintKind::KsPaper, ConstraintOrigin::Kept);
+    if (a.ks_W == n) add(ConstraintKind::KsW, ConstraintOrigin::Kept);
+    if (a.beta_with_gust == n) add(ConstraintKind::BetaWithGust, ConstraintOrigin::Kept);
+    if (a.beta_without_gust == n) add(ConstraintKind::BetaWithoutGust, ConstraintOrigin::Kept);
+  }
+  std::sort(specs.begin(), specs.end(), [](const ConstraintSpec& a, const ConstraintSpec& b) { return a.kind < b.kind; });
+  const Constraints constraints(options, specs, points);
+  const int nc = constraints.size();
+
   const double fixed_p_star = p_star_start;
   auto constraint_values = [&](const Tuning& t, const Scenario& tuned, const MonteCarloResult& study) {
     const std::vector<PointData> data =
-        constraints.needs_certificate() && vary_K ? point_data(tuned, constraints.points()) : fixed_data;
+        constraints.needs_certificate() && vary_K ? point_data(tuned, constraints.points()) : start_data;
     const double p = o.min_p_star ? (vary_K ? estimated_p_star(s, t.K) : fixed_p_star) : 0.0;
     return constraints.values(tuned, study, data, p);
   };
@@ -578,7 +684,8 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     return e;
   };
   const Evaluation start{res.training_start, constraint_values(res.start, start_scenario, start_study)};
-  progress.best_violation = violation(start.c);
+  const double start_violation = violation(start.c);
+  progress.best_violation = start_violation;
 
   // --- the search
   std::map<std::vector<double>, Evaluation> seen;  // by search point, for the best's figures
@@ -586,7 +693,6 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
   res.start_outside_bounds = vars.outside(res.start);
   if (res.start_outside_bounds.empty()) seen.emplace(key_of(x_start), start);  // the start point is the start
   const bool decided_infeasible = o.min_p_star && !vary_K && fixed_p_star < *o.min_p_star;
-  Tuning best_tuning = res.start;
   if (decided_infeasible) {
     res.search.status = GlobalMinimizeStatus::Infeasible;
     res.search.message = fmt::format("not searched: p* = {:.6g} (verified) < {} and p* depends on the allocation "
@@ -595,7 +701,7 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     res.search.x = x_start;
     res.search.f = start.cost.cost;
     res.search.c = start.c;
-    res.search.max_violation = violation(start.c);
+    res.search.max_violation = start_violation;
   } else {
     // The wrapper remembers the points it evaluated (reuse_evaluations), so every call is a
     // new point, except the start, which was evaluated above.
@@ -651,25 +757,34 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     go.seed = options.seed;
     go.reuse_evaluations = true;
     res.search = constrained_minimize(g, nc, vars.lower(), vars.upper(), go);
-    best_tuning = vars.decode(res.search.x, x_start, res.start);
   }
-  res.best = best_tuning;
-  for (Eigen::Index j = 0; j < vars.size(); ++j)
-    if (vars.lower()(j) < vars.upper()(j) &&
-        (res.search.x(j) <= vars.lower()(j) || res.search.x(j) >= vars.upper()(j)))
-      res.best_at_bounds.push_back(vars.names()[static_cast<std::size_t>(j)]);
-  const auto best_it = seen.find(key_of(res.search.x));
-  const Evaluation best = best_it != seen.end() ? best_it->second : evaluate(best_tuning);
+
+  // --- the best: the start, unless the search found a tuning that is feasible and strictly
+  // better (a lower training cost, or feasible where the start is not).  The search's own best
+  // may be worse: the start's projection when the start lies outside the bounds, or the least
+  // violation when nothing is feasible.
+  const auto found_it = seen.find(key_of(res.search.x));
+  const bool found_feasible = found_it != seen.end() && violation(found_it->second.c) == 0.0;
+  const bool take_found = !decided_infeasible && found_feasible &&
+                          (start_violation > 0.0 || found_it->second.cost.cost < start.cost.cost);
+  res.best = take_found ? vars.decode(res.search.x, x_start, res.start) : res.start;
+  const Evaluation& best = take_found ? found_it->second : start;
+  const bool unchanged = !take_found || same_tuning(res.best, res.start);
+  if (!unchanged)
+    for (Eigen::Index j = 0; j < vars.size(); ++j)
+      if (vars.lower()(j) < vars.upper()(j) &&
+          (res.search.x(j) <= vars.lower()(j) || res.search.x(j) >= vars.upper()(j)))
+        res.best_at_bounds.push_back(vars.names()[static_cast<std::size_t>(j)]);
   res.training_best = best.cost;
 
-  for (std::size_t j = 0; j < constraints.kinds().size(); ++j) {
-    const ConstraintKind k = constraints.kinds()[j];
-    res.constraints.push_back({k, constraints.description(k), constraints.guarantee(k, o.train_cases, o.train_seed),
+  for (std::size_t j = 0; j < constraints.specs().size(); ++j) {
+    const ConstraintSpec& k = constraints.specs()[j];
+    res.constraints.push_back({k.kind, k.origin, constraints.description(k),
+                               constraints.guarantee(k.kind, o.train_cases, o.train_seed),
                                start.c(static_cast<Eigen::Index>(j)), best.c(static_cast<Eigen::Index>(j))});
   }
 
   // --- validation: both tunings on the held-out set, the same scales
-  const bool unchanged = same_tuning(res.best, res.start);
   const MonteCarloResult vstart = run_monte_carlo(apply_tuning(s, res.start), validate);
   res.validation_start = case_set_cost(vstart, o, res.scales);
   progress.validation_done = 1;
@@ -688,20 +803,19 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     so.recording = SeriesRecording::Record;
     const SjaParameters theta = draw_case(s, res.validate_box, o.validate_seed, static_cast<std::uint64_t>(res.replay_case));
     res.replay_start = simulate(apply_tuning(s, res.start), theta, so);
-    res.replay_best = simulate(apply_tuning(s, res.best), theta, so);
+    res.replay_best = unchanged ? res.replay_start : simulate(apply_tuning(s, res.best), theta, so);
   }
 
-  // --- certificates
-  const std::vector<SjaParameters> points =
-      certificate_points(s, constraints.needs_certificate() ? o.certificate_points : CertificatePoints::Nominal,
-                         res.train_box);
-  const CertificatePoints which =
-      constraints.needs_certificate() ? o.certificate_points : CertificatePoints::Nominal;
-  const std::optional<double> p_start = p_star_start;
-  const std::optional<double> p_best =
-      vary_K && !same_tuning(res.best, res.start) ? std::optional<double>(verified_p_star(s, res.best.K)) : p_start;
-  res.certificate_start = summarize_certificate(apply_tuning(s, res.start), points, which, p_start);
-  res.certificate_best = summarize_certificate(apply_tuning(s, res.best), points, which, p_best);
+  // --- the certificate of the best tuning, and what it lost
+  if (unchanged) {
+    res.certificate_best = res.certificate_start;
+  } else {
+    const Scenario best_scenario = apply_tuning(s, res.best);
+    const std::optional<double> p_best = vary_K ? verified_p_star(s, res.best.K) : p_star_start;
+    res.certificate_best = summarize_certificate(
+        best_scenario, vary_K ? point_data(best_scenario, points) : start_data, which, p_best);
+    res.certificate_lost = lost_conditions(res.certificate_start, res.certificate_best, o.min_p_star);
+  }
 
   // --- verdicts
   const double vb = res.validation_best.cost, vs = res.validation_start.cost, tb = res.training_best.cost;
@@ -725,32 +839,50 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     gap_text += fmt::format(": within {:g} points of the start's gap, the sets differ, no sign of over-fitting",
                             100.0 * options.overfit_tolerance);
   res.generalization_message = gap_text;
-  const double start_violation = violation(start.c);
-  const bool infeasible = decided_infeasible || res.search.status == GlobalMinimizeStatus::Infeasible;
-  if (infeasible) {
+  const bool infeasible = decided_infeasible || (start_violation > 0.0 && !take_found);
+  const std::string outside_note =
+      res.start_outside_bounds.empty()
+          ? std::string()
+          : fmt::format(" (the start lies outside the bounds in {} and stays a candidate)",
+                        fmt::join(res.start_outside_bounds, ", "));
+  if (!res.certificate_lost.empty()) {
+    std::vector<std::string> lost;
+    for (CertificateCondition c : res.certificate_lost) lost.emplace_back(certificate_condition_label(c));
+    res.status = GainOptimizationStatus::CertificateLost;
+    res.message = fmt::format("certificate lost: the best gains fail {} {}, which the start gains satisfy "
+                              "(optimize.keep_certificate = {}); training cost {:.4g} vs {:.4g}, validation {:.4g} vs "
+                              "{:.4g}",
+                              fmt::join(lost, ", "),
+                              which == CertificatePoints::Nominal
+                                  ? std::string("at the nominal point")
+                                  : fmt::format("at the {} corners of the training box", points.size()),
+                              o.keep_certificate ? "true" : "false", tb, ts, vb, vs);
+  } else if (infeasible) {
     res.status = GainOptimizationStatus::Infeasible;
-    res.message = decided_infeasible ? "infeasible: " + res.search.message
-                                     : fmt::format("infeasible: no evaluated tuning meets the constraints (least "
-                                                   "violation {:.4g} after {} evaluations)",
-                                                   res.search.max_violation, res.evaluations);
+    res.message = decided_infeasible
+                      ? "infeasible: " + res.search.message
+                      : fmt::format("infeasible: no evaluated tuning meets the constraints (least violation {:.4g} "
+                                    "after {} evaluations); the best is the start",
+                                    std::min(res.search.max_violation, start_violation), res.evaluations);
   } else if (unchanged) {
     res.status = GainOptimizationStatus::NoImprovement;
-    res.message = fmt::format("no improvement: no tuning beat the start on the training set ({} evaluations)",
-                              res.evaluations);
+    res.message = fmt::format("no improvement: no feasible tuning beat the start on the training set ({} "
+                              "evaluations); the best is the start{}",
+                              res.evaluations, outside_note);
   } else if (start_violation > 0.0) {
     res.status = GainOptimizationStatus::Improved;
     res.message = fmt::format("improved: the start violates the constraints (by {:.4g}), the optimized gains meet "
                               "them; validation cost {:.4g} vs {:.4g} for the start, training {:.4g} vs {:.4g}",
-                              start_violation, vb, vs, tb, res.training_start.cost);
+                              start_violation, vb, vs, tb, ts);
   } else if (vb > vs) {
     res.status = GainOptimizationStatus::WorseOnValidation;
     res.message = fmt::format("the optimized gains do WORSE than the start on the validation set: cost {:.4g} vs "
                               "{:.4g} (training: {:.4g} vs {:.4g})",
-                              vb, vs, tb, res.training_start.cost);
+                              vb, vs, tb, ts);
   } else {
     res.status = GainOptimizationStatus::Improved;
     res.message = fmt::format("improved: validation cost {:.4g} vs {:.4g} for the start; training {:.4g} vs {:.4g}",
-                              vb, vs, tb, res.training_start.cost);
+                              vb, vs, tb, ts);
   }
   return res;
 }

@@ -3,7 +3,8 @@
 ///
 /// Problem.  Variables: the diagonals of k_s and β and γ of (16) (optionally the guard margin
 /// ε_sat of (6) and the allocation K = K0 + N Z of `design`), each within the bounds of
-/// [optimize] (model/run_settings.hpp), in log scale by default.  Objective: the robust tracking
+/// [optimize] (model/run_settings.hpp): by default a factor optimize.bound_factor either side
+/// of the start gains, in log scale by default.  Objective: the robust tracking
 /// cost of analysis/gain_cost.hpp over a training set of Monte Carlo cases (the box of the
 /// scenario or ±train_deviation, seed train_seed), every case simulated in parallel by
 /// run_monte_carlo inside each evaluation.  Constraints, each optional, as c_j ≤ 0 with c_j
@@ -14,7 +15,13 @@
 ///   ks           (46): (ρ2²/(4λ_min(k_s)) − λ0)/max(·, λ0);  W: −λ_min(W)/(|λ_min(W)| + λ0),
 ///                the worst over the certificate points;
 ///   beta         (33): (β_required − min β_ii)/max(β_required, min β_ii), worst point;
-///   p_star       (min_p_star − p*)/min_p_star.
+///   p_star       (min_p_star − p*)/min_p_star;
+///   dominance    −ε/(1 + |ε|), the worst over the certificate points (kept only: see below).
+/// Requested constraints are those of the configuration; with optimize.keep_certificate (the
+/// default) every certificate condition that the start satisfies at every certificate point
+/// ((33) with and without the gust, (46), W ≻ 0, and ε > 0 when K is searched) is kept as a
+/// constraint too.  The certificate conditions are strict inequalities: c = 0 counts as
+/// violated, so that a feasible tuning satisfies each of them exactly as the summary counts it.
 /// At a certificate point where X = ΩK has no S·T factorization (or ε ≤ 0) the k_s and β
 /// conditions are undefined and count as c = 1.  The certificate points are θ̂ (nominal: the
 /// conditions there are exact, the β bound samples N_d in time) or the 2^m corners of the
@@ -28,12 +35,19 @@
 /// explicit evaluation budget, tolerances and seed; constraints natively (ISRES, COBYLA) or by
 /// the augmented Lagrangian.  The objective is deterministic (case k of the training set always
 /// draws RandomStream(train_seed, k)), so the same seeds give bit-identical gains for any
-/// thread count.
+/// thread count.  The start is a candidate of the search: the best tuning is the start unless
+/// an evaluated tuning is feasible and strictly better on the training set (lower cost, or
+/// feasible where the start violates a requested constraint); a start outside explicit bounds
+/// stays a candidate too (the search explores the box from its projection).
 ///
 /// Validation.  The start gains and the best gains are both simulated on an independent
 /// validation set (validate_seed ≠ train_seed, validate_cases cases, optionally a larger box)
 /// and their costs compared with the same scales: the result says when the best gains do worse
 /// on validation than on training (over-fitting) and when they do worse than the start.
+///
+/// Certificate.  Which certificate conditions hold is summarised for both tunings; a condition
+/// the start satisfies and the best tuning does not is listed in certificate_lost, and the
+/// verdict is then CertificateLost whatever the costs (possible only with keep_certificate off).
 
 #include <array>
 #include <cstdint>
@@ -118,22 +132,67 @@ struct Tuning {
   Eigen::MatrixXd Z;  ///< its null-space coordinates (empty when the allocation is not searched)
 };
 
-enum class ConstraintKind { PeakVoltage, Convergence, KsCondition, BetaCondition, PStar };
-inline constexpr std::array<std::pair<ConstraintKind, std::string_view>, 5> kConstraintKindNames{
+enum class ConstraintKind {
+  PeakVoltage,
+  Convergence,
+  Dominance,        ///< ε > 0 (21) at the certificate points
+  KsPaper,          ///< (46)
+  KsW,              ///< W ≻ 0
+  BetaWithGust,     ///< (33), the scenario's gust
+  BetaWithoutGust,  ///< (33), the gust off
+  PStar
+};
+inline constexpr std::array<std::pair<ConstraintKind, std::string_view>, 8> kConstraintKindNames{
     {{ConstraintKind::PeakVoltage, "peak_v"},
      {ConstraintKind::Convergence, "convergence"},
-     {ConstraintKind::KsCondition, "ks"},
-     {ConstraintKind::BetaCondition, "beta"},
+     {ConstraintKind::Dominance, "dominance"},
+     {ConstraintKind::KsPaper, "ks_paper"},
+     {ConstraintKind::KsW, "ks_w"},
+     {ConstraintKind::BetaWithGust, "beta_with_gust"},
+     {ConstraintKind::BetaWithoutGust, "beta_without_gust"},
      {ConstraintKind::PStar, "p_star"}}};
 constexpr const auto& enum_names(ConstraintKind) { return kConstraintKindNames; }
+
+/// Why a constraint is imposed: the configuration asks for it, or the start satisfies that
+/// certificate condition and optimize.keep_certificate keeps it.
+enum class ConstraintOrigin { Requested, Kept };
+inline constexpr std::array<std::pair<ConstraintOrigin, std::string_view>, 2> kConstraintOriginNames{
+    {{ConstraintOrigin::Requested, "requested"}, {ConstraintOrigin::Kept, "kept"}}};
+constexpr const auto& enum_names(ConstraintOrigin) { return kConstraintOriginNames; }
 
 /// One selected constraint, c ≤ 0, at the start and at the best tuning (training set).
 struct ConstraintValue {
   ConstraintKind kind = ConstraintKind::PeakVoltage;
+  ConstraintOrigin origin = ConstraintOrigin::Requested;
   std::string description;  ///< e.g. "peak v <= 40 in every training case"
   std::string guarantee;    ///< of the values, e.g. "sampled (32 training cases, seed 1)"
   double start = 0.0;
   double best = 0.0;
+};
+
+/// A condition of the certificate summary (CertificateSummary), for the list of those lost.
+enum class CertificateCondition { Decomposition, Dominance, BetaWithGust, BetaWithoutGust, KsPaper, KsW, PStar };
+inline constexpr std::array<std::pair<CertificateCondition, std::string_view>, 7> kCertificateConditionNames{
+    {{CertificateCondition::Decomposition, "decomposition"},
+     {CertificateCondition::Dominance, "dominance"},
+     {CertificateCondition::BetaWithGust, "beta_with_gust"},
+     {CertificateCondition::BetaWithoutGust, "beta_without_gust"},
+     {CertificateCondition::KsPaper, "ks_paper"},
+     {CertificateCondition::KsW, "ks_w"},
+     {CertificateCondition::PStar, "p_star"}}};
+constexpr const auto& enum_names(CertificateCondition) { return kCertificateConditionNames; }
+
+/// The condition in words with its equation, e.g. "(33) with the gust".
+std::string_view certificate_condition_label(CertificateCondition condition);
+
+/// The range of one searched gain entry (k_s, β, γ, ε_sat) in its own units.
+struct VariableRange {
+  std::string name;  ///< "k_s[1]", "beta[2]", "gamma", "epsilon_sat"
+  double start = 0.0;
+  double min = 0.0, max = 0.0;
+  /// Where the bounds come from: the key ("optimize.k_s_bounds") or "start/100 .. start*100".
+  std::string source;
+  bool fixed() const { return min == max; }
 };
 
 /// Which certificate conditions hold for one tuning, at the nominal point and (when the
@@ -169,13 +228,15 @@ enum class GainOptimizationStatus {
   Improved,           ///< feasible, and better than the start on the validation set (or the start infeasible)
   NoImprovement,      ///< the search found nothing better than the start on the training set
   WorseOnValidation,  ///< feasible on training, but worse than the start on the validation set
-  Infeasible          ///< no evaluated tuning met the constraints
+  Infeasible,         ///< no evaluated tuning met the constraints (the best is the start)
+  CertificateLost     ///< the best tuning fails a certificate condition the start satisfies
 };
-inline constexpr std::array<std::pair<GainOptimizationStatus, std::string_view>, 4> kGainOptimizationStatusNames{
+inline constexpr std::array<std::pair<GainOptimizationStatus, std::string_view>, 5> kGainOptimizationStatusNames{
     {{GainOptimizationStatus::Improved, "improved"},
      {GainOptimizationStatus::NoImprovement, "no_improvement"},
      {GainOptimizationStatus::WorseOnValidation, "worse_on_validation"},
-     {GainOptimizationStatus::Infeasible, "infeasible"}}};
+     {GainOptimizationStatus::Infeasible, "infeasible"},
+     {GainOptimizationStatus::CertificateLost, "certificate_lost"}}};
 constexpr const auto& enum_names(GainOptimizationStatus) { return kGainOptimizationStatusNames; }
 
 /// How the best tuning's validation cost compares with its training cost.  The relative gap
@@ -198,8 +259,9 @@ struct GainOptimizationResult {
 
   Tuning start, best;
   std::vector<std::string> variable_names;  ///< of the search coordinates, e.g. "log(k_s[1])"
-  /// Coordinates where the start lies outside the bounds: the search starts from its
-  /// projection on the box (the start itself is still what "start" reports).
+  std::vector<VariableRange> ranges;        ///< of the gain entries (the Z coordinates aside)
+  /// Coordinates where the start lies outside the bounds: the search explores the box from the
+  /// start's projection, and the start itself stays a candidate (it is never moved).
   std::vector<std::string> start_outside_bounds;
   /// Coordinates where the best tuning sits on a bound: the optimum may lie beyond the box.
   std::vector<std::string> best_at_bounds;
@@ -210,6 +272,9 @@ struct GainOptimizationResult {
   CaseSetCost validation_start, validation_best;  ///< sampled (validate_cases, validate_seed)
   std::vector<ConstraintValue> constraints;       ///< the selected ones, in ConstraintKind order
   CertificateSummary certificate_start, certificate_best;
+  /// Conditions the start satisfies at every certificate point and the best tuning does not
+  /// (p*: at least min_p_star); non-empty only with status CertificateLost.
+  std::vector<CertificateCondition> certificate_lost;
 
   GlobalMinimizeResult search;  ///< the NLopt run (evaluations exclude the start)
   int evaluations = 0;          ///< training-set evaluations, the start included

@@ -404,7 +404,9 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
 
 void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict v = verdict(ReviewCondition::Optimization,
-                               "gain optimization: the best gains no worse than the start on held-out cases", "-");
+                               "gain optimization: the best gains keep the start's certificate conditions and do no worse "
+                               "than the start on held-out cases",
+                               "-");
   if (!r.optimization) {
     not_covered(v, "not run: the optimization stage was skipped");
     out.push_back(v);
@@ -417,7 +419,8 @@ void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
     case GainOptimizationStatus::Improved:
     case GainOptimizationStatus::NoImprovement: v.status = VerdictStatus::Holds; break;
     case GainOptimizationStatus::WorseOnValidation:
-    case GainOptimizationStatus::Infeasible: v.status = VerdictStatus::Fails; break;
+    case GainOptimizationStatus::Infeasible:
+    case GainOptimizationStatus::CertificateLost: v.status = VerdictStatus::Fails; break;
   }
   v.guarantee = GuaranteeKind::Optimized;
   v.guarantee_text = fmt::format("optimized ({} evaluations of {} training cases, seed {}; no claim of global "

@@ -153,7 +153,7 @@ enum class ReviewCondition {
   MonteCarlo,         ///< every Monte Carlo case converges
   StepStability,      ///< the RK4 step is stable for the closed loop's linear part
   Region,             ///< a certified attraction region (48)–(49) for the configured gains
-  Optimization,       ///< gain optimization: the best gains no worse than the start on validation
+  Optimization,       ///< gain optimization: the start's certificate kept, no worse than the start on validation
   Identification,     ///< SJA parameter identification
 };
 inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 15> kReviewConditionNames{

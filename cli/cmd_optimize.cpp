@@ -156,7 +156,8 @@ void register_optimize(CLI::App& app) {
     }
     if (o->json) fmt::print("{}\n", json_text(json));
     else fmt::print("{}", text);
-    if (r.status == GainOptimizationStatus::Infeasible || r.status == GainOptimizationStatus::WorseOnValidation)
+    if (r.status == GainOptimizationStatus::Infeasible || r.status == GainOptimizationStatus::WorseOnValidation ||
+        r.status == GainOptimizationStatus::CertificateLost)
       throw CommandExit{kNegativeVerdict};
   });
 }

@@ -93,9 +93,11 @@ void require_deviation(std::string_view where, std::string_view key, const std::
 void OptimizeSettings::validate(std::string_view where) const {
   const Zero gains = scale == GainScale::Log ? Zero::Excluded : Zero::Allowed;
   const std::string_view why = scale == GainScale::Log ? " (log scale)" : "";
-  require_bounds(where, "optimize.k_s_bounds", k_s, gains, why);
-  require_bounds(where, "optimize.beta_bounds", beta, gains, why);
-  require_bounds(where, "optimize.gamma_bounds", gamma, Zero::Excluded);
+  if (k_s) require_bounds(where, "optimize.k_s_bounds", *k_s, gains, why);
+  if (beta) require_bounds(where, "optimize.beta_bounds", *beta, gains, why);
+  if (gamma) require_bounds(where, "optimize.gamma_bounds", *gamma, Zero::Excluded);
+  require_finite(where, "optimize.bound_factor", bound_factor);
+  require_at_least(where, "optimize.bound_factor", bound_factor, 1.0);
   if (vary_epsilon_sat) require_bounds(where, "optimize.epsilon_sat_bounds", epsilon_sat, Zero::Excluded);
   require_positive(where, "optimize.allocation_bound", allocation_bound);
   require_in(where, "optimize.quantile", quantile, 0.0, 1.0, "must lie in (0, 1]");

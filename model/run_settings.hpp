@@ -133,9 +133,14 @@ struct GainBounds {
 /// start costs weight_tracking + weight_peak_u + weight_peak_v + weight_clipped·clipped.
 struct OptimizeSettings {
   // --- variables: every diagonal entry of k_s and β, and γ
-  GainBounds k_s{1e-2, 1e3};
-  GainBounds beta{1e-3, 1e2};
-  GainBounds gamma{1e-2, 1e2};
+  /// Absent (the default): each entry g0 of the start gains is searched within
+  /// [g0/bound_factor, g0·bound_factor], so that a scenario of any scale is searched around its
+  /// own tuning (an entry g0 = 0 stays 0).  Given: the same absolute [min, max] for every
+  /// entry of the gain; a start outside it is reported and stays a candidate (never moved).
+  std::optional<GainBounds> k_s, beta, gamma;
+  /// A factor 100 either side spans four decades around the start: wide enough for a retuning,
+  /// narrow enough that the global stage samples the neighbourhood of the start densely.
+  double bound_factor = 100.0;
   GainScale scale = GainScale::Log;
   /// Also search the guard margin ε_sat of (6), deg (the bounds must stay below every θ̂2).
   bool vary_epsilon_sat = false;
@@ -158,6 +163,12 @@ struct OptimizeSettings {
   double unconverged_cost = 10.0;  ///< added for a completed case that missed the criterion
 
   // --- constraints (each off unless set)
+  /// Keep the certificate: each condition of the certificate summary that the start gains
+  /// satisfy at every certificate point ((33) with and without the gust, (46), W ≻ 0, and
+  /// ε > 0 of (21) when the allocation is searched) is imposed as a constraint, so that the
+  /// best gains cannot give it away.  false: only the constraints below are imposed, and a
+  /// condition the best gains lose makes the verdict "certificate lost".
+  bool keep_certificate = true;
   std::optional<double> v_max;    ///< peak v ≤ v_max in every training case
   bool require_convergence = false;  ///< every training case converges
   KsConstraint ks_condition = KsConstraint::Off;

@@ -120,6 +120,13 @@ OptimizeSettings read_optimize_settings(const TomlReader& r) {
     const Eigen::VectorXd v = r.vector(key, 2);
     return GainBounds{v(0), v(1)};
   };
+  auto optional_bounds = [&](const std::string& key) -> std::optional<GainBounds> {
+    if (!r.has(key)) {
+      r.declare({key});
+      return std::nullopt;
+    }
+    return bounds(key, {});
+  };
   auto optional_number = [&](const std::string& key) -> std::optional<double> {
     if (!r.has(key)) {
       r.declare({key});
@@ -132,9 +139,10 @@ OptimizeSettings read_optimize_settings(const TomlReader& r) {
         r.integer(key, static_cast<std::int64_t>(fallback), 0, std::numeric_limits<std::int64_t>::max()));
   };
   constexpr std::int64_t kMaxCases = MonteCarloSettings::kMaxCases;
-  o.k_s = bounds("optimize.k_s_bounds", o.k_s);
-  o.beta = bounds("optimize.beta_bounds", o.beta);
-  o.gamma = bounds("optimize.gamma_bounds", o.gamma);
+  o.k_s = optional_bounds("optimize.k_s_bounds");
+  o.beta = optional_bounds("optimize.beta_bounds");
+  o.gamma = optional_bounds("optimize.gamma_bounds");
+  o.bound_factor = r.number("optimize.bound_factor", o.bound_factor);
   o.scale = r.enumeration("optimize.scale", o.scale);
   o.vary_epsilon_sat = r.boolean("optimize.vary_epsilon_sat", o.vary_epsilon_sat);
   o.epsilon_sat = bounds("optimize.epsilon_sat_bounds", o.epsilon_sat);
@@ -147,6 +155,7 @@ OptimizeSettings read_optimize_settings(const TomlReader& r) {
   o.weight_clipped = r.number("optimize.weight_clipped", o.weight_clipped);
   o.failure_cost = r.number("optimize.failure_cost", o.failure_cost);
   o.unconverged_cost = r.number("optimize.unconverged_cost", o.unconverged_cost);
+  o.keep_certificate = r.boolean("optimize.keep_certificate", o.keep_certificate);
   o.v_max = optional_number("optimize.v_max");
   o.require_convergence = r.boolean("optimize.require_convergence", o.require_convergence);
   o.ks_condition = r.enumeration("optimize.ks_condition", o.ks_condition);

@@ -87,9 +87,10 @@ class Writer {
 void write_optimize_settings(Writer& w, const OptimizeSettings& o) {
   auto bounds = [](const GainBounds& b) { return fmt::format("[{}, {}]", number(b.min), number(b.max)); };
   w.table("optimize");
-  w.entry("k_s_bounds", bounds(o.k_s));
-  w.entry("beta_bounds", bounds(o.beta));
-  w.entry("gamma_bounds", bounds(o.gamma));
+  if (o.k_s) w.entry("k_s_bounds", bounds(*o.k_s));
+  if (o.beta) w.entry("beta_bounds", bounds(*o.beta));
+  if (o.gamma) w.entry("gamma_bounds", bounds(*o.gamma));
+  w.entry("bound_factor", number(o.bound_factor));
   w.entry("scale", quoted(to_string(o.scale)));
   w.entry("vary_epsilon_sat", o.vary_epsilon_sat ? "true" : "false");
   w.entry("epsilon_sat_bounds", bounds(o.epsilon_sat));
@@ -102,6 +103,7 @@ void write_optimize_settings(Writer& w, const OptimizeSettings& o) {
   w.entry("weight_clipped", number(o.weight_clipped));
   w.entry("failure_cost", number(o.failure_cost));
   w.entry("unconverged_cost", number(o.unconverged_cost));
+  w.entry("keep_certificate", o.keep_certificate ? "true" : "false");
   if (o.v_max) w.entry("v_max", number(*o.v_max));
   w.entry("require_convergence", o.require_convergence ? "true" : "false");
   w.entry("ks_condition", quoted(to_string(o.ks_condition)));

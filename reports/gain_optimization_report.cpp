@@ -115,6 +115,18 @@ std::string holds(int count, int points) {
   return fmt::format("{}/{}", count, points);
 }
 
+/// "k_s[1] [0.02, 200], ..., gamma [0.003, 30] (start/100 .. start*100 ...)": each entry's range,
+/// then where the ranges come from.
+std::string bounds_text(const std::vector<VariableRange>& ranges) {
+  std::vector<std::string> items, sources;
+  for (const VariableRange& v : ranges) {
+    items.push_back(v.fixed() ? fmt::format("{} = {:.4g} (fixed)", v.name, v.min)
+                              : fmt::format("{} [{:.4g}, {:.4g}]", v.name, v.min, v.max));
+    if (std::find(sources.begin(), sources.end(), v.source) == sources.end()) sources.push_back(v.source);
+  }
+  return fmt::format("{} (from {})", fmt::join(items, ", "), fmt::join(sources, "; "));
+}
+
 std::vector<double> finite_positive(std::vector<double> v) {
   for (double& x : v)
     if (!(std::isfinite(x) && x > 0.0)) x = std::numeric_limits<double>::quiet_NaN();
@@ -136,15 +148,22 @@ std::string optimization_guarantee(const GainOptimizationResult& r) {
 std::string gain_optimization_text(const Scenario& sc, const GainOptimizationResult& r) {
   const GainOptimizationOptions& o = r.options;
   const OptimizeSettings& p = o.problem;
-  std::string out = fmt::format("Gain optimization of '{}': {}, {} evaluations (budget {}), seed {}\n", sc.name,
-                                algorithm_name(o), r.evaluations, o.budget, o.seed);
-  out += fmt::format("  variables   {} ({} scale) within k_s [{:g}, {:g}], beta [{:g}, {:g}], gamma [{:g}, {:g}]{}\n",
-                     fmt::join(r.variable_names, ", "), to_string(p.scale), p.k_s.min, p.k_s.max, p.beta.min,
-                     p.beta.max, p.gamma.min, p.gamma.max,
-                     p.vary_epsilon_sat ? fmt::format(", epsilon_sat [{:g}, {:g}]", p.epsilon_sat.min, p.epsilon_sat.max)
-                                        : std::string());
+  std::string out;
+  // A lost certificate condition is the first thing a reader must see.
+  if (!r.certificate_lost.empty()) {
+    std::vector<std::string> lost;
+    for (CertificateCondition c : r.certificate_lost) lost.emplace_back(certificate_condition_label(c));
+    out += fmt::format("CERTIFICATE LOST: the best gains fail {}, which the start gains satisfy; they are not a "
+                       "certified tuning (verdict {})\n",
+                       fmt::join(lost, ", "), to_string(r.status));
+  }
+  out += fmt::format("Gain optimization of '{}': {}, {} evaluations (budget {}), seed {}\n", sc.name,
+                     algorithm_name(o), r.evaluations, o.budget, o.seed);
+  out += fmt::format("  variables   {} ({} scale)\n", fmt::join(r.variable_names, ", "), to_string(p.scale));
+  out += fmt::format("  bounds      {}\n", bounds_text(r.ranges));
   if (!r.start_outside_bounds.empty())
-    out += fmt::format("  note        the start lies outside the bounds in {}: the search starts from its projection\n",
+    out += fmt::format("  note        the start lies outside the bounds in {}: it stays a candidate (not moved); the "
+                       "search explores the box from its projection\n",
                        fmt::join(r.start_outside_bounds, ", "));
   if (!r.best_at_bounds.empty())
     out += fmt::format("  note        the best tuning lies on the bounds in {}: the optimum may lie outside the box\n",
@@ -188,7 +207,9 @@ std::string gain_optimization_text(const Scenario& sc, const GainOptimizationRes
   row("tail max||e||, worst", [](const CaseSetCost& c) { return fmt::format("{:.3e}", c.worst_tail_error); });
 
   if (!r.constraints.empty()) {
-    out += "\n  constraints c <= 0     start        best\n";
+    out += fmt::format("\n  constraints c <= 0     start        best{}\n",
+                       p.keep_certificate ? "   (kept: a certificate condition of the start, optimize.keep_certificate)"
+                                          : "");
     for (const ConstraintValue& c : r.constraints)
       out += fmt::format("    {:>+10.3g} {:<2} {:>+10.3g} {:<2}   {} [{}]\n", c.start, c.start <= 0.0 ? "ok" : "NO",
                          c.best, c.best <= 0.0 ? "ok" : "NO", c.description, c.guarantee);
@@ -198,23 +219,27 @@ std::string gain_optimization_text(const Scenario& sc, const GainOptimizationRes
   const CertificateSummary& b = r.certificate_best;
   out += fmt::format("\n  certificate conditions ({})\n", a.guarantee);
   out += fmt::format("    {:<30} {:>7} {:>7}\n", "", "start", "best");
-  auto cert = [&](const std::string& name, int ca, int cb, const std::string& detail) {
-    out += fmt::format("    {:<30} {:>7} {:>7}   {}\n", name, holds(ca, a.points), holds(cb, b.points), detail);
+  auto lost = [&](CertificateCondition c) {
+    return std::find(r.certificate_lost.begin(), r.certificate_lost.end(), c) != r.certificate_lost.end();
   };
-  cert("S*T decomposition (Lemma 1)", a.decomposition, b.decomposition, "");
-  cert("dominance epsilon > 0 (21)", a.dominance, b.dominance, "");
-  cert("beta bound (33), gust on", a.beta_with_gust, b.beta_with_gust,
+  auto cert = [&](CertificateCondition c, const std::string& name, int ca, int cb, const std::string& detail) {
+    out += fmt::format("    {:<30} {:>7} {:>7} {:<4}  {}\n", name, holds(ca, a.points), holds(cb, b.points),
+                       lost(c) ? "LOST" : "", detail);
+  };
+  cert(CertificateCondition::Decomposition, "S*T decomposition (Lemma 1)", a.decomposition, b.decomposition, "");
+  cert(CertificateCondition::Dominance, "dominance epsilon > 0 (21)", a.dominance, b.dominance, "");
+  cert(CertificateCondition::BetaWithGust, "beta bound (33), gust on", a.beta_with_gust, b.beta_with_gust,
        fmt::format("needs every beta_ii > {} / {}", g4(a.beta_required_with_gust), g4(b.beta_required_with_gust)));
-  cert("beta bound (33), gust off", a.beta_without_gust, b.beta_without_gust,
+  cert(CertificateCondition::BetaWithoutGust, "beta bound (33), gust off", a.beta_without_gust, b.beta_without_gust,
        fmt::format("needs every beta_ii > {} / {}", g4(a.beta_required_without_gust),
                    g4(b.beta_required_without_gust)));
-  cert("k_s condition (46)", a.ks_paper, b.ks_paper,
+  cert(CertificateCondition::KsPaper, "k_s condition (46)", a.ks_paper, b.ks_paper,
        fmt::format("margin lambda0 - rho2^2/(4 lambda_min(k_s)) = {} / {}", g4(a.ks_margin), g4(b.ks_margin)));
-  cert("k_s condition W > 0", a.ks_W, b.ks_W,
+  cert(CertificateCondition::KsW, "k_s condition W > 0", a.ks_W, b.ks_W,
        fmt::format("lambda_min(W) = {} / {}", g4(a.W_min_eig), g4(b.W_min_eig)));
   if (a.p_star && b.p_star)
-    out += fmt::format("    {:<30} {:>7.4f} {:>7.4f}   {}\n", "p* (minors and dominance)", *a.p_star, *b.p_star,
-                       a.p_star_guarantee);
+    out += fmt::format("    {:<30} {:>7.4f} {:>7.4f} {:<4}  {}\n", "p* (minors and dominance)", *a.p_star, *b.p_star,
+                       lost(CertificateCondition::PStar) ? "LOST" : "", a.p_star_guarantee);
 
   out += fmt::format("\n  search      {} ({}; constraints: global {}, local {})\n", r.search.message,
                      to_string(r.search.status), r.search.global_constraint_handling,
@@ -233,6 +258,7 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
   nlohmann::json constraints = nlohmann::json::array();
   for (const ConstraintValue& c : r.constraints)
     constraints.push_back({{"name", c.kind},
+                           {"origin", c.origin},
                            {"description", c.description},
                            {"guarantee", c.guarantee},
                            {"start", number_or_null(c.start)},
@@ -246,18 +272,28 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
                        {"violation", number_or_null(h.violation)},
                        {"best_cost", number_or_null(h.best_cost)},
                        {"best_violation", number_or_null(h.best_violation)}});
-  auto bounds = [](const GainBounds& b) { return nlohmann::json::array({b.min, b.max}); };
+  auto bounds = [](const std::optional<GainBounds>& b) {
+    return b ? nlohmann::json::array({b->min, b->max}) : nlohmann::json(nullptr);
+  };
+  nlohmann::json ranges = nlohmann::json::array();
+  for (const VariableRange& v : r.ranges)
+    ranges.push_back({{"name", v.name}, {"start", v.start}, {"min", v.min}, {"max", v.max}, {"source", v.source}});
   nlohmann::json variables = {{"names", r.variable_names},
                               {"scale", p.scale},
+                              {"bound_factor", p.bound_factor},
                               {"k_s_bounds", bounds(p.k_s)},
                               {"beta_bounds", bounds(p.beta)},
                               {"gamma_bounds", bounds(p.gamma)},
+                              {"ranges", ranges},
                               {"start_outside_bounds", r.start_outside_bounds},
                               {"best_at_bounds", r.best_at_bounds}};
   if (p.vary_epsilon_sat) variables["epsilon_sat_bounds"] = bounds(p.epsilon_sat);
   if (p.vary_allocation) variables["allocation_bound"] = p.allocation_bound;
+  nlohmann::json lost = nlohmann::json::array();
+  for (CertificateCondition c : r.certificate_lost) lost.push_back(c);
   return {{"scenario", sc.name},
           {"status", r.status},
+          {"certificate_lost", lost},
           {"message", r.message},
           {"generalization", {{"verdict", r.generalization}, {"message", r.generalization_message}}},
           {"algorithm", algorithm_name(o)},
@@ -320,6 +356,11 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
 std::string gains_toml(const Scenario& sc, const GainOptimizationResult& r) {
   const OptimizeSettings& p = r.options.problem;
   std::string out = fmt::format("# Gains for '{}' from 'sjacert optimize' (status {}).\n", sc.name, to_string(r.status));
+  if (!r.certificate_lost.empty()) {
+    std::vector<std::string> lost;
+    for (CertificateCondition c : r.certificate_lost) lost.emplace_back(certificate_condition_label(c));
+    out += fmt::format("# CERTIFICATE LOST: these gains fail {}, which the start gains satisfy.\n", fmt::join(lost, ", "));
+  }
   out += fmt::format("# {}.\n", optimization_guarantee(r));
   out += fmt::format("# Validation ({} cases, seed {}): cost {:.4g}, {} of {} converged (start: {:.4g}, {} of {}).\n",
                      r.validation_best.total, r.validation_best.seed, r.validation_best.cost, r.validation_best.converged,

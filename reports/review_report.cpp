@@ -599,6 +599,13 @@ std::string optimization_section(const ReviewResult& r, const json& cert, const 
   if (!present(g) || !r.optimization) return o + absent_section(g) + "</section>\n";
   const json& plan = at(cert, {"review", "plan", "optimization"});
   o += verdict_line(cert, "optimization");
+  if (!r.optimization->certificate_lost.empty()) {
+    std::vector<std::string> lost;
+    for (CertificateCondition c : r.optimization->certificate_lost) lost.push_back(h(std::string(certificate_condition_label(c))));
+    o += fmt::format("<p><span class=\"badge fails\">certificate lost</span> the best gains fail {}, which the start "
+                     "gains satisfy: they are not a certified tuning.</p>\n",
+                     fmt::join(lost, ", "));
+  }
   o += fmt::format("<p>{} <span class=\"muted\">({}: {} of {} evaluations)</span></p>\n", h(text(at(g, {"message"}))),
                    h(text(at(g, {"algorithm"}))), hnum(at(g, {"evaluations"})), hnum(at(plan, {"budget"})));
   o += fmt::format("<p>Generalization: <strong>{}</strong> &mdash; {}</p>\n", h(text(at(g, {"generalization", "verdict"}))),

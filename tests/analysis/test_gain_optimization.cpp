@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "analysis/gain_optimization.hpp"
@@ -85,9 +86,11 @@ TEST_CASE("the optimizer finds the closed-form optimum of the scalar loop in k_s
     return tracking_integral_exact(k, gamma, x0) / tracking_integral_exact(k0, gamma, x0) +
            w * peak_rate_exact(k, gamma, x0) / peak_rate_exact(k0, gamma, x0);
   };
-  const double k_best = golden_min(cost, 1.0 + c.run.optimize.k_s.min, 1.0 + c.run.optimize.k_s.max);
-  REQUIRE(k_best - 1.0 > 1.5 * c.run.optimize.k_s.min);  // an interior optimum
-  REQUIRE(k_best - 1.0 < 0.5 * c.run.optimize.k_s.max);
+  REQUIRE(c.run.optimize.k_s);
+  const GainBounds k_bounds = *c.run.optimize.k_s;
+  const double k_best = golden_min(cost, 1.0 + k_bounds.min, 1.0 + k_bounds.max);
+  REQUIRE(k_best - 1.0 > 1.5 * k_bounds.min);  // an interior optimum
+  REQUIRE(k_best - 1.0 < 0.5 * k_bounds.max);
 
   for (const auto& [global, local] : {std::pair{GlobalAlgorithm::Crs2, LocalAlgorithm::Bobyqa},
                                       std::pair{GlobalAlgorithm::DirectL, LocalAlgorithm::Sbplx},
@@ -141,10 +144,15 @@ TEST_CASE("an infeasible start ends feasible on the constraint boundary", "[anal
     o.budget = 150;
     const GainOptimizationResult r = optimize_gains(s, o);
     INFO(to_string(global) << "+" << to_string(local) << ": " << r.message << " / " << r.search.message);
-    REQUIRE(r.constraints.size() == 1);
+    // v_max, then (46) and W > 0, which the start satisfies and keep_certificate keeps (they
+    // do not bind: (46) is k_s > 1/4, W > 0 is k_s > 0).
+    REQUIRE(r.constraints.size() == 3);
     CHECK(r.constraints[0].kind == ConstraintKind::PeakVoltage);
+    CHECK(r.constraints[0].origin == ConstraintOrigin::Requested);
     CHECK(r.constraints[0].start > 0.0);
-    CHECK(r.constraints[0].best <= 0.0);
+    for (const ConstraintValue& v : r.constraints) CHECK(v.best <= 0.0);
+    CHECK(r.constraints[1].kind == ConstraintKind::KsPaper);
+    CHECK(r.constraints[2].kind == ConstraintKind::KsW);
     CHECK(r.status == GainOptimizationStatus::Improved);
     CHECK(r.training_best.peak_v <= v_max);
     CHECK(r.best.gains.k_s(0) == Approx(k_v - 1.0).epsilon(2e-2));
@@ -184,7 +192,8 @@ TEST_CASE("the k_s condition as a constraint moves the optimum to its closed-for
   Configuration c = testing::scalar_second_order();
   c.run.optimize.weight_tracking = 0.0;
   c.run.optimize.ks_condition = KsConstraint::Paper;
-  c.run.optimize.k_s = {0.01, 20.0};
+  c.run.optimize.keep_certificate = false;  // the requested constraint alone
+  c.run.optimize.k_s = GainBounds{0.01, 20.0};
   GainOptimizationOptions o = scalar_options(c);
   o.global = GlobalAlgorithm::None;
   o.local = LocalAlgorithm::Cobyla;
@@ -192,6 +201,133 @@ TEST_CASE("the k_s condition as a constraint moves the optimum to its closed-for
   INFO(r.message << " / " << r.search.message);
   CHECK(r.best.gains.k_s(0) == Approx(0.25).epsilon(1e-3));
   CHECK(r.constraints[0].best <= 0.0);
+}
+
+TEST_CASE("a certificate condition of the start is kept by default: (46) stops the effort-only optimum at 1/4",
+          "[analysis][optimize]") {
+  // As above, but nothing requested: the start k_s = 1 satisfies (46) (k_s > 1/4) and W > 0
+  // (W = diag(γ, k_s) for this loop, so k_s > 0), and keep_certificate keeps both.
+  Configuration c = testing::scalar_second_order();
+  c.run.optimize.weight_tracking = 0.0;
+  c.run.optimize.k_s = GainBounds{0.01, 20.0};
+  REQUIRE(c.run.optimize.keep_certificate);  // the default
+  REQUIRE(c.run.optimize.ks_condition == KsConstraint::Off);
+  GainOptimizationOptions o = scalar_options(c);
+  o.global = GlobalAlgorithm::None;
+  o.local = LocalAlgorithm::Cobyla;
+  const GainOptimizationResult r = optimize_gains(c.scenario, o);
+  INFO(r.message << " / " << r.search.message);
+  REQUIRE(r.certificate_start.points == 1);
+  CHECK(r.certificate_start.ks_paper == 1);
+  CHECK(r.certificate_start.ks_W == 1);
+  std::vector<ConstraintKind> kinds;
+  for (const ConstraintValue& v : r.constraints) {
+    kinds.push_back(v.kind);
+    CHECK(v.origin == ConstraintOrigin::Kept);
+    CHECK(v.best <= 0.0);
+  }
+  CHECK(kinds == std::vector<ConstraintKind>{ConstraintKind::KsPaper, ConstraintKind::KsW});
+  CHECK(r.best.gains.k_s(0) == Approx(0.25).epsilon(2e-3));  // COBYLA with two constraints: to 0.2 %
+  CHECK(r.best.gains.k_s(0) > 0.25);  // strict: (46) holds at the best gains, not only c <= 0
+  CHECK(r.certificate_best.ks_paper == 1);
+  CHECK(r.certificate_lost.empty());
+  CHECK(r.status == GainOptimizationStatus::Improved);
+
+  // Turned off, the effort-only optimum is the lower bound, where (46) fails: the verdict says
+  // so first, whatever the costs.
+  c.run.optimize.keep_certificate = false;
+  GainOptimizationOptions off = scalar_options(c);
+  off.global = GlobalAlgorithm::None;
+  off.local = LocalAlgorithm::Cobyla;
+  const GainOptimizationResult q = optimize_gains(c.scenario, off);
+  INFO(q.message);
+  CHECK(q.constraints.empty());
+  CHECK(q.best.gains.k_s(0) < 0.25);
+  CHECK(q.training_best.cost < q.training_start.cost);
+  CHECK(q.certificate_lost == std::vector<CertificateCondition>{CertificateCondition::KsPaper});
+  CHECK(q.status == GainOptimizationStatus::CertificateLost);
+  const std::string text = gain_optimization_text(c.scenario, q);
+  CHECK(text.rfind("CERTIFICATE LOST: the best gains fail the k_s condition (46)", 0) == 0);
+  const nlohmann::json j = gain_optimization_json(c.scenario, q);
+  CHECK(j["status"] == "certificate_lost");
+  CHECK(j["certificate_lost"] == nlohmann::json::array({"ks_paper"}));
+}
+
+TEST_CASE("the start is the best unless something feasible and strictly better was found", "[analysis][optimize]") {
+  Configuration c = testing::scalar_second_order();
+  const Scenario& s = c.scenario;
+  const double gamma = s.gains.gamma, x0 = s.x0(0), k0 = s.gains.k_s(0) + 1.0;
+  const double w = c.run.optimize.weight_peak_u;
+  auto cost = [&](double k) {
+    return tracking_integral_exact(k, gamma, x0) / tracking_integral_exact(k0, gamma, x0) +
+           w * peak_rate_exact(k, gamma, x0) / peak_rate_exact(k0, gamma, x0);
+  };
+  SECTION("explicit bounds that exclude the start and hold nothing better") {
+    // The cost is unimodal with its minimum below k = 16: on k_s in [15, 20] it increases, and
+    // its smallest value there is above the start's.
+    REQUIRE(golden_min(cost, 1.1, 21.0) < 16.0);
+    REQUIRE(cost(16.0) > cost(k0));
+    c.run.optimize.k_s = GainBounds{15.0, 20.0};
+    for (int budget : {3, 40}) {
+      GainOptimizationOptions o = scalar_options(c);
+      o.budget = budget;
+      const GainOptimizationResult r = optimize_gains(s, o);
+      INFO("budget " << budget << ": " << r.message);
+      CHECK(r.start_outside_bounds == std::vector<std::string>{"k_s[1]"});
+      CHECK(r.best.gains.k_s == r.start.gains.k_s);  // not moved into the box
+      CHECK(r.training_best.cost == r.training_start.cost);
+      CHECK(r.status == GainOptimizationStatus::NoImprovement);
+      CHECK(r.best_at_bounds.empty());
+    }
+  }
+  SECTION("default bounds around the start and a budget too small to improve") {
+    // Default (relative) bounds: the start k_s = 1 is inside [1/100, 100]; three evaluations.
+    c.run.optimize.k_s.reset();
+    GainOptimizationOptions o = scalar_options(c);
+    o.budget = 3;
+    const GainOptimizationResult r = optimize_gains(s, o);
+    INFO(r.message);
+    REQUIRE(r.ranges.size() == 3);
+    CHECK(r.ranges[0].min == 1.0 / 100.0);
+    CHECK(r.ranges[0].max == 100.0);
+    CHECK(r.start_outside_bounds.empty());
+    CHECK(r.training_best.cost <= r.training_start.cost);
+    if (r.status == GainOptimizationStatus::NoImprovement) CHECK(r.best.gains.k_s == r.start.gains.k_s);
+  }
+}
+
+TEST_CASE("bantam with large gains: the best keeps (33) and W > 0 and costs no more than the start",
+          "[analysis][optimize]") {
+  // The reported case: k_s = [2000, 3000, 46000], beta = 2000, step 2e-5, horizon 3 s.  Once the
+  // default bounds were bantam's absolute ones (k_s <= 1000, beta <= 100): the start was moved
+  // into them, and the best lost (33) (beta_required ~ 754 with the gust) and W > 0 at a cost
+  // several times the start's.
+  Configuration c = load_preset_configuration("bantam");
+  c.scenario.gains.k_s = Eigen::Vector3d(2000.0, 3000.0, 46000.0);
+  c.scenario.gains.beta = Eigen::Vector3d::Constant(2000.0);
+  GainOptimizationOptions o = gain_optimization_options(c.run);
+  o.simulation.step = 2e-5;
+  o.simulation.horizon = 3.0;
+  o.problem.train_cases = 3;
+  o.problem.validate_cases = 3;
+  o.budget = 8;
+  const GainOptimizationResult r = optimize_gains(c.scenario, o);
+  INFO(r.message);
+  CHECK(r.start_outside_bounds.empty());
+  for (const VariableRange& v : r.ranges) {
+    INFO(v.name);
+    CHECK(v.min == v.start / 100.0);
+    CHECK(v.max == v.start * 100.0);
+  }
+  REQUIRE(r.certificate_start.points == 1);
+  REQUIRE(r.certificate_start.beta_with_gust == 1);
+  REQUIRE(r.certificate_start.ks_W == 1);
+  CHECK(r.training_best.cost <= r.training_start.cost);
+  CHECK(r.certificate_best.beta_with_gust == 1);
+  CHECK(r.certificate_best.beta_without_gust == 1);
+  CHECK(r.certificate_best.ks_W == 1);
+  CHECK(r.certificate_lost.empty());
+  CHECK(r.status != GainOptimizationStatus::CertificateLost);
 }
 
 TEST_CASE("the same seeds give bit-identical gains for any thread count", "[analysis][optimize]") {

@@ -166,6 +166,17 @@ sjacert_cli_test(optimize_json CODE 0 ARGS optimize --budget 4 --train-cases 2 -
 file(WRITE ${SJACERT_CLI_DATA}/min_p_star.toml "[optimize]\nmin_p_star = 0.9\ntrain_cases = 2\nvalidate_cases = 2\n")
 sjacert_cli_test(optimize_infeasible CODE 1 ARGS optimize --preset bantam --config ${D}/min_p_star.toml --budget 4
   STDOUT "verdict: infeasible")
+# Issue 19: the certificate conditions of the start are kept (bantam with large gains satisfies
+# (33) and W > 0); turned off, a lost condition is the first line and exit 1; show-config
+# writes the keys.
+file(WRITE ${SJACERT_CLI_DATA}/large_gains.toml "[gains]\nk_s = [2000.0, 3000.0, 46000.0]\nbeta = [2000.0, 2000.0, 2000.0]\n"
+  "[simulation]\nstep = 2e-5\nhorizon = 1.0\n[optimize]\ntrain_cases = 2\nvalidate_cases = 2\n")
+file(WRITE ${SJACERT_CLI_DATA}/no_keep.toml "[optimize]\nkeep_certificate = false\n")
+sjacert_cli_test(optimize_keeps_certificate CODE 0 ARGS optimize --preset bantam --config ${D}/large_gains.toml --budget 8 --json
+  STDOUT "\"certificate_lost\": \\[\\]")
+sjacert_cli_test(optimize_certificate_lost CODE 1 ARGS optimize --preset bantam --config ${D}/large_gains.toml --config ${D}/no_keep.toml
+  --budget 6 STDOUT "^CERTIFICATE LOST: the best gains fail the k_s condition W > 0.*verdict: certificate lost")
+sjacert_cli_test(optimize_settings_written CODE 0 ARGS show-config STDOUT "bound_factor = 100.*keep_certificate = true")
 sjacert_cli_test(optimize_bad_budget CODE 2 ARGS optimize --budget 1 STDERR "--budget")
 sjacert_cli_test(optimize_bad_algorithm CODE 2 ARGS optimize --algorithm crs2+frobnicate STDERR "--algorithm")
 sjacert_cli_test(optimize_same_seeds CODE 2 ARGS optimize --validate-seed 1 --out ${O}/out_opt_seed

@@ -275,13 +275,18 @@ min_p_star = 0.02
 train_cases = 8
 validate_seed = 9
 validate_deviation = 0.5
+bound_factor = 30.0
+keep_certificate = false
 )";
   const Configuration c = parse_configuration(base + section, "opt.toml");
   const OptimizeSettings& o = c.run.optimize;
   const OptimizeSettings defaults;
-  CHECK(o.k_s.min == 0.05);
-  CHECK(o.k_s.max == 50.0);
-  CHECK(o.beta.min == defaults.beta.min);  // absent keys keep the defaults of the struct
+  REQUIRE(o.k_s);
+  CHECK(o.k_s->min == 0.05);
+  CHECK(o.k_s->max == 50.0);
+  CHECK_FALSE(o.beta.has_value());  // absent bounds: relative to the start gains
+  CHECK(o.bound_factor == 30.0);
+  CHECK_FALSE(o.keep_certificate);
   CHECK(o.scale == GainScale::Linear);
   CHECK(o.quantile == 1.0);
   CHECK(o.weight_peak_u == 0.0);
@@ -297,10 +302,16 @@ validate_deviation = 0.5
 
   // Without the section every default holds; with it, the written text reads back identically.
   const OptimizeSettings& p = parse_configuration(base, "plain.toml").run.optimize;
-  CHECK(p.k_s.min == defaults.k_s.min);
+  CHECK_FALSE(p.k_s.has_value());
+  CHECK(p.bound_factor == defaults.bound_factor);  // absent keys keep the defaults of the struct
+  CHECK(p.keep_certificate == defaults.keep_certificate);
   CHECK_FALSE(p.v_max.has_value());
   const Configuration r = parse_configuration(configuration_to_toml(c), "roundtrip.toml");
-  CHECK(r.run.optimize.k_s.max == o.k_s.max);
+  REQUIRE(r.run.optimize.k_s);
+  CHECK(r.run.optimize.k_s->max == o.k_s->max);
+  CHECK_FALSE(r.run.optimize.beta.has_value());  // relative bounds stay relative in the written text
+  CHECK(r.run.optimize.bound_factor == 30.0);
+  CHECK_FALSE(r.run.optimize.keep_certificate);
   CHECK(r.run.optimize.v_max == o.v_max);
   CHECK(r.run.optimize.min_p_star == o.min_p_star);
   CHECK(r.run.optimize.validate_deviation == o.validate_deviation);
@@ -312,6 +323,8 @@ validate_deviation = 0.5
   require_rejected(base + "\n[optimize]\nk_s_bounds = [2.0, 1.0]\n", "optimize.k_s_bounds");
   require_rejected(base + "\n[optimize]\nbeta_bounds = [0.0, 1.0]\n", "optimize.beta_bounds");  // log scale
   require_rejected(base + "\n[optimize]\nquantile = 0.0\n", "optimize.quantile");
+  require_rejected(base + "\n[optimize]\nbound_factor = 0.5\n", "optimize.bound_factor");
+  require_rejected(base + "\n[optimize]\nkeep_certificate = 1\n", "optimize.keep_certificate");
   require_rejected(base + "\n[optimize]\nweight_clipped = -1.0\n", "optimize.weight_clipped");
   require_rejected(base + "\n[optimize]\nvalidate_seed = 1\n", "optimize.validate_seed");
   require_rejected(base + "\n[optimize]\ntrain_deviation = 1.0\n", "optimize.train_deviation");
