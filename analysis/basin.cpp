@@ -67,7 +67,7 @@ BasinOptions basin_options(const RegionSettings& region, const SimulationSetting
 StableStep stable_rk4_step(const Scenario& s, const SjaParameters& theta, double configured_step, double safety) {
   // The unclipped loop's linear part at this θ* (analysis/step_stability.hpp).
   const Eigen::VectorXd lambda = theta.theta1.cwiseQuotient(s.theta_hat.theta1);
-  const Eigen::VectorXcd eig = closed_loop_linear_part(s, lambda).eigenvalues();
+  const Eigen::VectorXcd eig = closed_loop_eigenvalues(s, lambda);
   StableStep out;
   out.spectral_radius = eig.cwiseAbs().maxCoeff();
   out.step = configured_step;

@@ -219,9 +219,10 @@ BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const S
 }
 
 SimulationResult to_simulation_result(const BatchCaseResult& r, const SjaParameters& theta,
-                                      const SimulationSettings& settings) {
+                                      const SimulationSettings& settings, StepStability step_stability) {
   SimulationResult s;
   s.status = r.status;
+  s.step_stability = step_stability;
   s.theta = theta;
   s.settings = settings;
   s.summary = r.summary;
@@ -236,7 +237,8 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
   BatchSimulationOptions one = options;
   one.threads = 1;
   const BatchSimulationResult r = BatchSimulator(scenario, one).run(std::span(&theta, 1));
-  return to_simulation_result(r.cases.front(), theta, options.simulation);
+  return to_simulation_result(r.cases.front(), theta, options.simulation,
+                              RunStepCheck(scenario, options.simulation)(theta));
 }
 
 }  // namespace sjacert

@@ -110,10 +110,10 @@ class BatchSimulator {
 BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const SjaParameters> cases,
                                      const BatchSimulationOptions& options);
 
-/// One case as a SimulationResult (status, simulate()'s message, theta, settings, summary; no
-/// series).
+/// One case as a SimulationResult (status, simulate()'s message, theta, settings, summary, and
+/// `step_stability`, the case's RunStepCheck; no series).
 SimulationResult to_simulation_result(const BatchCaseResult& result, const SjaParameters& theta,
-                                      const SimulationSettings& settings);
+                                      const SimulationSettings& settings, StepStability step_stability);
 
 /// Replays one case through the batched kernel (a batch of one): the same numbers as that case
 /// in any batch, e.g. case K of a Monte Carlo study for `simulate --case K`.

@@ -10,7 +10,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool completed(const MonteCarloCase& c) { return c.simulation.status == SimulationStatus::Completed; }
+/// A case whose numbers describe the loop: completed, at a step inside RK4's stability region
+/// (a run at an unstable step counts as failed, so that a search is led away from such gains).
+bool completed(const MonteCarloCase& c) { return completed_stably(c.simulation); }
 
 /// The quantile over the completed cases of one summary figure, or 1 when it is not a
 /// positive finite number.
@@ -39,7 +41,7 @@ double quantile(std::vector<double> values, double q) {
 }
 
 double tracking_integral(const SimulationResult& s) {
-  if (s.status != SimulationStatus::Completed) return kInf;
+  if (!completed_stably(s)) return kInf;
   return s.summary.rms_error * s.summary.rms_error * s.summary.end_time;
 }
 
@@ -85,6 +87,7 @@ CaseSetCost case_set_cost(const MonteCarloResult& r, const OptimizeSettings& o, 
     effort[i] = capped(m.peak_u, scales.peak_u);
     voltage[i] = capped(m.peak_v, scales.peak_v);
     if (k.converged) ++c.converged;
+    if (k.simulation.step_stability == StepStability::Unstable) ++c.unstable_step;
     if (std::isfinite(m.peak_u)) c.peak_u = std::max(c.peak_u, m.peak_u);
     if (std::isfinite(m.peak_v)) c.peak_v = std::max(c.peak_v, m.peak_v);
     c.clipped_time = std::max(c.clipped_time, m.clipped_time);

@@ -5,9 +5,9 @@
 /// gains, weighted and summed.  A pure function of a MonteCarloResult, so that the optimizer,
 /// the validation and any later check compute the same number from the same simulations.
 ///
-/// Never NaN: a case that diverged (or used up its step budget) costs
-/// failure_cost·(2 − t_end/T) in the tracking term — finite, and larger the earlier it failed,
-/// so that an optimizer is led out of unstable regions.
+/// Never NaN: a case that diverged (or used up its step budget, or ran with an RK4 step outside
+/// the stability region of its loop) costs failure_cost·(2 − t_end/T) in the tracking term —
+/// finite, and larger the earlier it failed, so that an optimizer is led out of unstable regions.
 
 #include <cstdint>
 #include <vector>
@@ -24,7 +24,7 @@ namespace sjacert {
 double quantile(std::vector<double> values, double q);
 
 /// ∫‖e‖² dt of one simulated case over [0, t_end] (rms_error² · t_end, the summary's left
-/// rectangle rule); +∞ when the simulation did not complete.
+/// rectangle rule); +∞ when the simulation did not complete, or ran at an unstable RK4 step.
 double tracking_integral(const SimulationResult& simulation);
 
 /// The reference values that make the cost dimensionless: the q-quantiles of ∫‖e‖² dt, peak |u|
@@ -57,7 +57,8 @@ struct CaseSetCost {
   std::int64_t worst_index = -1;  ///< the case with the largest ∫‖e‖² dt
 
   std::int64_t converged = 0;
-  std::int64_t failed = 0;  ///< diverged or out of steps
+  std::int64_t failed = 0;  ///< diverged, out of steps, or run at an unstable RK4 step
+  std::int64_t unstable_step = 0;  ///< run with an RK4 step outside the stability region (counted in failed)
   std::int64_t total = 0;
   std::uint64_t seed = 0;
   double quantile = 0.0;    ///< q

@@ -397,7 +397,7 @@ class Constraints {
           for (const MonteCarloCase& k : study.cases) {
             const SimulationSummary& m = k.simulation.summary;
             const double h =
-                k.simulation.status == SimulationStatus::Completed
+                completed_stably(k.simulation)
                     ? std::max(kConvergenceFloor, std::log10(std::max(m.tail_max_error, 0.0) / criterion_.tolerance))
                     : std::log10(simulation_.divergence_bound / criterion_.tolerance) +
                           (1.0 - std::clamp(m.end_time / T, 0.0, 1.0));

@@ -86,10 +86,7 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
     c.max_relative_deviation = std::max((c.theta1_ratio.array() - 1.0).abs().maxCoeff(),
                                         (c.theta2_ratio.array() - 1.0).abs().maxCoeff());
   };
-  auto judge = [&](MonteCarloCase& c) {
-    c.converged = c.simulation.status == SimulationStatus::Completed &&
-                  c.simulation.summary.tail_max_error < criterion.tolerance;
-  };
+  auto judge = [&](MonteCarloCase& c) { c.converged = converged(c.simulation, criterion); };
 
   if (options.simulation.integrator == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
     // Summaries only, at a fixed step: the batched kernel, one case per SIMD lane, which gives
@@ -108,11 +105,12 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
     batch.threads = threads;
     batch.progress = options.progress;
     const BatchSimulationResult simulated = simulate_batch(s, thetas, batch);
+    const RunStepCheck step_check(s, options.simulation);  // what simulate() checks for each case
     for (std::int64_t i = 0; i < count; ++i) {
       const auto j = static_cast<std::size_t>(i);
       MonteCarloCase& c = out[j];
       describe(c, first + i, thetas[j]);
-      c.simulation = to_simulation_result(simulated.cases[j], thetas[j], options.simulation);
+      c.simulation = to_simulation_result(simulated.cases[j], thetas[j], options.simulation, step_check(thetas[j]));
       judge(c);
     }
     return out;
@@ -192,12 +190,13 @@ MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& opt
 
 void tally_cases(MonteCarloResult& result) {
   result.total = static_cast<std::int64_t>(result.cases.size());
-  result.converged = result.diverged = 0;
+  result.converged = result.diverged = result.unstable_step = 0;
   result.worst_index = -1;
   double worst = -1.0;
   for (const MonteCarloCase& c : result.cases) {
     if (c.converged) ++result.converged;
     if (c.simulation.status == SimulationStatus::Diverged) ++result.diverged;
+    if (c.simulation.step_stability == StepStability::Unstable) ++result.unstable_step;
     if (c.simulation.summary.tail_max_error > worst) {
       worst = c.simulation.summary.tail_max_error;
       result.worst_index = c.index;
@@ -207,6 +206,7 @@ void tally_cases(MonteCarloResult& result) {
 
 void put_simulation_outcome(ByteWriter& w, const SimulationResult& r) {
   w.put_i64(static_cast<std::int64_t>(r.status));
+  w.put_i64(static_cast<std::int64_t>(r.step_stability));
   w.put_string(r.message);
   const SimulationSummary& m = r.summary;
   for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
@@ -217,6 +217,7 @@ void put_simulation_outcome(ByteWriter& w, const SimulationResult& r) {
 
 void get_simulation_outcome(ByteReader& r, SimulationResult& s) {
   s.status = get_enum<SimulationStatus>(r);
+  s.step_stability = get_enum<StepStability>(r);
   s.message = r.get_string();
   SimulationSummary& m = s.summary;
   for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,

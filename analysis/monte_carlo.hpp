@@ -80,13 +80,16 @@ struct MonteCarloCase {
   Eigen::VectorXd theta1_ratio;  ///< θ1*/θ̂1 per array
   Eigen::VectorXd theta2_ratio;  ///< θ2*/θ̂2 per array
   double max_relative_deviation = 0.0;  ///< max over arrays of |θ*/θ̂ − 1|
-  bool converged = false;
+  bool converged = false;  ///< converged(simulation, criterion): never at an unstable step
 };
 
 struct MonteCarloResult {
   std::vector<MonteCarloCase> cases;  ///< in index order
   std::int64_t converged = 0;
   std::int64_t diverged = 0;  ///< simulations stopped by the divergence test
+  /// Cases run with an RK4 step outside the stability region of their loop
+  /// (SimulationResult::step_stability): none of them counts as converged.
+  std::int64_t unstable_step = 0;
   std::int64_t total = 0;     ///< the cases held here (the study's, unless a range was asked for)
   std::int64_t study_cases = 0;  ///< the cases of the whole study (settings.cases)
   std::int64_t worst_index = -1;  ///< the case with the largest tail error
@@ -104,7 +107,7 @@ struct MonteCarloResult {
 /// collective (analysis/distributed_items.hpp): call it from the main thread only.
 MonteCarloResult run_monte_carlo(const Scenario& scenario, const MonteCarloOptions& options);
 
-/// Recounts converged, diverged, total and the worst case from result.cases (in index order;
+/// Recounts converged, diverged, unstable_step, total and the worst case from result.cases (in index order;
 /// the first of equal tail errors is the worst): how the result of merged slices is completed.
 void tally_cases(MonteCarloResult& result);
 

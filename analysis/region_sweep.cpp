@@ -317,7 +317,7 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
       run.peak_u = ref.summary.peak_u;
       run.clipped_time = ref.summary.clipped_time;
       run.tail_max_error = ref.summary.tail_max_error;
-      run.converged = ref.status == SimulationStatus::Completed && ref.summary.tail_max_error < o.criterion.tolerance;
+      run.converged = converged(ref, o.criterion);
       run.step = rk4 ? step_nominal[k].step : o.simulation.step;
       sp.reference = run;
     }

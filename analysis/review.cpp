@@ -269,6 +269,10 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
     set_value(mc, "failure_probability_upper_bound", bound,
               fmt::format("{}/{} converged; failure probability <= {:.3g} % (95 %)", m.converged, m.total, 100.0 * bound));
     mc.message = r.failure ? r.failure->message : std::string();
+    if (m.unstable_step > 0)
+      mc.message = fmt::format("{} of {} cases ran with an RK4 step outside the stability region of their loop and "
+                               "count as not converged (numerical results){}{}",
+                               m.unstable_step, m.total, mc.message.empty() ? "" : "; ", mc.message);
     out.push_back(mc);
   }
   if (!r.step) {

@@ -93,6 +93,7 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
   SimulationResult result;
   result.theta = theta_true;
   result.settings = options.settings;
+  result.step_stability = RunStepCheck(sc, options.settings)(theta_true);
   ClosedLoop loop(sc, theta_true);
   const int n = loop.n();
   const SimulationSettings& cfg = options.settings;
@@ -192,6 +193,21 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
   result.summary = acc.s;
   recorder.finish();
   return result;
+}
+
+bool completed_stably(const SimulationResult& r) {
+  return r.status == SimulationStatus::Completed && r.step_stability != StepStability::Unstable;
+}
+
+bool converged(const SimulationResult& r, const ConvergenceCriterion& criterion) {
+  return completed_stably(r) && r.summary.tail_max_error < criterion.tolerance;
+}
+
+std::string step_stability_note(const SimulationResult& r) {
+  if (r.step_stability != StepStability::Unstable) return "";
+  return fmt::format("the RK4 step {:g} s is outside the stability region of the loop's linear part at this theta: "
+                     "the numbers are numerical, not the loop's, and the run does not count as converged",
+                     rk4_run_step(r.settings));
 }
 
 }  // namespace sjacert

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "analysis/step_stability.hpp"
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 
@@ -65,6 +66,10 @@ struct SimulationSummary {
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::Completed;
   std::string message;
+  /// RK4: whether the step this run took lies inside the stability region of the loop's linear
+  /// part at its θ* (RunStepCheck, analysis/step_stability.hpp); Unstable makes the run's
+  /// numbers numerical artefacts: it never counts as converged.  NotFixedStep for DP5(4).
+  StepStability step_stability = StepStability::Stable;
   SjaParameters theta;  ///< the true parameters simulated
   SimulationSettings settings;  ///< how it was integrated
   SimulationSummary summary;
@@ -77,5 +82,17 @@ struct SimulationResult {
 /// it never throws for a mathematical outcome (only InputError for invalid options).
 SimulationResult simulate(const Scenario& scenario, const SjaParameters& theta_true,
                           const SimulationOptions& options = {});
+
+/// Whether a run's numbers describe the loop: it reached the horizon, with a step inside RK4's
+/// stability region (or an adaptive integrator).
+bool completed_stably(const SimulationResult& result);
+
+/// Whether a run counts as converged under `criterion`: completed_stably and max ‖e‖ over the
+/// tail below the tolerance (the tail is the one the run was summarised with).
+bool converged(const SimulationResult& result, const ConvergenceCriterion& criterion);
+
+/// "; the RK4 step ... is outside the stability region ...: not counted as converged" for an
+/// Unstable run, else "" (appended to reports of a run).
+std::string step_stability_note(const SimulationResult& result);
 
 }  // namespace sjacert

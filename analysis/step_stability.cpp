@@ -1,6 +1,8 @@
 #include "analysis/step_stability.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <complex>
 #include <limits>
 #include <vector>
@@ -30,6 +32,27 @@ double max_stable_step(std::complex<double> lambda) {
     (rk4_amplification(mid * lambda) <= 1.0 ? lo : hi) = mid;
   }
   return lo;
+}
+
+/// The 2n×2n block of J that holds every gain-dependent mode, for K and λ.
+Eigen::MatrixXd controlled_block(const Scenario& s, const Eigen::MatrixXd& K, const Eigen::VectorXd& lambda) {
+  const Eigen::Index n = s.n();
+  const Eigen::MatrixXd BLK = s.B * lambda.asDiagonal() * K;
+  const Eigen::MatrixXd G = BLK * (s.gains.k_s.array() + 1.0).matrix().asDiagonal();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  J.block(0, 0, n, n) = s.A - G;
+  J.block(0, n, n, n) = -s.gains.gamma * G;
+  J.block(n, 0, n, n) = Eigen::MatrixXd::Identity(n, n);
+  return J;
+}
+
+Eigen::VectorXcd eigenvalues_of(const Scenario& s, const Eigen::MatrixXd& K, const Eigen::VectorXcd& reference_modes,
+                                const Eigen::VectorXd& lambda) {
+  const Eigen::Index n = s.n();
+  Eigen::VectorXcd out = Eigen::VectorXcd::Zero(4 * n);
+  out.head(2 * n) = controlled_block(s, K, lambda).eigenvalues();
+  out.segment(2 * n, n) = reference_modes;
+  return out;
 }
 
 std::vector<Eigen::VectorXd> examined_points(const Scenario& s) {
@@ -85,21 +108,22 @@ StepStabilityResult check_rk4_step(const Scenario& s, const SimulationSettings& 
     return r;
   }
   r.max_stable_step = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd K = allocation_matrix(s);
+  const Eigen::VectorXcd reference_modes = s.reference.A_m.eigenvalues();
   for (const Eigen::VectorXd& lambda : examined_points(s)) {
     ++r.points;
-    const Eigen::VectorXcd eig = closed_loop_linear_part(s, lambda).eigenvalues();
+    const Eigen::VectorXcd eig = eigenvalues_of(s, K, reference_modes, lambda);
     for (Eigen::Index i = 0; i < eig.size(); ++i) {
       r.spectral_radius = std::max(r.spectral_radius, std::abs(eig(i)));
       if (eig(i).real() >= 0.0) {
         // Zero modes (∫e and μ1 directions) are neutral; a positive real part is the loop's own.
         if (std::abs(eig(i)) > 0.0 && eig(i).real() > 0.0) r.growing_modes = true;
-        continue;
       }
-      const double h = max_stable_step(eig(i));
-      if (h < r.max_stable_step) {
-        r.max_stable_step = h;
-        r.worst_lambda = lambda;
-      }
+    }
+    const double h = max_stable_rk4_step(eig);
+    if (h < r.max_stable_step) {
+      r.max_stable_step = h;
+      r.worst_lambda = lambda;
     }
   }
   r.status = settings.step <= r.max_stable_step ? StepStability::Stable : StepStability::Unstable;
@@ -117,6 +141,42 @@ StepStabilityResult check_rk4_step(const Scenario& s, const SimulationSettings& 
                             "for numerical reasons; use simulation.step <= {:.3g} or simulation.integrator = \"dp54\"{}",
                             settings.step, r.spectral_radius, r.points, r.max_stable_step, growing);
   return r;
+}
+
+Eigen::VectorXcd closed_loop_eigenvalues(const Scenario& s, const Eigen::VectorXd& lambda) {
+  return eigenvalues_of(s, allocation_matrix(s), s.reference.A_m.eigenvalues(), lambda);
+}
+
+double max_stable_rk4_step(const Eigen::VectorXcd& eigenvalues) {
+  double h = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i)
+    if (eigenvalues(i).real() < 0.0) h = std::min(h, max_stable_step(eigenvalues(i)));
+  return h;
+}
+
+double rk4_run_step(const SimulationSettings& settings) {
+  const double T = settings.horizon;
+  const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(T / settings.step - 1e-9)));
+  return T / static_cast<double>(steps);
+}
+
+RunStepCheck::RunStepCheck(const Scenario& scenario, const SimulationSettings& settings)
+    : scenario_(&scenario), fixed_step_(settings.integrator == Integrator::Rk4) {
+  if (!fixed_step_) return;
+  step_ = rk4_run_step(settings);
+  K_ = allocation_matrix(scenario);
+  reference_modes_ = scenario.reference.A_m.eigenvalues();
+}
+
+StepStability RunStepCheck::operator()(const SjaParameters& theta) const {
+  if (!fixed_step_) return StepStability::NotFixedStep;
+  const Eigen::VectorXd lambda = theta.theta1.cwiseQuotient(scenario_->theta_hat.theta1);
+  const Eigen::VectorXcd eig = eigenvalues_of(*scenario_, K_, reference_modes_, lambda);
+  // The definition itself, |R(hλ)| ≤ 1 for every decaying mode, at the step the run takes
+  // (check_rk4_step bisects for the largest such h; here h is given).
+  for (Eigen::Index i = 0; i < eig.size(); ++i)
+    if (eig(i).real() < 0.0 && rk4_amplification(step_ * eig(i)) > 1.0) return StepStability::Unstable;
+  return StepStability::Stable;
 }
 
 }  // namespace sjacert

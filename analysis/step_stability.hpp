@@ -15,6 +15,11 @@
 /// over them.  A necessary condition only for the nonlinear loop, but one that the runs it
 /// refuses would otherwise violate at once: a divergence there is numerical, not evidence
 /// against the gains.
+///
+/// One run (RunStepCheck): the same test at the run's own θ* with the step it takes.  Every
+/// simulation carries its outcome (SimulationResult::step_stability); a run outside the region
+/// never counts as converged, whatever its numbers (with the guard (6) clipping, an unstable
+/// step can chatter along a bounded, small-looking error for the whole horizon).
 
 #include <array>
 #include <complex>
@@ -57,5 +62,36 @@ Eigen::MatrixXd closed_loop_linear_part(const Scenario& scenario, const Eigen::V
 
 /// The check of the file comment for the configured integrator and step.
 StepStabilityResult check_rk4_step(const Scenario& scenario, const SimulationSettings& settings);
+
+/// The eigenvalues of J at λ.  J is block upper triangular in the order [x, ∫e | x_m, μ1] (ẋ_m
+/// and μ̇1 depend on x_m and μ1 alone), so its spectrum is that of the 2n×2n block
+/// [[A − G, −γG], [I, 0]] together with that of A_m and n zeros (μ1): computed that way, with the
+/// scenario's allocation K (allocation_matrix).  Order: the 2n block, then A_m, then the zeros.
+Eigen::VectorXcd closed_loop_eigenvalues(const Scenario& scenario, const Eigen::VectorXd& lambda);
+
+/// The largest h with |R(hλ)| ≤ 1 for every decaying eigenvalue (Re λ < 0) of `eigenvalues`, by
+/// bisection to 2⁻⁶⁰ of the bracket; +∞ when none decays.
+double max_stable_rk4_step(const Eigen::VectorXcd& eigenvalues);
+
+/// The step a fixed-step RK4 run takes: the horizon split into max(1, ⌈horizon/step⌉) equal
+/// steps, as simulate() and the batched kernel do (never larger than settings.step).
+double rk4_run_step(const SimulationSettings& settings);
+
+/// The step check of single runs of one scenario: Stable when |R(hλ)| ≤ 1 for every decaying
+/// eigenvalue λ of the linear part at the run's θ1*/θ̂1, h = rk4_run_step(settings), Unstable
+/// otherwise; NotFixedStep for DP5(4).  K and A_m's eigenvalues are prepared once for every run
+/// (about 2 µs per run for n = 3: one 6×6 eigenproblem).
+class RunStepCheck {
+ public:
+  RunStepCheck(const Scenario& scenario, const SimulationSettings& settings);
+  StepStability operator()(const SjaParameters& theta) const;
+
+ private:
+  const Scenario* scenario_;
+  bool fixed_step_;
+  double step_;
+  Eigen::MatrixXd K_;
+  Eigen::VectorXcd reference_modes_;  ///< A_m's eigenvalues
+};
 
 }  // namespace sjacert

@@ -18,6 +18,7 @@ struct DesignCliOptions {
   bool no_validate = false;
   std::optional<int> cases;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
 };
 }  // namespace
@@ -41,6 +42,7 @@ void register_design(CLI::App& app) {
   add_output_options(*cmd, o->out,
                      "scenario.toml (the complete configuration of the best design: its state order and K) and "
                      "design.json");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
     check_output_target(o->out);
@@ -53,7 +55,7 @@ void register_design(CLI::App& app) {
     d.validate = !o->no_validate;
     if (o->cases) d.validation_cases = *o->cases;
     d.run = c.run;
-    if (d.validate) check_step(s, d.run.simulation, o->out.force);
+    if (d.validate) check_step(s, d.run.simulation, o->allow_unstable_step);
     Progress progress("design", progress_display(o->json));
     d.progress = [&progress](int done, int total) { progress(done, total); };
     const DesignResult r = design(s, d);

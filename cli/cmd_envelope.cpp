@@ -14,6 +14,7 @@ struct EnvelopeCliOptions {
   EnvelopeOptions sweep;  ///< the flags bind to its fields
   std::optional<int> cases;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
 };
 }  // namespace
@@ -39,6 +40,7 @@ void register_envelope(CLI::App& app) {
       ->check(CLI::Range(1, 1'000'000))
       ->needs(simulate);
   add_output_options(*cmd, o->out, "envelope.json, envelope.csv and the SVG figures");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
     check_output_target(o->out);
@@ -48,7 +50,7 @@ void register_envelope(CLI::App& app) {
     EnvelopeOptions eo = o->sweep;
     if (o->cases) eo.simulation_cases = *o->cases;
     eo.run = c.run;
-    if (eo.simulate) check_step(s, eo.run.simulation, o->out.force);
+    if (eo.simulate) check_step(s, eo.run.simulation, o->allow_unstable_step);
     eo.p_star.max_deviation = std::max(eo.p_star.max_deviation, eo.max_deviation);
     Progress progress("envelope", progress_display(o->json));
     eo.progress = [&progress](int done, int total) { progress(done, total); };

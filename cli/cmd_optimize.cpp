@@ -21,6 +21,7 @@ namespace {
 struct OptimizeCliOptions {
   ScenarioOptions scenario;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
   GainOptimizationOptions run;  ///< --budget, --seed and --threads bind to its fields
   std::optional<std::int64_t> train_cases;
@@ -126,11 +127,14 @@ void register_optimize(CLI::App& app) {
   cmd->add_option("--seed", g.seed, "Seed of NLopt's generator (CRS2, ISRES)")->capture_default_str();
   add_threads_option(*cmd, g.threads);
   add_output_options(*cmd, o->out, "gains.toml, optimize.json, optimize.txt and the SVG figures");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
+    // The start gains; a tuning of the search at an unstable step fails its cases instead.
+    check_step(s, c.run.simulation, o->allow_unstable_step);
     GainOptimizationOptions go = gain_optimization_options(c.run);
     go.budget = o->run.budget;
     go.seed = o->run.seed;

@@ -29,6 +29,7 @@ namespace {
 struct ReviewCliOptions {
   ScenarioOptions scenario;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool quick = false;
   bool json = false;
   std::vector<std::string> skip;  ///< stage names
@@ -94,7 +95,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 void run_review_command(const ReviewCliOptions& o) {
   check_output_target(o.out);
   const Configuration c = load_configuration(o.scenario);
-  check_step(c.scenario, c.run.simulation, o.out.force);
+  check_step(c.scenario, c.run.simulation, o.allow_unstable_step);
   StageProgress progress(progress_display(o.json));
   ReviewOptions ro;
   ro.depth = o.quick ? ReviewDepth::Quick : ReviewDepth::Full;
@@ -205,6 +206,7 @@ void register_review(CLI::App& app) {
   auto o = std::make_shared<ReviewCliOptions>();
   add_scenario_options(*cmd, o->scenario);
   add_output_options(*cmd, o->out, "report.html, certificate.json, figures/*.svg and data/*.csv");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   auto* quick = cmd->add_flag("--quick", o->quick,
                               "Fewer samples, levels, evaluations and cases (labelled as such in the report): seconds");
   cmd->add_flag("--json", o->json, "Print certificate.json (with --verify: the comparison) on stdout instead of the summary");
@@ -219,7 +221,7 @@ void register_review(CLI::App& app) {
                      ->check(CLI::ExistingFile);
   verify->excludes(quick);
   verify->excludes(skip);
-  for (const char* name : {"--preset", "--config", "--out", "--force"})
+  for (const char* name : {"--preset", "--config", "--out", "--force", "--allow-unstable-step"})
     if (CLI::Option* opt = cmd->get_option_no_throw(name)) verify->excludes(opt);
   cmd->callback([o] {
     if (!o->verify.empty()) run_verify_command(*o);

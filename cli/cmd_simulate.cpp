@@ -25,6 +25,7 @@ namespace {
 struct SimulateCliOptions {
   ScenarioOptions scenario;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
   std::optional<std::int64_t> replay_case;
   std::optional<std::uint64_t> seed;
@@ -34,6 +35,7 @@ struct SimulateCliOptions {
 struct MonteCarloCliOptions {
   ScenarioOptions scenario;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
   bool per_case_csv = false;
   bool fail_on_diverge = false;
@@ -83,6 +85,7 @@ void register_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateCliOptions>();
   add_scenario_options(*cmd, o->scenario);
   add_output_options(*cmd, o->out, "the CSV time series and SVG figures");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   auto* replay = cmd->add_option("--case", o->replay_case,
                                  "Replay Monte Carlo case K (with the same --seed and --deviation as the study)")
@@ -98,7 +101,7 @@ void register_simulate(CLI::App& app) {
     so.settings = c.run.simulation;
     so.tail_fraction = c.run.montecarlo.criterion.tail_fraction;
     so.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
-    check_step(s, so.settings, o->out.force);
+    check_step(s, so.settings, o->allow_unstable_step);
     SjaParameters theta = s.theta_true;
     if (o->replay_case) {
       const DeviationBox box = o->deviation ? symmetric_box(s, *o->deviation) : scenario_deviation_box(s);
@@ -137,6 +140,7 @@ void register_montecarlo(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)");
   add_threads_option(*cmd, o->run.threads);
   add_output_options(*cmd, o->out, "montecarlo_cases.csv and the SVG figures");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--per-case-csv", o->per_case_csv, "With --out, also one case_NNN.csv time series per case");
   cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
@@ -174,7 +178,7 @@ void register_montecarlo(CLI::App& app) {
     if (o->deviation) mo.box = symmetric_box(s, *o->deviation);
     if (sharded) mo.range = shard_cases(mo.settings.cases, spec.index, spec.count);
     mo.recording = o->out.requested() ? SeriesRecording::Record : SeriesRecording::Off;
-    check_step(s, mo.simulation, o->out.force);
+    check_step(s, mo.simulation, o->allow_unstable_step);
 
     FailureDemonstrationOptions demo;
     if (o->target_pfail) {

@@ -49,17 +49,24 @@ const CLI::Validator kFinite(
 void add_output_options(CLI::App& command, OutputOptions& options, const std::string& what) {
   command.add_option("--out", options.directory, "Directory for " + what + " (written all or nothing)")
       ->check([](const std::string& d) { return d.empty() ? "an empty directory name" : std::string(); });
-  command.add_flag("--force", options.force,
-                   "Replace an existing non-empty --out directory; run even with a step outside RK4's stability region");
+  command.add_flag("--force", options.force, "Replace an existing non-empty --out directory");
 }
 
-void check_step(const Scenario& scenario, const SimulationSettings& settings, bool force) {
+void add_unstable_step_option(CLI::App& command, bool& allow) {
+  command.add_flag("--allow-unstable-step", allow,
+                   "Run even with an RK4 step outside the stability region of the loop (such runs never count as "
+                   "converged)");
+}
+
+void check_step(const Scenario& scenario, const SimulationSettings& settings, bool allow_unstable_step) {
   const StepStabilityResult r = check_rk4_step(scenario, settings);
   if (r.status != StepStability::Unstable) return;
-  if (!force) throw InputError(scenario.source + ": simulation.step", r.message + " (or --force to run anyway)");
+  if (!allow_unstable_step)
+    throw InputError(scenario.source + ": simulation.step", r.message + " (or --allow-unstable-step to run anyway)");
   if (process_rank() == 0)
-    std::fprintf(stderr, "sjacert: warning: %s; running anyway (--force): a divergence is numerical, not evidence "
-               "against the gains\n", r.message.c_str());
+    std::fprintf(stderr, "sjacert: warning: %s; running anyway (--allow-unstable-step): a run whose step is outside "
+               "the region at its parameters reports step_stability 'unstable' and never counts as converged\n",
+                 r.message.c_str());
 }
 
 void check_output_target(const OutputOptions& o) {

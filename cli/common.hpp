@@ -41,9 +41,8 @@ Configuration load_configuration(const ScenarioOptions& options);
 /// Finite numbers only (CLI11's ranges let NaN through).
 extern const CLI::Validator kFinite;
 
-/// --out DIR [--force]: where a command writes its files, all or nothing.  --force overrides
-/// the refusals: an existing non-empty --out is replaced whole, and a run goes ahead with a
-/// step outside RK4's stability region (with a warning).
+/// --out DIR [--force]: where a command writes its files, all or nothing.  --force replaces an
+/// existing non-empty --out whole (and nothing else: see --allow-unstable-step).
 struct OutputOptions {
   std::string directory;
   bool force = false;
@@ -54,10 +53,15 @@ void add_output_options(CLI::App& command, OutputOptions& options, const std::st
 /// without --force (exit 2), a path that is a file.
 void check_output_target(const OutputOptions& options);
 
+/// --allow-unstable-step bound to `allow`.
+void add_unstable_step_option(CLI::App& command, bool& allow);
+
 /// Before a fixed-step run: refuses (exit 2) a step outside RK4's stability region for the
 /// closed loop's linear part over the scenario's box (analysis/step_stability.hpp); with
-/// --force it warns on stderr and the run goes ahead (a divergence is then numerical).
-void check_step(const Scenario& scenario, const SimulationSettings& settings, bool force);
+/// --allow-unstable-step it warns on stderr and the run goes ahead, and every run whose step is
+/// outside the region at its own parameters reports step_stability "unstable" and does not
+/// count as converged.
+void check_step(const Scenario& scenario, const SimulationSettings& settings, bool allow_unstable_step);
 
 /// Files to write into an output directory: (relative path, content).
 using OutputFiles = std::vector<std::pair<std::string, std::string>>;

@@ -78,6 +78,7 @@ nlohmann::json cost_json(const CaseSetCost& c, const DeviationBox& box) {
           {"worst_index", c.worst_index},
           {"converged", c.converged},
           {"failed", c.failed},
+          {"unstable_step", c.unstable_step},
           {"total", c.total},
           {"seed", c.seed},
           {"quantile", c.quantile},
@@ -200,7 +201,9 @@ std::string gain_optimization_text(const Scenario& sc, const GainOptimizationRes
   row(fmt::format("int||e||^2 dt, q{:g}", p.quantile), [&](const CaseSetCost& c) { return g4(c.tracking_integral); });
   row("int||e||^2 dt, worst", [&](const CaseSetCost& c) { return g4(c.worst_tracking_integral); });
   row("converged", [](const CaseSetCost& c) { return fmt::format("{}/{}", c.converged, c.total); });
-  row("diverged or stopped", [](const CaseSetCost& c) { return fmt::format("{}", c.failed); });
+  row("diverged or stopped", [](const CaseSetCost& c) { return fmt::format("{}", c.failed - c.unstable_step); });
+  if (std::any_of(std::begin(cols), std::end(cols), [](const CaseSetCost* c) { return c->unstable_step > 0; }))
+    row("UNSTABLE RK4 step (failed)", [](const CaseSetCost& c) { return fmt::format("{}", c.unstable_step); });
   row("peak |u|, worst [deg]", [&](const CaseSetCost& c) { return g4(c.peak_u); });
   row("peak v, worst", [&](const CaseSetCost& c) { return g4(c.peak_v); });
   row("clipped time, worst [s]", [&](const CaseSetCost& c) { return g4(c.clipped_time); });

@@ -19,7 +19,8 @@ namespace {
 using nlohmann::json;
 
 constexpr std::string_view kFormat = "sjacert-montecarlo-shard";
-constexpr int kFormatVersion = 1;
+/// 2: each case carries its step stability (issue 19).
+constexpr int kFormatVersion = 2;
 constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
 }  // namespace

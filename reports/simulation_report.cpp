@@ -54,9 +54,9 @@ nlohmann::json bounds_json(const RelativeBounds& b) {
 std::string monte_carlo_guarantee(const MonteCarloResult& r) {
   return fmt::format(
       "sampled: {} cases, seed {}, theta drawn uniformly within {} (theta1) and "
-      "{} (theta2) of the estimates; a case converges when the simulation completes and "
-      "max ||e|| over the last {:.4g} % of the horizon is below {:g}. A sample is evidence, not a "
-      "guarantee.",
+      "{} (theta2) of the estimates; a case converges when the simulation completes, at an RK4 step "
+      "inside the stability region of its loop, and max ||e|| over the last {:.4g} % of the horizon is "
+      "below {:g}. A sample is evidence, not a guarantee.",
       r.total, r.seed, bounds_text(r.box.theta1), bounds_text(r.box.theta2), 100.0 * r.criterion.tail_fraction,
       r.criterion.tolerance);
 }
@@ -83,6 +83,8 @@ nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
   return {{"scenario", sc.name},
           {"status", r.status},
           {"message", r.message},
+          {"step_stability", r.step_stability},
+          {"step_stability_message", step_stability_note(r)},
           {"integrator", integrator_text(r.settings)},
           {"horizon", r.settings.horizon},
           {"theta1", to_json(r.theta.theta1)},
@@ -97,6 +99,8 @@ std::string simulation_text(const Scenario& sc, const SimulationResult& r) {
                                 integrator_text(r.settings), r.settings.horizon);
   out += fmt::format("  status              {}{}{}\n", to_string(r.status), r.message.empty() ? "" : " - ",
                      r.message);
+  if (r.step_stability == StepStability::Unstable)
+    out += fmt::format("  step                UNSTABLE - {}\n", step_stability_note(r));
   out += fmt::format("  final ||e||         {:.4e}\n", s.final_error);
   out += fmt::format("  max ||e|| (tail)    {:.4e}\n", s.tail_max_error);
   out += fmt::format("  RMS ||e||           {:.4e}\n", s.rms_error);
@@ -120,6 +124,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
                      {"theta2_ratio", to_json(c.theta2_ratio)},
                      {"max_relative_deviation", c.max_relative_deviation},
                      {"status", c.simulation.status},
+                     {"step_stability", c.simulation.step_stability},
                      {"final_error", number_or_null(s.final_error)},
                      {"tail_max_error", number_or_null(s.tail_max_error)},
                      {"rms_error", number_or_null(s.rms_error)},
@@ -135,6 +140,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"cases", cases},
           {"converged", r.converged},
           {"diverged", r.diverged},
+          {"unstable_step", r.unstable_step},
           {"total", r.total},
           {"seed", r.seed},
           {"threads", r.threads_used},
@@ -168,7 +174,8 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
     }
     ++listed;
     const SimulationSummary& s = c.simulation.summary;
-    const char* verdict = c.simulation.status == SimulationStatus::Diverged              ? "DIVERGED"
+    const char* verdict = c.simulation.step_stability == StepStability::Unstable         ? "UNSTABLE"
+                          : c.simulation.status == SimulationStatus::Diverged              ? "DIVERGED"
                           : c.simulation.status == SimulationStatus::StepBudgetExhausted ? "STOPPED"
                           : c.converged ? "converged" : "NOT conv.";
     out += fmt::format("{:>5} {:>8.1f}% {:>11.3e} {:>11.3e} {:>11.3e} {:>9.3g} {:>9.3g} {:>8.3g}s {:>10}\n",
@@ -177,6 +184,10 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r) {
   }
   if (unlisted) out += fmt::format("({} more cases not listed: --json or --out for every case)\n", unlisted);
   out += fmt::format("converged {}/{}, diverged {}", r.converged, r.total, r.diverged);
+  if (r.unstable_step > 0)
+    out += fmt::format(", UNSTABLE STEP {} (RK4 step {:g} s outside the stability region of their loop's linear part: "
+                       "numerical results, not counted as converged)",
+                       r.unstable_step, rk4_run_step(r.simulation));
   if (r.worst_index >= 0)
     out += fmt::format("; worst case {} (replay: sjacert simulate --case {} --seed {}{})", r.worst_index,
                        r.worst_index, r.seed,
@@ -223,15 +234,15 @@ std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
   std::string out = "index,seed";
   for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta1_{}", i + 1);
   for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta2_{}", i + 1);
-  out += ",status,final_error,tail_max_error,rms_error,peak_u,peak_v,clipped_time,converged\n";
+  out += ",status,final_error,tail_max_error,rms_error,peak_u,peak_v,clipped_time,converged,step_stability\n";
   for (const MonteCarloCase& c : r.cases) {
     const SimulationSummary& s = c.simulation.summary;
     out += fmt::format("{},{}", c.index, r.seed);
     for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta1(i));
     for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta2(i));
-    out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", to_string(c.simulation.status),
+    out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", to_string(c.simulation.status),
                        s.final_error, s.tail_max_error, s.rms_error, s.peak_u, s.peak_v, s.clipped_time,
-                       c.converged ? 1 : 0);
+                       c.converged ? 1 : 0, to_string(c.simulation.step_stability));
   }
   return out;
 }

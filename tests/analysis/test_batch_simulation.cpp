@@ -293,7 +293,11 @@ TEST_CASE("a diverging lane stops with simulate()'s summary; the others are unaf
   // The two reversals diverge at different times, so lanes stop independently.
   CHECK(r.cases[1].summary.end_time < r.cases[6].summary.end_time);
   // simulate()'s message for a diverged case.
-  CHECK(to_simulation_result(r.cases[6], cases[6], o.simulation).message == scalar(s, cases[6], o).message);
+  const SimulationResult alone = scalar(s, cases[6], o);
+  const SimulationResult batched =
+      to_simulation_result(r.cases[6], cases[6], o.simulation, RunStepCheck(s, o.simulation)(cases[6]));
+  CHECK(batched.message == alone.message);
+  CHECK(batched.step_stability == alone.step_stability);
 }
 
 TEST_CASE("a case that clips the guard reports the guard's v and the clipped time", "[analysis][batch]") {

@@ -1,8 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 
 #include "analysis/closed_loop.hpp"
+#include "analysis/monte_carlo.hpp"
 #include "analysis/simulation.hpp"
 #include "analysis/step_stability.hpp"
 #include "support/scenarios.hpp"
@@ -78,4 +82,87 @@ TEST_CASE("the paper's gains at the default step are inside the stability region
   SimulationSettings dp;
   dp.integrator = Integrator::DormandPrince54;
   CHECK(check_rk4_step(s, dp).status == StepStability::NotFixedStep);
+}
+
+TEST_CASE("the eigenvalues from J's block-triangular form are those of J", "[analysis][step]") {
+  Scenario s = testing::bantam();
+  s.gains.k_s = Eigen::Vector3d(5.0, 40.0, 700.0);
+  Eigen::VectorXd lambda(s.m());
+  lambda << 1.3, 0.7, 1.1, 0.9, 1.2, 0.8;
+  auto sorted = [](Eigen::VectorXcd v) {
+    std::vector<std::complex<double>> x(v.data(), v.data() + v.size());
+    std::sort(x.begin(), x.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
+    return x;
+  };
+  const auto block = sorted(closed_loop_eigenvalues(s, lambda));
+  const auto full = sorted(closed_loop_linear_part(s, lambda).eigenvalues());
+  REQUIRE(block.size() == full.size());
+  double scale = 0.0;
+  for (auto z : full) scale = std::max(scale, std::abs(z));
+  for (std::size_t i = 0; i < full.size(); ++i) CHECK(std::abs(block[i] - full[i]) <= 1e-9 * scale);
+}
+
+TEST_CASE("a run at a step outside the stability region never counts as converged", "[analysis][step]") {
+  // k_s = 5000 at the default 1 ms step: the guard (6) clips for (nearly) the whole horizon and
+  // the clipped loop chatters along a small error, so each case's tail error is below the
+  // convergence tolerance; but the step is outside RK4's stability region of every case's linear
+  // part, so the numbers are RK4's, not the loop's.
+  Scenario s = testing::bantam();
+  s.gains.k_s = Eigen::VectorXd::Constant(3, 5000.0);
+  MonteCarloOptions mo;
+  mo.settings.cases = 5;
+  mo.settings.seed = 1;
+  mo.simulation.horizon = 20.0;
+  mo.threads = 1;
+  REQUIRE(check_rk4_step(s, mo.simulation).status == StepStability::Unstable);
+  const MonteCarloResult r = run_monte_carlo(s, mo);
+  CHECK(r.converged == 0);
+  CHECK(r.unstable_step == 5);
+  int small_tail = 0;
+  for (const MonteCarloCase& c : r.cases) {
+    INFO("case " << c.index);
+    CHECK(c.simulation.step_stability == StepStability::Unstable);
+    CHECK_FALSE(c.converged);
+    if (c.simulation.status == SimulationStatus::Completed &&
+        c.simulation.summary.tail_max_error < mo.settings.criterion.tolerance)
+      ++small_tail;
+    CHECK(c.simulation.summary.clipped_time > 0.9 * mo.simulation.horizon);
+    // Independently: RK4's amplification |R(hλ)| at this case's λ, from the eigenvalues of the full
+    // 4n×4n J, exceeds 1 for a decaying mode.
+    const Eigen::VectorXcd eig = closed_loop_linear_part(s, c.theta1_ratio).eigenvalues();
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < eig.size(); ++i)
+      if (eig(i).real() < 0.0) worst = std::max(worst, rk4_amplification(mo.simulation.step * eig(i)));
+    CHECK(worst > 1.0);
+    // Replayed alone, by either path, the case says the same.
+    SimulationOptions so;
+    so.settings = mo.simulation;
+    so.recording = SeriesRecording::Off;
+    CHECK(simulate(s, c.simulation.theta, so).step_stability == StepStability::Unstable);
+  }
+  CHECK(small_tail >= 4);  // what used to be reported as converged
+}
+
+TEST_CASE("each run checks the step it takes at its own parameters", "[analysis][step]") {
+  Scenario s = testing::bantam();
+  s.gains.k_s = Eigen::VectorXd::Constant(3, 5000.0);
+  SimulationSettings settings;
+  settings.horizon = 2.0;
+  const StepStabilityResult box = check_rk4_step(s, settings);
+  REQUIRE(box.status == StepStability::Unstable);
+  // At the largest stable step of the nominal point the nominal run is stable and the run at
+  // the box corner where the stable step is smallest is not.
+  const double h_nominal = max_stable_rk4_step(closed_loop_eigenvalues(s, Eigen::VectorXd::Ones(s.m())));
+  REQUIRE(box.max_stable_step < h_nominal);
+  settings.step = 2.0 / std::ceil(2.0 / (0.99 * h_nominal));  // a whole number of steps: the run takes this step
+  REQUIRE(settings.step > box.max_stable_step);
+  CHECK(rk4_run_step(settings) == Approx(settings.step).epsilon(1e-12));
+  const RunStepCheck check(s, settings);
+  SjaParameters worst = s.theta_hat;
+  worst.theta1 = s.theta_hat.theta1.cwiseProduct(box.worst_lambda);
+  CHECK(check(s.theta_hat) == StepStability::Stable);
+  CHECK(check(worst) == StepStability::Unstable);
+  SimulationSettings dp = settings;
+  dp.integrator = Integrator::DormandPrince54;
+  CHECK(RunStepCheck(s, dp)(worst) == StepStability::NotFixedStep);
 }

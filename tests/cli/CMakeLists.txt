@@ -104,9 +104,22 @@ sjacert_cli_test(fail_on_diverge CODE 1 ARGS montecarlo --config ${D}/paper_sign
   STDOUT "converged 0/2")
 sjacert_edited_preset(high_gains.toml "\nk_s = [^\n]*" "\nk_s = [20000.0, 20000.0, 20000.0]")
 sjacert_cli_test(unstable_step CODE 2 ARGS simulate --config ${D}/high_gains.toml
+  STDERR "simulation.step: RK4 step 0.001 s is outside the stability region.*--allow-unstable-step")
+# --force replaces an --out directory and does nothing else (issue 19).
+sjacert_cli_test(unstable_step_force_is_not_enough CODE 2 ARGS simulate --config ${D}/high_gains.toml --force
   STDERR "simulation.step: RK4 step 0.001 s is outside the stability region")
-sjacert_cli_test(unstable_step_forced CODE 0 ARGS simulate --config ${D}/high_gains.toml --force --json
-  STDOUT "\"status\": \"diverged\"")
+sjacert_cli_test(unstable_step_allowed CODE 0 ARGS simulate --config ${D}/high_gains.toml --allow-unstable-step --json
+  STDOUT "\"status\": \"diverged\".*\"step_stability\": \"unstable\"")
+sjacert_cli_test(unstable_step_optimize CODE 2 ARGS optimize --config ${D}/high_gains.toml --budget 3
+  STDERR "simulation.step: RK4 step 0.001 s is outside the stability region")
+# k_s = 5000 at the 1 ms step: the guard clips for the whole horizon and the tail error looks
+# converged, but no case at a step outside the stability region counts as converged.
+sjacert_edited_preset(clipping_gains.toml "\nk_s = [^\n]*" "\nk_s = [5000.0, 5000.0, 5000.0]")
+sjacert_cli_test(unstable_step_montecarlo CODE 0 ARGS montecarlo --config ${D}/clipping_gains.toml --cases 5
+  --allow-unstable-step STDOUT "UNSTABLE.*converged 0/5, diverged 0, UNSTABLE STEP 5"
+  STDERR "warning: RK4 step 0.001 s is outside the stability region.*never counts as converged")
+sjacert_cli_test(unstable_step_envelope CODE 0 ARGS envelope --config ${D}/clipping_gains.toml --steps 1 --samples 10
+  --simulate --cases 3 --allow-unstable-step --json STDOUT "\"cases\": 3,[^}]*\"converged\": 0,.*\"cases\": 3,[^}]*\"converged\": 0,")
 # --out replaces a non-empty directory only with --force, and then whole: no old file stays.
 sjacert_cli_test(out_first CODE 0 ARGS montecarlo --cases 3 --per-case-csv --out ${O}/out_replace --force
   HAS_FILES out_replace/case_002.csv)
