@@ -288,6 +288,10 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
     set_value(mc, "failure_probability_upper_bound", bound,
               fmt::format("{}/{} converged; failure probability <= {:.3g} % (95 %)", m.converged, m.total, 100.0 * bound));
     mc.message = r.failure ? r.failure->message : std::string();
+    if (m.unstable_step > 0)
+      mc.message = fmt::format("{} of {} cases ran with an RK4 step outside the stability region of their loop and "
+                               "count as not converged (numerical results){}{}",
+                               m.unstable_step, m.total, mc.message.empty() ? "" : "; ", mc.message);
     out.push_back(mc);
   }
   if (!r.step) {
@@ -378,7 +382,9 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
 
 void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict v = verdict(ReviewCondition::Optimization,
-                               "gain optimization: the best gains no worse than the start on held-out cases", "-");
+                               "gain optimization: the best gains keep the start's certificate conditions and do no worse "
+                               "than the start on held-out cases",
+                               "-");
   if (!r.optimization) {
     not_covered(v, "not run: the optimization stage was skipped");
     out.push_back(v);
@@ -391,7 +397,8 @@ void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
     case GainOptimizationStatus::Improved:
     case GainOptimizationStatus::NoImprovement: v.status = VerdictStatus::Holds; break;
     case GainOptimizationStatus::WorseOnValidation:
-    case GainOptimizationStatus::Infeasible: v.status = VerdictStatus::Fails; break;
+    case GainOptimizationStatus::Infeasible:
+    case GainOptimizationStatus::CertificateLost: v.status = VerdictStatus::Fails; break;
   }
   v.guarantee = GuaranteeKind::Optimized;
   v.guarantee_text = fmt::format("optimized ({} evaluations of {} training cases, seed {}; no claim of global "

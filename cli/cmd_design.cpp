@@ -21,6 +21,7 @@ struct DesignCliOptions {
   bool no_validate = false;
   std::optional<int> cases;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
 };
 }  // namespace
@@ -49,6 +50,7 @@ void register_design(CLI::App& app) {
   add_output_options(*cmd, o->out,
                      "scenario.toml (the complete configuration of the best design: its state order and K) and "
                      "design.json");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o, evaluations] {
     if (evaluations->count() > 0 && o->orderings && !o->allocation)
@@ -64,7 +66,7 @@ void register_design(CLI::App& app) {
     d.validate = !o->no_validate;
     if (o->cases) d.validation_cases = *o->cases;
     d.run = c.run;
-    if (d.validate) check_step(s, d.run.simulation, o->out.force);
+    if (d.validate) check_step(s, d.run.simulation, o->allow_unstable_step);
     {
       // The allocation search evaluates one vertex p* after another (serial); the validation
       // is a Monte Carlo study.

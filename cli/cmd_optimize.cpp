@@ -23,6 +23,7 @@ namespace {
 struct OptimizeCliOptions {
   ScenarioOptions scenario;
   OutputOptions out;
+  bool allow_unstable_step = false;
   bool json = false;
   GainOptimizationOptions run;  ///< --budget, --seed and --threads bind to its fields
   std::optional<std::int64_t> train_cases;
@@ -157,11 +158,14 @@ void register_optimize(CLI::App& app) {
                    ->capture_default_str();
   add_threads_option(*cmd, g.threads);
   add_output_options(*cmd, o->out, "gains.toml, optimize.json, optimize.txt and the SVG figures");
+  add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
   cmd->callback([o, seed] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
+    // The start gains; a tuning of the search at an unstable step fails its cases instead.
+    check_step(s, c.run.simulation, o->allow_unstable_step);
     GainOptimizationOptions go = gain_optimization_options(c.run);
     go.budget = o->run.budget;
     go.seed = o->run.seed;
@@ -191,7 +195,8 @@ void register_optimize(CLI::App& app) {
     }
     if (o->json) fmt::print("{}\n", json_text(json));
     else fmt::print("{}", text);
-    if (r.status == GainOptimizationStatus::Infeasible || r.status == GainOptimizationStatus::WorseOnValidation)
+    if (r.status == GainOptimizationStatus::Infeasible || r.status == GainOptimizationStatus::WorseOnValidation ||
+        r.status == GainOptimizationStatus::CertificateLost)
       throw CommandExit{kNegativeVerdict};
   });
 }

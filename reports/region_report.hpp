@@ -1,7 +1,7 @@
 #pragma once
 /// Renderings of the attraction-region sweep (analysis/region_sweep.hpp): a text table, JSON,
 /// CSV and SVG figures.  Every number carries its guarantee: "certified" (the Lyapunov
-/// argument with the guard, exact for V(0) over the ball; ζ sampled in time), "sampled" (the
+/// argument with the guard, exact for V(0) over the ball; ζ by proven bounds in time), "sampled" (the
 /// box: vertices and uniform points with the seed; the basin: directions, seed, bisection
 /// tolerance and the Monte Carlo criterion), "exact" (the scaling windows of the tests).
 /// Nothing here prints or writes files; the command line does.

@@ -108,9 +108,22 @@ sjacert_cli_test(fail_on_diverge CODE 1 ARGS montecarlo --config ${D}/paper_sign
   STDOUT "converged 0/2")
 sjacert_edited_preset(high_gains.toml "\nk_s = [^\n]*" "\nk_s = [20000.0, 20000.0, 20000.0]")
 sjacert_cli_test(unstable_step CODE 2 ARGS simulate --config ${D}/high_gains.toml
+  STDERR "simulation.step: RK4 step 0.001 s is outside the stability region.*--allow-unstable-step")
+# --force replaces an --out directory and does nothing else (issue 19).
+sjacert_cli_test(unstable_step_force_is_not_enough CODE 2 ARGS simulate --config ${D}/high_gains.toml --force
   STDERR "simulation.step: RK4 step 0.001 s is outside the stability region")
-sjacert_cli_test(unstable_step_forced CODE 0 ARGS simulate --config ${D}/high_gains.toml --force --json
-  STDOUT "\"status\": \"diverged\"")
+sjacert_cli_test(unstable_step_allowed CODE 0 ARGS simulate --config ${D}/high_gains.toml --allow-unstable-step --json
+  STDOUT "\"status\": \"diverged\".*\"step_stability\": \"unstable\"")
+sjacert_cli_test(unstable_step_optimize CODE 2 ARGS optimize --config ${D}/high_gains.toml --budget 3
+  STDERR "simulation.step: RK4 step 0.001 s is outside the stability region")
+# k_s = 5000 at the 1 ms step: the guard clips for the whole horizon and the tail error looks
+# converged, but no case at a step outside the stability region counts as converged.
+sjacert_edited_preset(clipping_gains.toml "\nk_s = [^\n]*" "\nk_s = [5000.0, 5000.0, 5000.0]")
+sjacert_cli_test(unstable_step_montecarlo CODE 0 ARGS montecarlo --config ${D}/clipping_gains.toml --cases 5
+  --allow-unstable-step STDOUT "UNSTABLE.*converged 0/5, diverged 0, UNSTABLE STEP 5"
+  STDERR "warning: RK4 step 0.001 s is outside the stability region.*never counts as converged")
+sjacert_cli_test(unstable_step_envelope CODE 0 ARGS envelope --config ${D}/clipping_gains.toml --steps 1 --samples 10
+  --simulate --cases 3 --allow-unstable-step --json STDOUT "\"cases\": 3,[^}]*\"converged\": 0,.*\"cases\": 3,[^}]*\"converged\": 0,")
 # --out replaces a non-empty directory only with --force, and then whole: no old file stays.
 sjacert_cli_test(out_first CODE 0 ARGS montecarlo --cases 3 --per-case-csv --out ${O}/out_replace --force
   HAS_FILES out_replace/case_002.csv)
@@ -170,6 +183,17 @@ sjacert_cli_test(optimize_json CODE 0 ARGS optimize --budget 4 --train-cases 2 -
 file(WRITE ${SJACERT_CLI_DATA}/min_p_star.toml "[optimize]\nmin_p_star = 0.9\ntrain_cases = 2\nvalidate_cases = 2\n")
 sjacert_cli_test(optimize_infeasible CODE 1 ARGS optimize --preset bantam --config ${D}/min_p_star.toml --budget 4
   STDOUT "verdict: infeasible")
+# Issue 19: the certificate conditions of the start are kept (bantam with large gains satisfies
+# (33) and W > 0); turned off, a lost condition is the first line and exit 1; show-config
+# writes the keys.
+file(WRITE ${SJACERT_CLI_DATA}/large_gains.toml "[gains]\nk_s = [2000.0, 3000.0, 46000.0]\nbeta = [2000.0, 2000.0, 2000.0]\n"
+  "[simulation]\nstep = 2e-5\nhorizon = 1.0\n[optimize]\ntrain_cases = 2\nvalidate_cases = 2\n")
+file(WRITE ${SJACERT_CLI_DATA}/no_keep.toml "[optimize]\nkeep_certificate = false\n")
+sjacert_cli_test(optimize_keeps_certificate CODE 0 ARGS optimize --preset bantam --config ${D}/large_gains.toml --budget 8 --json
+  STDOUT "\"certificate_lost\": \\[\\]")
+sjacert_cli_test(optimize_certificate_lost CODE 1 ARGS optimize --preset bantam --config ${D}/large_gains.toml --config ${D}/no_keep.toml
+  --budget 6 STDOUT "^CERTIFICATE LOST: the best gains fail the k_s condition W > 0.*verdict: certificate lost")
+sjacert_cli_test(optimize_settings_written CODE 0 ARGS show-config STDOUT "bound_factor = 100.*keep_certificate = true")
 sjacert_cli_test(optimize_bad_budget CODE 2 ARGS optimize --budget 1 STDERR "--budget")
 sjacert_cli_test(optimize_bad_algorithm CODE 2 ARGS optimize --algorithm crs2+frobnicate STDERR "--algorithm")
 sjacert_cli_test(optimize_same_seeds CODE 2 ARGS optimize --validate-seed 1 --out ${O}/out_opt_seed
