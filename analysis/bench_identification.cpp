@@ -8,6 +8,7 @@
 
 #include "model/input_error.hpp"
 #include "solvers/identification_residuals.hpp"
+#include "solvers/residual_whiteness.hpp"
 #include "solvers/student_t.hpp"
 
 namespace sjacert {
@@ -100,6 +101,8 @@ void validate(const BenchIdentificationOptions& o) {
     throw InputError("--variance-ratio", fmt::format("{:g} must be non-negative (0: v exact)", o.variance_ratio));
   if (!(o.outlier_weight > 0.0 && o.outlier_weight <= 1.0))
     throw InputError("outlier_weight", fmt::format("{:g} must lie in (0, 1]", o.outlier_weight));
+  if (!(o.runs_level > 0.0 && o.runs_level < 1.0))
+    throw InputError("runs_level", fmt::format("{:g} must lie strictly between 0 and 1", o.runs_level));
   if (auto reason = o.solver.invalid_reason()) throw InputError("solver options", *reason);
 }
 
@@ -142,7 +145,7 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
   const int m = static_cast<int>(data.arrays.size());
   double sum_sq_all = 0.0;
   int samples_all = 0;
-  std::vector<std::string> not_identified, failed;
+  std::vector<std::string> not_identified, failed, rejected;
 
   for (int j = 0; j < m; ++j) {
     const std::vector<BenchSample>& samples = data.arrays[static_cast<std::size_t>(j)];
@@ -209,6 +212,26 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
       }
     }
     est.rms_residual = std::sqrt(sum_u2 / N);
+    // Lack of fit: runs of the residual signs in the order of v.  Samples at one voltage have no
+    // order among themselves: their mean residual stands for them (independent, zero-mean means
+    // keep the test exact).
+    std::vector<std::size_t> by_v(samples.size());
+    for (std::size_t i = 0; i < by_v.size(); ++i) by_v[i] = i;
+    std::sort(by_v.begin(), by_v.end(), [&](std::size_t a, std::size_t b) { return samples[a].v < samples[b].v; });
+    std::vector<double> ordered;
+    for (std::size_t i = 0; i < by_v.size();) {
+      std::size_t end = i;
+      double sum = 0.0;
+      for (; end < by_v.size() && samples[by_v[end]].v == samples[by_v[i]].v; ++end) sum += fit.residuals[by_v[end]](0);
+      ordered.push_back(sum / static_cast<double>(end - i));
+      i = end;
+    }
+    est.residual_runs = runs_test(ordered);
+    if (est.residual_runs.p_value < options.runs_level)
+      rejected.push_back(fmt::format("array {} ({} runs of residual signs in the order of v where {:.1f} are expected "
+                                     "for independent errors, p = {:.2g})",
+                                     j + 1, est.residual_runs.runs, est.residual_runs.expected,
+                                     est.residual_runs.p_value));
     sum_sq_all += sum_u2;
     samples_all += N;
     double variance = sum_f2 / est.dof;
@@ -244,6 +267,7 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
       } else {
         p.status = ParameterStatus::Estimated;
         p.std_error = std::sqrt(C(k, k));
+        p.model_error = 0.0;  // the bench curve has no sampling error of its own
         p.interval = {p.value - est.t_quantile * p.std_error, p.value + est.t_quantile * p.std_error};
       }
     }
@@ -298,6 +322,12 @@ IdentificationResult identify_bench(const BenchData& data, const BenchIdentifica
   if (!failed.empty()) {
     result.status = IdentificationStatus::SolverFailed;
     result.message = "the solver did not converge for " + join(failed);
+  } else if (!rejected.empty()) {
+    result.status = IdentificationStatus::ModelRejected;
+    result.message = "the residuals reject model (2) for " + join(rejected) + " of " + data.source +
+                     ": the curve u = theta2 - theta1/v misses the data's shape; no interval is valid";
+    for (ArrayEstimate& a : result.arrays)
+      for (ParameterEstimate* p : {&a.theta1, &a.theta2}) p->interval = {};
   } else if (!not_identified.empty()) {
     result.status = IdentificationStatus::NotIdentifiable;
     result.message = "not identified from " + data.source + ": " + join(not_identified);

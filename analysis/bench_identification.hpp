@@ -26,6 +26,13 @@
 /// Identifiability: the rank of J (solvers/least_squares.hpp); an array whose samples all share
 /// one voltage determines only θ2 − θ1/v, and is reported so.
 /// Outliers: the samples whose robust weight ρ'(f²) is below `outlier_weight`.
+/// Lack of fit: the residual signs of each array, ordered by v (samples at one voltage by their
+/// mean), are tested for too few runs (Wald–Wolfowitz, exact; solvers/residual_whiteness.hpp).  Data that the curve (2) does not
+/// describe (another law u(v), a drift with the voltage) leave residuals of one sign over whole
+/// ranges of v, and the intervals, which assume the curve, would not cover the truth; an array
+/// whose runs test rejects at `runs_level` makes the status ModelRejected (no interval is
+/// valid).  Signs only, so outliers and the robust loss do not disturb it; six arrays at 1e-3
+/// each refuse clean data with probability below 0.6 %.
 
 #include "analysis/identification.hpp"
 #include "model/bench_data.hpp"
@@ -42,6 +49,8 @@ struct BenchIdentificationOptions {
   /// A sample is an outlier when its robust weight ρ'(f²) is below this: Huber then flags
   /// |f| > 2a, Cauchy |f| > a (about 0.7 % and 1.7 % of clean Gaussian samples).
   double outlier_weight = 0.5;
+  /// Level of the runs test of each array (p-value below it: the curve (2) does not fit).
+  double runs_level = 1e-3;
   LeastSquaresOptions solver;
 };
 

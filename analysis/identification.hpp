@@ -8,7 +8,12 @@
 /// interval θ̂ ± t_{(1+L)/2, ν}·se covers the true θ with probability L when the model holds
 /// and the errors are independent, zero-mean Gaussian with the assumed relative variances; for
 /// a model linear in θ (bench data with v exact and no robust loss) this is exact, otherwise
-/// asymptotic.  The assumptions of each method are listed on its options.
+/// asymptotic.  A flight log, whose errors are mostly the log's own model error (v is only
+/// known at the samples), widens the half-width to a deterministic allowance for it
+/// (ParameterEstimate::model_error).  The residuals are tested for the structure each method
+/// assumes (solvers/residual_whiteness.hpp); a fit whose residuals reject its model has status
+/// ModelRejected and no interval is offered as valid.  The assumptions of each method are
+/// listed on its options.
 
 #include <array>
 #include <limits>
@@ -21,6 +26,7 @@
 #include <Eigen/Dense>
 
 #include "solvers/least_squares.hpp"
+#include "solvers/residual_whiteness.hpp"
 
 namespace sjacert {
 
@@ -48,7 +54,11 @@ struct ParameterEstimate {
   double value = std::numeric_limits<double>::quiet_NaN();
   /// sqrt of the diagonal of the covariance scaled by the residual variance; NaN unless Estimated.
   double std_error = std::numeric_limits<double>::quiet_NaN();
-  ConfidenceInterval interval;  ///< value ± t·std_error at the result's level; NaN unless Estimated
+  /// value ± max(t·std_error, model_error) at the result's level; NaN unless Estimated
+  ConfidenceInterval interval;
+  /// Flight log: the allowance for model error in the half-width, κ·sqrt((JᵀJ)⁻¹_cc)·‖f‖
+  /// (analysis/flight_identification.hpp); 0 for bench data, NaN unless Estimated.
+  double model_error = std::numeric_limits<double>::quiet_NaN();
   ParameterStatus status = ParameterStatus::NotIdentifiable;
 };
 
@@ -66,6 +76,9 @@ struct ArrayEstimate {
   std::vector<int> outlier_samples;  ///< indices (into the array's data) of the down-weighted samples
   std::vector<int> outlier_lines;    ///< their CSV lines (0 for generated data)
   std::vector<double> robust_weights;  ///< ρ'(s) per sample, in the order of the data
+  /// Runs test of the residual signs in the order of v (solvers/residual_whiteness.hpp): too
+  /// few runs mean the curve (2) misses the data's shape.
+  RunsTest residual_runs;
   LeastSquaresSummary solver;
 };
 
@@ -83,11 +96,15 @@ inline constexpr std::array<std::pair<IdentificationMethod, std::string_view>, 3
      {IdentificationMethod::FlightOutputError, "flight_output_error"}}};
 constexpr const auto& enum_names(IdentificationMethod) { return kIdentificationMethodNames; }
 
-enum class IdentificationStatus { Identified, NotIdentifiable, SolverFailed };
-inline constexpr std::array<std::pair<IdentificationStatus, std::string_view>, 3> kIdentificationStatusNames{
+/// Identified: every fitted parameter has an interval and the residuals do not reject the
+/// model.  ModelRejected: the residuals contradict the model the intervals rest on (structure
+/// the method cannot attribute to noise or bound as hold error); no box is formed from it.
+enum class IdentificationStatus { Identified, NotIdentifiable, SolverFailed, ModelRejected };
+inline constexpr std::array<std::pair<IdentificationStatus, std::string_view>, 4> kIdentificationStatusNames{
     {{IdentificationStatus::Identified, "identified"},
      {IdentificationStatus::NotIdentifiable, "not_identifiable"},
-     {IdentificationStatus::SolverFailed, "solver_failed"}}};
+     {IdentificationStatus::SolverFailed, "solver_failed"},
+     {IdentificationStatus::ModelRejected, "model_rejected"}}};
 constexpr const auto& enum_names(IdentificationStatus) { return kIdentificationStatusNames; }
 
 struct IdentificationResult {
@@ -112,16 +129,20 @@ struct IdentificationResult {
   int dof = 0;                 ///< residuals − rank
   double sigma = std::numeric_limits<double>::quiet_NaN();   ///< residual standard deviation
   double t_quantile = std::numeric_limits<double>::quiet_NaN();
-  /// Lag-1 autocorrelation ρ1 of the residuals (per state, within segments, pooled): about 0
-  /// (± 1/√samples) for white errors.  Correlated residuals (model error, e.g. v recorded too
-  /// slowly for its linear interpolation) violate the intervals' assumption; for AR(1)
-  /// residuals the intervals are too narrow by about sqrt((1 + ρ1)/(1 − ρ1)).
+  /// Lag-1 autocorrelation ρ1 of the residuals (per state, pooled; energy-weighted): about 0
+  /// (± 1/√samples) for white errors, near 1 for a slowly varying error the model misses;
+  /// and its test (solvers/residual_whiteness.hpp).
   double residual_lag1_correlation = std::numeric_limits<double>::quiet_NaN();
-  int segments = 0;            ///< output-error segments, each with its own initial state
-  int substeps = 0;            ///< RK4 steps per sample interval
+  Lag1AutocorrelationTest whiteness;
+  int hac_bandwidth = 0;       ///< lags of the Newey–West covariance of the standard errors
+  /// ‖residuals‖, the scale of the model-error allowance (ParameterEstimate::model_error).
+  double residual_norm = std::numeric_limits<double>::quiet_NaN();
+  double record_interval = std::numeric_limits<double>::quiet_NaN();  ///< largest sample interval, s
+  double quadrature_step = std::numeric_limits<double>::quiet_NaN();  ///< largest step of the gust integral, s
+  long long quadrature_steps = 0;  ///< steps of that integral over the whole log
   Eigen::VectorXd t;           ///< sample times
   Eigen::MatrixXd x_measured;  ///< K×n
-  Eigen::MatrixXd x_model;     ///< K×n, the plant driven by the recorded v with the estimates
+  Eigen::MatrixXd x_model;     ///< K×n, the one-step prediction with the estimates (row 0: recorded)
 
   bool identifiable() const { return status == IdentificationStatus::Identified; }
 };

@@ -63,7 +63,14 @@ IdentifiedBox identified_box(const IdentificationResult& r, const Scenario& sc, 
   source = fmt::format("{}: {:g} % confidence intervals ({}, loss {})", command, level_percent,
                            to_string(r.method), to_string(r.loss));
   if (!held.empty()) source += fmt::format("; {} held from {}", held, sc.source);
-  if (!missing.empty()) {
+  if (r.status != IdentificationStatus::Identified && r.status != IdentificationStatus::NotIdentifiable) {
+    box.status = BoxStatus::Rejected;
+    box.message = fmt::format("no box: the identification from {} is {}, its intervals are not valid", r.source,
+                              to_string(r.status));
+  } else if (r.status == IdentificationStatus::NotIdentifiable && missing.empty()) {
+    box.status = BoxStatus::NotIdentifiable;
+    box.message = "no box: " + r.message;
+  } else if (!missing.empty()) {
     box.status = BoxStatus::NotIdentifiable;
     box.message = "no box: " + join(missing) + " not estimated from " + r.source;
   } else if (!not_positive.empty()) {

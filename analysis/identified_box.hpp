@@ -7,8 +7,9 @@
 /// The box covers every true θ* with the intervals' joint confidence, which is at least
 /// 1 − 2m·(1 − L) by Bonferroni (each interval alone has level L), under the assumptions of
 /// the identification.  Parameters held at the scenario's value keep the scenario's estimate
-/// and its (symmetric) deviation.  A box is formed only when every parameter is estimated or
-/// held, and every lower end is positive (minus < 1).
+/// and its (symmetric) deviation.  A box is formed only when the identification's status is
+/// Identified (not when its residuals reject the model or the solver failed), every parameter
+/// is estimated or held, and every lower end is positive (minus < 1).
 
 #include <array>
 #include <string>
@@ -22,10 +23,10 @@
 
 namespace sjacert {
 
-enum class BoxStatus { Formed, NotIdentifiable, NotPositive };
-inline constexpr std::array<std::pair<BoxStatus, std::string_view>, 3> kBoxStatusNames{
+enum class BoxStatus { Formed, NotIdentifiable, NotPositive, Rejected };
+inline constexpr std::array<std::pair<BoxStatus, std::string_view>, 4> kBoxStatusNames{
     {{BoxStatus::Formed, "formed"}, {BoxStatus::NotIdentifiable, "not_identifiable"},
-     {BoxStatus::NotPositive, "not_positive"}}};
+     {BoxStatus::NotPositive, "not_positive"}, {BoxStatus::Rejected, "rejected"}}};
 constexpr const auto& enum_names(BoxStatus) { return kBoxStatusNames; }
 
 /// The box in the scenario's own terms: put theta_hat into Scenario::theta_hat and uncertainty

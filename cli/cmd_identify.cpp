@@ -29,7 +29,7 @@ struct IdentifyOptions {
   ScenarioOptions scenario;
   std::string bench, flight;
   std::optional<std::string> loss;
-  std::optional<double> loss_scale, level, variance_ratio, segment;
+  std::optional<double> loss_scale, level, variance_ratio;
   std::optional<std::string> theta2, gust_scale;
   std::string box_out;
   OutputOptions out;
@@ -129,8 +129,6 @@ void register_identify(CLI::App& app) {
       ->check(kFinite);
   cmd->add_option("--theta2", o->theta2, "Flight: fit theta2, or hold it at the scenario's theta2_hat (fit|hold)");
   cmd->add_option("--gust-scale", o->gust_scale, "Flight: hold the gust amplitude at the scenario's, or fit a scale (hold|fit)");
-  cmd->add_option("--segment", o->segment, "Flight: output-error segment length in s (default: from the plant)")
-      ->check(kFinite);
   cmd->add_option("--box-out", o->box_out, "Write the identified box as a TOML fragment for --config");
   add_output_options(*cmd, o->out, "identification.json and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
@@ -143,7 +141,6 @@ void register_identify(CLI::App& app) {
     reject_unless(bench, "--variance-ratio", o->variance_ratio.has_value(), "only for --bench");
     reject_unless(!bench, "--theta2", o->theta2.has_value(), "only for --flight");
     reject_unless(!bench, "--gust-scale", o->gust_scale.has_value(), "only for --flight");
-    reject_unless(!bench, "--segment", o->segment.has_value(), "only for --flight");
     if (!o->box_out.empty()) check_file_path("--box-out", o->box_out);
     check_output_target(o->out);
     const Configuration configuration = load_configuration(o->scenario);
@@ -172,13 +169,12 @@ void register_identify(CLI::App& app) {
       command = "identify --bench " + o->bench;
     } else {
       FlightIdentificationOptions fo;
+      // The log is integrated no coarser than the scenario's simulation step, within its budget.
+      fo.max_step = configuration.run.simulation.step;
+      fo.max_steps = configuration.run.simulation.max_steps;
       if (o->level) fo.level = *o->level;
       if (o->theta2) fo.theta2 = parse_enum<FitChoice>("--theta2", *o->theta2, "choice");
       if (o->gust_scale) fo.gust_scale = parse_enum<FitChoice>("--gust-scale", *o->gust_scale, "choice");
-      if (o->segment) {
-        if (!(*o->segment > 0.0)) throw InputError("--segment", fmt::format("{:g} must be positive", *o->segment));
-        fo.segment_duration = *o->segment;
-      }
       const FlightLog log = load_flight_csv(o->flight, s.n(), s.m());
       r = identify_flight(s, log, fo);
       if (o->out.requested()) figures = flight_identification_figures(r, s);

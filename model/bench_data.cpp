@@ -6,6 +6,7 @@
 
 #include "model/csv_table.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 
 namespace sjacert {
 
@@ -26,6 +27,10 @@ BenchData bench_data_from_table(const CsvTable& table, int arrays) {
     s.line = table.lines[static_cast<std::size_t>(r)];
     if (!(s.v > 0.0))
       throw InputError(table.where(r, c_v), fmt::format("{:g} must be positive (model (2) needs v > 0)", s.v));
+    if (s.v < 1.0 / kMaxInputMagnitude)
+      throw InputError(table.where(r, c_v), fmt::format("{:g} is below {:g}: 1/v, the regressor of model (2), would "
+                                                        "exceed the largest accepted magnitude {:g}",
+                                                        s.v, 1.0 / kMaxInputMagnitude, kMaxInputMagnitude));
     if (c_weight) {
       s.weight = table.values(r, *c_weight);
       if (!(s.weight > 0.0)) throw InputError(table.where(r, *c_weight), fmt::format("{:g} must be positive", s.weight));

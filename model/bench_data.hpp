@@ -5,7 +5,7 @@
 /// CSV (model/csv_table.hpp) with header `array,v,u` and an optional `weight` column, columns in
 /// any order, other columns ignored, any number of rows per array in any order:
 ///   array   index 1..m of the SJA array (an integer)
-///   v       voltage signal, > 0 (the scenario's units of v)
+///   v       voltage signal, ≥ 1e-12 (the scenario's units of v; 1/v is capped as every number)
 ///   u       measured virtual deflection, deg
 ///   weight  relative weight > 0 (inverse relative variance of u), default 1
 /// Bad data is an InputError naming the file and line: a non-number, a non-positive v or

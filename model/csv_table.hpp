@@ -3,10 +3,15 @@
 ///
 /// Format: fields separated by commas, surrounding blanks ignored, no quoting; blank lines and
 /// lines starting with '#' are skipped; CRLF line ends are accepted.  Numbers are parsed with
-/// std::from_chars (independent of the locale) and must be finite.  Every error is an
-/// InputError naming the file and line, and the column where there is one:
+/// std::from_chars (independent of the locale) and must be finite and at most
+/// kMaxInputMagnitude (1e12, the cap of configurations) in magnitude.  A NUL byte anywhere is
+/// an error (a binary file).  Every error is an InputError naming the file and line, and the
+/// column where there is one, in one printable line (control bytes quoted from the file are
+/// written \xNN):
 ///     bench.csv:7: column 'v': 'abc' is not a number
+///     bench.csv:8: column 'u': 1e+308 exceeds the largest accepted magnitude 1e+12
 ///     bench.csv:9: expected 3 fields (as in the header), got 4
+///     bench.csv:10: contains a NUL byte (at character 5): not a text CSV file
 ///     bench.csv: missing required column 'u' (header: array, v)
 
 #include <optional>

@@ -4,6 +4,7 @@
 
 #include "model/csv_table.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 
 namespace sjacert {
 
@@ -33,6 +34,10 @@ FlightLog flight_log_from_table(const CsvTable& table, int states, int arrays) {
       log.v(k, j) = table.values(k, c);
       if (!(log.v(k, j) > 0.0))
         throw InputError(table.where(k, c), fmt::format("{:g} must be positive (model (2) needs v > 0)", log.v(k, j)));
+      if (log.v(k, j) < 1.0 / kMaxInputMagnitude)
+        throw InputError(table.where(k, c), fmt::format("{:g} is below {:g}: 1/v, the input of model (2), would exceed "
+                                                        "the largest accepted magnitude {:g}",
+                                                        log.v(k, j), 1.0 / kMaxInputMagnitude, kMaxInputMagnitude));
     }
   }
   return log;

@@ -4,7 +4,8 @@
 ///
 /// CSV (model/csv_table.hpp) with the columns `t`, `x1`..`xn` and `v1`..`vm`, the names that
 /// `sjacert simulate --out` writes (simulation.csv); every other column (x_m, e, u_d, u, f,
-/// clipped, …) is ignored, so a real log needs only these.  t in s, strictly increasing; v > 0.
+/// clipped, …) is ignored, so a real log needs only these.  t in s, strictly increasing;
+/// v ≥ 1/kMaxInputMagnitude = 1e-12 (model (2) uses 1/v, and every number is capped at 1e12).
 /// Errors are InputErrors naming the file and line (and column).
 
 #include <string>
@@ -24,7 +25,8 @@ struct FlightLog {
 
 struct CsvTable;
 
-/// At least two samples: one interval of the plant to integrate.
+/// At least two samples: one interval of the plant (whether they determine anything is the
+/// identification's finding, not an input error).
 inline constexpr int kMinFlightSamples = 2;
 
 /// Validates a parsed table for n states and m arrays.

@@ -19,7 +19,7 @@ namespace {
 /// Beyond it the closed loop's sums of products leave double range (or keep no significant
 /// digit) for states up to the divergence bound, and the disturbance analysis would sample
 /// meaningless signals; no physical model needs it.
-constexpr double kMaxMagnitude = 1e12;
+constexpr double kMaxMagnitude = kMaxInputMagnitude;
 /// The guard margin must survive the subtraction θ̂2 − ε_sat: below this fraction of θ̂2 it is
 /// lost in rounding and the inverse (5) divides by zero.
 constexpr double kMinRelativeGuardMargin = 1e-12;

@@ -8,6 +8,11 @@
 
 namespace sjacert {
 
+/// Largest magnitude accepted for any number read from a user's file (a scenario's matrices,
+/// gains and states; a CSV cell).  Beyond it sums of products leave double range (or keep no
+/// significant digit), and no physical model needs it.
+inline constexpr double kMaxInputMagnitude = 1e12;
+
 /// The shortest decimal that reads back as the same double ("0.1", "1e-07", "inf").
 std::string format_value(double value);
 

@@ -36,19 +36,41 @@ nlohmann::json solver_json(const LeastSquaresSummary& s) {
 nlohmann::json parameter_json(const ParameterEstimate& p) {
   return {{"value", number_or_null(p.value)},
           {"std", number_or_null(p.std_error)},
+          {"model_error", number_or_null(p.model_error)},
           {"interval", interval_json(p.interval)},
           {"status", p.status}};
 }
 
-/// Above this lag-1 autocorrelation of the residuals the text warns that the intervals'
-/// white-noise assumption fails (AR(1) residuals then narrow them by sqrt(1.2/0.8) ≈ 1.22x or more).
-constexpr double kCorrelatedResiduals = 0.2;
+nlohmann::json runs_json(const RunsTest& t) {
+  return {{"runs", t.runs}, {"positive", t.positive}, {"negative", t.negative},
+          {"expected", number_or_null(t.expected)}, {"p_value", number_or_null(t.p_value)}};
+}
+
+/// The parameters without an interval, with why ("theta1[3] (not_identifiable)").
+std::vector<std::string> unidentified(const IdentificationResult& r) {
+  std::vector<std::string> out;
+  auto add = [&](const ParameterEstimate& p, const std::string& name) {
+    if (p.status == ParameterStatus::NotIdentifiable || p.status == ParameterStatus::AtBound)
+      out.push_back(fmt::format("{} ({})", name, to_string(p.status)));
+  };
+  for (const ArrayEstimate& a : r.arrays) {
+    add(a.theta1, fmt::format("theta1[{}]", a.index));
+    add(a.theta2, fmt::format("theta2[{}]", a.index));
+  }
+  if (r.gust_scale) add(*r.gust_scale, "gust_scale");
+  return out;
+}
 
 bool is_bench(const IdentificationResult& r) { return r.method != IdentificationMethod::FlightOutputError; }
 
 std::string estimate_text(const ParameterEstimate& p) {
   switch (p.status) {
     case ParameterStatus::Estimated:
+      if (!std::isfinite(p.interval.lower) || !std::isfinite(p.interval.upper))
+        return fmt::format("{} ± {} (no valid interval)", num(p.value, 5), num(p.std_error, 2));
+      if (p.model_error > 0.0)
+        return fmt::format("{} ± {}, model {} [{}, {}]", num(p.value, 5), num(p.std_error, 2), num(p.model_error, 2),
+                           num(p.interval.lower, 5), num(p.interval.upper, 5));
       return fmt::format("{} ± {} [{}, {}]", num(p.value, 5), num(p.std_error, 2), num(p.interval.lower, 5),
                          num(p.interval.upper, 5));
     case ParameterStatus::Held: return fmt::format("{} (held)", num(p.value, 5));
@@ -144,14 +166,17 @@ IdentificationGuarantee identification_guarantee(const IdentificationResult& r) 
       break;
     case IdentificationMethod::FlightOutputError:
       g.estimates = fmt::format(
-          "estimated: output error of the plant (1), (2), (4) driven by the recorded v, {} segments with their own "
-          "initial state, RK4 with {} steps per sample, Levenberg-Marquardt (Ceres); a local minimum",
-          r.segments, r.substeps);
+          "estimated: one-step prediction error of the exact discrete plant (1), (2), (4) with 1/v linear between "
+          "samples (record interval up to {} s), least squares (Ceres); the problem is linear, so the minimum is the "
+          "global one",
+          num(r.record_interval, 3));
       g.intervals = fmt::format(
-          "{:g} % confidence intervals, Student t with {} degrees of freedom; asymptotic, for an exact model "
-          "(A, B, gust known, v linear between samples and exact) and independent Gaussian errors of x with one "
-          "variance; colored errors make them too narrow",
-          pct, r.dof);
+          "half-width max(t se, model-error allowance): se the Newey-West standard error ({} lags), t the {:g} % "
+          "Student quantile with {} degrees of freedom, and the allowance sqrt((J^T J)^-1) times the residual norm, "
+          "which bounds the error of the estimate for any error of the data (model error of the log, noise) of "
+          "which the fit absorbs no more than it leaves in the residuals; deterministic under that condition, for "
+          "A, B, the gust and v at the samples exact",
+          r.hac_bandwidth, pct, r.dof);
       break;
   }
   return g;
@@ -190,6 +215,8 @@ nlohmann::json identification_json(const IdentificationResult& r) {
                         {"theta2_interval", interval_json(a.theta2.interval)},
                         {"theta1_status", a.theta1.status},
                         {"theta2_status", a.theta2.status},
+                        {"theta1_model_error", number_or_null(a.theta1.model_error)},
+                        {"theta2_model_error", number_or_null(a.theta2.model_error)},
                         {"outliers", a.outlier_lines},
                         {"outlier_samples", a.outlier_samples}};
     if (is_bench(r)) {
@@ -199,6 +226,7 @@ nlohmann::json identification_json(const IdentificationResult& r) {
       j["sigma"] = number_or_null(a.sigma);
       j["rms_residual"] = number_or_null(a.rms_residual);
       j["loss_scale"] = number_or_null(a.loss_scale);
+      j["residual_runs"] = runs_json(a.residual_runs);
       j["solver"] = solver_json(a.solver);
     }
     arrays.push_back(std::move(j));
@@ -230,10 +258,15 @@ nlohmann::json identification_json(const IdentificationResult& r) {
   if (!is_bench(r)) {
     out["flight"] = {{"dof", r.dof},
                      {"residual_lag1_correlation", number_or_null(r.residual_lag1_correlation)},
+                     {"whiteness_z", number_or_null(r.whiteness.z)},
+                     {"whiteness_p_value", number_or_null(r.whiteness.p_value)},
+                     {"residual_norm", number_or_null(r.residual_norm)},
+                     {"hac_bandwidth", r.hac_bandwidth},
                      {"sigma", number_or_null(r.sigma)},
                      {"t_quantile", number_or_null(r.t_quantile)},
-                     {"segments", r.segments},
-                     {"substeps", r.substeps}};
+                     {"record_interval", number_or_null(r.record_interval)},
+                     {"quadrature_step", number_or_null(r.quadrature_step)},
+                     {"quadrature_steps", r.quadrature_steps}};
     if (r.gust_scale) out["gust_scale"] = parameter_json(*r.gust_scale);
   }
   return out;
@@ -264,24 +297,38 @@ std::string identification_text(const IdentificationResult& r) {
     out += fmt::format("gust scale: {}\n", estimate_text(*r.gust_scale));
   out += fmt::format("\nrms residual: {} over {} residuals", num(r.rms_residual, 4), r.residuals);
   if (!is_bench(r))
-    out += fmt::format(" (state units); sigma {} with {} degrees of freedom; {} segments, {} RK4 steps per sample",
-                       num(r.sigma, 4), r.dof, r.segments, r.substeps);
+    out += fmt::format(" (state units); sigma {} with {} degrees of freedom; gust integral in {} steps",
+                       num(r.sigma, 4), r.dof, r.quadrature_steps);
   out += "\n";
-  if (!is_bench(r) && r.residual_lag1_correlation > kCorrelatedResiduals) {
-    const double rho = std::min(r.residual_lag1_correlation, 1.0 - 1e-12);
-    out += fmt::format(
-        "WARNING: the residuals are correlated (lag-1 autocorrelation {:.3f}): model error dominates the noise "
-        "(e.g. v recorded too slowly for its linear interpolation), and the intervals, which assume white errors, "
-        "are too narrow, by about {:.2g}x for AR(1) residuals.\n",
-        r.residual_lag1_correlation, std::sqrt((1.0 + rho) / (1.0 - rho)));
+  if (!is_bench(r)) {
+    out += fmt::format("residuals: lag-1 autocorrelation {} (whiteness z = {}, p = {}); norm {}, the scale of the "
+                       "model-error allowance\n",
+                       num(r.whiteness.correlation, 3), num(r.whiteness.z, 3), num(r.whiteness.p_value, 2),
+                       num(r.residual_norm, 4));
+  } else {
+    for (const ArrayEstimate& a : r.arrays)
+      if (a.residual_runs.p_value < 0.05)
+        out += fmt::format("array {}: {} runs of residual signs in the order of v, {} expected (p = {})\n", a.index,
+                           a.residual_runs.runs, num(a.residual_runs.expected, 3), num(a.residual_runs.p_value, 2));
   }
   out += fmt::format("identifiability: Jacobian rank {} of {} free parameters", r.rank, r.free_parameters);
-  if (r.null_space.empty()) {
-    out += ", every estimated parameter identifiable\n";
+  const std::vector<std::string> missing = unidentified(r);
+  if (missing.empty() && r.null_space.empty()) {
+    out += r.rank == r.free_parameters
+               ? ", every estimated parameter identifiable\n"
+               : ", every estimated parameter identifiable (the missing rank is in the nuisance parameters)\n";
   } else {
-    out += fmt::format("; not determined by the data along {} direction{} (relative units dtheta/theta):\n",
-                       r.null_space.size(), r.null_space.size() == 1 ? "" : "s");
-    for (const NullDirection& d : r.null_space) out += "  " + null_direction_text(d) + "\n";
+    if (!missing.empty()) {
+      out += "; without an interval:";
+      for (std::size_t i = 0; i < missing.size(); ++i) out += (i ? ", " : " ") + missing[i];
+    }
+    if (!r.null_space.empty()) {
+      out += fmt::format("; not determined by the data along {} direction{} (relative units dtheta/theta):\n",
+                         r.null_space.size(), r.null_space.size() == 1 ? "" : "s");
+      for (const NullDirection& d : r.null_space) out += "  " + null_direction_text(d) + "\n";
+    } else {
+      out += "\n";
+    }
   }
   out += "covariance: " + r.covariance + "\n";
   out += fmt::format("solver: {}, {} iterations, final cost {} ({})\n", to_string(r.solver.termination),
@@ -349,7 +396,7 @@ Figures flight_identification_figures(const IdentificationResult& r, const Scena
   const std::vector<double> t(r.t.data(), r.t.data() + r.t.size());
   for (Eigen::Index i = 0; i < r.x_measured.cols(); ++i) {
     PlotSpec spec;
-    spec.title = fmt::format("State x{}: flight log and output-error fit", i + 1);
+    spec.title = fmt::format("State x{}: flight log and one-step prediction of the fit", i + 1);
     spec.x_label = "t [s]";
     spec.y_label = fmt::format("x{} [{}]", i + 1, sc.state_units);
     PlotSeries measured, model;
@@ -360,7 +407,7 @@ Figures flight_identification_figures(const IdentificationResult& r, const Scena
     }
     measured.label = "recorded";
     measured.color = 2;
-    model.label = "model fit";
+    model.label = "one-step prediction";
     model.color = 1;
     model.dashed = true;
     spec.series.push_back(std::move(measured));

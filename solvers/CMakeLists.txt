@@ -13,7 +13,8 @@ sjacert_library(solvers
     random_stream.cpp
     student_t.cpp
     least_squares.cpp
-    identification_residuals.cpp)
+    identification_residuals.cpp
+    residual_whiteness.cpp)
 target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)
 # The RK4 stepper is the reference for the batched kernel (analysis/batch_kernel_impl.hpp),
 # which does not fuse multiply-adds; neither may the stepper.

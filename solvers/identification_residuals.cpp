@@ -46,24 +46,21 @@ struct SjaSampleEiv {
   }
 };
 
-struct OpenLoopSegmentError {
-  std::shared_ptr<const OpenLoopSegment> segment;
-  Eigen::MatrixXd x_measured;  // K×n
+struct OneStepError {
+  std::shared_ptr<const SampledLog> log;
   template <class T>
   bool operator()(T const* const* p, T* residual) const {
-    const Eigen::Index K = x_measured.rows(), n = x_measured.cols();
-    std::vector<T> x(static_cast<std::size_t>(K * n));
-    predict_open_loop(*segment, p[0], p[1], p[2][0], p[3], x.data());
-    for (Eigen::Index k = 0; k < K; ++k)
-      for (Eigen::Index i = 0; i < n; ++i)
-        residual[k * n + i] = x[static_cast<std::size_t>(k * n + i)] - x_measured(k, i);
+    const Eigen::Index K = log->samples(), n = log->x.cols();
+    predict_one_step(*log, p[0], p[1], p[2][0], residual);
+    for (Eigen::Index k = 0; k + 1 < K; ++k)
+      for (Eigen::Index i = 0; i < n; ++i) residual[k * n + i] -= log->x(k + 1, i);
     return true;
   }
 };
 
-/// Derivatives with respect to 8 parameters per pass (a segment of the bantam log has
-/// 2·6 + 1 + 3 = 16, so two passes).
-constexpr int kSegmentStride = 8;
+/// Derivatives with respect to 8 parameters per pass (bantam has 2·6 + 1 = 13, so two passes
+/// over the recursion, which is linear in all of them).
+constexpr int kOneStepStride = 8;
 
 }  // namespace
 
@@ -81,17 +78,14 @@ std::shared_ptr<const ResidualFunction> sja_sample_residual_eiv(double v, double
   return std::make_shared<CeresResidual>(std::unique_ptr<ceres::CostFunction>(cost));
 }
 
-std::shared_ptr<const ResidualFunction> open_loop_segment_residual(
-    std::shared_ptr<const OpenLoopSegment> segment, Eigen::MatrixXd x_measured) {
-  const Eigen::Index n = segment->A->rows(), m = segment->B->cols();
-  assert(x_measured.rows() == segment->t.size() && x_measured.cols() == n);
-  const auto residuals = static_cast<int>(x_measured.size());
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<OpenLoopSegmentError, kSegmentStride>(
-      new OpenLoopSegmentError{std::move(segment), std::move(x_measured)});
+std::shared_ptr<const ResidualFunction> one_step_residual(std::shared_ptr<const SampledLog> log) {
+  assert(!log->plants.empty() && log->samples() >= 2);
+  const Eigen::Index n = log->x.cols(), m = log->w.cols();
+  const auto residuals = static_cast<int>((log->samples() - 1) * n);
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<OneStepError, kOneStepStride>(new OneStepError{std::move(log)});
   cost->AddParameterBlock(static_cast<int>(m));
   cost->AddParameterBlock(static_cast<int>(m));
   cost->AddParameterBlock(1);
-  cost->AddParameterBlock(static_cast<int>(n));
   cost->SetNumResiduals(residuals);
   return std::make_shared<CeresResidual>(std::unique_ptr<ceres::CostFunction>(cost));
 }

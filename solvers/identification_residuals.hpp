@@ -1,6 +1,6 @@
 #pragma once
 /// Residual blocks of the SJA identification, differentiated automatically (ceres::Jet) from
-/// the templated model of model/: the SJA curve (2) for bench samples and the open-loop plant
+/// the templated model of model/: the SJA curve (2) for bench samples and the sampled plant
 /// (1), (2), (4) for flight logs.  This is the one place where solvers/ instantiates model/
 /// templates (dependency-free headers: Eigen only); the header itself shows no Ceres type.
 
@@ -23,10 +23,9 @@ std::shared_ptr<const ResidualFunction> sja_sample_residual(double v, double u, 
 std::shared_ptr<const ResidualFunction> sja_sample_residual_eiv(double v, double u, double weight,
                                                                 double variance_ratio);
 
-/// Output error of one log segment: parameter blocks [θ1 (m)], [θ2 (m)], [s (1)], [x(t_0) (n)];
-/// residuals x̂(t_k) − x_k for every sample k of the segment (K·n, sample-major), x̂ from
-/// predict_open_loop (model/open_loop_plant.hpp).  `x_measured` is K×n.
-std::shared_ptr<const ResidualFunction> open_loop_segment_residual(
-    std::shared_ptr<const OpenLoopSegment> segment, Eigen::MatrixXd x_measured);
+/// One-step prediction error of a flight log: parameter blocks [θ1 (m)], [θ2 (m)], [s (1)];
+/// residuals x̂_{k+1|k} − x_{k+1} for every interval k (n(K−1), interval-major), x̂ from
+/// predict_one_step (model/open_loop_plant.hpp).
+std::shared_ptr<const ResidualFunction> one_step_residual(std::shared_ptr<const SampledLog> log);
 
 }  // namespace sjacert

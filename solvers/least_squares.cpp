@@ -1,12 +1,16 @@
 #include "solvers/least_squares.hpp"
 
 #include <cassert>
+#include <cctype>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 namespace sjacert {
 
@@ -55,6 +59,54 @@ Eigen::MatrixXd dense(const ceres::CRSMatrix& crs) {
   return J;
 }
 
+/// Keeps Ceres's glog output off stderr (see the header), once per process.
+void quiet_solver_logging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (google::IsGoogleLoggingInitialized()) FLAGS_stderrthreshold = google::GLOG_FATAL;
+    else FLAGS_minloglevel = google::GLOG_FATAL;
+  });
+}
+
+/// A message of Ceres as one line: blank runs (newlines included) become one space, a memory
+/// address becomes the name of the parameter block at it (or "a parameter block"), and the C
+/// library's "nan"/"-nan" becomes "NaN".
+std::string clean_message(const std::string& text, const std::map<std::uintptr_t, std::string>& blocks) {
+  std::string out;
+  std::size_t i = 0;
+  auto word_start = [&](std::size_t k) { return k == 0 || !std::isalnum(static_cast<unsigned char>(text[k - 1])); };
+  auto word_end = [&](std::size_t k) { return k >= text.size() || !std::isalnum(static_cast<unsigned char>(text[k])); };
+  while (i < text.size()) {
+    const char c = text[i];
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+      ++i;
+      continue;
+    }
+    if (c == '0' && i + 2 < text.size() && (text[i + 1] == 'x' || text[i + 1] == 'X') && word_start(i) &&
+        std::isxdigit(static_cast<unsigned char>(text[i + 2]))) {
+      std::size_t j = i + 2;
+      while (j < text.size() && std::isxdigit(static_cast<unsigned char>(text[j]))) ++j;
+      const std::uintptr_t address = std::stoull(text.substr(i + 2, std::min<std::size_t>(j - i - 2, 16)), nullptr, 16);
+      const auto it = blocks.find(address);
+      out += it != blocks.end() ? "'" + it->second + "'" : std::string("a parameter block");
+      i = j;
+      continue;
+    }
+    const bool minus = c == '-' && text.compare(i + 1, 3, "nan") == 0;
+    const std::size_t at = minus ? i + 1 : i;
+    if (word_start(i) && text.compare(at, 3, "nan") == 0 && word_end(at + 3)) {
+      out += "NaN";
+      i = at + 3;
+      continue;
+    }
+    out += c;
+    ++i;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
 }  // namespace
 
 std::array<double, 3> robust_loss_derivatives(RobustLoss loss, double scale, double s) {
@@ -85,6 +137,7 @@ std::optional<std::string> LeastSquaresOptions::invalid_reason() const {
 
 LeastSquaresResult solve_least_squares(const LeastSquaresProblem& lsp, const LeastSquaresOptions& options) {
   assert(!options.invalid_reason());
+  quiet_solver_logging();
   LeastSquaresResult result;
   const std::size_t blocks = lsp.parameters.size();
   result.values.resize(blocks);
@@ -96,7 +149,37 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& lsp, const Lea
     coordinates += static_cast<int>(lsp.parameters[b].values.size());
   }
 
+  // Initial values Ceres would refuse (with a message that prints the block's address): a
+  // status of our own, naming the block, and residuals of NaN so that callers can read them.
+  for (const ParameterBlock& pb : lsp.parameters)
+    for (std::size_t i = 0; i < pb.values.size(); ++i) {
+      const double x = pb.values[i];
+      const double lo = pb.lower.empty() ? -std::numeric_limits<double>::infinity() : pb.lower[i];
+      const double hi = pb.upper.empty() ? std::numeric_limits<double>::infinity() : pb.upper[i];
+      if (std::isfinite(x) && lo <= x && x <= hi) continue;
+      result.summary.termination = LeastSquaresTermination::Failure;
+      result.summary.message =
+          std::isfinite(x) ? fmt::format("the initial value {:g} of {}[{}] lies outside its bounds [{:g}, {:g}]", x,
+                                         pb.name, i, lo, hi)
+                           : fmt::format("the initial value of {}[{}] is not finite", pb.name, i);
+      result.summary.initial_cost = result.summary.final_cost = std::numeric_limits<double>::quiet_NaN();
+      for (const ResidualBlock& rb : lsp.residuals)
+        result.residuals.push_back(Eigen::VectorXd::Constant(rb.function->residual_count(),
+                                                             std::numeric_limits<double>::quiet_NaN()));
+      result.rho1 = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(lsp.residuals.size()));
+      result.rho2 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(lsp.residuals.size()));
+      result.covariance_status = CovarianceStatus::Failed;
+      result.covariance_message = "no covariance: the solver did not start";
+      result.covariance = Eigen::MatrixXd::Zero(coordinates, coordinates);
+      result.identifiability.null_share = Eigen::VectorXd::Ones(coordinates);
+      result.identifiability.tolerance = options.null_space_tolerance;
+      return result;
+    }
+
   ceres::Problem problem;
+  std::map<std::uintptr_t, std::string> block_names;
+  for (std::size_t b = 0; b < blocks; ++b)
+    block_names[reinterpret_cast<std::uintptr_t>(result.values[b].data())] = lsp.parameters[b].name;
   std::vector<double*> free_blocks;
   std::vector<int> free_block_index;
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -148,7 +231,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& lsp, const Lea
   result.summary.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   result.summary.initial_cost = summary.initial_cost;
   result.summary.final_cost = summary.final_cost;
-  result.summary.message = summary.message;
+  result.summary.message = clean_message(summary.message, block_names);
 
   // Residuals and loss derivatives at the solution.
   result.residuals.resize(lsp.residuals.size());
@@ -195,6 +278,8 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& lsp, const Lea
   for (int b : free_block_index)
     for (std::size_t i = 0; i < lsp.parameters[static_cast<std::size_t>(b)].values.size(); ++i)
       free_coordinate.push_back(result.offsets[static_cast<std::size_t>(b)] + static_cast<int>(i));
+  result.jacobian = Eigen::MatrixXd::Zero(J.rows(), coordinates);
+  for (Eigen::Index j = 0; j < free_count; ++j) result.jacobian.col(free_coordinate[static_cast<std::size_t>(j)]) = J.col(j);
   Eigen::VectorXd column_scale(free_count);
   for (Eigen::Index j = 0; j < free_count; ++j) {
     const double norm = J.col(j).norm();

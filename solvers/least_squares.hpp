@@ -17,8 +17,15 @@
 ///   * the covariance (JᵀJ)⁺ (not multiplied by any residual variance: that is the caller's
 ///     statistics), from ceres::Covariance with the DENSE_SVD algorithm and the null space
 ///     found above dropped, so rank deficiency is reported, not fatal.
-/// Mathematical outcomes (no convergence, rank deficiency) are statuses; a malformed problem
-/// (sizes that do not match) is a broken invariant (assert).
+/// Mathematical outcomes (no convergence, rank deficiency, an initial value that is not finite
+/// or outside its bounds) are statuses; a malformed problem (sizes that do not match) is a
+/// broken invariant (assert).
+///
+/// Nothing is printed: Ceres runs with logging_type = SILENT, and the first solve sets glog's
+/// threshold so that no Ceres warning reaches stderr (before InitGoogleLogging glog writes
+/// every message there; only FATAL ones, a failed CHECK, are kept).  Ceres's own messages are
+/// rewritten to one line without memory addresses (a parameter block is named) and without
+/// "nan" spellings of the C library ("NaN"), so that they can go into reports unchanged.
 
 #include <array>
 #include <memory>
@@ -166,6 +173,12 @@ struct LeastSquaresResult {
   std::string covariance_message;
   /// (JᵀJ)⁺ over all coordinates (zero rows and columns for held blocks).
   Eigen::MatrixXd covariance;
+  /// J at the solution, as the covariance uses it (covariance_jacobian): one row per scalar
+  /// residual, residual blocks in order;
+  /// one column per coordinate (zero for held blocks).  Empty when J could not be evaluated.
+  /// With the covariance it gives the estimate's linear response to a change δf of the data,
+  /// δp = −(JᵀJ)⁺Jᵀ δf.
+  Eigen::MatrixXd jacobian;
   Identifiability identifiability;
 };
 

@@ -51,7 +51,7 @@ sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::repor
 add_subdirectory(cli)
 # --- identification (issue 10) ---
 sjacert_add_test(test_identification_solvers solvers/test_student_t.cpp solvers/test_least_squares.cpp
-  solvers/test_identification_residuals.cpp LIBS sjacert::solvers)
+  solvers/test_identification_residuals.cpp solvers/test_residual_whiteness.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_identification_model model/test_csv_table.cpp LIBS sjacert::model)
 sjacert_add_test(test_identification analysis/test_bench_identification.cpp analysis/test_flight_identification.cpp
   analysis/test_identified_box.cpp LIBS sjacert::reports tomlplusplus::tomlplusplus)

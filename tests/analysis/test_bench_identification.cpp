@@ -231,3 +231,46 @@ TEST_CASE("robust sigma is 1.4826 MAD, and options name the bad one", "[bench_id
   o.level = 1.0;
   CHECK_THROWS_WITH(identify_bench(d, o), Catch::Contains("--level"));
 }
+
+TEST_CASE("bench data of another law are rejected by the runs of their residuals", "[bench_identification]") {
+  const Scenario s = load_preset("bantam");
+  BenchDataOptions data;
+  data.points = 40;
+  BenchData bench = generate_bench_data(s, data);
+  // Array 2 follows (2) plus a ripple of 1 deg (ten times the noise), two periods over its
+  // samples in the order of v: a curve u = θ2 − θ1/v cannot follow it, and the fit's residuals
+  // keep one sign over ranges of v.
+  std::vector<BenchSample>& a2 = bench.arrays[1];
+  std::vector<std::size_t> order(a2.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return a2[a].v < a2[b].v; });
+  for (std::size_t rank = 0; rank < order.size(); ++rank)
+    a2[order[rank]].u += std::sin(4.0 * M_PI * (rank + 0.5) / static_cast<double>(order.size()));
+  const IdentificationResult r = identify_bench(bench, {});
+  CHECK(r.status == IdentificationStatus::ModelRejected);
+  CHECK_THAT(r.message, Catch::Contains("array 2 ("));
+  CHECK(r.arrays[1].residual_runs.p_value < BenchIdentificationOptions{}.runs_level);
+  // No interval is offered, so no box can be formed from it.
+  for (const ArrayEstimate& a : r.arrays) CHECK_FALSE(std::isfinite(a.theta1.interval.lower));
+  // The robust losses do not hide it: the ripple is no outlier.
+  BenchIdentificationOptions cauchy;
+  cauchy.loss = RobustLoss::Cauchy;
+  CHECK(identify_bench(bench, cauchy).status == IdentificationStatus::ModelRejected);
+}
+
+TEST_CASE("the runs test rejects data of the model itself at its level", "[bench_identification]") {
+  const Scenario s = load_preset("bantam");
+  int arrays = 0, rejected = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    BenchDataOptions data;
+    data.seed = seed;
+    const IdentificationResult r = identify_bench(generate_bench_data(s, data), {});
+    for (const ArrayEstimate& a : r.arrays) {
+      ++arrays;
+      rejected += a.residual_runs.p_value < BenchIdentificationOptions{}.runs_level;
+    }
+  }
+  // Binomial(1200, ≤ 1e-3): mean ≤ 1.2; more than 7 has probability below 1e-4.
+  CHECK(arrays == 1200);
+  CHECK(rejected <= 7);
+}

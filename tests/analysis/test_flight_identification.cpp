@@ -5,6 +5,8 @@
 #include "analysis/flight_identification.hpp"
 #include "analysis/simulation.hpp"
 #include "model/allocation.hpp"
+#include "model/input_error.hpp"
+#include "solvers/ode.hpp"
 #include "solvers/random_stream.hpp"
 #include "support/scenarios.hpp"
 
@@ -23,11 +25,10 @@ Scenario flight_scenario() {
   return s;
 }
 
-/// 10 s of flight recorded at every integration step (so that the linear interpolation of v
-/// between samples is accurate).
-SimulationResult fly(const Scenario& s) {
-  SimulationOptions o = testing::simulation_for(10.0);
-  o.settings.record_interval = o.settings.step;
+/// A flight of `horizon` s recorded every `record_interval` s (the step when 0).
+SimulationResult fly(const Scenario& s, double horizon = 10.0, double record_interval = 0.0) {
+  SimulationOptions o = testing::simulation_for(horizon);
+  o.settings.record_interval = record_interval > 0.0 ? record_interval : o.settings.step;
   return simulate(s, s.theta_true, o);
 }
 
@@ -43,7 +44,41 @@ FlightLog flight_log(const SimulationResult& sim, double sigma, std::uint64_t se
   return log;
 }
 
+/// ẋ = A x + B u(t), u linear on [0, dt] from u0 to u1, by RK4 with many steps: the
+/// independent reference for the exact discretization.
+Eigen::VectorXd integrate_linear_input(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXd& x0,
+                                       const Eigen::VectorXd& u0, const Eigen::VectorXd& u1, double dt) {
+  const int steps = 4000;
+  const double h = dt / steps;
+  auto f = [&](double t, const Eigen::VectorXd& x) -> Eigen::VectorXd {
+    return A * x + B * (u0 + (t / dt) * (u1 - u0));
+  };
+  Eigen::VectorXd x = x0;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * h;
+    const Eigen::VectorXd k1 = f(t, x), k2 = f(t + h / 2, x + h / 2 * k1), k3 = f(t + h / 2, x + h / 2 * k2),
+                          k4 = f(t + h, x + h * k3);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return x;
+}
+
 }  // namespace
+
+TEST_CASE("the sampled plant is the exact solution for an input linear between samples", "[flight_identification]") {
+  const Scenario s = testing::bantam();
+  const Eigen::VectorXd x0 = (Eigen::VectorXd(3) << 0.1, -0.2, 0.05).finished();
+  Eigen::VectorXd u0(6), u1(6);
+  u0 << 1.0, -2.0, 0.5, 3.0, -1.0, 2.0;
+  u1 << -1.5, 0.5, 2.0, 1.0, 0.0, -3.0;
+  for (double dt : {1e-3, 1e-2, 0.1}) {
+    const SampledPlant p = sampled_plant(s.A, s.B, dt);
+    const Eigen::VectorXd exact = integrate_linear_input(s.A, s.B, x0, u0, u1, dt);
+    const Eigen::VectorXd x1 = p.Phi * x0 + p.Gamma0 * u0 + p.Gamma1 * (u1 - u0);
+    INFO("dt = " << dt);
+    CHECK((x1 - exact).norm() <= 1e-12 * (1.0 + exact.norm()));
+  }
+}
 
 TEST_CASE("a simulated flight log recovers theta1 and B theta2, and says theta2 is not identifiable",
           "[flight_identification]") {
@@ -57,7 +92,7 @@ TEST_CASE("a simulated flight log recovers theta1 and B theta2, and says theta2 
   Eigen::VectorXd theta2_hat(m);
   for (const ArrayEstimate& a : r.arrays) {
     const int j = a.index - 1;
-    // The residual model error is the linear interpolation of v within 1 ms steps.
+    // The only model error is the hold of v within 1 ms steps.
     CHECK(a.theta1.status == ParameterStatus::Estimated);
     CHECK(a.theta1.value == Approx(s.theta_true.theta1(j)).epsilon(1e-3));
     CHECK(a.theta2.status == ParameterStatus::NotIdentifiable);
@@ -76,8 +111,6 @@ TEST_CASE("a simulated flight log recovers theta1 and B theta2, and says theta2 
   }
   CHECK_THAT(r.message, Catch::Contains("theta2[1]"));
   CHECK_THAT(r.message, !Catch::Contains("theta1"));
-  // Without measurement noise the residuals are model error alone: smooth, hence correlated.
-  CHECK(r.residual_lag1_correlation > 0.5);
   CHECK(r.x_model.rows() == r.x_measured.rows());
   CHECK(r.x_model.cols() == n);
 }
@@ -91,22 +124,84 @@ TEST_CASE("with theta2 held the flight log identifies theta1, and the intervals 
   FlightIdentificationOptions o;
   o.theta2 = FitChoice::Hold;
   o.gust_scale = FitChoice::Fit;
-  o.level = 0.999;
-  const double sigma = 1e-4;  // state units: far above the interpolation error of the model
-  const IdentificationResult r = identify_flight(held, flight_log(sim, sigma, 7), o);
+  const double sigma = 1e-4;  // state units: far above the hold error of the model
+  const FlightLog log = flight_log(sim, sigma, 7);
+  const IdentificationResult r = identify_flight(held, log, o);
   REQUIRE(r.status == IdentificationStatus::Identified);
-  CHECK(r.sigma == Approx(sigma).epsilon(0.02));
-  // White noise dominates: the residuals' lag-1 autocorrelation is near 0 (its spread is 1/√N).
-  CHECK(std::fabs(r.residual_lag1_correlation) < 0.05);
+  // White noise ε on x gives one-step residuals ε_{k+1} − Φ ε_k: E‖f‖² = (K − 1) σ² (n + ‖Φ‖²_F)
+  // for the one interval length of the log (its projection on the 7 parameters is negligible).
+  const SampledPlant p = sampled_plant(s.A, s.B, log.t(1) - log.t(0));
+  const double expected_rms = sigma * std::sqrt((s.n() + p.Phi.squaredNorm()) / s.n());
+  CHECK(r.rms_residual == Approx(expected_rms).epsilon(0.03));
   for (const ArrayEstimate& a : r.arrays) {
     const double truth = s.theta_true.theta1(a.index - 1);
     INFO("array " << a.index << ": " << a.theta1.value << " ± " << a.theta1.std_error << ", true " << truth);
     CHECK(a.theta1.interval.contains(truth));
     CHECK(a.theta1.std_error < 1e-2 * truth);
+    // The allowance for model error bounds the noise too: it is never below the statistical half-width.
+    CHECK(a.theta1.model_error >= r.t_quantile * a.theta1.std_error);
     CHECK(a.theta2.status == ParameterStatus::Held);
   }
   REQUIRE(r.gust_scale);
   CHECK(r.gust_scale->interval.contains(1.0));
+}
+
+TEST_CASE("on the tool's own logs the intervals cover the truth, or no interval is given",
+          "[flight_identification]") {
+  // Both presets; the true θ at the estimates and 10 % off them (θ2 held at its true value);
+  // the log recorded at every step (the finest record), at the default interval and coarsely.
+  int identified = 0, refused = 0;
+  for (const char* preset : {"bantam", "bantam-b33"})
+    for (bool off : {false, true})
+      for (double record : {1e-3, 1e-2, 0.1}) {
+        Scenario s = load_preset(preset);
+        if (off) {
+          const double d[] = {0.10, -0.08, 0.05, -0.12, 0.15, -0.05};
+          for (int j = 0; j < s.m(); ++j) {
+            s.theta_true.theta1(j) *= 1.0 + d[j];
+            s.theta_true.theta2(j) *= 1.0 - 0.5 * d[j];
+          }
+          s.theta_hat.theta2 = s.theta_true.theta2;
+        }
+        const SimulationResult sim = fly(s, 20.0, record);
+        REQUIRE(sim.status == SimulationStatus::Completed);
+        FlightIdentificationOptions o;
+        o.theta2 = FitChoice::Hold;
+        o.max_step = 1e-3;  // the preset's simulation.step
+        const IdentificationResult r = identify_flight(s, flight_log(sim, 0.0, 1), o);
+        INFO(preset << (off ? ", theta off" : "") << ", record " << record << ": " << r.message);
+        if (r.status != IdentificationStatus::Identified) {
+          ++refused;
+          for (const ArrayEstimate& a : r.arrays) CHECK_FALSE(std::isfinite(a.theta1.interval.lower));
+          continue;
+        }
+        ++identified;
+        for (const ArrayEstimate& a : r.arrays) {
+          const double truth = s.theta_true.theta1(a.index - 1);
+          INFO("array " << a.index << ": " << a.theta1.interval.lower << " .. " << a.theta1.interval.upper
+                        << ", true " << truth);
+          CHECK(a.theta1.interval.contains(truth));
+          // The former intervals (t·se alone) missed the truth by many standard errors; the
+          // interval now rests on the model-error allowance.
+          CHECK(a.theta1.model_error > r.t_quantile * a.theta1.std_error);
+        }
+      }
+  // Not vacuous: the fine and default records are identified.
+  CHECK(identified >= 8);
+  CHECK(identified + refused == 12);
+}
+
+TEST_CASE("a log of another aircraft is rejected by its residuals", "[flight_identification]") {
+  // Logged with B(3,3) = -0.0535 (bantam-b33), identified with the printed -0.535 (bantam).
+  const Scenario logged = load_preset("bantam-b33");
+  const SimulationResult sim = fly(logged, 20.0, 1e-2);
+  FlightIdentificationOptions o;
+  o.theta2 = FitChoice::Hold;
+  const IdentificationResult r = identify_flight(load_preset("bantam"), flight_log(sim, 0.0, 1), o);
+  CHECK(r.status == IdentificationStatus::ModelRejected);
+  CHECK(r.residual_lag1_correlation > o.max_residual_persistence);
+  CHECK_THAT(r.message, Catch::Contains("the residuals reject the model"));
+  for (const ArrayEstimate& a : r.arrays) CHECK_FALSE(std::isfinite(a.theta1.interval.lower));
 }
 
 TEST_CASE("a log that leaves an array unexcited reports that array's theta1 as not identifiable",
@@ -130,6 +225,16 @@ TEST_CASE("a log that leaves an array unexcited reports that array's theta1 as n
   CHECK(theta1_3 > 0.1);
 }
 
+TEST_CASE("too short a log cannot bound its model error", "[flight_identification]") {
+  const Scenario s = testing::bantam();
+  const SimulationResult sim = fly(s, 20.0, 0.5);  // 41 samples: 120 residuals for 6 parameters
+  FlightIdentificationOptions o;
+  o.theta2 = FitChoice::Hold;
+  const IdentificationResult r = identify_flight(s, flight_log(sim, 0.0, 1), o);
+  CHECK(r.status != IdentificationStatus::Identified);
+  for (const ArrayEstimate& a : r.arrays) CHECK_FALSE(std::isfinite(a.theta1.interval.lower));
+}
+
 TEST_CASE("flight options and logs that do not fit are input errors", "[flight_identification]") {
   const Scenario s = testing::bantam();
   FlightLog log;
@@ -142,4 +247,24 @@ TEST_CASE("flight options and logs that do not fit are input errors", "[flight_i
   o.level = 0.0;
   log.x = Eigen::MatrixXd::Zero(3, s.n());
   CHECK_THROWS_WITH(identify_flight(s, log, o), Catch::Contains("--level"));
+}
+
+TEST_CASE("samples far apart are refused before any work, naming the line", "[flight_identification]") {
+  const Scenario s = testing::bantam();
+  FlightLog log;
+  log.source = "gap.csv";
+  log.t = (Eigen::VectorXd(4) << 0.0, 0.01, 1e9, 1e9 + 0.01).finished();
+  log.x = Eigen::MatrixXd::Constant(4, s.n(), 0.1);
+  log.v = Eigen::MatrixXd::Constant(4, s.m(), 2.0);
+  log.lines = {2, 3, 4, 5};
+  FlightIdentificationOptions o;
+  o.max_step = 1e-3;
+  CHECK_THROWS_WITH(identify_flight(s, log, o),
+                    Catch::Contains("gap.csv:4: the log needs") && Catch::Contains("more than simulation.max_steps") &&
+                        Catch::Contains("1e+09 s from the previous sample"));
+  // Within the budget the same gap over an unstable plant leaves double range: named too.
+  o.max_steps = std::numeric_limits<std::int64_t>::max();
+  o.max_step = 0.0;
+  o.step_factor = 1e12;
+  CHECK_THROWS_WITH(identify_flight(s, log, o), Catch::Contains("gap.csv:4: over the 1e+09 s from the previous sample"));
 }

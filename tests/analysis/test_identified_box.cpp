@@ -5,6 +5,7 @@
 #include "analysis/bench_data_generator.hpp"
 #include "analysis/bench_identification.hpp"
 #include "analysis/identified_box.hpp"
+#include "model/enum_names.hpp"
 #include "model/scenario_io.hpp"
 #include "reports/identification_report.hpp"
 
@@ -76,6 +77,21 @@ TEST_CASE("no box from parameters that are not identified or not bounded away fr
   CHECK(c.uncertainty.theta2.minus == s.uncertainty.theta2.minus);
   CHECK(c.uncertainty.theta2.plus == s.uncertainty.theta2.plus);
   CHECK_THAT(c.uncertainty.source, Catch::Contains("theta2 held from preset:bantam"));
+  // Only an identification whose status is "identified" gives a box: not one whose residuals
+  // reject the model or whose solver failed, even with every parameter estimated.
+  for (IdentificationStatus status : {IdentificationStatus::ModelRejected, IdentificationStatus::SolverFailed}) {
+    IdentificationResult rejected = r;
+    rejected.status = status;
+    const IdentifiedBox d = identified_box(rejected, s, "identify");
+    CHECK(d.status == BoxStatus::Rejected);
+    CHECK_THAT(d.message, Catch::Contains(std::string(to_string(status))));
+  }
+  IdentificationResult short_log = r;
+  short_log.status = IdentificationStatus::NotIdentifiable;
+  short_log.message = "too few samples";
+  const IdentifiedBox e = identified_box(short_log, s, "identify");
+  CHECK(e.status == BoxStatus::NotIdentifiable);
+  CHECK(e.message == "no box: too few samples");
 }
 
 TEST_CASE("the box fragment layered over the preset gives the scenario the identified box", "[identified_box]") {

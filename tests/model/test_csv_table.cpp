@@ -32,6 +32,32 @@ TEST_CASE("CSV errors name the file, the line and the column", "[csv]") {
   CHECK_THROWS_WITH(read_csv_table("/nonexistent/b.csv"), "/nonexistent/b.csv: cannot open file for reading");
 }
 
+TEST_CASE("CSV values are capped as configuration values, and a NUL or control byte never cuts a message",
+          "[csv]") {
+  // The cap of configurations (1e12) applies to every cell; a value beyond double range is named.
+  CHECK_THROWS_WITH(parse_csv_table("v,u\n1,1e308\n", "b.csv"),
+                    "b.csv:2: column 'u': 1e+308 exceeds the largest accepted magnitude 1000000000000");
+  CHECK_THROWS_WITH(parse_csv_table("v,u\n-2e12,1\n", "b.csv"), Contains("b.csv:2: column 'v': -2000000000000 exceeds"));
+  CHECK_NOTHROW(parse_csv_table("v,u\n1e12,-1e12\n", "b.csv"));
+  CHECK_THROWS_WITH(parse_csv_table("v,u\n1,1e400\n", "b.csv"), "b.csv:2: column 'u': '1e400' is outside the range of a double");
+  // A NUL anywhere: the file and line, whatever follows it.
+  using namespace std::string_literals;
+  const std::string nul = "v,u\n1,2\n3,4\0garbage after the NUL\n"s;
+  try {
+    parse_csv_table(nul, "b.csv");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    CHECK(what == "b.csv:3: contains a NUL byte (at character 4): not a text CSV file");
+    CHECK(what.size() == std::string(e.what()).size());  // nothing hidden behind a NUL
+  }
+  CHECK_THROWS_WITH(parse_csv_table("v,\0u\n"s, "b.csv"), Contains("b.csv:1: contains a NUL byte"));
+  // Other control bytes quoted from the file are written \xNN: the message stays one printable line.
+  CHECK_THROWS_WITH(parse_csv_table("v,u\n1,2\x01\x1b[31m\n", "b.csv"), "b.csv:2: column 'u': '2\\x01\\x1b[31m' is not a number");
+  CHECK_THROWS_WITH(parse_csv_table("v,u\x7f\n1,2\n", "b.csv").require("u"),
+                    "b.csv: missing required column 'u' (header: v, u\\x7f)");
+}
+
 TEST_CASE("bench data: samples per array and every kind of bad data", "[csv][bench]") {
   const std::string ok = "array,v,u\n1,2,0.5\n2,3,1\n1,4,1.5\n2,5,2\n1,6,2\n2,7,3\n";
   const BenchData d = bench_data_from_table(parse_csv_table(ok, "b.csv"), 2);
@@ -51,6 +77,9 @@ TEST_CASE("bench data: samples per array and every kind of bad data", "[csv][ben
   CHECK_THROWS_WITH(bad("array,v,u,weight\n1,2,0.5,1\n1,3,1,-2\n", 1), "b.csv:3: column 'weight': -2 must be positive");
   CHECK_THROWS_WITH(bad("array,u\n1,2\n", 1), Contains("b.csv: missing required column 'v'"));
   CHECK_THROWS_WITH(bad("array,v,u\n1,2,x\n", 1), "b.csv:2: column 'u': 'x' is not a number");
+  // 1/v is the regressor of (2): it is capped as every number, so v ≥ 1e-12.
+  CHECK_THROWS_WITH(bad("array,v,u\n1,2,0.5\n1,1e-300,1\n1,3,1\n", 1),
+                    Contains("b.csv:3: column 'v': 1e-300 is below 1e-12: 1/v, the regressor of model (2)"));
 }
 
 TEST_CASE("bench data written as CSV reads back identically", "[csv][bench]") {
@@ -78,4 +107,6 @@ TEST_CASE("flight logs: the simulate columns, ignoring the others; bad data name
   CHECK_THROWS_WITH(bad("t,x1,v1\n0,1,3\n1,1,-3\n", 1, 1), "f.csv:3: column 'v1': -3 must be positive (model (2) needs v > 0)");
   CHECK_THROWS_WITH(bad("t,x1,v1\n0,1,3\n1,1,3\n", 1, 2), Contains("f.csv: missing required column 'v2'"));
   CHECK_THROWS_WITH(bad("t,x1,v1\n0,1,3\n", 1, 1), "f.csv: 1 sample, at least 2 are needed");
+  CHECK_THROWS_WITH(bad("t,x1,v1\n0,1,3\n1,1,1e-13\n", 1, 1),
+                    Contains("f.csv:3: column 'v1': 1e-13 is below 1e-12: 1/v, the input of model (2)"));
 }

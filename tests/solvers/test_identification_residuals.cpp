@@ -41,23 +41,16 @@ void check_jacobians(const ResidualFunction& f, std::vector<std::vector<double>>
     }
 }
 
-/// A scalar plant ẋ = a x + b u, u = θ2 − θ1/v with constant v and no gust:
-/// x(t) = e^{at} x0 + (e^{at} − 1)/a · b u.
-struct ScalarPlant {
-  Eigen::MatrixXd A = Eigen::MatrixXd::Constant(1, 1, -3.0);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Constant(1, 1, 0.8);
-  OpenLoopSegment segment(int samples, double dt, int substeps, double v) const {
-    OpenLoopSegment s;
-    s.A = &A;
-    s.B = &B;
-    s.gust_direction = Eigen::VectorXd::Zero(1);
-    s.t = Eigen::VectorXd::LinSpaced(samples, 0.0, dt * (samples - 1));
-    s.v = Eigen::MatrixXd::Constant(samples, 1, v);
-    s.gust_profile = Eigen::MatrixXd::Zero(samples - 1, 3 * substeps);
-    s.substeps = substeps;
-    return s;
-  }
-};
+/// The scalar plant ẋ = a x + b u discretized over Δ for u linear in time, in closed form:
+/// Φ = e^{aΔ}, Γ0 = b (e^{aΔ} − 1)/a, Γ1 = b (e^{aΔ} − 1 − aΔ)/(a² Δ).
+SampledPlant scalar_plant(double a, double b, double dt) {
+  const double e = std::exp(a * dt);
+  SampledPlant p;
+  p.Phi = Eigen::MatrixXd::Constant(1, 1, e);
+  p.Gamma0 = Eigen::MatrixXd::Constant(1, 1, b * (e - 1.0) / a);
+  p.Gamma1 = Eigen::MatrixXd::Constant(1, 1, b * (e - 1.0 - a * dt) / (a * a * dt));
+  return p;
+}
 
 }  // namespace
 
@@ -75,47 +68,58 @@ TEST_CASE("bench residual is sqrt(w) (u - theta2 + theta1/v)", "[identification_
   CHECK(r == Approx(3.0 * (1.5 - (3.0 - 8.0 / 4.0))));
 }
 
-TEST_CASE("open-loop prediction converges to the exact solution at fourth order", "[identification_residuals]") {
-  const ScalarPlant plant;
-  const double th1 = 6.0, th2 = 4.0, v = 2.5, x0 = 0.7, dt = 0.1;
+TEST_CASE("the one-step prediction is exact for an input linear in time", "[identification_residuals]") {
+  const double a = -3.0, b = 0.8, th1 = 6.0, th2 = 4.0, x0 = 0.7, dt = 0.1;
   const int K = 6;
-  const double u = th2 - th1 / v, a = plant.A(0, 0), b = plant.B(0, 0);
-  std::vector<double> errors;
-  for (int substeps : {2, 4, 8, 16}) {
-    const OpenLoopSegment seg = plant.segment(K, dt, substeps, v);
-    std::vector<double> x(K);
-    predict_open_loop(seg, &th1, &th2, 1.0, &x0, x.data());
-    double err = 0.0;
-    for (int k = 0; k < K; ++k) {
-      const double t = k * dt, e = std::exp(a * t);
-      err = std::max(err, std::fabs(x[std::size_t(k)] - (e * x0 + (e - 1.0) / a * b * u)));
-    }
-    errors.push_back(err);
+  // w(t) = w0 + w1 t, so u(t) = θ2 − θ1 w0 − θ1 w1 t = α + β t.
+  const double w0 = 0.4, w1 = 0.15, alpha = th2 - th1 * w0, beta = -th1 * w1;
+  auto exact = [&](double t) {
+    const double e = std::exp(a * t);
+    return e * x0 + b * (alpha * (e - 1.0) / a + beta * (e - 1.0 - a * t) / (a * a));
+  };
+  SampledLog log;
+  log.plants = {scalar_plant(a, b, dt)};
+  log.plant_of.assign(K - 1, 0);
+  log.x.resize(K, 1);
+  log.w.resize(K, 1);
+  for (int k = 0; k < K; ++k) {
+    log.x(k, 0) = exact(k * dt);
+    log.w(k, 0) = w0 + w1 * k * dt;
   }
-  for (std::size_t i = 1; i < errors.size(); ++i) CHECK(std::log2(errors[i - 1] / errors[i]) == Approx(4.0).margin(0.2));
+  log.gust = Eigen::MatrixXd::Zero(K - 1, 1);
+  std::vector<double> x(K - 1);
+  predict_one_step(log, &th1, &th2, 1.0, x.data());
+  for (int k = 0; k + 1 < K; ++k) CHECK(x[std::size_t(k)] == Approx(exact((k + 1) * dt)).epsilon(1e-13));
+  // The gust term enters scaled by s.
+  log.gust.setConstant(0.25);
+  std::vector<double> y(K - 1);
+  predict_one_step(log, &th1, &th2, 2.0, y.data());
+  for (int k = 0; k + 1 < K; ++k) CHECK(y[std::size_t(k)] - x[std::size_t(k)] == Approx(0.5));
 }
 
-TEST_CASE("output-error segment Jacobians by Jets match central differences", "[identification_residuals]") {
-  // A 2-state, 2-array plant with a time-varying voltage and a gust.
-  auto A = std::make_shared<Eigen::MatrixXd>(2, 2);
-  auto B = std::make_shared<Eigen::MatrixXd>(2, 2);
-  *A << -2.0, 0.5, 0.3, -1.0;
-  *B << 0.4, -0.2, 0.1, 0.6;
-  auto seg = std::make_shared<OpenLoopSegment>();
-  const int K = 8, substeps = 2;
-  seg->A = A.get();
-  seg->B = B.get();
-  seg->gust_direction = Eigen::Vector2d(1.0, -0.5);
-  seg->t = Eigen::VectorXd::LinSpaced(K, 0.0, 0.7);
-  seg->v.resize(K, 2);
+TEST_CASE("one-step residual Jacobians by Jets match central differences", "[identification_residuals]") {
+  // A 2-state, 2-array plant with a time-varying voltage, two interval lengths and a gust.
+  auto log = std::make_shared<SampledLog>();
+  const int K = 8;
+  SampledPlant p1, p2;
+  p1.Phi = (Eigen::Matrix2d() << 0.9, 0.05, 0.03, 0.8).finished();
+  p1.Gamma0 = (Eigen::Matrix2d() << 0.04, -0.02, 0.01, 0.06).finished();
+  p1.Gamma1 = 0.5 * p1.Gamma0;
+  p2.Phi = 0.9 * p1.Phi;
+  p2.Gamma0 = 1.5 * p1.Gamma0;
+  p2.Gamma1 = 0.7 * p1.Gamma0;
+  log->plants = {p1, p2};
+  log->plant_of = {0, 1, 0, 0, 1, 1, 0};
+  log->x.resize(K, 2);
+  log->w.resize(K, 2);
   for (int k = 0; k < K; ++k) {
-    seg->v(k, 0) = 3.0 + std::sin(k * 0.9);
-    seg->v(k, 1) = 2.0 + 0.5 * std::cos(k * 1.3);
+    log->x(k, 0) = std::cos(k * 0.4);
+    log->x(k, 1) = 0.3 * std::sin(k * 0.7);
+    log->w(k, 0) = 1.0 / (3.0 + std::sin(k * 0.9));
+    log->w(k, 1) = 1.0 / (2.0 + 0.5 * std::cos(k * 1.3));
   }
-  seg->gust_profile = Eigen::MatrixXd::Constant(K - 1, 3 * substeps, 0.2);
-  seg->substeps = substeps;
-  const Eigen::MatrixXd x_measured = Eigen::MatrixXd::Constant(K, 2, 0.1);
-  const auto f = open_loop_segment_residual(seg, x_measured);
-  CHECK(f->residual_count() == 2 * K);
-  check_jacobians(*f, {{5.0, 4.0}, {3.0, 2.5}, {1.2}, {0.3, -0.2}}, 1e-6);
+  log->gust = Eigen::MatrixXd::Constant(K - 1, 2, 0.2);
+  const auto f = one_step_residual(log);
+  CHECK(f->residual_count() == 2 * (K - 1));
+  check_jacobians(*f, {{5.0, 4.0}, {3.0, 2.5}, {1.2}}, 1e-6);
 }

@@ -1,6 +1,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <unistd.h>
 
 #include "solvers/least_squares.hpp"
 #include "solvers/random_stream.hpp"
@@ -42,7 +46,74 @@ Eigen::MatrixXd random_matrix(Eigen::Index rows, Eigen::Index cols, std::uint64_
   return M;
 }
 
+/// A linear model whose Jacobian is NaN away from its start: Ceres's linear solver then fails
+/// at every step, which it reports through glog.
+class BrokenJacobian final : public ResidualFunction {
+ public:
+  int residual_count() const override { return 3; }
+  const std::vector<int>& parameter_block_sizes() const override { return sizes_; }
+  bool evaluate(const double* const* p, double* r, double** J) const override {
+    for (int i = 0; i < 3; ++i) r[i] = p[0][0] - i;
+    if (J && J[0])
+      for (int i = 0; i < 3; ++i) J[0][i] = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+ private:
+  std::vector<int> sizes_{1};
+};
+
+/// What `run` writes to the process's stderr (file descriptor 2, where glog writes).
+template <class F>
+std::string captured_stderr(F run) {
+  std::fflush(stderr);
+  const int saved = dup(2);
+  std::FILE* capture = std::tmpfile();
+  REQUIRE(capture);
+  dup2(fileno(capture), 2);
+  run();
+  std::fflush(stderr);
+  dup2(saved, 2);
+  close(saved);
+  std::rewind(capture);
+  std::string text;
+  for (int c = std::fgetc(capture); c != EOF; c = std::fgetc(capture)) text += static_cast<char>(c);
+  std::fclose(capture);
+  return text;
+}
+
 }  // namespace
+
+TEST_CASE("the solver prints nothing, and its messages carry no address and no nan", "[least_squares]") {
+  LeastSquaresProblem p;
+  p.parameters.push_back({"theta", {1.0}, {}, {}, ParameterFreedom::Free});
+  p.residuals.push_back({std::make_shared<BrokenJacobian>(), {0}, RobustLoss::None, 1.0});
+  LeastSquaresResult r;
+  const std::string err = captured_stderr([&] { r = solve_least_squares(p); });
+  CHECK(err.empty());
+  CHECK(r.summary.termination != LeastSquaresTermination::Converged);
+  CHECK_THAT(r.summary.message, !Catch::Contains("0x") && !Catch::Contains("nan") && !Catch::Contains("\n"));
+
+  // An initial value Ceres would refuse: a status of our own naming the block, and residuals
+  // of the right size for the caller to read.
+  LeastSquaresProblem bad = linear_problem(random_matrix(4, 2, 7), random_matrix(4, 1, 8));
+  bad.parameters[0].values[1] = std::numeric_limits<double>::quiet_NaN();
+  const LeastSquaresResult b = solve_least_squares(bad);
+  CHECK(b.summary.termination == LeastSquaresTermination::Failure);
+  CHECK(b.summary.message == "the initial value of p[1] is not finite");
+  REQUIRE(b.residuals.size() == 1);
+  CHECK(b.residuals[0].size() == 4);
+  bad.parameters[0].values[1] = -2.0;
+  bad.parameters[0].lower = {0.0, 0.0};
+  CHECK_THAT(solve_least_squares(bad).summary.message, Catch::Contains("p[1] lies outside its bounds [0, inf]"));
+}
+
+TEST_CASE("the Jacobian at the solution is the model's, one column per coordinate", "[least_squares]") {
+  const Eigen::MatrixXd X = random_matrix(12, 3, 9);
+  const LeastSquaresResult r = solve_least_squares(linear_problem(X, random_matrix(12, 1, 10)));
+  REQUIRE(r.jacobian.rows() == 12);
+  REQUIRE(r.jacobian.cols() == 3);
+  CHECK((r.jacobian + X).norm() < 1e-14 * X.norm());  // f = y − X p
+}
 
 TEST_CASE("linear least squares: solution and (X^T X)^-1 against a QR solve", "[least_squares]") {
   const Eigen::MatrixXd X = random_matrix(30, 3, 1);
