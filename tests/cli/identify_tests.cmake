@@ -86,3 +86,49 @@ add_test(NAME cli.identify_box_roundtrip
   COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" -DWORKDIR=${O}/box_roundtrip -DCERTIFY_NAMES_SOURCE=ON
           -P ${CMAKE_CURRENT_SOURCE_DIR}/box_roundtrip.cmake)
 set_tests_properties(cli.identify_box_roundtrip PROPERTIES LABELS cli TIMEOUT 300)
+
+# --- issue 20: boxes that cover the truth, bounded work, clean messages.
+set(_corpus ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/csv_readers)
+# Item 1: on the tool's own logs of every preset, at the finest, the default and a coarse record
+# interval, the box covers the true theta or the command exits 1 and says why; stderr stays
+# empty (no solver log) and JSON messages carry no address and no nan.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.identify_covers_truth
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/identify_check.py $<TARGET_FILE:sjacert>
+            ${O}/identify_coverage)
+  set_tests_properties(cli.identify_covers_truth PROPERTIES LABELS cli TIMEOUT 600)
+endif()
+# A log of the other preset's aircraft (B(3,3) ten times smaller) is rejected by its residuals.
+sjacert_cli_test(identify_flight_log_b33 CODE 0 ARGS simulate --preset bantam-b33 --out ${O}/out_flightlog_b33 --force
+  HAS_FILES out_flightlog_b33/simulation.csv)
+set_tests_properties(cli.identify_flight_log_b33 PROPERTIES FIXTURES_SETUP flight_log_b33)
+sjacert_cli_test(identify_flight_wrong_model CODE 1
+  ARGS identify --preset bantam --flight ${O}/out_flightlog_b33/simulation.csv --theta2 hold --box-out ${O}/out_wrong_box/box.toml
+  STDOUT "status: model_rejected - the residuals reject the model.*nothing written" NO_DIR ${O}/out_wrong_box)
+set_tests_properties(cli.identify_flight_wrong_model PROPERTIES FIXTURES_REQUIRED flight_log_b33)
+# Item 8: the status and the identifiability line agree (a log 0.5 s apart: theta1 at its bound).
+file(WRITE ${D}/record_0.5.toml "[simulation]\nrecord_interval = 0.5\n")
+sjacert_cli_test(identify_flight_log_coarse CODE 0 ARGS simulate --preset bantam --config ${D}/record_0.5.toml --out ${O}/out_flightlog_coarse
+  --force HAS_FILES out_flightlog_coarse/simulation.csv)
+set_tests_properties(cli.identify_flight_log_coarse PROPERTIES FIXTURES_SETUP flight_log_coarse)
+sjacert_cli_test(identify_status_agrees CODE 1
+  ARGS identify --flight ${O}/out_flightlog_coarse/simulation.csv --theta2 hold
+  STDOUT "status: not_identifiable - [^\n]*\n.*\nidentifiability: [^\n]*without an interval: theta1")
+set_tests_properties(cli.identify_status_agrees PROPERTIES FIXTURES_REQUIRED flight_log_coarse)
+# Item 8: CSV values are capped at 1e12 as configuration values, 1/v too; a NUL is named with its
+# line and never cuts the message; control bytes are quoted as \xNN; samples 1e9 s apart are
+# refused before any work, naming the line (each was accepted or garbled before).
+sjacert_cli_test(identify_csv_huge_value CODE 2 ARGS identify --flight ${_corpus}/flight_huge_value.csv --theta2 hold
+  STDERR "flight_huge_value.csv:3: column 'x1': 1e\\+308 exceeds the largest accepted magnitude 1000000000000")
+sjacert_cli_test(identify_csv_tiny_v CODE 2 ARGS identify --flight ${_corpus}/flight_tiny_v.csv --theta2 hold
+  STDERR "flight_tiny_v.csv:3: column 'v1': 1e-300 is below 1e-12")
+sjacert_cli_test(identify_csv_nul CODE 2 ARGS identify --flight ${_corpus}/flight_nul.csv --theta2 hold
+  STDERR "flight_nul.csv:3: contains a NUL byte \\(at character 11\\): not a text CSV file\n")
+sjacert_cli_test(identify_csv_control_bytes CODE 2 ARGS identify --flight ${_corpus}/flight_control_bytes.csv
+  STDERR "flight_control_bytes.csv:3: column 'x1': '0.09\\\\x1b\\[2J\\\\x01' is not a number\n")
+sjacert_cli_test(identify_flight_gap CODE 2 ARGS identify --flight ${_corpus}/flight_gap.csv --theta2 hold
+  STDERR "flight_gap.csv:4: the log needs [^ ]+ integration steps .*more than simulation.max_steps = 10000000")
+sjacert_bench_csv(bench_tiny_v.csv "array,v,u\n1,1e-300,0.1\n")
+sjacert_cli_test(identify_bench_tiny_v CODE 2 ARGS identify --bench ${D}/bench_tiny_v.csv --json
+  STDERR "bench_tiny_v.csv:2: column 'v': 1e-300 is below 1e-12")
