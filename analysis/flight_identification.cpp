@@ -80,7 +80,7 @@ IdentificationResult identify_flight(const Scenario& sc, const FlightLog& log,
   const int n = sc.n(), m = sc.m();
   const Eigen::Index K = log.t.size();
   IdentificationResult result;
-  result.method = IdentificationMethod::FlightOutputError;
+  result.method = IdentificationMethod::FlightPredictionError;
   result.source = log.source;
   result.level = options.level;
 

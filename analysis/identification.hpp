@@ -89,11 +89,11 @@ struct NullDirection {
   double gust_scale = 0.0;
 };
 
-enum class IdentificationMethod { Bench, BenchErrorsInVariables, FlightOutputError };
+enum class IdentificationMethod { Bench, BenchErrorsInVariables, FlightPredictionError };
 inline constexpr std::array<std::pair<IdentificationMethod, std::string_view>, 3> kIdentificationMethodNames{
     {{IdentificationMethod::Bench, "bench"},
      {IdentificationMethod::BenchErrorsInVariables, "bench_errors_in_variables"},
-     {IdentificationMethod::FlightOutputError, "flight_output_error"}}};
+     {IdentificationMethod::FlightPredictionError, "flight_prediction_error"}}};
 constexpr const auto& enum_names(IdentificationMethod) { return kIdentificationMethodNames; }
 
 /// Identified: every fitted parameter has an interval and the residuals do not reject the

@@ -60,8 +60,11 @@ IdentifiedBox identified_box(const IdentificationResult& r, const Scenario& sc, 
   };
   const double level_percent = 100.0 * r.level;
   std::string& source = box.uncertainty.source;
-  source = fmt::format("{}: {:g} % confidence intervals ({}, loss {})", command, level_percent,
-                           to_string(r.method), to_string(r.loss));
+  const bool flight = r.method == IdentificationMethod::FlightPredictionError;
+  source = flight ? fmt::format("{}: intervals bounding the model error of the log, none narrower than the {:g} % confidence interval ({})",
+                                command, level_percent, to_string(r.method))
+                  : fmt::format("{}: {:g} % confidence intervals ({}, loss {})", command, level_percent,
+                                to_string(r.method), to_string(r.loss));
   if (!held.empty()) source += fmt::format("; {} held from {}", held, sc.source);
   if (r.status != IdentificationStatus::Identified && r.status != IdentificationStatus::NotIdentifiable) {
     box.status = BoxStatus::Rejected;
@@ -79,8 +82,12 @@ IdentifiedBox identified_box(const IdentificationResult& r, const Scenario& sc, 
                               level_percent, join(not_positive));
   } else {
     box.status = BoxStatus::Formed;
-    box.message = fmt::format("box of {} arrays at {:g} % per parameter (joint level at least {:g} % by Bonferroni)",
-                              m, level_percent, std::max(0.0, 100.0 * (1.0 - 2.0 * m * (1.0 - r.level))));
+    box.message =
+        flight ? fmt::format("box of {} arrays whose intervals bound the estimate's error for any model error of "
+                             "the log that the fit absorbs no more than it leaves (analysis/flight_identification.hpp)",
+                             m)
+               : fmt::format("box of {} arrays at {:g} % per parameter (joint level at least {:g} % by Bonferroni)", m,
+                             level_percent, std::max(0.0, 100.0 * (1.0 - 2.0 * m * (1.0 - r.level))));
   }
   return box;
 }

@@ -4,9 +4,11 @@
 /// Per array j the box is centred on the estimates θ̂_j and bounded by the confidence interval
 /// [lo, hi] of each parameter, relative to the estimate:
 ///     θ*_j / θ̂_j ∈ [1 − minus_j, 1 + plus_j],   minus_j = 1 − lo/θ̂_j,  plus_j = hi/θ̂_j − 1.
-/// The box covers every true θ* with the intervals' joint confidence, which is at least
-/// 1 − 2m·(1 − L) by Bonferroni (each interval alone has level L), under the assumptions of
-/// the identification.  Parameters held at the scenario's value keep the scenario's estimate
+/// From bench data the box covers every true θ* with the intervals' joint confidence, which is
+/// at least 1 − 2m·(1 − L) by Bonferroni (each interval alone has level L), under the
+/// assumptions of the identification; from a flight log each interval bounds the estimate's
+/// error under the model-error condition of analysis/flight_identification.hpp, so the box
+/// covers θ* when that condition holds (deterministically, for all arrays at once).  Parameters held at the scenario's value keep the scenario's estimate
 /// and its (symmetric) deviation.  A box is formed only when the identification's status is
 /// Identified (not when its residuals reject the model or the solver failed), every parameter
 /// is estimated or held, and every lower end is positive (minus < 1).

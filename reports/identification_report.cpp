@@ -61,7 +61,7 @@ std::vector<std::string> unidentified(const IdentificationResult& r) {
   return out;
 }
 
-bool is_bench(const IdentificationResult& r) { return r.method != IdentificationMethod::FlightOutputError; }
+bool is_bench(const IdentificationResult& r) { return r.method != IdentificationMethod::FlightPredictionError; }
 
 std::string estimate_text(const ParameterEstimate& p) {
   switch (p.status) {
@@ -164,7 +164,7 @@ IdentificationGuarantee identification_guarantee(const IdentificationResult& r) 
           "Gaussian errors of u and v with the stated variance ratio",
           pct);
       break;
-    case IdentificationMethod::FlightOutputError:
+    case IdentificationMethod::FlightPredictionError:
       g.estimates = fmt::format(
           "estimated: one-step prediction error of the exact discrete plant (1), (2), (4) with 1/v linear between "
           "samples (record interval up to {} s), least squares (Ceres); the problem is linear, so the minimum is the "
