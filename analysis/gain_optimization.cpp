@@ -315,8 +315,8 @@ class Constraints {
                    : fmt::format("sampled ({} corners), exact at each", points_.size());
       case ConstraintKind::BetaCondition:
         return o_.certificate_points == CertificatePoints::Nominal
-                   ? "at the nominal point; zeta sampled in time"
-                   : fmt::format("sampled ({} corners); zeta sampled in time", points_.size());
+                   ? "at the nominal point; zeta by proven bounds in time"
+                   : fmt::format("sampled ({} corners); zeta by proven bounds in time", points_.size());
       case ConstraintKind::PStar:
         return o_.vary_allocation ? "estimate in the search (vertex test); the result's p* is verified"
                                   : "verified (interval branch and bound; p* depends on K only)";
@@ -443,8 +443,9 @@ void GainOptimizationOptions::validate(const Scenario& s) const {
     throw InputError("--algorithm", "none+none: at least one of the global and local stages is needed");
   const double minimum_budget = global == GlobalAlgorithm::None || local == LocalAlgorithm::None ? 2.0 : 3.0;
   if (!(budget >= minimum_budget))
-    fail_constraint("", "budget", std::to_string(budget),
-                    fmt::format("must be >= {} (the start and one evaluation per stage)", minimum_budget));
+    fail_constraint("", "--budget", std::to_string(budget),
+                    fmt::format("must be >= {} with {} (the start and one evaluation per stage)", minimum_budget,
+                                minimum_budget > 2.0 ? "a global and a local stage" : "one stage"));
   if (!(global_share > 0.0 && global_share < 1.0))
     fail_constraint("", "global_share", global_share, "must lie in (0, 1)");
   require_non_negative("", "xtol_abs", xtol_abs);

@@ -65,9 +65,10 @@ std::string region_command(const ReviewPlan& p) {
 /// The command that runs the review's optimization stage alone on the same configuration.
 std::string optimization_command(const ReviewPlan& p) {
   const GainOptimizationOptions& o = p.optimization;
-  return fmt::format("sjacert optimize --budget {} --train-cases {} --validate-cases {} --algorithm {}+{} --seed {}",
-                     o.budget, o.problem.train_cases, o.problem.validate_cases, to_string(o.global), to_string(o.local),
-                     o.seed);
+  // --seed only where the algorithm uses it (optimize refuses a seed that changes nothing).
+  return fmt::format("sjacert optimize --budget {} --train-cases {} --validate-cases {} --algorithm {}+{}{}", o.budget,
+                     o.problem.train_cases, o.problem.validate_cases, to_string(o.global), to_string(o.local),
+                     uses_seed(o.global) ? fmt::format(" --seed {}", o.seed) : std::string());
 }
 
 json plan_json(const ReviewPlan& p) {
@@ -143,7 +144,8 @@ bool enters_sampled(const std::string& key, const json& child) {
   // simulations, the β bound (it rests on the ζ bounds) and the envelope's sampled fractions.
   static const std::set<std::string> kSampledKeys = {
       "monte_carlo", "simulation", "validation", "failure_probability", "sampled", "beta",
-      "beta_corners", "beta_verified", "p_star_beta", "p_star_beta_detail"};
+      "beta_corners", "beta_verified", "p_star_beta", "p_star_beta_detail", "p_star_certificate",
+      "p_star_certificate_detail"};
   if (kSampledKeys.count(key)) return true;
   if (!child.is_object()) return false;
   if (guarantee_is_sampled(child)) return true;
@@ -285,6 +287,7 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
     report.box = r.box->analysis;
     report.p_star = r.box->p_star;
     report.p_star_beta = r.box->p_star_beta;
+    report.p_star_certificate = r.box->p_star_certificate;
     report.disturbance_samples = r.box->disturbance_samples;
     // The configured box, named as `sjacert certify` names it.
     report.box_source = !s.uncertainty.source.empty() ? s.uncertainty.source

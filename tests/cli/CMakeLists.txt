@@ -22,12 +22,13 @@ sjacert_edited_preset(theta2_guard.toml "\nepsilon_sat = [^\n]*" "\nepsilon_sat 
 sjacert_edited_preset(negative_gain.toml "\nbeta = \\[([^,]*), [^,]*," "\nbeta = [\\1, -0.3,")
 sjacert_edited_preset(singular_B.toml "\nB = \\[\\[[^]]*\\]" "\nB = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]")
 
-# sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...])
+# sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...]
+#                  [KILL_AFTER seconds])
 function(sjacert_cli_test name)
-  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR" "ARGS;HAS_FILES;LACKS_FILES" ${ARGN})
+  cmake_parse_arguments(ARG "" "CODE;STDERR;STDOUT;NO_DIR;KILL_AFTER" "ARGS;HAS_FILES;LACKS_FILES" ${ARGN})
   add_test(NAME cli.${name}
     COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" "-DCODE=${ARG_CODE}"
-            "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}"
+            "-DSTDERR=${ARG_STDERR}" "-DSTDOUT=${ARG_STDOUT}" "-DNO_DIR=${ARG_NO_DIR}" "-DKILL_AFTER=${ARG_KILL_AFTER}"
             "-DHAS_FILES=${ARG_HAS_FILES}" "-DLACKS_FILES=${ARG_LACKS_FILES}" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -P ${SJACERT_EXPECT})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
@@ -37,7 +38,7 @@ set(O ${CMAKE_CURRENT_BINARY_DIR})
 
 sjacert_cli_test(presets CODE 0 ARGS presets STDOUT "bantam-b33")
 sjacert_cli_test(help CODE 0 ARGS montecarlo --help STDOUT "--seed")
-sjacert_cli_test(no_command CODE 2 ARGS "" STDERR "subcommand")
+sjacert_cli_test(no_command CODE 2 ARGS "" STDERR "a command is required; the commands are presets, show-config, .*review")
 sjacert_cli_test(unknown_option CODE 2 ARGS simulate --frobnicate STDERR "frobnicate")
 sjacert_cli_test(unknown_preset CODE 2 ARGS simulate --preset nope STDERR "unknown preset 'nope'")
 sjacert_cli_test(unreadable_file CODE 2 ARGS simulate --config ${D}/does-not-exist.toml
@@ -66,6 +67,7 @@ sjacert_cli_test(montecarlo_json CODE 0 ARGS montecarlo --cases 4 --json
 sjacert_cli_test(replay_case CODE 0 ARGS simulate --case 3 --seed 5 --json STDOUT "\"status\": \"completed\"")
 sjacert_cli_test(seed_without_case CODE 2 ARGS simulate --seed 5 STDERR "--seed requires --case")
 include(${CMAKE_CURRENT_SOURCE_DIR}/analyze_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/verdict_tests.cmake)
 
 add_test(NAME cli.readme_examples
   COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md "-DEXE=$<TARGET_FILE:sjacert>"
@@ -73,8 +75,10 @@ add_test(NAME cli.readme_examples
 set_tests_properties(cli.readme_examples PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 # --- certify / envelope / design (issue 4): exit 0 certified, 1 not certified, 2 bad input
 sjacert_edited_preset(large_beta.toml "\nbeta = [^\n]*" "\nbeta = [1.0e5, 1.0e5, 1.0e5]")
-sjacert_cli_test(certify_certified CODE 0 ARGS certify --config ${D}/large_beta.toml --deviation 0.1
-  STDOUT "CERTIFIED over the whole box")
+# A large beta proves (33) over the box, but the paper's k_s fails (46): not certified (the box
+# verdict once left (46) out and said "CERTIFIED over the whole box" here).
+sjacert_cli_test(certify_large_beta_ks_refuted CODE 1 ARGS certify --config ${D}/large_beta.toml --deviation 0.1
+  STDOUT "verdict: NOT CERTIFIED over the box \\(proven: minors \\(20\\), dominance \\(21\\), beta \\(33\\); refuted: \\(46\\)\\)")
 sjacert_cli_test(certify_not_certified CODE 1 ARGS certify STDOUT "counterexample \\(dominance\\)")
 sjacert_cli_test(certify_bad_deviation CODE 2 ARGS certify --deviation 1.5 STDERR "--deviation")
 sjacert_cli_test(envelope_bad_steps CODE 2 ARGS envelope --steps 0 --out ${O}/out_env_bad STDERR "--steps"
@@ -246,5 +250,7 @@ sjacert_cli_test(state_order_range CODE 2 ARGS envelope --config ${D}/state_orde
 # Memory does not grow without bound: a study whose figures would keep too many time series is
 # refused before it starts, and a large one is announced.
 sjacert_cli_test(montecarlo_series_memory CODE 2 ARGS montecarlo --cases 1000000 --out ${O}/out_huge
-  STDERR "--out: 1000000 cases would keep .* GB of time series" NO_DIR ${O}/out_huge)
+  STDERR "--out: 1000000 cases .* GB of time series for the figures would need about .* GB of memory, above the memory budget"
+  NO_DIR ${O}/out_huge)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scale_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/command_line_tests.cmake)
