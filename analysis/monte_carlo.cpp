@@ -1,10 +1,13 @@
 #include "analysis/monte_carlo.hpp"
 
 #include <cmath>
+#include <limits>
+#include <tuple>
 #include <fmt/format.h>
 
 #include "analysis/batch_simulation.hpp"
 #include "analysis/distributed_items.hpp"
+#include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "model/validation.hpp"
 #include "solvers/byte_codec.hpp"
@@ -86,10 +89,7 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
     c.max_relative_deviation = std::max((c.theta1_ratio.array() - 1.0).abs().maxCoeff(),
                                         (c.theta2_ratio.array() - 1.0).abs().maxCoeff());
   };
-  auto judge = [&](MonteCarloCase& c) {
-    c.converged = c.simulation.status == SimulationStatus::Completed &&
-                  c.simulation.summary.tail_max_error < criterion.tolerance;
-  };
+  auto judge = [&](MonteCarloCase& c) { c.converged = case_converged(c.simulation, criterion); };
 
   if (options.simulation.integrator == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
     // Summaries only, at a fixed step: the batched kernel, one case per SIMD lane, which gives
@@ -157,6 +157,60 @@ E get_enum(ByteReader& r) {
 }
 
 }  // namespace
+
+bool case_converged(const SimulationResult& simulation, const ConvergenceCriterion& criterion) {
+  return simulation.status == SimulationStatus::Completed && simulation.summary.tail_max_error < criterion.tolerance;
+}
+
+std::optional<std::string> case_inconsistency(const Scenario& s, const MonteCarloResult& study, const MonteCarloCase& c) {
+  const Eigen::Index m = s.m();
+  const SimulationResult& r = c.simulation;
+  const SimulationSummary& y = r.summary;
+  auto sized = [m](const Eigen::VectorXd& v) { return v.size() == m; };
+  if (!sized(c.theta1_ratio) || !sized(c.theta2_ratio) || !sized(r.theta.theta1) || !sized(r.theta.theta2))
+    return fmt::format("expected {} entries (one per SJA array) in theta1_ratio, theta2_ratio and theta", m);
+  if (!c.theta1_ratio.allFinite() || !c.theta2_ratio.allFinite() || !r.theta.theta1.allFinite() ||
+      !r.theta.theta2.allFinite() || !std::isfinite(c.max_relative_deviation))
+    return std::string("a parameter ratio or parameter is not finite");
+  // The stored ratio is (θ̂·r)/θ̂, within a few rounding errors of the drawn r, which lies in
+  // [1 − minus, 1 + plus] (draw_ratio).
+  constexpr double kRatioSlack = 8.0 * std::numeric_limits<double>::epsilon();
+  for (const auto& [name, ratio, bounds] :
+       {std::tuple{"theta1_ratio", &c.theta1_ratio, &study.box.theta1}, std::tuple{"theta2_ratio", &c.theta2_ratio, &study.box.theta2}})
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double lo = 1.0 - bounds->minus(i), hi = 1.0 + bounds->plus(i), v = (*ratio)(i);
+      if (!(v > 0.0 && v >= lo * (1.0 - kRatioSlack) && v <= hi * (1.0 + kRatioSlack)))
+        return fmt::format("{}[{}] = {:g} is outside the study's box [{:g}, {:g}]", name, i, v, lo, hi);
+    }
+  const SjaParameters drawn = draw_case(s, study.box, study.seed, static_cast<std::uint64_t>(c.index));
+  if (r.theta.theta1 != drawn.theta1 || r.theta.theta2 != drawn.theta2 ||
+      c.theta1_ratio != drawn.theta1.cwiseQuotient(s.theta_hat.theta1) ||
+      c.theta2_ratio != drawn.theta2.cwiseQuotient(s.theta_hat.theta2))
+    return fmt::format("its parameters are not the draw of case {} of seed {}", c.index, study.seed);
+  const double deviation = std::max((c.theta1_ratio.array() - 1.0).abs().maxCoeff(), (c.theta2_ratio.array() - 1.0).abs().maxCoeff());
+  if (c.max_relative_deviation != deviation)
+    return fmt::format("max_relative_deviation = {:g}, but its ratios give {:g}", c.max_relative_deviation, deviation);
+  const bool completed = r.status == SimulationStatus::Completed;
+  // An unfinished run has no final or tail error: the simulator records +inf there.
+  for (const auto& [name, v] : {std::pair{"final_error", y.final_error}, std::pair{"tail_max_error", y.tail_max_error}})
+    if (std::isnan(v) || v < 0.0 || (completed && !std::isfinite(v)))
+      return fmt::format("{} = {:g} (must be {})", name, v, completed ? "finite and >= 0 for a completed run" : ">= 0");
+  for (const auto& [name, v] : {std::pair{"rms_error", y.rms_error}, std::pair{"max_error", y.max_error},
+                                std::pair{"peak_u", y.peak_u}, std::pair{"clipped_time", y.clipped_time},
+                                std::pair{"end_time", y.end_time}})
+    if (!(std::isfinite(v) && v >= 0.0)) return fmt::format("{} = {:g} (must be finite and >= 0)", name, v);
+  if (!std::isfinite(y.peak_v)) return fmt::format("peak_v = {:g} (must be finite)", y.peak_v);
+  if (y.steps < 0 || y.rejected_steps < 0 || y.forced_steps < 0) return std::string("a negative step count");
+  if (r.series.samples() != 0 || r.series.x.size() || r.series.xm.size() || r.series.e.size() || r.series.u_d.size() ||
+      r.series.u.size() || r.series.v.size() || r.series.f.size() || r.series.clipped.size())
+    return std::string("holds a time series (stored cases are summaries)");
+  const bool converged = case_converged(r, study.criterion);
+  if (c.converged != converged)
+    return fmt::format("recorded as {}, but status {} with a tail error of {:g} against the tolerance {:g} makes it {}",
+                       c.converged ? "converged" : "not converged", to_string(r.status), y.tail_max_error,
+                       study.criterion.tolerance, converged ? "converged" : "not converged");
+  return std::nullopt;
+}
 
 MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& options) {
   options.validate(s);

@@ -98,6 +98,20 @@ struct MonteCarloResult {
   SimulationSettings simulation;  ///< how every case was integrated
 };
 
+/// The verdict of one case (the study's criterion): its simulation completed and the largest
+/// error over the tail stayed below the tolerance.
+bool case_converged(const SimulationResult& simulation, const ConvergenceCriterion& criterion);
+
+/// What is wrong with `c` as a case of `study` (its seed, box, criterion and integration), or
+/// nullopt: sizes and finite numbers, θ*/θ̂ inside the study's box and equal to the draw of
+/// (seed, index) bit for bit (draw_case), max_relative_deviation recomputed from the ratios,
+/// nonnegative errors, times and step counts, an error that is finite when the run completed,
+/// no time series (stored cases are summaries), and the verdict recomputed by case_converged.
+/// How a reader of stored cases (a shard file) checks each one: a case that passes is one the
+/// study could have produced, though only a rerun shows it did.
+std::optional<std::string> case_inconsistency(const Scenario& scenario, const MonteCarloResult& study,
+                                              const MonteCarloCase& c);
+
 /// Runs the study (or options.range of it) in parallel, over the ranks of an MPI run too:
 /// every rank returns the whole result.  Throws InputError for invalid options; a failure on
 /// any rank is rethrown on every rank as a RankFailure naming the rank.  Under MPI it is

@@ -19,7 +19,7 @@ namespace {
 using nlohmann::json;
 
 constexpr std::string_view kFormat = "sjacert-montecarlo-shard";
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = 2;  // 2: the identity covers the shard count and the file's version
 constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
 }  // namespace
@@ -63,52 +63,135 @@ std::optional<std::string> base64_decode(std::string_view in) {
 
 namespace {
 
-/// What every shard of one study shares: its identity is the SHA-256 of these bytes.
-std::string identity_bytes(const std::string& toml, const std::string& study) {
+/// What every shard of one split of one study shares: its identity is the SHA-256 of these
+/// bytes (see the header).
+std::string identity_bytes(std::string_view version, std::string_view commit, const std::string& toml,
+                           const std::string& study, std::int64_t shard_count) {
   ByteWriter w;
   w.put_string(kFormat);
-  w.put_string(kVersion);
-  w.put_string(kGitCommit);
+  w.put_i64(kFormatVersion);
+  w.put_string(version);
+  w.put_string(commit);
   w.put_string(toml);
   w.put_string(study);
+  w.put_i64(shard_count);
   return w.take();
 }
 
 json bounds(const RelativeBounds& b) { return {{"minus", to_json(b.minus)}, {"plus", to_json(b.plus)}}; }
 
+bool same_bounds(const RelativeBounds& a, const RelativeBounds& b) { return a.minus == b.minus && a.plus == b.plus; }
+
+/// The configuration the study of `r` ran: `c` with the study's run settings and box.
+Configuration study_configuration(const Configuration& c, const MonteCarloResult& r) {
+  Configuration out = c;
+  out.run.simulation = r.simulation;
+  out.run.montecarlo.cases = r.study_cases;
+  out.run.montecarlo.seed = r.seed;
+  out.run.montecarlo.criterion = r.criterion;
+  Uncertainty& u = out.scenario.uncertainty;
+  if (!same_bounds(u.theta1, r.box.theta1) || !same_bounds(u.theta2, r.box.theta2)) {
+    u.theta1 = r.box.theta1;
+    u.theta2 = r.box.theta2;
+    u.source = "the box the Monte Carlo study of this shard drew from (not the configured one)";
+  }
+  return out;
+}
+
+/// The study settings (no cases) a configuration gives.
+MonteCarloResult study_of(const Configuration& c) {
+  MonteCarloResult r;
+  r.study_cases = c.run.montecarlo.cases;
+  r.seed = c.run.montecarlo.seed;
+  r.box = scenario_deviation_box(c.scenario);
+  r.criterion = c.run.montecarlo.criterion;
+  r.simulation = c.run.simulation;
+  return r;
+}
+
+/// The first field in which two study settings differ, as "name a instead of b" (empty when
+/// they agree bit for bit).
+std::string study_difference(const MonteCarloResult& a, const MonteCarloResult& b) {
+  if (a.study_cases != b.study_cases) return fmt::format("{} cases instead of {}", a.study_cases, b.study_cases);
+  if (a.seed != b.seed) return fmt::format("seed {} instead of {}", a.seed, b.seed);
+  if (!same_bounds(a.box.theta1, b.box.theta1) || !same_bounds(a.box.theta2, b.box.theta2))
+    return "another deviation box";
+  if (a.criterion.tail_fraction != b.criterion.tail_fraction || a.criterion.tolerance != b.criterion.tolerance)
+    return "another convergence criterion";
+  if (encode_study(a) != encode_study(b)) {
+    const SimulationSettings &x = a.simulation, &y = b.simulation;
+    if (x.horizon != y.horizon) return fmt::format("horizon {} instead of {}", x.horizon, y.horizon);
+    if (x.step != y.step) return fmt::format("step {} instead of {}", x.step, y.step);
+    return "other integration settings";
+  }
+  return {};
+}
+
+/// The shard document of what it holds (the writer, and what a reader checks a file against).
+json shard_json(std::string_view version, std::string_view commit, const std::string& scenario_name,
+                const std::string& toml, const std::string& study, const std::string& cases, const MonteCarloResult& r,
+                ShardSpec spec) {
+  const CaseRange range = shard_cases(r.study_cases, spec.index, spec.count);
+  return {{"format", kFormat},
+          {"format_version", kFormatVersion},
+          {"sjacert", {{"version", version}, {"commit", commit}}},
+          {"study",
+           {{"identity_sha256", sha256_hex(identity_bytes(version, commit, toml, study, spec.count))},
+            {"scenario", scenario_name},
+            {"configuration_sha256", sha256_hex(toml)},
+            {"cases", r.study_cases},
+            {"seed", r.seed},
+            {"theta1_deviation", bounds(r.box.theta1)},
+            {"theta2_deviation", bounds(r.box.theta2)},
+            {"horizon", r.simulation.horizon},
+            {"step", r.simulation.step},
+            {"integrator", r.simulation.integrator},
+            {"configuration", toml},
+            {"settings", base64_encode(study)}}},
+          {"shard",
+           {{"index", spec.index},
+            {"count", spec.count},
+            {"first_case", range.first},
+            {"cases", range.count},
+            {"converged", r.converged},
+            {"diverged", r.diverged}}},
+          {"payload", {{"encoding", "base64"}, {"sha256", sha256_hex(cases)}, {"cases", base64_encode(cases)}}}};
+}
+
+/// "study.seed" for the JSON pointer "/study/seed".
+std::string dotted(const std::string& pointer) {
+  std::string out;
+  for (char ch : pointer.substr(pointer.empty() ? 0 : 1)) out += ch == '/' ? '.' : ch;
+  return out;
+}
+
+/// A value for a message: a number or string as written (cut at 80 characters), a structure
+/// by its kind (it may be nested arbitrarily deep).
+std::string shortened(const json& v) {
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  std::string text = v.dump();
+  return text.size() > 80 ? text.substr(0, 77) + "..." : text;
+}
+
 }  // namespace
 
 std::string shard_file_text(const Configuration& c, const MonteCarloResult& r, ShardSpec spec) {
-  const std::string toml = configuration_to_toml(c);
+  const Configuration study_config = study_configuration(c, r);
+  const std::string toml = configuration_to_toml(study_config);
   const std::string study = encode_study(r);
-  const std::string cases = encode_cases(r.cases);
-  const CaseRange range = shard_cases(r.study_cases, spec.index, spec.count);
-  const json j = {
-      {"format", kFormat},
-      {"format_version", kFormatVersion},
-      {"sjacert", {{"version", kVersion}, {"commit", kGitCommit}}},
-      {"study",
-       {{"identity_sha256", sha256_hex(identity_bytes(toml, study))},
-        {"scenario", c.scenario.name},
-        {"configuration_sha256", sha256_hex(toml)},
-        {"cases", r.study_cases},
-        {"seed", r.seed},
-        {"theta1_deviation", bounds(r.box.theta1)},
-        {"theta2_deviation", bounds(r.box.theta2)},
-        {"horizon", r.simulation.horizon},
-        {"step", r.simulation.step},
-        {"integrator", r.simulation.integrator},
-        {"configuration", toml},
-        {"settings", base64_encode(study)}}},
-      {"shard",
-       {{"index", spec.index},
-        {"count", spec.count},
-        {"first_case", range.first},
-        {"cases", range.count},
-        {"converged", r.converged},
-        {"diverged", r.diverged}}},
-      {"payload", {{"encoding", "base64"}, {"sha256", sha256_hex(cases)}, {"cases", base64_encode(cases)}}}};
-  return j.dump(1) + "\n";
+  // A shard holds summaries: the time series, if the study recorded them, stay out.
+  const bool series = std::any_of(r.cases.begin(), r.cases.end(),
+                                  [](const MonteCarloCase& k) { return k.simulation.series.samples() > 0; });
+  std::string cases;
+  if (series) {
+    std::vector<MonteCarloCase> summaries = r.cases;
+    for (MonteCarloCase& k : summaries) k.simulation.series = TimeSeries{};
+    cases = encode_cases(summaries);
+  } else {
+    cases = encode_cases(r.cases);
+  }
+  return shard_json(kVersion, kGitCommit, study_config.scenario.name, toml, study, cases, r, spec).dump(1) + "\n";
 }
 
 ShardFile parse_shard_file(const std::string& text, const std::string& path) {
@@ -143,19 +226,33 @@ ShardFile parse_shard_file(const std::string& text, const std::string& path) {
 
   ShardFile f;
   f.path = path;
+  const std::string version = text_of("sjacert", "version"), commit = text_of("sjacert", "commit");
   f.configuration = text_of("study", "configuration");
   const std::string study = decoded("study", "settings");
-  f.identity = sha256_hex(identity_bytes(f.configuration, study));
+  f.spec = {integer_of("shard", "index"), integer_of("shard", "count")};
+  f.identity = sha256_hex(identity_bytes(version, commit, f.configuration, study, f.spec.count));
   if (text_of("study", "identity_sha256") != f.identity)
     throw bad("study.identity_sha256", "does not match the study it describes (the file was edited or damaged)");
-  f.spec = {integer_of("shard", "index"), integer_of("shard", "count")};
+  if (version != kVersion || commit != kGitCommit)
+    throw bad("sjacert", fmt::format("written by sjacert {} (commit {}), this is {} (commit {}): merge the shards with "
+                                     "the build that wrote them",
+                                     version, commit, kVersion, kGitCommit));
   if (f.spec.count < 1 || f.spec.index < 0 || f.spec.index >= f.spec.count)
     throw bad("shard", fmt::format("{}/{} is not a shard (0 <= K < S)", f.spec.index, f.spec.count));
+  MonteCarloResult header;
+  try {
+    header = decode_study(study);
+  } catch (const ByteCodecError& e) {
+    throw bad("study.settings", std::string("malformed: ") + e.what());
+  }
+  // The study the configuration gives: the settings must be those, bit for bit.
+  f.study = parse_configuration(f.configuration, path + " (study.configuration)");
+  if (const std::string d = study_difference(header, study_of(f.study)); !d.empty())
+    throw bad("study.settings", fmt::format("not the study its configuration gives ({})", d));
   const std::string cases = decoded("payload", "cases");
   if (sha256_hex(cases) != text_of("payload", "sha256"))
     throw bad("payload.sha256", "does not match the cases (the file was edited or damaged)");
   try {
-    const MonteCarloResult header = decode_study(study);
     f.result = header;
     f.result.cases = decode_cases(cases, header.simulation);
   } catch (const ByteCodecError& e) {
@@ -168,7 +265,23 @@ ShardFile parse_shard_file(const std::string& text, const std::string& path) {
   if (!in_order)
     throw bad("payload", fmt::format("does not hold cases {}..{} of shard {}/{}", range.first,
                                      range.first + range.count - 1, f.spec.index, f.spec.count));
+  for (const MonteCarloCase& c : f.result.cases)
+    if (const auto defect = case_inconsistency(f.study.scenario, f.result, c))
+      throw bad(fmt::format("payload: case {}", c.index), *defect);
   tally_cases(f.result);
+  // Every other field is the one the content gives (the counts, the slice, the readable copies
+  // of the study fields), and there is nothing else.
+  const json expected = shard_json(version, commit, f.study.scenario.name, f.configuration, study, cases, f.result, f.spec);
+  const json patch = json::diff(expected, j);
+  if (!patch.empty()) {
+    const json& op = patch.front();
+    const std::string where = dotted(op.value("path", std::string()));
+    const json::json_pointer pointer(op.value("path", std::string()));
+    if (op.value("op", std::string()) == "add") throw bad(where, "unknown field");
+    if (op.value("op", std::string()) == "remove") throw bad(where, "missing");
+    throw bad(where, fmt::format("{} differs from what the shard holds ({})", shortened(j.at(pointer)),
+                                 shortened(expected.at(pointer))));
+  }
   return f;
 }
 
@@ -177,11 +290,12 @@ MergedStudy merge_shards(std::vector<ShardFile> shards) {
   const ShardFile& first = shards.front();
   auto differs = [&](const ShardFile& f) {
     const MonteCarloResult &a = first.result, &b = f.result;
-    if (f.configuration != first.configuration) return std::string("the configuration differs");
+    // The seed and the case count are in the configuration too: named first.
     if (a.seed != b.seed) return fmt::format("seed {} instead of {}", b.seed, a.seed);
     if (a.study_cases != b.study_cases) return fmt::format("a study of {} cases instead of {}", b.study_cases, a.study_cases);
     if (f.spec.count != first.spec.count) return fmt::format("one of {} shards instead of {}", f.spec.count, first.spec.count);
-    return std::string("the sjacert version or the box, criterion or integration differs");
+    if (const std::string d = study_difference(b, a); !d.empty()) return d;
+    return std::string("the configuration differs");
   };
   for (const ShardFile& f : shards)
     if (f.identity != first.identity || f.spec.count != first.spec.count)
@@ -205,7 +319,7 @@ MergedStudy merge_shards(std::vector<ShardFile> shards) {
                                           count - static_cast<std::int64_t>(shards.size()) > listed ? ", ..." : ""));
   }
   MergedStudy merged;
-  merged.configuration = parse_configuration(shards.front().configuration, shards.front().path + " (study.configuration)");
+  merged.configuration = shards.front().study;
   merged.result = shards.front().result;
   merged.result.cases.clear();
   merged.result.cases.reserve(static_cast<std::size_t>(merged.result.study_cases));

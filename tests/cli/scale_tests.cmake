@@ -6,7 +6,10 @@ if(Python3_Interpreter_FOUND)
   set(EXE $<TARGET_FILE:sjacert>)
   add_test(NAME cli.shards_merge_to_unsharded COMMAND ${SCALE} shards ${EXE} ${O}/scale_shards)
   add_test(NAME cli.merge_rejects_bad_sets COMMAND ${SCALE} reject ${EXE} ${O}/scale_reject)
-  set(scale_tests cli.shards_merge_to_unsharded cli.merge_rejects_bad_sets)
+  # Edited and forged shards (hashes recomputed as a forger would) are refused, naming the field or case.
+  add_test(NAME cli.merge_rejects_forged_shards
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/shard_forgery.py ${EXE} ${O}/scale_forgery)
+  set(scale_tests cli.shards_merge_to_unsharded cli.merge_rejects_bad_sets cli.merge_rejects_forged_shards)
   # Open MPI's own allocations at MPI_Init are reported as leaks by the address sanitizer, so the
   # MPI runs are checked in the plain build only.
   if(SJACERT_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT SJACERT_SANITIZE)
