@@ -185,8 +185,8 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
     if (options.beta) res.p_star_beta = ps[1];
     tick();
   }
-  res.message = fmt::format("{} levels, {} samples per level (seed {}), {} threads", L, options.samples, options.seed,
-                            threads);
+  // The thread count is the machine's (res.threads_used), not part of the result's description.
+  res.message = fmt::format("{} levels, {} samples per level (seed {})", L, options.samples, options.seed);
   return res;
 }
 

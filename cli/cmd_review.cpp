@@ -21,6 +21,7 @@
 #include "reports/certificate.hpp"
 #include "reports/review_report.hpp"
 #include "reports/version.hpp"
+#include "solvers/distributed.hpp"
 
 namespace sjacert::cli {
 
@@ -33,6 +34,7 @@ struct ReviewCliOptions {
   bool json = false;
   std::vector<std::string> skip;  ///< stage names
   std::string verify;  ///< certificate to check
+  int threads = 0;     ///< no number depends on it
 };
 
 std::set<ReviewStage> skipped_stages(const std::vector<std::string>& names) {
@@ -99,12 +101,14 @@ void run_review_command(const ReviewCliOptions& o) {
   ReviewOptions ro;
   ro.depth = o.quick ? ReviewDepth::Quick : ReviewDepth::Full;
   ro.skip = skipped_stages(o.skip);
+  ro.threads = o.threads;
   ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
   const ReviewResult r = run_review(c, ro);
 
   ReviewProvenance provenance;
   provenance.argv = command_line();
   provenance.date = utc_now();
+  provenance.processes = process_count();
   const auto rendering = std::chrono::steady_clock::now();
   std::vector<ReviewFigure> figures;
   std::vector<std::pair<std::string, std::string>> data;
@@ -160,11 +164,13 @@ void run_verify_command(const ReviewCliOptions& o) {
   ReviewOptions ro;
   ro.depth = input.depth;
   ro.skip = input.skipped;
+  ro.threads = o.threads;
   ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
   const ReviewResult r = run_review(c, ro);
   ReviewProvenance provenance;
   provenance.argv = command_line();
   provenance.date = utc_now();
+  provenance.processes = process_count();
   VerificationResult v = verify_certificate(recorded, certificate_json(r, provenance));
   // The scenario hash and the verdicts first: what a reviewer reads before the numbers behind them.
   std::stable_partition(v.differences.begin(), v.differences.end(), [](const FieldDifference& f) {
@@ -179,7 +185,7 @@ void run_verify_command(const ReviewCliOptions& o) {
                                       {"message", v.message},
                                       {"exact_fields", v.exact_fields},
                                       {"tolerance_fields", v.tolerance_fields},
-                                      {"ignored_fields", v.ignored_fields},
+                                      {"reported_fields", v.reported_fields},
                                       {"differences", d}}
                            .dump(2));
   } else {
@@ -208,6 +214,7 @@ void register_review(CLI::App& app) {
   auto* quick = cmd->add_flag("--quick", o->quick,
                               "Fewer samples, levels, evaluations and cases (labelled as such in the report): seconds");
   cmd->add_flag("--json", o->json, "Print certificate.json (with --verify: the comparison) on stdout instead of the summary");
+  add_threads_option(*cmd, o->threads);
   auto* skip = cmd->add_option("--skip", o->skip,
                                fmt::format("Stages not to run, comma-separated ({}); their sections and verdicts say "
                                            "\"not run\"",

@@ -178,11 +178,9 @@ struct Comparer {
     result.differences.push_back({pointer, rule, a ? shorten(*a) : "(missing)", b ? shorten(*b) : "(missing)"});
   }
 
-  void walk(const std::string& pointer, const json& a, const json& b, bool sampled) {
-    if (pointer.rfind("/reproduction", 0) == 0) {
-      ++result.ignored_fields;
-      return;
-    }
+  /// /environment: the values are the machine's, but the fields and their types are the
+  /// certificate's.
+  void same_shape(const std::string& pointer, const json& a, const json& b) {
     if (a.is_object() && b.is_object()) {
       std::set<std::string> keys;
       for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
@@ -190,10 +188,33 @@ struct Comparer {
       for (const std::string& k : keys) {
         const std::string child = pointer + "/" + escape_pointer_token(k);
         const auto ia = a.find(k), ib = b.find(k);
-        if (k == "threads") {
-          ++result.ignored_fields;
-          continue;
-        }
+        if (ia == a.end() || ib == b.end())
+          differ(child, FieldRule::Reported, ia == a.end() ? nullptr : &*ia, ib == b.end() ? nullptr : &*ib);
+        else same_shape(child, *ia, *ib);
+      }
+      return;
+    }
+    if (a.is_array() && b.is_array()) {
+      // Lengths may differ (argv); each entry has the type of the recomputed ones.
+      if (b.empty() && !a.empty()) return differ(pointer, FieldRule::Reported, &a, &b);
+      for (std::size_t i = 0; i < a.size(); ++i) same_shape(pointer + "/" + std::to_string(i), a[i], b[std::min(i, b.size() - 1)]);
+      return;
+    }
+    ++result.reported_fields;
+    const bool same_kind = (a.is_number() && b.is_number()) || (a.is_string() && b.is_string()) ||
+                           (a.is_boolean() && b.is_boolean()) || (a.is_null() && b.is_null());
+    if (!same_kind) differ(pointer, FieldRule::Reported, &a, &b);
+  }
+
+  void walk(const std::string& pointer, const json& a, const json& b, bool sampled) {
+    if (pointer == "/environment") return same_shape(pointer, a, b);
+    if (a.is_object() && b.is_object()) {
+      std::set<std::string> keys;
+      for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
+      for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
+      for (const std::string& k : keys) {
+        const std::string child = pointer + "/" + escape_pointer_token(k);
+        const auto ia = a.find(k), ib = b.find(k);
         if (ia == a.end() || ib == b.end()) {
           differ(child, FieldRule::Exact, ia == a.end() ? nullptr : &*ia, ib == b.end() ? nullptr : &*ib);
           continue;
@@ -212,15 +233,11 @@ struct Comparer {
       return;
     }
     const FieldRule rule = field_rule(pointer, sampled, a);
-    if (rule == FieldRule::Ignored) {
-      ++result.ignored_fields;
-      return;
-    }
     if (rule == FieldRule::Tolerance) {
       ++result.tolerance_fields;
       if (!b.is_number()) return differ(pointer, rule, &a, &b);
       const double x = a.get<double>(), y = b.get<double>();
-      if (!(std::abs(x - y) <= options.relative_tolerance * std::max(std::abs(x), std::abs(y))))
+      if (!(x == y || std::abs(x - y) <= options.relative_tolerance * std::max(std::abs(x), std::abs(y))))
         differ(pointer, rule, &a, &b);
       return;
     }
@@ -265,6 +282,30 @@ std::string shell_command(const std::vector<std::string>& argv) {
 
 std::string review_scenario_toml(const Configuration& configuration) { return configuration_to_toml(configuration); }
 
+std::string review_command(const std::string& source, ReviewDepth depth, const std::set<ReviewStage>& skipped) {
+  std::vector<std::string> argv{"sjacert", "review"};
+  for (std::size_t from = 0; from <= source.size();) {
+    const std::size_t plus = std::min(source.find(" + ", from), source.size());
+    const std::string part = source.substr(from, plus - from);
+    if (part.rfind("preset:", 0) == 0) {
+      argv.insert(argv.end(), {"--preset", part.substr(7)});
+    } else if (!part.empty()) {
+      argv.insert(argv.end(), {"--config", part == "<stdin>" ? "-" : part});
+    }
+    from = plus + 3;
+  }
+  if (depth == ReviewDepth::Quick) argv.push_back("--quick");
+  if (!skipped.empty()) {
+    std::string stages;
+    for (ReviewStage st : skipped) {
+      if (!stages.empty()) stages += ',';
+      stages += to_string(st);
+    }
+    argv.insert(argv.end(), {"--skip", stages});
+  }
+  return shell_command(argv);
+}
+
 json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance) {
   const Scenario& s = r.configuration.scenario;
   const std::string toml = review_scenario_toml(r.configuration);
@@ -301,6 +342,16 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["region"] = r.region ? region_json(s, *r.region) : not_run(ReviewStage::Region, skipped);
   results["optimization"] =
       r.optimization ? gain_optimization_json(s, *r.optimization) : not_run(ReviewStage::Optimization, skipped);
+  // The execution (threads, processes) is the machine's, not the review's: it goes to the
+  // environment block, which --verify reports without comparing.
+  json stage_threads = json::object();
+  for (const char* stage : {"envelope", "monte_carlo", "region"}) {
+    json& block = results[stage];
+    if (!block.is_object()) continue;
+    if (block.contains("threads")) stage_threads[stage] = block["threads"];
+    block.erase("threads");
+    block.erase("processes");
+  }
   // Identification needs measured data: the verdict says so and names where the configured box
   // came from.
   results["identification"] = {{"status", "not_run"}, {"message", "not run"}};
@@ -340,17 +391,20 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                          return a;
                        }()}}},
           {"results", results},
-          {"reproduction", {{"command", shell_command(provenance.argv)},
-                            {"argv", provenance.argv},
+          {"reproduction", {{"command", review_command(s.source, r.plan.depth, r.skipped)},
                             {"verify_command", "sjacert review --verify certificate.json"},
                             {"sjacert_version", kVersion},
                             {"git_commit", kGitCommit},
-                            {"compiler", compiler_description()},
-                            {"date", provenance.date},
                             {"seeds", seeds},
-                            {"scenario_sha256", sha},
-                            {"threads", r.threads},
-                            {"run_times", run_times}}},
+                            {"scenario_sha256", sha}}},
+          {"environment", {{"command_line", shell_command(provenance.argv)},
+                           {"argv", provenance.argv},
+                           {"compiler", compiler_description()},
+                           {"date", provenance.date},
+                           {"threads", r.threads},
+                           {"processes", provenance.processes},
+                           {"stage_threads", stage_threads},
+                           {"run_times", run_times}}},
           {"verification", {{"exact", "every string, boolean, integer and null, every verdict and count, and every "
                                       "floating-point number not listed under 'tolerance', bit for bit"},
                             {"tolerance", fmt::format("relative {:g}: floating-point numbers of sampled quantities "
@@ -358,7 +412,9 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                                                       "depends on it, sampled fractions, the region's radii, guard "
                                                       "levels and basins, every number of the gain optimization)",
                                                       VerificationOptions{}.relative_tolerance)},
-                            {"ignored", "/reproduction (provenance and run times) and every 'threads'"}}}};
+                            {"reported", "/environment (the command line as typed, compiler, date, threads, processes, "
+                                         "run times): reported, not compared; only its fields and their types must be "
+                                         "a certificate's"}}}};
 }
 
 namespace {
@@ -367,8 +423,26 @@ namespace {
 }
 }  // namespace
 
+namespace {
+/// A certificate nests about ten levels; the comparison walks it recursively, so a document
+/// nested deeper than this is refused rather than walked.
+constexpr int kMaxCertificateDepth = 64;
+
+/// Whether `j` nests more than `limit` levels deep (it looks no deeper than that).
+bool deeper_than(const json& j, int limit) {
+  if (!j.is_structured()) return false;
+  if (limit == 0) return true;
+  for (const json& v : j)
+    if (deeper_than(v, limit - 1)) return true;
+  return false;
+}
+}  // namespace
+
 CertificateInput read_certificate_input(const json& c, const std::string& source) {
   if (!c.is_object()) bad_certificate(source, "(document)", "not a JSON object");
+  if (deeper_than(c, kMaxCertificateDepth))
+    bad_certificate(source, "(document)", fmt::format("nested more than {} levels deep (not a certificate)",
+                                                      kMaxCertificateDepth));
   if (!c.contains("format") || !c["format"].is_string() || c["format"].get<std::string>() != kCertificateFormat)
     bad_certificate(source, "format", fmt::format("expected \"{}\" (not a review certificate)", kCertificateFormat));
   if (!c.contains("format_version") || !c["format_version"].is_number_integer() ||
@@ -405,9 +479,7 @@ CertificateInput read_certificate_input(const json& c, const std::string& source
 }
 
 FieldRule field_rule(const std::string& pointer, bool in_sampled_context, const json& value) {
-  if (pointer.rfind("/reproduction", 0) == 0) return FieldRule::Ignored;
-  const auto slash = pointer.find_last_of('/');
-  if (slash != std::string::npos && pointer.substr(slash + 1) == "threads") return FieldRule::Ignored;
+  if (pointer == "/environment" || pointer.rfind("/environment/", 0) == 0) return FieldRule::Reported;
   if (in_sampled_context && value.is_number_float()) return FieldRule::Tolerance;
   return FieldRule::Exact;
 }
@@ -433,11 +505,13 @@ VerificationResult verify_certificate(const json& recorded, const json& recomput
   result.status = result.differences.empty() ? VerificationStatus::Reproduced : VerificationStatus::Differs;
   result.message =
       result.differences.empty()
-          ? fmt::format("reproduced: {} fields bit for bit, {} within relative {:g}, {} ignored (provenance)",
-                        result.exact_fields, result.tolerance_fields, options.relative_tolerance, result.ignored_fields)
-          : fmt::format("{} field(s) differ ({} compared bit for bit, {} within relative {:g}, {} ignored)",
+          ? fmt::format("reproduced: {} fields bit for bit, {} within relative {:g}, {} reported, not compared "
+                        "(environment)",
+                        result.exact_fields, result.tolerance_fields, options.relative_tolerance, result.reported_fields)
+          : fmt::format("{} field(s) differ ({} compared bit for bit, {} within relative {:g}, {} reported, not "
+                        "compared)",
                         result.differences.size(), result.exact_fields, result.tolerance_fields,
-                        options.relative_tolerance, result.ignored_fields);
+                        options.relative_tolerance, result.reported_fields);
   return result;
 }
 

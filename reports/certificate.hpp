@@ -5,8 +5,10 @@
 /// compares the two documents field by field.
 ///
 /// Comparison rules (each field of the recomputed document against the recorded one):
-///  * ignored: /reproduction/** (command, version, compiler, date, run times: provenance, not
-///    results) and every "threads" (the machine's thread count never changes a number);
+///  * reported, not compared: the values in /environment — the command line as typed, the
+///    compiler, the date, the threads and processes, the run times: where and how the review ran,
+///    not what it found.  The block must still hold exactly a certificate's fields, each of its
+///    JSON type (an injected field is a difference there too);
 ///  * within a relative tolerance (VerificationOptions::relative_tolerance, 1e-6 by default):
 ///    floating-point numbers of sampled quantities — the Monte Carlo study, the simulations of
 ///    the envelope and of the design validation, and everything derived from the ζ bounds
@@ -17,11 +19,15 @@
 ///    the gust) or through a time integration with a discontinuous right-hand side, whose last
 ///    bits may differ on another platform;
 ///  * exactly (bit for bit): everything else — every string, boolean, integer and null, every
-///    count and verdict, and every other floating-point number (S, T, the margins, ε, the (46)
-///    and W tests — in the region block too —, the interval-verified bounds, p*, the orderings
-///    and allocations, the region's scales and exact scaling windows).
-/// On the build that wrote a certificate every number reproduces bit for bit (every stage is
-/// seeded and independent of the thread count); the tolerance matters only across platforms.
+///    count and verdict, /reproduction (the review command, the sjacert version and commit, the
+///    seeds, the scenario's SHA-256), and every other floating-point number (S, T, the margins,
+///    ε, the (46) and W tests — in the region block too —, the interval-verified bounds, p*, the
+///    orderings and allocations, the region's scales and exact scaling windows).
+/// A field that one document has and the other lacks is a difference, wherever it is.  No
+/// compared field depends on the machine (a message never states the thread count), so a
+/// certificate verifies on another core count and under `mpirun`.  On the build that wrote a
+/// certificate every number reproduces bit for bit (every stage is seeded and independent of
+/// the thread count); the tolerance matters only across platforms.
 
 #include <array>
 #include <set>
@@ -44,6 +50,7 @@ struct ReviewProvenance {
   std::vector<std::string> argv;  ///< the exact command line
   std::string date;               ///< ISO 8601, UTC
   double report_seconds = 0.0;    ///< rendering of figures, data and HTML
+  int processes = 1;              ///< the ranks of an MPI run
 };
 
 /// "gcc 12.2.0" or "clang 14.0.6": the compiler of this binary (__VERSION__).
@@ -55,11 +62,18 @@ std::string shell_command(const std::vector<std::string>& argv);
 /// The fully resolved configuration as TOML (model/scenario_io.hpp) and its SHA-256.
 std::string review_scenario_toml(const Configuration& configuration);
 
+/// The command that runs the review on a scenario from `source` ("preset:bantam + extra.toml":
+/// --preset bantam --config extra.toml) at `depth` with `skipped` left out: what a certificate
+/// records (and --verify compares) as its reproduction command, free of the options that change
+/// no result (--threads, --out, --force, --json).
+std::string review_command(const std::string& source, ReviewDepth depth, const std::set<ReviewStage>& skipped);
+
 /// The certificate (see the README for every field).
 nlohmann::json certificate_json(const ReviewResult& review, const ReviewProvenance& provenance);
 
 /// What a certificate says must be recomputed: the embedded configuration and the depth.
-/// Throws InputError naming `source` and the key for a document that is not a certificate.
+/// Throws InputError naming `source` and the key for a document that is not a certificate
+/// (also one nested more than 64 levels deep, which the comparison would walk recursively).
 struct CertificateInput {
   std::string toml;
   std::string source;  ///< where the scenario was loaded from when the review ran ("preset:bantam")
@@ -70,9 +84,9 @@ struct CertificateInput {
 };
 CertificateInput read_certificate_input(const nlohmann::json& certificate, const std::string& source);
 
-enum class FieldRule { Exact, Tolerance, Ignored };
+enum class FieldRule { Exact, Tolerance, Reported };
 inline constexpr std::array<std::pair<FieldRule, std::string_view>, 3> kFieldRuleNames{
-    {{FieldRule::Exact, "exact"}, {FieldRule::Tolerance, "tolerance"}, {FieldRule::Ignored, "ignored"}}};
+    {{FieldRule::Exact, "exact"}, {FieldRule::Tolerance, "tolerance"}, {FieldRule::Reported, "reported"}}};
 constexpr const auto& enum_names(FieldRule) { return kFieldRuleNames; }
 
 struct VerificationOptions {
@@ -98,7 +112,7 @@ struct VerificationResult {
   std::vector<FieldDifference> differences;
   long exact_fields = 0;      ///< leaves compared bit for bit
   long tolerance_fields = 0;  ///< leaves compared within the tolerance
-  long ignored_fields = 0;
+  long reported_fields = 0;  ///< leaves of /environment (their presence and type checked)
 };
 
 /// Compares a recorded certificate with one recomputed from its scenario, and checks that the

@@ -197,7 +197,7 @@ nlohmann::json envelope_json(const Scenario& s, const EnvelopeResult& r) {
 }
 
 std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
-  std::string out = fmt::format("Uncertainty envelope of '{}' ({}).\n", s.name, r.message);
+  std::string out = fmt::format("Uncertainty envelope of '{}' ({}, {} threads).\n", s.name, r.message, r.threads_used);
   out += state_order_line(s);
   out += "columns: eps C = worst epsilon at the corners (estimate), eps V = proven lower bound (verified), "
          "beta V = proven upper bound of beta_required (verified over the box, zeta sampled in time), "

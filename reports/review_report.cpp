@@ -632,27 +632,31 @@ std::string identification_section(const json& cert) {
 
 std::string reproduction_section(const json& cert) {
   const json& r = at(cert, {"reproduction"});
+  const json& env = at(cert, {"environment"});
   std::string o = "<section id=\"reproduction\">\n<h2>11. Reproduction</h2>\n<table class=\"kv\">\n";
   auto row = [&](const std::string& k, const std::string& v) { o += "<tr><th>" + k + "</th><td>" + v + "</td></tr>\n"; };
   row("command", "<code>" + h(text(at(r, {"command"}))) + "</code>");
   row("check it", "<code>sjacert review --verify certificate.json</code> (recomputes everything from the embedded "
                   "scenario; exit 0 when every number reproduces)");
   row("sjacert", h(text(at(r, {"sjacert_version"}))) + ", commit <code>" + h(text(at(r, {"git_commit"}))) + "</code>");
-  row("compiler", h(text(at(r, {"compiler"}))));
-  row("date (UTC)", h(text(at(r, {"date"}))));
   std::string seeds;
   for (auto it = at(r, {"seeds"}).begin(); it != at(r, {"seeds"}).end(); ++it)
     seeds += (seeds.empty() ? "" : ", ") + it.key() + " " + num(it.value());
   row("seeds", h(seeds));
   row("scenario SHA-256", "<code>" + h(text(at(r, {"scenario_sha256"}))) + "</code>");
-  row("threads", hnum(at(r, {"threads"})) + " (no number depends on it)");
+  // The environment: reported, not compared by --verify.
+  row("run as", "<code>" + h(text(at(env, {"command_line"}))) + "</code>");
+  row("compiler", h(text(at(env, {"compiler"}))));
+  row("date (UTC)", h(text(at(env, {"date"}))));
+  row("threads, processes", hnum(at(env, {"threads"})) + ", " + hnum(at(env, {"processes"})) +
+                                " (no number depends on them)");
   std::string times;
-  for (auto it = at(r, {"run_times"}).begin(); it != at(r, {"run_times"}).end(); ++it)
+  for (auto it = at(env, {"run_times"}).begin(); it != at(env, {"run_times"}).end(); ++it)
     times += (times.empty() ? "" : ", ") + it.key() + " " + num(it.value(), 3) + " s";
   row("run times", h(times));
   const json& v = at(cert, {"verification"});
   row("what --verify compares", h("bit for bit: " + text(at(v, {"exact"})) + "; within a tolerance: " +
-                                  text(at(v, {"tolerance"})) + "; ignored: " + text(at(v, {"ignored"}))));
+                                  text(at(v, {"tolerance"})) + "; " + text(at(v, {"reported"}))));
   return o + "</table>\n</section>\n";
 }
 
@@ -841,7 +845,7 @@ std::string review_html(const ReviewResult& r, const json& cert, const std::vect
   o += fmt::format("<header>\n<h1>Design review of &lsquo;{}&rsquo;</h1>\n", h(s.name));
   o += fmt::format("<p class=\"meta\">{} &middot; sjacert {} (commit {}) &middot; {} &middot; {} review</p>\n",
                    h(s.description), h(text(at(cert, {"reproduction", "sjacert_version"}))),
-                   h(text(at(cert, {"reproduction", "git_commit"}))), h(text(at(cert, {"reproduction", "date"}))),
+                   h(text(at(cert, {"reproduction", "git_commit"}))), h(text(at(cert, {"environment", "date"}))),
                    quick ? "quick" : "full");
   if (quick)
     o += fmt::format("<p class=\"banner\" id=\"quick-banner\">Quick review: fewer envelope levels and samples, a "

@@ -15,6 +15,12 @@
   review_check.py edit-scenario CERT EXE MODE  --verify of a copy whose embedded scenario was edited
                                              (MODE: text = the TOML only, rehash = TOML and its SHA-256)
                                              exits 1 and names the differing field
+  review_check.py forge CERT EXE             --verify of a copy with an injected field (in the results, in the
+                                             reproduction block, a "threads" key, and one in the environment
+                                             block), a forged seed and a forged commit exits 1 and names each
+  review_check.py environment CERT EXE       --verify of a copy whose environment block is another machine's
+                                             (threads, processes, date, compiler, command line, run times)
+                                             exits 0
   review_check.py dom REPORT CERT CHROMIUM   the report loaded in headless chromium: no console message, the
                                              DOM holds the verdict table with the certificate's statuses and
                                              values and non-empty figures (CHROMIUM 'none': exit 77, skipped)
@@ -31,16 +37,17 @@ import tempfile
 
 # certificate.json fields documented in README.md ("review" section).
 TOP_LEVEL = ["format", "format_version", "review", "scenario", "summary", "counts", "results", "reproduction",
-             "verification"]
+             "environment", "verification"]
 NESTED = {
     "review": ["depth", "plan", "skipped"],
     "scenario": ["name", "source", "description", "notes", "toml", "sha256"],
     "counts": ["holds", "fails", "not_covered"],
     "results": ["point", "step_stability", "box", "envelope", "design", "monte_carlo", "region", "optimization",
                 "identification"],
-    "reproduction": ["sjacert_version", "git_commit", "compiler", "command", "argv", "date", "seeds",
-                     "scenario_sha256", "threads", "run_times", "verify_command"],
-    "verification": ["exact", "tolerance", "ignored"],
+    "reproduction": ["sjacert_version", "git_commit", "command", "seeds", "scenario_sha256", "verify_command"],
+    "environment": ["command_line", "argv", "compiler", "date", "threads", "processes", "stage_threads",
+                    "run_times"],
+    "verification": ["exact", "tolerance", "reported"],
 }
 # Deeper fields documented in README.md, checked where their stage ran.
 DEEP = {
@@ -404,6 +411,41 @@ def check_edit_scenario(cert_path, exe, mode):
         fail(f"unknown mode {mode}")
 
 
+def check_forge(cert_path, exe):
+    cert = load(cert_path)
+    forged = {
+        "/results/point/injected": "a claim",
+        "/results/monte_carlo/threads": 2,
+        "/reproduction/note": "injected",
+        "/environment/injected": "a claim",
+    }
+    for pointer, value in forged.items():
+        pointer_set(cert, pointer, value)
+    cert["reproduction"]["seeds"]["monte_carlo"] += 1
+    cert["reproduction"]["git_commit"] = "0000000"
+    fields = list(forged) + ["/reproduction/seeds/monte_carlo", "/reproduction/git_commit"]
+    p = run_verify(exe, cert, ["--json"])
+    named = [d["field"] for d in json.loads(p.stdout)["differences"]] if p.returncode == 1 else []
+    for field in fields:
+        expect_differs(p, field)
+    extra = [f for f in named if f not in fields]
+    if extra:
+        fail("--verify names fields that were not forged: " + ", ".join(extra))
+
+
+def check_environment(cert_path, exe):
+    cert = load(cert_path)
+    env = cert["environment"]
+    env.update({"threads": env["threads"] + 61, "processes": 4, "date": "2031-01-01T00:00:00Z",
+                "compiler": "another compiler 1.0", "command_line": "mpirun -np 4 sjacert review --threads 64",
+                "argv": ["mpirun", "-np", "4", "sjacert", "review", "--threads", "64"]})
+    env["stage_threads"] = {k: 64 for k in env["stage_threads"]}
+    env["run_times"] = {k: 1000.0 + i for i, k in enumerate(env["run_times"])}
+    p = run_verify(exe, cert)
+    if p.returncode != 0 or "reproduced" not in p.stdout:
+        fail(f"--verify of another machine's environment exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
+
+
 def check_dom(report_path, cert_path, chromium):
     if chromium == "none" or not os.access(chromium, os.X_OK):
         sys.stderr.write("chromium is not installed: skipped\n")
@@ -510,6 +552,10 @@ def main(argv):
         check_tamper(*args)
     elif command == "edit-scenario":
         check_edit_scenario(*args)
+    elif command == "forge":
+        check_forge(*args)
+    elif command == "environment":
+        check_environment(*args)
     elif command == "dom":
         check_dom(*args)
     else:

@@ -28,6 +28,13 @@ sjacert_cli_test(review_skip CODE 1 ARGS review --quick --skip envelope,design,m
   --force STDOUT "not covered +certified attraction region" HAS_FILES out_review_skipped/report.html)
 sjacert_cli_test(review_verify_skipped CODE 0 ARGS review --verify ${RS}/certificate.json STDOUT "reproduced")
 set_tests_properties(cli.review_verify_skipped PROPERTIES DEPENDS cli.review_skip)
+# A certificate does not depend on the machine: written with 3 threads, verified with 1.
+set(RT ${O}/out_review_threads)
+sjacert_cli_test(review_threads_out CODE 1 ARGS review --quick --threads 3 --out ${RT} --force
+  HAS_FILES out_review_threads/certificate.json)
+sjacert_cli_test(review_verify_other_threads CODE 0 ARGS review --verify ${RT}/certificate.json --threads 1
+  STDOUT "reproduced")
+set_tests_properties(cli.review_verify_other_threads PROPERTIES DEPENDS cli.review_threads_out)
 sjacert_cli_test(review_skip_unknown CODE 2 ARGS review --quick --skip regoin STDERR "--skip regoin: not a stage")
 sjacert_cli_test(review_verify_with_skip CODE 2 ARGS review --verify ${R}/certificate.json --skip region
   STDERR "excludes")
@@ -52,6 +59,24 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.review_verify_edited_scenario_rehashed
     COMMAND ${CHECK} edit-scenario ${R}/certificate.json ${EXE} rehash)
   add_test(NAME cli.review_html_diverged COMMAND ${CHECK} html ${RD}/report.html ${RD}/certificate.json)
+  # Injected fields, a forged seed and a forged commit are differences; another machine's
+  # environment block is not.
+  add_test(NAME cli.review_verify_forged COMMAND ${CHECK} forge ${R}/certificate.json ${EXE})
+  add_test(NAME cli.review_verify_other_environment COMMAND ${CHECK} environment ${R}/certificate.json ${EXE})
+  set_tests_properties(cli.review_verify_forged cli.review_verify_other_environment PROPERTIES
+                       DEPENDS cli.review_quick_out LABELS cli TIMEOUT 300)
+  # A certificate written by 2 MPI ranks verifies in one process.
+  if(SJACERT_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT SJACERT_SANITIZE)
+    set(RM ${O}/out_review_mpi)
+    add_test(NAME cli.review_mpi_out COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1
+             OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+             ${CMAKE_COMMAND} "-DEXE=${MPIEXEC_EXECUTABLE}" "-DCMD=-np;2;$<TARGET_FILE:sjacert>;review;--quick;--out;${RM};--force"
+             "-DCODE=1" "-DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}" "-DHAS_FILES=out_review_mpi/certificate.json"
+             -P ${SJACERT_EXPECT})
+    sjacert_cli_test(review_verify_mpi CODE 0 ARGS review --verify ${RM}/certificate.json STDOUT "reproduced")
+    set_tests_properties(cli.review_mpi_out PROPERTIES LABELS cli TIMEOUT 300)
+    set_tests_properties(cli.review_verify_mpi PROPERTIES DEPENDS cli.review_mpi_out)
+  endif()
   set(review_checks cli.review_certificate_keys cli.review_agrees_with_certify_analyze cli.review_html_self_contained
       cli.review_verify_changed_number cli.review_verify_changed_p_star cli.review_verify_edited_scenario
       cli.review_verify_edited_scenario_rehashed

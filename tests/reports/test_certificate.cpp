@@ -40,9 +40,17 @@ json small_certificate() {
           {"review", {{"depth", "quick"}}},
           {"scenario", {{"toml", toml}, {"sha256", sha256_hex(toml)}, {"source", "preset:x"}}},
           {"results",
-           {{"point", {{"dominance", {{"epsilon", 0.25}}}, {"threads", 2}}},
-            {"monte_carlo", {{"cases", json::array({{{"rms_error", 1.0}}})}, {"converged", 20}}}}},
-          {"reproduction", {{"date", "2026-01-01T00:00:00Z"}}}};
+           {{"point", {{"dominance", {{"epsilon", 0.25}}}}},
+            {"monte_carlo", {{"cases", json::array({{{"rms_error", 1.0}}})}, {"converged", 20}, {"seed", 1}}}}},
+          {"reproduction", {{"command", "sjacert review --preset x --quick"},
+                            {"sjacert_version", "1.0.0"},
+                            {"git_commit", "abc1234"},
+                            {"seeds", {{"monte_carlo", 1}}}}},
+          {"environment", {{"date", "2026-01-01T00:00:00Z"},
+                           {"argv", json::array({"sjacert", "review", "--quick", "--threads", "2"})},
+                           {"threads", 2},
+                           {"processes", 1},
+                           {"run_times", {{"point", 0.5}}}}}};
 }
 
 bool names(const VerificationResult& v, const std::string& field) {
@@ -53,17 +61,71 @@ bool names(const VerificationResult& v, const std::string& field) {
 
 }  // namespace
 
-TEST_CASE("verification: identical documents reproduce; provenance and thread counts are ignored",
-          "[reports][certificate]") {
+TEST_CASE("verification: the environment of another machine is reported, not compared", "[reports][certificate]") {
   const json recorded = small_certificate();
   json recomputed = recorded;
-  recomputed["reproduction"]["date"] = "2030-06-01T12:00:00Z";
-  recomputed["results"]["point"]["threads"] = 64;
+  recomputed["environment"]["date"] = "2030-06-01T12:00:00Z";
+  recomputed["environment"]["argv"] = json::array({"sjacert", "review", "--verify", "c.json"});
+  recomputed["environment"]["threads"] = 64;
+  recomputed["environment"]["processes"] = 2;
+  recomputed["environment"]["run_times"]["point"] = 9.75;
   const VerificationResult v = verify_certificate(recorded, recomputed);
   CHECK(v.status == VerificationStatus::Reproduced);
   CHECK(v.differences.empty());
-  CHECK(v.ignored_fields >= 2);
+  CHECK(v.reported_fields == 9);  // date, 5 argv entries, threads, processes, one run time
   CHECK(v.tolerance_fields >= 1);
+}
+
+TEST_CASE("verification: a thread count or injected field anywhere else is a difference", "[reports][certificate]") {
+  const json recorded = small_certificate();
+  auto differences = [&](const json& forged) { return verify_certificate(forged, recorded); };
+  json forged = recorded;
+  forged["results"]["point"]["threads"] = 2;  // no key is ignored for its name
+  VerificationResult v = differences(forged);
+  CHECK(v.status == VerificationStatus::Differs);
+  CHECK(names(v, "/results/point/threads"));
+  forged = recorded;
+  forged["reproduction"]["seeds"]["monte_carlo"] = 2;
+  CHECK(names(differences(forged), "/reproduction/seeds/monte_carlo"));
+  forged = recorded;
+  forged["reproduction"]["git_commit"] = "forged";
+  CHECK(names(differences(forged), "/reproduction/git_commit"));
+  forged = recorded;
+  forged["reproduction"]["sjacert_version"] = "9.9.9";
+  CHECK(names(differences(forged), "/reproduction/sjacert_version"));
+  forged = recorded;
+  forged["reproduction"]["command"] = "sjacert review --preset x";
+  CHECK(names(differences(forged), "/reproduction/command"));
+  forged = recorded;
+  forged["reproduction"]["note"] = "injected";
+  CHECK(names(differences(forged), "/reproduction/note"));
+  // In the environment too the fields are a certificate's, each of its type.
+  forged = recorded;
+  forged["environment"]["note"] = "injected";
+  v = differences(forged);
+  REQUIRE(v.differences.size() == 1);
+  CHECK(v.differences[0].field == "/environment/note");
+  CHECK(v.differences[0].rule == FieldRule::Reported);
+  forged = recorded;
+  forged["environment"]["threads"] = "all of them";
+  CHECK(names(differences(forged), "/environment/threads"));
+  forged = recorded;
+  forged["environment"]["argv"].push_back(json::object({{"nested", 1}}));
+  CHECK(names(differences(forged), "/environment/argv/5"));
+  forged = recorded;
+  forged["environment"]["run_times"]["extra_stage"] = 1.0;
+  CHECK(names(differences(forged), "/environment/run_times/extra_stage"));
+  forged = recorded;
+  forged.erase("environment");
+  CHECK(names(differences(forged), "/environment"));
+}
+
+TEST_CASE("the reproduction command is the review's, from the scenario's source, depth and skipped stages",
+          "[reports][certificate]") {
+  CHECK(review_command("preset:bantam", ReviewDepth::Full, {}) == "sjacert review --preset bantam");
+  CHECK(review_command("preset:bantam + my gains.toml", ReviewDepth::Quick, {ReviewStage::Region, ReviewStage::Design}) ==
+        "sjacert review --preset bantam --config 'my gains.toml' --quick --skip design,region");
+  CHECK(review_command("a.toml + <stdin>", ReviewDepth::Full, {}) == "sjacert review --config a.toml --config -");
 }
 
 TEST_CASE("verification: an exact number must agree bit for bit", "[reports][certificate]") {
