@@ -11,7 +11,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <pthread.h>
 #include <random>
+#include <system_error>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -74,39 +78,87 @@ void check_output_target(const OutputOptions& o) {
 
 namespace {
 
-// What a signal handler removes: the files and directories of the temporary output tree, as
-// C strings prepared before writing starts (unlink and rmdir are async-signal-safe).
-std::vector<std::string> g_cleanup_paths;  // files first, then directories deepest first
-std::atomic<bool> g_cleanup_armed{false};
+// SIGINT and SIGTERM are blocked in every thread and taken by one thread (handle_interrupts),
+// which records the signal and then takes the mutex.  An output is written and renamed into
+// place with the mutex held; the writer looks at the recorded signal before each file and before
+// the rename, and on a signal removes its temporary tree and ends the process.  So the signal
+// thread never acts in the middle of a write: when it gets the mutex, either no output is in
+// place (it ends the process at once), or one is, and the command has done its work and has only
+// its summary to print: it is left to end with its own exit code, unless it has not ended after
+// kInterruptGrace, when its outputs are removed and the process ends with 130 / 143 after all.
+// The state is never destroyed: the signal thread may run while the process exits.
+struct InterruptState {
+  std::mutex mutex;
+  std::atomic<int> signal{0};       ///< the signal received, 0 before any
+  std::vector<fs::path> writing;    ///< temporary trees being written
+  std::vector<fs::path> committed;  ///< outputs renamed into place
+};
+InterruptState& interrupt_state() {
+  static InterruptState* state = new InterruptState;
+  return *state;
+}
 
-extern "C" void remove_partial_output(int signal_number) {
-  if (g_cleanup_armed.load()) {
-    for (const std::string& p : g_cleanup_paths) {
-      if (::unlink(p.c_str()) != 0) ::rmdir(p.c_str());
+/// How long a command whose output is in place may take to end on its own after a signal.
+constexpr std::chrono::seconds kInterruptGrace{10};
+
+/// Removes every output, written or being written, and ends the process (with the mutex held,
+/// so that nothing is committed meanwhile).
+[[noreturn]] void end_interrupted(const InterruptState& state, int signal_number) {
+  for (const auto* list : {&state.writing, &state.committed})
+    for (const fs::path& p : *list) {
+      std::error_code ec;
+      fs::remove_all(p, ec);
     }
-  }
   ::_exit(128 + signal_number);
 }
 
-class SignalGuard {
+[[noreturn]] void on_interrupt(int signal_number) {
+  InterruptState& state = interrupt_state();
+  state.signal.store(signal_number);
+  std::unique_lock<std::mutex> lock(state.mutex);
+  if (!state.committed.empty()) {
+    lock.unlock();
+    std::this_thread::sleep_for(kInterruptGrace);
+    lock.lock();
+  }
+  end_interrupted(state, signal_number);
+}
+
+void interrupt_thread(sigset_t signals) {
+  int signal_number = 0;
+  while (sigwait(&signals, &signal_number) != 0) {
+  }
+  on_interrupt(signal_number);
+}
+
+/// Where one output is being written: holds the interrupt mutex from construction until
+/// destruction (the whole write and its rename), with the temporary path on the list of what an
+/// interrupt removes; commit(target) records the output renamed into place instead.
+class OutputTransaction {
  public:
-  explicit SignalGuard(std::vector<std::string> paths) {
-    g_cleanup_paths = std::move(paths);
-    g_cleanup_armed = true;
-    old_int_ = std::signal(SIGINT, remove_partial_output);
-    old_term_ = std::signal(SIGTERM, remove_partial_output);
+  explicit OutputTransaction(fs::path temporary) : lock_(interrupt_state().mutex), path_(std::move(temporary)) {
+    interrupt_state().writing.push_back(path_);
   }
-  ~SignalGuard() {
-    std::signal(SIGINT, old_int_);
-    std::signal(SIGTERM, old_term_);
-    g_cleanup_armed = false;
+  /// Called before each file and before the rename: after a signal, the temporary tree (and
+  /// any output committed before) goes and the process ends.
+  void stop_if_interrupted() const {
+    if (const int signal_number = interrupt_state().signal.load()) end_interrupted(interrupt_state(), signal_number);
   }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
+  void commit(const fs::path& target) {
+    std::erase(interrupt_state().writing, path_);
+    interrupt_state().committed.push_back(target);
+    committed_ = true;
+  }
+  ~OutputTransaction() {
+    if (!committed_) std::erase(interrupt_state().writing, path_);
+  }
+  OutputTransaction(const OutputTransaction&) = delete;
+  OutputTransaction& operator=(const OutputTransaction&) = delete;
 
  private:
-  void (*old_int_)(int);
-  void (*old_term_)(int);
+  std::unique_lock<std::mutex> lock_;
+  fs::path path_;
+  bool committed_ = false;
 };
 
 fs::path temporary_sibling(const fs::path& target) {
@@ -132,17 +184,7 @@ void write_outputs(const OutputOptions& options, const OutputFiles& files) {
     if (ec) throw OutputError(fmt::format("{}: cannot create the parent directory: {}", options.directory, ec.message()));
   }
   const fs::path tmp = temporary_sibling(target);
-  // Cleanup list: every file, then every directory (deepest first), then the root.
-  std::vector<std::string> paths;
-  std::vector<fs::path> dirs{tmp};
-  for (const auto& [name, content] : files) {
-    paths.push_back((tmp / name).string());
-    for (fs::path d = (tmp / name).parent_path(); d != tmp; d = d.parent_path()) dirs.push_back(d);
-  }
-  std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) { return a.string().size() > b.string().size(); });
-  dirs.erase(std::unique(dirs.begin(), dirs.end()), dirs.end());
-  for (const fs::path& d : dirs) paths.push_back(d.string());
-  const SignalGuard guard(paths);
+  OutputTransaction transaction(tmp);
 
   auto fail = [&](const std::string& what) {
     fs::remove_all(tmp, ec);
@@ -151,6 +193,7 @@ void write_outputs(const OutputOptions& options, const OutputFiles& files) {
   fs::create_directories(tmp, ec);
   if (ec) fail("cannot create directory: " + ec.message());
   for (const auto& [name, content] : files) {
+    transaction.stop_if_interrupted();
     const fs::path file = tmp / name;
     fs::create_directories(file.parent_path(), ec);
     if (ec) fail(fmt::format("cannot create {}: {}", file.parent_path().lexically_relative(tmp).string(), ec.message()));
@@ -159,6 +202,7 @@ void write_outputs(const OutputOptions& options, const OutputFiles& files) {
     out.close();
     if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
   }
+  transaction.stop_if_interrupted();  // the last point at which a signal leaves nothing
   if (fs::exists(target, ec)) {
     // --force (checked above): the old directory goes aside and is removed after the rename.
     const fs::path old = temporary_sibling(target);
@@ -174,6 +218,7 @@ void write_outputs(const OutputOptions& options, const OutputFiles& files) {
     fs::rename(tmp, target, ec);
     if (ec) fail("cannot rename the output into place: " + ec.message());
   }
+  transaction.commit(target);
 }
 
 void check_output_file(const std::string& option, const std::string& path, bool force) {
@@ -192,7 +237,7 @@ void write_output_file(const std::string& option, const std::string& path, const
     if (ec) throw OutputError(fmt::format("{}: cannot create the parent directory: {}", path, ec.message()));
   }
   const fs::path tmp = temporary_sibling(target);
-  const SignalGuard guard({tmp.string()});
+  OutputTransaction transaction(tmp);
   std::ofstream out(tmp, std::ios::binary);
   out << content;
   out.close();
@@ -201,10 +246,28 @@ void write_output_file(const std::string& option, const std::string& path, const
     fs::remove(tmp, ec);
     throw OutputError(fmt::format("{}: cannot write: {}", path, why));
   }
+  transaction.stop_if_interrupted();
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
     throw OutputError(fmt::format("{}: cannot rename the file into place: {}", path, ec.message()));
+  }
+  transaction.commit(target);
+}
+
+void handle_interrupts() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  // Never ignored, not even when the parent ignores them (as a shell does for background jobs).
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (pthread_sigmask(SIG_BLOCK, &signals, nullptr) != 0) return;
+  try {
+    std::thread(interrupt_thread, signals).detach();
+  } catch (const std::system_error&) {
+    pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // no thread to take them: the default action
   }
 }
 

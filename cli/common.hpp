@@ -59,12 +59,24 @@ void check_output_target(const OutputOptions& options);
 /// --force it warns on stderr and the run goes ahead (a divergence is then numerical).
 void check_step(const Scenario& scenario, const SimulationSettings& settings, bool force);
 
+/// SIGINT and SIGTERM for the whole run (call it first in main, before any thread starts):
+/// they are blocked in every thread and taken by one thread.  An output's write and its rename
+/// into place are one step for it (it waits for them to finish).  Before an output is in place,
+/// a signal removes the temporary output and ends the process with 130 / 143; once it is in
+/// place the command has done its work, and it ends with its own exit code (after its summary),
+/// or, if it has not ended 10 s later, its outputs are removed and it ends with 130 / 143.  So
+/// the outcome is one of two: the command's own exit code with its complete output, or 130 /
+/// 143 and nothing left.  A signal is never ignored, not even one the parent process ignores
+/// (as a shell does for background jobs).
+void handle_interrupts();
+
 /// Files to write into an output directory: (relative path, content).
 using OutputFiles = std::vector<std::pair<std::string, std::string>>;
 /// Writes every file into one temporary directory beside the target and renames that
 /// directory into place once; with --force an existing target is replaced whole.  On failure
-/// nothing is left behind and OutputError is thrown; on SIGINT/SIGTERM the temporary directory
-/// is removed and the process exits 130/143.  Under MPI only rank 0 writes (the others return).
+/// nothing is left behind and OutputError is thrown; SIGINT/SIGTERM (handle_interrupts) leave
+/// either nothing (exit 130/143) or the complete output (the command's own exit code).
+/// Under MPI only rank 0 writes (the others return).
 void write_outputs(const OutputOptions& options, const OutputFiles& files);
 
 /// One file (`option` names it in messages), written to a temporary sibling and renamed into

@@ -31,6 +31,7 @@ int finish(int code, const char* what, bool collective) {
 
 int main(int argc, char** argv) {
   namespace cli = sjacert::cli;
+  cli::handle_interrupts();  // before MPI or any worker starts a thread: they inherit the blocked signals
   sjacert::ProcessGroupSession processes(&argc, &argv);
   if (sjacert::process_rank() != 0 && !std::freopen("/dev/null", "w", stdout)) return cli::kCannotWrite;
   CLI::App app{"sjacert - certify and design RISE-type tracking controllers for aircraft flown by "

@@ -65,6 +65,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.review_verify_other_environment COMMAND ${CHECK} environment ${R}/certificate.json ${EXE})
   set_tests_properties(cli.review_verify_forged cli.review_verify_other_environment PROPERTIES
                        DEPENDS cli.review_quick_out LABELS cli TIMEOUT 300)
+  # SIGINT/SIGTERM at random moments, in the write phase too: complete output with the review's
+  # own exit code, or 130/143 and nothing left.
+  add_test(NAME cli.review_interrupted COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_check.py
+           ${EXE} ${O}/review_interrupted 12)
+  set_tests_properties(cli.review_interrupted PROPERTIES LABELS cli TIMEOUT 300)
   # A certificate written by 2 MPI ranks verifies in one process.
   if(SJACERT_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT SJACERT_SANITIZE)
     set(RM ${O}/out_review_mpi)
