@@ -11,5 +11,7 @@ namespace sjacert::fuzz {
 
 int scenario_loader_one(const std::uint8_t* data, std::size_t size);
 int csv_readers_one(const std::uint8_t* data, std::size_t size);
+int shard_reader_one(const std::uint8_t* data, std::size_t size);
+int certificate_reader_one(const std::uint8_t* data, std::size_t size);
 
 }  // namespace sjacert::fuzz

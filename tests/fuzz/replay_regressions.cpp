@@ -13,7 +13,7 @@
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s scenario_loader|csv_readers <file or directory>...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s HARNESS <file or directory>... (HARNESS: a name of harness.hpp without _one)\n", argv[0]);
     return 2;
   }
   const std::string harness = argv[1];
@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   Harness run = nullptr;
   if (harness == "scenario_loader") run = sjacert::fuzz::scenario_loader_one;
   if (harness == "csv_readers") run = sjacert::fuzz::csv_readers_one;
+  if (harness == "shard_reader") run = sjacert::fuzz::shard_reader_one;
+  if (harness == "certificate_reader") run = sjacert::fuzz::certificate_reader_one;
   if (run == nullptr) {
     std::fprintf(stderr, "unknown harness '%s'\n", harness.c_str());
     return 2;
