@@ -69,7 +69,7 @@ if(Python3_Interpreter_FOUND)
   # own exit code, or 130/143 and nothing left.
   add_test(NAME cli.review_interrupted COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_check.py
            ${EXE} ${O}/review_interrupted 12)
-  set_tests_properties(cli.review_interrupted PROPERTIES LABELS cli TIMEOUT 300)
+  set_tests_properties(cli.review_interrupted PROPERTIES LABELS "cli;slow" TIMEOUT 300)
   # A certificate written by 2 MPI ranks verifies in one process.
   if(SJACERT_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT SJACERT_SANITIZE)
     set(RM ${O}/out_review_mpi)
