@@ -21,8 +21,6 @@ namespace sjacert {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 /// One search of the flattened simulation loop.
 struct Task {
   std::size_t scale = 0;
