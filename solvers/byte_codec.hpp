@@ -63,7 +63,9 @@ class ByteReader {
   void get_array(Out& out) {
     using Scalar = typename Out::Scalar;
     const std::int64_t rows = get_i64(), cols = get_i64();
-    if (rows < 0 || cols < 0 || (Out::ColsAtCompileTime == 1 && cols != 1 && rows * cols != 0) ||
+    // A vector is rows × 1 (or 0 × 0): rows × 0 would resize it to `rows` entries that the
+    // input does not hold.
+    if (rows < 0 || cols < 0 || (Out::ColsAtCompileTime == 1 && cols != 1 && (rows != 0 || cols != 0)) ||
         (rows != 0 && static_cast<std::uint64_t>(cols) > remaining() / sizeof(Scalar) / static_cast<std::uint64_t>(rows)))
       throw ByteCodecError("malformed array size");
     const std::size_t n = static_cast<std::size_t>(rows * cols) * sizeof(Scalar);

@@ -112,6 +112,23 @@ TEST_CASE("the byte codec round-trips every bit and refuses truncated input", "[
   }
 }
 
+TEST_CASE("the byte codec refuses a vector of many rows and no column (it holds no entries)", "[solvers][distributed]") {
+  // Found by the shard-reader fuzzer: 2^50 rows × 0 columns passed the size check (no bytes
+  // needed) and the vector was resized to 2^50 entries.
+  ByteWriter w;
+  w.put_i64(std::int64_t{1} << 50);
+  w.put_i64(0);
+  const std::string bytes = w.take();
+  ByteReader r(bytes);
+  Eigen::VectorXd v;
+  CHECK_THROWS_AS(r.get_array(v), ByteCodecError);
+  ByteReader m(bytes);  // a matrix of 2^50 × 0 is empty, and that is what it reads
+  Eigen::MatrixXd M;
+  m.get_array(M);
+  CHECK(M.size() == 0);
+  CHECK(m.done());
+}
+
 TEST_CASE("a range of the study holds the whole run's cases bit for bit", "[analysis][distributed]") {
   const Scenario s = testing::bantam();
   for (const bool batched : {true, false}) {
