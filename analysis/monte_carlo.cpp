@@ -203,9 +203,11 @@ std::optional<std::string> case_inconsistency(const Scenario& s, const MonteCarl
     return std::string("holds a time series (stored cases are summaries)");
   const bool converged = sjacert::converged(r, study.criterion);
   if (c.converged != converged)
-    return fmt::format("recorded as {}, but status {} with a tail error of {:g} against the tolerance {:g} makes it {}",
-                       c.converged ? "converged" : "not converged", to_string(r.status), y.tail_max_error,
-                       study.criterion.tolerance, converged ? "converged" : "not converged");
+    return fmt::format(
+        "recorded as {}, but status {} with a tail error of {:g} against the tolerance {:g}{} makes it {}",
+        c.converged ? "converged" : "not converged", to_string(r.status), y.tail_max_error, study.criterion.tolerance,
+        r.step_stability == StepStability::Unstable ? " at an unstable RK4 step" : "",
+        converged ? "converged" : "not converged");
   return std::nullopt;
 }
 

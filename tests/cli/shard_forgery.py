@@ -70,7 +70,7 @@ def decode_cases(data):
     for _ in range(r.take("Q")):
         c = {"index": r.take("q"), "theta1_ratio": r.array("d"), "theta2_ratio": r.array("d"),
              "max_relative_deviation": r.take("d"), "converged": r.take("q"), "status": r.take("q"),
-             "message": r.string()}
+             "step_stability": r.take("q"), "message": r.string()}
         for k in SUMMARY:
             c[k] = r.take("d")
         c["steps"] = [r.take("q") for _ in range(3)]
@@ -86,7 +86,8 @@ def encode_cases(cases):
     out = struct.pack("<Q", len(cases))
     for c in cases:
         out += struct.pack("<q", c["index"]) + put_array(c["theta1_ratio"], "d") + put_array(c["theta2_ratio"], "d")
-        out += struct.pack("<dqq", c["max_relative_deviation"], c["converged"], c["status"]) + put_string(c["message"])
+        out += struct.pack("<dqqq", c["max_relative_deviation"], c["converged"], c["status"], c["step_stability"])
+        out += put_string(c["message"])
         out += b"".join(struct.pack("<d", c[k]) for k in SUMMARY) + b"".join(struct.pack("<q", v) for v in c["steps"])
         out += put_array(c["theta1"], "d") + put_array(c["theta2"], "d")
         out += b"".join(put_array(a, "d") for a in c["series"][:-1]) + put_array(c["series"][-1], "B")
@@ -168,6 +169,9 @@ def main(exe, d):
          rf"payload: case {first}: theta1_ratio\[0\] = -5 is outside the study's box \[0.7, 1.3\]"),
         ("converged_tail_1.json", with_cases(real, set_case(converged["index"], tail_max_error=1.0)),
          rf"payload: case {converged['index']}: recorded as converged, but status completed with a tail error of 1 "),
+        # A converged case stamped as run at an unstable RK4 step (StepStability::Unstable = 1).
+        ("converged_unstable_step.json", with_cases(real, set_case(converged["index"], step_stability=1)),
+         rf"payload: case {converged['index']}: recorded as converged"),
         ("not_drawn.json", with_cases(real, set_case(first, max_relative_deviation=0.0)),
          rf"payload: case {first}: max_relative_deviation = 0"),
         # Readable identity fields, the hashes left alone: the comparison with the content.
