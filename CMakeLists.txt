@@ -11,6 +11,13 @@ option(SJACERT_MPI "Use MPI when it is found: under mpirun the ranks share the M
 set(SJACERT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (adds float-cast-overflow)")
 option(SJACERT_WERROR "Treat compiler warnings as errors (the CI builds: .ci/run, .ci/sanitize, .ci/fuzz)" OFF)
 
+# Shared libraries by default: a program linking sjacert then needs only its public
+# dependencies (Eigen, nlohmann-json); NLopt, Ceres, PLplot and MPI stay private to the libraries
+# that use them.  -DBUILD_SHARED_LIBS=OFF builds static libraries (the package then asks for
+# every dependency).
+if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED BUILD_SHARED_LIBS)
+  set(BUILD_SHARED_LIBS ON)
+endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -78,28 +85,61 @@ message(STATUS "sjacert: MPI ${SJACERT_WITH_MPI}")
 
 include(GNUInstallDirs)
 set(SJACERT_INCLUDE_INSTALL_DIR ${CMAKE_INSTALL_INCLUDEDIR}/sjacert)
+# The installed executable and libraries find their sibling libraries wherever the prefix is.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+if(BUILD_SHARED_LIBS)
+  set(SJACERT_STATIC_PACKAGE OFF)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Calls inside one library may be inlined as in a static build (no ELF interposition).
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+else()
+  set(SJACERT_STATIC_PACKAGE ON)
+endif()
 
-# sjacert_library(folder SOURCES ... [INTERNAL_HEADERS ...]): the library of one folder,
-# sjacert_<folder> with the alias sjacert::<folder>.  Its public headers (every .hpp of the
-# folder but the internal ones) install to include/sjacert/<folder>/.
-function(sjacert_library folder)
-  cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS" ${ARGN})
-  add_library(sjacert_${folder} ${ARG_SOURCES})
-  add_library(sjacert::${folder} ALIAS sjacert_${folder})
-  set_target_properties(sjacert_${folder} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(sjacert_${folder} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+# sjacert_library(NAME FOLDER folder SOURCES ... [INTERNAL_HEADERS ...]): the library of one
+# folder (model, solvers, analysis/certificate, ...), sjacert_NAME with the alias sjacert::NAME.
+#
+# Include roots.  Headers are included by their path from the repository root
+# ("analysis/certificate/zeta.hpp"), but the root itself is on no library's include path: each
+# library's include root is a directory of the build tree holding only its own folder (a
+# symbolic link), and a library sees the roots of the libraries it links.  So an include that
+# the dependency graph does not allow fails to compile (tests/layering checks that it does).
+#
+# Its public headers (every .hpp of the folder but the internal ones) install to
+# include/sjacert/<folder>/.
+function(sjacert_library name)
+  cmake_parse_arguments(ARG "" "FOLDER" "SOURCES;INTERNAL_HEADERS" ${ARGN})
+  set(root ${PROJECT_BINARY_DIR}/include_roots/${name})
+  file(MAKE_DIRECTORY ${root}/${ARG_FOLDER})
+  # One link per header of the folder itself (not of its sub-folders, which are libraries of
+  # their own); a new header is linked at the next configuration.
+  file(GLOB headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/${ARG_FOLDER} ${PROJECT_SOURCE_DIR}/${ARG_FOLDER}/*.hpp)
+  foreach(h IN LISTS headers)
+    if(NOT EXISTS ${root}/${ARG_FOLDER}/${h})
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${ARG_FOLDER}/${h} ${root}/${ARG_FOLDER}/${h} SYMBOLIC)
+    endif()
+  endforeach()
+  add_library(sjacert_${name} ${ARG_SOURCES})
+  add_library(sjacert::${name} ALIAS sjacert_${name})
+  set_target_properties(sjacert_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  # Exported, so that a consumer that sets no standard builds against the headers.
+  target_compile_features(sjacert_${name} PUBLIC cxx_std_20)
+  target_include_directories(sjacert_${name} PUBLIC
+    $<BUILD_INTERFACE:${root}>
     $<INSTALL_INTERFACE:${SJACERT_INCLUDE_INSTALL_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_property(GLOBAL APPEND PROPERTY SJACERT_LIBRARIES sjacert_${name})
   if(SJACERT_INSTALL)
-    set(excluded "")
+    set(public ${headers})
     foreach(h IN LISTS ARG_INTERNAL_HEADERS)
-      list(APPEND excluded PATTERN ${h} EXCLUDE)
+      list(REMOVE_ITEM public ${h})
     endforeach()
-    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/${folder}
-            FILES_MATCHING PATTERN "*.hpp" ${excluded})
-    install(TARGETS sjacert_${folder} EXPORT sjacertTargets
-            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    list(TRANSFORM public PREPEND ${PROJECT_SOURCE_DIR}/${ARG_FOLDER}/)
+    install(FILES ${public} DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/${ARG_FOLDER})
+    install(TARGETS sjacert_${name} EXPORT sjacertTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endfunction()
 
@@ -115,6 +155,9 @@ add_library(sjacert_sjacert INTERFACE)
 add_library(sjacert::sjacert ALIAS sjacert_sjacert)
 set_target_properties(sjacert_sjacert PROPERTIES EXPORT_NAME sjacert)
 target_link_libraries(sjacert_sjacert INTERFACE sjacert::model sjacert::solvers sjacert::analysis sjacert::reports)
+target_include_directories(sjacert_sjacert INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include_roots/umbrella>)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include_roots/umbrella/sjacert)
+configure_file(sjacert.hpp ${PROJECT_BINARY_DIR}/include_roots/umbrella/sjacert/sjacert.hpp COPYONLY)
 
 if(SJACERT_INSTALL)
   include(CMakePackageConfigHelpers)

@@ -1,70 +1,23 @@
-sjacert_library(analysis
-  SOURCES
-    parameter_box.cpp
-    rigorous_bounders.cpp
-    box_verification.cpp
-    p_star.cpp
-    box_analysis.cpp
-    envelope_sweep.cpp
-    envelope.cpp
-    design.cpp
-    closed_loop.cpp
-    dominance.cpp
-    parameter_point.cpp
-    disturbance_model.cpp
-    disturbance_sampling.cpp
-    zeta.cpp
-    gain_conditions.cpp
-    point_evaluator.cpp
-    certification.cpp
-    simulation.cpp
-    batch_closed_loop.cpp
-    batch_simulation.cpp
-    batch_kernel_generic.cpp
-    distributed_items.cpp
-    monte_carlo.cpp
-    step_stability.cpp
-    bench_identification.cpp
-    flight_identification.cpp
-    identified_box.cpp
-    bench_data_generator.cpp
-    point_certificate.cpp
-    guard_bound.cpp
-    attraction_region.cpp
-    basin.cpp
-    region_sweep.cpp
-    gain_cost.cpp
-    gain_optimization.cpp
-    failure_probability.cpp
-    failure_demonstration.cpp
-    review.cpp
-  INTERNAL_HEADERS
-    batch_kernel_impl.hpp)
-target_link_libraries(sjacert_analysis PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)
+# analysis/: one library per capability, following its dependency graph (README "Layout"):
+#   simulation, certificate          -> model, solvers
+#   box, region                      -> certificate, simulation
+#   optimization                     -> box, certificate, simulation
+#   identification                   -> model, solvers (and solvers/identification)
+#   review                           -> every other one but identification
+add_subdirectory(simulation)
+add_subdirectory(certificate)
+add_subdirectory(box)
+add_subdirectory(region)
+add_subdirectory(optimization)
+add_subdirectory(identification)
+add_subdirectory(review)
 
-# The batched simulation kernel (batch_kernel_impl.hpp) is compiled once per instruction set and
-# chosen at run time (batch_simulation.cpp).  No file of the kernel or of the scalar path it
-# reproduces (simulate()) may fuse multiply-adds, or the variants and the two paths would not
-# perform exactly the same operations (GCC contracts a*b + c into an FMA whenever the target has
-# one, -std=c++20 or not).  -fno-math-errno changes no value; it lets sqrt be the vector
-# instruction.
-set(SJACERT_NO_CONTRACT -ffp-contract=off)
-set_source_files_properties(closed_loop.cpp simulation.cpp batch_closed_loop.cpp batch_simulation.cpp
-  PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT}")
-set_source_files_properties(batch_kernel_generic.cpp
-  PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno")
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag(-mavx512f SJACERT_CXX_HAS_AVX512F)
-check_cxx_compiler_flag(-mavx2 SJACERT_CXX_HAS_AVX2)
-if(SJACERT_CXX_HAS_AVX512F)
-  target_sources(sjacert_analysis PRIVATE batch_kernel_avx512.cpp)
-  set_source_files_properties(batch_kernel_avx512.cpp
-    PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno;-mavx512f")
-  target_compile_definitions(sjacert_analysis PRIVATE SJACERT_BATCH_AVX512)
-endif()
-if(SJACERT_CXX_HAS_AVX2)
-  target_sources(sjacert_analysis PRIVATE batch_kernel_avx2.cpp)
-  set_source_files_properties(batch_kernel_avx2.cpp
-    PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno;-mavx2")
-  target_compile_definitions(sjacert_analysis PRIVATE SJACERT_BATCH_AVX2)
+# sjacert::analysis: every capability library (for users of the whole layer).
+add_library(sjacert_analysis INTERFACE)
+add_library(sjacert::analysis ALIAS sjacert_analysis)
+set_target_properties(sjacert_analysis PROPERTIES EXPORT_NAME analysis)
+target_link_libraries(sjacert_analysis INTERFACE sjacert::simulation sjacert::certificate sjacert::box sjacert::region
+                                                 sjacert::optimization sjacert::identification sjacert::review)
+if(SJACERT_INSTALL)
+  install(TARGETS sjacert_analysis EXPORT sjacertTargets)
 endif()

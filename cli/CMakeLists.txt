@@ -15,7 +15,16 @@ add_library(sjacert_cli STATIC
   cmd_identify.cpp
   cmd_review.cpp)
 add_library(sjacert::cli ALIAS sjacert_cli)
-target_include_directories(sjacert_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+# The include root of cli/ (as sjacert_library makes them): its own headers only.
+set(_cli_root ${PROJECT_BINARY_DIR}/include_roots/cli)
+file(MAKE_DIRECTORY ${_cli_root}/cli)
+file(GLOB _cli_headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+foreach(h IN LISTS _cli_headers)
+  if(NOT EXISTS ${_cli_root}/cli/${h})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${h} ${_cli_root}/cli/${h} SYMBOLIC)
+  endif()
+endforeach()
+target_include_directories(sjacert_cli PUBLIC $<BUILD_INTERFACE:${_cli_root}>)
 target_link_libraries(sjacert_cli PUBLIC sjacert::reports CLI11::CLI11 PRIVATE fmt::fmt)
 
 add_executable(sjacert main.cpp)

@@ -1,8 +1,8 @@
 // sjacert analyze: the certificate of one parameter point (no mathematics here).
 #include <fmt/format.h>
 
-#include "analysis/certification.hpp"
-#include "analysis/parameter_point.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/certificate/parameter_point.hpp"
 #include "cli/common.hpp"
 #include "reports/certification_report.hpp"
 

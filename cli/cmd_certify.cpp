@@ -1,7 +1,7 @@
 // sjacert certify: the box verdict (three methods) and p*.
 #include <fmt/format.h>
 
-#include "analysis/envelope.hpp"
+#include "analysis/box/envelope.hpp"
 #include "cli/common.hpp"
 #include "reports/envelope_report.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/design.hpp"
+#include "analysis/box/design.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"

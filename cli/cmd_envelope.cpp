@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/envelope.hpp"
+#include "analysis/box/envelope.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "reports/envelope_report.hpp"

@@ -10,10 +10,10 @@
 
 #include <fmt/format.h>
 
-#include "analysis/bench_data_generator.hpp"
-#include "analysis/bench_identification.hpp"
-#include "analysis/flight_identification.hpp"
-#include "analysis/identified_box.hpp"
+#include "analysis/identification/bench_data_generator.hpp"
+#include "analysis/identification/bench_identification.hpp"
+#include "analysis/identification/flight_identification.hpp"
+#include "analysis/identification/identified_box.hpp"
 #include "cli/common.hpp"
 #include "model/bench_data.hpp"
 #include "model/enum_names.hpp"

@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/gain_optimization.hpp"
+#include "analysis/optimization/gain_optimization.hpp"
 #include "cli/common.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/region_sweep.hpp"
+#include "analysis/region/region_sweep.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "reports/region_report.hpp"

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "analysis/review.hpp"
+#include "analysis/review/review.hpp"
 #include "cli/common.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"

@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "analysis/batch_simulation.hpp"
-#include "analysis/failure_demonstration.hpp"
-#include "analysis/monte_carlo.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/batch_simulation.hpp"
+#include "analysis/simulation/failure_demonstration.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "solvers/distributed.hpp"

@@ -19,7 +19,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/step_stability.hpp"
+#include "analysis/simulation/step_stability.hpp"
 #include "model/input_error.hpp"
 #include "solvers/distributed.hpp"
 #include "model/scenario_io.hpp"

@@ -67,7 +67,7 @@ void check_output_target(const OutputOptions& options);
 void add_unstable_step_option(CLI::App& command, bool& allow);
 
 /// Before a fixed-step run: refuses (exit 2) a step outside RK4's stability region for the
-/// closed loop's linear part over the scenario's box (analysis/step_stability.hpp); with
+/// closed loop's linear part over the scenario's box (analysis/simulation/step_stability.hpp); with
 /// --allow-unstable-step it warns on stderr and the run goes ahead, and every run whose step is
 /// outside the region at its own parameters reports step_stability "unstable" and does not
 /// count as converged.

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/distributed_items.hpp"
+#include "analysis/simulation/distributed_items.hpp"
 #include "cli/numbers.hpp"
 #include "model/input_error.hpp"
 #include "solvers/distributed.hpp"

@@ -41,7 +41,7 @@ inline constexpr double kJsonBytesPerCase = 5e3;
 inline constexpr double kCsvBytesPerCase = 500.0;
 /// One bench sample line "j,v,u,w" at full precision.
 inline constexpr double kCsvBytesPerBenchSample = 64.0;
-/// Bytes of the batched kernel's input table per RK4 step (analysis/batch_simulation.hpp: six
+/// Bytes of the batched kernel's input table per RK4 step (analysis/simulation/batch_simulation.hpp: six
 /// doubles); region keeps one per scale for the analysis point and one for the worst box point,
 /// and half-step ones for the confirmations (counted as half a table more each).
 inline constexpr double kInputTableBytesPerStep = 48.0;

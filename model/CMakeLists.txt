@@ -9,7 +9,7 @@ foreach(preset IN LISTS SJACERT_PRESETS)
 endforeach()
 configure_file(presets_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp @ONLY)
 
-sjacert_library(model
+sjacert_library(model FOLDER model
   SOURCES
     gust.cpp
     reference.cpp

@@ -10,7 +10,7 @@
 ///     x_{k+1} = Φ x_k + Γ0 u_k + Γ1 (u_{k+1} − u_k) + s·p_k,
 ///     Φ = e^{AΔ},  Γ0 = ∫₀^Δ e^{A(Δ−τ)} B dτ,  Γ1 = ∫₀^Δ e^{A(Δ−τ)} B (τ/Δ) dτ,
 ///     p_k = ∫₀^Δ e^{A(Δ−τ)} g φ(t_k + τ) dτ,
-/// whose matrices the caller supplies (analysis/flight_identification.cpp computes them).  The
+/// whose matrices the caller supplies (analysis/identification/flight_identification.cpp computes them).  The
 /// prediction of x_{k+1} starts from the *recorded* x_k, so no integration step and no error
 /// carried over from earlier intervals enter it: its only error is the hold (w between the
 /// samples).  It is templated on the scalar T of the unknowns (θ1, θ2, s), so the same code

@@ -62,7 +62,7 @@ struct MonteCarloSettings {
   void validate(std::string_view where) const;
 };
 
-/// The attraction-region study ([region], analysis/region_sweep.hpp): an optional
+/// The attraction-region study ([region], analysis/region/region_sweep.hpp): an optional
 /// state-dependent disturbance bound for the Lyapunov argument, and how the simulated basin
 /// and the parameter box are searched.
 struct RegionSettings {
@@ -117,7 +117,7 @@ struct GainBounds {
 };
 
 /// What `sjacert optimize` searches, minimises and respects ([optimize]); how it searches
-/// (algorithm, budget) is an option of the analysis (analysis/gain_optimization.hpp).
+/// (algorithm, budget) is an option of the analysis (analysis/optimization/gain_optimization.hpp).
 ///
 /// Cost (dimensionless: each term is relative to the start gains on the training set).  For
 /// training case i, J_i = ∫‖e‖² dt over the horizon (= rms_error² · T);

@@ -30,7 +30,7 @@ inline GuardedCommand sja_guard(double u_d, double theta2_hat, double epsilon_sa
 
 /// (2) driven through the robust inverse (5): with v = θ̂1/(θ̂2 − u_d),
 /// u = θ2 − θ1/v = θ2 − (θ1/θ̂1)(θ̂2 − u_d) exactly, so no division is needed once
-/// λ = θ1/θ̂1 is known.  (The batched kernel, analysis/batch_kernel_impl.hpp, writes the same
+/// λ = θ1/θ̂1 is known.  (The batched kernel, analysis/simulation/batch_kernel_impl.hpp, writes the same
 /// expression.)
 inline double sja_deflection_through_inverse(double lambda, double theta2, double theta2_hat, double u_d) {
   return theta2 - lambda * (theta2_hat - u_d);

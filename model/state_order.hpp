@@ -12,7 +12,7 @@
 /// trajectory are unchanged.  What changes is the analysis: the unpivoted LDU of P X Pᵀ is not
 /// the permuted LDU of X, so S, T, ε, Q, ζ of (24), β_required (33) and the k_s tests (46)
 /// all depend on the order.  Each order that certifies certifies the one controller
-/// (analysis/design.hpp searches them).
+/// (analysis/box/design.hpp searches them).
 ///
 /// Every certification (the point certificate, the box analysis and p*, the envelope, the
 /// attraction region, the certificate constraints of the gain optimization) analyses a

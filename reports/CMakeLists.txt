@@ -11,7 +11,7 @@ if(GIT_FOUND)
 endif()
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/reports/version.hpp @ONLY)
 
-sjacert_library(reports
+sjacert_library(reports FOLDER reports
   SOURCES
     envelope_report.cpp
     region_report.cpp

@@ -38,7 +38,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/review.hpp"
+#include "analysis/review/review.hpp"
 
 namespace sjacert {
 

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/certification.hpp"
+#include "analysis/certificate/certification.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {

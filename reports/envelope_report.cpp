@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "analysis/certification.hpp"
+#include "analysis/certificate/certification.hpp"
 #include "reports/json_util.hpp"
 #include "reports/plot.hpp"
 #include "reports/state_order_report.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-/// Renderings of the uncertainty-envelope results (analysis/envelope.hpp, analysis/design.hpp):
+/// Renderings of the uncertainty-envelope results (analysis/box/envelope.hpp, analysis/box/design.hpp):
 /// text tables, JSON and SVG figures.  Every number carries its guarantee label: "corners"
 /// (exact for the minors), "optimized", "verified" (interval branch and bound; for β_required
 /// rigorous over the parameter box and in time), "sampled" (count, seed).
@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/design.hpp"
-#include "analysis/envelope.hpp"
+#include "analysis/box/design.hpp"
+#include "analysis/box/envelope.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {

@@ -1,5 +1,5 @@
 #pragma once
-/// Renderings of a gain optimization (analysis/gain_optimization.hpp): the before/after table,
+/// Renderings of a gain optimization (analysis/optimization/gain_optimization.hpp): the before/after table,
 /// JSON, the optimized gains as a TOML fragment that --config layers on top of the scenario,
 /// and SVG figures.  Every number carries its guarantee: the gains are "optimized" (a local
 /// optimum of a global-then-local search, no claim of global optimality), the costs "sampled"
@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/gain_optimization.hpp"
+#include "analysis/optimization/gain_optimization.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {

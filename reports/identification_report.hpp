@@ -1,5 +1,5 @@
 #pragma once
-/// Renderings of an identification (analysis/identification.hpp): text, JSON, the box as a
+/// Renderings of an identification (analysis/identification/identification.hpp): text, JSON, the box as a
 /// TOML fragment, and SVG figures.  Every number is labelled with its guarantee: the estimates
 /// are optimized (least squares), the intervals are confidence intervals at the stated level
 /// under the stated assumptions.  Nothing here prints or writes files.
@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/identification.hpp"
-#include "analysis/identified_box.hpp"
+#include "analysis/identification/identification.hpp"
+#include "analysis/identification/identified_box.hpp"
 #include "model/bench_data.hpp"
 #include "model/scenario.hpp"
 #include "reports/simulation_figures.hpp"

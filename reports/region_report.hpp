@@ -1,5 +1,5 @@
 #pragma once
-/// Renderings of the attraction-region sweep (analysis/region_sweep.hpp): a text table, JSON,
+/// Renderings of the attraction-region sweep (analysis/region/region_sweep.hpp): a text table, JSON,
 /// CSV and SVG figures.  Every number carries its guarantee: "certified" (the Lyapunov
 /// argument with the guard, exact for V(0) over the ball; ζ by proven bounds in time), "sampled" (the
 /// box: vertices and uniform points with the seed; the basin: directions, seed, bisection
@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/region_sweep.hpp"
+#include "analysis/region/region_sweep.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {

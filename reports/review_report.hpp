@@ -1,5 +1,5 @@
 #pragma once
-/// The renderings of a design review (analysis/review.hpp): the self-contained HTML report,
+/// The renderings of a design review (analysis/review/review.hpp): the self-contained HTML report,
 /// its figures and data, and the summary printed on a terminal.
 ///
 /// report.html is one file: inline CSS and inline SVG figures, no script, no font, no request
@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/review.hpp"
+#include "analysis/review/review.hpp"
 
 namespace sjacert {
 

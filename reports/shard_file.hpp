@@ -5,7 +5,7 @@
 /// A shard file is one JSON document: the study's identity (the configuration of the study as
 /// TOML and its SHA-256, seed, case count, the box, criterion and integration, the sjacert
 /// version and commit), which slice it holds, counts a reader can check by eye, and the cases
-/// themselves bit for bit (analysis/monte_carlo.hpp's codec, base64) with their SHA-256.  The
+/// themselves bit for bit (analysis/simulation/monte_carlo.hpp's codec, base64) with their SHA-256.  The
 /// merge of shards 0..S−1 of one study is the result the unsharded run gives: every case is
 /// computed alike whatever slice holds it.
 ///
@@ -32,7 +32,7 @@
 #include <string_view>
 #include <vector>
 
-#include "analysis/monte_carlo.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
 #include "model/configuration.hpp"
 
 namespace sjacert {

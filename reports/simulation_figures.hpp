@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/monte_carlo.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {

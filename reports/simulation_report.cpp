@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "analysis/failure_probability.hpp"
+#include "analysis/simulation/failure_probability.hpp"
 #include "reports/json_util.hpp"
 
 namespace sjacert {

@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/failure_probability.hpp"
-#include "analysis/failure_demonstration.hpp"
-#include "analysis/monte_carlo.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/failure_probability.hpp"
+#include "analysis/simulation/failure_demonstration.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
@@ -32,7 +32,7 @@ std::string time_series_csv(const TimeSeries& series);
 std::string monte_carlo_cases_csv(const MonteCarloResult& result);
 
 /// The failure probability of a study: non-converged cases out of all, with the one-sided
-/// 95 % Clopper–Pearson upper bound (analysis/failure_probability.hpp).  Sampled evidence.
+/// 95 % Clopper–Pearson upper bound (analysis/simulation/failure_probability.hpp).  Sampled evidence.
 FailureProbability monte_carlo_failure_probability(const MonteCarloResult& result);
 /// {"failures", "trials", "observed", "confidence", "upper_bound", "method", "guarantee", "message"}.
 nlohmann::json failure_probability_json(const MonteCarloResult& result);

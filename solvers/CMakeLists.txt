@@ -1,4 +1,4 @@
-sjacert_library(solvers
+sjacert_library(solvers FOLDER solvers
   SOURCES
     interval.cpp
     st_decomposition.cpp
@@ -13,13 +13,18 @@ sjacert_library(solvers
     random_stream.cpp
     student_t.cpp
     least_squares.cpp
-    identification_residuals.cpp
+
     residual_whiteness.cpp)
 target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)
-# The RK4 stepper is the reference for the batched kernel (analysis/batch_kernel_impl.hpp),
+# The RK4 stepper is the reference for the batched kernel (analysis/simulation/batch_kernel_impl.hpp),
 # which does not fuse multiply-adds; neither may the stepper.
 set_source_files_properties(ode.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SJACERT_WITH_MPI)
   target_link_libraries(sjacert_solvers PRIVATE MPI::MPI_CXX)
   set_source_files_properties(distributed.cpp PROPERTIES COMPILE_DEFINITIONS SJACERT_HAVE_MPI)
 endif()
+
+# The residual blocks of the SJA identification instantiate model/'s dependency-free templates
+# (the SJA curve (2), the sampled plant) with Ceres' automatic differentiation: the one place
+# where solvers/ uses model/, so a library of its own that declares it.
+add_subdirectory(identification)

@@ -51,7 +51,7 @@ constexpr const auto& enum_names(RobustLoss) { return kRobustLossNames; }
 std::array<double, 3> robust_loss_derivatives(RobustLoss loss, double scale, double s);
 
 /// A residual block's function, f(p_1, ..., p_k): our interface, implemented by automatic
-/// differentiation in solvers/identification_residuals.hpp.  `jacobians` is null or holds one
+/// differentiation in solvers/identification/identification_residuals.hpp.  `jacobians` is null or holds one
 /// row-major residual_count × size array per parameter block (an entry may be null).
 class ResidualFunction {
  public:

@@ -57,10 +57,13 @@ sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::repor
 add_subdirectory(cli)
 # --- identification (issue 10) ---
 sjacert_add_test(test_identification_solvers solvers/test_student_t.cpp solvers/test_least_squares.cpp
-  solvers/test_identification_residuals.cpp solvers/test_residual_whiteness.cpp LIBS sjacert::solvers)
+  solvers/test_identification_residuals.cpp solvers/test_residual_whiteness.cpp
+  LIBS sjacert::solvers sjacert::identification_residuals)
 sjacert_add_test(test_identification_model model/test_csv_table.cpp LIBS sjacert::model)
 sjacert_add_test(test_identification analysis/test_bench_identification.cpp analysis/test_flight_identification.cpp
   analysis/test_identified_box.cpp LIBS sjacert::reports tomlplusplus::tomlplusplus)
+# --- the include graph: forbidden includes fail to compile
+add_subdirectory(layering)
 # --- fuzz harnesses: the regression replay (and the libFuzzer targets with -DSJACERT_FUZZ=ON)
 add_subdirectory(fuzz)
 # --- the installed package: install into the build tree and build examples/consumer against it

@@ -3,8 +3,7 @@
 #   cmake --build consumer && consumer/certify_nominal
 cmake_minimum_required(VERSION 3.25)
 project(sjacert_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No C++ standard is set here: the package's targets require C++20 themselves.
 
 find_package(sjacert CONFIG REQUIRED)
 add_executable(certify_nominal certify_nominal.cpp)

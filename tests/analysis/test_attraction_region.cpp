@@ -1,4 +1,4 @@
-// The certified attraction region (analysis/attraction_region.hpp, analysis/guard_bound.hpp):
+// The certified attraction region (analysis/region/attraction_region.hpp, analysis/region/guard_bound.hpp):
 // closed forms of a scalar problem, the identity u_d = F[−G, I]z − F N(t) along a simulated
 // bantam loop, the exactness of the sphere maximum against sampling and against its own primal
 // point, and simulations started inside the certified radius.
@@ -9,10 +9,10 @@
 
 #include <fmt/format.h>
 
-#include "analysis/attraction_region.hpp"
-#include "analysis/basin.hpp"
-#include "analysis/parameter_point.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/region/attraction_region.hpp"
+#include "analysis/region/basin.hpp"
+#include "analysis/certificate/parameter_point.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/gust.hpp"
 #include "model/input_error.hpp"
 #include "model/reference.hpp"

@@ -1,4 +1,4 @@
-// The simulated basin (analysis/basin.hpp) and the sweep over k_s (analysis/region_sweep.hpp):
+// The simulated basin (analysis/region/basin.hpp) and the sweep over k_s (analysis/region/region_sweep.hpp):
 // the bisected radius brackets the boundary, a step-induced divergence is not taken for one,
 // results do not depend on the thread count, and the sweep reports what the derivation gives.
 #include <catch2/catch.hpp>
@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "analysis/basin.hpp"
-#include "analysis/region_sweep.hpp"
+#include "analysis/region/basin.hpp"
+#include "analysis/region/region_sweep.hpp"
 #include "model/scenario_io.hpp"
 #include "support/scenarios.hpp"
 

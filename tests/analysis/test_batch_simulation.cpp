@@ -7,9 +7,9 @@
 #include <cmath>
 #include <vector>
 
-#include "analysis/batch_simulation.hpp"
-#include "analysis/monte_carlo.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/batch_simulation.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "support/scenarios.hpp"
@@ -343,7 +343,7 @@ Scenario starting_at(const Scenario& s, const Eigen::VectorXd& x0) {
 }
 
 TEST_CASE("per-case initial states: each lane is simulate() from its own x(0)", "[analysis][batch][basin]") {
-  // The basin search runs one initial error per lane (analysis/basin.hpp).
+  // The basin search runs one initial error per lane (analysis/region/basin.hpp).
   for (const bool specialized : {true, false}) {
     DYNAMIC_SECTION((specialized ? "bantam (n = 3, specialized)" : "2x3 (dynamic size)")) {
       const Scenario s = specialized ? testing::bantam() : small_2x3();

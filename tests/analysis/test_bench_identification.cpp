@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "analysis/bench_data_generator.hpp"
-#include "analysis/bench_identification.hpp"
+#include "analysis/identification/bench_data_generator.hpp"
+#include "analysis/identification/bench_identification.hpp"
 #include "model/enum_names.hpp"
 #include "model/scenario_io.hpp"
 #include "solvers/random_stream.hpp"

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "analysis/certification.hpp"
-#include "analysis/parameter_point.hpp"
-#include "analysis/point_evaluator.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/certificate/parameter_point.hpp"
+#include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
 #include "support/scenarios.hpp"

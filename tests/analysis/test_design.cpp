@@ -6,8 +6,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "analysis/design.hpp"
-#include "analysis/point_evaluator.hpp"
+#include "analysis/box/design.hpp"
+#include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
 #include "model/allocation.hpp"
 #include "support/scenarios.hpp"

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <limits>
 
-#include "analysis/distributed_items.hpp"
-#include "analysis/failure_demonstration.hpp"
-#include "analysis/monte_carlo.hpp"
+#include "analysis/simulation/distributed_items.hpp"
+#include "analysis/simulation/failure_demonstration.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
 #include "model/input_error.hpp"
 #include "solvers/byte_codec.hpp"
 #include "solvers/distributed.hpp"

@@ -6,9 +6,9 @@
 #include <set>
 #include <string>
 
-#include "analysis/certification.hpp"
-#include "analysis/design.hpp"
-#include "analysis/envelope.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/box/design.hpp"
+#include "analysis/box/envelope.hpp"
 #include "model/enum_names.hpp"
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/global_minimize.hpp"

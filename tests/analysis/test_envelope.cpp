@@ -6,8 +6,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "analysis/envelope.hpp"
-#include "analysis/point_evaluator.hpp"
+#include "analysis/box/envelope.hpp"
+#include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
 #include "support/scenarios.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "support/allocation_counter.hpp"
 
-#include "analysis/envelope.hpp"
+#include "analysis/box/envelope.hpp"
 #include "model/allocation.hpp"
 #include "model/scenario_io.hpp"
 #include "solvers/interval_ldu.hpp"

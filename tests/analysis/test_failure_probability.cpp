@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "analysis/failure_probability.hpp"
+#include "analysis/simulation/failure_probability.hpp"
 #include "model/input_error.hpp"
 
 using namespace sjacert;

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "analysis/flight_identification.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/identification/flight_identification.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
 #include "solvers/ode.hpp"

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "analysis/gain_conditions.hpp"
+#include "analysis/certificate/gain_conditions.hpp"
 
 using namespace sjacert;
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/gain_optimization.hpp"
+#include "analysis/optimization/gain_optimization.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"

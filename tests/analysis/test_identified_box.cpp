@@ -2,9 +2,9 @@
 
 #include <toml++/toml.h>
 
-#include "analysis/bench_data_generator.hpp"
-#include "analysis/bench_identification.hpp"
-#include "analysis/identified_box.hpp"
+#include "analysis/identification/bench_data_generator.hpp"
+#include "analysis/identification/bench_identification.hpp"
+#include "analysis/identification/identified_box.hpp"
 #include "model/enum_names.hpp"
 #include "model/scenario_io.hpp"
 #include "reports/identification_report.hpp"

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "analysis/monte_carlo.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
 #include "model/input_error.hpp"
 #include "support/scenarios.hpp"
 

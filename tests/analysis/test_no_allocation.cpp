@@ -5,8 +5,8 @@
 
 #include "support/allocation_counter.hpp"
 
-#include "analysis/batch_simulation.hpp"
-#include "analysis/closed_loop.hpp"
+#include "analysis/simulation/batch_simulation.hpp"
+#include "analysis/simulation/closed_loop.hpp"
 #include "solvers/ode.hpp"
 #include "support/scenarios.hpp"
 

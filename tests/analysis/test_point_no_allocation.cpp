@@ -7,8 +7,8 @@
 
 #include <random>
 
-#include "analysis/certification.hpp"
-#include "analysis/point_evaluator.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/certificate/point_evaluator.hpp"
 #include "model/scenario_io.hpp"
 #include "support/scenarios.hpp"
 

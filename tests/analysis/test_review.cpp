@@ -8,7 +8,7 @@
 #include <regex>
 #include <string>
 
-#include "analysis/review.hpp"
+#include "analysis/review/review.hpp"
 
 using namespace sjacert;
 

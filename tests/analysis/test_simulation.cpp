@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "analysis/closed_loop.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/closed_loop.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "support/scenarios.hpp"
 
 using namespace sjacert;

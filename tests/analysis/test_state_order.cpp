@@ -7,12 +7,12 @@
 
 #include <catch2/catch.hpp>
 
-#include "analysis/attraction_region.hpp"
-#include "analysis/certification.hpp"
-#include "analysis/design.hpp"
-#include "analysis/envelope.hpp"
-#include "analysis/gain_optimization.hpp"
-#include "analysis/parameter_point.hpp"
+#include "analysis/region/attraction_region.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/box/design.hpp"
+#include "analysis/box/envelope.hpp"
+#include "analysis/optimization/gain_optimization.hpp"
+#include "analysis/certificate/parameter_point.hpp"
 #include "model/allocation.hpp"
 #include "model/scenario_io.hpp"
 #include "model/state_order.hpp"

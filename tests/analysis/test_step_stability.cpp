@@ -5,10 +5,10 @@
 #include <complex>
 #include <vector>
 
-#include "analysis/closed_loop.hpp"
-#include "analysis/monte_carlo.hpp"
-#include "analysis/simulation.hpp"
-#include "analysis/step_stability.hpp"
+#include "analysis/simulation/closed_loop.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/simulation.hpp"
+#include "analysis/simulation/step_stability.hpp"
 #include "support/scenarios.hpp"
 
 using namespace sjacert;

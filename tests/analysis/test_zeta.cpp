@@ -7,7 +7,7 @@
 #include <random>
 #include <utility>
 
-#include "analysis/zeta.hpp"
+#include "analysis/certificate/zeta.hpp"
 #include "model/scenario_io.hpp"
 
 using namespace sjacert;

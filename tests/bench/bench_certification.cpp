@@ -5,10 +5,10 @@
 
 #include <random>
 
-#include "analysis/certification.hpp"
-#include "analysis/zeta.hpp"
-#include "analysis/parameter_point.hpp"
-#include "analysis/point_evaluator.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/certificate/zeta.hpp"
+#include "analysis/certificate/parameter_point.hpp"
+#include "analysis/certificate/point_evaluator.hpp"
 #include "model/scenario_io.hpp"
 
 using namespace sjacert;

@@ -4,7 +4,7 @@
 
 #include <thread>
 
-#include "analysis/gain_optimization.hpp"
+#include "analysis/optimization/gain_optimization.hpp"
 #include "model/scenario_io.hpp"
 
 using namespace sjacert;

@@ -5,9 +5,9 @@
 
 #include <thread>
 
-#include "analysis/attraction_region.hpp"
-#include "analysis/basin.hpp"
-#include "analysis/region_sweep.hpp"
+#include "analysis/region/attraction_region.hpp"
+#include "analysis/region/basin.hpp"
+#include "analysis/region/region_sweep.hpp"
 #include "model/scenario_io.hpp"
 
 using namespace sjacert;

@@ -16,9 +16,9 @@
 
 #include <Eigen/Dense>
 
-#include "analysis/batch_simulation.hpp"
-#include "analysis/monte_carlo.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/batch_simulation.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/allocation.hpp"
 #include "model/enum_names.hpp"
 #include "model/configuration.hpp"

@@ -14,15 +14,15 @@
 #include <string>
 #include <vector>
 
-#include "analysis/attraction_region.hpp"
-#include "analysis/basin.hpp"
-#include "analysis/certification.hpp"
-#include "analysis/envelope.hpp"
-#include "analysis/gain_conditions.hpp"
-#include "analysis/monte_carlo.hpp"
-#include "analysis/parameter_point.hpp"
-#include "analysis/point_evaluator.hpp"
-#include "analysis/simulation.hpp"
+#include "analysis/region/attraction_region.hpp"
+#include "analysis/region/basin.hpp"
+#include "analysis/certificate/certification.hpp"
+#include "analysis/box/envelope.hpp"
+#include "analysis/certificate/gain_conditions.hpp"
+#include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/certificate/parameter_point.hpp"
+#include "analysis/certificate/point_evaluator.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "claims/random_scenarios.hpp"
 #include "model/enum_names.hpp"
 
@@ -42,7 +42,7 @@ const BoxWorstCase* verified(const std::vector<BoxWorstCase>& list) {
 }
 
 /// The point code's values at one λ, as `analyze` computes them (the point evaluator, ζ⁺ and
-/// the point tests of analysis/gain_conditions.hpp).
+/// the point tests of analysis/certificate/gain_conditions.hpp).
 struct PointValues {
   bool exists = false;
   double min_minor = kInf;

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "analysis/distributed_items.hpp"
+#include "analysis/simulation/distributed_items.hpp"
 #include "model/input_error.hpp"
 #include "solvers/distributed.hpp"
 

@@ -6,7 +6,7 @@
 
 Real shards come from `montecarlo --shard`.  Each is then edited as a forger would: the JSON
 changed and, where the forger knows how, every hash recomputed (the payload's SHA-256, and the
-identity by the recipe of reports/shard_file.hpp, with the case codec of analysis/monte_carlo.hpp
+identity by the recipe of reports/shard_file.hpp, with the case codec of analysis/simulation/monte_carlo.hpp
 re-implemented here).  Every edit must be refused with exit 2 and one line naming the file and
 the field (for a case, the case), and leave no --out behind; the untouched set must merge.
 Exit 0 when the check holds; otherwise a message on stderr and exit 1.

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "model/open_loop_plant.hpp"
-#include "solvers/identification_residuals.hpp"
+#include "solvers/identification/identification_residuals.hpp"
 
 using namespace sjacert;
 

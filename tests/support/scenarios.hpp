@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "analysis/simulation.hpp"
+#include "analysis/simulation/simulation.hpp"
 #include "model/configuration.hpp"
 #include "model/scenario.hpp"
 #include "model/scenario_io.hpp"

@@ -1,0 +1,133 @@
+#include "analysis/box/box_verification.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "analysis/box/envelope.hpp"
+#include "analysis/box/rigorous_bounders.hpp"
+#include "model/enum_names.hpp"
+#include "solvers/branch_and_bound.hpp"
+#include "solvers/interval_ldu.hpp"
+
+namespace sjacert {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+std::string_view describe(BoxCondition c) {
+  switch (c) {
+    case BoxCondition::Dominance: return "minors and dominance (21)";
+    case BoxCondition::Beta: return "beta bound (33)";
+    case BoxCondition::Certificate: return "every condition ((20), (21), (33), (46))";
+  }
+  return "?";
+}
+
+VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
+                              const Eigen::VectorXd& hi, long max_boxes) {
+  VerifyResult r;
+  // 1. Minors: exact vertex minimum (Cauchy–Binet) in interval arithmetic.
+  const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
+  double upper = kInf;
+  int worst_k = 0;
+  for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
+    if (mm.minimum[k].hi < upper) worst_k = static_cast<int>(k);
+    upper = std::min(upper, mm.minimum[k].hi);
+  }
+  if (upper <= 0.0) {
+    r.status = VerifyStatus::Counterexample;
+    r.failing = BoxCheck::Minors;
+    r.counterexample = mm.argmin[static_cast<std::size_t>(worst_k)];
+    r.message = fmt::format("leading minor {} is <= {:.3g} at a vertex (proven)", worst_k + 1, upper);
+    return r;
+  }
+  // 2. Dominance (also re-proves the minors inside the LDU enclosure).
+  BranchAndBoundOptions o;
+  o.threshold = 0.0;
+  o.max_boxes = max_boxes;
+  {
+    DominanceBounder f(B, K);
+    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), lo, hi, o);
+    r.boxes += b.boxes;
+    if (b.status == BranchAndBoundStatus::Counterexample) {
+      r.status = VerifyStatus::Counterexample;
+      r.counterexample = b.point;
+      const LduBoxEnclosure& e = f.at_point(b.point);
+      r.failing = e.pivots == PivotStatus::Positive ? BoxCheck::Dominance : BoxCheck::Minors;
+      r.message = fmt::format("{} fails at a point (proven in interval arithmetic), {} boxes", to_string(r.failing), b.boxes);
+      return r;
+    }
+    if (b.status != BranchAndBoundStatus::Proved) {
+      r.status = VerifyStatus::Undecided;
+      r.failing = BoxCheck::Dominance;
+      r.counterexample = b.point;
+      r.message = fmt::format("dominance undecided: {}", b.message);
+      return r;
+    }
+  }
+  r.status = VerifyStatus::Proved;
+  r.message = fmt::format("minors > 0 and epsilon > 0 proven on the whole box ({} boxes)", r.boxes);
+  return r;
+}
+
+VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition condition, long max_boxes) const {
+  VerifyResult r = verify_dominance(scenario_.B, K_, box.lambda_lo, box.lambda_hi, max_boxes);
+  if (r.status != VerifyStatus::Proved) return r;
+  if (condition == BoxCondition::Dominance) return r;
+  BranchAndBoundOptions o;
+  o.max_boxes = max_boxes;
+  // 3. β: prove −β_required > −β_min.
+  {
+    BetaBounder g(scenario_.B, K_, zeta_blocks_, scenario_.gains.gamma);
+    o.threshold = -beta_min_;
+    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, o);
+    r.boxes += b.boxes;
+    if (b.status == BranchAndBoundStatus::Proved) {
+      r.status = VerifyStatus::Proved;
+      r.message = fmt::format("beta_min = {:.6g} > beta_required on the whole box ({} boxes; zeta: proven bounds in time)",
+                              beta_min_, r.boxes);
+    } else if (b.status == BranchAndBoundStatus::Counterexample) {
+      r.status = VerifyStatus::Counterexample;
+      r.failing = BoxCheck::Beta;
+      r.counterexample = b.point;
+      r.message = fmt::format("beta_required >= beta_min = {:.6g} at a point (beta_required >= {:.6g})", beta_min_,
+                              -b.upper);
+    } else {
+      r.status = VerifyStatus::Undecided;
+      r.failing = BoxCheck::Beta;
+      r.counterexample = b.point;
+      r.message = fmt::format("beta undecided: {}", b.message);
+    }
+  }
+  if (condition == BoxCondition::Beta || r.status != VerifyStatus::Proved) return r;
+  // 4. (46) at the configured k_s: prove λ0 − ρ2²/(4λ_min(k_s)) > 0.
+  {
+    LyapunovBounder h(scenario_.B, K_, scenario_.A, scenario_.gains.gamma, scenario_.gains.k_s, LyapunovMargin::Paper);
+    o.threshold = 0.0;
+    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, o);
+    r.boxes += b.boxes;
+    if (b.status == BranchAndBoundStatus::Proved) {
+      r.status = VerifyStatus::Proved;
+      r.message = fmt::format("every condition proven on the whole box: minors, epsilon > 0, beta (33) and (46) at the "
+                              "configured k_s ({} boxes)",
+                              r.boxes);
+    } else if (b.status == BranchAndBoundStatus::Counterexample) {
+      r.status = VerifyStatus::Counterexample;
+      r.failing = BoxCheck::Ks;
+      r.counterexample = b.point;
+      r.message = fmt::format("(46) fails at a point (proven): lambda0 - rho2^2/(4 lambda_min(k_s)) <= {:.6g}", b.upper);
+    } else {
+      r.status = VerifyStatus::Undecided;
+      r.failing = BoxCheck::Ks;
+      r.counterexample = b.point;
+      r.message = fmt::format("(46) undecided: {}", b.message);
+    }
+  }
+  return r;
+}
+
+}  // namespace sjacert

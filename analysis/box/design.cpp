@@ -1,0 +1,231 @@
+#include "analysis/box/design.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "analysis/certificate/point_evaluator.hpp"
+#include "model/allocation.hpp"
+#include "model/input_error.hpp"
+#include "model/scenario_io.hpp"
+#include "model/state_order.hpp"
+#include "solvers/parallel_for.hpp"
+
+namespace sjacert {
+
+namespace {
+
+/// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices, by
+/// the point evaluator of the corners method (the same factorization and pivot rule, so the
+/// two cannot disagree at a vertex).  Floating point; nothing allocates per vertex.
+bool vertex_test(PointEvaluator& ev, int m, double p, Eigen::VectorXd& x) {
+  const std::uint64_t count = 1ull << m;
+  for (std::uint64_t v = 0; v < count; ++v) {
+    for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
+    const PointAnalysis& r = ev.evaluate(x);
+    if (!r.dominance_passed()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string_view describe(DesignKind kind) {
+  switch (kind) {
+    case DesignKind::AsGiven: return "as given";
+    case DesignKind::Ordering: return "ordering";
+    case DesignKind::Allocation: return "allocation";
+  }
+  return "?";
+}
+
+Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat) {
+  const Eigen::Index m = B_hat.cols();
+  const int r = numerical_rank(B_hat);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(B_hat, Eigen::ComputeFullV);
+  return svd.matrixV().rightCols(m - r);
+}
+
+double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance) {
+  PointEvaluator ev(B, K);
+  const int m = static_cast<int>(B.cols());
+  Eigen::VectorXd x(m);
+  if (!vertex_test(ev, m, 0.0, x)) return 0.0;
+  if (vertex_test(ev, m, max_deviation, x)) return max_deviation;
+  double lo = 0.0, hi = max_deviation;
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // adjacent doubles: no tolerance below their spacing
+    (vertex_test(ev, m, mid, x) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+DesignResult design(const Scenario& s, const DesignOptions& options) {
+  DesignResult res;
+  const int n = s.n();
+  const int threads = resolve_threads(options.threads);
+  const Eigen::MatrixXd K0 = allocation_matrix(s);
+  PStarOptions po = options.p_star;
+  po.progress = nullptr;
+  // Steps for progress: orderings, allocation search + verification, validation.
+  int factorial = 1;
+  for (int i = 2; i <= n; ++i) factorial *= i;
+  const int steps = 1 + (options.orderings ? factorial : 0) + (options.allocation ? 2 : 0) + (options.validate ? 1 : 0);
+  int done = 0;
+  auto tick = [&] {
+    ++done;
+    if (options.progress) options.progress(done, steps);
+  };
+
+  // B' = P B and K' = K Pᵀ of an ordering, by moving entries: exactly the matrices the
+  // certification of a scenario with that controller.state_order analyses (in_state_order).
+  auto p_star_in = [&](const std::vector<int>& order, const Eigen::MatrixXd& K) {
+    return p_star_dominance(permute_rows(s.B, order), permute_columns(K, order), po);
+  };
+
+  // As given: in the scenario's own state order (the identity when it sets none).
+  res.best_order = analysis_order(s);
+  const PStarResult nominal = p_star_in(res.best_order, K0);
+  res.nominal_p_star = nominal.status == PStarStatus::FailsAtNominal ? 0.0 : nominal.p_star;
+  res.best_p_star = res.nominal_p_star;
+  res.best_kind = DesignKind::AsGiven;
+  res.best_K = K0;
+  tick();
+
+  // --- orderings: X' = P X Pᵀ, i.e. B' = P B, K' = K Pᵀ.
+  if (options.orderings) {
+    std::vector<std::vector<int>> orders;
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    do orders.push_back(order);
+    while (std::next_permutation(order.begin(), order.end()));
+    res.orderings.resize(orders.size());
+    parallel_for(
+        static_cast<std::int64_t>(orders.size()),
+        [&](std::int64_t k, int) {
+          OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
+          o.order = orders[static_cast<std::size_t>(k)];
+          o.p_star = p_star_in(o.order, K0);
+        },
+        {threads, {}});
+    for (std::size_t k = 0; k < orders.size(); ++k) tick();
+    double best = -1.0;
+    for (std::size_t k = 0; k < res.orderings.size(); ++k) {
+      const PStarResult& p = res.orderings[k].p_star;
+      const double v = p.status == PStarStatus::FailsAtNominal ? 0.0 : p.p_star;
+      if (v > best) {  // first best in lexicographic order wins ties
+        best = v;
+        res.best_ordering = static_cast<int>(k);
+      }
+    }
+    if (best > res.best_p_star) {
+      res.best_p_star = best;
+      res.best_kind = DesignKind::Ordering;
+      res.best_order = res.orderings[static_cast<std::size_t>(res.best_ordering)].order;
+    }
+  }
+
+  // --- allocation: K' = B̂'⁺ + N Z in the best ordering so far.
+  if (options.allocation) {
+    AllocationResult a;
+    a.order = res.best_order;
+    const Eigen::MatrixXd Bp = permute_rows(s.B, a.order), Bhp = permute_rows(s.B_hat, a.order);
+    const Eigen::MatrixXd Kp0 = permute_columns(K0, a.order);
+    const Eigen::MatrixXd N = null_space_basis(Bhp);
+    const Eigen::Index dz = N.cols() * n;
+    a.nominal_p_star = p_star_dominance(Bp, Kp0, po).p_star;
+    if (dz == 0) {
+      a.K = K0;
+      a.Z = Eigen::MatrixXd::Zero(0, n);
+      a.p_star = p_star_dominance(Bp, Kp0, po);
+      a.p_star_estimate = vertex_p_star(Bp, Kp0, po.max_deviation, options.search_tolerance);
+      tick();
+    } else {
+      const double scale = options.z_bound * std::max(1e-300, K0.cwiseAbs().maxCoeff());
+      auto K_of = [&](const Eigen::Ref<const Eigen::VectorXd>& z) {
+        const Eigen::Map<const Eigen::MatrixXd> Z(z.data(), N.cols(), n);
+        return Eigen::MatrixXd(Kp0 + N * Z);
+      };
+      Objective f = [&](const Eigen::Ref<const Eigen::VectorXd>& z) {
+        return -vertex_p_star(Bp, K_of(z), po.max_deviation, options.search_tolerance);
+      };
+      GlobalMinimizeOptions go = options.optimizer;
+      go.seed = options.seed;
+      go.extra_starts.push_back(Eigen::VectorXd::Zero(dz));  // the pseudoinverse
+      a.search = global_minimize(f, Eigen::VectorXd::Constant(dz, -scale), Eigen::VectorXd::Constant(dz, scale), go);
+      tick();
+      const Eigen::MatrixXd Kp = K_of(a.search.x);
+      a.Z = Eigen::Map<const Eigen::MatrixXd>(a.search.x.data(), N.cols(), n);
+      a.p_star_estimate = -a.search.f;
+      a.p_star = p_star_dominance(Bp, Kp, po);
+      a.K = permute_columns(Kp, inverse_order(a.order));  // back to the original state order: K = K' P
+    }
+    tick();
+    const double v = a.p_star.status == PStarStatus::FailsAtNominal ? 0.0 : a.p_star.p_star;
+    if (v > res.best_p_star) {
+      res.best_p_star = v;
+      res.best_kind = DesignKind::Allocation;
+      res.best_K = a.K;
+    }
+    res.allocation = a;
+  }
+
+  // --- validation of the best design by simulation at its p*.
+  if (options.validate && res.best_p_star > 0.0) {
+    Scenario sim = s;  // the ordering does not change the controller: simulate in the original order
+    sim.controller.allocation = res.best_K;
+    sim.controller.state_order = res.best_order;
+    MonteCarloOptions mo = monte_carlo_options(options.run);
+    mo.settings.cases = options.validation_cases;
+    mo.settings.seed = options.seed;
+    mo.threads = options.threads;
+    const double d = std::min(res.best_p_star, 0.999);
+    const RelativeBounds bounds = RelativeBounds::symmetric(Eigen::VectorXd::Constant(s.m(), d));
+    mo.box = DeviationBox{bounds, bounds};
+    const MonteCarloResult mc = run_monte_carlo(sim, mo);
+    DesignValidation v;
+    v.deviation = d;
+    v.cases = mc.total;
+    v.converged = mc.converged;
+    v.diverged = mc.diverged;
+    v.seed = mc.seed;
+    if (mc.worst_index >= 0) v.worst_tail_error = mc.cases[static_cast<std::size_t>(mc.worst_index)].simulation.summary.tail_max_error;
+    v.message = fmt::format("{}/{} simulations converged at deviation {:.4f} (seed {})", v.converged, v.cases, d, v.seed);
+    res.validation = v;
+    tick();
+  }
+  if (res.best_p_star <= 0.0) {
+    res.status = DesignStatus::NotCertifiable;
+    res.message = "no design is certified even at the nominal point";
+  } else if (res.best_p_star > res.nominal_p_star) {
+    res.status = DesignStatus::Improved;
+    res.message = fmt::format("best p* = {:.5f} ({}) vs {:.5f} as given", res.best_p_star, describe(res.best_kind),
+                              res.nominal_p_star);
+  } else {
+    res.status = DesignStatus::NoImprovement;
+    res.message = fmt::format("no design beats the scenario as given (p* = {:.5f})", res.nominal_p_star);
+  }
+  return res;
+}
+
+Configuration design_configuration(const Configuration& configuration, const DesignResult& r) {
+  Configuration c = configuration;
+  Scenario& s = c.scenario;
+  s.controller.state_order = r.best_order;
+  s.controller.allocation = r.best_K;
+  c.comments["controller.allocation"] =
+      fmt::format("# Found by `sjacert design`: the best design ({}), verified p* = {} (minors and dominance (21)).\n"
+                  "# Its allocation K, in the original state order, at full precision:\n",
+                  describe(r.best_kind), r.best_p_star);
+  c.comments["controller.state_order"] =
+      "# and the state order in which it is certified (analysis state i is state state_order[i]; the controller\n"
+      "# is the same in every order, the S*T factorization (20) and the margins (21) are not):\n";
+  validate_scenario(s);
+  return c;
+}
+
+}  // namespace sjacert

@@ -1,0 +1,91 @@
+#include "analysis/box/p_star.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "analysis/box/envelope.hpp"
+#include "model/enum_names.hpp"
+#include "model/input_error.hpp"
+
+namespace sjacert {
+
+PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
+                          const std::function<VerifyResult(double p)>& test_box) {
+  PStarResult r;
+  r.condition = condition;
+  r.tolerance = options.tolerance;
+  if (!(options.tolerance > 0.0)) throw InputError("p_star tolerance", "must be > 0");
+  // Bisection halves [0, max] until the bracket is below the tolerance or no double lies strictly
+  // inside it: at most about 1100 halvings for any tolerance, however small.
+  constexpr double kMaxBisections = 1100.0;
+  const int expected =
+      2 + static_cast<int>(std::min(kMaxBisections, std::ceil(std::log2(std::max(1.0, options.max_deviation /
+                                                                                        options.tolerance)))));
+  auto test = [&](double p) {
+    const VerifyResult v = test_box(p);
+    ++r.tests;
+    r.boxes += v.boxes;
+    if (options.progress) options.progress(std::min(r.tests, expected), expected);
+    return v;
+  };
+  auto record_fail = [&](double p, const VerifyResult& v) {
+    r.p_fail = p;
+    r.p_fail_refuted = v.status == VerifyStatus::Counterexample;
+    r.counterexample = v.counterexample;
+    r.failing = v.failing;
+  };
+  const VerifyResult v0 = test(0.0);
+  if (v0.status != VerifyStatus::Proved) {
+    r.status = PStarStatus::FailsAtNominal;
+    record_fail(0.0, v0);
+    r.message = fmt::format("{} fails already at the nominal point (p = 0): {}", describe(condition), v0.message);
+    return r;
+  }
+  const VerifyResult vmax = test(options.max_deviation);
+  if (vmax.status == VerifyStatus::Proved) {
+    r.status = PStarStatus::BeyondMaximum;
+    r.p_star = options.max_deviation;
+    r.message = fmt::format("{} proven on the whole box up to p = {} (the search limit)", describe(condition),
+                            options.max_deviation);
+    return r;
+  }
+  record_fail(options.max_deviation, vmax);
+  double lo = 0.0, hi = options.max_deviation;
+  while (hi - lo > options.tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // the bracket is two adjacent doubles
+    const VerifyResult v = test(mid);
+    if (v.status == VerifyStatus::Proved) {
+      lo = mid;
+    } else {
+      hi = mid;
+      record_fail(mid, v);
+    }
+  }
+  r.status = PStarStatus::Bracketed;
+  r.p_star = lo;
+  r.message = fmt::format("{}: proven for p = {:.6f}, {} at p = {:.6f} ({}); bisection tolerance {}",
+                          describe(condition), lo, r.p_fail_refuted ? "refuted" : "undecided", hi, to_string(r.failing),
+                          options.tolerance);
+  return r;
+}
+
+PStarResult p_star_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options) {
+  return bisect_p_star(BoxCondition::Dominance, options, [&](double p) {
+    const LambdaBounds box = lambda_bounds(B.cols(), p, options.shape);
+    return verify_dominance(B, K, box.lo, box.hi, options.max_boxes);
+  });
+}
+
+PStarResult EnvelopeAnalyzer::p_star(BoxCondition condition, const PStarOptions& options) const {
+  PStarResult r = bisect_p_star(condition, options, [&](double p) {
+    return verify(deviation_box(scenario_, p, options.shape), condition, options.max_boxes);
+  });
+  if (r.status == PStarStatus::FailsAtNominal && condition != BoxCondition::Dominance && beta_min_ <= 0.0)
+    r.message += " (the configured beta is zero)";
+  return r;
+}
+
+}  // namespace sjacert

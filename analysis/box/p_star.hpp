@@ -1,0 +1,65 @@
+#pragma once
+/// p*, the largest deviation p at which a condition is proven on the whole box Θ(p)
+/// (analysis/box/parameter_box.hpp), by bisection on p with the rigorous test of
+/// analysis/box/box_verification.hpp at every step.
+
+#include <array>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include <Eigen/Dense>
+
+#include "analysis/box/box_verification.hpp"
+#include "analysis/box/parameter_box.hpp"
+
+namespace sjacert {
+
+struct PStarOptions {
+  double max_deviation = 0.95;  ///< search p in [0, max]; p·w⁻ must stay < 1
+  /// Bisection stops when the bracket [verified p, failing p] is this narrow (absolute in p).
+  double tolerance = 1e-4;
+  long max_boxes = 400'000;     ///< per rigorous test
+  BoxShape shape;
+  /// Called after each bisection step with (step, expected steps).
+  std::function<void(int, int)> progress;
+};
+
+enum class PStarStatus {
+  Bracketed,         ///< Θ(p_star) verified, Θ(p_fail) not (counterexample or undecided)
+  BeyondMaximum,     ///< Θ(max_deviation) is verified: p* ≥ max_deviation
+  FailsAtNominal,    ///< the condition fails already at p = 0 (e.g. β = 0)
+};
+inline constexpr std::array<std::pair<PStarStatus, std::string_view>, 3> kPStarStatusNames{
+    {{PStarStatus::Bracketed, "bracketed"},
+     {PStarStatus::BeyondMaximum, "beyond_maximum"},
+     {PStarStatus::FailsAtNominal, "fails_at_nominal"}}};
+constexpr const auto& enum_names(PStarStatus) { return kPStarStatusNames; }
+
+struct PStarResult {
+  PStarStatus status = PStarStatus::FailsAtNominal;
+  std::string message;
+  BoxCondition condition = BoxCondition::Dominance;
+  double p_star = 0.0;  ///< the largest p at which the rigorous test proved the condition
+  /// The smallest p at which it did not (the true p* lies in [p_star, p_fail] when p_fail was
+  /// refuted by a counterexample; if it was only undecided, the true p* may exceed it).
+  double p_fail = 0.0;
+  bool p_fail_refuted = false;     ///< p_fail has a proven counterexample
+  Eigen::VectorXd counterexample;  ///< λ at p_fail
+  BoxCheck failing = BoxCheck::None;  ///< the failing condition at p_fail
+  double tolerance = 0.0;
+  int tests = 0;
+  long boxes = 0;
+};
+
+/// p* by bisection with `test(p)`, the rigorous test of Θ(p) (see PStarResult).  Throws
+/// InputError when the tolerance is not positive.
+PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
+                          const std::function<VerifyResult(double p)>& test);
+
+/// p* for minors and dominance of X(λ) = B·diag(λ)·K (m = B.cols() arrays), by bisection with
+/// verify_dominance.
+PStarResult p_star_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options = {});
+
+}  // namespace sjacert

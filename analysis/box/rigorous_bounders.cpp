@@ -1,0 +1,155 @@
+#include "analysis/box/rigorous_bounders.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "analysis/certificate/gain_conditions.hpp"
+
+namespace sjacert {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+DominanceBounder::DominanceBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K)
+    : ldu_(B, K), m_(static_cast<int>(B.cols())) {}
+
+void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Skip);
+  if (e.pivots == PivotStatus::Positive) {
+    out.lower = e.epsilon.lo;
+    for (int j = 0; j < m_; ++j) {
+      bool up = true, down = true;
+      for (int i = 0; i + 1 < e.n; ++i) {
+        const Interval& g = e.margin_gradient[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        up = up && g.lo >= 0.0;
+        down = down && g.hi <= 0.0;
+      }
+      out.monotone[static_cast<std::size_t>(j)] = (up && e.n > 1) ? 1 : (down && e.n > 1) ? -1 : 0;
+    }
+  } else {
+    out.lower = -kInf;
+  }
+  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Skip);
+  out.upper = p.pivots == PivotStatus::Positive ? p.epsilon.hi
+              : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
+}
+
+const LduBoxEnclosure& DominanceBounder::at_point(const Eigen::VectorXd& lambda) {
+  return ldu_.enclose(lambda.data(), lambda.data(), SInverse::Skip);
+}
+
+BetaBounder::BetaBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const ZetaBlocks& blocks, double gamma)
+    : ldu_(B, K), zeta_(blocks), gamma_(gamma), Mc_(B.rows(), B.rows()) {}
+
+Interval BetaBounder::beta_range(const LduBoxEnclosure& e) {
+  const int n = e.n;
+  Interval rf2(0.0);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const Interval& s = e.S_inv_at(a, b);
+      const double c = s.mid();
+      Mc_(a, b) = c;
+      const double r = next_up(std::max(s.hi - c, c - s.lo));
+      rf2 += sqr(Interval(r));
+    }
+  const Interval rf = sqrt(rf2);
+  const ZetaEvaluator::Values z = zeta_(Mc_);
+  // ζ over the box: [ζ⁻(M_c) − Lip‖R‖_F, ζ⁺(M_c) + Lip‖R‖_F], outward rounded, clamped at 0.
+  auto range = [&](double lower, double upper, double lipschitz) {
+    const Interval spread = rf * Interval(lipschitz);
+    return Interval{std::max(0.0, (Interval(lower) - spread).lo), (Interval(upper) + spread).hi};
+  };
+  const Interval z1 = range(z.zeta_Nd1_lower, z.zeta_Nd1, zeta_.blocks().Nd.lipschitz);
+  const Interval z2 = range(z.zeta_Nd1_dot_lower, z.zeta_Nd1_dot, zeta_.blocks().Nd_dot.lipschitz);
+  return beta_required_formula(z1, z2, gamma_, e.epsilon);
+}
+
+void BetaBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
+  out.lower = (e.pivots == PivotStatus::Positive && e.epsilon.lo > 0.0) ? -beta_range(e).hi : -kInf;
+  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Enclose);
+  if (p.pivots == PivotStatus::NotPositive) out.upper = -kInf;
+  else if (p.pivots == PivotStatus::Unknown) out.upper = kInf;
+  else if (p.epsilon.hi <= 0.0) out.upper = -kInf;  // ε ≤ 0 proven: β_required undefined
+  else if (p.epsilon.lo <= 0.0) out.upper = kInf;
+  else out.upper = -beta_range(p).lo;
+}
+
+namespace {
+
+/// Relative allowance on the floating-point spectral norm and extreme eigenvalue of the centre
+/// matrix (backward-stable solvers: relative errors of a few ε_mach·‖C‖): three orders of
+/// magnitude of headroom.
+constexpr double kSpectralAllowance = 1e-12;
+
+/// Centre and Frobenius norm of the entrywise radius of an interval matrix (rows × cols,
+/// row-major), the radius rounded up.
+double centre_and_radius(const std::vector<Interval>& X, int rows, int cols, Eigen::MatrixXd& C) {
+  C.resize(rows, cols);
+  Interval r2(0.0);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
+      const Interval& x = X[static_cast<std::size_t>(i * cols + j)];
+      const double c = x.mid();
+      C(i, j) = c;
+      r2 += sqr(Interval(next_up(std::max(x.hi - c, c - x.lo))));
+    }
+  return sqrt(r2).hi;
+}
+
+}  // namespace
+
+LyapunovBounder::LyapunovBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::MatrixXd& A,
+                                 double gamma, const Eigen::VectorXd& k_s, LyapunovMargin margin)
+    : ldu_(B, K), which_(margin), n_(static_cast<int>(B.rows())), gamma_(gamma),
+      lambda0_(std::min(gamma, 1.0)), lambda_min_ks_(k_s.size() ? k_s.minCoeff() : 0.0) {
+  const auto un = static_cast<std::size_t>(n_);
+  A_.resize(un * un);
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) A_[static_cast<std::size_t>(i * n_ + j)] = Interval(A(i, j));
+  ks_.resize(un);
+  ks1_.resize(un);
+  for (int j = 0; j < n_; ++j) {
+    ks_[static_cast<std::size_t>(j)] = Interval(k_s(j));
+    ks1_[static_cast<std::size_t>(j)] = Interval(k_s(j)) + Interval(1.0);
+  }
+  M_.resize(un * 2 * un);
+  W_.resize(4 * un * un);
+}
+
+Interval LyapunovBounder::margin_range(const LduBoxEnclosure& e) {
+  const int n = n_;
+  ntilde2_entries<Interval>(
+      n, gamma_, Interval(1.0), [&](int i, int j) { return A_[static_cast<std::size_t>(i * n + j)]; },
+      [&](int i, int j) { return e.S_inv_at(i, j); }, [&](int i, int j) { return e.T_at(i, j); }, ks1_.data(),
+      [&](int i, int j, const Interval& v) { M_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
+  if (which_ == LyapunovMargin::Paper) {
+    const double rf = centre_and_radius(M_, n, 2 * n, C_);
+    const double c = C_.jacobiSvd().singularValues()(0);
+    const Interval rho2{std::max(0.0, (Interval(c * (1.0 - kSpectralAllowance)) - Interval(rf)).lo),
+                        (Interval(c * (1.0 + kSpectralAllowance)) + Interval(rf)).hi};
+    if (!(lambda_min_ks_.lo > 0.0)) return Interval(-kInf, -kInf);
+    return lambda0_ - sqr(rho2) / (Interval(4.0) * lambda_min_ks_);
+  }
+  lyapunov_derivative_entries<Interval>(
+      n, gamma_, Interval(1.0), Interval(0.5), [&](int i, int j) { return M_[static_cast<std::size_t>(i * 2 * n + j)]; },
+      ks_.data(), [&](int i, int j, const Interval& v) { W_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
+  const double rf = centre_and_radius(W_, 2 * n, 2 * n, C_);
+  const double lmin =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C_, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  const double allowance = kSpectralAllowance * C_.norm();
+  return Interval((Interval(lmin) - Interval(allowance) - Interval(rf)).lo,
+                  (Interval(lmin) + Interval(allowance) + Interval(rf)).hi);
+}
+
+void LyapunovBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
+  out.lower = e.pivots == PivotStatus::Positive ? margin_range(e).lo : -kInf;
+  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Enclose);
+  out.upper = p.pivots == PivotStatus::Positive ? margin_range(p).hi
+              : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
+}
+
+}  // namespace sjacert

@@ -1,0 +1,268 @@
+#include "analysis/certificate/zeta.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "analysis/certificate/disturbance_model.hpp"
+
+namespace sjacert {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Relative and absolute (in units of the centre's norm) round-up of a block radius: the
+/// computed distances and the bound ‖M c‖ + σ r carry relative rounding errors of a few 2⁻⁵³;
+/// 1e-12 covers them with a wide margin, so pruning never drops a block that holds the max.
+constexpr double kRadiusRoundUp = 1e-12;
+/// Headroom on σ ≥ ‖M‖₂: the eigenvalue solvers' relative error is ~1e-15 for symmetric M.
+constexpr double kEigenvalueHeadroom = 1e-9;
+/// Relative round-up of the Frobenius norm (the cap of σ) and of the Lipschitz constants.
+constexpr double kNormRoundUp = 1e-12;
+
+/// Centre (mean) and radius (largest distance of a member to the centre, rounded up) of the
+/// ranges of `size` consecutive columns of V.
+void ranges(const Eigen::MatrixXd& V, Eigen::Index size, Eigen::MatrixXd& centres, Eigen::VectorXd& radii) {
+  const Eigen::Index K = V.cols(), nb = (K + size - 1) / size;
+  centres.resize(V.rows(), nb);
+  radii.resize(nb);
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Index k0 = b * size, len = std::min(size, K - k0);
+    centres.col(b) = V.middleCols(k0, len).rowwise().mean();
+    double r = 0.0;
+    for (Eigen::Index k = k0; k < k0 + len; ++k) r = std::max(r, (V.col(k) - centres.col(b)).norm());
+    radii(b) = r * (1.0 + kRadiusRoundUp) + kRadiusRoundUp * centres.col(b).norm();
+  }
+}
+
+ZetaSignal make_signal(const Eigen::MatrixXd& V, const Eigen::MatrixXd& P, double tau, double chord,
+                       double interpolation) {
+  ZetaSignal s;
+  s.samples = V;
+  s.norms = V.colwise().norm().transpose();
+  ranges(V, kZetaBlockSamples, s.block_centres, s.block_radii);
+  ranges(V, kZetaBlockSamples * kZetaBlocksPerGroup, s.group_centres, s.group_radii);
+  s.periodic = P;
+  s.tail_bound = tau;
+  s.chord_error = chord;
+  s.interpolation_bound = interpolation;
+  double vmax = 0.0;
+  for (Eigen::Index k = 0; k < V.cols(); ++k) vmax = std::max(vmax, V.col(k).norm());
+  const double p2 = P.size() ? Eigen::JacobiSVD<Eigen::MatrixXd>(P).singularValues()(0) : 0.0;
+  s.lipschitz =
+      std::max(vmax * (1.0 + kZetaRoundingAllowance) + interpolation, p2 + tau) * (1.0 + kNormRoundUp) +
+      std::numeric_limits<double>::min();
+  return s;
+}
+
+/// An upper bound of ‖M‖₂ = max |λ| for a symmetric M: the closed-form 3×3 eigenvalues when
+/// n = 3, the iterative solver otherwise, with headroom; capped by ‖M‖_F ≥ ‖M‖₂.
+double symmetric_norm2_bound(const Eigen::MatrixXd& M, double norm_F, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>& eig) {
+  double lmax = 0.0;
+  if (M.rows() == 3) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e3;
+    e3.computeDirect(Eigen::Matrix3d(M), Eigen::EigenvaluesOnly);
+    lmax = std::max(std::abs(e3.eigenvalues()(0)), std::abs(e3.eigenvalues()(2)));
+  } else if (M.rows() > 0) {
+    eig.compute(M, Eigen::EigenvaluesOnly);
+    lmax = eig.eigenvalues().cwiseAbs().maxCoeff();
+  }
+  return std::min(lmax * (1.0 + kEigenvalueHeadroom) + 1e-300, norm_F * (1.0 + kNormRoundUp));
+}
+
+}  // namespace
+
+ZetaBlocks::ZetaBlocks(const DisturbanceSamples& s)
+    : status(s.status),
+      t(s.t),
+      final_level(s.final_level),
+      Nd(make_signal(s.Nd, s.Nd_periodic, s.tail_bound_Nd, s.chord_error_Nd, s.interpolation_bound_Nd)),
+      Nd_dot(make_signal(s.Nd_dot, s.Nd_dot_periodic, s.tail_bound_Nd_dot, s.chord_error_Nd_dot,
+                         s.interpolation_bound_Nd_dot)) {}
+
+ZetaEvaluator::ZetaEvaluator(const ZetaBlocks& blocks)
+    : blocks_(&blocks),
+      eig_(blocks.Nd.samples.rows()),
+      MP_(blocks.Nd.samples.rows(), 2),
+      MB_(blocks.Nd.samples.rows(), kZetaBlockSamples),
+      MC_(blocks.Nd.samples.rows(), kZetaBlocksPerGroup),
+      MG_(blocks.Nd.samples.rows(),
+          std::max<Eigen::Index>(1, std::max(blocks.Nd.group_radii.size(), blocks.Nd_dot.group_radii.size()))),
+      q_(kZetaBlockSamples),
+      block_bound_(kZetaBlocksPerGroup),
+      group_bound_(MG_.cols()) {}
+
+void ZetaEvaluator::prepare(const Eigen::MatrixXd& M) {
+  assert(M.rows() == blocks_->Nd.samples.rows() && M.cols() == M.rows());
+  norm_F_ = M.norm();
+  sigma_ = symmetric_norm2_bound(M, norm_F_, eig_);
+  if (M.rows() == 3) M3_ = M;
+}
+
+/// ‖M v_k‖² for the samples k0 .. k0 + len − 1 into q_.  The products for n = 3 are the
+/// fixed-size 3×3 kernel (the paper's size); every ζ goes through this one function.
+template <int N>
+void ZetaEvaluator::block_squared_norms(const ZetaSignal& signal, const Eigen::MatrixXd& M, Eigen::Index k0,
+                                        Eigen::Index len) {
+  if constexpr (N == 3) {
+    const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> V(signal.samples.data(), 3, signal.samples.cols());
+    for (Eigen::Index j = 0; j < len; ++j) q_(j) = (M3_ * V.col(k0 + j)).squaredNorm();
+  } else {
+    MB_.leftCols(len).noalias() = M.lazyProduct(signal.samples.middleCols(k0, len));
+    q_.head(len) = MB_.leftCols(len).colwise().squaredNorm();
+  }
+}
+
+ZetaEvaluator::Scan ZetaEvaluator::scan(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, Track track) {
+  Scan r;
+  const Eigen::Index K = signal.samples.cols();
+  if (K == 0) return r;
+  const Eigen::Index B = kZetaBlockSamples, G = kZetaBlocksPerGroup;
+  const Eigen::Index nb = signal.block_radii.size(), ng = signal.group_radii.size();
+  // A range can hold a sample above the running max only if its bound reaches it.
+  auto threshold = [&] { return std::max(std::sqrt(r.max_squared), floor); };
+  auto scan_block = [&](Eigen::Index b) {
+    const Eigen::Index k0 = b * B, len = std::min(B, K - k0);
+    if (M.rows() == 3) block_squared_norms<3>(signal, M, k0, len);
+    else block_squared_norms<Eigen::Dynamic>(signal, M, k0, len);
+    r.visited += static_cast<long>(len);
+    if (track == Track::ValueOnly) {
+      r.max_squared = std::max(r.max_squared, q_.head(len).maxCoeff());
+      return;
+    }
+    for (Eigen::Index j = 0; j < len; ++j) {
+      const Eigen::Index k = k0 + j;
+      const double q = q_(j);
+      // Ties: the larger ‖v‖, then the earlier sample.
+      const bool better = q > r.max_squared ||
+                          (q == r.max_squared && (r.arg < 0 || signal.norms(k) > signal.norms(r.arg) ||
+                                                  (signal.norms(k) == signal.norms(r.arg) && k < r.arg)));
+      if (better) {
+        r.max_squared = q;
+        r.arg = k;
+      }
+    }
+  };
+  auto scan_group = [&](Eigen::Index g) {
+    const Eigen::Index b0 = g * G, nbg = std::min(G, nb - b0);
+    MC_.leftCols(nbg).noalias() = M * signal.block_centres.middleCols(b0, nbg);
+    for (Eigen::Index i = 0; i < nbg; ++i) block_bound_(i) = MC_.col(i).norm() + sigma_ * signal.block_radii(b0 + i);
+    // The block with the largest bound first, so that the running max is high early.
+    Eigen::Index top = 0;
+    block_bound_.head(nbg).maxCoeff(&top);
+    for (Eigen::Index t = -1; t < nbg; ++t) {
+      const Eigen::Index i = t < 0 ? top : t;
+      if (t >= 0 && i == top) continue;
+      if (block_bound_(i) < threshold()) continue;
+      scan_block(b0 + i);
+    }
+  };
+  MG_.leftCols(ng).noalias() = M * signal.group_centres;
+  Eigen::Index first = -1;
+  double best_bound = -1.0;
+  for (Eigen::Index g = 0; g < ng; ++g) {
+    group_bound_(g) = MG_.col(g).norm() + sigma_ * signal.group_radii(g);
+    if (group_bound_(g) > best_bound) {
+      best_bound = group_bound_(g);
+      first = g;
+    }
+  }
+  if (first >= 0) scan_group(first);
+  for (Eigen::Index g = 0; g < ng; ++g)
+    if (g != first && group_bound_(g) >= threshold()) scan_group(g);
+  return r;
+}
+
+double ZetaEvaluator::periodic_amplitude(const ZetaSignal& signal, const Eigen::MatrixXd& M) {
+  MP_.noalias() = M * signal.periodic;
+  return sinusoid_amplitude(MP_);
+}
+
+ZetaEvaluator::Values ZetaEvaluator::operator()(const Eigen::MatrixXd& S_inv) {
+  Values v;
+  if (blocks_->status != DisturbanceStatus::Bounded) {
+    v.zeta_Nd1 = v.zeta_Nd1_dot = kInf;
+    return v;
+  }
+  prepare(S_inv);
+  constexpr double up = 1.0 + kZetaRoundingAllowance, down = 1.0 - kZetaRoundingAllowance;
+  auto one = [&](const ZetaSignal& signal, double& lower) {
+    // The tail is part of ζ⁺ anyway: samples whose bound stays below it need not be scanned.
+    const double amplitude = periodic_amplitude(signal, S_inv);
+    const double tl = amplitude + norm_F_ * signal.tail_bound;
+    const double interpolation = sigma_ * signal.interpolation_bound;
+    const Scan s = scan(signal, S_inv, std::max(0.0, tl - interpolation), Track::ValueOnly);
+    v.visited = std::max(v.visited, s.visited);
+    const double sampled = std::sqrt(s.max_squared);
+    lower = std::max(sampled, amplitude) * down;
+    return std::max(sampled * up + interpolation, tl * up);
+  };
+  v.zeta_Nd1 = one(blocks_->Nd, v.zeta_Nd1_lower);
+  v.zeta_Nd1_dot = one(blocks_->Nd_dot, v.zeta_Nd1_dot_lower);
+  return v;
+}
+
+ZetaBound ZetaEvaluator::report_one(const ZetaSignal& signal, const Eigen::MatrixXd& S_inv) {
+  ZetaBound z;
+  const Eigen::Index n = S_inv.rows();
+  const ZetaBlocks& b = *blocks_;
+  if (b.status != DisturbanceStatus::Bounded) {
+    z.value = z.lower = z.sampled = z.tail = z.interpolation = kInf;
+    z.per_component = Eigen::VectorXd::Constant(n, kInf);
+    return z;
+  }
+  const bool any = signal.samples.cols() > 0;
+  // The sampled max itself (not only where it exceeds the tail): no floor.
+  const Scan s = scan(signal, S_inv, 0.0, Track::Argmax);
+  z.sampled = any ? std::sqrt(s.max_squared) : 0.0;
+  z.attained_at = any ? b.t(s.arg) : 0.0;
+  z.steady_state_amplitude = periodic_amplitude(signal, S_inv);
+  z.tail = z.steady_state_amplitude + norm_F_ * signal.tail_bound;
+  z.interpolation = sigma_ * signal.interpolation_bound;
+  constexpr double up = 1.0 + kZetaRoundingAllowance, down = 1.0 - kZetaRoundingAllowance;
+  z.value = std::max(z.sampled * up + z.interpolation, z.tail * up);
+  z.lower = std::max(z.sampled, z.steady_state_amplitude) * down;
+  z.tail_dominates = z.tail * up > z.sampled * up + z.interpolation;
+  z.sampling_error_estimate = norm_F_ * signal.chord_error;
+  // Per component, and the max before the final refinement level: every sample.
+  const Eigen::MatrixXd Y = S_inv * signal.samples;
+  z.per_component = Eigen::VectorXd::Zero(n);
+  double coarse = 0.0;
+  for (Eigen::Index k = 0; k < Y.cols(); ++k) {
+    z.per_component = z.per_component.cwiseMax(Y.col(k).cwiseAbs());
+    if (!b.final_level[static_cast<std::size_t>(k)]) coarse = std::max(coarse, Y.col(k).norm());
+  }
+  z.last_refinement_change = z.sampled - coarse;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double amp_i = std::hypot(MP_(i, 0), MP_(i, 1));
+    const double row = S_inv.row(i).norm();
+    z.per_component(i) = std::max(z.per_component(i) * (1.0 + kZetaRoundingAllowance) + row * signal.interpolation_bound,
+                                  amp_i + row * signal.tail_bound);
+  }
+  return z;
+}
+
+ZetaBounds ZetaEvaluator::report(const Eigen::MatrixXd& S_inv) {
+  if (blocks_->status == DisturbanceStatus::Bounded) prepare(S_inv);
+  ZetaBounds z;
+  z.Nd1 = report_one(blocks_->Nd, S_inv);
+  z.Nd1_dot = report_one(blocks_->Nd_dot, S_inv);
+  return z;
+}
+
+ZetaBounds zeta_bounds(const ZetaBlocks& blocks, const Eigen::MatrixXd& S_inv) {
+  return ZetaEvaluator(blocks).report(S_inv);
+}
+
+ZetaBounds zeta_bounds(const DisturbanceSamples& samples, const Eigen::MatrixXd& S_inv) {
+  return zeta_bounds(ZetaBlocks(samples), S_inv);
+}
+
+double beta_required(double zeta_Nd1, double zeta_Nd1_dot, double gamma, double epsilon) {
+  if (!(epsilon > 0.0) || !(gamma > 0.0)) return kInf;
+  return beta_required_formula(zeta_Nd1, zeta_Nd1_dot, gamma, epsilon);
+}
+
+}  // namespace sjacert

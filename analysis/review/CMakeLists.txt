@@ -1,0 +1,5 @@
+# analysis/review: the design review: every stage on one scenario and its verdicts.
+sjacert_library(review FOLDER analysis/review
+  SOURCES
+    review.cpp)
+target_link_libraries(sjacert_review PUBLIC sjacert::certificate sjacert::simulation sjacert::box sjacert::region sjacert::optimization PRIVATE fmt::fmt)

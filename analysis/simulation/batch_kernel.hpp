@@ -1,0 +1,74 @@
+#pragma once
+/// Internal interface between analysis/simulation/batch_simulation.cpp and the batched RK4 kernel, which is
+/// compiled once per instruction set (batch_kernel_avx512.cpp, batch_kernel_avx2.cpp,
+/// batch_kernel_generic.cpp, all from batch_kernel_impl.hpp).
+///
+/// Only plain data crosses this boundary: the variants are built with different -m flags, so
+/// they must not share any inline or template function with the rest of the program (the
+/// linker would keep one copy, possibly the AVX-512 one, for every caller).  Hence no Eigen
+/// and no standard-library templates here or in the kernel.
+
+#include <cstdint>
+
+namespace sjacert::batch_kernel {
+
+/// The constant part of the closed loop, shared by every lane (BatchClosedLoop::view()).
+/// Matrices are row-major.
+struct Model {
+  int n = 0, m = 0;
+  const double* A = nullptr;              ///< n×n, (1)
+  const double* B = nullptr;              ///< n×m, (1)
+  const double* A_m = nullptr;            ///< n×n, (7)
+  const double* B_m = nullptr;            ///< n, (7)
+  const double* K = nullptr;              ///< m×n allocation, (15)
+  const double* ks_plus_one = nullptr;    ///< n, diagonal of k_s + I
+  const double* e0 = nullptr;             ///< n, e(0) = x0 − x_m0 (unless Lanes::e0 is set)
+  const double* signed_beta = nullptr;    ///< n, ±β with the μ1 sign of (16) applied
+  const double* signed_beta_zero = nullptr;  ///< n, (±β)·0, the value of (±β)·sgn(0)
+  const double* gust_direction = nullptr; ///< n, g of (4); zeros when the gust is disabled
+  const double* ceiling = nullptr;        ///< m, θ̂2 − ε_sat, the guard (6)
+  const double* theta1_hat = nullptr;     ///< m
+  const double* theta2_hat = nullptr;     ///< m
+  const double* y0 = nullptr;             ///< 4n, the initial state [x0; x_m0; 0; 0] (unless Lanes::y0)
+  double gamma = 0.0;
+};
+
+/// The fixed RK4 grid t_k = k·h, k < steps, and the inputs on it.
+struct Grid {
+  std::int64_t steps = 0;
+  double h = 0.0;
+  double horizon = 0.0;         ///< T (the final sample is at T, as in simulate())
+  double tail_start = 0.0;      ///< (1 − tail_fraction)·T
+  double divergence_bound = 0.0;
+  /// 6 per step: δ and φ (the gust profile) at t_k, t_k + h/2 and t_k + h, in that order.
+  const double* inputs = nullptr;
+};
+
+/// Per-lane summary, as analysis/simulation/simulation.cpp defines it.
+struct LaneSummary {
+  double final_error = 0.0, tail_max_error = 0.0, rms_error = 0.0, max_error = 0.0;
+  double peak_u = 0.0, peak_v = 0.0, clipped_time = 0.0, end_time = 0.0;
+  std::int64_t steps = 0;
+  bool diverged = false;
+};
+
+/// Simulates `count` cases.  Case c has the true parameters θ1*, θ2*; the kernel reads
+/// lambda[c·m + j] = θ1*_j/θ̂1_j and theta2[c·m + j] = θ2*_j and writes out[c].  Its initial
+/// state is the model's, or, when y0 is set, y0[c·4n + k] (k < 4n) with e(0) = e0[c·n + i]
+/// (the basin search: a different x(0) per case).
+/// Every lane performs the same operations whatever its position, the group width and the
+/// instruction set, so a case's numbers depend only on the case.
+struct Lanes {
+  int count = 0;
+  const double* lambda = nullptr;
+  const double* theta2 = nullptr;
+  const double* y0 = nullptr;  ///< count·4n, or null: every case starts at Model::y0
+  const double* e0 = nullptr;  ///< count·n, with y0: e(0) = x0 − x_m0 of each case
+  LaneSummary* out = nullptr;
+};
+
+void run_avx512(const Model& model, const Grid& grid, const Lanes& lanes);
+void run_avx2(const Model& model, const Grid& grid, const Lanes& lanes);
+void run_generic(const Model& model, const Grid& grid, const Lanes& lanes);
+
+}  // namespace sjacert::batch_kernel

@@ -1,0 +1,244 @@
+#include "analysis/simulation/batch_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "analysis/simulation/batch_kernel.hpp"
+#include "model/enum_names.hpp"
+#include "model/gust.hpp"
+#include "model/input_error.hpp"
+#include "model/reference.hpp"
+#include "model/validation.hpp"
+#include "solvers/parallel_for.hpp"
+
+namespace sjacert {
+
+namespace {
+
+using KernelEntry = void (*)(const batch_kernel::Model&, const batch_kernel::Grid&, const batch_kernel::Lanes&);
+
+/// Lanes per register of each kernel: a group of lanes costs about the same whatever its width
+/// (the kernel is bound by instruction throughput), so cases are handed out a group at a time.
+int group_width(BatchKernel k) {
+  switch (k) {
+    case BatchKernel::Avx512: return 8;
+    case BatchKernel::Avx2: return 4;
+    default: return 2;
+  }
+}
+
+KernelEntry entry(BatchKernel k) {
+  switch (k) {
+#ifdef SJACERT_BATCH_AVX512
+    case BatchKernel::Avx512: return batch_kernel::run_avx512;
+#endif
+#ifdef SJACERT_BATCH_AVX2
+    case BatchKernel::Avx2: return batch_kernel::run_avx2;
+#endif
+    default: return batch_kernel::run_generic;
+  }
+}
+
+BatchKernel resolve(BatchKernel requested) {
+  if (requested != BatchKernel::Auto) return requested;  // validated
+  for (BatchKernel k : {BatchKernel::Avx512, BatchKernel::Avx2})
+    if (batch_kernel_supported(k)) return k;
+  return BatchKernel::Generic;
+}
+
+}  // namespace
+
+bool batch_kernel_supported(BatchKernel k) {
+  switch (k) {
+    case BatchKernel::Auto:
+    case BatchKernel::Generic: return true;
+#if defined(SJACERT_BATCH_AVX512)
+    case BatchKernel::Avx512: return __builtin_cpu_supports("avx512f");
+#endif
+#if defined(SJACERT_BATCH_AVX2)
+    case BatchKernel::Avx2: return __builtin_cpu_supports("avx2");
+#endif
+    default: return false;
+  }
+}
+
+void BatchSimulationOptions::validate() const {
+  simulation.validate("");
+  if (simulation.integrator != Integrator::Rk4)
+    fail_constraint("", "simulation.integrator", to_string(simulation.integrator),
+                    "the batched simulation integrates with rk4 only (simulate() also has dp54)");
+  require_in("", "tail_fraction", tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
+  require_non_negative("", "threads", threads);
+  if (!batch_kernel_supported(kernel))
+    fail_constraint("", "kernel", to_string(kernel), "not supported by this processor or build");
+}
+
+BatchSimulator::BatchSimulator(const Scenario& scenario, const BatchSimulationOptions& options)
+    : loop_(scenario), options_(options), kernel_(BatchKernel::Auto), steps_(0), h_(0.0) {
+  options_.validate();
+  kernel_ = resolve(options_.kernel);
+  // The grid of simulate(): the step shortened so that a whole number of steps spans T (the
+  // count is bounded by simulation.max_steps, SimulationSettings::validate).
+  const double T = options_.simulation.horizon;
+  steps_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(T / options_.simulation.step - 1e-9)));
+  h_ = T / static_cast<double>(steps_);
+  // δ and φ at the three time points of each step, computed as Rk4Stepper forms them
+  // (t + 0.5·h, t + h), by the functions ClosedLoop calls: the same bits.  The table is built
+  // in parallel (sin costs about as much as a tenth of the whole simulation of a group).
+  inputs_.resize(static_cast<std::size_t>(6 * steps_));
+  constexpr std::int64_t kChunk = 2048;
+  const std::int64_t chunks = (steps_ + kChunk - 1) / kChunk;
+  const ReferenceInput& reference = scenario.reference.input;
+  const Gust& gust = scenario.gust;
+  const double h = h_;
+  double* table = inputs_.data();
+  parallel_for(
+      chunks,
+      [&](std::int64_t chunk, int) {
+        const std::int64_t end = std::min(steps_, (chunk + 1) * kChunk);
+        double last_t = std::nan(""), last_delta = 0.0, last_phi = 0.0;
+        for (std::int64_t k = chunk * kChunk; k < end; ++k) {
+          const double t = static_cast<double>(k) * h;
+          const double times[3] = {t, t + 0.5 * h, t + h};
+          for (int p = 0; p < 3; ++p) {
+            // t_k + h and t_{k+1} = (k + 1)·h are often the same number: evaluate once.
+            if (times[p] != last_t) {
+              last_t = times[p];
+              last_delta = reference_value(reference, last_t);
+              last_phi = gust_value(gust, last_t);
+            }
+            table[6 * k + 2 * p] = last_delta;
+            table[6 * k + 2 * p + 1] = last_phi;
+          }
+        }
+      },
+      {.threads = options_.threads, .progress = {}});
+}
+
+BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) const { return run(cases, {}); }
+
+BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
+                                          std::span<const Eigen::VectorXd> initial_states) const {
+  BatchSimulationResult result;
+  result.kernel = kernel_;
+  const int count = static_cast<int>(cases.size());
+  const int m = loop_.m();
+  std::vector<double> lambda, theta2;
+  lambda.reserve(static_cast<std::size_t>(count * m));
+  theta2.reserve(static_cast<std::size_t>(count * m));
+  for (int c = 0; c < count; ++c) {
+    const SjaParameters& p = cases[static_cast<std::size_t>(c)];
+    if (p.theta1.size() != m || p.theta2.size() != m)
+      throw InputError(fmt::format("batch case {}", c),
+                       fmt::format("theta1/theta2 have {}/{} entries, expected {} (one per SJA array)",
+                                   p.theta1.size(), p.theta2.size(), m));
+    loop_.append_case(p, lambda, theta2);
+  }
+  std::vector<double> y0, e0;
+  if (!initial_states.empty()) {
+    if (initial_states.size() != cases.size())
+      throw InputError("batch initial states", fmt::format("{} initial states for {} cases (one per case expected)",
+                                                           initial_states.size(), cases.size()));
+    y0.reserve(static_cast<std::size_t>(count * 4 * loop_.n()));
+    e0.reserve(static_cast<std::size_t>(count * loop_.n()));
+    for (int c = 0; c < count; ++c) {
+      const Eigen::VectorXd& x0 = initial_states[static_cast<std::size_t>(c)];
+      if (x0.size() != loop_.n())
+        throw InputError(fmt::format("batch case {}", c),
+                         fmt::format("initial state has {} entries, expected {} (one per plant state)", x0.size(),
+                                     loop_.n()));
+      loop_.append_initial_state(x0, y0, e0);
+    }
+  }
+  std::vector<batch_kernel::LaneSummary> lanes(static_cast<std::size_t>(count));
+
+  batch_kernel::Grid grid;
+  grid.steps = steps_;
+  grid.h = h_;
+  grid.horizon = options_.simulation.horizon;
+  grid.tail_start = options_.simulation.horizon * (1.0 - options_.tail_fraction);
+  grid.divergence_bound = options_.simulation.divergence_bound;
+  grid.inputs = inputs_.data();
+  const batch_kernel::Model model = loop_.view();
+  const KernelEntry kernel = entry(kernel_);
+
+  // One parallel index per group of lanes; a group's cases are contiguous.
+  const int width = group_width(kernel_);
+  const int groups = (count + width - 1) / width;
+  std::mutex progress_mutex;
+  std::int64_t finished = 0;
+  result.threads_used = parallel_for(
+      groups,
+      [&](std::int64_t g, int) {
+        const int first = static_cast<int>(g) * width;
+        batch_kernel::Lanes ln;
+        ln.count = std::min(width, count - first);
+        ln.lambda = lambda.data() + first * m;
+        ln.theta2 = theta2.data() + first * m;
+        if (!y0.empty()) {
+          ln.y0 = y0.data() + first * 4 * loop_.n();
+          ln.e0 = e0.data() + first * loop_.n();
+        }
+        ln.out = lanes.data() + first;
+        kernel(model, grid, ln);
+        if (options_.progress) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          finished += ln.count;
+          options_.progress(finished, count);
+        }
+      },
+      {.threads = options_.threads, .progress = {}});
+
+  result.cases.resize(static_cast<std::size_t>(count));
+  for (int c = 0; c < count; ++c) {
+    const batch_kernel::LaneSummary& l = lanes[static_cast<std::size_t>(c)];
+    BatchCaseResult& r = result.cases[static_cast<std::size_t>(c)];
+    r.status = l.diverged ? SimulationStatus::Diverged : SimulationStatus::Completed;
+    r.summary.final_error = l.final_error;
+    r.summary.tail_max_error = l.tail_max_error;
+    r.summary.rms_error = l.rms_error;
+    r.summary.max_error = l.max_error;
+    r.summary.peak_u = l.peak_u;
+    r.summary.peak_v = l.peak_v;
+    r.summary.clipped_time = l.clipped_time;
+    r.summary.end_time = l.end_time;
+    r.summary.steps = l.steps;
+    if (l.diverged) ++result.diverged;
+  }
+  result.message = fmt::format("{} cases, {} diverged (RK4, {} steps of {:g} s, {})", count, result.diverged,
+                               steps_, h_, to_string(kernel_));
+  return result;
+}
+
+BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const SjaParameters> cases,
+                                     const BatchSimulationOptions& options) {
+  return BatchSimulator(scenario, options).run(cases);
+}
+
+SimulationResult to_simulation_result(const BatchCaseResult& r, const SjaParameters& theta,
+                                      const SimulationSettings& settings, StepStability step_stability) {
+  SimulationResult s;
+  s.status = r.status;
+  s.step_stability = step_stability;
+  s.theta = theta;
+  s.settings = settings;
+  s.summary = r.summary;
+  if (r.status == SimulationStatus::Diverged)  // simulate()'s message
+    s.message = fmt::format("diverged at t = {:.6g} s (state non-finite or beyond {:g})", r.summary.end_time,
+                            settings.divergence_bound);
+  return s;
+}
+
+SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters& theta,
+                                  const BatchSimulationOptions& options) {
+  BatchSimulationOptions one = options;
+  one.threads = 1;
+  const BatchSimulationResult r = BatchSimulator(scenario, one).run(std::span(&theta, 1));
+  return to_simulation_result(r.cases.front(), theta, options.simulation,
+                              RunStepCheck(scenario, options.simulation)(theta));
+}
+
+}  // namespace sjacert

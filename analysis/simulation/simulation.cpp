@@ -1,0 +1,213 @@
+#include "analysis/simulation/simulation.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "analysis/simulation/closed_loop.hpp"
+#include "model/validation.hpp"
+#include "solvers/ode.hpp"
+
+namespace sjacert {
+
+namespace {
+
+class Recorder {
+ public:
+  Recorder(SeriesRecording recording, Eigen::Index capacity, int n, int m, TimeSeries& series)
+      : enabled_(recording == SeriesRecording::Record), series_(series) {
+    if (!enabled_) return;
+    series_.t.resize(capacity);
+    series_.x.resize(capacity, n);
+    series_.xm.resize(capacity, n);
+    series_.e.resize(capacity, n);
+    series_.u_d.resize(capacity, m);
+    series_.u.resize(capacity, m);
+    series_.v.resize(capacity, m);
+    series_.f.resize(capacity, n);
+    series_.clipped.resize(capacity, m);
+  }
+
+  void record(double t, const Eigen::VectorXd& y, int n, const ClosedLoopSignals& s) {
+    if (!enabled_ || count_ >= series_.t.size()) return;
+    const Eigen::Index k = count_++;
+    series_.t(k) = t;
+    series_.x.row(k) = y.segment(0, n).transpose();
+    series_.xm.row(k) = y.segment(n, n).transpose();
+    series_.e.row(k) = s.e.transpose();
+    series_.u_d.row(k) = s.u_d.transpose();
+    series_.u.row(k) = s.u.transpose();
+    series_.v.row(k) = s.v.transpose();
+    series_.f.row(k) = s.f.transpose();
+    series_.clipped.row(k) = s.clipped.cast<std::uint8_t>().transpose();
+  }
+
+  void finish() {
+    if (!enabled_) return;
+    const Eigen::Index k = count_;
+    series_.t.conservativeResize(k);
+    for (auto* M : {&series_.x, &series_.xm, &series_.e, &series_.u_d, &series_.u, &series_.v, &series_.f})
+      M->conservativeResize(k, Eigen::NoChange);
+    series_.clipped.conservativeResize(k, Eigen::NoChange);
+  }
+
+ private:
+  bool enabled_;
+  TimeSeries& series_;
+  Eigen::Index count_ = 0;
+};
+
+/// Per-step bookkeeping of the summary, from the signals at the start of each step.
+struct SummaryAccumulator {
+  explicit SummaryAccumulator(double tail_start_time) : tail_start(tail_start_time) {}
+  double tail_start;
+  double sum_sq = 0.0;
+  SimulationSummary s;
+
+  void step(double t, double h, const ClosedLoopSignals& sig) {
+    const double e = sig.e.norm();
+    s.max_error = std::max(s.max_error, e);
+    if (t >= tail_start) s.tail_max_error = std::max(s.tail_max_error, e);
+    sum_sq += e * e * h;
+    s.peak_u = std::max(s.peak_u, sig.u.cwiseAbs().maxCoeff());
+    s.peak_v = std::max(s.peak_v, sig.v.maxCoeff());
+    if (sig.clipped.any()) s.clipped_time += h;
+  }
+};
+
+bool diverged(const Eigen::VectorXd& y, int n, double bound) {
+  if (!y.allFinite()) return true;
+  return y.head(2 * n).cwiseAbs().maxCoeff() > bound;
+}
+
+}  // namespace
+
+void SimulationOptions::validate() const {
+  settings.validate("");
+  require_in("", "tail_fraction", tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
+}
+
+SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
+                          const SimulationOptions& options) {
+  options.validate();
+  SimulationResult result;
+  result.theta = theta_true;
+  result.settings = options.settings;
+  result.step_stability = RunStepCheck(sc, options.settings)(theta_true);
+  ClosedLoop loop(sc, theta_true);
+  const int n = loop.n();
+  const SimulationSettings& cfg = options.settings;
+  const double T = cfg.horizon;
+
+  Eigen::VectorXd y = loop.initial_state();
+  Eigen::VectorXd k1(y.size());
+  // Both counts are bounded by cfg.max_steps (SimulationSettings::validate), so the casts are safe.
+  const auto record_capacity = static_cast<Eigen::Index>(std::ceil(T / cfg.record_interval - 1e-9)) + 2;
+  Recorder recorder(options.recording, record_capacity, n, loop.m(), result.series);
+  SummaryAccumulator acc{T * (1.0 - options.tail_fraction)};
+
+  double t = 0.0;
+  double next_record = 0.0;
+  std::int64_t record_index = 0;
+  auto observe = [&](double time) {
+    // Record on the grid k·record_interval (a tolerance of a millionth of the interval keeps
+    // rounding in t from skipping a sample).
+    if (time + 1e-6 * cfg.record_interval >= next_record) {
+      recorder.record(time, y, n, loop.signals());
+      ++record_index;
+      next_record = static_cast<double>(record_index) * cfg.record_interval;
+    }
+  };
+  auto fail = [&](double time) {
+    result.status = SimulationStatus::Diverged;
+    result.message = fmt::format("diverged at t = {:.6g} s (state non-finite or beyond {:g})", time,
+                                 cfg.divergence_bound);
+  };
+
+  if (cfg.integrator == Integrator::Rk4) {
+    // The step is shortened, if needed, so that a whole number of steps spans the horizon.
+    const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(T / cfg.step - 1e-9)));
+    const double h = T / static_cast<double>(steps);
+    Rk4Stepper stepper(y.size());
+    for (std::int64_t k = 0; k < steps; ++k) {
+      t = static_cast<double>(k) * h;
+      loop.derivative(t, y, k1);
+      observe(t);
+      acc.step(t, h, loop.signals());
+      stepper.step(loop, t, h, k1, y);
+      ++acc.s.steps;
+      if (diverged(y, n, cfg.divergence_bound)) {
+        t += h;
+        fail(t);
+        break;
+      }
+    }
+    if (result.status == SimulationStatus::Completed) t = T;
+  } else {
+    AdaptiveStepOptions ao;
+    ao.abs_tol = cfg.abs_tol;
+    ao.rel_tol = cfg.rel_tol;
+    ao.min_step = cfg.min_step;
+    DormandPrince54Stepper stepper(y.size(), ao);
+    double h = cfg.step;
+    while (t < T) {
+      if (acc.s.steps >= cfg.max_steps) {
+        result.status = SimulationStatus::StepBudgetExhausted;
+        result.message = fmt::format("stopped at t = {:.6g} s after the step budget simulation.max_steps = {} "
+                                     "(raise it, or the step / min_step)",
+                                     t, cfg.max_steps);
+        break;
+      }
+      loop.derivative(t, y, k1);
+      observe(t);
+      // Steps end on the recording grid so that samples are exact, not interpolated.
+      const double t_stop = std::min(T, next_record > t ? next_record : T);
+      const AdaptiveStepOutcome out = stepper.step(loop, t, h, t_stop, k1, y);
+      acc.step(t, out.h_taken, loop.signals());
+      ++acc.s.steps;
+      acc.s.rejected_steps += out.rejected;
+      acc.s.forced_steps += out.forced ? 1 : 0;
+      t = (t_stop - (t + out.h_taken) < 1e-12 * T) ? t_stop : t + out.h_taken;
+      if (diverged(y, n, cfg.divergence_bound)) {
+        fail(t);
+        break;
+      }
+      h = out.h_next;
+    }
+  }
+
+  // Final sample and final error.
+  if (result.status == SimulationStatus::Completed) {
+    loop.derivative(t, y, k1);
+    next_record = t;  // force the final sample
+    observe(t);
+    acc.s.final_error = loop.signals().e.norm();
+    acc.s.tail_max_error = std::max(acc.s.tail_max_error, acc.s.final_error);
+    acc.s.max_error = std::max(acc.s.max_error, acc.s.final_error);
+  } else {
+    acc.s.final_error = std::numeric_limits<double>::infinity();
+    acc.s.tail_max_error = std::numeric_limits<double>::infinity();
+  }
+  acc.s.end_time = t;
+  acc.s.rms_error = t > 0.0 ? std::sqrt(acc.sum_sq / t) : 0.0;
+  result.summary = acc.s;
+  recorder.finish();
+  return result;
+}
+
+bool completed_stably(const SimulationResult& r) {
+  return r.status == SimulationStatus::Completed && r.step_stability != StepStability::Unstable;
+}
+
+bool converged(const SimulationResult& r, const ConvergenceCriterion& criterion) {
+  return completed_stably(r) && r.summary.tail_max_error < criterion.tolerance;
+}
+
+std::string step_stability_note(const SimulationResult& r) {
+  if (r.step_stability != StepStability::Unstable) return "";
+  return fmt::format("the RK4 step {:g} s is outside the stability region of the loop's linear part at this theta: "
+                     "the numbers are numerical, not the loop's, and the run does not count as converged",
+                     rk4_run_step(r.settings));
+}
+
+}  // namespace sjacert
