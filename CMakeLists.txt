@@ -71,6 +71,11 @@ find_package(CLI11 REQUIRED)
 # packages, so it is found through pkg-config instead.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# Array files a configuration may import (model/array_file.hpp): MAT-files through matio, the
+# zip container of NumPy's .npz through libzip (by pkg-config: Debian's libzip CMake package
+# references command-line tools that libzip-dev does not install).
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(Threads REQUIRED)
 # Optional: without MPI (or with SJACERT_MPI=OFF) a run is always one process.
 set(SJACERT_WITH_MPI OFF)

@@ -26,6 +26,8 @@ sjacert_library(model FOLDER model
     csv_table.cpp
     bench_data.cpp
     flight_log.cpp
+    sha256.cpp
+    array_file.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp
   INTERNAL_HEADERS toml_reader.hpp)
-target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::LIBZIP PkgConfig::MATIO)

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "model/array_file.hpp"
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 
@@ -21,6 +22,9 @@ struct Configuration {
   /// Keys that are valid but change nothing (an amplitude with reference.input.kind = "zero"),
   /// one line each naming the file, line and key; the command line prints them as warnings.
   std::vector<std::string> warnings;
+  /// The arrays taken from files (`plant.A = { file = "plant.npz", name = "A" }`), with the
+  /// SHA-256 of each file.
+  std::vector<ArrayImport> imports;
 };
 
 }  // namespace sjacert

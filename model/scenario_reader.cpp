@@ -327,6 +327,17 @@ Configuration parse_configuration(const std::vector<ConfigurationText>& texts) {
   }
   c.comments = collect_comments(r, texts);
   c.warnings = unused_key_warnings(r, c.scenario);
+  c.imports = r.imports();
+  // show-config writes the values themselves (a complete, self-contained configuration) and
+  // says above each where it came from.
+  for (const ArrayImport& imp : c.imports) {
+    std::string& note = c.comments[imp.key];
+    std::string line = fmt::format("from {}{} (sha256 {})", imp.file, imp.name.empty() ? "" : ", array '" + imp.name + "'",
+                                   imp.sha256);
+    for (char& ch : line)  // a comment line cannot hold control characters
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+    note += "# " + line + "\n";
+  }
   return c;
 }
 

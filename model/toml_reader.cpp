@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include <fmt/format.h>
@@ -171,7 +172,12 @@ std::string TomlReader::where(const std::string& key) const {
   const auto [node, layer] = find(strip_index(key));
   if (!node) return layers_.empty() ? std::string() : layers_.back().source;
   const auto line = node->source().begin.line;
-  return line > 0 ? fmt::format("{}:{}", layers_[layer].source, line) : layers_[layer].source;
+  std::string at = line > 0 ? fmt::format("{}:{}", layers_[layer].source, line) : layers_[layer].source;
+  // A value taken from an array file: name the file too.
+  for (const ArrayImport& imp : imports_)
+    if (imp.key == strip_index(key))
+      at += imp.name.empty() ? fmt::format(" ({})", imp.file) : fmt::format(" ({}, array '{}')", imp.file, imp.name);
+  return at;
 }
 
 void TomlReader::fail(const std::string& key, const std::string& what) const {
@@ -288,8 +294,16 @@ std::vector<std::string> TomlReader::strings(const std::string& key) const {
 
 Eigen::VectorXd TomlReader::vector(const std::string& key, Eigen::Index size) const {
   schema_.insert(key);
-  const toml::node* node = find(key).first;
+  const auto [node, layer] = find(key);
   if (!node) fail(key, "missing key");
+  if (const toml::table* ref = node->as_table()) {
+    // A file reference: a 1-D array, one column or one row.
+    const Eigen::MatrixXd m = imported(*ref, layer, key);
+    if (m.cols() != 1 && m.rows() != 1) fail(key, fmt::format("expected a vector, got {}x{}", m.rows(), m.cols()));
+    const Eigen::VectorXd v = m.cols() == 1 ? Eigen::VectorXd(m.col(0)) : Eigen::VectorXd(m.row(0).transpose());
+    if (size >= 0 && v.size() != size) fail(key, fmt::format("expected {} entries, got {}", size, v.size()));
+    return v;
+  }
   return to_vector(*node, key, size);
 }
 
@@ -301,10 +315,53 @@ Eigen::VectorXd TomlReader::vector_or_scalar(const std::string& key, Eigen::Inde
   return to_vector(*node, key, size);
 }
 
+Eigen::MatrixXd TomlReader::imported(const toml::table& ref, std::size_t layer, const std::string& key) const {
+  schema_.insert(key + ".file");
+  schema_.insert(key + ".name");
+  const toml::node* file = ref.get("file");
+  const toml::node* name = ref.get("name");
+  if (!file || !file->is_string()) fail(key, "expected an array, or a table { file = \"...\", name = \"...\" }");
+  if (name && !name->is_string()) fail(key + ".name", "expected a string");
+  for (auto&& [k, v] : ref)
+    if (k.str() != "file" && k.str() != "name")
+      fail(key + "." + std::string(k.str()), "unknown key of an array file reference (file, name)");
+  ArrayImport imp;
+  imp.key = key;
+  imp.file = std::string(*file->value<std::string>());
+  imp.name = name ? std::string(*name->value<std::string>()) : std::string();
+  // Relative to the directory of the file that holds the reference (a preset or standard
+  // input: the working directory).
+  const std::string& source = layers_[layer].source;
+  std::filesystem::path p(imp.file);
+  if (p.is_relative() && source.rfind("preset:", 0) != 0 && source != "<stdin>")
+    p = std::filesystem::path(source).parent_path() / p;
+  imp.path = p.string();
+  const ArrayFile a = read_array_file(imp.path, imp.name, where(key) + ": " + key);
+  imp.format = a.format;
+  imp.sha256 = a.sha256;
+  imports_.push_back(imp);
+  // where(key) names the file and the array from here on.
+  for (Eigen::Index i = 0; i < a.values.rows(); ++i)
+    for (Eigen::Index j = 0; j < a.values.cols(); ++j) {
+      const double v = a.values(i, j);
+      if (!std::isfinite(v)) fail(key, fmt::format("entry ({}, {}) is not finite", i, j));
+      if (std::abs(v) > kMaxInputMagnitude)
+        fail(key, fmt::format("entry ({}, {}) = {:g} exceeds {:g} in magnitude", i, j, v, kMaxInputMagnitude));
+    }
+  return a.values;
+}
+
 Eigen::MatrixXd TomlReader::matrix(const std::string& key, Eigen::Index rows, Eigen::Index cols) const {
   schema_.insert(key);
-  const toml::node* node = find(key).first;
+  const auto [node, layer] = find(key);
   if (!node) fail(key, "missing key");
+  if (const toml::table* ref = node->as_table()) {
+    const Eigen::MatrixXd m = imported(*ref, layer, key);
+    if ((rows >= 0 && m.rows() != rows) || (cols >= 0 && m.cols() != cols))
+      fail(key, fmt::format("expected {}x{}, got {}x{}", rows >= 0 ? std::to_string(rows) : "n",
+                            cols >= 0 ? std::to_string(cols) : "m", m.rows(), m.cols()));
+    return m;
+  }
   const toml::array* outer = node->as_array();
   if (!outer || outer->empty()) fail(key, "expected a matrix as an array of rows");
   if (rows >= 0 && static_cast<Eigen::Index>(outer->size()) != rows)

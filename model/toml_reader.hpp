@@ -25,6 +25,7 @@
 #include <Eigen/Dense>
 #include <toml++/toml.h>
 
+#include "model/array_file.hpp"
 #include "model/edit_distance.hpp"
 #include "model/enum_names.hpp"
 
@@ -80,8 +81,13 @@ class TomlReader {
   Eigen::VectorXd vector(const std::string& key, Eigen::Index size) const;
   /// A vector, or one number broadcast to `size` entries.
   Eigen::VectorXd vector_or_scalar(const std::string& key, Eigen::Index size) const;
-  /// An array of rows; rows/cols < 0: any.
+  /// An array of rows; rows/cols < 0: any.  Or a reference to an array file,
+  /// `{ file = "plant.npz", name = "A" }` (model/array_file.hpp; the path relative to the file
+  /// that holds the reference), recorded in imports().
   Eigen::MatrixXd matrix(const std::string& key, Eigen::Index rows, Eigen::Index cols) const;
+
+  /// The array files read for matrix() and vector(), in the order read.
+  const std::vector<ArrayImport>& imports() const { return imports_; }
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   /// "<file>:<line>" of the value of `key` (an index suffix "[2]" is ignored), or the last
@@ -103,10 +109,13 @@ class TomlReader {
   /// The node of `key` in the last layer that has it, with that layer's index.
   std::pair<const toml::node*, std::size_t> find(const std::string& key) const;
   double to_number(const toml::node& node, const std::string& key) const;
+  /// The array of a file reference (a table with `file` and optional `name`) of `key`.
+  Eigen::MatrixXd imported(const toml::table& ref, std::size_t layer, const std::string& key) const;
   Eigen::VectorXd to_vector(const toml::node& node, const std::string& key, Eigen::Index size) const;
 
   std::vector<Layer> layers_;
   mutable std::set<std::string> schema_;
+  mutable std::vector<ArrayImport> imports_;
 };
 
 }  // namespace sjacert

@@ -20,7 +20,7 @@ sjacert_library(reports FOLDER reports
     state_order_report.cpp
     certification_report.cpp
     plot.cpp
-    sha256.cpp
+
     shard_file.cpp
     certificate.cpp
     review_report.cpp

@@ -14,7 +14,7 @@
 #include "reports/gain_optimization_report.hpp"
 #include "reports/json_util.hpp"
 #include "reports/region_report.hpp"
-#include "reports/sha256.hpp"
+#include "model/sha256.hpp"
 #include "reports/simulation_report.hpp"
 #include "reports/version.hpp"
 

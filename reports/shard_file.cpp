@@ -8,7 +8,7 @@
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
 #include "reports/json_util.hpp"
-#include "reports/sha256.hpp"
+#include "model/sha256.hpp"
 #include "reports/version.hpp"
 #include "solvers/byte_codec.hpp"
 

@@ -25,6 +25,8 @@ endfunction()
 # --- model ---
 sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp model/test_reference.cpp
   model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
+# Array files: the test writes each format with its own library (matio, libzip).
+sjacert_add_test(test_array_file model/test_array_file.cpp LIBS sjacert::model PkgConfig::MATIO PkgConfig::LIBZIP)
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
   LIBS sjacert::solvers)

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/input_error.hpp"
-#include "reports/sha256.hpp"
+#include "model/sha256.hpp"
 #include "reports/shard_file.hpp"
 #include "reports/version.hpp"
 #include "solvers/byte_codec.hpp"

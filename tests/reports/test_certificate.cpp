@@ -7,7 +7,7 @@
 
 #include "model/input_error.hpp"
 #include "reports/certificate.hpp"
-#include "reports/sha256.hpp"
+#include "model/sha256.hpp"
 
 using namespace sjacert;
 using nlohmann::json;

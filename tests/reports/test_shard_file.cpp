@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "model/input_error.hpp"
-#include "reports/sha256.hpp"
+#include "model/sha256.hpp"
 #include "reports/shard_file.hpp"
 #include "reports/simulation_report.hpp"
 #include "reports/version.hpp"

@@ -1,4 +1,4 @@
-#include "reports/sha256.hpp"
+#include "model/sha256.hpp"
 
 #include <array>
 #include <cstdint>

@@ -1,5 +1,6 @@
 #pragma once
-/// SHA-256 (FIPS 180-4) of a byte string, for the scenario fingerprint of a review certificate.
+/// SHA-256 (FIPS 180-4) of a byte string: the fingerprint of a scenario, of a shard and of each
+/// array file a configuration imports.
 /// None of the project's dependencies provides a hash, so the algorithm is written out here
 /// (sha256.cpp, checked against the FIPS 180-4 example messages in tests/reports).
 
