@@ -53,7 +53,8 @@ sjacert_add_test(test_distributed analysis/test_distributed.cpp LIBS sjacert::an
 #     scenarios (label "claims"; the README's test command runs it, the sanitizer build does not)
 sjacert_add_test(test_claims claims/test_claims.cpp LABEL claims LIBS sjacert::analysis)
 # --- reports ---
-sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp LIBS sjacert::reports)
+sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp analysis/test_bottom_line.cpp
+  LIBS sjacert::reports)
 sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
