@@ -126,7 +126,9 @@ void run_review_command(const ReviewCliOptions& o) {
     write_outputs(o.out, files);
   }
   // Exit 1 when a condition fails (after the output is written and printed).
-  const bool negative = std::any_of(r.verdicts.begin(), r.verdicts.end(),
+  // Exit 1 also when nothing fails but the design is not certified (a box row not covered).
+  const bool negative = !certificate.at("verdict").at("certified").get<bool>() ||
+                        std::any_of(r.verdicts.begin(), r.verdicts.end(),
                                     [](const ConditionVerdict& v) { return v.status == VerdictStatus::Fails; });
   if (o.json) {
     fmt::print("{}\n", certificate.dump(2));

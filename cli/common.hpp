@@ -134,6 +134,7 @@ ProgressDisplay progress_display(bool json);
 /// Each command registers itself; the functions live in cli/cmd_*.cpp.
 void register_presets(CLI::App& app);
 void register_show_config(CLI::App& app);
+void register_init(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_montecarlo(CLI::App& app);
 void register_merge(CLI::App& app);

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cli::register_presets(app);
   cli::register_show_config(app);
+  cli::register_init(app);
   cli::register_simulate(app);
   cli::register_montecarlo(app);
   cli::register_merge(app);
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   cli::register_optimize(app);
   cli::register_review(app);
   cli::exact_numbers(app);
+  cli::add_help_footers(app);
   if (const auto code = cli::handle_command_word(app, argc, argv)) return *code;
   // Parsing and input checks are the same on every rank: their errors are collective.
   try {

@@ -113,4 +113,80 @@ std::string parse_error_message(CLI::App& app, const CLI::ParseError& error) {
   return what;
 }
 
+namespace {
+
+struct CommandHelp {
+  const char* command;
+  const char* success;   ///< what exit 0 means
+  const char* negative;  ///< what exit 1 means ("" when the command has no negative verdict)
+  const char* examples[2];
+};
+
+// clang-format off
+constexpr CommandHelp kCommandHelp[] = {
+  {"presets", "listed", "", {"sjacert presets", "sjacert presets > presets.txt"}},
+  {"show-config", "printed", "", {"sjacert show-config --preset bantam > mine.toml",
+                                  "sjacert show-config --settings-table"}},
+  {"init", "printed", "", {"sjacert init --states 3 --arrays 4 > mine.toml",
+                           "sjacert init --states 1 --arrays 2 | sjacert simulate --config - --json > simulation.json"}},
+  {"simulate", "simulated", "", {"sjacert simulate --json > simulation.json",
+                                 "sjacert simulate --case 3 --seed 7 --out sim"}},
+  {"montecarlo", "the study ran", "with --fail-on-diverge, a case that diverged or missed the criterion; with --target-pfail, the bound not demonstrated",
+   {"sjacert montecarlo --cases 50 --seed 2",
+    "sjacert montecarlo --cases 20 --shard 0/2 --shard-file s1.json && sjacert montecarlo --cases 20 --shard 1/2 --shard-file s2.json && sjacert merge s1.json s2.json"}},
+  {"merge", "merged", "with --fail-on-diverge, a case that diverged or missed the criterion",
+   {"sjacert montecarlo --cases 10 --shard 0/1 --shard-file s.json && sjacert merge s.json",
+    "sjacert montecarlo --cases 10 --shard 0/1 --shard-file s.json && sjacert merge s.json --json > study.json"}},
+  {"analyze", "CERTIFIED at the point", "NOT CERTIFIED at the point (a condition fails)",
+   {"sjacert analyze", "sjacert analyze --preset bantam-b33 --json > point.json"}},
+  {"certify", "CERTIFIED over the whole box", "NOT CERTIFIED or UNDECIDED over the box",
+   {"sjacert certify", "sjacert certify --deviation 0.1 --json > box.json"}},
+  {"envelope", "every level certified", "a level of the sweep is not certified",
+   {"sjacert envelope --steps 4 --samples 200", "sjacert envelope --steps 3 --samples 100 --simulate --cases 2"}},
+  {"design", "a design was found", "no ordering or allocation certifies the box",
+   {"sjacert design --orderings --no-validate", "sjacert design --allocation --evaluations 30 --cases 2"}},
+  {"identify", "identified", "a parameter not identifiable, or residuals that reject the model",
+   {"sjacert bench-data --out bench.csv && sjacert identify --bench bench.csv",
+    "sjacert bench-data --out bench.csv && sjacert identify --bench bench.csv --box-out box.toml"}},
+  {"bench-data", "written", "", {"sjacert bench-data --out bench.csv", "sjacert bench-data --noise 0.05 --points 50 --out bench.csv"}},
+  {"region", "a certified set at some scale", "no certified set at any scale",
+   {"sjacert region --ks-scale 1:1:1 --directions 2", "sjacert region --ks-scale 1:1e3:3 --no-basin --json > region.json"}},
+  {"optimize", "better gains that keep the start's certificate", "infeasible, worse than the start on validation, or a certificate condition lost",
+   {"sjacert optimize --budget 6 --train-cases 4 --validate-cases 8",
+    "sjacert optimize --budget 6 --train-cases 4 --validate-cases 8 --out opt && sjacert analyze --preset bantam --config opt/gains.toml"}},
+  {"review", "CERTIFIED", "NOT CERTIFIED, or a condition fails",
+   {"sjacert review --quick --out review", "sjacert review --quick --out review; sjacert review --verify review/certificate.json"}},
+};
+// clang-format on
+
+const CommandHelp* help_of(const std::string& command) {
+  for (const CommandHelp& h : kCommandHelp)
+    if (command == h.command) return &h;
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::string> help_examples(const std::string& command) {
+  const CommandHelp* h = help_of(command);
+  if (!h) return {};
+  return {h->examples[0], h->examples[1]};
+}
+
+void add_help_footers(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    const CommandHelp* h = help_of(sub->get_name());
+    if (!h) continue;
+    std::string footer = fmt::format("\nExamples:\n  {}\n  {}\n\nExit codes:\n  0  {}\n", h->examples[0], h->examples[1],
+                                     h->success);
+    if (*h->negative) footer += fmt::format("  1  {}\n", h->negative);
+    footer +=
+        "  2  bad input or usage (one line naming the file and key, or the option; nothing written)\n"
+        "  3  the output cannot be written\n"
+        "  4  internal error\n"
+        "  130/143  interrupted (SIGINT/SIGTERM); no output left";
+    sub->footer(footer);
+  }
+}
+
 }  // namespace sjacert::cli

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +17,13 @@ namespace sjacert::cli {
 /// line naming the nearest command and the list, exit 2).  nullopt: parse normally.  Under MPI
 /// only rank 0 prints.
 std::optional<int> handle_command_word(const CLI::App& app, int argc, const char* const* argv);
+
+/// Ends every command's --help with two examples and the exit-code table (what 0 and 1 mean
+/// for that command).  The examples run as written from an empty directory (a test runs each).
+void add_help_footers(CLI::App& app);
+
+/// The examples of `command` (two shell lines each), as the --help footer shows them.
+std::vector<std::string> help_examples(const std::string& command);
 
 /// The message of a parse error, with "(did you mean '--threads'?)" after an unknown option of
 /// the command that was given, when one of its options is close.

@@ -28,6 +28,8 @@ sjacert_library(model FOLDER model
     flight_log.cpp
     sha256.cpp
     array_file.cpp
+    settings.cpp
+    scenario_template.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp
   INTERNAL_HEADERS toml_reader.hpp)
 target_link_libraries(sjacert_model PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus fmt::fmt PkgConfig::LIBZIP PkgConfig::MATIO)

@@ -3,6 +3,7 @@
 /// the physical scenario and the settings of the runs made on it.
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,12 @@ struct Configuration {
   /// The arrays taken from files (`plant.A = { file = "plant.npz", name = "A" }`), with the
   /// SHA-256 of each file.
   std::vector<ArrayImport> imports;
+  /// Keys whose comment is a note about the value itself (a preset's source note, or a note
+  /// carried with a fingerprint that still matches): show-config writes the fingerprint of the
+  /// value below such a note, and a reader that finds another value there drops the note (the
+  /// value is then the user's).  "scenario.description" and "scenario.notes" are pinned to the
+  /// model (plant and sja) instead.
+  std::set<std::string> pinned_comments;
 };
 
 }  // namespace sjacert

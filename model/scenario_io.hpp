@@ -7,6 +7,7 @@
 /// of the schema are errors too (with a suggestion when one is close): a mistyped key never
 /// falls back to a default silently.
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,6 +57,17 @@ inline constexpr std::string_view kWriterHeader = "# Fully resolved configuratio
 /// shortest decimal that reads back to the same double, and the source comments of the input
 /// kept above their keys.  parse_configuration of the result gives the same configuration.
 std::string configuration_to_toml(const Configuration& configuration);
+/// The value text configuration_to_toml writes for each key ("gains.k_s" -> "[0.1, 0.15, 2.3]"),
+/// without comments; and the fingerprint of a text (the first 12 hex digits of its SHA-256).
+std::map<std::string, std::string> written_values(const Configuration& configuration);
+std::string value_fingerprint(std::string_view text);
+/// The fingerprint of the model (plant and sja values) the description and notes were written for.
+std::string model_fingerprint(const Configuration& configuration);
+/// The comment line that carries a fingerprint: "# (note for the value 1a2b3c4d5e6f)" or
+/// "# (notes for the model 1a2b3c4d5e6f)".
+inline constexpr std::string_view kValueMarker = "# (note for the value ";
+inline constexpr std::string_view kModelMarker = "# (notes for the model ";
+
 /// The same for a scenario built in code, with default run settings.
 std::string scenario_to_toml(const Scenario& scenario);
 

@@ -5,6 +5,9 @@
 #include <iostream>
 #include <iterator>
 #include <limits>
+#include <map>
+#include <optional>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -243,9 +246,16 @@ CommentBlocks comment_blocks(std::string_view text) {
   return out;
 }
 
+/// A preset's layer: its notes are about its own values.
+bool preset_source(const std::string& source) { return source.rfind("preset:", 0) == 0; }
+
 /// The comments of every table and key of the layers (the last layer's wins, like values).
-/// A trailing block is stored under "<key>#after".
-std::map<std::string, std::string> collect_comments(const TomlReader& r, const std::vector<ConfigurationText>& texts) {
+/// A trailing block is stored under "<key>#after".  A key that a later layer sets without a
+/// comment of its own loses the earlier layer's note (that note was about another value): it is
+/// "set in <that layer>".  `pinned` receives the keys whose note is a preset's note about the
+/// value the preset sets.
+std::map<std::string, std::string> collect_comments(const TomlReader& r, const std::vector<ConfigurationText>& texts,
+                                                    std::set<std::string>& pinned) {
   std::map<std::string, std::string> out;
   for (std::size_t li = 0; li < r.layers().size(); ++li) {
     const CommentBlocks blocks = comment_blocks(texts[li].text);
@@ -271,7 +281,16 @@ std::map<std::string, std::string> collect_comments(const TomlReader& r, const s
           if (!out[""].empty() && above.rfind(out[""], 0) == 0) above = above.substr(out[""].size());
         }
         const std::string name = node.is_table() ? "[" + key + "]" : key;
-        if (!above.empty()) out[name] = above;
+        const bool value = !node.is_table() || node.as_table()->is_inline();
+        if (!above.empty()) {
+          out[name] = above;
+          if (value && preset_source(r.layers()[li].source)) pinned.insert(name);
+          else pinned.erase(name);
+        } else if (value && li > 0 && out.count(name)) {
+          out[name] = "# set in " + r.layers()[li].source + "\n";
+          out.erase(name + "#after");
+          pinned.erase(name);
+        }
         const std::size_t end = node.source().end.line;  // a multi-line value ends below its key
         if (!node.is_table() && end > 0 && end < blocks.trailing.size() && !blocks.trailing[end].empty())
           out[name + "#after"] = blocks.trailing[end];
@@ -281,6 +300,70 @@ std::map<std::string, std::string> collect_comments(const TomlReader& r, const s
     visit(visit, r.layers()[li].root, "");
   }
   return out;
+}
+
+/// The fingerprints show-config writes below a pinned note: a note whose value (or, for the
+/// description and the notes, whose model) has changed since is dropped, and the key is the
+/// user's ("set in FILE"); a stale description or list of notes is dropped with a warning.
+void check_fingerprints(const TomlReader& r, Configuration& c) {
+  // The description and notes a preset sets are about its model.
+  for (const char* key : {"scenario.description", "scenario.notes"})
+    if (const auto layer = r.layer_of(key); layer && preset_source(r.layers()[*layer].source))
+      c.pinned_comments.insert(key);
+  std::optional<std::map<std::string, std::string>> values;
+  std::optional<std::string> model;
+  for (auto it = c.comments.begin(); it != c.comments.end();) {
+    const std::string name = it->first;
+    std::string& text = it->second;
+    std::string_view marker;
+    std::size_t at = std::string::npos;
+    for (std::string_view m : {kValueMarker, kModelMarker})
+      if (const std::size_t p = text.rfind(std::string(m)); p != std::string::npos && (p == 0 || text[p - 1] == '\n')) {
+        marker = m;
+        at = p;
+      }
+    if (at == std::string::npos) {
+      ++it;
+      continue;
+    }
+    const std::size_t end = text.find(')', at);
+    const std::string recorded = text.substr(at + marker.size(), end == std::string::npos ? 0 : end - at - marker.size());
+    text.erase(at, text.find('\n', at) == std::string::npos ? std::string::npos : text.find('\n', at) - at + 1);
+    const std::string key = name.front() == '[' ? name.substr(1, name.size() - 2) : name;
+    std::string current;
+    if (marker == kModelMarker) {
+      if (!model) model = model_fingerprint(c);
+      current = *model;
+    } else {
+      if (!values) values = written_values(c);
+      const auto v = values->find(key);
+      current = v == values->end() ? std::string() : value_fingerprint(v->second);
+    }
+    const auto layer = r.layer_of(key);
+    const std::string where = layer ? r.layers()[*layer].source : std::string("the configuration");
+    if (recorded == current) {
+      c.pinned_comments.insert(name);
+    } else {
+      c.pinned_comments.erase(name);
+      if (marker == kModelMarker) {
+        if (key == "scenario.notes" && !c.scenario.notes.empty()) {
+          c.scenario.notes.clear();
+          c.warnings.push_back(fmt::format("{}: scenario.notes: written for another model (plant or sja values changed "
+                                           "since): dropped, not repeated in reports",
+                                           r.where(key)));
+        }
+        if (key == "scenario.description" && !c.scenario.description.empty()) {
+          c.scenario.description.clear();
+          c.warnings.push_back(fmt::format("{}: scenario.description: written for another model (plant or sja values "
+                                           "changed since): dropped",
+                                           r.where(key)));
+        }
+      }
+      text = "# set in " + where + " (the note copied with it was about another value)\n";
+    }
+    if (text.empty()) it = c.comments.erase(it);
+    else ++it;
+  }
 }
 
 /// Keys of the reference input that its kind does not use: with kind = "zero" the input is 0
@@ -325,8 +408,9 @@ Configuration parse_configuration(const std::vector<ConfigurationText>& texts) {
     const std::string key = what.substr(0, what.find(' '));
     throw InputError(r.where(key), what);
   }
-  c.comments = collect_comments(r, texts);
-  c.warnings = unused_key_warnings(r, c.scenario);
+  c.comments = collect_comments(r, texts, c.pinned_comments);
+  check_fingerprints(r, c);
+  for (std::string& w : unused_key_warnings(r, c.scenario)) c.warnings.push_back(std::move(w));
   c.imports = r.imports();
   // show-config writes the values themselves (a complete, self-contained configuration) and
   // says above each where it came from.

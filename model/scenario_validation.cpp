@@ -154,13 +154,16 @@ void validate_scenario(const Scenario& s, const KeyLocator& where) {
   const std::pair<std::string, const RelativeBounds*> bounds[] = {{"uncertainty.theta1_deviation", &s.uncertainty.theta1},
                                                                   {"uncertainty.theta2_deviation", &s.uncertainty.theta2}};
   for (const auto& [key, b] : bounds) {
-    require_size(where, key, b->minus.size(), m, "entries (one per SJA array)");
-    require_size(where, key, b->plus.size(), m, "entries (one per SJA array)");
-    require_entries(where, key, b->minus, Sign::NonNegative);
-    require_entries(where, key, b->plus, Sign::NonNegative);
+    // An asymmetric box is given by the pair of keys: a message names the one that was written.
+    const std::string minus = b->is_symmetric() ? key : key + "_minus";
+    const std::string plus = b->is_symmetric() ? key : key + "_plus";
+    require_size(where, minus, b->minus.size(), m, "entries (one per SJA array)");
+    require_size(where, plus, b->plus.size(), m, "entries (one per SJA array)");
+    require_entries(where, minus, b->minus, Sign::NonNegative);
+    require_entries(where, plus, b->plus, Sign::NonNegative);
     for (Eigen::Index i = 0; i < m; ++i)
       if (!(b->minus(i) < 1.0))
-        fail_constraint(where(indexed(key, i)), indexed(key, i), b->minus(i),
+        fail_constraint(where(indexed(minus, i)), indexed(minus, i), b->minus(i),
                         "a relative deviation below the estimate must be less than 1 (100 %) to keep theta positive");
   }
 

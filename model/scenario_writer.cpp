@@ -1,10 +1,12 @@
 // Writing a configuration back to TOML (model/scenario_io.hpp).
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "model/enum_names.hpp"
+#include "model/sha256.hpp"
 #include "model/scenario_io.hpp"
 #include "model/validation.hpp"
 
@@ -53,7 +55,8 @@ std::string matrix(const Eigen::MatrixXd& M, std::size_t indent) {
 
 class Writer {
  public:
-  explicit Writer(const std::map<std::string, std::string>& comments) : comments_(comments) {}
+  Writer(const std::map<std::string, std::string>& comments, const std::set<std::string>& pinned, std::string model)
+      : comments_(comments), pinned_(pinned), model_(std::move(model)) {}
 
   void table(const std::string& name) {
     table_ = name;
@@ -61,7 +64,8 @@ class Writer {
   }
   void entry(const std::string& key, const std::string& value) {
     const std::string path = table_ + "." + key;
-    out_ += comment(path) + key + " = " + value + "\n" + comment(path + "#after");
+    values_[path] = value;
+    out_ += comment(path) + marker(path, value) + key + " = " + value + "\n" + comment(path + "#after");
   }
   void matrix_entry(const std::string& key, const Eigen::MatrixXd& M) {
     entry(key, matrix(M, key.size() + 3));
@@ -69,8 +73,19 @@ class Writer {
   /// An inline table whose comment is stored under "[table.key]".
   void inline_table(const std::string& key, const std::string& body) {
     const std::string path = fmt::format("[{}.{}]", table_, key);
-    out_ += fmt::format("{}{} = {{ {} }}\n{}", comment(path), key, body, comment(path + "#after"));
+    values_[table_ + "." + key] = "{ " + body + " }";
+    out_ += fmt::format("{}{}{} = {{ {} }}\n{}", comment(path), marker(path, "{ " + body + " }"), key, body,
+                        comment(path + "#after"));
   }
+  /// The fingerprint line below a pinned note: of the value, or for the description and the
+  /// notes, of the model.
+  std::string marker(const std::string& path, const std::string& value) const {
+    if (!pinned_.count(path)) return "";
+    if (path == "scenario.description" || path == "scenario.notes") return std::string(kModelMarker) + model_ + ")\n";
+    if (comment(path).empty()) return "";
+    return std::string(kValueMarker) + value_fingerprint(value) + ")\n";
+  }
+  const std::map<std::string, std::string>& values() const { return values_; }
   std::string comment(const std::string& key) const {
     const auto it = comments_.find(key);
     return it == comments_.end() ? std::string() : it->second;
@@ -80,6 +95,9 @@ class Writer {
 
  private:
   const std::map<std::string, std::string>& comments_;
+  const std::set<std::string>& pinned_;
+  std::string model_;
+  std::map<std::string, std::string> values_;
   std::string table_;
   std::string out_;
 };
@@ -118,11 +136,18 @@ void write_optimize_settings(Writer& w, const OptimizeSettings& o) {
   if (o.validate_deviation) w.entry("validate_deviation", number(*o.validate_deviation));
 }
 
-}  // namespace
+/// The model's value texts in the order written: what the description and notes are about.
+std::string model_text(const Scenario& s) {
+  std::string t;
+  for (const Eigen::MatrixXd* M : {&s.A, &s.B, &s.B_hat}) t += matrix(*M, 0) + "\n";
+  for (const Eigen::VectorXd* v : {&s.theta_hat.theta1, &s.theta_hat.theta2, &s.theta_true.theta1, &s.theta_true.theta2})
+    t += vector(*v) + "\n";
+  return t;
+}
 
-std::string configuration_to_toml(const Configuration& c) {
+Writer write_configuration(const Configuration& c) {
   const Scenario& s = c.scenario;
-  Writer w(c.comments);
+  Writer w(c.comments, c.pinned_comments, value_fingerprint(model_text(s)));
   w.text() = w.comment("") + fmt::format("{} '{}' (from {}).\n", kWriterHeader, comment_text(s.name), comment_text(s.source));
 
   w.table("scenario");
@@ -225,8 +250,23 @@ std::string configuration_to_toml(const Configuration& c) {
   w.entry("box_samples", std::to_string(rg.box_samples));
   w.entry("max_run_steps", std::to_string(rg.max_run_steps));
   write_optimize_settings(w, c.run.optimize);
-  return w.str();
+  return w;
 }
+
+}  // namespace
+
+std::string configuration_to_toml(const Configuration& c) { return write_configuration(c).str(); }
+
+std::map<std::string, std::string> written_values(const Configuration& c) {
+  Configuration bare;
+  bare.scenario = c.scenario;
+  bare.run = c.run;
+  return write_configuration(bare).values();
+}
+
+std::string value_fingerprint(std::string_view text) { return sha256_hex(text).substr(0, 12); }
+
+std::string model_fingerprint(const Configuration& c) { return value_fingerprint(model_text(c.scenario)); }
 
 std::string scenario_to_toml(const Scenario& scenario) {
   Configuration c;

@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <regex>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
+#include "analysis/review/bottom_line.hpp"
 #include "reports/certification_report.hpp"
 #include "reports/envelope_report.hpp"
 #include "reports/gain_optimization_report.hpp"
@@ -308,6 +311,40 @@ std::string review_command(const std::string& source, ReviewDepth depth, const s
   return shell_command(argv);
 }
 
+/// The arrays the scenario took from files, from the lines "# from FILE, array 'NAME' (sha256
+/// HEX)" that the reader writes above each imported key: the same in a review and in the
+/// --verify of its certificate, which reads the embedded scenario (values inline, these lines
+/// kept; the scenario's SHA-256 covers them).
+json imports_json(const Configuration& c) {
+  json out = json::array();
+  static const std::regex line(R"(# from (.*?)(?:, array '(.*)')? \(sha256 ([0-9a-f]{64})\))");
+  for (const auto& [key, text] : c.comments) {
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+      std::smatch m;
+      if (std::regex_match(l, m, line))
+        out.push_back({{"key", key}, {"file", m[1].str()}, {"name", m[2].str()}, {"sha256", m[3].str()}});
+    }
+  }
+  return out;
+}
+
+json bottom_line_json(const BottomLine& b) {
+  const auto pair = [](int hold, int fail) { return json{{"hold", hold}, {"fail", fail}}; };
+  json changes = json::array();
+  for (const std::string& c : b.changes) changes.push_back(c);
+  return {{"status", b.certified ? "CERTIFIED" : "NOT CERTIFIED"},
+          {"certified", b.certified},
+          {"decided", b.decided},
+          {"binding", b.binding},
+          {"line", b.line},
+          {"changes", changes},
+          {"counts", {{"proofs", pair(b.counts.proofs_hold, b.counts.proofs_fail)},
+                      {"sampled", pair(b.counts.sampled_hold, b.counts.sampled_fail)},
+                      {"optimized", pair(b.counts.optimized_hold, b.counts.optimized_fail)},
+                      {"not_covered", b.counts.not_covered}}}};
+}
+
 json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance) {
   const Scenario& s = r.configuration.scenario;
   const std::string toml = review_scenario_toml(r.configuration);
@@ -378,12 +415,14 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
 
   return {{"format", kCertificateFormat},
           {"format_version", kCertificateFormatVersion},
+          {"verdict", bottom_line_json(bottom_line(r))},
           {"summary", summary},
           {"counts", counts},
           {"scenario", {{"name", s.name},
                         {"description", s.description},
                         {"source", s.source},
                         {"notes", notes},
+                        {"imports", imports_json(r.configuration)},
                         {"sha256", sha},
                         {"toml", toml}}},
           {"review", {{"depth", r.plan.depth},

@@ -290,9 +290,29 @@ std::string scenario_section(const ReviewResult& r, const json& cert) {
 
 // --- the results sections (read from the certificate) ----------------------------------------
 
+/// "proofs: 6 hold, 2 fail; sampled: 3 hold, 0 fail; optimized: 1 hold, 0 fail; 1 not covered".
+std::string kind_counts(const json& verdict) {
+  const json& k = at(verdict, {"counts"});
+  std::string o;
+  for (const char* kind : {"proofs", "sampled", "optimized"})
+    o += fmt::format("{}: {} hold, {} fail; ", kind, num(at(k, {kind, "hold"})), num(at(k, {kind, "fail"})));
+  return o + fmt::format("{} not covered", num(at(k, {"not_covered"})));
+}
+
+
 std::string summary_section(const json& cert) {
   std::string o = "<section id=\"summary\">\n<h2>1. Verdict summary</h2>\n";
   const json& counts = at(cert, {"counts"});
+  const json& verdict = at(cert, {"verdict"});
+  o += fmt::format("<p class=\"bottom-line {}\" id=\"bottom-line\" data-status=\"{}\"><strong>{}</strong></p>\n",
+                   verdict.value("certified", false) ? "holds" : "fails", h(text(at(verdict, {"status"}))),
+                   h(pretty(text(at(verdict, {"line"})))));
+  if (!at(verdict, {"changes"}).empty()) {
+    o += "<ul class=\"changes\">";
+    for (const json& c : at(verdict, {"changes"})) o += "<li>" + h(pretty(text(c))) + "</li>";
+    o += "</ul>\n";
+  }
+  o += "<p class=\"counts\">" + h(kind_counts(verdict)) + "</p>\n";
   o += fmt::format("<p class=\"counts\">{} hold, {} fail, {} not covered. A verdict is only as strong as its "
                    "guarantee: <em>exact</em> and <em>verified</em> are proofs, <em>optimized</em> is a value attained "
                    "somewhere, <em>sampled</em> is evidence.</p>\n",
@@ -689,6 +709,8 @@ table.verdicts td.why { font-size: 12px; color: #424a53; max-width: 420px; }
 table.verdicts .eq { color: var(--na); font-size: 12px; white-space: nowrap; }
 .small { font-size: 11px; }
 details summary { cursor: pointer; }
+.bottom-line { font-size: 1.15em; padding: .4em .7em; border-left: 6px solid #b00; background: #fbeeee; }
+.bottom-line.holds { border-color: #080; background: #eef8ee; }
 table.verdicts tr.fails td:first-child { border-left: 4px solid var(--bad); }
 table.verdicts tr.holds td:first-child { border-left: 4px solid var(--ok); }
 table.verdicts tr.not_covered td:first-child { border-left: 4px solid var(--na); }
@@ -881,9 +903,14 @@ std::string review_html(const ReviewResult& r, const json& cert, const std::vect
 
 std::string review_text(const json& cert) {
   const json& counts = at(cert, {"counts"});
-  std::string o = fmt::format("Design review of '{}' ({}): {} hold, {} fail, {} not covered\n",
-                              text(at(cert, {"scenario", "name"})), text(at(cert, {"review", "depth"})),
-                              num(at(counts, {"holds"})), num(at(counts, {"fails"})), num(at(counts, {"not_covered"})));
+  const json& verdict = at(cert, {"verdict"});
+  // The bottom line first: the verdict, the binding condition, the changes that would make it hold.
+  std::string o = text(at(verdict, {"line"})) + "\n";
+  for (const json& c : at(verdict, {"changes"})) o += "  change: " + text(c) + "\n";
+  o += fmt::format("Design review of '{}' ({}): {} hold, {} fail, {} not covered ({})\n",
+                   text(at(cert, {"scenario", "name"})), text(at(cert, {"review", "depth"})),
+                   num(at(counts, {"holds"})), num(at(counts, {"fails"})), num(at(counts, {"not_covered"})),
+                   kind_counts(verdict));
   // Columns: status, condition, guarantee, the deciding number (the widest of each column).
   std::size_t title_width = 0, guarantee_width = 0;
   for (const json& v : at(cert, {"summary"})) {

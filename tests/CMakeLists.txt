@@ -27,6 +27,9 @@ sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp mode
   model/test_scenario_io.cpp LIBS sjacert::model sjacert::solvers)
 # Array files: the test writes each format with its own library (matio, libzip).
 sjacert_add_test(test_array_file model/test_array_file.cpp LIBS sjacert::model PkgConfig::MATIO PkgConfig::LIBZIP)
+# The settings description against the reader, the writer, the validation and the README.
+sjacert_add_test(test_settings model/test_settings.cpp LIBS sjacert::model tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_definitions(test_settings PRIVATE SJACERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
   LIBS sjacert::solvers)

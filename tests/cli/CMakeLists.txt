@@ -71,7 +71,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/verdict_tests.cmake)
 
 add_test(NAME cli.readme_examples
   COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md "-DEXE=$<TARGET_FILE:sjacert>"
-          -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/readme_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.cmake)
+          -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/readme_examples -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.cmake)
 set_tests_properties(cli.readme_examples PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 # --- certify / envelope / design (issue 4): exit 0 certified, 1 not certified, 2 bad input
 sjacert_edited_preset(large_beta.toml "\nbeta = [^\n]*" "\nbeta = [1.0e5, 1.0e5, 1.0e5]")

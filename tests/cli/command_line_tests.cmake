@@ -107,3 +107,29 @@ add_test(NAME cli.replay_reproduces_case
 set_tests_properties(cli.replay_reproduces_case PROPERTIES LABELS cli TIMEOUT 300)
 sjacert_cli_test(replay_names_study CODE 0 ARGS simulate --preset bantam-b33 --config ${D}/replay_layer.toml --case 2
   STDOUT "^replay of Monte Carlo case 2 of the study of seed 7 \\(the configuration's\\) over the box of the configuration's \\[uncertainty\\], configuration preset:bantam-b33 \\+ .*replay_layer.toml\n")
+
+# --- every --help ends with two examples that run as written and the exit-code table
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.help_examples_run
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/help_examples.py $<TARGET_FILE:sjacert>
+                   ${O}/help_examples)
+  set_tests_properties(cli.help_examples_run PROPERTIES LABELS "cli;slow" TIMEOUT 900)
+endif()
+
+# --- init: a scenario of the user's shape that reads back and runs, citing no source
+sjacert_cli_test(init_one_state CODE 0 ARGS init --states 1 --arrays 1 STDOUT "PLACEHOLDER.*\\[plant\\]")
+sjacert_cli_test(init_three_by_four CODE 0 ARGS init --states 3 --arrays 4
+  STDOUT "B = \\[\\[1.0, 0.0, 0.0, 1.0\\],")
+sjacert_cli_test(init_fewer_arrays_than_states CODE 2 ARGS init --states 3 --arrays 2
+  STDERR "--arrays: 2: must lie in \\[--states = 3, 64\\]")
+sjacert_cli_test(init_zero_states CODE 2 ARGS init --states 0 --arrays 2 STDERR "--states: 0")
+sjacert_cli_test(settings_table CODE 0 ARGS show-config --settings-table
+  STDOUT "\\| `simulation.step` \\| number \\| 0.001 \\| > 0 \\| s \\|")
+
+# --- provenance: a preset's note follows its value (fingerprint), the user's changes are the user's
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.provenance COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/provenance_check.py
+                                       $<TARGET_FILE:sjacert> ${O}/provenance)
+  set_tests_properties(cli.provenance PROPERTIES LABELS cli TIMEOUT 300)
+endif()

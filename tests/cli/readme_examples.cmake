@@ -1,6 +1,6 @@
 # Runs every example line of README.md that starts with "build/sjacert", in order, in a scratch
 # directory, and fails when one exits non-zero: README examples must stay true.
-#   cmake -DREADME=path -DEXE=path -DWORKDIR=dir -P readme_examples.cmake
+#   cmake -DREADME=path -DEXE=path -DWORKDIR=dir [-DSOURCE=repository root] -P readme_examples.cmake
 file(REMOVE_RECURSE ${WORKDIR})
 file(MAKE_DIRECTORY ${WORKDIR})
 file(STRINGS ${README} lines)
@@ -9,6 +9,10 @@ foreach(line IN LISTS lines)
   if(line MATCHES "^build/sjacert ")
     string(REGEX REPLACE "#.*$" "" command "${line}")
     string(REPLACE "build/sjacert" "${EXE}" command "${command}")
+    # Files of the source tree (examples/...) are named from the repository's root.
+    if(SOURCE)
+      string(REPLACE " examples/" " ${SOURCE}/examples/" command "${command}")
+    endif()
     execute_process(COMMAND sh -c "set -e; { ${command} ; } > /dev/null"
       WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE code ERROR_VARIABLE err)
     if(NOT code EQUAL 0)

@@ -36,12 +36,13 @@ import sys
 import tempfile
 
 # certificate.json fields documented in README.md ("review" section).
-TOP_LEVEL = ["format", "format_version", "review", "scenario", "summary", "counts", "results", "reproduction",
+TOP_LEVEL = ["format", "format_version", "review", "scenario", "verdict", "summary", "counts", "results", "reproduction",
              "environment", "verification"]
 NESTED = {
     "review": ["depth", "plan", "skipped"],
-    "scenario": ["name", "source", "description", "notes", "toml", "sha256"],
+    "scenario": ["name", "source", "description", "notes", "imports", "toml", "sha256"],
     "counts": ["holds", "fails", "not_covered"],
+    "verdict": ["status", "certified", "decided", "binding", "line", "changes", "counts"],
     "results": ["point", "step_stability", "box", "envelope", "design", "monte_carlo", "region", "optimization",
                 "identification"],
     "reproduction": ["sjacert_version", "git_commit", "command", "seeds", "scenario_sha256", "verify_command"],
@@ -144,6 +145,30 @@ def check_keys(cert_path):
     for status in ("holds", "fails", "not_covered"):
         if counts.get(status) != sum(1 for v in summary if v.get("status") == status):
             missing.append(f"counts.{status} disagrees with the summary")
+    # The bottom line, recomputed from the table: certified exactly when every certificate row
+    # holds with a proof (exact or verified) and the sign of mu1 is the convergent one; the counts
+    # per kind of guarantee add up to the table.
+    verdict = cert.get("verdict", {})
+    rows = {v.get("condition"): v for v in summary}
+    proven = all(rows.get(c, {}).get("status") == "holds" and rows.get(c, {}).get("guarantee") in ("exact", "verified")
+                 for c in CERTIFICATE_ROWS)
+    convergent = 'mu1_sign = "paper"' not in scenario_toml(cert)
+    if verdict.get("certified") != (proven and convergent):
+        missing.append(f"verdict.certified = {verdict.get('certified')} but the table says {proven and convergent}")
+    if verdict.get("status") != ("CERTIFIED" if verdict.get("certified") else "NOT CERTIFIED"):
+        missing.append(f"verdict.status = {verdict.get('status')}")
+    if not str(verdict.get("line", "")).startswith(str(verdict.get("status"))):
+        missing.append("verdict.line does not start with the status")
+    kinds = {"proofs": ("exact", "verified"), "sampled": ("sampled",), "optimized": ("optimized",)}
+    vc = verdict.get("counts", {})
+    for kind, guarantees in kinds.items():
+        for status, word in (("holds", "hold"), ("fails", "fail")):
+            n = sum(1 for v in summary if v.get("status") == status and v.get("guarantee") in guarantees)
+            if vc.get(kind, {}).get(word) != n:
+                missing.append(f"verdict.counts.{kind}.{word} = {vc.get(kind, {}).get(word)}, the table has {n}")
+    n_open = sum(1 for v in summary if v.get("status") == "not_covered" or v.get("guarantee") == "none")
+    if vc.get("not_covered") != n_open:
+        missing.append(f"verdict.counts.not_covered = {vc.get('not_covered')}, the table has {n_open}")
     scenario = cert.get("scenario", {})
     if hashlib.sha256(scenario.get("toml", "").encode()).hexdigest() != scenario.get("sha256"):
         missing.append("scenario.sha256 is not the SHA-256 of scenario.toml")
@@ -151,6 +176,15 @@ def check_keys(cert_path):
         missing.append("reproduction.scenario_sha256 != scenario.sha256")
     if missing:
         fail("certificate.json lacks or misstates: " + ", ".join(missing))
+
+
+# The rows that make up the certificate (Theorem 1's conditions at theta_hat and over the box).
+CERTIFICATE_ROWS = ["decomposition", "dominance", "beta_bound", "ks_condition", "assumption3", "box_dominance",
+                    "box_beta", "box_ks"]
+
+
+def scenario_toml(cert):
+    return cert.get("scenario", {}).get("toml", "")
 
 
 def run_json(exe, args):
