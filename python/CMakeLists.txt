@@ -1,0 +1,57 @@
+# The Python module: the package python/sjacert (pure Python) around the extension sjacert._core,
+# laid out in build/python so that PYTHONPATH=build/python finds it, and installed where
+# Debian's python3 finds it under the prefix.
+set(SJACERT_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/sjacert)
+pybind11_add_module(sjacert_python_core MODULE module.cpp)
+set_target_properties(sjacert_python_core PROPERTIES
+  OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${SJACERT_PYTHON_PACKAGE_DIR})
+# pybind11 builds with hidden visibility and LTO flags of its own; the library code is not
+# recompiled, so numbers are those of the command line.
+target_link_libraries(sjacert_python_core PRIVATE sjacert::reports fmt::fmt nlohmann_json::nlohmann_json)
+
+set(_python_sources __init__.py _results.py _toml.py)
+foreach(f IN LISTS _python_sources)
+  configure_file(sjacert/${f} ${SJACERT_PYTHON_PACKAGE_DIR}/${f} COPYONLY)
+endforeach()
+
+if(SJACERT_INSTALL)
+  # Debian's python3 reads <prefix>/lib/python3/dist-packages for /usr and
+  # <prefix>/lib/python3.X/dist-packages for /usr/local.
+  if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+    set(_python_default lib/python3/dist-packages)
+  else()
+    set(_python_default lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+  endif()
+  set(SJACERT_PYTHON_INSTALL_DIR ${_python_default} CACHE STRING
+      "Where the Python package sjacert is installed, relative to the prefix")
+  # The installed module finds the installed libraries relative to itself.
+  file(RELATIVE_PATH _to_libs /prefix/${SJACERT_PYTHON_INSTALL_DIR}/sjacert /prefix/${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(sjacert_python_core PROPERTIES INSTALL_RPATH "$ORIGIN/${_to_libs}")
+  install(TARGETS sjacert_python_core LIBRARY DESTINATION ${SJACERT_PYTHON_INSTALL_DIR}/sjacert)
+  list(TRANSFORM _python_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/sjacert/)
+  install(FILES ${_python_sources} DESTINATION ${SJACERT_PYTHON_INSTALL_DIR}/sjacert)
+endif()
+
+if(SJACERT_BUILD_TESTS)
+  # pytest: every function against the command line's --json (label "python").
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SJACERT_EXE=$<TARGET_FILE:sjacert>;SJACERT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+if(SJACERT_BUILD_TESTS AND SJACERT_INSTALL)
+  # The installed package imports with nothing of the build tree on its paths: its module finds
+  # the installed libraries through its RPATH.
+  set(_python_prefix ${CMAKE_CURRENT_BINARY_DIR}/prefix)
+  add_test(NAME python_install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_python_prefix})
+  add_test(NAME python_installed_import
+           COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH PYTHONPATH=${_python_prefix}/${SJACERT_PYTHON_INSTALL_DIR}
+                   ${Python3_EXECUTABLE} -c
+                   "import sjacert, sys; assert sjacert.__file__.startswith(sys.argv[1]), sjacert.__file__; print(sjacert.analyze(sjacert.Scenario.preset('bantam')).certified)"
+                   ${_python_prefix})
+  set_tests_properties(python_install PROPERTIES FIXTURES_SETUP sjacert_python_installed LABELS python TIMEOUT 300)
+  set_tests_properties(python_installed_import PROPERTIES FIXTURES_REQUIRED sjacert_python_installed LABELS python)
+endif()
