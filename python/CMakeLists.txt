@@ -2,12 +2,12 @@
 # laid out in build/python so that PYTHONPATH=build/python finds it, and installed where
 # Debian's python3 finds it under the prefix.
 set(SJACERT_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/sjacert)
-pybind11_add_module(sjacert_python_core MODULE module.cpp)
+# NO_EXTRAS: no link-time optimization of one source file against shared libraries that are not
+# recompiled (the numbers are those of the command line's build).
+pybind11_add_module(sjacert_python_core MODULE NO_EXTRAS module.cpp)
 set_target_properties(sjacert_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${SJACERT_PYTHON_PACKAGE_DIR})
-# pybind11 builds with hidden visibility and LTO flags of its own; the library code is not
-# recompiled, so numbers are those of the command line.
 target_link_libraries(sjacert_python_core PRIVATE sjacert::reports fmt::fmt nlohmann_json::nlohmann_json)
 
 set(_python_sources __init__.py _results.py _toml.py)
@@ -35,6 +35,12 @@ endif()
 
 if(SJACERT_BUILD_TESTS)
   # pytest: every function against the command line's --json (label "python").
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE _pytest_missing
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(_pytest_missing)
+    message(WARNING "sjacert: ${Python3_EXECUTABLE} has no pytest or NumPy (Debian: python3-pytest python3-numpy); "
+                    "the test python_module will fail")
+  endif()
   add_test(NAME python_module
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})

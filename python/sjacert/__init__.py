@@ -336,19 +336,25 @@ class MonteCarloResult(Result):
 class AnalyzeResult(Result):
     """``sjacert analyze --json``: the certificate of one parameter point; ``certified``."""
 
-    kind = "exact (one parameter point)"
+    kind = "exact (algebraic) at one parameter point; the beta bound is proven in time (see guarantees())"
 
 
 class CertifyResult(Result):
     """``sjacert certify --json``: the box verdict by three methods and p* (``p_star``)."""
 
+    kind = "per method: corners and optimized estimate, verified proves (interval branch and bound); p* verified"
+
 
 class EnvelopeResult(Result):
     """``sjacert envelope --json``: the certificate's margins versus the box size."""
 
+    kind = "per level and column: corners, verified or sampled (see guarantees())"
+
 
 class DesignResult(Result):
     """``sjacert design --json``; ``scenario`` is the best design as a Scenario."""
+
+    kind = "verified p* per design (interval branch and bound); the validation is sampled"
 
     @property
     def scenario(self):
@@ -357,6 +363,8 @@ class DesignResult(Result):
 
 class RegionResult(Result):
     """``sjacert region --json``: certified radius and basin versus the scale of k_s."""
+
+    kind = "certified radius: rigorous bounds; basin: found by simulation, sampled (see guarantees())"
 
 
 class OptimizeResult(Result):
@@ -383,6 +391,8 @@ class IdentifyResult(Result):
 
 class ReviewResult(Result):
     """``sjacert review --json``: certificate.json (``summary``, ``verdicts``, ...)."""
+
+    kind = "per verdict: exact, verified, optimized or sampled (see guarantees())"
 
     @property
     def certificate(self):

@@ -97,5 +97,23 @@ class Result(Record):
         g = self._document.get("guarantee")
         return g if g is not None else self.kind
 
+    def guarantees(self):
+        """Every "guarantee" field of the document: {JSON pointer of its object: text}."""
+        found = {}
+
+        def walk(value, path):
+            if isinstance(value, dict):
+                for k, v in value.items():
+                    if k in ("guarantee", "guarantee_kind") and isinstance(v, str):
+                        found[path + "/" + k] = v
+                    else:
+                        walk(v, f"{path}/{k}")
+            elif isinstance(value, list):
+                for i, v in enumerate(value):
+                    walk(v, f"{path}/{i}")
+
+        walk(self._document, "")
+        return found
+
     def __setattr__(self, name, value):
         object.__setattr__(self, name, value)

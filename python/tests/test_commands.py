@@ -105,6 +105,13 @@ def test_monte_carlo_equals_cli(bantam):
     assert {k: v for k, v in one.items() if k != "threads"} == {k: v for k, v in document.items() if k != "threads"}
 
 
+def test_monte_carlo_data_frame(bantam):
+    pd = pytest.importorskip("pandas")
+    mc = sjacert.monte_carlo(bantam, cases=3, seed=1, threads=1)
+    frame = mc.cases_frame()
+    assert isinstance(frame, pd.DataFrame) and len(frame) == 3 and "theta1_6" in frame
+
+
 def test_monte_carlo_progress_and_out(tmp_path, bantam):
     seen = []
     sjacert.monte_carlo(bantam, cases=4, seed=1, threads=1, progress=lambda d, t: seen.append((d, t)),
@@ -188,3 +195,12 @@ def test_review_quick_writes_the_report(tmp_path, bantam):
     # The program recomputes the certificate written by the module.
     code, out, err = run_cli("review", "--verify", tmp_path / "review" / "certificate.json", codes=(0,))
     assert code == 0
+
+
+def test_every_result_states_its_guarantee(bantam):
+    for r in (sjacert.analyze(bantam), sjacert.certify(bantam, tolerance=1e-2),
+              sjacert.region(bantam, ks_scale=(1, 10, 2), basin=False),
+              sjacert.monte_carlo(bantam, cases=2, threads=1), sjacert.simulate(bantam, record=False)):
+        assert isinstance(r.guarantee, str) and r.guarantee
+    g = sjacert.certify(bantam, tolerance=1e-2).guarantees()
+    assert g["/p_star_detail/guarantee"].startswith("verified")
