@@ -49,15 +49,16 @@ if(SJACERT_BUILD_TESTS)
 endif()
 
 if(SJACERT_BUILD_TESTS AND SJACERT_INSTALL)
-  # The installed package imports with nothing of the build tree on its paths: its module finds
-  # the installed libraries through its RPATH.
+  # The installed package imports with nothing of the build tree on its paths (not even the
+  # working directory, build/python): its module finds the installed libraries through its RPATH.
   set(_python_prefix ${CMAKE_CURRENT_BINARY_DIR}/prefix)
   add_test(NAME python_install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_python_prefix})
   add_test(NAME python_installed_import
            COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH PYTHONPATH=${_python_prefix}/${SJACERT_PYTHON_INSTALL_DIR}
                    ${Python3_EXECUTABLE} -c
                    "import sjacert, sys; assert sjacert.__file__.startswith(sys.argv[1]), sjacert.__file__; print(sjacert.analyze(sjacert.Scenario.preset('bantam')).certified)"
-                   ${_python_prefix})
+                   ${_python_prefix}
+           WORKING_DIRECTORY ${_python_prefix})
   set_tests_properties(python_install PROPERTIES FIXTURES_SETUP sjacert_python_installed LABELS python TIMEOUT 300)
   set_tests_properties(python_installed_import PROPERTIES FIXTURES_REQUIRED sjacert_python_installed LABELS python)
 endif()
