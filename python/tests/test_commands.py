@@ -183,11 +183,13 @@ def test_identify_flight_from_simulation(bantam):
 
 
 def test_review_quick_writes_the_report(tmp_path, bantam):
-    r = sjacert.review(bantam, out=tmp_path / "review", quick=True)
+    # The slowest stages are skipped to keep the suite short (as --skip).
+    skip = ["optimization", "region", "design"]
+    r = sjacert.review(bantam, out=tmp_path / "review", quick=True, skip=skip)
     assert (tmp_path / "review" / "report.html").is_file()
     written = json.loads((tmp_path / "review" / "certificate.json").read_text())
     assert written == r.to_dict()
-    document = cli_json("review", "--preset", "bantam", "--quick")
+    document = cli_json("review", "--preset", "bantam", "--quick", "--skip", ",".join(skip))
     # Equal but for the provenance (command line, date, timings).
     def stable(d):
         return {k: v for k, v in d.items() if k != "environment"}

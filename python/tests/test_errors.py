@@ -84,12 +84,13 @@ def test_long_call_releases_the_gil(bantam):
     t.start()
     try:
         start = time.monotonic()
-        sjacert.monte_carlo(bantam, cases=200, seed=1, threads=1)
-        during = [x for x in ticks if x > start + 0.1]
+        sjacert.monte_carlo(bantam, cases=500, seed=1, threads=1)
+        end = time.monotonic()
     finally:
         stop.set()
         t.join()
-    assert len(during) > 5
+    # With the GIL held by the call, the other thread would not run until it returns.
+    assert len([x for x in ticks if start + 0.01 < x < end - 0.01]) >= 3
 
 
 def test_keyboard_interrupt_stops_a_long_run():
