@@ -20,13 +20,22 @@ sjacert_library(reports FOLDER reports
     state_order_report.cpp
     certification_report.cpp
     plot.cpp
+    plot_decimation.cpp
+    plot_labels.cpp
 
     shard_file.cpp
     certificate.cpp
+    certificate_verify.cpp
     review_report.cpp
+    review_html_format.cpp
+    review_html_sections.cpp
+    review_html_stages.cpp
     simulation_figures.cpp
     simulation_report.cpp
-    identification_report.cpp)
+    identification_report.cpp
+  INTERNAL_HEADERS
+    plot_labels.hpp
+    review_html_parts.hpp)
 target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 if(SJACERT_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/generated/reports/version.hpp DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/reports)

@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 #include <plplot/plplot.h>
 
+#include "reports/plot_labels.hpp"
+
 namespace sjacert {
 
 namespace {
@@ -93,65 +95,6 @@ std::vector<double> small_log_ticks(double lo, double hi) {
 
 bool needs_small_log_ticks(double lo, double hi) { return std::floor(hi) - std::ceil(lo) < 1.0; }
 
-/// Perpendicular distance of (px, py) from the segment a–b.
-double segment_distance(double px, double py, double ax, double ay, double bx, double by) {
-  const double dx = bx - ax, dy = by - ay;
-  const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(px - (ax + t * dx), py - (ay + t * dy));
-}
-
-/// Ramer–Douglas–Peucker on indices idx[first..last] of (x, y); appends kept indices (without
-/// the last) to `out`.
-void rdp(const std::vector<double>& x, const std::vector<double>& y, const std::vector<std::size_t>& idx,
-         double tolerance, std::vector<std::size_t>& out) {
-  if (idx.empty()) return;
-  std::vector<char> keep(idx.size(), 0);
-  keep.front() = keep.back() = 1;
-  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, idx.size() - 1}};
-  while (!stack.empty()) {
-    const auto [a, b] = stack.back();
-    stack.pop_back();
-    if (b <= a + 1) continue;
-    double worst = -1.0;
-    std::size_t at = a;
-    for (std::size_t k = a + 1; k < b; ++k) {
-      const double d = segment_distance(x[idx[k]], y[idx[k]], x[idx[a]], y[idx[a]], x[idx[b]], y[idx[b]]);
-      if (d > worst) { worst = d; at = k; }
-    }
-    if (worst > tolerance) {
-      keep[at] = 1;
-      stack.emplace_back(a, at);
-      stack.emplace_back(at, b);
-    }
-  }
-  for (std::size_t k = 0; k < idx.size(); ++k)
-    if (keep[k]) out.push_back(idx[k]);
-}
-
-/// A run of finite points reduced to first, min, max, last per pixel column, in index order.
-std::vector<std::size_t> column_extremes(const std::vector<double>& x, const std::vector<double>& y,
-                                         const std::vector<std::size_t>& run) {
-  std::vector<std::size_t> out;
-  std::size_t k = 0;
-  while (k < run.size()) {
-    const double column = std::floor(x[run[k]]);
-    std::size_t first = run[k], last = run[k], lo = run[k], hi = run[k];
-    while (k < run.size() && std::floor(x[run[k]]) == column) {
-      const std::size_t i = run[k];
-      last = i;
-      if (y[i] < y[lo]) lo = i;
-      if (y[i] > y[hi]) hi = i;
-      ++k;
-    }
-    std::size_t pick[4] = {first, lo, hi, last};
-    std::sort(pick, pick + 4);
-    for (std::size_t j = 0; j < 4; ++j)
-      if (out.empty() || out.back() != pick[j]) out.push_back(pick[j]);
-  }
-  return out;
-}
 
 struct Layout {
   double page_w = 0.0, page_h = 0.0;  // px
@@ -190,29 +133,6 @@ void set_fill(int color, double opacity) {
 }
 
 }  // namespace
-
-std::vector<std::size_t> decimate_polyline(const std::vector<double>& x, const std::vector<double>& y,
-                                           double tolerance, std::size_t max_points) {
-  std::vector<std::size_t> out;
-  const std::size_t n = std::min(x.size(), y.size());
-  std::vector<std::size_t> run;
-  auto flush = [&] {
-    if (run.empty()) return;
-    if (run.size() > max_points) run = column_extremes(x, y, run);
-    rdp(x, y, run, tolerance, out);
-    run.clear();
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::isfinite(x[i]) && std::isfinite(y[i])) {
-      run.push_back(i);
-    } else {
-      flush();
-      out.push_back(i);  // the break
-    }
-  }
-  flush();
-  return out;
-}
 
 std::string render_svg(const PlotSpec& spec) {
   std::lock_guard<std::mutex> lock(plplot_mutex());
@@ -339,7 +259,7 @@ std::string render_svg(const PlotSpec& spec) {
   // Marker labels above the frame, beside their line: rows assigned greedily by overlap.
   L.vx0 = 0.10 * W;
   L.vx1 = 0.95 * W;
-  struct MarkerLabel { double x_px, w, x0 = 0.0, x1 = 0.0; bool left = false; int row = 0; const PlotMarker* m; };
+  using plot_layout::MarkerLabel;
   std::vector<MarkerLabel> labels;
   for (const PlotMarker& mk : spec.markers) {
     const double x = transform(mk.x, spec.log_x);
@@ -349,77 +269,7 @@ std::string render_svg(const PlotSpec& spec) {
   }
   // The strip spans the page, the legend column included (the legend starts below the strip).
   const double strip_right = (legend_right ? W + legend_w + 10.0 : W) - 4.0;
-  // Rows of the strip, bottom up.  A marker's line rises from the frame to its label's row, so
-  // besides keeping labels of one row apart, a label must not lie across the line of a marker
-  // whose label is in a higher row.  Each label goes right or left of its line (where the strip
-  // has room); the rows and sides are found by a depth-first search for the fewest rows with
-  // no label crossed by a line (markers are few; the search is capped), and where none exists,
-  // greedily with labels merely kept apart.
-  std::sort(labels.begin(), labels.end(), [](const MarkerLabel& a, const MarkerLabel& b) { return a.x_px > b.x_px; });
-  const std::size_t k_labels = labels.size();
-  std::vector<std::vector<bool>> sides(k_labels);
-  for (std::size_t i = 0; i < k_labels; ++i) {
-    const MarkerLabel& ml = labels[i];
-    if (ml.x_px + 6.0 + ml.w <= strip_right) sides[i].push_back(false);
-    if (ml.x_px - 6.0 - ml.w >= 4.0) sides[i].push_back(true);
-    if (sides[i].empty()) sides[i].push_back(ml.x_px - L.vx0 > strip_right - ml.x_px);  // too long: the wider side
-  }
-  auto place = [&](std::size_t i, bool left, int row) {
-    MarkerLabel& ml = labels[i];
-    ml.left = left;
-    ml.x0 = left ? ml.x_px - 6.0 - ml.w : ml.x_px;
-    ml.x1 = left ? ml.x_px : ml.x_px + 6.0 + ml.w;
-    ml.row = row;
-  };
-  // Whether label i (placed) clashes with none of labels 0..i-1.
-  auto fits = [&](std::size_t i, bool lines) {
-    const MarkerLabel& ml = labels[i];
-    for (std::size_t q = 0; q < i; ++q) {
-      const MarkerLabel& p = labels[q];
-      if (p.row == ml.row && p.x1 + 8.0 > ml.x0 && ml.x1 + 8.0 > p.x0) return false;  // one row: apart
-      if (!lines) continue;
-      if (p.row > ml.row && p.x_px > ml.x0 - 4.0 && p.x_px < ml.x1 + 4.0) return false;  // p's line crosses ml
-      if (p.row < ml.row && ml.x_px > p.x0 - 4.0 && ml.x_px < p.x1 + 4.0) return false;  // ml's line crosses p
-    }
-    return true;
-  };
-  std::vector<MarkerLabel> best;
-  int rows = std::numeric_limits<int>::max();
-  long nodes = 0;
-  auto search = [&](auto&& self, std::size_t i, int used) -> void {
-    if (++nodes > 100000 || used >= rows) return;
-    if (i == k_labels) {
-      rows = used;
-      best = labels;
-      return;
-    }
-    // Any row below the best count so far (a row left empty for now may be filled by a later
-    // label; rows that stay empty are removed below without changing any relation).
-    for (int r = 0; r < static_cast<int>(k_labels) && r + 1 < rows; ++r)
-      for (const bool left : sides[i]) {
-        place(i, left, r);
-        if (fits(i, true)) self(self, i + 1, std::max(used, r + 1));
-      }
-  };
-  if (k_labels > 0) search(search, 0, 0);
-  if (rows != std::numeric_limits<int>::max()) {
-    labels = best;
-    std::vector<int> used_rows;
-    for (const MarkerLabel& ml : labels) used_rows.push_back(ml.row);
-    std::sort(used_rows.begin(), used_rows.end());
-    used_rows.erase(std::unique(used_rows.begin(), used_rows.end()), used_rows.end());
-    for (MarkerLabel& ml : labels)
-      ml.row = static_cast<int>(std::lower_bound(used_rows.begin(), used_rows.end(), ml.row) - used_rows.begin());
-    rows = static_cast<int>(used_rows.size());
-  } else {
-    rows = 0;
-    for (std::size_t i = 0; i < k_labels; ++i) {
-      int row = 0;
-      for (place(i, sides[i].front(), row); !fits(i, false);) place(i, sides[i].front(), ++row);
-      rows = std::max(rows, row + 1);
-    }
-  }
-  if (k_labels == 0) rows = 0;
+  const int rows = plot_layout::place_marker_labels(labels, L.vx0, strip_right);
   L.marker_rows = rows;
   const double strip_h = L.marker_rows * kRowPx + (L.marker_rows ? 6.0 : 0.0);
 

@@ -2,5 +2,10 @@
 sjacert_library(optimization FOLDER analysis/optimization
   SOURCES
     gain_cost.cpp
-    gain_optimization.cpp)
+    gain_point_certificate.cpp
+    gain_optimization.cpp
+  INTERNAL_HEADERS
+    gain_constraints.hpp
+    gain_point_certificate.hpp
+    gain_variables.hpp)
 target_link_libraries(sjacert_optimization PUBLIC sjacert::box sjacert::certificate sjacert::simulation PRIVATE fmt::fmt)

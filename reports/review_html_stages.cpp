@@ -1,0 +1,145 @@
+// The review report's sections on the region, optimization and identification stages and on
+// reproduction (reports/review_html_parts.hpp).
+#include "reports/review_html_parts.hpp"
+
+#include <fmt/format.h>
+
+#include "reports/gain_optimization_report.hpp"
+#include "reports/region_report.hpp"
+
+namespace sjacert::review_parts {
+
+/// The verdict row of a condition, for the sections that repeat it.
+const json& verdict_of(const json& cert, const std::string& condition) {
+  static const json kNull = nullptr;
+  for (const json& v : at(cert, {"summary"}))
+    if (text(at(v, {"condition"})) == condition) return v;
+  return kNull;
+}
+
+std::string verdict_line(const json& cert, const std::string& condition) {
+  const json& v = verdict_of(cert, condition);
+  if (v.is_null()) return std::string();
+  return fmt::format("<p class=\"stage-verdict\" data-condition=\"{}\" data-status=\"{}\">{} <strong>{}</strong>: {} "
+                     "<span class=\"muted\">[{}]</span></p>\n",
+                     h(condition), h(text(at(v, {"status"}))), badge(text(at(v, {"status"}))),
+                     h(pretty(text(at(v, {"title"})))), h(pretty(text(at(v, {"value_text"})))),
+                     h(text(at(v, {"guarantee_text"}))));
+}
+
+/// A text rendering of the stage (the one its own command prints), folded.
+std::string text_block(const std::string& summary, const std::string& body) {
+  return "<details class=\"text\"><summary>" + h(summary) + "</summary><pre>" + h(body) + "</pre></details>\n";
+}
+
+std::string region_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
+  const json& g = at(cert, {"results", "region"});
+  std::string o = "<section id=\"region\">\n<h2>8. Attraction region versus k<sub>s</sub></h2>\n";
+  if (!present(g) || !r.region) return o + absent_section(g) + "</section>\n";
+  const json& plan = at(cert, {"review", "plan", "region"});
+  o += verdict_line(cert, "region") + verdict_line(cert, "box_ks");
+  o += fmt::format("<p>k<sub>s</sub> = c&middot;k<sub>s0</sub> for {} scale(s) c in [{}, {}] at &theta;&#770;, with "
+                   "&beta; = {} ({}); {} basin direction(s), {} uniform box points besides the vertices. {}</p>\n",
+                   hnum(at(plan, {"scale_steps"})), hnum(at(plan, {"scale_min"})), hnum(at(plan, {"scale_max"})),
+                   vector_html(at(g, {"beta"})), h(text(at(g, {"beta_note"}))), hnum(at(plan, {"directions"})),
+                   hnum(at(plan, {"box_samples"})), h(text(at(g, {"message"}))));
+  o += "<table class=\"data\"><thead><tr><th>c</th><th>R (46)</th><th>R (W)</th><th>box R (46)</th><th>box R (W)</th>"
+       "<th>basin min at &theta;&#770;</th><th>basin min at the box's worst point</th><th>peak |u| [deg]</th></tr>"
+       "</thead><tbody>\n";
+  auto radius = [](const json& value, const json& status) {
+    return value.is_number() ? hnum(value) : "<span class=\"na\">" + h(text(status)) + "</span>";
+  };
+  for (const json& p : at(g, {"points"})) {
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     hnum(at(p, {"scale"})), radius(at(p, {"certified_radius"}), at(p, {"certified", "paper", "status"})),
+                     radius(at(p, {"certified_radius_W"}), at(p, {"certified", "W", "status"})),
+                     radius(at(p, {"box", "paper", "radius"}), at(p, {"box", "paper", "status"})),
+                     radius(at(p, {"box", "W", "radius"}), at(p, {"box", "W", "status"})),
+                     radius(at(p, {"basin_min"}), at(p, {"basin_status"})),
+                     radius(at(p, {"basin_worst_min"}), at(p, {"basin_status"})), hnum(at(p, {"peak_u"}), 4));
+  }
+  o += "</tbody></table>\n<ul class=\"muted\">\n";
+  for (const auto& [label, key] : {std::pair{"certified radius", "certified_radius"}, std::pair{"box", "box"},
+                                   std::pair{"basin", "basin"}})
+    o += fmt::format("<li>{}: {}</li>\n", label, h(text(at(g, {"guarantees", key}))));
+  o += "</ul>\n";
+  o += figures_html(figures, "region");
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  region_text(r.configuration.scenario, *r.region));
+  return o + "</section>\n";
+}
+
+std::string optimization_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
+  const json& g = at(cert, {"results", "optimization"});
+  std::string o = "<section id=\"optimization\">\n<h2>9. Gain optimization</h2>\n";
+  if (!present(g) || !r.optimization) return o + absent_section(g) + "</section>\n";
+  const json& plan = at(cert, {"review", "plan", "optimization"});
+  o += verdict_line(cert, "optimization");
+  if (!r.optimization->certificate_lost.empty()) {
+    std::vector<std::string> lost;
+    for (CertificateCondition c : r.optimization->certificate_lost) lost.push_back(h(std::string(certificate_condition_label(c))));
+    o += fmt::format("<p><span class=\"badge fails\">certificate lost</span> the best gains fail {}, which the start "
+                     "gains satisfy: they are not a certified tuning.</p>\n",
+                     fmt::join(lost, ", "));
+  }
+  o += fmt::format("<p>{} <span class=\"muted\">({}: {} of {} evaluations)</span></p>\n", h(text(at(g, {"message"}))),
+                   h(text(at(g, {"algorithm"}))), hnum(at(g, {"evaluations"})), hnum(at(plan, {"budget"})));
+  o += fmt::format("<p>Generalization: <strong>{}</strong> &mdash; {}</p>\n", h(text(at(g, {"generalization", "verdict"}))),
+                   h(text(at(g, {"generalization", "message"}))));
+  o += "<table class=\"data\"><thead><tr><th></th><th>start (configured)</th><th>best (optimized)</th></tr></thead>"
+       "<tbody>\n";
+  auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
+    o += "<tr><th>" + name + "</th><td>" + a + "</td><td>" + b + "</td></tr>\n";
+  };
+  row("k<sub>s</sub>", vector_html(at(g, {"start", "ks"}), 4), vector_html(at(g, {"best", "ks"}), 4));
+  row("&beta;", vector_html(at(g, {"start", "beta"}), 4), vector_html(at(g, {"best", "beta"}), 4));
+  row("&gamma;", hnum(at(g, {"start", "gamma"}), 4), hnum(at(g, {"best", "gamma"}), 4));
+  for (const auto& [set, label] : {std::pair{"training", "training"}, std::pair{"validation", "validation (held out)"}})
+    row(fmt::format("{} cost ({} cases, seed {})", label, num(at(g, {set, "cases"})), num(at(g, {set, "seed"}))),
+        hnum(at(g, {set, "start", "cost"}), 5), hnum(at(g, {set, "best", "cost"}), 5));
+  o += "</tbody></table>\n";
+  o += fmt::format("<p class=\"muted\">best gains: {}; costs: sampled (case k of a set draws stream (seed, k)).</p>\n",
+                   h(text(at(g, {"best", "guarantee"}))));
+  o += figures_html(figures, "optimization");
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  gain_optimization_text(r.configuration.scenario, *r.optimization));
+  return o + "</section>\n";
+}
+
+std::string identification_section(const json& cert) {
+  const json& r = at(cert, {"results", "identification"});
+  std::string o = "<section id=\"identification\">\n<h2>10. SJA parameter identification</h2>\n";
+  if (!present(r)) return o + absent_section(r) + "</section>\n";
+  return o + "<pre>" + h(r.dump(2)) + "</pre>\n</section>\n";
+}
+
+std::string reproduction_section(const json& cert) {
+  const json& r = at(cert, {"reproduction"});
+  const json& env = at(cert, {"environment"});
+  std::string o = "<section id=\"reproduction\">\n<h2>11. Reproduction</h2>\n<table class=\"kv\">\n";
+  auto row = [&](const std::string& k, const std::string& v) { o += "<tr><th>" + k + "</th><td>" + v + "</td></tr>\n"; };
+  row("command", "<code>" + h(text(at(r, {"command"}))) + "</code>");
+  row("check it", "<code>sjacert review --verify certificate.json</code> (recomputes everything from the embedded "
+                  "scenario; exit 0 when every number reproduces)");
+  row("sjacert", h(text(at(r, {"sjacert_version"}))) + ", commit <code>" + h(text(at(r, {"git_commit"}))) + "</code>");
+  std::string seeds;
+  for (auto it = at(r, {"seeds"}).begin(); it != at(r, {"seeds"}).end(); ++it)
+    seeds += (seeds.empty() ? "" : ", ") + it.key() + " " + num(it.value());
+  row("seeds", h(seeds));
+  row("scenario SHA-256", "<code>" + h(text(at(r, {"scenario_sha256"}))) + "</code>");
+  // The environment: reported, not compared by --verify.
+  row("run as", "<code>" + h(text(at(env, {"command_line"}))) + "</code>");
+  row("compiler", h(text(at(env, {"compiler"}))));
+  row("date (UTC)", h(text(at(env, {"date"}))));
+  row("threads, processes", hnum(at(env, {"threads"})) + ", " + hnum(at(env, {"processes"})) +
+                                " (no number depends on them)");
+  std::string times;
+  for (auto it = at(env, {"run_times"}).begin(); it != at(env, {"run_times"}).end(); ++it)
+    times += (times.empty() ? "" : ", ") + it.key() + " " + num(it.value(), 3) + " s";
+  row("run times", h(times));
+  const json& v = at(cert, {"verification"});
+  row("what --verify compares", h("bit for bit: " + text(at(v, {"exact"})) + "; within a tolerance: " +
+                                  text(at(v, {"tolerance"})) + "; " + text(at(v, {"reported"}))));
+  return o + "</table>\n</section>\n";
+}
+}  // namespace sjacert::review_parts
