@@ -41,6 +41,10 @@ struct Context {
   const std::function<void(const MinimizeProgress&)>* progress = nullptr;
   int budget = 0;
   MinimizePhase phase = MinimizePhase::Initial;
+  /// A hard cap on the evaluations of the running phase (0: none): the phase is stopped when
+  /// `evaluations` reaches `cap_at`, and `capped` records that the cap stopped it.
+  int cap_at = 0;
+  bool capped = false;
 
   std::vector<int> free_index;  // reduced coordinate -> full coordinate
   Eigen::VectorXd full;         // workspace: the full point
@@ -95,6 +99,10 @@ struct Context {
       e.c = std::move(v.c);
     }
     ++evaluations;
+    if (cap_at > 0 && evaluations >= cap_at) {
+      capped = true;
+      nlopt_force_stop(active);
+    }
     // NaN would derail the algorithms; treat it as +∞ (never the minimum).
     if (std::isnan(e.f)) e.f = kInf;
     for (Eigen::Index j = 0; j < e.c.size(); ++j)
@@ -139,7 +147,7 @@ struct Context {
 double trampoline(unsigned dim, const double* x, double* grad, void* data) {
   auto* c = static_cast<Context*>(data);
   (void)grad;  // derivative-free algorithms only
-  if (c->error) {  // stopped: do not call the objective again
+  if (c->error || c->capped) {  // stopped: do not call the objective again
     nlopt_force_stop(c->active);
     return kInf;
   }
@@ -155,7 +163,7 @@ double trampoline(unsigned dim, const double* x, double* grad, void* data) {
 void constraint_trampoline(unsigned m, double* result, unsigned dim, const double* x, double* grad, void* data) {
   auto* c = static_cast<Context*>(data);
   (void)grad;
-  if (!c->error) {
+  if (!c->error && !c->capped) {
     try {
       const Entry& e = c->evaluate(x, dim);
       for (unsigned j = 0; j < m; ++j) result[j] = e.c(j);
@@ -368,8 +376,12 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
       nlopt_set_maxeval(sub.get(), std::max(50, options.local_max_evaluations / 10));
       nlopt_set_local_optimizer(g.get(), sub.get());  // NLopt keeps a copy
     }
+    if (galg == NLOPT_GN_CRS2_LM) c.cap_at = c.evaluations + options.global_max_evaluations;
     gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, 1.0, options.global_xtol_rel, 0.0, x,
                    result.global_constraint_handling);
+    if (c.capped && gr == NLOPT_FORCED_STOP) gr = NLOPT_MAXEVAL_REACHED;
+    c.cap_at = 0;
+    c.capped = false;
     result.global_result = result_name(gr);
   } else {
     result.global_result = "none";
@@ -446,6 +458,34 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
 }
 
 }  // namespace
+
+int default_population(GlobalAlgorithm global, int dimension) {
+  switch (global) {
+    case GlobalAlgorithm::Crs2: return 10 * (dimension + 1);
+    case GlobalAlgorithm::Isres: return 20 * (dimension + 1);
+    case GlobalAlgorithm::DirectL:
+    case GlobalAlgorithm::MlslLds:
+    case GlobalAlgorithm::None: break;
+  }
+  return 0;
+}
+
+SearchBudget search_budget(GlobalAlgorithm global, LocalAlgorithm local, int dimension, int budget,
+                           double global_share, int start_evaluations) {
+  SearchBudget b;
+  const int after_start = budget - start_evaluations;
+  b.global_max_evaluations =
+      local == LocalAlgorithm::None    ? after_start
+      : global == GlobalAlgorithm::None ? 1
+                                        : std::max(1, static_cast<int>(std::lround(global_share * budget)) - start_evaluations);
+  b.local_max_evaluations = local == LocalAlgorithm::None    ? 0
+                            : global == GlobalAlgorithm::None ? after_start
+                                                              : std::max(1, after_start - b.global_max_evaluations);
+  const int population = default_population(global, dimension);
+  if (population > 0 && population > b.global_max_evaluations / 2)
+    b.global_population = std::max(dimension + 2, b.global_max_evaluations / 2);
+  return b;
+}
 
 GlobalMinimizeResult global_minimize(const Objective& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
                                      const GlobalMinimizeOptions& options) {

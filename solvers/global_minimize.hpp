@@ -6,6 +6,9 @@
 ///  - stopping criteria are always set (NLopt disables all of them by default, so an unset
 ///    criterion means "run forever"): an evaluation budget per phase and relative x / absolute
 ///    f tolerances;
+///  - the global phase of CRS2 never exceeds its budget: NLopt's CRS2 checks maxeval only after
+///    a trial point that fails to replace the worst one, so a run of successful trials would go
+///    past it; the wrapper stops it at the budget (reported as maxeval_reached);
 ///  - an exception thrown by the objective is caught, NLopt is stopped, and the *original*
 ///    exception is rethrown (NLopt itself would turn it into a generic std::runtime_error);
 ///  - NLopt's result codes become a status and a message; roundoff_limited is not an error:
@@ -159,6 +162,29 @@ struct GlobalMinimizeResult {
   std::string global_constraint_handling = "none";
   std::string local_constraint_handling = "none";
 };
+
+/// NLopt's own population of a global algorithm in `dimension` free coordinates: 10(d+1) for
+/// CRS2 (Kaelo and Ali's suggestion, NLopt's crs.c) and 20(d+1) for ISRES (isres.c); 0 for
+/// the algorithms without a population.
+int default_population(GlobalAlgorithm global, int dimension);
+
+/// How an evaluation budget is shared by the phases of a search (search_budget).
+struct SearchBudget {
+  int global_max_evaluations = 0;  ///< GlobalMinimizeOptions::global_max_evaluations
+  int local_max_evaluations = 0;   ///< GlobalMinimizeOptions::local_max_evaluations
+  int global_population = 0;       ///< GlobalMinimizeOptions::global_population (0: NLopt's)
+};
+
+/// The phases' shares of `budget` evaluations in all, `start_evaluations` of which were made
+/// before the search (the caller's own start point).  The global phase gets
+/// round(global_share · budget) − start_evaluations of them (at least 1), the polish the rest
+/// (at least 1); a phase that is not run gets nothing and the other one everything (the global
+/// phase at least 1: the wrapper needs one).  CRS2 and ISRES evaluate their whole population
+/// before they iterate, so a population that would not fit in half of the global phase is cut
+/// to that half, and to no fewer than d + 2 points (a simplex of the d free coordinates and
+/// one point to reflect: below d + 1 NLopt refuses the run).
+SearchBudget search_budget(GlobalAlgorithm global, LocalAlgorithm local, int dimension, int budget,
+                           double global_share, int start_evaluations = 1);
 
 /// f is called with points inside [lo, hi].  Throws std::invalid_argument for a bad box;
 /// rethrows whatever f throws.

@@ -274,23 +274,13 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     GlobalMinimizeOptions go;
     go.global = options.global;
     go.local = options.local;
-    const int after_start = options.budget - 1;
-    const int global_budget = options.local == LocalAlgorithm::None   ? after_start
-                              : options.global == GlobalAlgorithm::None ? 1
-                                                                        : std::max(1, static_cast<int>(std::lround(
-                                                                                          options.global_share * options.budget)) - 1);
-    go.global_max_evaluations = global_budget;
-    go.local_max_evaluations = options.local == LocalAlgorithm::None ? 0
-                               : options.global == GlobalAlgorithm::None
-                                   ? after_start
-                                   : std::max(1, after_start - global_budget);
-    // CRS2 and ISRES fill a population of 10(d+1) / 20(d+1) points before they iterate; on a
-    // small budget keep it to half of the global stage (and at least d + 2).
-    const int d = vars.size();
-    const int default_population = options.global == GlobalAlgorithm::Isres ? 20 * (d + 1) : 10 * (d + 1);
-    if ((options.global == GlobalAlgorithm::Crs2 || options.global == GlobalAlgorithm::Isres) &&
-        default_population > global_budget / 2)
-      go.global_population = std::max(d + 2, global_budget / 2);
+    // The start is the search's first evaluation; CRS2 and ISRES populations that a small
+    // budget cannot fill are cut (solvers/global_minimize.hpp).
+    const SearchBudget budget =
+        search_budget(options.global, options.local, vars.size(), options.budget, options.global_share);
+    go.global_max_evaluations = budget.global_max_evaluations;
+    go.local_max_evaluations = budget.local_max_evaluations;
+    go.global_population = budget.global_population;
     go.global_start = x_start;
     go.initial_points = {x_start};
     go.local_xtol_rel = 0.0;

@@ -1,5 +1,6 @@
 // The NLopt wrapper: finds known minima, keeps stopping criteria, rethrows the objective's own
 // exception type.
+#include <cmath>
 #include <stdexcept>
 
 #include <catch2/catch.hpp>
@@ -184,4 +185,96 @@ TEST_CASE("a polish without a global phase starts from the best initial point", 
   const auto r = global_minimize(f, Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0), o);
   CHECK(r.x(0) == Approx(0.3).margin(1e-6));
   CHECK(r.global_result == "none");
+}
+
+TEST_CASE("CRS2 stops at its budget even where NLopt's own check would let it run on", "[global_minimize]") {
+  // NLopt's CRS2 checks maxeval only after a trial that fails to replace the worst point; on a
+  // convex bowl most trials succeed, so without the wrapper's cap a run goes past its budget
+  // (with NLopt 2.7, 1-D, population 3: 46 calls on a budget of 44, 70 on 61).  Every budget
+  // from the population up to 200 must hold, and the phase then reports maxeval_reached.
+  auto bowl = [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); };
+  for (int d = 1; d <= 3; ++d) {
+    for (int budget = d + 3; budget <= 200; budget += 7) {
+      int calls = 0;
+      auto counted = [&](const Eigen::Ref<const Eigen::VectorXd>& x) {
+        ++calls;
+        return bowl(x);
+      };
+      GlobalMinimizeOptions o;
+      o.global = GlobalAlgorithm::Crs2;
+      o.global_max_evaluations = budget;
+      o.global_population = d + 2;
+      o.local = LocalAlgorithm::None;
+      o.seed = 7;
+      o.global_start = Eigen::VectorXd::Constant(d, 1.5);
+      const auto r = global_minimize(counted, Eigen::VectorXd::Constant(d, -1.0), Eigen::VectorXd::Constant(d, 2.0), o);
+      INFO("d = " << d << ", budget " << budget);
+      CHECK(calls <= budget);
+      CHECK(r.evaluations == calls);
+      CHECK(r.status != GlobalMinimizeStatus::Failed);
+      if (calls == budget) CHECK(r.global_result == "maxeval_reached");
+    }
+  }
+  // The same cap holds for CRS2 inside the augmented Lagrangian (a constrained run).
+  for (int budget = 10; budget <= 120; budget += 11) {
+    int calls = 0;
+    auto g = [&](const Eigen::Ref<const Eigen::VectorXd>& x) {
+      ++calls;
+      return projection_problem(x);
+    };
+    GlobalMinimizeOptions o;
+    o.global = GlobalAlgorithm::Crs2;
+    o.global_max_evaluations = budget;
+    o.global_population = 4;
+    o.local = LocalAlgorithm::None;
+    o.seed = 3;
+    const auto r = constrained_minimize(g, 1, Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3), o);
+    INFO("constrained, budget " << budget);
+    CHECK(calls <= budget);
+    CHECK(r.evaluations == calls);
+  }
+}
+
+TEST_CASE("the search budget: the phases share it, CRS2 and ISRES populations fit half the global phase",
+          "[global_minimize]") {
+  // The rule stated in global_minimize.hpp, checked as its properties over a grid.
+  for (const GlobalAlgorithm g : {GlobalAlgorithm::DirectL, GlobalAlgorithm::MlslLds, GlobalAlgorithm::Crs2,
+                                  GlobalAlgorithm::Isres, GlobalAlgorithm::None})
+    for (const LocalAlgorithm l : {LocalAlgorithm::NelderMead, LocalAlgorithm::Cobyla, LocalAlgorithm::None})
+      for (int d = 1; d <= 9; d += 4)
+        for (int budget : {3, 10, 41, 200, 5000})
+          for (double share : {0.25, 0.5, 0.8}) {
+            INFO(to_string(g) << " + " << to_string(l) << ", d = " << d << ", budget " << budget << ", share " << share);
+            const SearchBudget b = search_budget(g, l, d, budget, share);
+            const int after_start = budget - 1;
+            CHECK(b.global_max_evaluations >= 1);
+            if (l == LocalAlgorithm::None) {
+              CHECK(b.local_max_evaluations == 0);
+              CHECK(b.global_max_evaluations == after_start);
+            } else if (g == GlobalAlgorithm::None) {
+              CHECK(b.global_max_evaluations == 1);
+              CHECK(b.local_max_evaluations == after_start);
+            } else {
+              // round(share · budget) evaluations up to the end of the global phase, the start included.
+              const int global_end = static_cast<int>(std::floor(share * budget + 0.5));
+              CHECK(b.global_max_evaluations == std::max(1, global_end - 1));
+              CHECK(b.local_max_evaluations >= 1);
+              if (global_end - 1 >= 1 && global_end < budget)
+                CHECK(b.global_max_evaluations + b.local_max_evaluations == after_start);
+            }
+            const int own = g == GlobalAlgorithm::Crs2 ? 10 * (d + 1) : g == GlobalAlgorithm::Isres ? 20 * (d + 1) : 0;
+            CHECK(default_population(g, d) == own);
+            if (own == 0 || own <= b.global_max_evaluations / 2) {
+              CHECK(b.global_population == 0);  // NLopt's own population fits
+            } else {
+              CHECK(b.global_population >= d + 2);  // a simplex and one point to reflect
+              CHECK(b.global_population == std::max(d + 2, b.global_max_evaluations / 2));
+              CHECK(b.global_population < own);
+            }
+          }
+  // Another start count moves the split by as much.
+  const SearchBudget one = search_budget(GlobalAlgorithm::Crs2, LocalAlgorithm::Bobyqa, 3, 400, 0.5);
+  const SearchBudget three = search_budget(GlobalAlgorithm::Crs2, LocalAlgorithm::Bobyqa, 3, 400, 0.5, 3);
+  CHECK(one.global_max_evaluations == three.global_max_evaluations + 2);
+  CHECK(one.local_max_evaluations == three.local_max_evaluations);
 }
