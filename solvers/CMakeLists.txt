@@ -7,6 +7,7 @@ sjacert_library(solvers FOLDER solvers
     matrix_exponential.cpp
     branch_and_bound.cpp
     global_minimize.cpp
+    trust_region.cpp
     ode.cpp
     parallel_for.cpp
     distributed.cpp

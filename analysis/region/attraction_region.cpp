@@ -11,6 +11,7 @@
 #include "model/state_order.hpp"
 #include "model/validation.hpp"
 #include "solvers/random_stream.hpp"
+#include "solvers/trust_region.hpp"
 
 namespace sjacert {
 
@@ -19,67 +20,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::string_view kNoSet = "no certified set: ";
-
-/// The trust-region maximum max_{‖e‖=R} ½eᵀHe + gᵀe through its dual (see the header):
-/// U(μ) = ½ Σ ĝ_i²/(μ − λ_i) + ½ μ R² ≥ the max for every μ > λ_max, with equality at the
-/// minimiser, where φ(μ) = Σ ĝ_i²/(μ − λ_i)² = R².  Returns U at the bisected μ (an upper
-/// bound in any case) and the primal point e(μ) = (μI − H)⁻¹g scaled to norm R.
-struct TrustRegionMax {
-  double value = 0.0;
-  Eigen::VectorXd point;
-};
-
-TrustRegionMax trust_region_max(const Eigen::VectorXd& lambda, const Eigen::MatrixXd& U, const Eigen::VectorXd& g,
-                                double R, bool want_point) {
-  TrustRegionMax out;
-  const Eigen::Index n = lambda.size();
-  const double lmax = lambda(n - 1);
-  const Eigen::VectorXd gh = U.transpose() * g;
-  const double gnorm = gh.norm();
-  auto value_at = [&](double t) {  // U(λ_max + t)
-    double v = 0.5 * (lmax + t) * R * R;
-    for (Eigen::Index i = 0; i < n; ++i) v += 0.5 * gh(i) * gh(i) / (lmax + t - lambda(i));
-    return v;
-  };
-  auto phi = [&](double t) {
-    double s = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double d = lmax + t - lambda(i);
-      s += gh(i) * gh(i) / (d * d);
-    }
-    return s;
-  };
-  double t = 0.0;
-  if (gnorm == 0.0 || R == 0.0) {
-    // g = 0: the max is ½λ_max R² exactly (e along the top eigenvector); R = 0: the value 0.
-    out.value = 0.5 * lmax * R * R;
-    if (want_point) out.point = R * U.col(n - 1);
-    return out;
-  }
-  // φ decreases from +∞ (or a finite value in the hard case) to 0 on t ∈ (0, ∞); at
-  // t_hi = ‖g‖/R every denominator is ≥ t_hi, so φ(t_hi) ≤ R².
-  const double t_lo = 1e-13 * std::max(1.0, std::abs(lmax));
-  double hi = std::max(gnorm / R, t_lo);
-  if (phi(t_lo) <= R * R) {
-    t = t_lo;  // hard case (or nearly): U is nondecreasing in t, its infimum is at t → 0
-  } else {
-    double lo = t_lo;
-    for (int it = 0; it < 200 && hi > lo * (1.0 + 1e-15); ++it) {
-      const double mid = std::sqrt(lo * hi);
-      (phi(mid) > R * R ? lo : hi) = mid;
-    }
-    t = hi;
-  }
-  out.value = value_at(t);
-  if (want_point) {
-    Eigen::VectorXd w(n);
-    for (Eigen::Index i = 0; i < n; ++i) w(i) = gh(i) / (lmax + t - lambda(i));
-    Eigen::VectorXd e = U * w;
-    const double en = e.norm();
-    out.point = en > 0.0 ? Eigen::VectorXd(e * (R / en)) : Eigen::VectorXd(R * U.col(n - 1));
-  }
-  return out;
-}
 
 const char* status_text(RegionStatus s) {
   switch (s) {
@@ -257,12 +197,12 @@ RegionPoint AttractionRegionAnalyzer::prepare(const SjaParameters& theta_star, c
 double AttractionRegionAnalyzer::sphere_max(const InitialLevel& v, double R, RadiusMethod method) const {
   const Eigen::Index n = v.g0.size();
   if (method == RadiusMethod::CauchySchwarz)
-    return trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, v.g0, R, false).value + v.beta_Q.norm() * R + v.c0;
+    return trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, v.g0, R).value + v.beta_Q.norm() * R + v.c0;
   double best = -kInf;
   Eigen::VectorXd g(n);
   for (std::uint64_t mask = 0; mask < (std::uint64_t{1} << n); ++mask) {
     for (Eigen::Index i = 0; i < n; ++i) g(i) = v.g0(i) + ((mask >> i) & 1u ? -v.beta_Q(i) : v.beta_Q(i));
-    best = std::max(best, trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, g, R, false).value);
+    best = std::max(best, trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, g, R).value);
   }
   return best + v.c0;
 }
@@ -279,7 +219,7 @@ std::pair<double, Eigen::VectorXd> AttractionRegionAnalyzer::radius_for_level(co
     Eigen::VectorXd g(n);
     for (std::uint64_t mask = 0; mask < (std::uint64_t{1} << n); ++mask) {
       for (Eigen::Index i = 0; i < n; ++i) g(i) = v.g0(i) + ((mask >> i) & 1u ? -v.beta_Q(i) : v.beta_Q(i));
-      if (!(trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, g, R, false).value + v.c0 < level)) return false;
+      if (!(trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, g, R).value + v.c0 < level)) return false;
     }
     return true;
   };
@@ -300,7 +240,7 @@ std::pair<double, Eigen::VectorXd> AttractionRegionAnalyzer::radius_for_level(co
   for (std::uint64_t mask = 0; mask < patterns; ++mask) {
     for (Eigen::Index i = 0; i < n; ++i)
       g(i) = v.g0(i) + (method == RadiusMethod::SignPatterns ? ((mask >> i) & 1u ? -v.beta_Q(i) : v.beta_Q(i)) : 0.0);
-    TrustRegionMax t = trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, g, lo, true);
+    TrustRegionMax t = trust_region_max(v.H0_eigenvalues, v.H0_eigenvectors, g, lo, TrustRegionOutput::ValueAndPoint);
     if (t.value > best) {
       best = t.value;
       boundary = std::move(t.point);
