@@ -220,6 +220,21 @@ sjacert_golden(analyze_small_json ARGS analyze --config ${G}/small_2x4.toml --js
 sjacert_golden(certify_small ARGS certify --config ${G}/small_2x4.toml)
 sjacert_golden(certify_small_json ARGS certify --config ${G}/small_2x4.toml --json)
 sjacert_golden(envelope_small ARGS envelope --config ${G}/small_2x4.toml --steps 3 --samples 2000)
+# Every other renderer, text and JSON, on the same small scenario with small budgets.
+sjacert_golden(envelope_small_json ARGS envelope --config ${G}/small_2x4.toml --steps 3 --samples 2000 --json)
+sjacert_golden(design_small ARGS design --config ${G}/small_2x4.toml --orderings --cases 4)
+sjacert_golden(design_small_json ARGS design --config ${G}/small_2x4.toml --orderings --cases 4 --json)
+sjacert_golden(simulate_small ARGS simulate --config ${G}/small_2x4.toml)
+sjacert_golden(simulate_small_json ARGS simulate --config ${G}/small_2x4.toml --json)
+sjacert_golden(montecarlo_small ARGS montecarlo --config ${G}/small_2x4.toml --cases 6 --seed 3)
+sjacert_golden(montecarlo_small_json ARGS montecarlo --config ${G}/small_2x4.toml --cases 6 --seed 3 --json)
+sjacert_golden(region_small ARGS region --config ${G}/small_2x4.toml --ks-scale 0.5:2:3 --directions 2)
+sjacert_golden(region_small_json ARGS region --config ${G}/small_2x4.toml --ks-scale 0.5:2:3 --directions 2 --json)
+sjacert_golden(optimize_small ARGS optimize --config ${G}/small_2x4.toml --budget 8 --train-cases 3 --validate-cases 3)
+sjacert_golden(optimize_small_json ARGS optimize --config ${G}/small_2x4.toml --budget 8 --train-cases 3 --validate-cases 3 --json)
+sjacert_golden(identify_small ARGS identify --bench ${G}/bench_small.csv)
+sjacert_golden(identify_small_json ARGS identify --bench ${G}/bench_small.csv --json)
+sjacert_golden(review_small ARGS review --config ${G}/small_2x4.toml --quick --skip identification)
 set(_analyze_keys
   decomposition.exists decomposition.minors decomposition.pivots decomposition.pivot_threshold
   decomposition.failed_minor decomposition.S decomposition.T decomposition.S_eigenvalues decomposition.residual

@@ -1,7 +1,7 @@
 # Golden-file test of a report: runs one command and compares its standard output with a file
 # kept in tests/golden/, so that any change of a report shows up as a failing test with a diff.
-# Lines that name the build (version, commit), a time or the thread count are dropped, and the
-# path of the golden directory is written <tests/golden>.
+# Lines that name the build (version, commit), a time or the thread count are dropped, a thread
+# count inside a line is written <n>, and the path of the golden directory is written <tests/golden>.
 #   cmake -DEXE=... -DCMD="a;b" -DGOLDEN=file -DACTUAL=file -P golden.cmake
 # With the environment variable SJACERT_UPDATE_GOLDEN=1 the golden file is rewritten instead
 # (review the diff before committing it).
@@ -11,6 +11,8 @@ if(NOT code MATCHES "^[01]$")
   message(FATAL_ERROR "exit code ${code}: ${err}")
 endif()
 string(REGEX REPLACE "[^\n]*(\"version\"|\"commit\"|\"git\"|seconds|elapsed|threads|sjacert [0-9]+\\.[0-9]+\\.[0-9]+)[^\n]*\n" "" out "${out}")
+# A line that also carries results names the thread count in passing: "2 thread(s)".
+string(REGEX REPLACE "[0-9]+ thread\\(s\\)" "<n> thread(s)" out "${out}")
 # The scenario's path appears in "box from" and "source": the checkout's location is not part of
 # the report.
 get_filename_component(golden_dir ${GOLDEN} DIRECTORY)
