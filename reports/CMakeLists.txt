@@ -17,6 +17,7 @@ sjacert_library(reports FOLDER reports
     region_report.cpp
     gain_optimization_report.cpp
     json_util.cpp
+    number_format.cpp
     state_order_report.cpp
     certification_report.cpp
     plot.cpp
@@ -34,6 +35,7 @@ sjacert_library(reports FOLDER reports
     simulation_report.cpp
     identification_report.cpp
   INTERNAL_HEADERS
+    number_format.hpp
     plot_labels.hpp
     review_html_parts.hpp)
 target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

@@ -6,6 +6,7 @@
 
 #include "model/state_order.hpp"
 #include "reports/json_util.hpp"
+#include "reports/number_format.hpp"
 #include "reports/state_order_report.hpp"
 
 namespace sjacert {
@@ -16,15 +17,9 @@ constexpr const char* kExact = "exact (algebraic)";
 
 const char* pass_text(bool passed) { return passed ? "PASS" : "FAIL"; }
 
-std::string num(double v) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
-  return fmt::format("{:.6g}", v);
-}
-
 std::string vector_text(const Eigen::VectorXd& v) {
   std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v(i));
   return s + "]";
 }
 
@@ -32,7 +27,7 @@ std::string matrix_text(const std::string& name, const Eigen::MatrixXd& M, const
   std::string s = indent + name + " =\n";
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     s += indent + "  ";
-    for (Eigen::Index j = 0; j < M.cols(); ++j) s += fmt::format("{:>13}", num(M(i, j)));
+    for (Eigen::Index j = 0; j < M.cols(); ++j) s += fmt::format("{:>13}", format_number(M(i, j)));
     s += "\n";
   }
   return s;
@@ -98,12 +93,12 @@ std::string zeta_guarantee(const CertificationResult& r, const ZetaBound& z) {
   if (!std::isfinite(z.value)) return "not bounded: the reference model is not Hurwitz";
   const std::string tail = fmt::format(
       "for t > {:.4g} s: exact steady-state amplitude {} plus a rigorous Lyapunov bound on the transient",
-      r.horizon, num(z.steady_state_amplitude));
+      r.horizon, format_number(z.steady_state_amplitude));
   if (z.tail_dominates) return "proven upper bound: the tail bound is the max (" + tail + ")";
   return fmt::format(
       "proven upper bound: the sampled max {} on [0, {:.4g}] s (adaptive grid, tolerance {:.0e} relative) plus "
       "the rigorous interpolation bound {} between samples (closed-form bounds of the second derivative); {}",
-      num(z.sampled), r.horizon, r.chord_tolerance, num(z.interpolation), tail);
+      format_number(z.sampled), r.horizon, r.chord_tolerance, format_number(z.interpolation), tail);
 }
 
 nlohmann::json certification_json(const Scenario& sc, const CertificationResult& r) {
@@ -225,11 +220,11 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   const StDecomposition& d = r.decomposition;
   o += fmt::format("\nS*T decomposition (20)        {}   [{}]\n", d.exists() ? "EXISTS" : "DOES NOT EXIST", kExact);
   o += fmt::format("  leading minors     {}\n  pivot threshold    {}\n  {}\n", vector_text(d.minors),
-                   num(d.pivot_threshold), d.message);
+                   format_number(d.pivot_threshold), d.message);
   if (d.exists()) {
     o += matrix_text("S", d.S) + matrix_text("T", d.T);
     o += fmt::format("  eig(S)             {}\n  ||X - S T||_F      {} (relative {})\n", vector_text(d.S_eigenvalues),
-                     num(d.residual), num(d.relative_residual));
+                     format_number(d.residual), format_number(d.relative_residual));
   }
   o += fmt::format("\nAssumption 3                  minors {}, symmetric part {}   [{}]\n  {}\n",
                    pass_text(r.assumption3.minors_positive), pass_text(r.assumption3.symmetric_part_positive_definite),
@@ -238,33 +233,33 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   if (r.conditions_evaluated) {
     const DominanceResult& dm = r.dominance;
     o += fmt::format("\nDiagonal dominance (21)       {}   [{}]\n  margins            {}\n  epsilon = {}, Q = {}\n",
-                     pass_text(dm.passed()), kExact, vector_text(dm.margins), num(dm.epsilon), num(dm.Q));
+                     pass_text(dm.passed()), kExact, vector_text(dm.margins), format_number(dm.epsilon), format_number(dm.Q));
 
     const BetaConditionResult& b = r.beta;
     o += fmt::format("\nbeta bound (33)               {}\n", pass_text(b.passed));
-    o += fmt::format("  zeta_Nd1  <= {:<12}  (sampled max {}; gust off: <= {})\n", num(b.zeta.Nd1.value),
-                     num(b.zeta.Nd1.sampled), num(b.zeta_no_gust.Nd1.value));
-    o += fmt::format("  zeta_dNd1 <= {:<12}  (sampled max {}; gust off: <= {})\n", num(b.zeta.Nd1_dot.value),
-                     num(b.zeta.Nd1_dot.sampled), num(b.zeta_no_gust.Nd1_dot.value));
+    o += fmt::format("  zeta_Nd1  <= {:<12}  (sampled max {}; gust off: <= {})\n", format_number(b.zeta.Nd1.value),
+                     format_number(b.zeta.Nd1.sampled), format_number(b.zeta_no_gust.Nd1.value));
+    o += fmt::format("  zeta_dNd1 <= {:<12}  (sampled max {}; gust off: <= {})\n", format_number(b.zeta.Nd1_dot.value),
+                     format_number(b.zeta.Nd1_dot.sampled), format_number(b.zeta_no_gust.Nd1_dot.value));
     o += fmt::format("  per component: |S^-1 N_d|_i <= {}, |S^-1 dN_d|_i <= {}\n",
                      vector_text(b.zeta.Nd1.per_component), vector_text(b.zeta.Nd1_dot.per_component));
     o += fmt::format("  sup attained at t = {:.4g} s (N_d), {:.4g} s (dN_d); steady-state amplitudes {}, {}\n",
-                     b.zeta.Nd1.attained_at, b.zeta.Nd1_dot.attained_at, num(b.zeta.Nd1.steady_state_amplitude),
-                     num(b.zeta.Nd1_dot.steady_state_amplitude));
+                     b.zeta.Nd1.attained_at, b.zeta.Nd1_dot.attained_at, format_number(b.zeta.Nd1.steady_state_amplitude),
+                     format_number(b.zeta.Nd1_dot.steady_state_amplitude));
     o += fmt::format("  required beta > (zeta_Nd1 + zeta_dNd1/gamma)/epsilon = {}   (from the sampled maxima {}; gust off: {})\n",
-                     num(b.required), num(b.required_sampled), num(b.required_no_gust));
+                     format_number(b.required), format_number(b.required_sampled), format_number(b.required_no_gust));
     o += fmt::format("  given diag(beta)   {}\n  margins beta_ii/required {}\n", vector_text(b.given),
                      vector_text(b.margins));
     o += fmt::format("  [{}]\n  [grid: {}]\n", zeta_guarantee(r, b.zeta.Nd1), r.sampling_message);
 
     const KsConditionResult& k = r.ks;
     o += fmt::format("\nk_s condition (46)            {}   [{}]\n", pass_text(k.passed), kExact);
-    o += fmt::format("  rho2 = ||M||_2 = {}, lambda0 = {}, lambda_min(k_s) = {}\n", num(k.rho2), num(k.lambda0),
-                     num(k.lambda_min_ks));
-    o += fmt::format("  need lambda0 > rho2^2/(4 lambda_min(k_s)) = {}   (margin {})\n", num(k.required), num(k.margin));
+    o += fmt::format("  rho2 = ||M||_2 = {}, lambda0 = {}, lambda_min(k_s) = {}\n", format_number(k.rho2), format_number(k.lambda0),
+                     format_number(k.lambda_min_ks));
+    o += fmt::format("  need lambda0 > rho2^2/(4 lambda_min(k_s)) = {}   (margin {})\n", format_number(k.required), format_number(k.margin));
     o += fmt::format("  scaling: {}\n", k.scaling.message);
     o += fmt::format("W > 0 (quadratic-form test)   {}   [{}]\n  lambda_min(W) = {}\n  scaling: {}\n",
-                     pass_text(k.W_passed), kExact, num(k.W_min_eig), k.W_scaling.message);
+                     pass_text(k.W_passed), kExact, format_number(k.W_min_eig), k.W_scaling.message);
   } else {
     o += "\nDominance, beta and k_s conditions: not evaluated (no S*T factorization).\n";
   }

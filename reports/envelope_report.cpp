@@ -9,18 +9,13 @@
 
 #include "analysis/certificate/certification.hpp"
 #include "reports/json_util.hpp"
+#include "reports/number_format.hpp"
 #include "reports/plot.hpp"
 #include "reports/state_order_report.hpp"
 
 namespace sjacert {
 
 namespace {
-
-std::string num(double v) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
-  return fmt::format("{:.6g}", v);
-}
 
 std::string order_text(const std::vector<int>& order) { return fmt::format("{}", fmt::join(order, ",")); }
 
@@ -113,7 +108,7 @@ nlohmann::json worst_case_json(const Scenario& s, const BoxWorstCase& w) {
   j["method"] = to_string(w.method);
   j["guarantee"] = w.guarantee;
   j["worst"] = number_or_null(w.worst);
-  j["worst_text"] = num(w.worst);
+  j["worst_text"] = format_number(w.worst);
   j["attained"] = number_or_null(w.attained);
   nlohmann::json at;
   if (w.at.size() == s.m()) {
@@ -185,13 +180,13 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
     for (const BoxWorstCase& w : *list)
       out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", to_string(w.quantity), to_string(w.method),
-                         num(w.worst), num(w.attained), verdict(w), w.guarantee);
+                         format_number(w.worst), format_number(w.attained), verdict(w), w.guarantee);
   out += "\nworst = proven bound for 'verified' (lower for minors, epsilon and the k_s margins, upper for "
          "beta_required), the worst value found otherwise; ks_margin = lambda0 - rho2^2/(4 lambda_min(k_s)) of "
          "(46), w_min_eig = lambda_min(W), both at the configured k_s.\n";
   out += fmt::format("beta condition: beta_min = min_i beta_ii = {} must exceed beta_required (33); zeta from {} "
                      "time samples of N_d with a proven interpolation bound and tail.\n",
-                     num(r.box.beta_given), r.disturbance_samples);
+                     format_number(r.box.beta_given), r.disturbance_samples);
   for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
     for (const BoxWorstCase& w : *list)
       if (w.method == BoxMethod::Verified && w.counterexample && w.at.size())
@@ -264,16 +259,16 @@ std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
     // A fraction of zero samples is not a number.
     auto fraction = [&](double f) { return l.samples > 0 ? fmt::format("{:.4f}", f) : std::string("n/a"); };
     out += fmt::format("{:>6.3f} {:>11} {:>11} {:>11} {:>12} {:>12} {:>8} {:>8} {:>8}", l.p,
-                       num(l.minors_verified_bound), l.epsilon_corners ? num(l.epsilon_corners->worst) : "-",
-                       l.epsilon_verified ? num(l.epsilon_verified->worst) : "-",
-                       l.beta_corners ? num(l.beta_corners->worst) : "-",
-                       l.beta_verified ? num(l.beta_verified->worst) : "-", fraction(l.fraction_minors),
+                       format_number(l.minors_verified_bound), l.epsilon_corners ? format_number(l.epsilon_corners->worst) : "-",
+                       l.epsilon_verified ? format_number(l.epsilon_verified->worst) : "-",
+                       l.beta_corners ? format_number(l.beta_corners->worst) : "-",
+                       l.beta_verified ? format_number(l.beta_verified->worst) : "-", fraction(l.fraction_minors),
                        fraction(l.fraction_dominance), fraction(l.fraction_beta));
     if (sim) out += fmt::format(" {:>8.3f}", l.fraction_converged);
     out += "\n";
   }
   out += fmt::format("\nsampled: {} uniform samples per level, seed {}; beta_min = {}; preset box p = {}\n",
-                     r.levels.empty() ? 0 : r.levels.front().samples, r.seed, num(r.beta_given), num(r.preset_deviation));
+                     r.levels.empty() ? 0 : r.levels.front().samples, r.seed, format_number(r.beta_given), format_number(r.preset_deviation));
   if (r.p_star) out += p_star_line("p*", *r.p_star) + "\n";
   if (r.p_star_beta) out += p_star_line("p*_beta", *r.p_star_beta) + "\n";
   return out;
@@ -283,12 +278,12 @@ std::string envelope_csv(const EnvelopeResult& r) {
   std::string out =
       "p,minors_verified_bound,epsilon_corners,epsilon_verified,beta_corners,beta_verified,fraction_minors,"
       "fraction_dominance,fraction_beta,sampled_min_epsilon,sampled_max_beta,samples,simulated,fraction_converged\n";
-  auto opt = [](const std::optional<BoxWorstCase>& w) { return w ? num(w->worst) : std::string(); };
+  auto opt = [](const std::optional<BoxWorstCase>& w) { return w ? format_number(w->worst) : std::string(); };
   for (const EnvelopeLevel& l : r.levels)
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", l.p, num(l.minors_verified_bound),
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", l.p, format_number(l.minors_verified_bound),
                        opt(l.epsilon_corners), opt(l.epsilon_verified), opt(l.beta_corners), opt(l.beta_verified),
-                       l.fraction_minors, l.fraction_dominance, l.fraction_beta, num(l.sampled_min_epsilon),
-                       num(l.sampled_max_beta), l.samples, l.simulated, l.fraction_converged);
+                       l.fraction_minors, l.fraction_dominance, l.fraction_beta, format_number(l.sampled_min_epsilon),
+                       format_number(l.sampled_max_beta), l.samples, l.simulated, l.fraction_converged);
   return out;
 }
 

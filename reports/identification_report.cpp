@@ -8,17 +8,12 @@
 
 #include "model/sja_actuator.hpp"
 #include "reports/json_util.hpp"
+#include "reports/number_format.hpp"
 #include "reports/plot.hpp"
 
 namespace sjacert {
 
 namespace {
-
-std::string num(double v, int digits = 6) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
-  return fmt::format("{:.{}g}", v, digits);
-}
 
 nlohmann::json interval_json(const ConfidenceInterval& i) {
   if (!std::isfinite(i.lower) || !std::isfinite(i.upper)) return nullptr;
@@ -67,15 +62,15 @@ std::string estimate_text(const ParameterEstimate& p) {
   switch (p.status) {
     case ParameterStatus::Estimated:
       if (!std::isfinite(p.interval.lower) || !std::isfinite(p.interval.upper))
-        return fmt::format("{} ± {} (no valid interval)", num(p.value, 5), num(p.std_error, 2));
+        return fmt::format("{} ± {} (no valid interval)", format_number(p.value, 5), format_number(p.std_error, 2));
       if (p.model_error > 0.0)
-        return fmt::format("{} ± {}, model {} [{}, {}]", num(p.value, 5), num(p.std_error, 2), num(p.model_error, 2),
-                           num(p.interval.lower, 5), num(p.interval.upper, 5));
-      return fmt::format("{} ± {} [{}, {}]", num(p.value, 5), num(p.std_error, 2), num(p.interval.lower, 5),
-                         num(p.interval.upper, 5));
-    case ParameterStatus::Held: return fmt::format("{} (held)", num(p.value, 5));
-    case ParameterStatus::AtBound: return fmt::format("{} (at bound 0, no interval)", num(p.value, 5));
-    case ParameterStatus::NotIdentifiable: return fmt::format("not identifiable ({})", num(p.value, 5));
+        return fmt::format("{} ± {}, model {} [{}, {}]", format_number(p.value, 5), format_number(p.std_error, 2), format_number(p.model_error, 2),
+                           format_number(p.interval.lower, 5), format_number(p.interval.upper, 5));
+      return fmt::format("{} ± {} [{}, {}]", format_number(p.value, 5), format_number(p.std_error, 2), format_number(p.interval.lower, 5),
+                         format_number(p.interval.upper, 5));
+    case ParameterStatus::Held: return fmt::format("{} (held)", format_number(p.value, 5));
+    case ParameterStatus::AtBound: return fmt::format("{} (at bound 0, no interval)", format_number(p.value, 5));
+    case ParameterStatus::NotIdentifiable: return fmt::format("not identifiable ({})", format_number(p.value, 5));
   }
   return "?";
 }
@@ -169,7 +164,7 @@ IdentificationGuarantee identification_guarantee(const IdentificationResult& r) 
           "estimated: one-step prediction error of the exact discrete plant (1), (2), (4) with 1/v linear between "
           "samples (record interval up to {} s), least squares (Ceres); the problem is linear, so the minimum is the "
           "global one",
-          num(r.record_interval, 3));
+          format_number(r.record_interval, 3));
       g.intervals = fmt::format(
           "half-width max(t se, model-error allowance): se the Newey-West standard error ({} lags), t the {:g} % "
           "Student quantile with {} degrees of freedom, and the allowance sqrt((J^T J)^-1) times the residual norm, "
@@ -284,32 +279,32 @@ std::string identification_text(const IdentificationResult& r) {
   out += "\n";
   for (const ArrayEstimate& a : r.arrays) {
     out += fmt::format("{:>5}  {:<44}  {:<44}  {:>6}", a.index, estimate_text(a.theta1), estimate_text(a.theta2),
-                       num(a.correlation, 3));
+                       format_number(a.correlation, 3));
     if (is_bench(r)) {
       std::string lines;
       for (int l : a.outlier_lines) lines += (lines.empty() ? "" : ",") + std::to_string(l);
-      out += fmt::format("  {:>7}  {:>9}  {:>9}  {}", a.samples, num(a.rms_residual, 3), num(a.loss_scale, 3),
+      out += fmt::format("  {:>7}  {:>9}  {:>9}  {}", a.samples, format_number(a.rms_residual, 3), format_number(a.loss_scale, 3),
                          lines.empty() ? "-" : lines);
     }
     out += "\n";
   }
   if (r.gust_scale && r.gust_scale->status != ParameterStatus::Held)
     out += fmt::format("gust scale: {}\n", estimate_text(*r.gust_scale));
-  out += fmt::format("\nrms residual: {} over {} residuals", num(r.rms_residual, 4), r.residuals);
+  out += fmt::format("\nrms residual: {} over {} residuals", format_number(r.rms_residual, 4), r.residuals);
   if (!is_bench(r))
     out += fmt::format(" (state units); sigma {} with {} degrees of freedom; gust integral in {} steps",
-                       num(r.sigma, 4), r.dof, r.quadrature_steps);
+                       format_number(r.sigma, 4), r.dof, r.quadrature_steps);
   out += "\n";
   if (!is_bench(r)) {
     out += fmt::format("residuals: lag-1 autocorrelation {} (whiteness z = {}, p = {}); norm {}, the scale of the "
                        "model-error allowance\n",
-                       num(r.whiteness.correlation, 3), num(r.whiteness.z, 3), num(r.whiteness.p_value, 2),
-                       num(r.residual_norm, 4));
+                       format_number(r.whiteness.correlation, 3), format_number(r.whiteness.z, 3), format_number(r.whiteness.p_value, 2),
+                       format_number(r.residual_norm, 4));
   } else {
     for (const ArrayEstimate& a : r.arrays)
       if (a.residual_runs.p_value < 0.05)
         out += fmt::format("array {}: {} runs of residual signs in the order of v, {} expected (p = {})\n", a.index,
-                           a.residual_runs.runs, num(a.residual_runs.expected, 3), num(a.residual_runs.p_value, 2));
+                           a.residual_runs.runs, format_number(a.residual_runs.expected, 3), format_number(a.residual_runs.p_value, 2));
   }
   out += fmt::format("identifiability: Jacobian rank {} of {} free parameters", r.rank, r.free_parameters);
   const std::vector<std::string> missing = unidentified(r);
@@ -332,7 +327,7 @@ std::string identification_text(const IdentificationResult& r) {
   }
   out += "covariance: " + r.covariance + "\n";
   out += fmt::format("solver: {}, {} iterations, final cost {} ({})\n", to_string(r.solver.termination),
-                     r.solver.iterations, num(r.solver.final_cost, 4), r.solver.message);
+                     r.solver.iterations, format_number(r.solver.final_cost, 4), r.solver.message);
   const IdentificationGuarantee g = identification_guarantee(r);
   out += "\nguarantee: " + g.estimates + ".\n";
   out += "intervals: " + g.intervals + ".\n";
@@ -363,7 +358,7 @@ Figures bench_identification_figures(const IdentificationResult& r, const BenchD
     const auto& samples = data.arrays[static_cast<std::size_t>(a.index - 1)];
     PlotSpec spec;
     spec.title = fmt::format("Array {}: bench data, fit theta1 = {}, theta2 = {} ({:g} % intervals)", a.index,
-                             num(a.theta1.value, 4), num(a.theta2.value, 4), 100.0 * r.level);
+                             format_number(a.theta1.value, 4), format_number(a.theta2.value, 4), 100.0 * r.level);
     spec.x_label = "v [V^2]";
     spec.y_label = "u [deg]";
     spec.legend_bottom = true;
@@ -418,7 +413,7 @@ Figures flight_identification_figures(const IdentificationResult& r, const Scena
     if (!(std::isfinite(a.theta1.value) && std::isfinite(a.theta2.value))) continue;
     PlotSpec spec;
     spec.title = fmt::format("Array {} from the flight log: theta1 = {}, theta2 = {} ({:g} % intervals)", a.index,
-                             num(a.theta1.value, 4), num(a.theta2.value, 4), 100.0 * r.level);
+                             format_number(a.theta1.value, 4), format_number(a.theta2.value, 4), 100.0 * r.level);
     spec.x_label = "v [V^2]";
     spec.y_label = "u [deg]";
     spec.legend_bottom = true;

@@ -7,6 +7,7 @@
 
 #include "model/enum_names.hpp"
 #include "reports/json_util.hpp"
+#include "reports/number_format.hpp"
 #include "reports/plot.hpp"
 #include "reports/state_order_report.hpp"
 
@@ -14,15 +15,9 @@ namespace sjacert {
 
 namespace {
 
-std::string num(double v, const char* spec = "{:.4g}") {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format(fmt::runtime(spec), v);
-}
-
 std::string vec(const Eigen::VectorXd& v) {
   std::vector<std::string> parts;
-  for (Eigen::Index i = 0; i < v.size(); ++i) parts.push_back(num(v(i)));
+  for (Eigen::Index i = 0; i < v.size(); ++i) parts.push_back(format_number(v(i), 4, kCellNonFinite));
   return fmt::format("[{}]", fmt::join(parts, ", "));
 }
 
@@ -99,7 +94,7 @@ nlohmann::json basin_json(const BasinResult& b) {
 
 /// The reason column: the radius, or why there is none.
 std::string radius_cell(const CertifiedSet& c) {
-  return c.status == RegionStatus::Certified ? num(c.radius) : std::string(to_string(c.status));
+  return c.status == RegionStatus::Certified ? format_number(c.radius, 4, kCellNonFinite) : std::string(to_string(c.status));
 }
 
 std::string basin_cell(const std::optional<BasinResult>& b) {
@@ -107,7 +102,7 @@ std::string basin_cell(const std::optional<BasinResult>& b) {
   if (b->status == BasinStatus::NotSimulated) return "stiff";
   const std::string mark = b->unconfirmed > 0 ? "*" : "";
   if (b->status == BasinStatus::OriginFails) return "0 (origin)" + mark;
-  return (b->min_beyond_limit ? ">=" : "") + num(b->min_radius) + mark;
+  return (b->min_beyond_limit ? ">=" : "") + format_number(b->min_radius, 4, kCellNonFinite) + mark;
 }
 
 }  // namespace
@@ -238,12 +233,12 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
   out += state_order_line(s);
   if (r.beta_source == BetaSource::Margin)
     out += fmt::format("beta = diag{} = {:g} * beta_required ({}) at the analysis point: NOT the paper's beta\n",
-                       vec(r.beta), r.beta_margin, num(r.beta_required));
+                       vec(r.beta), r.beta_margin, format_number(r.beta_required, 4, kCellNonFinite));
   else
     out += fmt::format("beta = diag{} (configured); beta_required (33) at the analysis point = {}\n", vec(r.beta),
-                       num(r.beta_required));
+                       format_number(r.beta_required, 4, kCellNonFinite));
   out += fmt::format("box: beta_required up to {} over the sampled box points (the same beta is used there)\n",
-                     num(r.beta_required_box_max));
+                     format_number(r.beta_required_box_max, 4, kCellNonFinite));
   const RegionPoint& p = r.point;
   out += fmt::format("k_s-independent part at the point: {}\n", p.message);
   bool rho = false;
@@ -259,23 +254,23 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
                      "binding", "box R (46)", "box R (W)", "basin min", "basin worst", "peak|u|", "clip s");
   for (const RegionScalePoint& sp : r.points) {
     const CertifiedSet& best = sp.point_W.status == RegionStatus::Certified ? sp.point_W : sp.point_paper;
-    const std::string box46 = sp.box_paper.status == RegionStatus::Certified ? num(sp.box_paper.radius)
+    const std::string box46 = sp.box_paper.status == RegionStatus::Certified ? format_number(sp.box_paper.radius, 4, kCellNonFinite)
                                                                               : std::string(to_string(sp.box_paper.status));
     const std::string boxW =
-        sp.box_W.status == RegionStatus::Certified ? num(sp.box_W.radius) : std::string(to_string(sp.box_W.status));
-    out += fmt::format("{:>10}  {:>12} {:>12} {:>9}  {:>14} {:>14}  {:>11} {:>11}  {:>8} {:>8}\n", num(sp.scale),
+        sp.box_W.status == RegionStatus::Certified ? format_number(sp.box_W.radius, 4, kCellNonFinite) : std::string(to_string(sp.box_W.status));
+    out += fmt::format("{:>10}  {:>12} {:>12} {:>9}  {:>14} {:>14}  {:>11} {:>11}  {:>8} {:>8}\n", format_number(sp.scale, 4, kCellNonFinite),
                        radius_cell(sp.point_paper), radius_cell(sp.point_W),
                        best.status == RegionStatus::Certified ? std::string(to_string(best.binding)) : "-", box46, boxW,
                        basin_cell(sp.basin), basin_cell(sp.basin_worst),
-                       sp.reference ? num(sp.reference->peak_u) : "-",
-                       sp.reference ? num(sp.reference->clipped_time, "{:.3g}") : "-");
+                       sp.reference ? format_number(sp.reference->peak_u, 4, kCellNonFinite) : "-",
+                       sp.reference ? format_number(sp.reference->clipped_time, 3, kCellNonFinite) : "-");
   }
   out += "\n";
-  auto first = [](const std::optional<double>& c) { return c ? num(*c) : std::string("none"); };
+  auto first = [](const std::optional<double>& c) { return c ? format_number(*c, 4, kCellNonFinite) : std::string("none"); };
   auto window = [](const ScaleThreshold& t) {
     if (!t.available) return t.message;
     if (t.none) return std::string("no scaling passes");
-    return fmt::format("passes for c in ({}, {})", num(t.lower, "{:.6g}"), num(t.upper, "{:.6g}"));
+    return fmt::format("passes for c in ({}, {})", format_number(t.lower, 6, kCellNonFinite), format_number(t.upper, 6, kCellNonFinite));
   };
   out += fmt::format("first certified scale on the grid: (46) {}, W {}; over the box (sampled): (46) {}, W {}\n",
                      first(r.first_certified_scale), first(r.first_certified_scale_W),
@@ -284,7 +279,7 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
                      window(r.threshold_W));
   if (r.best_scale)
     out += fmt::format("largest basin minimum at the analysis point: {}{} at c = {}\n",
-                       r.best_beyond_limit ? ">= " : "", num(r.best_basin_min), num(*r.best_scale));
+                       r.best_beyond_limit ? ">= " : "", format_number(r.best_basin_min, 4, kCellNonFinite), format_number(*r.best_scale, 4, kCellNonFinite));
   out += "\nguarantees:\n";
   out += "  R (46), R (W): " + certified_guarantee(r) + "\n";
   out += "  box R: " + box_guarantee(r) + "\n";
@@ -302,16 +297,16 @@ std::string region_csv(const RegionSweepResult& r) {
       "scale,certified_radius,certified_radius_W,status,status_W,binding,binding_W,box_radius,box_radius_W,"
       "basin_min,basin_worst_min,peak_u,clipped_time\n";
   auto b = [](const std::optional<BasinResult>& x) {
-    return x && x->status != BasinStatus::NotSimulated ? num(x->min_radius, "{}") : std::string();
+    return x && x->status != BasinStatus::NotSimulated ? format_shortest(x->min_radius, kCellNonFinite) : std::string();
   };
   for (const RegionScalePoint& sp : r.points) {
-    auto rad = [](const CertifiedSet& c) { return c.status == RegionStatus::Certified ? num(c.radius, "{}") : std::string(); };
-    auto box = [](const BoxRegionResult& c) { return c.status == RegionStatus::Certified ? num(c.radius, "{}") : std::string(); };
+    auto rad = [](const CertifiedSet& c) { return c.status == RegionStatus::Certified ? format_shortest(c.radius, kCellNonFinite) : std::string(); };
+    auto box = [](const BoxRegionResult& c) { return c.status == RegionStatus::Certified ? format_shortest(c.radius, kCellNonFinite) : std::string(); };
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", sp.scale, rad(sp.point_paper), rad(sp.point_W),
                        to_string(sp.point_paper.status), to_string(sp.point_W.status), to_string(sp.point_paper.binding),
                        to_string(sp.point_W.binding), box(sp.box_paper), box(sp.box_W), b(sp.basin), b(sp.basin_worst),
-                       sp.reference ? num(sp.reference->peak_u, "{}") : std::string(),
-                       sp.reference ? num(sp.reference->clipped_time, "{}") : std::string());
+                       sp.reference ? format_shortest(sp.reference->peak_u, kCellNonFinite) : std::string(),
+                       sp.reference ? format_shortest(sp.reference->clipped_time, kCellNonFinite) : std::string());
   }
   return out;
 }

@@ -23,28 +23,15 @@ const json& at(const json& j, std::initializer_list<const char*> path) {
   return *p;
 }
 
-std::string num(const json& v, int digits) {
-  if (v.is_null()) return "n/a";
-  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
-  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
-  if (v.is_number()) {
-    const double d = v.get<double>();
-    if (std::isnan(d)) return "n/a";
-    return fmt::format("{:.{}g}", d, digits);
-  }
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
-}
-
 std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : v.is_null() ? std::string() : v.dump(); }
 
 std::string h(const std::string& s) { return html_escape(s); }
-std::string hnum(const json& v, int digits) { return h(num(v, digits)); }
+std::string hnum(const json& v, int digits) { return h(format_json_value(v, digits)); }
 
 std::string vector_html(const json& v, int digits) {
   if (!v.is_array()) return hnum(v, digits);
   std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i], digits);
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_json_value(v[i], digits);
   return h(s + "]");
 }
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/review/review.hpp"
+#include "reports/number_format.hpp"
 #include "reports/review_report.hpp"
 
 namespace sjacert::review_parts {
@@ -21,8 +22,6 @@ using nlohmann::json;
 
 /// The member at `path`, or null when any step is missing.
 const json& at(const json& j, std::initializer_list<const char*> path);
-/// A value as text: n/a for null or NaN, yes/no, integers exactly, doubles with `digits`.
-std::string num(const json& v, int digits = 6);
 /// A string's text, "" for null, the JSON of anything else.
 std::string text(const json& v);
 std::string h(const std::string& s);

@@ -145,7 +145,7 @@ std::string summary_section(const json& cert) {
   o += fmt::format("<p class=\"counts\">{} hold, {} fail, {} not covered. A verdict is only as strong as its "
                    "guarantee: <em>exact</em> and <em>verified</em> are proofs, <em>optimized</em> is a value attained "
                    "somewhere, <em>sampled</em> is evidence.</p>\n",
-                   num(at(counts, {"holds"})), num(at(counts, {"fails"})), num(at(counts, {"not_covered"})));
+                   format_json_value(at(counts, {"holds"})), format_json_value(at(counts, {"fails"})), format_json_value(at(counts, {"not_covered"})));
   o += "<table id=\"verdicts\" class=\"verdicts\"><thead><tr><th>condition</th><th>verdict</th>"
        "<th>value</th><th>guarantee</th><th>why</th></tr></thead><tbody>\n";
   for (const json& v : at(cert, {"summary"})) {
@@ -340,9 +340,9 @@ std::string monte_carlo_section(const json& cert, const std::vector<ReviewFigure
   const json& f = at(m, {"failure_probability"});
   o += fmt::format("<p class=\"big\">{} of {} cases converged, {} diverged. Failure probability &le; <strong>{} "
                    "%</strong> at {} % confidence (one-sided Clopper&ndash;Pearson).</p>\n",
-                   num(at(m, {"converged"})), num(at(m, {"total"})), num(at(m, {"diverged"})),
-                   num(json(100.0 * (at(f, {"upper_bound"}).is_number() ? at(f, {"upper_bound"}).get<double>() : NAN)), 3),
-                   num(json(100.0 * (at(f, {"confidence"}).is_number() ? at(f, {"confidence"}).get<double>() : NAN)), 3));
+                   format_json_value(at(m, {"converged"})), format_json_value(at(m, {"total"})), format_json_value(at(m, {"diverged"})),
+                   format_json_value(json(100.0 * (at(f, {"upper_bound"}).is_number() ? at(f, {"upper_bound"}).get<double>() : NAN)), 3),
+                   format_json_value(json(100.0 * (at(f, {"confidence"}).is_number() ? at(f, {"confidence"}).get<double>() : NAN)), 3));
   o += "<p class=\"muted\">" + h(text(at(m, {"guarantee"}))) + " " + h(text(at(f, {"message"}))) + ". " +
        h(text(at(m, {"integrator"}))) + ", horizon " + hnum(at(m, {"horizon"})) + " s." +
        (quick ? " <strong>Quick review: the configured number of cases only.</strong>" : "") + "</p>\n";
@@ -368,7 +368,7 @@ std::string monte_carlo_section(const json& cert, const std::vector<ReviewFigure
     o += fmt::format("<tr class=\"{}\"><td>{}</td><td>{} %</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
                      "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
                      conv ? "ok" : "bad", hnum(at(c, {"index"})),
-                     num(json(100.0 * (at(c, {"max_relative_deviation"}).is_number() ? at(c, {"max_relative_deviation"}).get<double>() : NAN)), 3),
+                     format_json_value(json(100.0 * (at(c, {"max_relative_deviation"}).is_number() ? at(c, {"max_relative_deviation"}).get<double>() : NAN)), 3),
                      h(text(at(c, {"status"}))), hnum(at(c, {"final_error"}), 4), hnum(at(c, {"tail_max_error"}), 4),
                      hnum(at(c, {"rms_error"}), 4), hnum(at(c, {"peak_u"}), 4), hnum(at(c, {"peak_v"}), 4),
                      hnum(at(c, {"clipped_time"}), 4), conv ? "converged" : "<strong>not converged</strong>");
@@ -376,7 +376,7 @@ std::string monte_carlo_section(const json& cert, const std::vector<ReviewFigure
   o += "</tbody></table>\n";
   o += fmt::format("<p class=\"muted\">Replay a case alone: <code>sjacert simulate --case K --seed {}</code> (with the "
                    "same configuration).</p>\n",
-                   num(at(m, {"seed"})));
+                   format_json_value(at(m, {"seed"})));
   o += figures_html(figures, "monte_carlo");
   return o + "</section>\n";
 }

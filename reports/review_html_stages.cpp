@@ -95,7 +95,7 @@ std::string optimization_section(const ReviewResult& r, const json& cert, const 
   row("&beta;", vector_html(at(g, {"start", "beta"}), 4), vector_html(at(g, {"best", "beta"}), 4));
   row("&gamma;", hnum(at(g, {"start", "gamma"}), 4), hnum(at(g, {"best", "gamma"}), 4));
   for (const auto& [set, label] : {std::pair{"training", "training"}, std::pair{"validation", "validation (held out)"}})
-    row(fmt::format("{} cost ({} cases, seed {})", label, num(at(g, {set, "cases"})), num(at(g, {set, "seed"}))),
+    row(fmt::format("{} cost ({} cases, seed {})", label, format_json_value(at(g, {set, "cases"})), format_json_value(at(g, {set, "seed"}))),
         hnum(at(g, {set, "start", "cost"}), 5), hnum(at(g, {set, "best", "cost"}), 5));
   o += "</tbody></table>\n";
   o += fmt::format("<p class=\"muted\">best gains: {}; costs: sampled (case k of a set draws stream (seed, k)).</p>\n",
@@ -124,7 +124,7 @@ std::string reproduction_section(const json& cert) {
   row("sjacert", h(text(at(r, {"sjacert_version"}))) + ", commit <code>" + h(text(at(r, {"git_commit"}))) + "</code>");
   std::string seeds;
   for (auto it = at(r, {"seeds"}).begin(); it != at(r, {"seeds"}).end(); ++it)
-    seeds += (seeds.empty() ? "" : ", ") + it.key() + " " + num(it.value());
+    seeds += (seeds.empty() ? "" : ", ") + it.key() + " " + format_json_value(it.value());
   row("seeds", h(seeds));
   row("scenario SHA-256", "<code>" + h(text(at(r, {"scenario_sha256"}))) + "</code>");
   // The environment: reported, not compared by --verify.
@@ -135,7 +135,7 @@ std::string reproduction_section(const json& cert) {
                                 " (no number depends on them)");
   std::string times;
   for (auto it = at(env, {"run_times"}).begin(); it != at(env, {"run_times"}).end(); ++it)
-    times += (times.empty() ? "" : ", ") + it.key() + " " + num(it.value(), 3) + " s";
+    times += (times.empty() ? "" : ", ") + it.key() + " " + format_json_value(it.value(), 3) + " s";
   row("run times", h(times));
   const json& v = at(cert, {"verification"});
   row("what --verify compares", h("bit for bit: " + text(at(v, {"exact"})) + "; within a tolerance: " +

@@ -235,7 +235,7 @@ std::string review_text(const json& cert) {
   const json& counts = at(cert, {"counts"});
   std::string o = fmt::format("Design review of '{}' ({}): {} hold, {} fail, {} not covered\n",
                               text(at(cert, {"scenario", "name"})), text(at(cert, {"review", "depth"})),
-                              num(at(counts, {"holds"})), num(at(counts, {"fails"})), num(at(counts, {"not_covered"})));
+                              format_json_value(at(counts, {"holds"})), format_json_value(at(counts, {"fails"})), format_json_value(at(counts, {"not_covered"})));
   // Columns: status, condition, guarantee, the deciding number (the widest of each column).
   std::size_t title_width = 0, guarantee_width = 0;
   for (const json& v : at(cert, {"summary"})) {

@@ -56,7 +56,7 @@ sjacert_add_test(test_claims claims/test_claims.cpp LABEL claims LIBS sjacert::a
 # --- reports ---
 sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp analysis/test_bottom_line.cpp
   LIBS sjacert::reports)
-sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::reports)
+sjacert_add_test(test_shard_file reports/test_shard_file.cpp reports/test_number_format.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
 # --- identification (issue 10) ---

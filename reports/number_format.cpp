@@ -1,0 +1,40 @@
+#include "reports/number_format.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace sjacert {
+
+namespace {
+
+std::string non_finite(double v, const NonFiniteNames& names) {
+  return std::string(std::isnan(v) ? names.nan : v > 0 ? names.plus_inf : names.minus_inf);
+}
+
+}  // namespace
+
+std::string format_number(double v, int digits, const NonFiniteNames& names) {
+  if (!std::isfinite(v)) return non_finite(v, names);
+  return fmt::format("{:.{}g}", v, digits);
+}
+
+std::string format_shortest(double v, const NonFiniteNames& names) {
+  if (!std::isfinite(v)) return non_finite(v, names);
+  return fmt::format("{}", v);
+}
+
+std::string format_json_value(const nlohmann::json& v, int digits) {
+  if (v.is_null()) return "n/a";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  if (v.is_number()) {
+    const double d = v.get<double>();
+    if (std::isnan(d)) return "n/a";
+    return fmt::format("{:.{}g}", d, digits);
+  }
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+}  // namespace sjacert
