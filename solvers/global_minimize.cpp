@@ -376,7 +376,7 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
       nlopt_set_maxeval(sub.get(), std::max(50, options.local_max_evaluations / 10));
       nlopt_set_local_optimizer(g.get(), sub.get());  // NLopt keeps a copy
     }
-    if (galg == NLOPT_GN_CRS2_LM) c.cap_at = c.evaluations + options.global_max_evaluations;
+    if (galg == NLOPT_GN_CRS2_LM && options.cap_crs2_evaluations) c.cap_at = c.evaluations + options.global_max_evaluations;
     gr = run_phase(c, std::move(g), galg, rd, rlo, rhi, options.global_max_evaluations, 1.0, options.global_xtol_rel, 0.0, x,
                    result.global_constraint_handling);
     if (c.capped && gr == NLOPT_FORCED_STOP) gr = NLOPT_MAXEVAL_REACHED;

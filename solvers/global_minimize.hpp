@@ -6,9 +6,10 @@
 ///  - stopping criteria are always set (NLopt disables all of them by default, so an unset
 ///    criterion means "run forever"): an evaluation budget per phase and relative x / absolute
 ///    f tolerances;
-///  - the global phase of CRS2 never exceeds its budget: NLopt's CRS2 checks maxeval only after
-///    a trial point that fails to replace the worst one, so a run of successful trials would go
-///    past it; the wrapper stops it at the budget (reported as maxeval_reached);
+///  - on request (cap_crs2_evaluations) the global phase of CRS2 never exceeds its budget:
+///    NLopt's CRS2 checks maxeval only after a trial point that fails to replace the worst one,
+///    so a run of successful trials goes past it; the wrapper then stops it at the budget
+///    (reported as maxeval_reached);
 ///  - an exception thrown by the objective is caught, NLopt is stopped, and the *original*
 ///    exception is rethrown (NLopt itself would turn it into a generic std::runtime_error);
 ///  - NLopt's result codes become a status and a message; roundoff_limited is not an error:
@@ -128,6 +129,12 @@ struct GlobalMinimizeOptions {
   /// Remember every evaluated point and answer repeats from memory (the objective must be
   /// deterministic).  DIRECT restarted inside AUGLAG revisits the same points.
   bool reuse_evaluations = false;
+  /// Stop CRS2's global phase at global_max_evaluations.  NLopt's CRS2 checks maxeval only
+  /// after a trial point that fails to replace the worst one, so a run of successful trials
+  /// goes past the budget: the gain optimization's default search (300 evaluations, half of
+  /// them global) makes 295 instead of 255.  Off by default, because the cap changes the
+  /// results of such runs, and a review certificate records them (review --verify).
+  bool cap_crs2_evaluations = false;
   /// Called after every evaluation, from the calling thread.
   std::function<void(const MinimizeProgress&)> progress;
 };

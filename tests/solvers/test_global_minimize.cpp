@@ -187,11 +187,12 @@ TEST_CASE("a polish without a global phase starts from the best initial point", 
   CHECK(r.global_result == "none");
 }
 
-TEST_CASE("CRS2 stops at its budget even where NLopt's own check would let it run on", "[global_minimize]") {
+TEST_CASE("with the cap, CRS2 stops at its budget where NLopt's own check would let it run on", "[global_minimize]") {
   // NLopt's CRS2 checks maxeval only after a trial that fails to replace the worst point; on a
   // convex bowl most trials succeed, so without the wrapper's cap a run goes past its budget
   // (with NLopt 2.7, 1-D, population 3: 46 calls on a budget of 44, 70 on 61).  Every budget
   // from the population up to 200 must hold, and the phase then reports maxeval_reached.
+  bool overshoots = false;  // without the cap, some budget of the loop below is exceeded
   auto bowl = [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); };
   for (int d = 1; d <= 3; ++d) {
     for (int budget = d + 3; budget <= 200; budget += 7) {
@@ -207,6 +208,9 @@ TEST_CASE("CRS2 stops at its budget even where NLopt's own check would let it ru
       o.local = LocalAlgorithm::None;
       o.seed = 7;
       o.global_start = Eigen::VectorXd::Constant(d, 1.5);
+      const auto free_run = global_minimize(bowl, Eigen::VectorXd::Constant(d, -1.0), Eigen::VectorXd::Constant(d, 2.0), o);
+      overshoots = overshoots || free_run.evaluations > budget;
+      o.cap_crs2_evaluations = true;
       const auto r = global_minimize(counted, Eigen::VectorXd::Constant(d, -1.0), Eigen::VectorXd::Constant(d, 2.0), o);
       INFO("d = " << d << ", budget " << budget);
       CHECK(calls <= budget);
@@ -215,6 +219,7 @@ TEST_CASE("CRS2 stops at its budget even where NLopt's own check would let it ru
       if (calls == budget) CHECK(r.global_result == "maxeval_reached");
     }
   }
+  CHECK(overshoots);  // the cap is needed (NLopt 2.7)
   // The same cap holds for CRS2 inside the augmented Lagrangian (a constrained run).
   for (int budget = 10; budget <= 120; budget += 11) {
     int calls = 0;
@@ -228,6 +233,7 @@ TEST_CASE("CRS2 stops at its budget even where NLopt's own check would let it ru
     o.global_population = 4;
     o.local = LocalAlgorithm::None;
     o.seed = 3;
+    o.cap_crs2_evaluations = true;
     const auto r = constrained_minimize(g, 1, Eigen::Vector2d(-3, -3), Eigen::Vector2d(3, 3), o);
     INFO("constrained, budget " << budget);
     CHECK(calls <= budget);
