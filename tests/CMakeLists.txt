@@ -32,6 +32,7 @@ sjacert_add_test(test_settings model/test_settings.cpp LIBS sjacert::model tomlp
 target_compile_definitions(test_settings PRIVATE SJACERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
+  solvers/test_trust_region.cpp
   LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
@@ -58,7 +59,7 @@ sjacert_add_test(test_claims claims/test_claims.cpp LABEL claims LIBS sjacert::a
 # --- reports ---
 sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp analysis/test_bottom_line.cpp
   LIBS sjacert::reports)
-sjacert_add_test(test_shard_file reports/test_shard_file.cpp LIBS sjacert::reports)
+sjacert_add_test(test_shard_file reports/test_shard_file.cpp reports/test_number_format.cpp LIBS sjacert::reports)
 # --- command line (exit codes and messages of the real binary) ---
 add_subdirectory(cli)
 # --- identification (issue 10) ---
