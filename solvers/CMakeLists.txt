@@ -5,6 +5,7 @@ sjacert_library(solvers FOLDER solvers
     interval_ldu.cpp
     lyapunov.cpp
     matrix_exponential.cpp
+    exponential_integrator.cpp
     branch_and_bound.cpp
     global_minimize.cpp
     ode.cpp

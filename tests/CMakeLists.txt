@@ -29,6 +29,7 @@ sjacert_add_test(test_model model/test_sja_actuator.cpp model/test_gust.cpp mode
 sjacert_add_test(test_array_file model/test_array_file.cpp LIBS sjacert::model PkgConfig::MATIO PkgConfig::LIBZIP)
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
+  solvers/test_exponential_integrator.cpp
   LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
