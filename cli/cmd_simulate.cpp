@@ -146,6 +146,7 @@ void register_simulate(CLI::App& app) {
     // Without a time series a fixed-step run goes through the batched kernel (a batch of one),
     // so that a replayed Monte Carlo case gives that case's numbers bit for bit.
     SimulationResult r;
+    so.settings.integrator = resolved_integrator(s, so.settings);  // auto: decided for the scenario
     if (so.recording == SeriesRecording::Off && so.settings.integrator == Integrator::Rk4) {
       BatchSimulationOptions bo;
       bo.simulation = so.settings;

@@ -22,7 +22,7 @@ void SimulationSettings::validate(std::string_view where) const {
                     fmt::format("must not exceed simulation.horizon = {}", format_value(horizon)));
   // The fixed-step count is ceil(horizon/step); compare in double before any integer cast.
   const double fixed_steps = std::ceil(horizon / step);
-  if (integrator == Integrator::Rk4 && !(fixed_steps <= static_cast<double>(max_steps)))
+  if (integrator != Integrator::DormandPrince54 && !(fixed_steps <= static_cast<double>(max_steps)))
     fail_constraint(where, "simulation.step", step,
                     fmt::format("needs {} steps for simulation.horizon = {}, more than simulation.max_steps = {}",
                                 format_value(fixed_steps), format_value(horizon), max_steps));

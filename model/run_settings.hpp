@@ -15,16 +15,21 @@
 
 namespace sjacert {
 
-enum class Integrator { Rk4, DormandPrince54 };
-inline constexpr std::array<std::pair<Integrator, std::string_view>, 2> kIntegratorNames{
-    {{Integrator::Rk4, "rk4"}, {Integrator::DormandPrince54, "dp54"}}};
+/// rk4: classical RK4 at a fixed step.  dp54: Dormand–Prince 5(4), adaptive.  exponential:
+/// ETD2RK at a fixed step with the loop's linear part integrated exactly, stable at any step for
+/// a stiff (high-gain) loop (analysis/simulation/linear_split.hpp).  auto: rk4 when the step is
+/// inside RK4's stability region of the loop's linear part over the θ1 box, else exponential.
+enum class Integrator { Rk4, DormandPrince54, Exponential, Auto };
+inline constexpr std::array<std::pair<Integrator, std::string_view>, 4> kIntegratorNames{
+    {{Integrator::Rk4, "rk4"}, {Integrator::DormandPrince54, "dp54"}, {Integrator::Exponential, "exponential"},
+     {Integrator::Auto, "auto"}}};
 constexpr const auto& enum_names(Integrator) { return kIntegratorNames; }
 
 /// Integration of one closed-loop simulation.
 struct SimulationSettings {
   double horizon = 20.0;           ///< s
   Integrator integrator = Integrator::Rk4;
-  double step = 1e-3;              ///< s, RK4 step and DP5(4) initial step
+  double step = 1e-3;              ///< s, fixed step (rk4, exponential) and DP5(4) initial step
   double abs_tol = 1e-8;           ///< DP5(4)
   double rel_tol = 1e-6;           ///< DP5(4)
   double min_step = 1e-7;          ///< s, DP5(4): below this a step is forced (and counted)

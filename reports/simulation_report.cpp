@@ -25,6 +25,9 @@ nlohmann::json summary_json(const SimulationSummary& s) {
 
 std::string integrator_text(const SimulationSettings& s) {
   if (s.integrator == Integrator::Rk4) return fmt::format("RK4, fixed step {:g} s", s.step);
+  if (s.integrator == Integrator::Exponential)
+    return fmt::format("exponential (ETD2RK, linear part exact), fixed step {:g} s", s.step);
+  if (s.integrator == Integrator::Auto) return fmt::format("auto (RK4 or exponential), fixed step {:g} s", s.step);
   return fmt::format("Dormand-Prince 5(4), atol {:g}, rtol {:g}, min step {:g} s", s.abs_tol,
                      s.rel_tol, s.min_step);
 }

@@ -8,6 +8,7 @@ sjacert_library(simulation FOLDER analysis/simulation
     distributed_items.cpp
     failure_demonstration.cpp
     failure_probability.cpp
+    linear_split.cpp
     monte_carlo.cpp
     simulation.cpp
     step_stability.cpp

@@ -91,7 +91,9 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
   };
   auto judge = [&](MonteCarloCase& c) { c.converged = converged(c.simulation, criterion); };
 
-  if (options.simulation.integrator == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
+  // auto is decided once for the study (over the scenario's θ1 box), so every case uses one method.
+  const Integrator method = resolved_integrator(s, options.simulation);
+  if (method == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
     // Summaries only, at a fixed step: the batched kernel, one case per SIMD lane, which gives
     // each case the numbers simulate() gives it (analysis/simulation/batch_simulation.hpp), whatever the
     // other cases of its batch.
@@ -104,22 +106,24 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
         {.threads = threads, .progress = {}});
     BatchSimulationOptions batch;
     batch.simulation = options.simulation;
+    batch.simulation.integrator = Integrator::Rk4;
     batch.tail_fraction = criterion.tail_fraction;
     batch.threads = threads;
     batch.progress = options.progress;
     const BatchSimulationResult simulated = simulate_batch(s, thetas, batch);
-    const RunStepCheck step_check(s, options.simulation);  // what simulate() checks for each case
+    const RunStepCheck step_check(s, batch.simulation);  // what simulate() checks for each case
     for (std::int64_t i = 0; i < count; ++i) {
       const auto j = static_cast<std::size_t>(i);
       MonteCarloCase& c = out[j];
       describe(c, first + i, thetas[j]);
-      c.simulation = to_simulation_result(simulated.cases[j], thetas[j], options.simulation, step_check(thetas[j]));
+      c.simulation = to_simulation_result(simulated.cases[j], thetas[j], batch.simulation, step_check(thetas[j]));
       judge(c);
     }
     return out;
   }
   SimulationOptions sim_options;
   sim_options.settings = options.simulation;
+  sim_options.settings.integrator = method;
   sim_options.recording = options.recording;
   sim_options.tail_fraction = criterion.tail_fraction;
 

@@ -1,11 +1,14 @@
 #include "analysis/simulation/simulation.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "analysis/simulation/closed_loop.hpp"
+#include "analysis/simulation/linear_split.hpp"
 #include "model/validation.hpp"
+#include "solvers/exponential_integrator.hpp"
 #include "solvers/ode.hpp"
 
 namespace sjacert {
@@ -93,10 +96,12 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
   SimulationResult result;
   result.theta = theta_true;
   result.settings = options.settings;
-  result.step_stability = RunStepCheck(sc, options.settings)(theta_true);
+  // auto is decided once for the scenario (over its θ1 box), and the run reports what it used.
+  result.settings.integrator = resolved_integrator(sc, options.settings);
+  result.step_stability = RunStepCheck(sc, result.settings)(theta_true);
   ClosedLoop loop(sc, theta_true);
   const int n = loop.n();
-  const SimulationSettings& cfg = options.settings;
+  const SimulationSettings& cfg = result.settings;
   const double T = cfg.horizon;
 
   Eigen::VectorXd y = loop.initial_state();
@@ -124,17 +129,27 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
                                  cfg.divergence_bound);
   };
 
-  if (cfg.integrator == Integrator::Rk4) {
+  if (cfg.integrator == Integrator::Rk4 || cfg.integrator == Integrator::Exponential) {
     // The step is shortened, if needed, so that a whole number of steps spans the horizon.
     const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(T / cfg.step - 1e-9)));
     const double h = T / static_cast<double>(steps);
-    Rk4Stepper stepper(y.size());
+    const bool rk4 = cfg.integrator == Integrator::Rk4;
+    Rk4Stepper stepper(rk4 ? y.size() : 0);
+    Etd2rkStepper exponential(rk4 ? 0 : y.size());
+    std::optional<ClosedLoopLinearSplit> split;
+    if (!rk4) split.emplace(sc, theta_true, h);
     for (std::int64_t k = 0; k < steps; ++k) {
       t = static_cast<double>(k) * h;
       loop.derivative(t, y, k1);
       observe(t);
       acc.step(t, h, loop.signals());
-      stepper.step(loop, t, h, k1, y);
+      if (rk4) {
+        stepper.step(loop, t, h, k1, y);
+      } else {
+        // The guard pattern of the step's start state selects the linear part (linear_split.hpp).
+        const PatternSplit& part = split->split(loop.signals().clipped);
+        exponential.step(loop, t, part.L, part.step, k1, y);
+      }
       ++acc.s.steps;
       if (diverged(y, n, cfg.divergence_bound)) {
         t += h;

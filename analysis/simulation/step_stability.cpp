@@ -102,6 +102,20 @@ Eigen::MatrixXd closed_loop_linear_part(const Scenario& s, const Eigen::VectorXd
 StepStabilityResult check_rk4_step(const Scenario& s, const SimulationSettings& settings) {
   StepStabilityResult r;
   r.step = settings.step;
+  if (settings.integrator == Integrator::Auto) {
+    SimulationSettings rk4 = settings;
+    rk4.integrator = Integrator::Rk4;
+    r = check_rk4_step(s, rk4);
+    if (r.status == StepStability::Stable) return r;
+    r.status = StepStability::Stable;
+    r.message = fmt::format("integrator auto: the exponential integrator, because {}", r.message);
+    return r;
+  }
+  if (settings.integrator == Integrator::Exponential) {
+    r.status = StepStability::Stable;
+    r.message = "exponential integrator: the linear part is integrated exactly, stable at any step";
+    return r;
+  }
   if (settings.integrator != Integrator::Rk4) {
     r.status = StepStability::NotFixedStep;
     r.message = "adaptive integrator: the step is chosen by the error control";
@@ -143,6 +157,13 @@ StepStabilityResult check_rk4_step(const Scenario& s, const SimulationSettings& 
   return r;
 }
 
+Integrator resolved_integrator(const Scenario& s, const SimulationSettings& settings) {
+  if (settings.integrator != Integrator::Auto) return settings.integrator;
+  SimulationSettings rk4 = settings;
+  rk4.integrator = Integrator::Rk4;
+  return check_rk4_step(s, rk4).status == StepStability::Stable ? Integrator::Rk4 : Integrator::Exponential;
+}
+
 Eigen::VectorXcd closed_loop_eigenvalues(const Scenario& s, const Eigen::VectorXd& lambda) {
   return eigenvalues_of(s, allocation_matrix(s), s.reference.A_m.eigenvalues(), lambda);
 }
@@ -161,7 +182,9 @@ double rk4_run_step(const SimulationSettings& settings) {
 }
 
 RunStepCheck::RunStepCheck(const Scenario& scenario, const SimulationSettings& settings)
-    : scenario_(&scenario), fixed_step_(settings.integrator == Integrator::Rk4) {
+    : scenario_(&scenario),
+      fixed_step_(resolved_integrator(scenario, settings) == Integrator::Rk4),
+      exponential_(resolved_integrator(scenario, settings) == Integrator::Exponential) {
   if (!fixed_step_) return;
   step_ = rk4_run_step(settings);
   K_ = allocation_matrix(scenario);
@@ -169,6 +192,7 @@ RunStepCheck::RunStepCheck(const Scenario& scenario, const SimulationSettings& s
 }
 
 StepStability RunStepCheck::operator()(const SjaParameters& theta) const {
+  if (exponential_) return StepStability::Stable;
   if (!fixed_step_) return StepStability::NotFixedStep;
   const Eigen::VectorXd lambda = theta.theta1.cwiseQuotient(scenario_->theta_hat.theta1);
   const Eigen::VectorXcd eig = eigenvalues_of(*scenario_, K_, reference_modes_, lambda);

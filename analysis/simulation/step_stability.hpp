@@ -60,8 +60,14 @@ double rk4_amplification(std::complex<double> z);
 /// The linear part J (4n×4n) of the closed loop at λ = θ1*/θ̂1 (see the file comment).
 Eigen::MatrixXd closed_loop_linear_part(const Scenario& scenario, const Eigen::VectorXd& lambda);
 
-/// The check of the file comment for the configured integrator and step.
+/// The check of the file comment for the configured integrator and step.  The exponential
+/// integrator (and auto when it resolves to it) is Stable at any step: |e^{hλ}| < 1 for every
+/// decaying mode.
 StepStabilityResult check_rk4_step(const Scenario& scenario, const SimulationSettings& settings);
+
+/// The integrator a run with `settings` uses: Auto becomes Rk4 when check_rk4_step finds the
+/// step stable over the θ1 box, Exponential otherwise; every other choice is itself.
+Integrator resolved_integrator(const Scenario& scenario, const SimulationSettings& settings);
 
 /// The eigenvalues of J at λ.  J is block upper triangular in the order [x, ∫e | x_m, μ1] (ẋ_m
 /// and μ̇1 depend on x_m and μ1 alone), so its spectrum is that of the 2n×2n block
@@ -79,7 +85,8 @@ double rk4_run_step(const SimulationSettings& settings);
 
 /// The step check of single runs of one scenario: Stable when |R(hλ)| ≤ 1 for every decaying
 /// eigenvalue λ of the linear part at the run's θ1*/θ̂1, h = rk4_run_step(settings), Unstable
-/// otherwise; NotFixedStep for DP5(4).  K and A_m's eigenvalues are prepared once for every run
+/// otherwise; NotFixedStep for DP5(4); Stable for the exponential integrator (Auto is resolved
+/// first, with resolved_integrator).  K and A_m's eigenvalues are prepared once for every run
 /// (about 2 µs per run for n = 3: one 6×6 eigenproblem).
 class RunStepCheck {
  public:
@@ -89,6 +96,7 @@ class RunStepCheck {
  private:
   const Scenario* scenario_;
   bool fixed_step_;
+  bool exponential_;
   double step_;
   Eigen::MatrixXd K_;
   Eigen::VectorXcd reference_modes_;  ///< A_m's eigenvalues

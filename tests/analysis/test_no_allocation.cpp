@@ -7,6 +7,8 @@
 
 #include "analysis/simulation/batch_simulation.hpp"
 #include "analysis/simulation/closed_loop.hpp"
+#include "analysis/simulation/linear_split.hpp"
+#include "solvers/exponential_integrator.hpp"
 #include "solvers/ode.hpp"
 #include "support/scenarios.hpp"
 
@@ -27,6 +29,31 @@ TEST_CASE("the closed-loop right-hand side and the steppers do not allocate", "[
     else dp.step(loop, t, 1e-3, t + 1e-3, k1, y);
   }
   CHECK(heap_allocations() - before == 0);
+  CHECK(y.allFinite());
+}
+
+TEST_CASE("the exponential stepping of the closed loop does not allocate", "[analysis][alloc][exponential]") {
+  // A guard pattern's step matrices are formed once, at its first occurrence; after that the
+  // right-hand side, the pattern lookup and the ETD2RK step allocate nothing.
+  const Scenario s = testing::bantam();
+  ClosedLoop loop(s, s.theta_hat);
+  ClosedLoopLinearSplit split(s, s.theta_hat, 1e-3);
+  Eigen::VectorXd y = loop.initial_state(), k1(y.size());
+  Etd2rkStepper stepper(y.size());
+  auto run = [&](int steps) {
+    for (int k = 0; k < steps; ++k) {
+      const double t = 1e-3 * k;
+      loop.derivative(t, y, k1);
+      const PatternSplit& part = split.split(loop.signals().clipped);
+      stepper.step(loop, t, part.L, part.step, k1, y);
+    }
+  };
+  run(10);
+  REQUIRE(split.patterns() == 1);
+  const long before = heap_allocations();
+  run(2000);
+  CHECK(heap_allocations() - before == 0);
+  CHECK(split.patterns() == 1);
   CHECK(y.allFinite());
 }
 
