@@ -105,7 +105,8 @@ std::string radius_cell(const CertifiedSet& c) {
 std::string basin_cell(const std::optional<BasinResult>& b) {
   if (!b) return "skipped";
   if (b->status == BasinStatus::NotSimulated) return "stiff";
-  const std::string mark = b->unconfirmed > 0 ? "*" : "";
+  const std::string mark =
+      std::string(b->unconfirmed > 0 ? "*" : "") + (b->step.method == Integrator::Exponential ? "e" : "");
   if (b->status == BasinStatus::OriginFails) return "0 (origin)" + mark;
   return (b->min_beyond_limit ? ">=" : "") + num(b->min_radius) + mark;
 }
@@ -191,9 +192,29 @@ nlohmann::json region_json(const Scenario& s, const RegionSweepResult& r) {
     v["basin_worst"] = sp.basin_worst ? basin_json(*sp.basin_worst) : nlohmann::json::array();
     v["basin_worst_min"] = simulated_worst ? number_or_null(sp.basin_worst->min_radius) : nlohmann::json(nullptr);
     v["basin_worst_message"] = sp.basin_worst ? nlohmann::json(sp.basin_worst->message) : nlohmann::json("basins skipped");
+    v["basin_worst_integrator"] = sp.basin_worst ? nlohmann::json(sp.basin_worst->step.method) : nlohmann::json(nullptr);
+    v["reference_integrator"] = sp.reference ? nlohmann::json(sp.reference->method) : nlohmann::json(nullptr);
     if (sp.basin) {
       v["basin_step"] = sp.basin->step.step;
+      v["basin_integrator"] = sp.basin->step.method;
       v["spectral_radius"] = sp.basin->step.spectral_radius;
+    }
+    auto optional_ratio = [](const std::optional<double>& x) { return x ? number_or_null(*x) : nlohmann::json(nullptr); };
+    v["conservatism_paper"] = optional_ratio(sp.conservatism_paper);
+    v["conservatism_W"] = optional_ratio(sp.conservatism_W);
+    v["conservatism_lower_bound"] = sp.conservatism_lower_bound;
+    if (sp.guard_clip) {
+      nlohmann::json dirs = nlohmann::json::array();
+      for (const GuardClipDirection& d : sp.guard_clip->directions)
+        dirs.push_back({{"radius", number_or_null(d.radius)}, {"below", d.below}, {"simulations", d.simulations}});
+      v["guard_clip"] = {{"min_radius", number_or_null(sp.guard_clip->min_radius)},
+                         {"none_up_to_limit", std::isinf(sp.guard_clip->min_radius)},
+                         {"min_direction", sp.guard_clip->min_direction},
+                         {"directions", dirs},
+                         {"message", sp.guard_clip->message},
+                         {"guarantee", "simulated (sampled directions, bisected)"}};
+    } else {
+      v["guard_clip"] = nullptr;
     }
     v["peak_u"] = sp.reference ? nlohmann::json(sp.reference->peak_u) : nlohmann::json(nullptr);
     v["clipped_time"] = sp.reference ? nlohmann::json(sp.reference->clipped_time) : nlohmann::json(nullptr);
@@ -255,20 +276,26 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
     out += "rho_f = 0 (the paper's time-only disturbance): V' <= 0 for every z once (46) or W > 0 holds, so the guard "
            "(6) is the only limit\n";
   out += "\n";
-  out += fmt::format("{:>10}  {:>12} {:>12} {:>9}  {:>14} {:>14}  {:>11} {:>11}  {:>8} {:>8}\n", "c", "R (46)", "R (W)",
-                     "binding", "box R (46)", "box R (W)", "basin min", "basin worst", "peak|u|", "clip s");
+  out += fmt::format("{:>10}  {:>12} {:>12} {:>9}  {:>14} {:>14}  {:>11} {:>11} {:>10}  {:>8} {:>8} {:>10}\n", "c", "R (46)",
+                     "R (W)", "binding", "box R (46)", "box R (W)", "basin min", "basin worst", "basin/R", "peak|u|",
+                     "clip s", "clip r");
   for (const RegionScalePoint& sp : r.points) {
     const CertifiedSet& best = sp.point_W.status == RegionStatus::Certified ? sp.point_W : sp.point_paper;
     const std::string box46 = sp.box_paper.status == RegionStatus::Certified ? num(sp.box_paper.radius)
                                                                               : std::string(to_string(sp.box_paper.status));
     const std::string boxW =
         sp.box_W.status == RegionStatus::Certified ? num(sp.box_W.radius) : std::string(to_string(sp.box_W.status));
-    out += fmt::format("{:>10}  {:>12} {:>12} {:>9}  {:>14} {:>14}  {:>11} {:>11}  {:>8} {:>8}\n", num(sp.scale),
-                       radius_cell(sp.point_paper), radius_cell(sp.point_W),
+    const std::optional<double>& ratio = sp.conservatism_W ? sp.conservatism_W : sp.conservatism_paper;
+    const std::string ratio_cell = ratio ? (sp.conservatism_lower_bound ? ">=" : "") + num(*ratio, "{:.3g}") : "-";
+    const std::string clip_r = !sp.guard_clip                          ? "-"
+                               : std::isinf(sp.guard_clip->min_radius) ? ">" + num(r.basin_options.max_radius)
+                                                                       : num(sp.guard_clip->min_radius);
+    out += fmt::format("{:>10}  {:>12} {:>12} {:>9}  {:>14} {:>14}  {:>11} {:>11} {:>10}  {:>8} {:>8} {:>10}\n",
+                       num(sp.scale), radius_cell(sp.point_paper), radius_cell(sp.point_W),
                        best.status == RegionStatus::Certified ? std::string(to_string(best.binding)) : "-", box46, boxW,
-                       basin_cell(sp.basin), basin_cell(sp.basin_worst),
+                       basin_cell(sp.basin), basin_cell(sp.basin_worst), ratio_cell,
                        sp.reference ? num(sp.reference->peak_u) : "-",
-                       sp.reference ? num(sp.reference->clipped_time, "{:.3g}") : "-");
+                       sp.reference ? num(sp.reference->clipped_time, "{:.3g}") : "-", clip_r);
   }
   out += "\n";
   auto first = [](const std::optional<double>& c) { return c ? num(*c) : std::string("none"); };
@@ -288,9 +315,15 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
   out += "\nguarantees:\n";
   out += "  R (46), R (W): " + certified_guarantee(r) + "\n";
   out += "  box R: " + box_guarantee(r) + "\n";
-  out += "  basin: " + basin_guarantee(r) + "; 'stiff' = not simulated, the stable RK4 step needs more than "
-         "region.max_run_steps steps per run; '*' = some failing end could not be re-run with half the step within "
-         "that budget (its boundary may be the step's, e.g. the chattering of a large beta)\n";
+  out += "  basin: " + basin_guarantee(r) + "; 'e' = integrated with the exponential integrator (the stable RK4 "
+         "step needs more than region.max_run_steps steps per run); 'stiff' = not simulated, even the exponential "
+         "integrator at simulation.step needs more than region.max_run_steps steps per run; '*' = some failing end "
+         "could not be re-run with half the step within that budget (its boundary may be the step's, e.g. the "
+         "chattering of a large beta)\n";
+  out += "  clip r: the smallest ||e(0)|| at which the guard (6) clips in simulation, over the basin's directions "
+         "(the simulated counterpart of the guard limit of the certified radius; sampled)\n";
+  out += "  basin/R: basin min / certified radius at the analysis point (of W, else of (46)): how conservative "
+         "the certificate is (sampled)\n";
   out += "  binding: the limit that sets the level of the W set (of the (46) set when only that one is certified)\n";
   out += "  peak|u|, clip s: the scenario's own run at the analysis point (simulated)\n";
   out += fmt::format("verdict: {}\n", r.message);

@@ -4,5 +4,6 @@ sjacert_library(region FOLDER analysis/region
     attraction_region.cpp
     basin.cpp
     guard_bound.cpp
+    guard_clip.cpp
     region_sweep.cpp)
 target_link_libraries(sjacert_region PUBLIC sjacert::certificate sjacert::simulation PRIVATE fmt::fmt)

@@ -112,11 +112,29 @@ Scenario with_initial_error(const Scenario& scenario, const Eigen::VectorXd& e0)
   return s;
 }
 
+StableStep basin_step(const Scenario& s, const SjaParameters& theta, const BasinOptions& o) {
+  const Integrator configured = o.simulation.integrator;
+  if (configured == Integrator::DormandPrince54) return StableStep{o.simulation.step, 0.0, 0, configured};
+  const StableStep rk4 = stable_rk4_step(s, theta, o.simulation.step, o.stability_safety);
+  const StableStep exponential{o.simulation.step, rk4.spectral_radius, 0, Integrator::Exponential};
+  switch (configured) {
+    case Integrator::Exponential: return exponential;
+    case Integrator::Auto: return rk4.halvings == 0 ? rk4 : exponential;
+    default:  // Rk4: kept wherever its stable step fits the run budget
+      return run_steps(o.simulation, rk4.step) <= o.max_run_steps ? rk4 : exponential;
+  }
+}
+
+bool basin_affordable(const StableStep& step, const BasinOptions& o) {
+  return step.method == Integrator::DormandPrince54 || run_steps(o.simulation, step.step) <= o.max_run_steps;
+}
+
 BasinRun simulate_initial_error(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& e0,
-                                const BasinOptions& o, double step) {
+                                const BasinOptions& o, double step, std::optional<Integrator> method) {
   SimulationOptions so;
   so.settings = o.simulation;
-  if (so.settings.integrator == Integrator::Rk4) so.settings.step = step;
+  if (method) so.settings.integrator = *method;
+  if (so.settings.integrator != Integrator::DormandPrince54) so.settings.step = step;
   so.recording = SeriesRecording::Off;
   so.tail_fraction = o.criterion.tail_fraction;
   BasinRun run;
@@ -133,8 +151,8 @@ namespace {
 /// drivers below feed it the same outcomes, so they find the same result.
 class DirectionSearch {
  public:
-  DirectionSearch(const Eigen::VectorXd& direction, const BasinOptions& o, double step)
-      : o_(o), rk4_(o.simulation.integrator == Integrator::Rk4), h_(step) {
+  DirectionSearch(const Eigen::VectorXd& direction, const BasinOptions& o, double step, Integrator method)
+      : o_(o), rk4_(method == Integrator::Rk4), h_(step) {
     out_.direction = direction;
     begin_attempt();
   }
@@ -249,51 +267,62 @@ class DirectionSearch {
 }  // namespace
 
 BasinDirection search_direction(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& d,
-                                const BasinOptions& o, double step) {
-  DirectionSearch search(d, o, step);
+                                const BasinOptions& o, double step, std::optional<Integrator> method) {
+  const Integrator m = method.value_or(o.simulation.integrator);
+  DirectionSearch search(d, o, step, m);
   while (!search.done())
-    search.report(simulate_initial_error(scenario, theta, search.radius() * d, o, search.step()).converged);
+    search.report(simulate_initial_error(scenario, theta, search.radius() * d, o, search.step(), m).converged);
   return search.take();
 }
 
 std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tasks, const BasinOptions& o) {
   std::vector<BasinDirection> out(tasks.size());
   const auto total = static_cast<std::int64_t>(tasks.size());
-  if (o.simulation.integrator != Integrator::Rk4 || !o.batched) {
+  auto method_of = [&](const DirectionTask& t) { return t.method.value_or(o.simulation.integrator); };
+  // RK4 searches go to the batched kernel (when batched), every other one to simulate(), one
+  // direction per worker.
+  std::vector<std::size_t> scalar, batched;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    (o.batched && method_of(tasks[k]) == Integrator::Rk4 ? batched : scalar).push_back(k);
+  std::int64_t finished = 0;
+  if (!scalar.empty()) {
     ParallelForOptions po;
     po.threads = o.threads;
-    po.progress = o.progress;
+    if (o.progress) po.progress = [&](std::int64_t done, std::int64_t) { o.progress(done, total); };
     parallel_for(
-        total,
-        [&](std::int64_t k, int) {
-          const DirectionTask& t = tasks[static_cast<std::size_t>(k)];
-          out[static_cast<std::size_t>(k)] = search_direction(*t.scenario, *t.theta, t.direction, o, t.step);
+        static_cast<std::int64_t>(scalar.size()),
+        [&](std::int64_t i, int) {
+          const std::size_t k = scalar[static_cast<std::size_t>(i)];
+          const DirectionTask& t = tasks[k];
+          out[k] = search_direction(*t.scenario, *t.theta, t.direction, o, t.step, method_of(t));
         },
         po);
-    return out;
+    finished = static_cast<std::int64_t>(scalar.size());
   }
+  if (batched.empty()) return out;
 
   // Rounds: every unfinished search asks for one run; the runs of one (scenario, step) form
   // one batch.  A simulator (its closed loop and input table) is built once per pair.
   std::vector<DirectionSearch> searches;
-  searches.reserve(tasks.size());
-  for (const DirectionTask& t : tasks) searches.emplace_back(t.direction, o, t.step);
+  searches.reserve(batched.size());
+  for (std::size_t k : batched) searches.emplace_back(tasks[k].direction, o, tasks[k].step, Integrator::Rk4);
+  const std::int64_t scalar_done = finished;
   std::map<std::pair<const Scenario*, double>, BatchSimulator> simulators;
   auto simulator = [&](const Scenario* scenario, double step) -> const BatchSimulator& {
     auto it = simulators.find({scenario, step});
     if (it != simulators.end()) return it->second;
     BatchSimulationOptions bo;
     bo.simulation = o.simulation;
+    bo.simulation.integrator = Integrator::Rk4;
     bo.simulation.step = step;
     bo.tail_fraction = o.criterion.tail_fraction;
     bo.threads = o.threads;
     return simulators.try_emplace({scenario, step}, *scenario, bo).first->second;
   };
-  std::int64_t finished = 0;
   while (true) {
     std::map<std::pair<const Scenario*, double>, std::vector<std::size_t>> batches;
     for (std::size_t k = 0; k < searches.size(); ++k)
-      if (!searches[k].done()) batches[{tasks[k].scenario, searches[k].step()}].push_back(k);
+      if (!searches[k].done()) batches[{tasks[batched[k]].scenario, searches[k].step()}].push_back(k);
     if (batches.empty()) break;
     for (const auto& [key, members] : batches) {
       std::vector<SjaParameters> thetas;
@@ -301,7 +330,7 @@ std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tas
       thetas.reserve(members.size());
       x0.reserve(members.size());
       for (std::size_t k : members) {
-        thetas.push_back(*tasks[k].theta);
+        thetas.push_back(*tasks[batched[k]].theta);
         // x(0) = x_m(0) + s·d, as with_initial_error forms it.
         x0.push_back(key.first->xm0 + searches[k].radius() * searches[k].direction());
       }
@@ -309,12 +338,12 @@ std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tas
       for (std::size_t i = 0; i < members.size(); ++i)
         searches[members[i]].report(converged_by(r.cases[i].status, r.cases[i].summary, o.criterion));
     }
-    std::int64_t now = 0;
+    std::int64_t now = scalar_done;
     for (const DirectionSearch& s : searches) now += s.done() ? 1 : 0;
     if (o.progress && now != finished) o.progress(now, total);
     finished = now;
   }
-  for (std::size_t k = 0; k < searches.size(); ++k) out[k] = searches[k].take();
+  for (std::size_t k = 0; k < searches.size(); ++k) out[batched[k]] = searches[k].take();
   return out;
 }
 
@@ -331,10 +360,16 @@ BasinResult skipped_basin(const SjaParameters& theta, const StableStep& step, co
   r.relative_tolerance = o.relative_tolerance;
   r.max_radius = o.max_radius;
   r.min_radius = std::numeric_limits<double>::quiet_NaN();
-  r.message = fmt::format(
-      "not simulated: the stable RK4 step {:.3g} s (spectral radius {:.4g} 1/s) needs {} steps per run, more than "
-      "region.max_run_steps = {}",
-      step.step, step.spectral_radius, run_steps(o.simulation, step.step), o.max_run_steps);
+  if (step.method == Integrator::Exponential)
+    r.message = fmt::format(
+        "not simulated: even the exponential integrator at the configured step {:.3g} s needs {} steps per run, more "
+        "than region.max_run_steps = {}",
+        step.step, run_steps(o.simulation, step.step), o.max_run_steps);
+  else
+    r.message = fmt::format(
+        "not simulated: the stable RK4 step {:.3g} s (spectral radius {:.4g} 1/s) needs {} steps per run, more than "
+        "region.max_run_steps = {}",
+        step.step, step.spectral_radius, run_steps(o.simulation, step.step), o.max_run_steps);
   return r;
 }
 
@@ -352,7 +387,7 @@ BasinResult summarize_basin(const SjaParameters& theta, std::vector<BasinDirecti
   for (std::size_t k = 0; k < r.directions.size(); ++k) {
     const BasinDirection& d = r.directions[k];
     r.simulations += d.simulations;
-    if (o.simulation.integrator == Integrator::Rk4 && std::isfinite(d.failing) && !d.confirmed) ++r.unconfirmed;
+    if (step.method == Integrator::Rk4 && std::isfinite(d.failing) && !d.confirmed) ++r.unconfirmed;
     if (d.status == BasinDirectionStatus::FailsNearOrigin) r.status = BasinStatus::OriginFails;
     all_beyond = all_beyond && d.status == BasinDirectionStatus::BeyondLimit;
     if (d.radius < r.min_radius) {
@@ -379,14 +414,12 @@ BasinResult summarize_basin(const SjaParameters& theta, std::vector<BasinDirecti
 
 BasinResult simulated_basin(const Scenario& scenario, const SjaParameters& theta, const BasinOptions& o) {
   o.validate();
-  const StableStep step = o.simulation.integrator == Integrator::Rk4
-                              ? stable_rk4_step(scenario, theta, o.simulation.step, o.stability_safety)
-                              : StableStep{o.simulation.step, 0.0, 0};
-  if (o.simulation.integrator == Integrator::Rk4 && run_steps(o.simulation, step.step) > o.max_run_steps)
-    return skipped_basin(theta, step, o);
+  const StableStep step = basin_step(scenario, theta, o);
+  if (!basin_affordable(step, o)) return skipped_basin(theta, step, o);
   const Eigen::MatrixXd D = basin_directions(scenario.n(), o.directions, o.seed);
   std::vector<DirectionTask> tasks(static_cast<std::size_t>(o.directions));
-  for (int k = 0; k < o.directions; ++k) tasks[static_cast<std::size_t>(k)] = {&scenario, &theta, D.col(k), step.step};
+  for (int k = 0; k < o.directions; ++k)
+    tasks[static_cast<std::size_t>(k)] = {&scenario, &theta, D.col(k), step.step, step.method};
   std::vector<BasinDirection> dirs = search_directions(tasks, o);
   return summarize_basin(theta, std::move(dirs), step, o);
 }

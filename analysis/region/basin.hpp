@@ -27,6 +27,16 @@
 /// with half the step (at most max_step_halvings times).  With integrator dp54 the configured
 /// adaptive integrator is used as it is (no step selection, no confirmation).
 ///
+/// The high-gain loop.  At large k_s the stable RK4 step shrinks like 1/k_s, and a basin whose
+/// stable RK4 step needs more than max_run_steps steps per run is integrated instead with the
+/// exponential integrator (ETD2RK, analysis/simulation/linear_split.hpp) at the configured step:
+/// it treats the loop's stiff linear part exactly and is stable at any step.  (Where RK4 is
+/// affordable it is kept, so a sweep's numbers there are those of RK4.)  With integrator
+/// exponential every basin uses it; with auto, every basin whose RK4 step would have to be
+/// halved.  No confirmation with half the step is made for the exponential integrator (its step
+/// is not limited by stability).  Only when even the exponential integrator needs more than
+/// max_run_steps steps (horizon/step) is a basin not simulated, and its message names the budget.
+///
 /// Batched.  With RK4 the searches of all directions advance together: each round collects the
 /// one run every unfinished search asks for next and simulates them on the batched kernel
 /// (analysis/simulation/batch_simulation.hpp), one run per SIMD lane, each with its own x(0).  A search is
@@ -43,6 +53,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -94,9 +105,19 @@ struct StableStep {
   double step = 0.0;             ///< the step to use, s
   double spectral_radius = 0.0;  ///< max |λ| of the unclipped loop's Jacobian, 1/s
   int halvings = 0;              ///< step = configured / 2^halvings
+  /// The integrator of the basin's runs: Rk4 (at `step`), Exponential (at the configured step)
+  /// or DormandPrince54.
+  Integrator method = Integrator::Rk4;
 };
 StableStep stable_rk4_step(const Scenario& scenario, const SjaParameters& theta, double configured_step,
                            double safety);
+
+/// The step and integrator of a basin at θ* (the file comment, "The step" and "The high-gain
+/// loop"): from options.simulation's integrator, step and options.max_run_steps.
+StableStep basin_step(const Scenario& scenario, const SjaParameters& theta, const BasinOptions& options);
+
+/// Whether a basin with this step can be simulated within options.max_run_steps.
+bool basin_affordable(const StableStep& step, const BasinOptions& options);
 
 /// n×count: the ± axes, then random unit vectors (see the file comment).
 Eigen::MatrixXd basin_directions(int n, int count, std::uint64_t seed);
@@ -118,7 +139,7 @@ struct BasinDirection {
   double radius = 0.0;   ///< the largest s found to converge (0 when FailsNearOrigin)
   double failing = std::numeric_limits<double>::infinity();  ///< the smallest s found not to
   int simulations = 0;
-  double step = 0.0;     ///< RK4 step used, s (the configured one for dp54)
+  double step = 0.0;     ///< step used, s (the configured one for dp54 and exponential)
   int step_halvings = 0; ///< halvings forced by the half-step confirmation
   /// The failing end was re-run with half the step and failed again (false when there was none
   /// or with dp54).
@@ -153,9 +174,11 @@ struct BasinResult {
   double max_radius = 0.0;
 };
 
-/// Searches one direction (see the file comment) with the given starting RK4 step.
+/// Searches one direction (see the file comment) with the given starting step, integrated with
+/// `method` (nullopt: options.simulation.integrator).
 BasinDirection search_direction(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& direction,
-                                const BasinOptions& options, double step);
+                                const BasinOptions& options, double step,
+                                std::optional<Integrator> method = std::nullopt);
 
 /// One direction to search: from the scenario's gains at θ*, along the unit vector
 /// `direction`, starting with the RK4 step `step`.  The pointers must outlive the search.
@@ -164,6 +187,7 @@ struct DirectionTask {
   const SjaParameters* theta = nullptr;
   Eigen::VectorXd direction;
   double step = 0.0;
+  std::optional<Integrator> method;  ///< nullopt: options.simulation.integrator
 };
 
 /// Searches every task (each as search_direction would) and returns the results in task order.
@@ -196,6 +220,7 @@ struct BasinRun {
   SimulationResult simulation;
 };
 BasinRun simulate_initial_error(const Scenario& scenario, const SjaParameters& theta, const Eigen::VectorXd& e0,
-                                const BasinOptions& options, double step);
+                                const BasinOptions& options, double step,
+                                std::optional<Integrator> method = std::nullopt);
 
 }  // namespace sjacert

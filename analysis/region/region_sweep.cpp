@@ -205,19 +205,18 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   bo.directions = D;
   bo.threads = threads;
   r.basin_options = bo;
-  const bool rk4 = o.simulation.integrator == Integrator::Rk4;
   std::vector<Scenario> gains(scales.size(), scenario);
   std::vector<StableStep> step_nominal(scales.size()), step_worst(scales.size());
   for (std::size_t k = 0; k < scales.size(); ++k) {
     gains[k].gains.k_s = r.points[k].k_s;
     gains[k].gains.beta = r.beta;
-    const StableStep fixed{o.simulation.step, 0.0, 0};
-    step_nominal[k] = rk4 ? stable_rk4_step(gains[k], r.theta, o.simulation.step, bo.stability_safety) : fixed;
-    step_worst[k] = rk4 ? stable_rk4_step(gains[k], r.points[k].worst_theta, o.simulation.step, bo.stability_safety)
-                        : fixed;
+    // RK4 at its stable step where that fits the run budget, else the exponential integrator
+    // (basin_step, analysis/region/basin.hpp).
+    step_nominal[k] = basin_step(gains[k], r.theta, bo);
+    step_worst[k] = basin_step(gains[k], r.points[k].worst_theta, bo);
   }
   const Eigen::MatrixXd directions = basin_directions(scenario.n(), D, o.settings.seed);
-  auto affordable = [&](const StableStep& st) { return !rk4 || run_steps(o.simulation, st.step) <= bo.max_run_steps; };
+  auto affordable = [&](const StableStep& st) { return basin_affordable(st, bo); };
   std::vector<Task> tasks;
   for (std::size_t k = 0; k < scales.size(); ++k) {
     if (affordable(step_nominal[k])) tasks.push_back({k, Task::Reference, 0});
@@ -247,15 +246,18 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
       const bool worst = t.kind == Task::Worst;
       searched.push_back(i);
       searches.push_back({&gains[t.scale], worst ? &r.points[t.scale].worst_theta : &r.theta,
-                          directions.col(t.direction), (worst ? step_worst : step_nominal)[t.scale].step});
+                          directions.col(t.direction), (worst ? step_worst : step_nominal)[t.scale].step,
+                          (worst ? step_worst : step_nominal)[t.scale].method});
     }
     parallel_for(
         static_cast<std::int64_t>(runs.size()),
         [&](std::int64_t k, int) {
           const Task& t = tasks[static_cast<std::size_t>(runs[static_cast<std::size_t>(k)])];
-          if (rk4) {  // on the batched kernel, a batch of one: simulate()'s numbers
+          const StableStep& st = step_nominal[t.scale];
+          if (st.method == Integrator::Rk4) {  // on the batched kernel, a batch of one: simulate()'s numbers
             BatchSimulationOptions bs;
             bs.simulation = o.simulation;
+            bs.simulation.integrator = Integrator::Rk4;
             bs.simulation.step = step_nominal[t.scale].step;
             bs.tail_fraction = o.criterion.tail_fraction;
             reference[t.scale] = simulate_batched(gains[t.scale], r.theta, bs);
@@ -264,6 +266,8 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
           }
           SimulationOptions so;
           so.settings = o.simulation;
+          so.settings.integrator = st.method;
+          so.settings.step = st.step;
           so.recording = SeriesRecording::Off;
           so.tail_fraction = o.criterion.tail_fraction;
           reference[t.scale] = simulate(gains[t.scale], r.theta, so);
@@ -321,7 +325,8 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
       run.clipped_time = ref.summary.clipped_time;
       run.tail_max_error = ref.summary.tail_max_error;
       run.converged = converged(ref, o.criterion);
-      run.step = rk4 ? step_nominal[k].step : o.simulation.step;
+      run.step = step_nominal[k].step;
+      run.method = step_nominal[k].method;
       sp.reference = run;
     }
     if (!simulate_basins) continue;
@@ -331,6 +336,43 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
     std::vector<BasinDirection> worst = take(k, Task::Worst);
     sp.basin_worst = affordable(step_worst[k]) ? summarize_basin(sp.worst_theta, std::move(worst), step_worst[k], bo)
                                                : skipped_basin(sp.worst_theta, step_worst[k], bo);
+    if (sp.basin->status == BasinStatus::Found) {
+      auto ratio = [&](const CertifiedSet& c) -> std::optional<double> {
+        if (c.status != RegionStatus::Certified || !(c.radius > 0.0)) return std::nullopt;
+        return sp.basin->min_radius / c.radius;
+      };
+      sp.conservatism_paper = ratio(sp.point_paper);
+      sp.conservatism_W = ratio(sp.point_W);
+      sp.conservatism_lower_bound = sp.basin->min_beyond_limit;
+    }
+  }
+
+  // The simulated guard limit along the basin's directions, at every scale whose basin ran (each
+  // process computes all of them: the searches are short and deterministic).
+  if (simulate_basins) {
+    std::vector<std::pair<std::size_t, int>> clip_tasks;
+    for (std::size_t k = 0; k < scales.size(); ++k)
+      if (affordable(step_nominal[k]))
+        for (int d = 0; d < D; ++d) clip_tasks.emplace_back(k, d);
+    std::vector<GuardClipDirection> clips(clip_tasks.size());
+    offset = total;
+    total += static_cast<std::int64_t>(clip_tasks.size());
+    parallel_for(
+        static_cast<std::int64_t>(clip_tasks.size()),
+        [&](std::int64_t i, int) {
+          const auto [k, d] = clip_tasks[static_cast<std::size_t>(i)];
+          clips[static_cast<std::size_t>(i)] =
+              search_guard_clip(gains[k], r.theta, directions.col(d), bo, step_nominal[k]);
+        },
+        po);
+    std::size_t i = 0;
+    for (std::size_t k = 0; k < scales.size(); ++k) {
+      if (!affordable(step_nominal[k])) continue;
+      std::vector<GuardClipDirection> per(clips.begin() + static_cast<std::ptrdiff_t>(i),
+                                          clips.begin() + static_cast<std::ptrdiff_t>(i + static_cast<std::size_t>(D)));
+      i += static_cast<std::size_t>(D);
+      r.points[k].guard_clip = summarize_guard_clip(std::move(per), bo);
+    }
   }
 
   // Summary.

@@ -3,7 +3,8 @@
 /// diagonal entry at a time), the certified radius at the analysis point and its sampled worst
 /// case over the box (analysis/region/attraction_region.hpp, the paper's (46) and the W test), the
 /// basin found by simulation at the analysis point and at the box's worst point
-/// (analysis/region/basin.hpp), and the peak |u| and clipped time of the scenario's own run.
+/// (analysis/region/basin.hpp), the simulated guard limit (analysis/region/guard_clip.hpp) and
+/// the ratio basin min / certified radius, and the peak |u| and clipped time of the scenario's own run.
 ///
 /// One controller per scale: k_s(c) and one β for the whole sweep — the configured β, or with
 /// beta_margin F, β_ii = F·β_required at the analysis point (β_required does not depend on k_s).
@@ -33,6 +34,7 @@
 
 #include "analysis/region/attraction_region.hpp"
 #include "analysis/region/basin.hpp"
+#include "analysis/region/guard_clip.hpp"
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 
@@ -73,7 +75,8 @@ struct ReferenceRun {
   double peak_u = 0.0;        ///< deg
   double clipped_time = 0.0;  ///< s during which the guard clipped some array
   double tail_max_error = 0.0;
-  double step = 0.0;          ///< RK4 step used
+  double step = 0.0;          ///< step used, s
+  Integrator method = Integrator::Rk4;  ///< integrator used (basin_step)
 };
 
 struct RegionScalePoint {
@@ -85,7 +88,15 @@ struct RegionScalePoint {
   SjaParameters worst_theta;
   std::optional<BasinResult> basin;        ///< at the analysis point
   std::optional<BasinResult> basin_worst;  ///< at the box's worst point
-  std::optional<ReferenceRun> reference;   ///< nullopt: the stable step exceeds the run budget
+  std::optional<ReferenceRun> reference;   ///< nullopt: even the exponential step exceeds the run budget
+  /// How conservative the certificate is: basin min / certified radius at the analysis point, for
+  /// the (46) and the W set (nullopt where either is missing; a basin at the search limit makes
+  /// the ratio a lower bound, conservatism_lower_bound).
+  std::optional<double> conservatism_paper, conservatism_W;
+  bool conservatism_lower_bound = false;
+  /// The simulated guard limit at the analysis point (analysis/region/guard_clip.hpp), along the
+  /// basin's directions; nullopt where the basin was not simulated.
+  std::optional<GuardClipResult> guard_clip;
 };
 
 enum class RegionSweepStatus {

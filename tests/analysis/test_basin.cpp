@@ -261,11 +261,11 @@ TEST_CASE("batched searches of several scenarios and steps in one call: the scal
   weak.theta1 *= 0.8;
   const Eigen::VectorXd plus = Eigen::VectorXd::Constant(1, 1.0), minus = Eigen::VectorXd::Constant(1, -1.0);
   const std::vector<DirectionTask> tasks = {
-      {&stiff.scenario, &stiff.scenario.theta_hat, plus, 1e-3},
-      {&benign.scenario, &benign.scenario.theta_hat, minus, 1e-3},
-      {&stiff.scenario, &stiff.scenario.theta_hat, minus, 1e-3},
-      {&benign.scenario, &weak, plus, 1e-3},
-      {&benign.scenario, &weak, minus, 5e-4},
+      {&stiff.scenario, &stiff.scenario.theta_hat, plus, 1e-3, std::nullopt},
+      {&benign.scenario, &benign.scenario.theta_hat, minus, 1e-3, std::nullopt},
+      {&stiff.scenario, &stiff.scenario.theta_hat, minus, 1e-3, std::nullopt},
+      {&benign.scenario, &weak, plus, 1e-3, std::nullopt},
+      {&benign.scenario, &weak, minus, 5e-4, std::nullopt},
   };
   const std::vector<BasinDirection> found = search_directions(tasks, o);
   REQUIRE(found.size() == tasks.size());
@@ -279,4 +279,113 @@ TEST_CASE("batched searches of several scenarios and steps in one call: the scal
   o.batched = false;
   const std::vector<BasinDirection> one_by_one = search_directions(tasks, o);
   for (std::size_t k = 0; k < tasks.size(); ++k) check_same_search(one_by_one[k], found[k]);
+}
+
+namespace {
+
+/// The high-gain study: bantam without the gust, β = 2·β_required, k_s scaled by c ∈ [1e3, 1e6].
+RegionSweepOptions high_gain_sweep() {
+  RegionSweepOptions o;
+  o.scale_min = 1e3;
+  o.scale_max = 1e6;
+  o.scale_steps = 3;
+  o.beta_margin = 2.0;
+  o.settings.directions = 2;
+  o.settings.box_samples = 4;
+  o.threads = 2;
+  return o;
+}
+
+Scenario bantam_without_gust() {
+  Scenario s = testing::bantam();
+  s.gust.enabled = false;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the high-gain sweep on bantam has a basin at every scale", "[analysis][region][exponential]") {
+  const Scenario s = bantam_without_gust();
+  const RegionSweepOptions o = high_gain_sweep();
+  const RegionSweepResult r = sweep_region(s, o);
+  REQUIRE(r.points.size() == 3);
+  for (const RegionScalePoint& sp : r.points) {
+    INFO("c = " << sp.scale);
+    REQUIRE(sp.basin);
+    REQUIRE(sp.basin_worst);
+    CHECK(sp.basin->status != BasinStatus::NotSimulated);
+    CHECK(sp.basin_worst->status != BasinStatus::NotSimulated);
+    CHECK(sp.reference);
+    // Where RK4's stable step fits the run budget it is kept; beyond, the exponential integrator.
+    Scenario scaled = s;
+    scaled.gains.k_s = sp.k_s;
+    scaled.gains.beta = r.beta;
+    const StableStep rk4 = stable_rk4_step(scaled, r.theta, o.simulation.step, r.basin_options.stability_safety);
+    const bool rk4_affordable = run_steps(o.simulation, rk4.step) <= o.settings.max_run_steps;
+    CHECK((sp.basin->step.method == Integrator::Rk4) == rk4_affordable);
+    // The certified ball lies inside the basin, and the guard never clips inside it (the
+    // theorem, checked by simulation along the directions).
+    REQUIRE(sp.guard_clip);
+    for (const CertifiedSet* c : {&sp.point_paper, &sp.point_W}) {
+      if (c->status != RegionStatus::Certified) continue;
+      if (sp.basin->status == BasinStatus::Found) CHECK(sp.basin->min_radius >= c->radius);
+      CHECK(sp.guard_clip->min_radius >= c->radius);
+    }
+    if (sp.conservatism_W) CHECK(*sp.conservatism_W == sp.basin->min_radius / sp.point_W.radius);
+    // The clip bracket: a run from its lower end does not clip, one from its upper end does.
+    const GuardClipDirection& g = sp.guard_clip->directions[0];
+    if (std::isfinite(g.radius) && g.below > 0.0) {
+      const Eigen::VectorXd d = basin_directions(3, 1, o.settings.seed).col(0);
+      auto clipped = [&](double e) {
+        return simulate_initial_error(scaled, r.theta, e * d, r.basin_options, sp.basin->step.step,
+                                      sp.basin->step.method)
+                   .simulation.summary.clipped_time > 0.0;
+      };
+      CHECK_FALSE(clipped(g.below));
+      CHECK(clipped(g.radius));
+    }
+  }
+  CHECK(r.points.back().basin->step.method == Integrator::Exponential);
+}
+
+TEST_CASE("a basin beyond the run budget even for the exponential integrator names the budget",
+          "[analysis][region][exponential]") {
+  const Scenario s = bantam_without_gust();
+  RegionSweepOptions o = high_gain_sweep();
+  o.scale_min = o.scale_max = 1e6;
+  o.scale_steps = 1;
+  o.settings.max_run_steps = 1000;  // the horizon takes 2·10⁴ steps of 1e-3 s
+  const RegionSweepResult r = sweep_region(s, o);
+  REQUIRE(r.points.size() == 1);
+  REQUIRE(r.points[0].basin);
+  CHECK(r.points[0].basin->status == BasinStatus::NotSimulated);
+  CHECK_THAT(r.points[0].basin->message, Catch::Matchers::Contains("exponential") &&
+                                             Catch::Matchers::Contains("region.max_run_steps = 1000"));
+  CHECK_FALSE(r.points[0].reference);
+}
+
+TEST_CASE("exponential and RK4 basins agree where RK4 is affordable", "[analysis][region][exponential]") {
+  Scenario s = bantam_without_gust();
+  s.gains.k_s *= 1e3;
+  BasinOptions o;
+  o.directions = 2;
+  o.threads = 2;
+  const BasinResult rk4 = simulated_basin(s, s.theta_hat, o);
+  REQUIRE(rk4.step.method == Integrator::Rk4);
+  o.simulation.integrator = Integrator::Exponential;
+  const BasinResult exponential = simulated_basin(s, s.theta_hat, o);
+  REQUIRE(exponential.step.method == Integrator::Exponential);
+  REQUIRE(rk4.directions.size() == exponential.directions.size());
+  for (std::size_t k = 0; k < rk4.directions.size(); ++k) {
+    const BasinDirection& a = rk4.directions[k];
+    const BasinDirection& b = exponential.directions[k];
+    INFO("direction " << k);
+    CHECK(a.status == b.status);
+    // Each bracket [radius, failing] is the boundary to the bisection tolerance: they overlap
+    // within a step's worth of slack.
+    if (std::isfinite(a.failing) && std::isfinite(b.failing)) {
+      CHECK(a.radius <= 1.05 * b.failing);
+      CHECK(b.radius <= 1.05 * a.failing);
+    }
+  }
 }
