@@ -152,7 +152,7 @@ namespace {
 class DirectionSearch {
  public:
   DirectionSearch(const Eigen::VectorXd& direction, const BasinOptions& o, double step, Integrator method)
-      : o_(o), rk4_(method == Integrator::Rk4), h_(step) {
+      : o_(o), fixed_step_(method != Integrator::DormandPrince54), h_(step) {
     out_.direction = direction;
     begin_attempt();
   }
@@ -242,10 +242,10 @@ class DirectionSearch {
   void finish_attempt() {
     out_.radius = lo_;
     out_.failing = hi_;
-    out_.step = rk4_ ? h_ : o_.simulation.step;
+    out_.step = fixed_step_ ? h_ : o_.simulation.step;
     out_.step_halvings = attempt_;
     out_.confirmed = false;
-    if (!rk4_ || std::isinf(hi_)) {
+    if (!fixed_step_ || std::isinf(hi_)) {
       phase_ = Phase::Done;
       return;
     }
@@ -255,7 +255,7 @@ class DirectionSearch {
   }
 
   const BasinOptions& o_;
-  bool rk4_;
+  bool fixed_step_;  // RK4 or exponential: the failing end is confirmed with half the step
   double h_;
   int attempt_ = 0;
   double lo_ = 0.0, hi_ = 0.0, s_ = 0.0;  // the bracket and the expanding / shrinking radius
@@ -387,7 +387,7 @@ BasinResult summarize_basin(const SjaParameters& theta, std::vector<BasinDirecti
   for (std::size_t k = 0; k < r.directions.size(); ++k) {
     const BasinDirection& d = r.directions[k];
     r.simulations += d.simulations;
-    if (step.method == Integrator::Rk4 && std::isfinite(d.failing) && !d.confirmed) ++r.unconfirmed;
+    if (step.method != Integrator::DormandPrince54 && std::isfinite(d.failing) && !d.confirmed) ++r.unconfirmed;
     if (d.status == BasinDirectionStatus::FailsNearOrigin) r.status = BasinStatus::OriginFails;
     all_beyond = all_beyond && d.status == BasinDirectionStatus::BeyondLimit;
     if (d.radius < r.min_radius) {

@@ -33,8 +33,9 @@
 /// it treats the loop's stiff linear part exactly and is stable at any step.  (Where RK4 is
 /// affordable it is kept, so a sweep's numbers there are those of RK4.)  With integrator
 /// exponential every basin uses it; with auto, every basin whose RK4 step would have to be
-/// halved.  No confirmation with half the step is made for the exponential integrator (its step
-/// is not limited by stability).  Only when even the exponential integrator needs more than
+/// halved.  Its failing ends are confirmed with half the step as RK4's are: its step is not
+/// limited by stability, but near the boundary a chattering, clipping run is resolved only to
+/// first order, and a failure that half the step turns into convergence is the step's.  Only when even the exponential integrator needs more than
 /// max_run_steps steps (horizon/step) is a basin not simulated, and its message names the budget.
 ///
 /// Batched.  With RK4 the searches of all directions advance together: each round collects the
