@@ -74,7 +74,7 @@ constexpr SettingDescription kSettings[] = {
   {"initial.xm0", T::Vector, "n", "zeros", kAny, "", "", "initial reference state"},
 
   {"simulation.horizon", T::Number, "", "20.0", kPositive, "", "s", "length of every simulation"},
-  {"simulation.integrator", T::Choice, "", "\"rk4\"", kAny, "\"rk4\", \"dp54\"", "", "fixed-step RK4 or adaptive Dormand-Prince 5(4)"},
+  {"simulation.integrator", T::Choice, "", "\"rk4\"", kAny, "\"rk4\", \"dp54\", \"exponential\", \"auto\"", "", "fixed-step RK4, adaptive Dormand-Prince 5(4), the exponential integrator for stiff (high-gain) loops, or auto (RK4 where its step is stable, else exponential)"},
   {"simulation.step", T::Number, "", "0.001", kPositive, "", "s", "RK4 step; initial step of dp54"},
   {"simulation.abs_tol", T::Number, "", "1e-08", kPositive, "", "", "absolute tolerance of dp54"},
   {"simulation.rel_tol", T::Number, "", "1e-06", kPositive, "", "", "relative tolerance of dp54"},

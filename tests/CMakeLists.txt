@@ -33,13 +33,14 @@ target_compile_definitions(test_settings PRIVATE SJACERT_SOURCE_DIR="${PROJECT_S
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
   solvers/test_trust_region.cpp
+  solvers/test_exponential_integrator.cpp
   LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
-  analysis/test_step_stability.cpp LIBS sjacert::analysis)
+  analysis/test_step_stability.cpp analysis/test_exponential_simulation.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
