@@ -49,25 +49,6 @@ std::set<ReviewStage> skipped_stages(const std::vector<std::string>& names) {
   return out;
 }
 
-/// The command line exactly as given (Linux: /proc/self/cmdline), else the subcommand alone.
-std::vector<std::string> command_line() {
-  std::vector<std::string> argv;
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t from = 0;
-  for (std::size_t p; (p = all.find('\0', from)) != std::string::npos; from = p + 1) argv.push_back(all.substr(from, p - from));
-  if (argv.empty()) argv = {"sjacert", "review"};
-  return argv;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
 
 /// Progress of the review on stderr, per stage with the time left: a live line, shown only on
 /// a terminal (as every command's progress; stderr of a redirected run holds errors only) and
@@ -107,8 +88,8 @@ void run_review_command(const ReviewCliOptions& o) {
   const ReviewResult r = run_review(c, ro);
 
   ReviewProvenance provenance;
-  provenance.argv = command_line();
-  provenance.date = utc_now();
+  provenance.argv = process_command_line({"sjacert", "review"});
+  provenance.date = utc_timestamp();
   provenance.processes = process_count();
   const auto rendering = std::chrono::steady_clock::now();
   std::vector<ReviewFigure> figures;
@@ -171,8 +152,8 @@ void run_verify_command(const ReviewCliOptions& o) {
   ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
   const ReviewResult r = run_review(c, ro);
   ReviewProvenance provenance;
-  provenance.argv = command_line();
-  provenance.date = utc_now();
+  provenance.argv = process_command_line({"sjacert", "review"});
+  provenance.date = utc_timestamp();
   provenance.processes = process_count();
   VerificationResult v = verify_certificate(recorded, certificate_json(r, provenance));
   // The scenario hash and the verdicts first: what a reviewer reads before the numbers behind them.

@@ -143,18 +143,8 @@ void register_simulate(CLI::App& app) {
                                         *o->replay_case, seed, o->seed ? "" : " (the configuration's)", box_text,
                                         s.source)}};
     }
-    // Without a time series a fixed-step run goes through the batched kernel (a batch of one),
-    // so that a replayed Monte Carlo case gives that case's numbers bit for bit.
-    SimulationResult r;
-    so.settings.integrator = resolved_integrator(s, so.settings);  // auto: decided for the scenario
-    if (so.recording == SeriesRecording::Off && so.settings.integrator == Integrator::Rk4) {
-      BatchSimulationOptions bo;
-      bo.simulation = so.settings;
-      bo.tail_fraction = so.tail_fraction;
-      r = simulate_batched(s, theta, bo);
-    } else {
-      r = simulate(s, theta, so);
-    }
+    // As `simulate` runs a case (the batched kernel for a replayed Monte Carlo case).
+    const SimulationResult r = simulate_case(s, theta, so);
     if (o->out.requested()) {
       OutputFiles files{{"simulation.csv", time_series_csv(r.series)}};
       for (auto& figure : simulation_figures(s, r)) files.push_back(std::move(figure));

@@ -229,16 +229,8 @@ SimulateOutput run_simulate(const Configuration& c, bool record, bool allow_unst
                                             *replay_case, study_seed, seed ? "" : " (the configuration's)", box_text,
                                             s.source)}};
         }
-        // As the command: without a time series a fixed-step run goes through the batched kernel.
-        SimulationResult r;
-        if (so.recording == SeriesRecording::Off && so.settings.integrator == Integrator::Rk4) {
-          BatchSimulationOptions bo;
-          bo.simulation = so.settings;
-          bo.tail_fraction = so.tail_fraction;
-          r = simulate_batched(s, theta, bo);
-        } else {
-          r = simulate(s, theta, so);
-        }
+        // As `simulate` runs a case (the batched kernel for a replayed Monte Carlo case).
+        const SimulationResult r = simulate_case(s, theta, so);
         nlohmann::json j = simulation_json(s, r);
         if (!replay.is_null()) j["replay"] = replay;
         return SimulateOutput{json_text(j), std::move(r.series), warning};
@@ -599,25 +591,6 @@ Output run_identify(const Configuration& c, const IdentifyArguments& a) {
       py::none());
 }
 
-/// The command line of this process (Linux: /proc/self/cmdline), as the review records it.
-std::vector<std::string> command_line() {
-  std::vector<std::string> argv;
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t from = 0;
-  for (std::size_t p; (p = all.find('\0', from)) != std::string::npos; from = p + 1) argv.push_back(all.substr(from, p - from));
-  if (argv.empty()) argv = {"python3"};
-  return argv;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
 
 Output run_review_command(const Configuration& c, bool quick, const std::vector<std::string>& skip, int threads,
                           bool files, bool allow_unstable_step, const py::object& progress) {
@@ -637,8 +610,8 @@ Output run_review_command(const Configuration& c, bool quick, const std::vector<
         ro.progress = [&p](const ReviewProgress& r) { p(r.stage_index + r.stage_fraction, r.stages); };
         const ReviewResult r = run_review(c, ro);
         ReviewProvenance provenance;
-        provenance.argv = command_line();
-        provenance.date = utc_now();
+        provenance.argv = process_command_line({"python3"});
+        provenance.date = utc_timestamp();
         provenance.processes = process_count();
         const auto rendering = std::chrono::steady_clock::now();
         std::vector<ReviewFigure> figures;

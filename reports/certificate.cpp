@@ -1,6 +1,10 @@
 #include "reports/certificate.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <iterator>
 #include <cctype>
 #include <cmath>
 #include <regex>
@@ -190,6 +194,24 @@ json imports_json(const Configuration& c) {
     }
   }
   return out;
+}
+
+std::vector<std::string> process_command_line(std::vector<std::string> fallback) {
+  std::vector<std::string> argv;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t from = 0;
+  for (std::size_t p; (p = all.find('\0', from)) != std::string::npos; from = p + 1) argv.push_back(all.substr(from, p - from));
+  return argv.empty() ? fallback : argv;
+}
+
+std::string utc_timestamp() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
 }
 
 json bottom_line_json(const BottomLine& b) {

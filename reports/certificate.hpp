@@ -53,6 +53,12 @@ struct ReviewProvenance {
   int processes = 1;              ///< the ranks of an MPI run
 };
 
+/// The command line of this process exactly as given (Linux: /proc/self/cmdline), else `fallback`.
+std::vector<std::string> process_command_line(std::vector<std::string> fallback);
+
+/// The time now, ISO 8601 in UTC ("2026-12-20T02:30:00Z").
+std::string utc_timestamp();
+
 /// "gcc 12.2.0" or "clang 14.0.6": the compiler of this binary (__VERSION__).
 std::string compiler_description();
 

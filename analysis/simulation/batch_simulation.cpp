@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "analysis/simulation/batch_kernel.hpp"
+#include "analysis/simulation/step_stability.hpp"
 #include "model/enum_names.hpp"
 #include "model/gust.hpp"
 #include "model/input_error.hpp"
@@ -239,6 +240,17 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
   const BatchSimulationResult r = BatchSimulator(scenario, one).run(std::span(&theta, 1));
   return to_simulation_result(r.cases.front(), theta, options.simulation,
                               RunStepCheck(scenario, options.simulation)(theta));
+}
+
+SimulationResult simulate_case(const Scenario& s, const SjaParameters& theta, SimulationOptions so) {
+  so.settings.integrator = resolved_integrator(s, so.settings);
+  if (so.recording == SeriesRecording::Off && so.settings.integrator == Integrator::Rk4) {
+    BatchSimulationOptions bo;
+    bo.simulation = so.settings;
+    bo.tail_fraction = so.tail_fraction;
+    return simulate_batched(s, theta, bo);
+  }
+  return simulate(s, theta, so);
 }
 
 }  // namespace sjacert

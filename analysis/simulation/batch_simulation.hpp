@@ -120,4 +120,11 @@ SimulationResult to_simulation_result(const BatchCaseResult& result, const SjaPa
 SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters& theta,
                                   const BatchSimulationOptions& options);
 
+/// One run as `sjacert simulate` makes it, the choice made here once: the integrator resolved
+/// for the scenario (auto: RK4 where its step is stable over the theta1 box, else the
+/// exponential integrator), and a fixed-step RK4 run without a time series through the batched
+/// kernel (a batch of one), so that a replayed Monte Carlo case gives that case's numbers bit for
+/// bit; every other run through simulate().
+SimulationResult simulate_case(const Scenario& scenario, const SjaParameters& theta, SimulationOptions options);
+
 }  // namespace sjacert

@@ -1,5 +1,7 @@
 #include "analysis/simulation/linear_split.hpp"
 
+#include "analysis/simulation/step_stability.hpp"
+
 #include <cassert>
 
 #include "model/allocation.hpp"
@@ -8,23 +10,11 @@ namespace sjacert {
 
 Eigen::MatrixXd closed_loop_pattern_linear_part(const Scenario& s, const Eigen::MatrixXd& K, const Eigen::VectorXd& lambda,
                                                 std::uint64_t clipped_mask) {
-  const Eigen::Index n = s.n(), m = s.m();
+  const Eigen::Index m = s.m();
   Eigen::VectorXd active(m);
   for (Eigen::Index j = 0; j < m; ++j) active(j) = (clipped_mask >> j) & 1u ? 0.0 : 1.0;
-  // The derivation of closed_loop_linear_part (analysis/simulation/step_stability.hpp) with the
-  // clipped arrays' rows of K removed.
-  const Eigen::MatrixXd BLK = s.B * lambda.asDiagonal() * active.asDiagonal() * K;
-  const Eigen::MatrixXd G = BLK * (s.gains.k_s.array() + 1.0).matrix().asDiagonal();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4 * n, 4 * n);
-  J.block(0, 0, n, n) = s.A - G;
-  J.block(0, n, n, n) = G;
-  J.block(0, 2 * n, n, n) = -s.gains.gamma * G;
-  J.block(0, 3 * n, n, n) = -BLK;
-  J.block(n, n, n, n) = s.reference.A_m;
-  J.block(2 * n, 0, n, n) = I;
-  J.block(2 * n, n, n, n) = -I;
-  return J;
+  // The linear part with the clipped arrays' rows of K removed.
+  return closed_loop_linear_part_of(s, s.B * lambda.asDiagonal() * active.asDiagonal() * K);
 }
 
 ClosedLoopLinearSplit::ClosedLoopLinearSplit(const Scenario& scenario, const SjaParameters& theta_true, double h)

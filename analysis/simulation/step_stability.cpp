@@ -84,8 +84,11 @@ double rk4_amplification(std::complex<double> z) {
 }
 
 Eigen::MatrixXd closed_loop_linear_part(const Scenario& s, const Eigen::VectorXd& lambda) {
+  return closed_loop_linear_part_of(s, s.B * lambda.asDiagonal() * allocation_matrix(s));
+}
+
+Eigen::MatrixXd closed_loop_linear_part_of(const Scenario& s, const Eigen::MatrixXd& BLK) {
   const Eigen::Index n = s.n();
-  const Eigen::MatrixXd BLK = s.B * lambda.asDiagonal() * allocation_matrix(s);
   const Eigen::MatrixXd G = BLK * (s.gains.k_s.array() + 1.0).matrix().asDiagonal();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4 * n, 4 * n);

@@ -59,6 +59,9 @@ double rk4_amplification(std::complex<double> z);
 
 /// The linear part J (4n×4n) of the closed loop at λ = θ1*/θ̂1 (see the file comment).
 Eigen::MatrixXd closed_loop_linear_part(const Scenario& scenario, const Eigen::VectorXd& lambda);
+/// The same from the product BLK = B Λ K (the exponential integrator passes it with the clipped
+/// arrays' rows of K removed): the one place the linear part is assembled.
+Eigen::MatrixXd closed_loop_linear_part_of(const Scenario& scenario, const Eigen::MatrixXd& BLK);
 
 /// The check of the file comment for the configured integrator and step.  The exponential
 /// integrator (and auto when it resolves to it) is Stable at any step: |e^{hλ}| < 1 for every
