@@ -17,6 +17,9 @@ function(sjacert_add_test name)
     set(ARG_LABEL unit)
   endif()
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:sjacert_catch_main>)
+  if(ARG_LABEL STREQUAL "unit")
+    set_property(GLOBAL APPEND PROPERTY SJACERT_UNIT_TEST_TARGETS ${name})
+  endif()
   target_link_libraries(${name} PRIVATE Catch2::Catch2 sjacert_test_support ${ARG_LIBS})
   catch_discover_tests(${name} EXTRA_ARGS --warn NoAssertions
                        PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${SJACERT_UNIT_TEST_TIMEOUT})
@@ -74,6 +77,11 @@ sjacert_add_test(test_identification analysis/test_bench_identification.cpp anal
 add_subdirectory(layering)
 # --- fuzz harnesses: the regression replay (and the libFuzzer targets with -DSJACERT_FUZZ=ON)
 add_subdirectory(fuzz)
+# `cmake --build B --target unit_tests` builds what `ctest -L unit` runs and nothing else (the
+# sanitizer build of .ci/sanitize).
+get_property(_unit_targets GLOBAL PROPERTY SJACERT_UNIT_TEST_TARGETS)
+add_custom_target(unit_tests)
+add_dependencies(unit_tests ${_unit_targets} replay_regressions)
 # --- the installed package: install into the build tree and build examples/consumer against it
 if(SJACERT_INSTALL)
   add_subdirectory(package)

@@ -257,7 +257,12 @@ BENCHMARK(BM_MonteCarlo)
 /// of each, no fused multiply-add, as the batched kernel is compiled), counted per lane.  The
 /// batched kernel performs about 740 such operations per case and RK4 step for n = 3, m = 6
 /// (README, Speed), so `lane_op` × 740 is the floor of its case_step.
-[[gnu::target("avx512f"), gnu::noipa]] double independent_adds_and_multiplies(std::int64_t rounds) {
+#if defined(__clang__)
+#define SJACERT_NO_INTERPROCEDURAL_ANALYSIS [[gnu::noinline]]
+#else
+#define SJACERT_NO_INTERPROCEDURAL_ANALYSIS [[gnu::noipa]]
+#endif
+[[gnu::target("avx512f")]] SJACERT_NO_INTERPROCEDURAL_ANALYSIS double independent_adds_and_multiplies(std::int64_t rounds) {
   typedef double Pack __attribute__((vector_size(64)));
   Pack a[8], b[8];
   for (int i = 0; i < 8; ++i) {
