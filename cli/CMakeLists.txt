@@ -5,6 +5,7 @@ add_library(sjacert_cli STATIC
   cmd_design.cpp
   cmd_region.cpp
   cmd_optimize.cpp
+  cmd_falsify.cpp
   common.cpp
   numbers.cpp
   usage.cpp

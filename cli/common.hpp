@@ -145,6 +145,7 @@ void register_design(CLI::App& app);
 void register_identify(CLI::App& app);
 void register_bench_data(CLI::App& app);
 void register_region(CLI::App& app);
+void register_falsify(CLI::App& app);
 void register_optimize(CLI::App& app);
 void register_review(CLI::App& app);
 

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   cli::register_bench_data(app);
   cli::register_region(app);
   cli::register_optimize(app);
+  cli::register_falsify(app);
   cli::register_review(app);
   cli::exact_numbers(app);
   cli::add_help_footers(app);

@@ -154,6 +154,8 @@ constexpr CommandHelp kCommandHelp[] = {
   {"optimize", "better gains that keep the start's certificate", "infeasible, worse than the start on validation, or a certificate condition lost",
    {"sjacert optimize --budget 6 --train-cases 4 --validate-cases 8",
     "sjacert optimize --budget 6 --train-cases 4 --validate-cases 8 --out opt && sjacert analyze --preset bantam --config opt/gains.toml"}},
+  {"falsify", "the worst case found converges", "the search found a case that does not converge (or diverges)",
+   {"sjacert falsify --budget 20", "sjacert falsify --measure peak_u --budget 20 --json > worst.json"}},
   {"review", "CERTIFIED", "NOT CERTIFIED, or a condition fails",
    {"sjacert review --quick --out review", "sjacert review --quick --out review; sjacert review --verify review/certificate.json"}},
 };

@@ -117,6 +117,9 @@ struct Scenario {
 
   SjaParameters theta_hat;   ///< estimates used by the inverse (5)
   SjaParameters theta_true;  ///< true parameters of the simulated plant (default θ̂)
+  /// The physical limits of each array (sja.u_limit, sja.v_limit): |u_i| ≤ u_limit_i (deg) and
+  /// v_i ≤ v_limit_i (V).  Empty: not set, and no simulation is checked against it.
+  Eigen::VectorXd u_limit, v_limit;
 
   ReferenceModel reference;
   Gust gust;

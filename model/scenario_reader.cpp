@@ -70,6 +70,8 @@ Scenario read_scenario(const TomlReader& r) {
   s.theta_hat.theta2 = r.vector("sja.theta2_hat", m);
   s.theta_true.theta1 = r.has("sja.theta1") ? r.vector("sja.theta1", m) : s.theta_hat.theta1;
   s.theta_true.theta2 = r.has("sja.theta2") ? r.vector("sja.theta2", m) : s.theta_hat.theta2;
+  if (r.has("sja.u_limit")) s.u_limit = r.vector_or_scalar("sja.u_limit", m);
+  if (r.has("sja.v_limit")) s.v_limit = r.vector_or_scalar("sja.v_limit", m);
 
   s.reference.A_m = r.matrix("reference.A_m", n, n);
   s.reference.B_m = r.vector("reference.B_m", n);

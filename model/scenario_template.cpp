@@ -40,6 +40,9 @@ Configuration scenario_template(int states, int arrays) {
   s.theta_hat.theta1 = Eigen::VectorXd::Constant(m, 30.0);
   s.theta_hat.theta2 = Eigen::VectorXd::Constant(m, 15.0);
   s.theta_true = s.theta_hat;
+  // The arrays' physical limits: the simulations report their peaks against them.
+  s.u_limit = Eigen::VectorXd::Constant(m, 30.0);
+  s.v_limit = Eigen::VectorXd::Constant(m, 100.0);
   s.reference.A_m = -2.0 * Eigen::MatrixXd::Identity(n, n);
   s.reference.B_m = Eigen::VectorXd::Zero(n);
   s.reference.B_m(0) = 1.0;

@@ -78,6 +78,12 @@ void validate_scenario(const Scenario& s, const KeyLocator& where) {
     require_size(where, key, v->size(), m, "entries (one per SJA array)");
     require_entries(where, key, *v, Sign::Positive);
   }
+  for (const auto& [key, v] : {std::pair{"sja.u_limit", &s.u_limit}, std::pair{"sja.v_limit", &s.v_limit}}) {
+    if (v->size() == 0) continue;  // not set
+    require_size(where, key, v->size(), m, "entries (one per SJA array)");
+    require_finite_entries(where, key, *v);
+    require_entries(where, key, *v, Sign::Positive);
+  }
 
   require_positive(where("controller.epsilon_sat"), "controller.epsilon_sat", s.controller.epsilon_sat);
   for (Eigen::Index i = 0; i < m; ++i) {

@@ -170,6 +170,8 @@ Writer write_configuration(const Configuration& c) {
   w.entry("theta2_hat", vector(s.theta_hat.theta2));
   w.entry("theta1", vector(s.theta_true.theta1));
   w.entry("theta2", vector(s.theta_true.theta2));
+  if (s.u_limit.size()) w.entry("u_limit", vector(s.u_limit));
+  if (s.v_limit.size()) w.entry("v_limit", vector(s.v_limit));
 
   w.table("reference");
   w.matrix_entry("A_m", s.reference.A_m);

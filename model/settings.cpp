@@ -37,6 +37,8 @@ constexpr SettingDescription kSettings[] = {
   {"sja.theta2_hat", T::Vector, "m", "required", kPositive, "", "deg", "estimate of theta2 per array, used by the robust inverse"},
   {"sja.theta1", T::Vector, "m", "theta1_hat", kPositive, "", "V·deg", "true theta1 per array in simulations"},
   {"sja.theta2", T::Vector, "m", "theta2_hat", kPositive, "", "deg", "true theta2 per array in simulations"},
+  {"sja.u_limit", T::VectorOrNumber, "m", "none (not checked)", kPositive, "", "deg", "physical limit of |u| per array; simulations report their peaks against it"},
+  {"sja.v_limit", T::VectorOrNumber, "m", "none (not checked)", kPositive, "", "V", "physical limit of the voltage v per array; simulations report their peaks against it"},
 
   {"reference.A_m", T::Matrix, "n×n", "required", kAny, "", "", "state matrix of the reference model x_m' = A_m x_m + B_m delta(t)"},
   {"reference.B_m", T::Vector, "n", "required", kAny, "", "", "input vector of the reference model"},

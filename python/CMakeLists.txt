@@ -46,6 +46,20 @@ if(SJACERT_BUILD_TESTS)
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SJACERT_EXE=$<TARGET_FILE:sjacert>;SJACERT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # The example notebook runs headless from top to bottom; any error fails the test (Debian:
+  # jupyter-nbconvert python3-ipykernel python3-matplotlib).
+  find_program(SJACERT_NBCONVERT jupyter-nbconvert)
+  if(NOT SJACERT_NBCONVERT)
+    message(WARNING "sjacert: jupyter-nbconvert not found; the test python_notebook will fail")
+    set(SJACERT_NBCONVERT jupyter-nbconvert)
+  endif()
+  add_test(NAME python_notebook
+           COMMAND ${SJACERT_NBCONVERT} --to notebook --execute --ExecutePreprocessor.timeout=600
+                   --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook --output notebook.ipynb
+                   ${PROJECT_SOURCE_DIR}/examples/notebook.ipynb
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_notebook PROPERTIES LABELS python TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
 
 if(SJACERT_BUILD_TESTS AND SJACERT_INSTALL)

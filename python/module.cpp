@@ -53,6 +53,7 @@
 #include "reports/certificate.hpp"
 #include "reports/certification_report.hpp"
 #include "reports/envelope_report.hpp"
+#include "reports/falsification_report.hpp"
 #include "reports/gain_optimization_report.hpp"
 #include "reports/identification_report.hpp"
 #include "reports/region_report.hpp"
@@ -461,6 +462,37 @@ Output run_region(const Configuration& c, std::optional<std::tuple<double, doubl
       progress);
 }
 
+Output run_falsify(const Configuration& c, const std::string& measure, std::optional<int> budget,
+                   std::optional<std::uint64_t> seed, std::optional<double> gust_factor,
+                   std::optional<double> initial_error, std::optional<double> reference_factor,
+                   bool allow_unstable_step) {
+  const Scenario& s = c.scenario;
+  FalsifyOptions fo = falsify_options(c.run);
+  const auto m = enum_from_string<FalsifyMeasure>(measure);
+  if (!m) throw InputError("measure " + measure, fmt::format("expected one of {}", enum_choices<FalsifyMeasure>()));
+  fo.measure = *m;
+  if (budget) fo.budget = *budget;
+  if (seed) fo.seed = *seed;
+  if (gust_factor) fo.gust_factor = *gust_factor;
+  if (initial_error) fo.initial_error = *initial_error;
+  if (reference_factor) fo.reference_factor = *reference_factor;
+  fo.validate(s);
+  check_step(s, fo.simulation, allow_unstable_step);
+  return run_released<Output>(
+      [c, fo](Progress&) {
+        const Scenario& s = c.scenario;
+        const FalsifyResult r = falsify(s, fo, c.run.montecarlo.criterion);
+        const std::string replay =
+            "sjacert simulate --config SCENARIO.toml --config falsify_worst.toml (SCENARIO.toml: this scenario's "
+            "to_toml(); falsify_worst.toml: worst.toml)";
+        Output out{json_text(falsify_json(s, fo, r, replay)), {}};
+        out.files = {{"falsify.json", out.json}, {"falsify_worst.toml", falsify_worst_layer(s, r)}};
+        for (auto& f : simulation_figures(r.worst, r.worst_run)) out.files.push_back(std::move(f));
+        return out;
+      },
+      py::none());
+}
+
 Output run_optimize(const Configuration& c, std::optional<int> budget, std::optional<std::int64_t> train_cases,
                     std::optional<std::int64_t> validate_cases, std::optional<std::uint64_t> validate_seed,
                     std::optional<double> deviation, std::optional<std::string> algorithm, std::optional<std::uint64_t> seed, int threads,
@@ -785,6 +817,16 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("configuration"), py::arg("budget"), py::arg("train_cases"), py::arg("validate_cases"),
       py::arg("validate_seed"), py::arg("deviation"), py::arg("algorithm"), py::arg("seed"), py::arg("threads"), py::arg("allow_unstable_step"), py::arg("progress"));
+  m.def(
+      "falsify",
+      [output](const Configuration& c, const std::string& measure, std::optional<int> budget,
+               std::optional<std::uint64_t> seed, std::optional<double> gust_factor, std::optional<double> initial_error,
+               std::optional<double> reference_factor, bool allow_unstable_step) {
+        return output(
+            run_falsify(c, measure, budget, seed, gust_factor, initial_error, reference_factor, allow_unstable_step));
+      },
+      py::arg("configuration"), py::arg("measure"), py::arg("budget"), py::arg("seed"), py::arg("gust_factor"),
+      py::arg("initial_error"), py::arg("reference_factor"), py::arg("allow_unstable_step"));
   m.def(
       "identify",
       [output](const Configuration& c, const std::string& bench, const std::string& flight,

@@ -14,6 +14,7 @@ configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/reports/version.hp
 sjacert_library(reports FOLDER reports
   SOURCES
     envelope_report.cpp
+    falsification_report.cpp
     region_report.cpp
     gain_optimization_report.cpp
     json_util.cpp

@@ -75,6 +75,14 @@ bool enters_sampled_at(const std::string& pointer, const std::string& key) {
   return pointer.rfind("/results/region/", 0) == 0 && kRegionSampledKeys.count(key) > 0;
 }
 
+/// The keys of two objects, each once, in order.
+std::set<std::string> union_keys(const json& a, const json& b) {
+  std::set<std::string> keys;
+  for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
+  for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
+  return keys;
+}
+
 struct Comparer {
   const VerificationOptions& options;
   VerificationResult& result;
@@ -87,10 +95,7 @@ struct Comparer {
   /// certificate's.
   void same_shape(const std::string& pointer, const json& a, const json& b) {
     if (a.is_object() && b.is_object()) {
-      std::set<std::string> keys;
-      for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
-      for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
-      for (const std::string& k : keys) {
+      for (const std::string& k : union_keys(a, b)) {
         const std::string child = pointer + "/" + escape_pointer_token(k);
         const auto ia = a.find(k), ib = b.find(k);
         if (ia == a.end() || ib == b.end())
@@ -114,10 +119,7 @@ struct Comparer {
   void walk(const std::string& pointer, const json& a, const json& b, bool sampled) {
     if (pointer == "/environment") return same_shape(pointer, a, b);
     if (a.is_object() && b.is_object()) {
-      std::set<std::string> keys;
-      for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
-      for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
-      for (const std::string& k : keys) {
+      for (const std::string& k : union_keys(a, b)) {
         const std::string child = pointer + "/" + escape_pointer_token(k);
         const auto ia = a.find(k), ib = b.find(k);
         if (ia == a.end() || ib == b.end()) {

@@ -10,6 +10,7 @@
 #include "model/enum_names.hpp"
 #include "model/validation.hpp"
 #include "reports/json_util.hpp"
+#include "reports/number_format.hpp"
 #include "reports/plot.hpp"
 
 namespace sjacert {
@@ -21,18 +22,6 @@ std::string algorithm_name(const GainOptimizationOptions& o) {
 }
 
 /// A TOML float literal with the shortest decimal that reads back exactly.
-std::string toml_number(double v) {
-  std::string s = format_value(v);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
-std::string toml_vector(const Eigen::VectorXd& v) {
-  std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + toml_number(v(i));
-  return out + "]";
-}
-
 /// "[0.1, 0.15, 2.3]" with 4 significant digits, for tables.
 std::string short_vector(const Eigen::VectorXd& v) {
   std::string out = "[";
@@ -63,7 +52,8 @@ nlohmann::json tuning_json(const Tuning& t, bool with_allocation) {
   return j;
 }
 
-nlohmann::json cost_json(const CaseSetCost& c, const DeviationBox& box) {
+nlohmann::json cost_json(const Scenario& sc, const CaseSetCost& c, const DeviationBox& box) {
+  auto use = [](const Eigen::VectorXd& limit, double v) { return limit.size() ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"cost", number_or_null(c.cost)},
           {"tracking", number_or_null(c.tracking)},
           {"effort", number_or_null(c.effort)},
@@ -74,6 +64,9 @@ nlohmann::json cost_json(const CaseSetCost& c, const DeviationBox& box) {
           {"peak_u", number_or_null(c.peak_u)},
           {"peak_v", number_or_null(c.peak_v)},
           {"clipped_time", c.clipped_time},
+          {"u_limit_use", use(sc.u_limit, c.u_limit_use)},
+          {"v_limit_use", use(sc.v_limit, c.v_limit_use)},
+          {"limits_exceeded", c.limits_exceeded},
           {"worst_tail_error", number_or_null(c.worst_tail_error)},
           {"worst_index", c.worst_index},
           {"converged", c.converged},
@@ -207,6 +200,10 @@ std::string gain_optimization_text(const Scenario& sc, const GainOptimizationRes
   row("peak |u|, worst [deg]", [&](const CaseSetCost& c) { return g4(c.peak_u); });
   row("peak v, worst", [&](const CaseSetCost& c) { return g4(c.peak_v); });
   row("clipped time, worst [s]", [&](const CaseSetCost& c) { return g4(c.clipped_time); });
+  if (sc.u_limit.size()) row("|u|/u_limit, worst", [&](const CaseSetCost& c) { return g4(c.u_limit_use); });
+  if (sc.v_limit.size()) row("v/v_limit, worst", [&](const CaseSetCost& c) { return g4(c.v_limit_use); });
+  if (sc.u_limit.size() || sc.v_limit.size())
+    row("cases over a limit", [](const CaseSetCost& c) { return fmt::format("{}/{}", c.limits_exceeded, c.total); });
   row("tail max||e||, worst", [](const CaseSetCost& c) { return fmt::format("{:.3e}", c.worst_tail_error); });
 
   if (!r.constraints.empty()) {
@@ -341,15 +338,15 @@ nlohmann::json gain_optimization_json(const Scenario& sc, const GainOptimization
             {"seed", r.training_start.seed},
             {"theta1_deviation", bounds_json(r.train_box.theta1)},
             {"theta2_deviation", bounds_json(r.train_box.theta2)},
-            {"start", cost_json(r.training_start, r.train_box)},
-            {"best", cost_json(r.training_best, r.train_box)}}},
+            {"start", cost_json(sc, r.training_start, r.train_box)},
+            {"best", cost_json(sc, r.training_best, r.train_box)}}},
           {"validation",
            {{"cases", r.validation_start.total},
             {"seed", r.validation_start.seed},
             {"theta1_deviation", bounds_json(r.validate_box.theta1)},
             {"theta2_deviation", bounds_json(r.validate_box.theta2)},
-            {"start", cost_json(r.validation_start, r.validate_box)},
-            {"best", cost_json(r.validation_best, r.validate_box)}}},
+            {"start", cost_json(sc, r.validation_start, r.validate_box)},
+            {"best", cost_json(sc, r.validation_best, r.validate_box)}}},
           {"constraints", constraints},
           {"certificate", {{"start", certificate_json(r.certificate_start)}, {"best", certificate_json(r.certificate_best)}}},
           {"replay_case", r.replay_case},

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "model/validation.hpp"
+
 namespace sjacert {
 
 namespace {
@@ -35,6 +37,18 @@ std::string format_json_value(const nlohmann::json& v, int digits) {
   }
   if (v.is_string()) return v.get<std::string>();
   return v.dump();
+}
+
+std::string toml_number(double v) {
+  std::string s = format_value(v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string toml_vector(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + toml_number(v(i));
+  return out + "]";
 }
 
 }  // namespace sjacert

@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 namespace sjacert {
@@ -31,5 +32,11 @@ std::string format_shortest(double v, const NonFiniteNames& names = kTextNonFini
 /// document built in memory can hold, as fmt writes it: "inf"), a string's own text, and the
 /// JSON of anything else.
 std::string format_json_value(const nlohmann::json& v, int digits = 6);
+
+/// A TOML float that reads back to the same double ("1.0", "0.1", "1e-07"; inf and nan as TOML
+/// spells them).
+std::string toml_number(double v);
+/// "[a, b, c]" of toml_number entries.
+std::string toml_vector(const Eigen::VectorXd& v);
 
 }  // namespace sjacert

@@ -65,16 +65,6 @@ int pl_style(LineStyle s) {
   return 1;
 }
 
-const char* style_name(LineStyle s) {
-  switch (s) {
-    case LineStyle::Solid: return "solid";
-    case LineStyle::Dashed: return "dashed";
-    case LineStyle::LongDashed: return "long-dashed";
-    case LineStyle::Dotted: return "dotted";
-  }
-  return "solid";
-}
-
 /// A "nice" step (1, 2 or 5 times a power of ten) near `raw`.
 double nice_step(double raw) {
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
@@ -173,7 +163,7 @@ std::string render_svg(const PlotSpec& spec) {
     ymin -= pad; ymax += pad;
   }
 
-  // ---- styles: curves that coincide get distinct styles and a note ----
+  // ---- styles: curves that coincide get distinct styles and one short note per panel ----
   const std::size_t count = spec.series.size();
   std::vector<LineStyle> style(count);
   std::vector<double> width(count);
@@ -183,14 +173,13 @@ std::string render_svg(const PlotSpec& spec) {
     width[i] = s.width;
   }
   std::vector<std::string> notes;
+  int coinciding = 0, overlapping = 0;  // whole curves on top of others; curves sharing a stretch
   {
     const double tol = 2e-3 * (ymax - ymin);  // about a pixel of the plot's height
-    auto x_text = [&](double v) { return fmt::format("{:.4g}", v); };
     for (std::size_t j = 0; j < count; ++j) {
       const PlotSeries& b = spec.series[j];
       if (b.points || b.label.empty() || b.x.size() < 2) continue;
       std::vector<LineStyle> taken;
-      std::string with;
       for (std::size_t i = 0; i < j; ++i) {
         const PlotSeries& a = spec.series[i];
         if (a.points || a.label.empty() || a.x.size() != b.x.size() || a.y.size() != b.y.size() || a.x != b.x) continue;
@@ -205,7 +194,6 @@ std::string render_svg(const PlotSpec& spec) {
         if (equal == a.x.size()) {  // the whole curve: another style on top of a thicker line
           taken.push_back(style[i]);
           width[i] = std::max(width[i], 3.0);
-          if (with.empty()) with = a.label;
           continue;
         }
         // Part of the curve, over at least a fifth of the x range (shorter overlaps, such as
@@ -218,20 +206,22 @@ std::string render_svg(const PlotSpec& spec) {
           while (e + 1 < same.size() && same[e + 1]) ++e;
           if (!(std::abs(a.x[e] - a.x[k]) >= 0.2 * std::abs(span))) { k = e; continue; }
           width[i] = std::max(width[i], 3.0);
-          notes.push_back(fmt::format("'{}' coincides with '{}' for {} in [{}, {}] (drawn over the thicker line)",
-                                      b.label, a.label, spec.x_label.empty() ? "x" : spec.x_label, x_text(a.x[k]),
-                                      x_text(a.x[e])));
-          break;  // one note per pair: the first run
+          ++overlapping;
+          break;  // one per pair: the first run
         }
       }
       if (taken.empty()) continue;
       for (LineStyle candidate : {LineStyle::Dashed, LineStyle::LongDashed, LineStyle::Dotted, LineStyle::Solid})
         if (std::find(taken.begin(), taken.end(), candidate) == taken.end()) { style[j] = candidate; break; }
       width[j] = std::min(width[j], 1.4);
-      notes.push_back(fmt::format("'{}' coincides with '{}' (drawn {} on top of the thicker line)", b.label, with,
-                                  style_name(style[j])));
+      ++coinciding;
     }
   }
+  if (coinciding + overlapping > 0)
+    notes.push_back(coinciding > 0 ? fmt::format("{} curve(s) coincide with another: drawn in another line style over a "
+                                                 "thicker one{}",
+                                                 coinciding, overlapping > 0 ? "; others share stretches" : "")
+                                   : std::string("curves that share a stretch are drawn over a thicker line"));
   for (const std::string& n : spec.notes) notes.push_back(n);
 
   // ---- legend entries ----

@@ -365,6 +365,9 @@ std::string monte_carlo_section(const json& cert, const std::vector<ReviewFigure
   o += "<p class=\"muted\">" + h(text(at(m, {"guarantee"}))) + " " + h(text(at(f, {"message"}))) + ". " +
        h(text(at(m, {"integrator"}))) + ", horizon " + hnum(at(m, {"horizon"})) + " s." +
        (quick ? " <strong>Quick review: the configured number of cases only.</strong>" : "") + "</p>\n";
+  if (const json& l = at(m, {"limits"}); l.is_object())
+    o += fmt::format("<p class=\"{}\">Physical limits: {}.</p>\n", at(l, {"status"}) == "exceeded" ? "bad" : "muted",
+                     h(text(at(l, {"message"}))));
   // The cases worth a look: every non-converged one, then the largest tail errors.
   struct Row { double tail; const json* c; };
   std::vector<Row> rows;

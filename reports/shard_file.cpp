@@ -20,8 +20,8 @@ using nlohmann::json;
 
 constexpr std::string_view kFormat = "sjacert-montecarlo-shard";
 /// 2: each case carries its step stability; 3: the identity also covers the shard count and the
-/// file's version.
-constexpr int kFormatVersion = 3;
+/// file's version; 4: each case carries the shares of the physical limits it used.
+constexpr int kFormatVersion = 4;
 constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
 }  // namespace

@@ -27,7 +27,6 @@ std::vector<double> to_std(const Eigen::VectorXd& x) { return {x.data(), x.data(
 struct Run {
   const SimulationResult* result;
   std::string name;     ///< "case 7" (or the scenario name for a single run)
-  double tail_error;    ///< for the choice of the worst cases
 };
 
 bool diverged(const Run& run) { return run.result->status != SimulationStatus::Completed; }
@@ -117,12 +116,16 @@ std::optional<std::pair<double, double>> completed_range(const std::vector<Run>&
   return std::pair{lo - pad, hi + pad};
 }
 
-/// Runs sorted by decreasing tail error among the completed ones.
+/// The largest transient of a run: max ‖e‖ over it.  The worst traces are chosen by it, not by
+/// the tail error, which for converged runs sits at the numerical floor and ranks noise.
+double transient(const Run& r) { return r.result->summary.max_error; }
+
+/// Runs sorted by decreasing transient among the completed ones.
 std::vector<const Run*> worst_runs(const std::vector<Run>& runs, int count) {
   std::vector<const Run*> done;
   for (const Run& r : runs)
     if (!diverged(r)) done.push_back(&r);
-  std::stable_sort(done.begin(), done.end(), [](const Run* a, const Run* b) { return a->tail_error > b->tail_error; });
+  std::stable_sort(done.begin(), done.end(), [](const Run* a, const Run* b) { return transient(*a) > transient(*b); });
   if (static_cast<int>(done.size()) > count) done.resize(static_cast<std::size_t>(count));
   return done;
 }
@@ -190,7 +193,7 @@ void add_runs(PlotSpec& spec, const std::vector<Run>& runs, const std::vector<Ch
       s.width = 0.8;
       s.color = channels.size() > 1 ? channels[c].color : 5 + static_cast<int>(w);
       if (c == 0)
-        s.label = fmt::format("{} (tail max ||e|| {:.3g}, rank {}{})", worst[w]->name, worst[w]->tail_error, w + 1,
+        s.label = fmt::format("{} (max ||e|| {:.3g}, rank {}{})", worst[w]->name, transient(*worst[w]), w + 1,
                               channels.size() > 1 ? "; thin lines" : "");
       spec.series.push_back(std::move(s));
     }
@@ -208,7 +211,7 @@ void add_runs(PlotSpec& spec, const std::vector<Run>& runs, const std::vector<Ch
     ++drawn;
   }
   spec.notes.push_back(fmt::format(
-      "{} cases: bands over the {} that completed (min-max, 5-95 %, median per time); {} largest tail error(s) drawn{}",
+      "{} cases: bands over the {} that completed (min-max, 5-95 %, median per time); the {} largest transient(s) max ||e|| drawn{}",
       runs.size(), completed, shown,
       diverged_total > 0 ? fmt::format("; {} diverged ({} drawn)", diverged_total, drawn) : std::string()));
 }
@@ -219,7 +222,8 @@ std::string array_signal_figure(const Scenario& sc, const std::vector<Run>& runs
                                 const std::string& what, const std::string& unit, int figure,
                                 const MonteCarloFigureOptions& options, bool guard_limits) {
   PlotSpec spec;
-  spec.title = fmt::format("Fig. {}: {} of arrays {}-{} ({})", figure, what, first + 1, last,
+  spec.title = fmt::format("Fig. {}: {} of {} ({})", figure, what,
+                           last == first + 1 ? fmt::format("array {}", last) : fmt::format("arrays {}-{}", first + 1, last),
                            subtitle(sc, runs.size()));
   spec.x_label = "t [s]";
   spec.y_label = fmt::format("{} [{}]", what, unit);
@@ -234,6 +238,23 @@ std::string array_signal_figure(const Scenario& sc, const std::vector<Run>& runs
       spec.levels.push_back({limit, fmt::format("guard limit \u03b8\u03021/\u03b5_sat = {:.4g} (array {})", limit, j + 1),
                              2 + (j - first)});
       limits.push_back(limit);
+    }
+  }
+  // The physical limits (sja.u_limit: ±, sja.v_limit), each distinct value once.
+  const Eigen::VectorXd& physical = what == "u" ? sc.u_limit : sc.v_limit;
+  if (physical.size()) {
+    std::vector<double> drawn;
+    for (int j = first; j < last; ++j) {
+      const double limit = physical(j);
+      if (std::find(drawn.begin(), drawn.end(), limit) != drawn.end()) continue;
+      drawn.push_back(limit);
+      const std::string key = what == "u" ? "sja.u_limit" : "sja.v_limit";
+      spec.levels.push_back({limit, fmt::format("{} = {:.4g}", key, limit), -1});
+      limits.push_back(limit);
+      if (what == "u") {
+        spec.levels.push_back({-limit, fmt::format("-{} = {:.4g}", key, limit), -1});
+        limits.push_back(-limit);
+      }
     }
   }
   add_runs(spec, runs, channels, options);
@@ -281,18 +302,31 @@ Figures figures_for(const Scenario& sc, double horizon, const std::vector<Run>& 
       out.emplace_back(fmt::format("fig4_error_e{}.svg", i + 1), render_svg(c));
     }
   }
-  // Figs. 5-6 (u) and 7-8 (v): the first half of the arrays, then the rest.
+  // Figs. 5-6 (u) and 7-8 (v): the first half of the arrays, then the rest; with bands, one
+  // panel per array (the bands of several arrays over each other cannot be read).
   const int half = (m + 1) / 2;
-  out.emplace_back("fig5_u_first.svg",
-                   array_signal_figure(sc, runs, &TimeSeries::u, 0, half, "u", "deg", 5, options, false));
-  if (half < m)
-    out.emplace_back("fig6_u_last.svg",
-                     array_signal_figure(sc, runs, &TimeSeries::u, half, m, "u", "deg", 6, options, false));
-  out.emplace_back("fig7_v_first.svg",
-                   array_signal_figure(sc, runs, &TimeSeries::v, 0, half, "v", "V^2", 7, options, true));
-  if (half < m)
-    out.emplace_back("fig8_v_last.svg",
-                     array_signal_figure(sc, runs, &TimeSeries::v, half, m, "v", "V^2", 8, options, true));
+  const bool bands = static_cast<std::int64_t>(runs.size()) > options.trace_limit;
+  struct Group {
+    const Eigen::MatrixXd TimeSeries::*signal;
+    std::string what, unit;
+    int figure;
+    bool guard;
+  };
+  for (const Group& g : {Group{&TimeSeries::u, "u", "deg", 5, false}, Group{&TimeSeries::v, "v", "V^2", 7, true}}) {
+    if (bands) {
+      for (int j = 0; j < m; ++j) {
+        const int figure = g.figure + (j < half ? 0 : 1);
+        out.emplace_back(fmt::format("fig{}_{}_array{}.svg", figure, g.what, j + 1),
+                         array_signal_figure(sc, runs, g.signal, j, j + 1, g.what, g.unit, figure, options, g.guard));
+      }
+      continue;
+    }
+    out.emplace_back(fmt::format("fig{}_{}_first.svg", g.figure, g.what),
+                     array_signal_figure(sc, runs, g.signal, 0, half, g.what, g.unit, g.figure, options, g.guard));
+    if (half < m)
+      out.emplace_back(fmt::format("fig{}_{}_last.svg", g.figure + 1, g.what),
+                       array_signal_figure(sc, runs, g.signal, half, m, g.what, g.unit, g.figure + 1, options, g.guard));
+  }
 
   {  // Fig. 9: x against x_m for the first run.
     const Run& first = runs.front();
@@ -329,7 +363,7 @@ std::vector<Run> recorded_runs(const Scenario& sc, const MonteCarloResult& r) {
   std::vector<Run> runs;
   for (const MonteCarloCase& c : r.cases)
     if (c.simulation.series.samples() > 0)
-      runs.push_back({&c.simulation, fmt::format("case {}", c.index), c.simulation.summary.tail_max_error});
+      runs.push_back({&c.simulation, fmt::format("case {}", c.index)});
   return runs;
 }
 
@@ -385,7 +419,7 @@ std::string gust_figure(const Scenario& sc, double horizon) {
 }
 
 Figures simulation_figures(const Scenario& sc, const SimulationResult& result) {
-  return figures_for(sc, result.settings.horizon, {{&result, sc.name, result.summary.tail_max_error}}, {});
+  return figures_for(sc, result.settings.horizon, {{&result, sc.name}}, {});
 }
 
 Figures monte_carlo_figures(const Scenario& sc, const MonteCarloResult& r, const MonteCarloFigureOptions& options) {
@@ -397,7 +431,7 @@ std::string monte_carlo_bands_csv(const MonteCarloResult& r) {
   Eigen::Index n = 0, m = 0;
   for (const MonteCarloCase& c : r.cases)
     if (c.simulation.series.samples() > 0) {
-      runs.push_back({&c.simulation, "", c.simulation.summary.tail_max_error});
+      runs.push_back({&c.simulation, ""});
       n = c.simulation.series.e.cols();
       m = c.simulation.series.u.cols();
     }

@@ -3,19 +3,27 @@
 #include <fmt/format.h>
 
 #include "analysis/simulation/failure_probability.hpp"
+#include "analysis/simulation/physical_limits.hpp"
 #include "reports/json_util.hpp"
 
 namespace sjacert {
 
 namespace {
 
-nlohmann::json summary_json(const SimulationSummary& s) {
+/// The share of a limit used, or null when the limit is not set.
+nlohmann::json limit_use_json(const Eigen::VectorXd& limit, double use) {
+  return limit.size() ? number_or_null(use) : nlohmann::json(nullptr);
+}
+
+nlohmann::json summary_json(const Scenario& sc, const SimulationSummary& s) {
   return {{"final_error", number_or_null(s.final_error)},
           {"tail_max_error", number_or_null(s.tail_max_error)},
           {"rms_error", number_or_null(s.rms_error)},
           {"max_error", number_or_null(s.max_error)},
           {"peak_u", number_or_null(s.peak_u)},
           {"peak_v", number_or_null(s.peak_v)},
+          {"u_limit_use", limit_use_json(sc.u_limit, s.u_limit_use)},
+          {"v_limit_use", limit_use_json(sc.v_limit, s.v_limit_use)},
           {"clipped_time", s.clipped_time},
           {"end_time", s.end_time},
           {"steps", s.steps},
@@ -92,7 +100,7 @@ nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
           {"horizon", r.settings.horizon},
           {"theta1", to_json(r.theta.theta1)},
           {"theta2", to_json(r.theta.theta2)},
-          {"summary", summary_json(r.summary)},
+          {"summary", summary_json(sc, r.summary)},
           {"guarantee", "sampled: one simulation of one parameter point"}};
 }
 
@@ -108,7 +116,9 @@ std::string simulation_text(const Scenario& sc, const SimulationResult& r) {
   out += fmt::format("  max ||e|| (tail)    {:.4e}\n", s.tail_max_error);
   out += fmt::format("  RMS ||e||           {:.4e}\n", s.rms_error);
   out += fmt::format("  peak |u|            {:.4g} deg\n", s.peak_u);
-  out += fmt::format("  peak v              {:.4g}\n", s.peak_v);
+  out += fmt::format("  peak v              {:.4g} V\n", s.peak_v);
+  const SimulationSummary one[] = {s};
+  out += fmt::format("  physical limits     {}\n", check_limits(sc, one, {}, "runs").message);
   out += fmt::format("  guard (6) clipped   {:.4g} s\n", s.clipped_time);
   out += fmt::format("  steps               {} (rejected {}, forced {})\n", s.steps, s.rejected_steps,
                      s.forced_steps);
@@ -133,6 +143,8 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
                      {"rms_error", number_or_null(s.rms_error)},
                      {"peak_u", number_or_null(s.peak_u)},
                      {"peak_v", number_or_null(s.peak_v)},
+                     {"u_limit_use", limit_use_json(sc.u_limit, s.u_limit_use)},
+                     {"v_limit_use", limit_use_json(sc.v_limit, s.v_limit_use)},
                      {"clipped_time", s.clipped_time},
                      {"converged", c.converged}});
   }
@@ -156,6 +168,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"horizon", r.simulation.horizon},
           {"worst", worst},
           {"failure_probability", failure_probability_json(r)},
+          {"limits", limits_json(check_limits(sc, r))},
           {"guarantee", monte_carlo_guarantee(r)}};
 }
 
@@ -196,7 +209,26 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r, std:
                        replay_options, r.worst_index, r.seed, replay_deviation(r.box));
   out += fmt::format("\n{}\n", monte_carlo_guarantee(r));
   out += fmt::format("failure probability (sampled): {}\n", monte_carlo_failure_probability(r).message);
+  out += fmt::format("physical limits: {}\n", check_limits(sc, r).message);
   return out;
+}
+
+nlohmann::json limits_json(const LimitsCheck& c) {
+  auto use = [](bool set, double v) { return set ? number_or_null(v) : nlohmann::json(nullptr); };
+  auto worst = [](bool set, std::int64_t k) { return set && k >= 0 ? nlohmann::json(k) : nlohmann::json(nullptr); };
+  return {{"status", c.status},
+          {"runs", c.runs},
+          {"exceeded", c.exceeded},
+          {"u_limit_use", use(c.u_set, c.u_use)},
+          {"u_limit_worst", worst(c.u_set, c.u_worst)},
+          {"v_limit_use", use(c.v_set, c.v_use)},
+          {"v_limit_worst", worst(c.v_set, c.v_worst)},
+          {"peak_u", number_or_null(c.peak_u)},
+          {"peak_v", number_or_null(c.peak_v)},
+          {"guarantee", fmt::format("sampled: {} runs; the share of a limit used is max over the arrays and the run of "
+                                    "|u_i|/u_limit_i or v_i/v_limit_i, at every integration step",
+                                    c.runs)},
+          {"message", c.message}};
 }
 
 nlohmann::json failure_demonstration_json(const FailureDemonstration& d) {

@@ -10,6 +10,7 @@
 #include "analysis/simulation/failure_probability.hpp"
 #include "analysis/simulation/failure_demonstration.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/physical_limits.hpp"
 #include "analysis/simulation/simulation.hpp"
 #include "model/scenario.hpp"
 
@@ -24,6 +25,9 @@ nlohmann::json monte_carlo_json(const Scenario& scenario, const MonteCarloResult
 /// command reproduces the case.
 std::string monte_carlo_text(const Scenario& scenario, const MonteCarloResult& result,
                              std::string_view replay_options = {});
+
+/// A check of peaks against the physical limits (status, shares used, worst runs, guarantee).
+nlohmann::json limits_json(const LimitsCheck& check);
 
 /// One CSV table of a time series: t, x_i, xm_i, e_i, u_d_j, u_j, v_j, f_i, clipped_j.
 std::string time_series_csv(const TimeSeries& series);

@@ -307,7 +307,9 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& lsp, const Lea
   const Eigen::MatrixXd Y = svd.matrixV().rightCols(nullity);  // orthonormal, scaled coordinates
   id.null_share = Eigen::VectorXd::Zero(coordinates);
   id.null_space = Eigen::MatrixXd::Zero(coordinates, nullity);
-  for (Eigen::Index j = 0; j < free_count; ++j) {
+  // With no null space Y has no columns (and no storage: a row of it would offset a null
+  // pointer), and every share is 0.
+  for (Eigen::Index j = 0; j < free_count && nullity > 0; ++j) {
     const int c = free_coordinate[static_cast<std::size_t>(j)];
     id.null_share(c) = Y.row(j).norm();
     // δp = S y with S = diag(1/column norm): the direction in the parameters' own units.

@@ -43,7 +43,8 @@ sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_l
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
-  analysis/test_step_stability.cpp analysis/test_exponential_simulation.cpp LIBS sjacert::analysis)
+  analysis/test_step_stability.cpp analysis/test_exponential_simulation.cpp analysis/test_physical_limits.cpp
+  LIBS sjacert::analysis)
 sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
@@ -54,7 +55,8 @@ sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.c
   LIBS sjacert::analysis)
 sjacert_add_test(test_region analysis/test_attraction_region.cpp analysis/test_basin.cpp
   LIBS sjacert::analysis fmt::fmt)
-sjacert_add_test(test_gain_optimization analysis/test_gain_optimization.cpp LIBS sjacert::reports)
+sjacert_add_test(test_gain_optimization analysis/test_gain_optimization.cpp analysis/test_falsification.cpp
+  LIBS sjacert::reports)
 sjacert_add_test(test_failure_probability analysis/test_failure_probability.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_distributed analysis/test_distributed.cpp LIBS sjacert::analysis)
 # --- the claims suite: every printed claim against an independent method over random

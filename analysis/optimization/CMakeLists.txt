@@ -1,6 +1,7 @@
-# analysis/optimization: gain optimization validated on held-out cases.
+# analysis/optimization: gain optimization validated on held-out cases; the worst case found by search.
 sjacert_library(optimization FOLDER analysis/optimization
   SOURCES
+    falsification.cpp
     gain_cost.cpp
     gain_point_certificate.cpp
     gain_optimization.cpp

@@ -91,6 +91,9 @@ CaseSetCost case_set_cost(const MonteCarloResult& r, const OptimizeSettings& o, 
     if (std::isfinite(m.peak_u)) c.peak_u = std::max(c.peak_u, m.peak_u);
     if (std::isfinite(m.peak_v)) c.peak_v = std::max(c.peak_v, m.peak_v);
     c.clipped_time = std::max(c.clipped_time, m.clipped_time);
+    c.u_limit_use = std::max(c.u_limit_use, m.u_limit_use);
+    c.v_limit_use = std::max(c.v_limit_use, m.v_limit_use);
+    if (m.u_limit_use > 1.0 || m.v_limit_use > 1.0) ++c.limits_exceeded;
     c.worst_tail_error = std::max(c.worst_tail_error, completed(k) ? m.tail_max_error : kInf);
     const double key = std::isnan(J) ? kInf : J;
     if (key > worst) {

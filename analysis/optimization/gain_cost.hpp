@@ -53,6 +53,11 @@ struct CaseSetCost {
   double peak_u = 0.0;          ///< max over the cases, deg
   double peak_v = 0.0;          ///< max over the cases
   double clipped_time = 0.0;    ///< max over the cases, s
+  /// The largest shares of the physical limits used (SimulationSummary::u_limit_use, v_limit_use;
+  /// 0 when the limit is not set) and the cases above 1 on either.
+  double u_limit_use = 0.0;
+  double v_limit_use = 0.0;
+  std::int64_t limits_exceeded = 0;
   double worst_tail_error = 0.0;  ///< max over the cases of max ‖e‖ on the tail (+∞ if one failed)
   std::int64_t worst_index = -1;  ///< the case with the largest ∫‖e‖² dt
 

@@ -150,12 +150,13 @@ enum class ReviewCondition {
   BoxKs,              ///< (46) at the configured k_s over the box: interval branch and bound (box stage)
   GuardClipping,      ///< the guard (6) never clips in the Monte Carlo study
   MonteCarlo,         ///< every Monte Carlo case converges
+  PhysicalLimits,     ///< the Monte Carlo peaks of u and v within sja.u_limit and sja.v_limit
   StepStability,      ///< the RK4 step is stable for the closed loop's linear part
   Region,             ///< a certified attraction region (48)–(49) for the configured gains
   Optimization,       ///< gain optimization: the start's certificate kept, no worse than the start on validation
   Identification,     ///< SJA parameter identification
 };
-inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 15> kReviewConditionNames{
+inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 16> kReviewConditionNames{
     {{ReviewCondition::Decomposition, "decomposition"},
      {ReviewCondition::Assumption3, "assumption3"},
      {ReviewCondition::Dominance, "dominance"},
@@ -167,6 +168,7 @@ inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 15> kR
      {ReviewCondition::BoxKs, "box_ks"},
      {ReviewCondition::GuardClipping, "guard_clipping"},
      {ReviewCondition::MonteCarlo, "monte_carlo"},
+     {ReviewCondition::PhysicalLimits, "physical_limits"},
      {ReviewCondition::StepStability, "step_stability"},
      {ReviewCondition::Region, "region"},
      {ReviewCondition::Optimization, "optimization"},

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "analysis/certificate/parameter_point.hpp"
+#include "analysis/simulation/physical_limits.hpp"
 
 namespace sjacert {
 
@@ -213,11 +214,16 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
   ConditionVerdict mc = verdict(ReviewCondition::MonteCarlo, "every Monte Carlo case converges", "section 4");
   ConditionVerdict step = verdict(ReviewCondition::StepStability, "RK4 step inside the stability region of the loop",
                                   "docs/paper-notes.md §2");
+  ConditionVerdict limits = verdict(ReviewCondition::PhysicalLimits,
+                                    "peaks of u and v within the physical limits in the Monte Carlo study",
+                                    "sja.u_limit, sja.v_limit");
   if (!r.monte_carlo) {
     not_covered(guard, "not run: the Monte Carlo stage was skipped");
     not_covered(mc, "not run: the Monte Carlo stage was skipped");
+    not_covered(limits, "not run: the Monte Carlo stage was skipped");
     out.push_back(guard);
     out.push_back(mc);
+    out.push_back(limits);
   } else {
     const MonteCarloResult& m = *r.monte_carlo;
     const std::string sampled = fmt::format("sampled ({} cases, seed {})", m.total, m.seed);
@@ -249,6 +255,20 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
                                "count as not converged (numerical results){}{}",
                                m.unstable_step, m.total, mc.message.empty() ? "" : "; ", mc.message);
     out.push_back(mc);
+
+    const LimitsCheck lc = check_limits(r.configuration.scenario, m);
+    if (lc.status == LimitsStatus::NotSet) {
+      not_covered(limits, lc.message);
+    } else {
+      limits.status = lc.status == LimitsStatus::Within ? VerdictStatus::Holds : VerdictStatus::Fails;
+      limits.guarantee = GuaranteeKind::Sampled;
+      limits.guarantee_text = sampled;
+      const double use = std::max(lc.u_set ? lc.u_use : 0.0, lc.v_set ? lc.v_use : 0.0);
+      set_value(limits, "max_limit_use", use,
+                fmt::format("{}/{} cases exceed; up to {} % of a limit", lc.exceeded, lc.runs, num(100.0 * use)));
+      limits.message = lc.message;
+    }
+    out.push_back(limits);
   }
   if (!r.step) {
     not_covered(step, "not run");

@@ -1,4 +1,4 @@
-# analysis/simulation: closed loop, scalar and batched simulation, Monte Carlo, failure-probability bounds, the RK4 step check.
+# analysis/simulation: closed loop, scalar and batched simulation, Monte Carlo, failure-probability bounds, the RK4 step check, peaks against the physical limits.
 sjacert_library(simulation FOLDER analysis/simulation
   SOURCES
     batch_closed_loop.cpp
@@ -10,6 +10,7 @@ sjacert_library(simulation FOLDER analysis/simulation
     failure_probability.cpp
     linear_split.cpp
     monte_carlo.cpp
+    physical_limits.cpp
     simulation.cpp
     step_stability.cpp
   INTERNAL_HEADERS batch_kernel_impl.hpp)

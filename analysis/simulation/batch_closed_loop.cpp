@@ -28,7 +28,9 @@ BatchClosedLoop::BatchClosedLoop(const Scenario& s)
       B_m_(values(s.reference.B_m)),
       K_(row_major(allocation_matrix(s))),
       theta1_hat_(values(s.theta_hat.theta1)),
-      theta2_hat_(values(s.theta_hat.theta2)) {
+      theta2_hat_(values(s.theta_hat.theta2)),
+      u_limit_(values(s.u_limit)),
+      v_limit_(values(s.v_limit)) {
   const double sign = s.controller.mu1_sign == Mu1Sign::Convergent ? 1.0 : -1.0;
   for (int i = 0; i < n_; ++i) {
     // The same expressions as ClosedLoop, so that the values are the same bits.
@@ -80,6 +82,8 @@ batch_kernel::Model BatchClosedLoop::view() const {
   v.theta1_hat = theta1_hat_.data();
   v.theta2_hat = theta2_hat_.data();
   v.y0 = y0_.data();
+  v.u_limit = u_limit_.empty() ? nullptr : u_limit_.data();
+  v.v_limit = v_limit_.empty() ? nullptr : v_limit_.data();
   v.gamma = gamma_;
   return v;
 }

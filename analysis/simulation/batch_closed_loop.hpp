@@ -39,7 +39,7 @@ class BatchClosedLoop {
   int n_, m_;
   double gamma_;
   std::vector<double> A_, B_, A_m_, B_m_, K_, ks_plus_one_, e0_, signed_beta_, signed_beta_zero_,
-      gust_direction_, ceiling_, theta1_hat_, theta2_hat_, y0_;
+      gust_direction_, ceiling_, theta1_hat_, theta2_hat_, y0_, u_limit_, v_limit_;
 };
 
 }  // namespace sjacert

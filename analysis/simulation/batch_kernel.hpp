@@ -30,6 +30,8 @@ struct Model {
   const double* theta1_hat = nullptr;     ///< m
   const double* theta2_hat = nullptr;     ///< m
   const double* y0 = nullptr;             ///< 4n, the initial state [x0; x_m0; 0; 0] (unless Lanes::y0)
+  const double* u_limit = nullptr;        ///< m, the limit of |u| per array, or null: not set
+  const double* v_limit = nullptr;        ///< m, the limit of v per array, or null: not set
   double gamma = 0.0;
 };
 
@@ -48,6 +50,7 @@ struct Grid {
 struct LaneSummary {
   double final_error = 0.0, tail_max_error = 0.0, rms_error = 0.0, max_error = 0.0;
   double peak_u = 0.0, peak_v = 0.0, clipped_time = 0.0, end_time = 0.0;
+  double u_limit_use = 0.0, v_limit_use = 0.0;
   std::int64_t steps = 0;
   bool diverged = false;
 };

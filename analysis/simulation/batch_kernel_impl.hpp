@@ -79,6 +79,7 @@ struct Workspace {
   Pack<W> e[N], mu[N], u[M];                             // right-hand side
   Pack<W> lambda[M], theta2[M], e0[N];                   // per-lane parameters, e(0)
   Pack<W> ud[M], max_ud[M];  // u_d of the observed evaluation and its running maximum
+  Pack<W> max_abs_u[M];      // max_t |u_j|
   Workspace(int, int) {}
 };
 
@@ -86,8 +87,8 @@ struct Workspace {
 template <int W>
 struct Workspace<0, 0, W> {
   Pack<W>* block;
-  Pack<W>*y, *stage, *k, *acc, *e, *mu, *u, *lambda, *theta2, *e0, *ud, *max_ud;
-  Workspace(int n, int m) : block(new Pack<W>[19 * n + 6 * m]) {
+  Pack<W>*y, *stage, *k, *acc, *e, *mu, *u, *lambda, *theta2, *e0, *ud, *max_ud, *max_abs_u;
+  Workspace(int n, int m) : block(new Pack<W>[19 * n + 7 * m]) {
     Pack<W>* p = block;
     auto take = [&p](int count) {
       Pack<W>* q = p;
@@ -97,6 +98,7 @@ struct Workspace<0, 0, W> {
     y = take(4 * n), stage = take(4 * n), k = take(4 * n), acc = take(4 * n);
     e = take(n), mu = take(n), u = take(m);
     lambda = take(m), theta2 = take(m), e0 = take(n), ud = take(m), max_ud = take(m);
+    max_abs_u = take(m);
   }
   ~Workspace() { delete[] block; }
   Workspace(const Workspace&) = delete;
@@ -201,22 +203,34 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
   // A lane that diverges has its summary copied out at that step (later steps cannot change
   // it) and its state reset to its initial state, so that no lane computes with non-finite
   // values.
-  P max_error = splat<W>(0.0), tail_error = max_error, sum_sq = max_error, peak_u = max_error,
-    clipped_time = max_error;
-  for (int j = 0; j < m; ++j) w.max_ud[j] = splat<W>(-__DBL_MAX__);
+  P max_error = splat<W>(0.0), tail_error = max_error, sum_sq = max_error, clipped_time = max_error;
+  for (int j = 0; j < m; ++j) {
+    w.max_ud[j] = splat<W>(-__DBL_MAX__);
+    w.max_abs_u[j] = splat<W>(0.0);
+  }
   bool running[W];
   for (int l = 0; l < W; ++l) running[l] = l < count;
   int live = count;
 
   const double h = g.h, half_h = 0.5 * h, sixth_h = h / 6.0;
   LaneSummary* out = lanes.out + first;
-  auto peak_v = [&](int l) {
-    double v_max = 0.0;
+  // The peaks and the shares of the limits used, from the per-array maxima (max is exact, so
+  // the order of the maxima does not matter; dividing by a positive limit is monotone, so
+  // max_t(|u_j|)/limit_j is max_t(|u_j|/limit_j), simulate()'s form, exactly).
+  auto write_peaks = [&](int l, LaneSummary& r) {
+    double u_max = 0.0, v_max = 0.0, u_use = 0.0, v_use = 0.0;
     for (int j = 0; j < m; ++j) {
+      const double u = w.max_abs_u[j][l];
       const double v = md.theta1_hat[j] / (md.theta2_hat[j] - w.max_ud[j][l]);  // (5)
+      u_max = u_max < u ? u : u_max;
       v_max = v_max < v ? v : v_max;
+      if (md.u_limit) u_use = u_use < u / md.u_limit[j] ? u / md.u_limit[j] : u_use;
+      if (md.v_limit) v_use = v_use < v / md.v_limit[j] ? v / md.v_limit[j] : v_use;
     }
-    return v_max;
+    r.peak_u = u_max;
+    r.peak_v = v_max;
+    r.u_limit_use = u_use;
+    r.v_limit_use = v_use;
   };
   for (std::int64_t k = 0; k < g.steps && live > 0; ++k) {
     const double t = static_cast<double>(k) * h;
@@ -230,7 +244,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
     if (t >= g.tail_start) tail_error = max<W>(tail_error, e);
     sum_sq = sum_sq + e * e * h;
     for (int j = 0; j < m; ++j) {
-      peak_u = max<W>(peak_u, abs<W>(w.u[j]));
+      w.max_abs_u[j] = max<W>(w.max_abs_u[j], abs<W>(w.u[j]));
       w.max_ud[j] = max<W>(w.max_ud[j], w.ud[j]);
     }
     clipped_time = clipped ? clipped_time + h : clipped_time;
@@ -274,8 +288,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
         r.tail_max_error = __builtin_inf();
         r.max_error = max_error[l];
         r.rms_error = __builtin_sqrt(sum_sq[l] / r.end_time);
-        r.peak_u = peak_u[l];
-        r.peak_v = peak_v(l);
+        write_peaks(l, r);
         r.clipped_time = clipped_time[l];
         running[l] = false;
         --live;
@@ -302,8 +315,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
     r.tail_max_error = tail_error[l] < e ? e : tail_error[l];
     r.max_error = max_error[l] < e ? e : max_error[l];
     r.rms_error = __builtin_sqrt(sum_sq[l] / g.horizon);
-    r.peak_u = peak_u[l];
-    r.peak_v = peak_v(l);
+    write_peaks(l, r);
     r.clipped_time = clipped_time[l];
   }
 }

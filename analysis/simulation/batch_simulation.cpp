@@ -204,6 +204,8 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
     r.summary.max_error = l.max_error;
     r.summary.peak_u = l.peak_u;
     r.summary.peak_v = l.peak_v;
+    r.summary.u_limit_use = l.u_limit_use;
+    r.summary.v_limit_use = l.v_limit_use;
     r.summary.clipped_time = l.clipped_time;
     r.summary.end_time = l.end_time;
     r.summary.steps = l.steps;

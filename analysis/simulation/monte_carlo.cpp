@@ -1,8 +1,11 @@
 #include "analysis/simulation/monte_carlo.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "analysis/simulation/batch_simulation.hpp"
@@ -46,6 +49,30 @@ CaseRange shard_cases(std::int64_t cases, std::int64_t shard, std::int64_t shard
 
 DeviationBox scenario_deviation_box(const Scenario& s) { return {s.uncertainty.theta1, s.uncertainty.theta2}; }
 
+namespace {
+
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+
+/// The memory of this machine, or 0 when it cannot be told.
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+/// What a study's results hold: per case the record, its parameters and ratios, and with
+/// recording its time series (t, x, x_m, e, f, u_d, u, v and the clip flags per sample).
+double study_bytes(const Scenario& s, const MonteCarloOptions& o, std::int64_t cases) {
+  const double n = s.n(), m = s.m();
+  double per_case = sizeof(MonteCarloCase) + 8.0 * 6.0 * m + 64.0;
+  if (o.recording == SeriesRecording::Record) {
+    const double samples = std::ceil(o.simulation.horizon / o.simulation.record_interval) + 2.0;
+    per_case += samples * (8.0 * (1.0 + 4.0 * n + 3.0 * m) + m);
+  }
+  return per_case * static_cast<double>(std::max<std::int64_t>(cases, 0));
+}
+
+}  // namespace
+
 void MonteCarloOptions::validate(const Scenario& s) const {
   settings.validate("");
   simulation.validate("");
@@ -54,6 +81,18 @@ void MonteCarloOptions::validate(const Scenario& s) const {
     check_bounds(box->theta1, s.m(), "deviation (theta1)");
     check_bounds(box->theta2, s.m(), "deviation (theta2)");
   }
+  // Every case's result is held until the study ends: refuse a study that cannot fit in memory
+  // before it starts, rather than fail (or be killed) on its way.
+  const std::int64_t cases = range ? range->count : settings.cases;
+  const double bytes = study_bytes(s, *this, cases);
+  const double memory = physical_memory_bytes();
+  if (memory > 0.0 && bytes > 0.8 * memory)
+    fail_constraint("", "cases", static_cast<double>(cases),
+                    fmt::format("would hold about {:.3g} GiB of results{}, more than 80 % of this machine's {:.3g} GiB: "
+                                "run fewer cases{}",
+                                bytes / kGiB, recording == SeriesRecording::Record ? " with every case's time series" : "",
+                                memory / kGiB,
+                                recording == SeriesRecording::Record ? ", or without the time series" : ", or shards"));
 }
 
 MonteCarloOptions monte_carlo_options(const RunSettings& run) {
@@ -197,7 +236,8 @@ std::optional<std::string> case_inconsistency(const Scenario& s, const MonteCarl
     if (std::isnan(v) || v < 0.0 || (completed && !std::isfinite(v)))
       return fmt::format("{} = {:g} (must be {})", name, v, completed ? "finite and >= 0 for a completed run" : ">= 0");
   for (const auto& [name, v] : {std::pair{"rms_error", y.rms_error}, std::pair{"max_error", y.max_error},
-                                std::pair{"peak_u", y.peak_u}, std::pair{"clipped_time", y.clipped_time},
+                                std::pair{"peak_u", y.peak_u}, std::pair{"u_limit_use", y.u_limit_use},
+                                std::pair{"v_limit_use", y.v_limit_use}, std::pair{"clipped_time", y.clipped_time},
                                 std::pair{"end_time", y.end_time}})
     if (!(std::isfinite(v) && v >= 0.0)) return fmt::format("{} = {:g} (must be finite and >= 0)", name, v);
   if (!std::isfinite(y.peak_v)) return fmt::format("peak_v = {:g} (must be finite)", y.peak_v);
@@ -268,8 +308,8 @@ void put_simulation_outcome(ByteWriter& w, const SimulationResult& r) {
   w.put_i64(static_cast<std::int64_t>(r.step_stability));
   w.put_string(r.message);
   const SimulationSummary& m = r.summary;
-  for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.clipped_time,
-                   m.end_time})
+  for (double v : {m.final_error, m.tail_max_error, m.rms_error, m.max_error, m.peak_u, m.peak_v, m.u_limit_use,
+                   m.v_limit_use, m.clipped_time, m.end_time})
     w.put_double(v);
   for (std::int64_t v : {m.steps, m.rejected_steps, m.forced_steps}) w.put_i64(v);
 }
@@ -280,7 +320,7 @@ void get_simulation_outcome(ByteReader& r, SimulationResult& s) {
   s.message = r.get_string();
   SimulationSummary& m = s.summary;
   for (double* v : {&m.final_error, &m.tail_max_error, &m.rms_error, &m.max_error, &m.peak_u, &m.peak_v,
-                    &m.clipped_time, &m.end_time})
+                    &m.u_limit_use, &m.v_limit_use, &m.clipped_time, &m.end_time})
     *v = r.get_double();
   for (std::int64_t* v : {&m.steps, &m.rejected_steps, &m.forced_steps}) *v = r.get_i64();
 }

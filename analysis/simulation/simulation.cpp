@@ -62,8 +62,11 @@ class Recorder {
 
 /// Per-step bookkeeping of the summary, from the signals at the start of each step.
 struct SummaryAccumulator {
-  explicit SummaryAccumulator(double tail_start_time) : tail_start(tail_start_time) {}
+  SummaryAccumulator(double tail_start_time, const Scenario& sc)
+      : tail_start(tail_start_time), u_limit(sc.u_limit), v_limit(sc.v_limit) {}
   double tail_start;
+  const Eigen::VectorXd& u_limit;  ///< empty: not set
+  const Eigen::VectorXd& v_limit;
   double sum_sq = 0.0;
   SimulationSummary s;
 
@@ -74,6 +77,8 @@ struct SummaryAccumulator {
     sum_sq += e * e * h;
     s.peak_u = std::max(s.peak_u, sig.u.cwiseAbs().maxCoeff());
     s.peak_v = std::max(s.peak_v, sig.v.maxCoeff());
+    if (u_limit.size()) s.u_limit_use = std::max(s.u_limit_use, (sig.u.array().abs() / u_limit.array()).maxCoeff());
+    if (v_limit.size()) s.v_limit_use = std::max(s.v_limit_use, (sig.v.array() / v_limit.array()).maxCoeff());
     if (sig.clipped.any()) s.clipped_time += h;
   }
 };
@@ -109,7 +114,7 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
   // Both counts are bounded by cfg.max_steps (SimulationSettings::validate), so the casts are safe.
   const auto record_capacity = static_cast<Eigen::Index>(std::ceil(T / cfg.record_interval - 1e-9)) + 2;
   Recorder recorder(options.recording, record_capacity, n, loop.m(), result.series);
-  SummaryAccumulator acc{T * (1.0 - options.tail_fraction)};
+  SummaryAccumulator acc{T * (1.0 - options.tail_fraction), sc};
 
   double t = 0.0;
   double next_record = 0.0;

@@ -56,6 +56,10 @@ struct SimulationSummary {
   double max_error = 0.0;       ///< max ‖e‖ over the run
   double peak_u = 0.0;          ///< max_i,t |u_i|, deg
   double peak_v = 0.0;          ///< max_i,t v_i
+  /// The share of the physical limits used: max_i,t |u_i|/u_limit_i and max_i,t v_i/v_limit_i
+  /// (Scenario::u_limit, v_limit); above 1 a limit is exceeded; 0 when the limit is not set.
+  double u_limit_use = 0.0;
+  double v_limit_use = 0.0;
   double clipped_time = 0.0;    ///< time during which the guard (6) clipped at least one array, s
   double end_time = 0.0;        ///< T, or the time of divergence
   std::int64_t steps = 0;              ///< accepted integration steps

@@ -36,7 +36,7 @@ from ._toml import dumps as _dumps
 
 __all__ = [
     "BadInput", "Scenario", "presets", "simulate", "monte_carlo", "analyze", "certify", "envelope", "design",
-    "region", "optimize", "identify", "review", "Record", "Result",
+    "region", "optimize", "falsify", "identify", "review", "Record", "Result",
 ]
 __version__ = _core.version
 
@@ -198,16 +198,18 @@ def _configuration(s):
 def _threads(threads):
     if threads is None:
         return 0
-    if isinstance(threads, bool) or not isinstance(threads, int):
-        raise BadInput(f"threads: expected an integer, got {threads!r}")
-    return threads
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)):
+        raise TypeError(f"threads: expected an integer, got {type(threads).__name__} {threads!r}")
+    return int(threads)
 
 
 def _seed(name, seed):
     """A seed: an integer in [0, 2^63 - 1] (the range of the configuration's seeds)."""
     if seed is None:
         return None
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) <= 2**63 - 1:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {type(seed).__name__} {seed!r}")
+    if not 0 <= int(seed) <= 2**63 - 1:
         raise BadInput(f"{name}: {seed!r} is not an integer in [0, 2^63-1]")
     return int(seed)
 
@@ -216,7 +218,10 @@ def _floats(name, values):
     """A sequence of finite numbers (list), or [] for None."""
     if values is None:
         return []
-    a = np.atleast_1d(np.asarray(values, dtype=float))
+    try:
+        a = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected numbers, got {type(values).__name__} {values!r}") from None
     if a.ndim != 1:
         raise BadInput(f"{name}: expected one number per array, got shape {a.shape}")
     if not np.all(np.isfinite(a)):
@@ -227,6 +232,8 @@ def _floats(name, values):
 def _finite(name, value):
     if value is None:
         return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a number, got {type(value).__name__} {value!r}")
     v = float(value)
     if not math.isfinite(v):
         raise BadInput(f"{name}: {value!r} is not a finite number")
@@ -367,6 +374,12 @@ class RegionResult(Result):
     kind = "certified radius: rigorous bounds; basin: found by simulation, sampled (see guarantees())"
 
 
+class FalsifyResult(Result):
+    """``sjacert falsify --json``: the worst case found by search (``.worst.value``, ``.worst.toml``)."""
+
+    kind = "optimized: a case found by search; nothing is proven about the cases not tried"
+
+
 class OptimizeResult(Result):
     """``sjacert optimize --json``; ``gains_toml`` is the optimized gains as a TOML fragment."""
 
@@ -483,6 +496,24 @@ def region(s, *, ks_scale=None, axis=None, directions=None, beta_margin=None, de
     text, files = _core.region(c, ks_scale, axis, directions, _finite("beta_margin", beta_margin),
                                _floats("deviation", deviation), _threads(threads), bool(basin), progress)
     r = RegionResult(text, _files(files))
+    if out is not None:
+        _write_outputs(out, r.files, force)
+    return r
+
+
+def falsify(s, measure="tail_error", *, budget=None, seed=None, gust_factor=None, initial_error=None,
+            reference_factor=None, allow_unstable_step=False, out=None, force=False):
+    """The worst case found by search over θ in the box, the gust, the initial error and the
+    reference amplitude (``sjacert falsify``); ``measure``: tail_error, tracking_integral,
+    peak_u, peak_v or clipped_time.  ``out=DIR`` writes falsify.json, falsify_worst.toml (the
+    layer that makes this scenario the worst case) and its figures."""
+    c = _configuration(s)
+    if not isinstance(measure, str):
+        raise TypeError(f"measure: expected a string, got {type(measure).__name__} {measure!r}")
+    text, files = _core.falsify(c, measure, budget, _seed("seed", seed), _finite("gust_factor", gust_factor),
+                                _finite("initial_error", initial_error), _finite("reference_factor", reference_factor),
+                                bool(allow_unstable_step))
+    r = FalsifyResult(text, _files(files))
     if out is not None:
         _write_outputs(out, r.files, force)
     return r

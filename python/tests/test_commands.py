@@ -164,6 +164,17 @@ def test_optimize_equals_cli(bantam):
     assert "[gains]" in o.gains_toml
 
 
+def test_falsify_equals_cli(bantam):
+    f = sjacert.falsify(bantam, "peak_u", budget=6)
+    mine, theirs = doc(f), cli_json("falsify", "--preset", "bantam", "--measure", "peak_u", "--budget", 6)
+    # The replay commands differ (a file for the command line, this scenario's to_toml() here).
+    for d in (mine, theirs):
+        d["worst"].pop("replay")
+    assert mine == theirs
+    assert f.worst.value >= f.nominal_value
+    assert "[sja]" in f.worst.toml and f.guarantee.startswith("optimized")
+
+
 def test_identify_bench_file_and_arrays_equal_cli(tmp_path, bantam):
     csv = tmp_path / "bench.csv"
     run_cli("bench-data", "--preset", "bantam", "--points", 40, "--out", csv, codes=(0,))

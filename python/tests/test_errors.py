@@ -71,6 +71,24 @@ def test_bad_options_name_the_option(bantam):
             call()
 
 
+def test_a_wrong_python_type_is_a_type_error(bantam):
+    # A value of the wrong kind is a TypeError (Python's convention); a value of the right kind
+    # outside its range stays BadInput, a ValueError.
+    for call, key in ((lambda: sjacert.monte_carlo(bantam, cases=2, threads="2"), "threads"),
+                      (lambda: sjacert.monte_carlo(bantam, cases=2, threads=2.0), "threads"),
+                      (lambda: sjacert.monte_carlo(bantam, cases=2, seed=1.5), "seed"),
+                      (lambda: sjacert.monte_carlo(bantam, cases=2, seed="1"), "seed"),
+                      (lambda: sjacert.monte_carlo(bantam, cases=2, deviation="wide"), "deviation"),
+                      (lambda: sjacert.analyze(bantam, theta1=["a"] * 6), "theta1"),
+                      (lambda: sjacert.envelope(bantam, max_deviation="0.5"), "max_deviation"),
+                      (lambda: sjacert.analyze(42), "Scenario")):
+        with pytest.raises(TypeError, match=key):
+            call()
+    with pytest.raises(sjacert.BadInput, match="seed"):
+        sjacert.monte_carlo(bantam, cases=2, seed=-1)
+    assert not issubclass(sjacert.BadInput, TypeError)
+
+
 def test_long_call_releases_the_gil(bantam):
     ticks = []
     stop = threading.Event()

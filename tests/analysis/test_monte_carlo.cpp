@@ -75,6 +75,21 @@ TEST_CASE("invalid Monte Carlo options are input errors", "[analysis][montecarlo
   CHECK_THROWS_AS(run_monte_carlo(s, o), InputError);
 }
 
+TEST_CASE("a study whose results cannot fit in memory is refused before it starts", "[analysis][montecarlo]") {
+  const Scenario s = testing::bantam();
+  MonteCarloOptions o;
+  // 10^7 cases with a time series of 2002 samples of 31 doubles each: about 5 TB.
+  o.settings.cases = 10'000'000;
+  o.simulation.horizon = 20.0;
+  o.simulation.record_interval = 0.01;
+  o.recording = SeriesRecording::Record;
+  CHECK_THROWS_WITH(o.validate(s), Catch::Contains("cases") && Catch::Contains("GiB") &&
+                                       Catch::Contains("without the time series"));
+  // A small study with its time series fits.
+  o.settings.cases = 100;
+  CHECK_NOTHROW(o.validate(s));
+}
+
 TEST_CASE("the work of a study is known before it runs", "[analysis][montecarlo]") {
   const Scenario s = load_preset("bantam");
   MonteCarloOptions o;

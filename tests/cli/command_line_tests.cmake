@@ -127,6 +127,13 @@ sjacert_cli_test(init_zero_states CODE 2 ARGS init --states 0 --arrays 2 STDERR 
 sjacert_cli_test(settings_table CODE 0 ARGS show-config --settings-table
   STDOUT "\\| `simulation.step` \\| number \\| 0.001 \\| > 0 \\| s \\|")
 
+# --- falsify: the worst case replays from its layer to the last bit, for every measure
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.falsify_replay COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/falsify_replay_check.py
+                                           $<TARGET_FILE:sjacert> ${PROJECT_SOURCE_DIR}/tests/golden/small_2x4.toml
+                                           ${O}/falsify)
+  set_tests_properties(cli.falsify_replay PROPERTIES LABELS cli TIMEOUT 300)
+endif()
 # --- provenance: a preset's note follows its value (fingerprint), the user's changes are the user's
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.provenance COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/provenance_check.py

@@ -74,8 +74,8 @@ VERDICT_KEYS = ["condition", "title", "equation", "status", "guarantee", "guaran
                 "value_text", "message"]
 # The conditions the verdict table must list (issue 11).
 CONDITIONS = ["decomposition", "assumption3", "dominance", "beta_bound", "ks_condition", "w_test", "box_dominance",
-              "box_beta", "box_ks", "guard_clipping", "monte_carlo", "step_stability", "region", "optimization",
-              "identification"]
+              "box_beta", "box_ks", "guard_clipping", "monte_carlo", "physical_limits", "step_stability", "region",
+              "optimization", "identification"]
 # The quick review's region and optimization settings (README, "review").
 QUICK_REGION = ["--ks-scale", "1:1:1", "--directions", "2"]
 QUICK_OPTIMIZE = ["--budget", "6", "--train-cases", "4", "--validate-cases", "8"]

@@ -24,8 +24,8 @@ import subprocess
 import sys
 
 STUDY = ["--cases", "9", "--seed", "11", "--deviation", "0.3"]
-SUMMARY = ["final_error", "tail_max_error", "rms_error", "max_error", "peak_u", "peak_v", "clipped_time",
-           "end_time"]
+SUMMARY = ["final_error", "tail_max_error", "rms_error", "max_error", "peak_u", "peak_v", "u_limit_use",
+           "v_limit_use", "clipped_time", "end_time"]
 SERIES = ["t", "x", "xm", "e", "u_d", "u", "v", "f"]
 
 

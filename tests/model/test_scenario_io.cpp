@@ -124,6 +124,26 @@ TEST_CASE("bad input is rejected with the file and key named", "[model][config]"
   }
 }
 
+TEST_CASE("sja.u_limit and sja.v_limit: a number for every array or one per array, positive, written back",
+          "[model][config]") {
+  // The preset sets no limit.
+  CHECK(parse_configuration(std::string(preset_text("bantam")), "bantam.toml").scenario.u_limit.size() == 0);
+  const Configuration one = parse_configuration(edited_preset("^theta2_hat = (.*)$", "theta2_hat = $1\nu_limit = 30.0"), "edited.toml");
+  REQUIRE(one.scenario.u_limit.size() == one.scenario.m());
+  CHECK((one.scenario.u_limit.array() == 30.0).all());
+  CHECK(one.scenario.v_limit.size() == 0);
+  const Configuration back = parse_configuration(configuration_to_toml(one), "back.toml");
+  CHECK(back.scenario.u_limit == one.scenario.u_limit);
+  CHECK(back.scenario.v_limit.size() == 0);
+  const Configuration per = parse_configuration(
+      edited_preset("^theta2_hat = (.*)$", "theta2_hat = $1\nv_limit = [100.0, 110.0, 120.0, 130.0, 140.0, 150.0]"), "edited.toml");
+  REQUIRE(per.scenario.v_limit.size() == 6);
+  CHECK(per.scenario.v_limit(5) == 150.0);
+  require_rejected(edited_preset("^theta2_hat = (.*)$", "theta2_hat = $1\nu_limit = [30.0, 30.0]"), "sja.u_limit");
+  require_rejected(edited_preset("^theta2_hat = (.*)$", "theta2_hat = $1\nv_limit = -1.0"), "sja.v_limit[0]");
+  require_rejected(edited_preset("^theta2_hat = (.*)$", "theta2_hat = $1\nu_limit = nan"), "sja.u_limit");
+}
+
 TEST_CASE("unknown preset and unreadable file are input errors", "[model][config]") {
   CHECK_THROWS_AS(load_preset("no-such-preset"), InputError);
   try {
