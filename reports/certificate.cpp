@@ -31,11 +31,13 @@ namespace {
 
 using nlohmann::json;
 
-json not_run(ReviewStage stage, const std::set<ReviewStage>& skipped) {
+json not_run(ReviewStage stage, const ReviewResult& r) {
   if (!review_stage_available(stage))
     return {{"status", "not_available"}, {"message", "not available in this build of sjacert"}};
+  if (const auto it = r.not_run.find(stage); it != r.not_run.end())
+    return {{"status", "not_run"}, {"message", "not run: " + it->second}};
   return {{"status", "not_run"},
-          {"message", skipped.count(stage) ? "not run (skipped on request)" : "not run"}};
+          {"message", r.skipped.count(stage) ? "not run (skipped on request)" : "not run"}};
 }
 
 json step_json(const StepStabilityResult& s) {
@@ -242,9 +244,8 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   }
 
   json results;
-  const std::set<ReviewStage>& skipped = r.skipped;
-  results["point"] = r.point ? certification_json(s, *r.point) : not_run(ReviewStage::Point, skipped);
-  results["step_stability"] = r.step ? step_json(*r.step) : not_run(ReviewStage::StepCheck, skipped);
+  results["point"] = r.point ? certification_json(s, *r.point) : not_run(ReviewStage::Point, r);
+  results["step_stability"] = r.step ? step_json(*r.step) : not_run(ReviewStage::StepCheck, r);
   if (r.box) {
     CertifyReport report;
     report.box = r.box->analysis;
@@ -257,16 +258,16 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                                                       : fmt::format("the [uncertainty] section of {}", s.source);
     results["box"] = certify_json(s, report);
   } else {
-    results["box"] = not_run(ReviewStage::Box, skipped);
+    results["box"] = not_run(ReviewStage::Box, r);
   }
-  results["envelope"] = r.envelope ? envelope_json(s, *r.envelope) : not_run(ReviewStage::Envelope, skipped);
-  results["design"] = r.design ? design_json(s, *r.design) : not_run(ReviewStage::Design, skipped);
-  results["monte_carlo"] = r.monte_carlo ? monte_carlo_json(s, *r.monte_carlo) : not_run(ReviewStage::MonteCarlo, skipped);
+  results["envelope"] = r.envelope ? envelope_json(s, *r.envelope) : not_run(ReviewStage::Envelope, r);
+  results["design"] = r.design ? design_json(s, *r.design) : not_run(ReviewStage::Design, r);
+  results["monte_carlo"] = r.monte_carlo ? monte_carlo_json(s, *r.monte_carlo) : not_run(ReviewStage::MonteCarlo, r);
   // The region and the optimization blocks are what `sjacert region --json` and `sjacert optimize
   // --json` print for the plan's settings (review.plan.region.command, .optimization.command).
-  results["region"] = r.region ? region_json(s, *r.region) : not_run(ReviewStage::Region, skipped);
+  results["region"] = r.region ? region_json(s, *r.region) : not_run(ReviewStage::Region, r);
   results["optimization"] =
-      r.optimization ? gain_optimization_json(s, *r.optimization) : not_run(ReviewStage::Optimization, skipped);
+      r.optimization ? gain_optimization_json(s, *r.optimization) : not_run(ReviewStage::Optimization, r);
   // The execution (threads, processes) is the machine's, not the review's: it goes to the
   // environment block, which --verify reports without comparing.
   json stage_threads = json::object();

@@ -10,6 +10,7 @@
 #include "analysis/certificate/certification.hpp"
 #include "reports/json_util.hpp"
 #include "reports/number_format.hpp"
+#include "reports/simulation_report.hpp"
 #include "reports/plot.hpp"
 #include "reports/state_order_report.hpp"
 
@@ -235,6 +236,7 @@ nlohmann::json envelope_json(const Scenario& s, const EnvelopeResult& r) {
       v["simulation"] = {{"cases", l.simulated},
                          {"converged", l.simulated_converged},
                          {"fraction_converged", l.fraction_converged},
+                         {"limits", limits_json(l.limits)},
                          {"guarantee", fmt::format("sampled ({} Monte Carlo simulations, seed {})", l.simulated, r.seed)}};
     levels.push_back(v);
   }
@@ -267,6 +269,9 @@ std::string envelope_text(const Scenario& s, const EnvelopeResult& r) {
     if (sim) out += fmt::format(" {:>8.3f}", l.fraction_converged);
     out += "\n";
   }
+  for (const EnvelopeLevel& l : r.levels)
+    if (l.simulated > 0 && l.limits.status != LimitsStatus::NotSet)
+      out += fmt::format("physical limits at p = {:.3f}: {}\n", l.p, l.limits.message);
   out += fmt::format("\nsampled: {} uniform samples per level, seed {}; beta_min = {}; preset box p = {}\n",
                      r.levels.empty() ? 0 : r.levels.front().samples, r.seed, format_number(r.beta_given), format_number(r.preset_deviation));
   if (r.p_star) out += p_star_line("p*", *r.p_star) + "\n";

@@ -154,6 +154,10 @@ std::string render_svg(const PlotSpec& spec) {
     const double lo = transform(spec.y_range->first, spec.log_y), hi = transform(spec.y_range->second, spec.log_y);
     if (std::isfinite(lo) && std::isfinite(hi) && hi > lo) { ymin = lo; ymax = hi; }
   }
+  if (spec.x_range) {
+    const double lo = transform(spec.x_range->first, spec.log_x), hi = transform(spec.x_range->second, spec.log_x);
+    if (std::isfinite(lo) && std::isfinite(hi) && hi > lo) { xmin = std::min(xmin, lo); xmax = std::max(xmax, hi); }
+  }
   if (!std::isfinite(xmin)) { xmin = 0.0; xmax = 1.0; }
   if (!std::isfinite(ymin)) { ymin = 0.0; ymax = 1.0; }
   if (xmax <= xmin) { const double d = std::max(1e-12, std::abs(xmin) * 0.1); xmin -= d; xmax += d; }

@@ -69,6 +69,9 @@ struct PlotSpec {
   /// Displayed y range in data units; by default the range of every series, band and level.
   /// Lines beyond it are clipped at the frame.
   std::optional<std::pair<double, double>> y_range;
+  /// Displayed x range in data units (e.g. the whole grid of a sweep, where some series have no
+  /// point at its ends); by default the range of every series, band and marker.
+  std::optional<std::pair<double, double>> x_range;
   int width = 900, height = 600;  ///< pixels of the plot itself; legend and notes add to them
 };
 

@@ -387,6 +387,12 @@ std::vector<std::pair<std::string, std::string>> region_figures(const Scenario& 
     p.series.push_back(series("certified over box (W, sampled)", [&](const RegionScalePoint& sp) { return boxed(sp.box_W); }, true, true));
     p.series.push_back(series("basin min (simulated)", [&](const RegionScalePoint& sp) { return basin(sp.basin); }, false, false));
     p.series.push_back(series("basin min at box worst", [&](const RegionScalePoint& sp) { return basin(sp.basin_worst); }, true, false));
+    p.series.push_back(series("guard first clips (simulated)", [&](const RegionScalePoint& sp) {
+      return sp.guard_clip ? sp.guard_clip->min_radius : std::numeric_limits<double>::quiet_NaN();
+    }, true, true));
+    // Only the series with a point get a legend entry; the x axis spans the whole grid.
+    std::erase_if(p.series, [](const PlotSeries& ps) { return ps.x.empty(); });
+    if (!r.points.empty()) p.x_range = std::pair{r.points.front().scale, r.points.back().scale};
     p.markers = markers;
     figs.emplace_back("region_radius.svg", render_svg(p));
   }

@@ -44,19 +44,35 @@ std::string region_section(const ReviewResult& r, const json& cert, const std::v
                    vector_html(at(g, {"beta"})), h(text(at(g, {"beta_note"}))), hnum(at(plan, {"directions"})),
                    hnum(at(plan, {"box_samples"})), h(text(at(g, {"message"}))));
   o += "<table class=\"data\"><thead><tr><th>c</th><th>R (46)</th><th>R (W)</th><th>box R (46)</th><th>box R (W)</th>"
-       "<th>basin min at &theta;&#770;</th><th>basin min at the box's worst point</th><th>peak |u| [deg]</th></tr>"
-       "</thead><tbody>\n";
+       "<th>basin min at &theta;&#770;</th><th>basin min at the box's worst point</th><th>basin / R</th>"
+       "<th>guard first clips at</th><th>peak |u| [deg]</th></tr></thead><tbody>\n";
   auto radius = [](const json& value, const json& status) {
     return value.is_number() ? hnum(value) : "<span class=\"na\">" + h(text(status)) + "</span>";
   };
+  // The conservatism: the simulated basin over the certified radius (W when it certifies, else
+  // (46)); ">=" when the basin search reached its limit.
+  auto conservatism = [](const json& p) {
+    const json& w = at(p, {"conservatism_W"});
+    const json& ratio = w.is_number() ? w : at(p, {"conservatism_paper"});
+    if (!ratio.is_number()) return std::string("<span class=\"na\">-</span>");
+    return (at(p, {"conservatism_lower_bound"}) == true ? std::string("&ge; ") : std::string()) + hnum(ratio, 3);
+  };
+  auto clip = [](const json& p) {
+    const json& c = at(p, {"guard_clip"});
+    if (!c.is_object()) return std::string("<span class=\"na\">-</span>");
+    if (at(c, {"none_up_to_limit"}) == true) return std::string("none up to the search limit");
+    return hnum(at(c, {"min_radius"}), 4);
+  };
   for (const json& p : at(g, {"points"})) {
-    o += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                     "<td>{}</td><td>{}</td></tr>\n",
                      hnum(at(p, {"scale"})), radius(at(p, {"certified_radius"}), at(p, {"certified", "paper", "status"})),
                      radius(at(p, {"certified_radius_W"}), at(p, {"certified", "W", "status"})),
                      radius(at(p, {"box", "paper", "radius"}), at(p, {"box", "paper", "status"})),
                      radius(at(p, {"box", "W", "radius"}), at(p, {"box", "W", "status"})),
                      radius(at(p, {"basin_min"}), at(p, {"basin_status"})),
-                     radius(at(p, {"basin_worst_min"}), at(p, {"basin_status"})), hnum(at(p, {"peak_u"}), 4));
+                     radius(at(p, {"basin_worst_min"}), at(p, {"basin_status"})), conservatism(p), clip(p),
+                     hnum(at(p, {"peak_u"}), 4));
   }
   o += "</tbody></table>\n<ul class=\"muted\">\n";
   for (const auto& [label, key] : {std::pair{"certified radius", "certified_radius"}, std::pair{"box", "box"},

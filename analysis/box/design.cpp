@@ -65,6 +65,7 @@ double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double 
 }
 
 DesignResult design(const Scenario& s, const DesignOptions& options) {
+  require_box_analysis_size(s);
   DesignResult res;
   const int n = s.n();
   const int threads = resolve_threads(options.threads);

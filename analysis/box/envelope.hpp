@@ -29,6 +29,13 @@
 
 namespace sjacert {
 
+/// Throws InputError naming the scenario's source and plant.B when the rigorous (interval)
+/// box analysis cannot take its size: at most kMaxIntervalStates states and
+/// kMaxIntervalParameters arrays (solvers/interval_ldu.hpp).  Every command that proves
+/// something over the box (certify, envelope, design, optimize, the review's box stage) checks
+/// it before any work.
+void require_box_analysis_size(const Scenario& scenario);
+
 /// The scenario-constant data (K, N_d samples and their ζ blocks), built once; all methods are
 /// const and thread-safe (each call makes its own workspaces).  Every certification quantity
 /// is computed in the scenario's state order (controller.state_order, model/state_order.hpp);

@@ -165,6 +165,7 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
     lv.simulated = mc.total;
     lv.simulated_converged = mc.converged;
     lv.fraction_converged = mc.total ? static_cast<double>(mc.converged) / mc.total : 0.0;
+    lv.limits = check_limits(configured_, mc);
     tick();
   }
 

@@ -13,6 +13,7 @@
 #include "analysis/box/box_analysis.hpp"
 #include "analysis/box/p_star.hpp"
 #include "analysis/box/parameter_box.hpp"
+#include "analysis/simulation/physical_limits.hpp"
 #include "model/run_settings.hpp"
 
 namespace sjacert {
@@ -59,6 +60,9 @@ struct EnvelopeLevel {
   int simulated = 0;                ///< Monte Carlo cases (0 when not simulated)
   int simulated_converged = 0;
   double fraction_converged = 0.0;
+  /// The simulations' peaks against the physical limits (analysis/simulation/physical_limits.hpp):
+  /// the check of the level's cases (status NotSet when the scenario sets no limit).
+  LimitsCheck limits;
 };
 
 struct EnvelopeResult {

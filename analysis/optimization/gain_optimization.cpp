@@ -132,6 +132,7 @@ MonteCarloOptions case_set_options(const Scenario& s, const GainOptimizationOpti
 
 GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationOptions& options) {
   options.validate(s);
+  require_box_analysis_size(s);  // p* of the start and the best are part of the result
   const OptimizeSettings& o = options.problem;
   GainOptimizationResult res;
   res.options = options;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "analysis/certificate/parameter_point.hpp"
+#include "model/input_error.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -144,12 +145,20 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   plan.region.threads = plan.optimization.threads = options.threads;
   const Scenario& s = r.configuration.scenario;
 
+  // The stages that prove something over the box need the interval analysis to take the
+  // scenario's size; beyond it they are not run, and say why, while the others still run.
+  try {
+    require_box_analysis_size(s);
+  } catch (const InputError& e) {
+    for (ReviewStage stage : {ReviewStage::Box, ReviewStage::Envelope, ReviewStage::Design, ReviewStage::Optimization})
+      if (!options.skip.count(stage)) r.not_run[stage] = e.what();
+  }
   std::vector<std::pair<ReviewStage, double>> stages;
   for (const auto& st : review_stage_weights(plan))
-    if (!options.skip.count(st.first)) stages.push_back(st);
+    if (!options.skip.count(st.first) && !r.not_run.count(st.first)) stages.push_back(st);
   StageClock clock(stages, options.progress);
   auto run = [&](ReviewStage stage, auto&& body) {
-    if (options.skip.count(stage)) return;
+    if (options.skip.count(stage) || r.not_run.count(stage)) return;
     clock.begin(stage);
     const Clock::time_point start = Clock::now();
     body();

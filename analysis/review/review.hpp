@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -207,6 +208,9 @@ struct ReviewResult {
   Configuration configuration;
   ReviewPlan plan;
   std::set<ReviewStage> skipped;                 ///< stages not run on request
+  /// Stages the scenario rules out, with the reason (e.g. more arrays than the interval box
+  /// analysis takes): not run, and their verdicts say why.
+  std::map<ReviewStage, std::string> not_run;
   std::optional<CertificationResult> point;      ///< at θ̂
   std::optional<StepStabilityResult> step;
   std::optional<BoxReview> box;

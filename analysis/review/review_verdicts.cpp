@@ -24,6 +24,13 @@ std::string num(double v) {
   return fmt::format("{:.6g}", v);
 }
 
+/// Why a stage has no result: the scenario rules it out (ReviewResult::not_run), or it was
+/// skipped on request.
+std::string not_run_message(const ReviewResult& r, ReviewStage stage, std::string_view name) {
+  if (const auto it = r.not_run.find(stage); it != r.not_run.end()) return "not run: " + it->second;
+  return fmt::format("not run: the {} stage was skipped", name);
+}
+
 ConditionVerdict verdict(ReviewCondition condition, std::string title, std::string equation) {
   ConditionVerdict v;
   v.condition = condition;
@@ -60,7 +67,7 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict w = verdict(ReviewCondition::WTest, "W > 0 (exact test of the same Lyapunov function) at theta_hat",
                                "(44) corrected, docs/paper-notes.md §3");
   if (!r.point) {
-    for (ConditionVerdict* v : {&dec, &dom, &beta, &ks, &w}) not_covered(*v, "not run: the point stage was skipped");
+    for (ConditionVerdict* v : {&dec, &dom, &beta, &ks, &w}) not_covered(*v, not_run_message(r, ReviewStage::Point, "point"));
     for (ConditionVerdict* v : {&dec, &dom, &beta, &ks, &w}) out.push_back(*v);
     return;
   }
@@ -148,7 +155,7 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict ks = verdict(ReviewCondition::BoxKs, "k_s condition over the configured box (p*_cert)",
                                 "(46) over the box");
   if (!r.box) {
-    for (ConditionVerdict* v : {&a3, &dom, &beta, &ks}) not_covered(*v, "not run: the box stage was skipped");
+    for (ConditionVerdict* v : {&a3, &dom, &beta, &ks}) not_covered(*v, not_run_message(r, ReviewStage::Box, "box"));
     for (ConditionVerdict* v : {&a3, &dom, &beta, &ks}) out.push_back(*v);
     return;
   }
@@ -218,9 +225,9 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
                                     "peaks of u and v within the physical limits in the Monte Carlo study",
                                     "sja.u_limit, sja.v_limit");
   if (!r.monte_carlo) {
-    not_covered(guard, "not run: the Monte Carlo stage was skipped");
-    not_covered(mc, "not run: the Monte Carlo stage was skipped");
-    not_covered(limits, "not run: the Monte Carlo stage was skipped");
+    not_covered(guard, not_run_message(r, ReviewStage::MonteCarlo, "Monte Carlo"));
+    not_covered(mc, not_run_message(r, ReviewStage::MonteCarlo, "Monte Carlo"));
+    not_covered(limits, not_run_message(r, ReviewStage::MonteCarlo, "Monte Carlo"));
     out.push_back(guard);
     out.push_back(mc);
     out.push_back(limits);
@@ -311,7 +318,7 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
   ConditionVerdict reg = verdict(ReviewCondition::Region, "certified attraction region at the configured gains (c = 1)",
                                  "(46)-(49) with the guard (6)");
   if (!r.region || r.region->points.empty() || r.region->points.front().scale != 1.0) {
-    not_covered(reg, "not run: the region stage was skipped");
+    not_covered(reg, not_run_message(r, ReviewStage::Region, "region"));
     out.push_back(reg);
     return;
   }
@@ -362,7 +369,7 @@ void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
                                "than the start on held-out cases",
                                "-");
   if (!r.optimization) {
-    not_covered(v, "not run: the optimization stage was skipped");
+    not_covered(v, not_run_message(r, ReviewStage::Optimization, "optimization"));
     out.push_back(v);
     return;
   }

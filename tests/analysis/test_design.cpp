@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include "analysis/box/design.hpp"
+#include "analysis/box/envelope.hpp"
+#include "model/scenario_template.hpp"
 #include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
 #include "model/allocation.hpp"
@@ -127,4 +129,18 @@ TEST_CASE("the allocation search reaches the closed-form optimum and verifies it
     if (!ev.evaluate(lambda).dominance_passed()) ++failed;
   }
   CHECK(failed == 0);
+}
+
+TEST_CASE("a scenario beyond the interval analysis's size is bad input before any work, naming plant.B",
+          "[design][box]") {
+  // 17 arrays: one more than the interval LDU and the branch and bound take.
+  const Scenario wide = scenario_template(3, 17).scenario;
+  REQUIRE(wide.m() == 17);
+  CHECK_THROWS_AS(require_box_analysis_size(wide), InputError);
+  CHECK_THROWS_WITH(design(wide, DesignOptions{}), Catch::Contains("plant.B") && Catch::Contains("17 arrays") &&
+                                                     Catch::Contains("m <= 16"));
+  CHECK_THROWS_WITH(EnvelopeAnalyzer{wide}, Catch::Contains("plant.B"));
+  // 16 arrays and 6 states are inside.
+  CHECK_NOTHROW(require_box_analysis_size(scenario_template(6, 16).scenario));
+  CHECK_THROWS_AS(require_box_analysis_size(scenario_template(7, 16).scenario), InputError);
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "analysis/review/review.hpp"
+#include "model/scenario_template.hpp"
 
 using namespace sjacert;
 
@@ -169,4 +170,34 @@ TEST_CASE("review verdicts: the optimization row is its validation verdict", "[r
     CHECK(v.value == 1.25);
     CHECK(std::regex_search(v.guarantee_text, std::regex(R"(8 cases, seed 2)")));
   }
+}
+
+TEST_CASE("a scenario beyond the interval box analysis is reviewed without its box stages, which say why",
+          "[review]") {
+  // 17 arrays, one more than the interval analysis takes: the point, step and Monte Carlo stages
+  // still run; the box, envelope, design and optimization stages are not run, with the reason.
+  Configuration c = scenario_template(1, 17);
+  c.run.montecarlo.cases = 4;
+  c.run.simulation.horizon = 2.0;
+  ReviewOptions o;
+  o.depth = ReviewDepth::Quick;
+  o.skip = {ReviewStage::Region};
+  const ReviewResult r = run_review(c, o);
+  CHECK(r.point.has_value());
+  CHECK(r.monte_carlo.has_value());
+  CHECK_FALSE(r.box.has_value());
+  CHECK_FALSE(r.design.has_value());
+  for (ReviewStage st : {ReviewStage::Box, ReviewStage::Envelope, ReviewStage::Design, ReviewStage::Optimization}) {
+    REQUIRE(r.not_run.count(st) == 1);
+    CHECK_THAT(r.not_run.at(st), Catch::Contains("plant.B") && Catch::Contains("m <= 16"));
+  }
+  CHECK(r.not_run.count(ReviewStage::Region) == 0);  // skipped on request, not ruled out
+  bool box_row = false;
+  for (const ConditionVerdict& v : r.verdicts)
+    if (v.condition == ReviewCondition::BoxDominance) {
+      box_row = true;
+      CHECK(v.status == VerdictStatus::NotCovered);
+      CHECK_THAT(v.message, Catch::Contains("17 arrays"));
+    }
+  CHECK(box_row);
 }

@@ -97,7 +97,9 @@ def main(exe, work, trials):
             problem = complete(out, expected) if os.path.isdir(out) else "no output directory"
             if problem:
                 fail(f"{what}: the output {problem}")
-        elif code == 128 + sig:
+        elif code in (128 + sig, -sig):
+            # -sig: the signal came during start-up, before the handlers were installed, and its
+            # default action ended the process (a shell reports it as 128 + sig too).
             if os.path.exists(out):
                 fail(f"{what}: interrupted, yet {out} was left behind")
         else:
