@@ -6,6 +6,7 @@ add_library(sjacert_cli STATIC
   cmd_region.cpp
   cmd_optimize.cpp
   cmd_falsify.cpp
+  cmd_margins.cpp
   common.cpp
   numbers.cpp
   usage.cpp

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   cli::register_region(app);
   cli::register_optimize(app);
   cli::register_falsify(app);
+  cli::register_margins(app);
   cli::register_review(app);
   cli::exact_numbers(app);
   cli::add_help_footers(app);

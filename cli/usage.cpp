@@ -156,6 +156,8 @@ constexpr CommandHelp kCommandHelp[] = {
     "sjacert optimize --budget 6 --train-cases 4 --validate-cases 8 --out opt && sjacert analyze --preset bantam --config opt/gains.toml"}},
   {"falsify", "the worst case found converges", "the search found a case that does not converge (or diverges)",
    {"sjacert falsify --budget 20", "sjacert falsify --measure peak_u --budget 20 --json > worst.json"}},
+  {"margins", "the linear part is stable at every point", "the linear part is unstable at theta_hat or a corner",
+   {"sjacert margins", "sjacert margins --frequencies 500 --json > margins.json"}},
   {"review", "CERTIFIED", "NOT CERTIFIED, or a condition fails",
    {"sjacert review --quick --out review", "sjacert review --quick --out review; sjacert review --verify review/certificate.json"}},
 };

@@ -58,8 +58,11 @@ if(SJACERT_BUILD_TESTS)
                    --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook --output notebook.ipynb
                    ${PROJECT_SOURCE_DIR}/examples/notebook.ipynb
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  # Jupyter's runtime files, IPython's profile and matplotlib's cache in the build tree: nothing
+  # of the user's home is read or written.
+  set(_nb ${CMAKE_CURRENT_BINARY_DIR}/notebook)
   set_tests_properties(python_notebook PROPERTIES LABELS python TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;JUPYTER_RUNTIME_DIR=${_nb}/runtime;JUPYTER_DATA_DIR=${_nb}/data;IPYTHONDIR=${_nb}/ipython;MPLCONFIGDIR=${_nb}/matplotlib")
 endif()
 
 if(SJACERT_BUILD_TESTS AND SJACERT_INSTALL)

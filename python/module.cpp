@@ -54,6 +54,7 @@
 #include "reports/certification_report.hpp"
 #include "reports/envelope_report.hpp"
 #include "reports/falsification_report.hpp"
+#include "reports/margins_report.hpp"
 #include "reports/gain_optimization_report.hpp"
 #include "reports/identification_report.hpp"
 #include "reports/region_report.hpp"
@@ -817,6 +818,17 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("configuration"), py::arg("budget"), py::arg("train_cases"), py::arg("validate_cases"),
       py::arg("validate_seed"), py::arg("deviation"), py::arg("algorithm"), py::arg("seed"), py::arg("threads"), py::arg("allow_unstable_step"), py::arg("progress"));
+  m.def(
+      "margins",
+      [output](const Configuration& c, std::optional<int> frequencies) {
+        LoopMarginsOptions lo;
+        if (frequencies) lo.frequencies = *frequencies;
+        lo.validate();
+        return output(run_released<Output>(
+            [c, lo](Progress&) { return Output{json_text(margins_json(c.scenario, loop_margins(c.scenario, lo))), {}}; },
+            py::none()));
+      },
+      py::arg("configuration"), py::arg("frequencies"));
   m.def(
       "falsify",
       [output](const Configuration& c, const std::string& measure, std::optional<int> budget,

@@ -9,6 +9,7 @@ sjacert_library(simulation FOLDER analysis/simulation
     failure_demonstration.cpp
     failure_probability.cpp
     linear_split.cpp
+    loop_margins.cpp
     monte_carlo.cpp
     physical_limits.cpp
     simulation.cpp

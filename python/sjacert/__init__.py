@@ -36,7 +36,7 @@ from ._toml import dumps as _dumps
 
 __all__ = [
     "BadInput", "Scenario", "presets", "simulate", "monte_carlo", "analyze", "certify", "envelope", "design",
-    "region", "optimize", "falsify", "identify", "review", "Record", "Result",
+    "region", "optimize", "falsify", "margins", "identify", "review", "Record", "Result",
 ]
 __version__ = _core.version
 
@@ -374,6 +374,12 @@ class RegionResult(Result):
     kind = "certified radius: rigorous bounds; basin: found by simulation, sampled (see guarantees())"
 
 
+class MarginsResult(Result):
+    """``sjacert margins --json``: gain, phase, delay and disk margins of the loop's linear part."""
+
+    kind = "numerical: frequency response of the linear part (sign term removed, guard inactive)"
+
+
 class FalsifyResult(Result):
     """``sjacert falsify --json``: the worst case found by search (``.worst.value``, ``.worst.toml``)."""
 
@@ -499,6 +505,16 @@ def region(s, *, ks_scale=None, axis=None, directions=None, beta_margin=None, de
     if out is not None:
         _write_outputs(out, r.files, force)
     return r
+
+
+def margins(s, *, frequencies=None):
+    """Classical margins of the loop's linear part broken at the plant input, at θ̂ and the
+    corners of the θ1 box (``sjacert margins``)."""
+    c = _configuration(s)
+    if frequencies is not None and (isinstance(frequencies, bool) or not isinstance(frequencies, (int, np.integer))):
+        raise TypeError(f"frequencies: expected an integer, got {type(frequencies).__name__} {frequencies!r}")
+    text, _ = _core.margins(c, None if frequencies is None else int(frequencies))
+    return MarginsResult(text)
 
 
 def falsify(s, measure="tail_error", *, budget=None, seed=None, gust_factor=None, initial_error=None,

@@ -164,6 +164,12 @@ def test_optimize_equals_cli(bantam):
     assert "[gains]" in o.gains_toml
 
 
+def test_margins_equal_cli(bantam):
+    r = sjacert.margins(bantam, frequencies=300)
+    assert doc(r) == cli_json("margins", "--preset", "bantam", "--frequencies", 300)
+    assert r.guarantee.startswith("numerical") and r.points[0].name == "theta_hat"
+
+
 def test_falsify_equals_cli(bantam):
     f = sjacert.falsify(bantam, "peak_u", budget=6)
     mine, theirs = doc(f), cli_json("falsify", "--preset", "bantam", "--measure", "peak_u", "--budget", 6)

@@ -234,6 +234,8 @@ sjacert_golden(optimize_small ARGS optimize --config ${G}/small_2x4.toml --budge
 sjacert_golden(optimize_small_json ARGS optimize --config ${G}/small_2x4.toml --budget 8 --train-cases 3 --validate-cases 3 --json)
 sjacert_golden(falsify_small ARGS falsify --config ${G}/small_2x4.toml --budget 12)
 sjacert_golden(falsify_small_json ARGS falsify --config ${G}/small_2x4.toml --measure peak_u --budget 12 --json)
+sjacert_golden(margins_small ARGS margins --config ${G}/small_2x4.toml --frequencies 400)
+sjacert_golden(margins_small_json ARGS margins --config ${G}/small_2x4.toml --frequencies 400 --json)
 sjacert_golden(identify_small ARGS identify --bench ${G}/bench_small.csv)
 sjacert_golden(identify_small_json ARGS identify --bench ${G}/bench_small.csv --json)
 sjacert_golden(review_small ARGS review --config ${G}/small_2x4.toml --quick --skip identification)

@@ -127,6 +127,8 @@ sjacert_cli_test(init_zero_states CODE 2 ARGS init --states 0 --arrays 2 STDERR 
 sjacert_cli_test(settings_table CODE 0 ARGS show-config --settings-table
   STDOUT "\\| `simulation.step` \\| number \\| 0.001 \\| > 0 \\| s \\|")
 
+# --- margins: an unstable linear part is a negative verdict; a bad option is bad input
+sjacert_cli_test(margins_frequencies_too_few CODE 2 ARGS margins --frequencies 5 STDERR "--frequencies")
 # --- falsify: the worst case replays from its layer to the last bit, for every measure
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.falsify_replay COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/falsify_replay_check.py
