@@ -38,7 +38,7 @@ void register_falsify(CLI::App& app) {
   cmd->add_option("--measure", o->measure, fmt::format("What is maximised: {} (default {})", enum_choices<FalsifyMeasure>(),
                                                        to_string(defaults.measure)));
   cmd->add_option("--budget", o->budget, fmt::format("Simulations of the search (default {})", defaults.budget))
-      ->check(integer_in(2, 1'000'000));
+      ->check(integer_in(3, 1'000'000));
   cmd->add_option("--seed", o->seed, "Seed of the global search (default: montecarlo.seed)")->check(seed_range());
   cmd->add_option("--gust-factor", o->gust_factor,
                   fmt::format("Gust amplitude searched in [0, F*U_ds], onset in [0, T/2], H in [H/2, 2H]; 0 keeps the "

@@ -102,7 +102,8 @@ double run_measure(FalsifyMeasure measure, const SimulationResult& r) {
 }
 
 void FalsifyOptions::validate(const Scenario& s) const {
-  if (budget < 2 || budget > 1'000'000) fail_constraint("", "budget", budget, "must lie in [2, 1000000]");
+  // The configured scenario, one point of the global search and one of the polish.
+  if (budget < 3 || budget > 1'000'000) fail_constraint("", "budget", budget, "must lie in [3, 1000000]");
   require_non_negative("", "gust_factor", gust_factor);
   require_finite("", "gust_factor", gust_factor);
   require_non_negative("", "initial_error", initial_error);

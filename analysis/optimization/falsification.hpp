@@ -41,7 +41,7 @@ double run_measure(FalsifyMeasure measure, const SimulationResult& run);
 
 struct FalsifyOptions {
   FalsifyMeasure measure = FalsifyMeasure::TailError;
-  int budget = 200;              ///< simulations of the search
+  int budget = 200;              ///< simulations of the search, at least 3
   std::uint64_t seed = 1;        ///< NLopt's generator (CRS2)
   std::optional<DeviationBox> box;  ///< the θ box searched; nullopt: the scenario's
   /// The gust (when the scenario has one): onset in [0, T/2], amplitude in [0, gust_factor·U_ds],

@@ -117,8 +117,10 @@ TEST_CASE("falsify on a one-state scenario without a gust searches theta alone",
   CHECK(r.simulations <= 12);
   CHECK(std::abs(r.worst.x0(0) - 0.1) <= 0.05);
 
-  fo.budget = 1;
-  CHECK_THROWS_AS(falsify(s, fo, c.run.montecarlo.criterion), InputError);
+  fo.budget = 2;  // the configured scenario, one global point and one polish point are the least
+  CHECK_THROWS_WITH(falsify(s, fo, c.run.montecarlo.criterion), Catch::Contains("budget"));
+  fo.budget = 3;
+  CHECK(falsify(s, fo, c.run.montecarlo.criterion).simulations <= 3);
   fo.budget = 12;
   fo.reference_factor = 1.0;
   CHECK_THROWS_WITH(falsify(s, fo, c.run.montecarlo.criterion), Catch::Contains("reference_factor"));
