@@ -34,6 +34,10 @@ std::string certified_guarantee(const RegionSweepResult& r) {
 }
 
 std::string box_guarantee(const RegionSweepResult& r) {
+  if (r.box_vertices == 0 && r.box_uniform > 0)
+    return fmt::format("sampled ({} uniform points of the uncertainty box, seed {}, and NO vertex: more than 16 "
+                       "parameters vary, so its 2^k vertices are too many to enumerate); not a bound over the box",
+                       r.box_uniform, r.seed);
   return fmt::format("sampled ({} vertices and {} uniform points of the uncertainty box, seed {}); not a bound over the box",
                      r.box_vertices, r.box_uniform, r.seed);
 }
@@ -260,6 +264,10 @@ std::string region_text(const Scenario& s, const RegionSweepResult& r) {
                        format_number(r.beta_required, 4, kCellNonFinite));
   out += fmt::format("box: beta_required up to {} over the sampled box points (the same beta is used there)\n",
                      format_number(r.beta_required_box_max, 4, kCellNonFinite));
+  if (r.box_vertices == 0 && r.box_uniform > 0)
+    out += fmt::format("box points: {} uniform points and NO vertex (more than 16 parameters vary: 2^k vertices are too "
+                       "many to enumerate)\n",
+                       r.box_uniform);
   const RegionPoint& p = r.point;
   out += fmt::format("k_s-independent part at the point: {}\n", p.message);
   bool rho = false;

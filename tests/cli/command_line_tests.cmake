@@ -129,6 +129,14 @@ sjacert_cli_test(settings_table CODE 0 ARGS show-config --settings-table
 
 # --- margins: an unstable linear part is a negative verdict; a bad option is bad input
 sjacert_cli_test(margins_frequencies_too_few CODE 2 ARGS margins --frequencies 5 STDERR "--frequencies")
+# --- a wide aircraft (3 states, 17 arrays): beyond the interval analysis, named before any work;
+#     the region's box points say that no vertex is among them
+add_test(NAME cli.wide_aircraft
+         COMMAND sh -c "'$<TARGET_FILE:sjacert>' init --states 3 --arrays 17 > '${O}/wide.toml' && \
+'$<TARGET_FILE:sjacert>' design --config '${O}/wide.toml' --orderings --no-validate 2>&1; echo \"design exit $?\"; \
+'$<TARGET_FILE:sjacert>' region --config '${O}/wide.toml' --ks-scale 1:1:1 --no-basin | grep 'NO vertex' | head -1")
+set_tests_properties(cli.wide_aircraft PROPERTIES LABELS cli TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "plant.B: 3 states and 17 arrays: the rigorous box analysis supports n <= 6 states and m <= 16 arrays\ndesign exit 2\nbox points: 256 uniform points and NO vertex")
 # --- falsify: the worst case replays from its layer to the last bit, for every measure
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.falsify_replay COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/falsify_replay_check.py
