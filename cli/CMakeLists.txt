@@ -7,6 +7,7 @@ add_library(sjacert_cli STATIC
   cmd_optimize.cpp
   cmd_falsify.cpp
   cmd_margins.cpp
+  cmd_robustness.cpp
   common.cpp
   numbers.cpp
   usage.cpp

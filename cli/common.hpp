@@ -147,6 +147,7 @@ void register_bench_data(CLI::App& app);
 void register_region(CLI::App& app);
 void register_falsify(CLI::App& app);
 void register_margins(CLI::App& app);
+void register_robustness(CLI::App& app);
 void register_optimize(CLI::App& app);
 void register_review(CLI::App& app);
 

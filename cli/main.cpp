@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   cli::register_optimize(app);
   cli::register_falsify(app);
   cli::register_margins(app);
+  cli::register_robustness(app);
   cli::register_review(app);
   cli::exact_numbers(app);
   cli::add_help_footers(app);

@@ -158,6 +158,8 @@ constexpr CommandHelp kCommandHelp[] = {
    {"sjacert falsify --budget 20", "sjacert falsify --measure peak_u --budget 20 --json > worst.json"}},
   {"margins", "the linear part is stable at every point", "the linear part is unstable at theta_hat or a corner",
    {"sjacert margins", "sjacert margins --frequencies 500 --json > margins.json"}},
+  {"robustness", "every case converges with the configured sample period and delay", "a case fails with the configured sample period or delay",
+   {"sjacert robustness --cases 4 --bisections 4", "sjacert robustness --cases 4 --bisections 4 --json > robustness.json"}},
   {"review", "CERTIFIED", "NOT CERTIFIED, or a condition fails",
    {"sjacert review --quick --out review", "sjacert review --quick --out review; sjacert review --verify review/certificate.json"}},
 };

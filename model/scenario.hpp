@@ -76,6 +76,13 @@ struct ControllerSettings {
   /// state i is state order[i], a permutation of 0..n−1; absent: the identity.  It changes
   /// the S·T factorization (20) and everything computed from it, not the controller.
   std::optional<std::vector<int>> state_order;
+  /// Sampled-data implementation (analysis/simulation/sampled_data.hpp): the controller samples
+  /// x and x_m every sample_period seconds and holds its command (zero-order hold); the command
+  /// reaches the arrays `delay` seconds after its sample.  Both 0: the continuous controller.
+  /// A delay with sample_period = 0 runs the controller at every integration step.
+  double sample_period = 0.0;  ///< s
+  double delay = 0.0;          ///< s
+  bool sampled() const { return sample_period > 0.0 || delay > 0.0; }
 };
 
 /// Relative bounds of a ratio r_j = θ_j*/θ̂_j per array: r_j ∈ [1 − minus_j, 1 + plus_j]

@@ -105,6 +105,8 @@ Scenario read_scenario(const TomlReader& r) {
     const std::vector<std::int64_t> order = r.integers("controller.state_order", n, 0, n - 1);
     s.controller.state_order = std::vector<int>(order.begin(), order.end());
   }
+  s.controller.sample_period = r.number("controller.sample_period", controller.sample_period);
+  s.controller.delay = r.number("controller.delay", controller.delay);
 
   s.uncertainty.theta1 = read_bounds(r, "uncertainty.theta1_deviation", m);
   s.uncertainty.theta2 = read_bounds(r, "uncertainty.theta2_deviation", m);

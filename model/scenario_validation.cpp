@@ -86,6 +86,9 @@ void validate_scenario(const Scenario& s, const KeyLocator& where) {
   }
 
   require_positive(where("controller.epsilon_sat"), "controller.epsilon_sat", s.controller.epsilon_sat);
+  for (const auto& [key, v] : {std::pair{"controller.sample_period", s.controller.sample_period},
+                               std::pair{"controller.delay", s.controller.delay}})
+    require_non_negative(where(key), key, v);
   for (Eigen::Index i = 0; i < m; ++i) {
     if (s.controller.epsilon_sat < kMinRelativeGuardMargin * s.theta_hat.theta2(i))
       fail_constraint(where("controller.epsilon_sat"), "controller.epsilon_sat", s.controller.epsilon_sat,

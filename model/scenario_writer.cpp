@@ -205,6 +205,8 @@ Writer write_configuration(const Configuration& c) {
   w.entry("mu1_sign", quoted(to_string(s.controller.mu1_sign)));
   if (s.controller.allocation) w.matrix_entry("allocation", *s.controller.allocation);
   if (s.controller.state_order) w.entry("state_order", fmt::format("[{}]", fmt::join(*s.controller.state_order, ", ")));
+  if (s.controller.sample_period > 0.0) w.entry("sample_period", number(s.controller.sample_period));
+  if (s.controller.delay > 0.0) w.entry("delay", number(s.controller.delay));
 
   w.table("uncertainty");
   for (const auto& [key, b] : {std::pair{"theta1_deviation", &s.uncertainty.theta1},

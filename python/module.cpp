@@ -55,6 +55,8 @@
 #include "reports/envelope_report.hpp"
 #include "reports/falsification_report.hpp"
 #include "reports/margins_report.hpp"
+#include "reports/robustness_report.hpp"
+#include "analysis/simulation/sampled_robustness.hpp"
 #include "reports/gain_optimization_report.hpp"
 #include "reports/identification_report.hpp"
 #include "reports/region_report.hpp"
@@ -829,6 +831,25 @@ PYBIND11_MODULE(_core, m) {
             py::none()));
       },
       py::arg("configuration"), py::arg("frequencies"));
+  m.def(
+      "robustness",
+      [output](const Configuration& c, std::optional<std::int64_t> cases, std::optional<double> period_limit,
+               std::optional<double> delay_limit, std::optional<int> bisections, int threads) {
+        if (threads < 0) throw InputError("threads", fmt::format("{} is negative (0: every core)", threads));
+        SampledRobustnessOptions ro;
+        ro.monte_carlo = monte_carlo_options(c.run);
+        ro.monte_carlo.threads = threads;
+        if (cases) ro.cases = *cases;
+        if (period_limit) ro.period_limit = *period_limit;
+        if (delay_limit) ro.delay_limit = *delay_limit;
+        if (bisections) ro.bisections = *bisections;
+        ro.validate(c.scenario);
+        return output(run_released<Output>(
+            [c, ro](Progress&) { return Output{json_text(robustness_json(c.scenario, sampled_robustness(c.scenario, ro))), {}}; },
+            py::none()));
+      },
+      py::arg("configuration"), py::arg("cases"), py::arg("period_limit"), py::arg("delay_limit"),
+      py::arg("bisections"), py::arg("threads"));
   m.def(
       "falsify",
       [output](const Configuration& c, const std::string& measure, std::optional<int> budget,

@@ -16,6 +16,7 @@ sjacert_library(reports FOLDER reports
     envelope_report.cpp
     falsification_report.cpp
     margins_report.cpp
+    robustness_report.cpp
     region_report.cpp
     gain_optimization_report.cpp
     json_util.cpp

@@ -49,7 +49,8 @@ std::string basin_guarantee(const RegionSweepResult& r) {
       "converged = the run completes and max ||e|| over the last {:g} % of the {:g} s horizon is below {:g}; search "
       "limit {:g})",
       b.directions, b.seed, b.relative_tolerance, 100.0 * b.criterion.tail_fraction, b.simulation.horizon,
-      b.criterion.tolerance, b.max_radius);
+      b.criterion.tolerance, b.max_radius) +
+         (r.sampled_controller ? "; of the continuous controller: controller.sample_period and delay do not enter" : "");
 }
 
 nlohmann::json set_json(const CertifiedSet& c) {

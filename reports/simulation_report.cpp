@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "analysis/simulation/failure_probability.hpp"
+#include "analysis/simulation/sampled_data.hpp"
 #include "analysis/simulation/physical_limits.hpp"
 #include "reports/json_util.hpp"
 
@@ -38,6 +39,15 @@ std::string integrator_text(const SimulationSettings& s) {
   if (s.integrator == Integrator::Auto) return fmt::format("auto (RK4 or exponential), fixed step {:g} s", s.step);
   return fmt::format("Dormand-Prince 5(4), atol {:g}, rtol {:g}, min step {:g} s", s.abs_tol,
                      s.rel_tol, s.min_step);
+}
+
+/// The integrator, and the sampled-data implementation when the controller is sampled.
+std::string integrator_text(const Scenario& sc, const SimulationSettings& s) {
+  if (!sc.controller.sampled()) return integrator_text(s);
+  return fmt::format("RK4 between samples, steps of at most {:g} s; controller sampled every {:g} s{} with a delay of "
+                     "{:g} s (zero-order hold)",
+                     s.step, effective_sample_period(sc, s), sc.controller.sample_period > 0.0 ? "" : " (the RK4 step)",
+                     sc.controller.delay);
 }
 
 /// "+/-35.7 %" for a symmetric box with one bound, else "-a % .. +b %" with the largest sides.
@@ -96,7 +106,7 @@ nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
           {"message", r.message},
           {"step_stability", r.step_stability},
           {"step_stability_message", step_stability_note(r)},
-          {"integrator", integrator_text(r.settings)},
+          {"integrator", integrator_text(sc, r.settings)},
           {"horizon", r.settings.horizon},
           {"theta1", to_json(r.theta.theta1)},
           {"theta2", to_json(r.theta.theta2)},
@@ -107,7 +117,7 @@ nlohmann::json simulation_json(const Scenario& sc, const SimulationResult& r) {
 std::string simulation_text(const Scenario& sc, const SimulationResult& r) {
   const SimulationSummary& s = r.summary;
   std::string out = fmt::format("Simulation of '{}' ({}), horizon {:g} s\n", sc.name,
-                                integrator_text(r.settings), r.settings.horizon);
+                                integrator_text(sc, r.settings), r.settings.horizon);
   out += fmt::format("  status              {}{}{}\n", to_string(r.status), r.message.empty() ? "" : " - ",
                      r.message);
   if (r.step_stability == StepStability::Unstable)
@@ -164,7 +174,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
           {"theta2_deviation", bounds_json(r.box.theta2)},
           {"criterion", {{"tail_fraction", r.criterion.tail_fraction},
                          {"converged_tolerance", r.criterion.tolerance}}},
-          {"integrator", integrator_text(r.simulation)},
+          {"integrator", integrator_text(sc, r.simulation)},
           {"horizon", r.simulation.horizon},
           {"worst", worst},
           {"failure_probability", failure_probability_json(r)},
@@ -174,7 +184,7 @@ nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
 
 std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r, std::string_view replay_options) {
   std::string out = fmt::format("Monte Carlo of '{}': {} cases, seed {}, {} thread(s), {}, horizon {:g} s\n",
-                                sc.name, r.total, r.seed, r.threads_used, integrator_text(r.simulation),
+                                sc.name, r.total, r.seed, r.threads_used, integrator_text(sc, r.simulation),
                                 r.simulation.horizon);
   out += fmt::format("{:>5} {:>9} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>10}\n", "case", "max dev",
                      "final|e|", "tail max|e|", "RMS |e|", "peak|u|", "peak v", "clipped", "verdict");

@@ -44,7 +44,7 @@ sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_l
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
   analysis/test_step_stability.cpp analysis/test_exponential_simulation.cpp analysis/test_physical_limits.cpp
-  analysis/test_loop_margins.cpp LIBS sjacert::analysis)
+  analysis/test_loop_margins.cpp analysis/test_sampled_data.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp

@@ -111,6 +111,7 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   r.axis = o.axis;
   r.rho_f = o.settings.rho_f;
   r.k_s0 = scenario.gains.k_s;
+  r.sampled_controller = scenario.controller.sampled();
   r.radius_method = analyzer.radius_method();
   r.sampling_message = analyzer.certifier().sampling_message();
   r.time_samples = analyzer.certifier().time_samples();

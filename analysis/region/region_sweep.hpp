@@ -122,6 +122,9 @@ struct RegionSweepResult {
   SjaParameters theta;               ///< the analysis point
   RegionPoint point;                 ///< its k_s-independent certificate
   Eigen::VectorXd k_s0;              ///< the scenario's k_s
+  /// The scenario's controller is sampled (controller.sample_period, delay): the certificate and
+  /// the basin are of the continuous controller, which its reports say.
+  bool sampled_controller = false;
   Eigen::VectorXd beta;              ///< the β analysed and simulated
   BetaSource beta_source = BetaSource::Configured;
   double beta_margin = 0.0;          ///< F (0 when Configured)

@@ -1,4 +1,4 @@
-# analysis/simulation: closed loop, scalar and batched simulation, Monte Carlo, failure-probability bounds, the RK4 step check, peaks against the physical limits.
+# analysis/simulation: closed loop, scalar and batched simulation, the sampled-data loop and its robustness, Monte Carlo, failure-probability bounds, the RK4 step check, peaks against the physical limits.
 sjacert_library(simulation FOLDER analysis/simulation
   SOURCES
     batch_closed_loop.cpp
@@ -12,9 +12,11 @@ sjacert_library(simulation FOLDER analysis/simulation
     loop_margins.cpp
     monte_carlo.cpp
     physical_limits.cpp
+    sampled_data.cpp
+    sampled_robustness.cpp
     simulation.cpp
     step_stability.cpp
-  INTERNAL_HEADERS batch_kernel_impl.hpp)
+  INTERNAL_HEADERS batch_kernel_impl.hpp run_record.hpp)
 target_link_libraries(sjacert_simulation PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)
 
 # The batched simulation kernel (batch_kernel_impl.hpp) is compiled once per instruction set and
@@ -24,7 +26,7 @@ target_link_libraries(sjacert_simulation PUBLIC sjacert::model sjacert::solvers 
 # one, -std=c++20 or not).  -fno-math-errno changes no value; it lets sqrt be the vector
 # instruction.
 set(SJACERT_NO_CONTRACT -ffp-contract=off)
-set_source_files_properties(closed_loop.cpp simulation.cpp batch_closed_loop.cpp batch_simulation.cpp
+set_source_files_properties(closed_loop.cpp simulation.cpp sampled_data.cpp batch_closed_loop.cpp batch_simulation.cpp
   PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT}")
 set_source_files_properties(batch_kernel_generic.cpp
   PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno")

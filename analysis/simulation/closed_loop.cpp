@@ -36,32 +36,33 @@ Eigen::VectorXd ClosedLoop::initial_state() const {
 }
 
 void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd& dydt) {
-  // Written as plain loops over the column-major storage: for these tiny dynamic sizes each
-  // Eigen expression costs more in size and aliasing bookkeeping than in arithmetic, and this
-  // function is the whole cost of a simulation.
+  const int n = n_;
+  const double* x = y.data();
+  double* dx = dydt.data();
+  control(x, x + n, x + 2 * n, x + 3 * n);
+  plant(t, x, x + n, signals_.u.data(), dx, dx + n);
+  const double* __restrict e = signals_.e.data();
+  const double* __restrict beta = scenario_.gains.beta.data();
+  double* __restrict d_int_e = dx + 2 * n;
+  double* __restrict dmu1 = dx + 3 * n;
+  const double sign = mu1_sign_;
+  for (int i = 0; i < n; ++i) {
+    d_int_e[i] = e[i];
+    // μ1' = ±β sgn(e), (16); sgn(0) = 0.
+    dmu1[i] = sign * beta[i] * static_cast<double>((e[i] > 0.0) - (e[i] < 0.0));
+  }
+}
+
+// Written as plain loops over the column-major storage: for these tiny dynamic sizes each
+// Eigen expression costs more in size and aliasing bookkeeping than in arithmetic, and these
+// functions are the whole cost of a simulation.  Local restrict-qualified pointers: the stores
+// cannot alias the inputs, which lets the compiler keep the loop operands in registers.
+void ClosedLoop::control(const double* __restrict x, const double* __restrict xm, const double* __restrict int_e,
+                         const double* __restrict mu1) {
   const int n = n_, m = m_;
   const Scenario& sc = scenario_;
-  const double* __restrict x = y.data();
-  const double* xm = x + n;
-  const double* int_e = x + 2 * n;
-  const double* mu1 = x + 3 * n;
-  double* __restrict dx = dydt.data();
-  double* dxm = dx + n;
-  double* d_int_e = dx + 2 * n;
-  double* dmu1 = dx + 3 * n;
   ClosedLoopSignals& s = signals_;
-
-  // δ(t) and the gust profile: RK4 evaluates each time twice (stages 2–3, stage 4 and the next
-  // step's stage 1), so the last time's values are reused.
-  if (t != cached_t_) {
-    cached_t_ = t;
-    cached_delta_ = reference_value(sc.reference.input, t);
-    cached_gust_ = gust_value(sc.gust, t);
-  }
-
-  // Local restrict-qualified pointers: the stores below cannot alias the inputs, which lets the
-  // compiler keep the loop operands in registers.
-  const double gamma = sc.gains.gamma, eps_sat = sc.controller.epsilon_sat, sign = mu1_sign_;
+  const double gamma = sc.gains.gamma, eps_sat = sc.controller.epsilon_sat;
   const double* __restrict ks1 = ks_plus_one_.data();
   const double* __restrict e0 = e0_.data();
   const double* __restrict K = K_.data();
@@ -69,18 +70,11 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
   const double* __restrict th2_hat = sc.theta_hat.theta2.data();
   const double* __restrict lambda = lambda_.data();
   const double* __restrict th2 = theta2_true_.data();
-  const double* __restrict A = sc.A.data();
-  const double* __restrict B = sc.B.data();
-  const double* __restrict Am = sc.reference.A_m.data();
-  const double* __restrict Bm = sc.reference.B_m.data();
-  const double* __restrict beta = sc.gains.beta.data();
-  const double* __restrict g = sc.gust.enabled ? sc.gust.direction.data() : nullptr;
   double* __restrict e = s.e.data();
   double* __restrict mu = mu_.data();
   double* __restrict ud_out = s.u_d.data();
   double* __restrict v_out = s.v.data();
   double* __restrict u_out = s.u.data();
-  double* __restrict f_out = s.f.data();
   bool* __restrict clipped_out = s.clipped.data();
 
   for (int i = 0; i < n; ++i) {
@@ -101,6 +95,25 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
     // follow the same trajectory bit for bit.
     u_out[j] = sja_deflection_through_inverse(lambda[j], th2[j], th2_hat[j], ud);
   }
+}
+
+void ClosedLoop::plant(double t, const double* __restrict x, const double* __restrict xm, const double* __restrict u,
+                       double* __restrict dx, double* __restrict dxm) {
+  const int n = n_, m = m_;
+  const Scenario& sc = scenario_;
+  // δ(t) and the gust profile: RK4 evaluates each time twice (stages 2–3, stage 4 and the next
+  // step's stage 1), so the last time's values are reused.
+  if (t != cached_t_) {
+    cached_t_ = t;
+    cached_delta_ = reference_value(sc.reference.input, t);
+    cached_gust_ = gust_value(sc.gust, t);
+  }
+  const double* __restrict A = sc.A.data();
+  const double* __restrict B = sc.B.data();
+  const double* __restrict Am = sc.reference.A_m.data();
+  const double* __restrict Bm = sc.reference.B_m.data();
+  const double* __restrict g = sc.gust.enabled ? sc.gust.direction.data() : nullptr;
+  double* __restrict f_out = signals_.f.data();
   for (int i = 0; i < n; ++i) {
     f_out[i] = g ? g[i] * cached_gust_ : 0.0;  // (4)
     double ax = f_out[i], am = Bm[i] * cached_delta_;
@@ -108,12 +121,9 @@ void ClosedLoop::derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd&
       ax += A[i + k * n] * x[k];
       am += Am[i + k * n] * xm[k];
     }
-    for (int j = 0; j < m; ++j) ax += B[i + j * n] * u_out[j];
+    for (int j = 0; j < m; ++j) ax += B[i + j * n] * u[j];
     dx[i] = ax;    // (1)
     dxm[i] = am;   // (7)
-    d_int_e[i] = e[i];
-    // μ1' = ±β sgn(e), (16); sgn(0) = 0.
-    dmu1[i] = sign * beta[i] * static_cast<double>((e[i] > 0.0) - (e[i] < 0.0));
   }
 }
 

@@ -43,6 +43,15 @@ class ClosedLoop final : public OdeSystem {
   /// Signals of the last derivative() call.
   const ClosedLoopSignals& signals() const { return signals_; }
 
+  /// The two halves of derivative(), for the sampled-data loop (analysis/simulation/sampled_data):
+  /// control() evaluates (15), (6), (5) and the true SJA model (2) from x, x_m (n each) and the
+  /// controller states ∫e, μ1 (n each), writing signals() e, u_d, v, u and clipped;
+  /// plant() evaluates (1) and (7) at t with the deflections u (m), writing signals() f.
+  void control(const double* x, const double* xm, const double* int_e, const double* mu1);
+  void plant(double t, const double* x, const double* xm, const double* u, double* dx, double* dxm);
+  /// +1 for the convergent sign of μ1' (16), −1 for the paper's.
+  double mu1_sign() const { return mu1_sign_; }
+
  private:
   const Scenario& scenario_;
   int n_, m_;

@@ -132,8 +132,8 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
 
   // auto is decided once for the study (over the scenario's θ1 box), so every case uses one method.
   const Integrator method = resolved_integrator(s, options.simulation);
-  if (method == Integrator::Rk4 && options.recording == SeriesRecording::Off) {
-    // Summaries only, at a fixed step: the batched kernel, one case per SIMD lane, which gives
+  if (method == Integrator::Rk4 && options.recording == SeriesRecording::Off && !s.controller.sampled()) {
+    // Summaries only, at a fixed step, of the continuous controller: the batched kernel, one case per SIMD lane, which gives
     // each case the numbers simulate() gives it (analysis/simulation/batch_simulation.hpp), whatever the
     // other cases of its batch.
     std::vector<SjaParameters> thetas(static_cast<std::size_t>(count));

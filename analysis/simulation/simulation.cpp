@@ -7,88 +7,18 @@
 
 #include "analysis/simulation/closed_loop.hpp"
 #include "analysis/simulation/linear_split.hpp"
+#include "analysis/simulation/run_record.hpp"
+#include "analysis/simulation/sampled_data.hpp"
 #include "model/validation.hpp"
 #include "solvers/exponential_integrator.hpp"
 #include "solvers/ode.hpp"
 
 namespace sjacert {
 
-namespace {
+using detail::Recorder;
+using detail::SummaryAccumulator;
+using detail::diverged;
 
-class Recorder {
- public:
-  Recorder(SeriesRecording recording, Eigen::Index capacity, int n, int m, TimeSeries& series)
-      : enabled_(recording == SeriesRecording::Record), series_(series) {
-    if (!enabled_) return;
-    series_.t.resize(capacity);
-    series_.x.resize(capacity, n);
-    series_.xm.resize(capacity, n);
-    series_.e.resize(capacity, n);
-    series_.u_d.resize(capacity, m);
-    series_.u.resize(capacity, m);
-    series_.v.resize(capacity, m);
-    series_.f.resize(capacity, n);
-    series_.clipped.resize(capacity, m);
-  }
-
-  void record(double t, const Eigen::VectorXd& y, int n, const ClosedLoopSignals& s) {
-    if (!enabled_ || count_ >= series_.t.size()) return;
-    const Eigen::Index k = count_++;
-    series_.t(k) = t;
-    series_.x.row(k) = y.segment(0, n).transpose();
-    series_.xm.row(k) = y.segment(n, n).transpose();
-    series_.e.row(k) = s.e.transpose();
-    series_.u_d.row(k) = s.u_d.transpose();
-    series_.u.row(k) = s.u.transpose();
-    series_.v.row(k) = s.v.transpose();
-    series_.f.row(k) = s.f.transpose();
-    series_.clipped.row(k) = s.clipped.cast<std::uint8_t>().transpose();
-  }
-
-  void finish() {
-    if (!enabled_) return;
-    const Eigen::Index k = count_;
-    series_.t.conservativeResize(k);
-    for (auto* M : {&series_.x, &series_.xm, &series_.e, &series_.u_d, &series_.u, &series_.v, &series_.f})
-      M->conservativeResize(k, Eigen::NoChange);
-    series_.clipped.conservativeResize(k, Eigen::NoChange);
-  }
-
- private:
-  bool enabled_;
-  TimeSeries& series_;
-  Eigen::Index count_ = 0;
-};
-
-/// Per-step bookkeeping of the summary, from the signals at the start of each step.
-struct SummaryAccumulator {
-  SummaryAccumulator(double tail_start_time, const Scenario& sc)
-      : tail_start(tail_start_time), u_limit(sc.u_limit), v_limit(sc.v_limit) {}
-  double tail_start;
-  const Eigen::VectorXd& u_limit;  ///< empty: not set
-  const Eigen::VectorXd& v_limit;
-  double sum_sq = 0.0;
-  SimulationSummary s;
-
-  void step(double t, double h, const ClosedLoopSignals& sig) {
-    const double e = sig.e.norm();
-    s.max_error = std::max(s.max_error, e);
-    if (t >= tail_start) s.tail_max_error = std::max(s.tail_max_error, e);
-    sum_sq += e * e * h;
-    s.peak_u = std::max(s.peak_u, sig.u.cwiseAbs().maxCoeff());
-    s.peak_v = std::max(s.peak_v, sig.v.maxCoeff());
-    if (u_limit.size()) s.u_limit_use = std::max(s.u_limit_use, (sig.u.array().abs() / u_limit.array()).maxCoeff());
-    if (v_limit.size()) s.v_limit_use = std::max(s.v_limit_use, (sig.v.array() / v_limit.array()).maxCoeff());
-    if (sig.clipped.any()) s.clipped_time += h;
-  }
-};
-
-bool diverged(const Eigen::VectorXd& y, int n, double bound) {
-  if (!y.allFinite()) return true;
-  return y.head(2 * n).cwiseAbs().maxCoeff() > bound;
-}
-
-}  // namespace
 
 void SimulationOptions::validate() const {
   settings.validate("");
@@ -98,6 +28,7 @@ void SimulationOptions::validate() const {
 SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
                           const SimulationOptions& options) {
   options.validate();
+  if (sc.controller.sampled()) return simulate_sampled(sc, theta_true, options);
   SimulationResult result;
   result.theta = theta_true;
   result.settings = options.settings;

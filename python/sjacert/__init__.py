@@ -36,7 +36,7 @@ from ._toml import dumps as _dumps
 
 __all__ = [
     "BadInput", "Scenario", "presets", "simulate", "monte_carlo", "analyze", "certify", "envelope", "design",
-    "region", "optimize", "falsify", "margins", "identify", "review", "Record", "Result",
+    "region", "optimize", "falsify", "margins", "robustness", "identify", "review", "Record", "Result",
 ]
 __version__ = _core.version
 
@@ -380,6 +380,12 @@ class MarginsResult(Result):
     kind = "numerical: frequency response of the linear part (sign term removed, guard inactive)"
 
 
+class RobustnessResult(Result):
+    """``sjacert robustness --json``: the largest sample period and delay (``.max_sample_period``, ``.max_delay``)."""
+
+    kind = "sampled: Monte Carlo cases (count, seed) at values found by doubling and bisection; nothing is proven"
+
+
 class FalsifyResult(Result):
     """``sjacert falsify --json``: the worst case found by search (``.worst.value``, ``.worst.toml``)."""
 
@@ -515,6 +521,19 @@ def margins(s, *, frequencies=None):
         raise TypeError(f"frequencies: expected an integer, got {type(frequencies).__name__} {frequencies!r}")
     text, _ = _core.margins(c, None if frequencies is None else int(frequencies))
     return MarginsResult(text)
+
+
+def robustness(s, *, cases=None, period_limit=None, delay_limit=None, bisections=None, threads=None):
+    """The largest sample period and the largest transport delay of the controller at which
+    every case of a small Monte Carlo set still converges (``sjacert robustness``); seconds."""
+    c = _configuration(s)
+    for name, v in (("cases", cases), ("bisections", bisections)):
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, np.integer))):
+            raise TypeError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
+    text, _ = _core.robustness(c, None if cases is None else int(cases), _finite("period_limit", period_limit),
+                               _finite("delay_limit", delay_limit), None if bisections is None else int(bisections),
+                               _threads(threads))
+    return RobustnessResult(text)
 
 
 def falsify(s, measure="tail_error", *, budget=None, seed=None, gust_factor=None, initial_error=None,

@@ -164,6 +164,12 @@ def test_optimize_equals_cli(bantam):
     assert "[gains]" in o.gains_toml
 
 
+def test_robustness_equal_cli(bantam):
+    r = sjacert.robustness(bantam, cases=2, bisections=3, threads=1)
+    assert doc(r) == cli_json("robustness", "--preset", "bantam", "--cases", 2, "--bisections", 3)
+    assert 0 < r.max_sample_period < r.sample_period.smallest_failing
+
+
 def test_margins_equal_cli(bantam):
     r = sjacert.margins(bantam, frequencies=300)
     assert doc(r) == cli_json("margins", "--preset", "bantam", "--frequencies", 300)

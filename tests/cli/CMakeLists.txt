@@ -20,6 +20,8 @@ sjacert_edited_preset(nan.toml "\ngamma = [^\n]*" "\ngamma = nan")
 sjacert_edited_preset(negative_theta.toml "\ntheta1_hat = \\[([^,]*), ([^,]*), [^,]*," "\ntheta1_hat = [\\1, \\2, 0.0,")
 sjacert_edited_preset(theta2_guard.toml "\nepsilon_sat = [^\n]*" "\nepsilon_sat = 100.0")
 sjacert_edited_preset(negative_gain.toml "\nbeta = \\[([^,]*), [^,]*," "\nbeta = [\\1, -0.3,")
+sjacert_edited_preset(sampled_slow.toml "\n(epsilon_sat = [^\n]*)" "\n\\1\nsample_period = 0.05")
+sjacert_edited_preset(sampled_negative.toml "\n(epsilon_sat = [^\n]*)" "\n\\1\ndelay = -0.01")
 sjacert_edited_preset(singular_B.toml "\nB = \\[\\[[^]]*\\]" "\nB = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]")
 
 # sjacert_cli_test(NAME CODE <code> ARGS <args...> [STDERR regex] [STDOUT regex] [NO_DIR dir] [HAS_FILES f...]
@@ -236,6 +238,8 @@ sjacert_golden(falsify_small ARGS falsify --config ${G}/small_2x4.toml --budget 
 sjacert_golden(falsify_small_json ARGS falsify --config ${G}/small_2x4.toml --measure peak_u --budget 12 --json)
 sjacert_golden(margins_small ARGS margins --config ${G}/small_2x4.toml --frequencies 400)
 sjacert_golden(margins_small_json ARGS margins --config ${G}/small_2x4.toml --frequencies 400 --json)
+sjacert_golden(robustness_small ARGS robustness --config ${G}/small_2x4.toml --cases 3 --bisections 3)
+sjacert_golden(robustness_small_json ARGS robustness --config ${G}/small_2x4.toml --cases 3 --bisections 3 --json)
 sjacert_golden(identify_small ARGS identify --bench ${G}/bench_small.csv)
 sjacert_golden(identify_small_json ARGS identify --bench ${G}/bench_small.csv --json)
 sjacert_golden(review_small ARGS review --config ${G}/small_2x4.toml --quick --skip identification)

@@ -129,6 +129,12 @@ sjacert_cli_test(settings_table CODE 0 ARGS show-config --settings-table
 
 # --- margins: an unstable linear part is a negative verdict; a bad option is bad input
 sjacert_cli_test(margins_frequencies_too_few CODE 2 ARGS margins --frequencies 5 STDERR "--frequencies")
+# --- robustness: a configured sample period beyond the largest one is a negative verdict; a
+#     negative delay is bad input naming the key
+sjacert_cli_test(robustness_slow_computer CODE 1 ARGS robustness --config ${D}/sampled_slow.toml --cases 2 --bisections 2
+  STDOUT "configured: sample period 0.05 s, delay 0 s: 0 of 2 cases converge")
+sjacert_cli_test(robustness_negative_delay CODE 2 ARGS simulate --config ${D}/sampled_negative.toml
+  STDERR "controller.delay = -0.01: must be >= 0")
 # --- a wide aircraft (3 states, 17 arrays): beyond the interval analysis, named before any work;
 #     the region's box points say that no vertex is among them
 add_test(NAME cli.wide_aircraft

@@ -1,0 +1,194 @@
+#include "analysis/simulation/sampled_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "analysis/simulation/closed_loop.hpp"
+#include "analysis/simulation/run_record.hpp"
+#include "analysis/simulation/step_stability.hpp"
+#include "model/validation.hpp"
+#include "solvers/ode.hpp"
+
+namespace sjacert {
+
+namespace {
+
+/// The plant (1) and the reference model (7), y = [x; x_m], with the deflections the arrays hold.
+class HeldPlant final : public OdeSystem {
+ public:
+  HeldPlant(ClosedLoop& loop, int n) : loop_(loop), n_(n) {}
+  const double* u = nullptr;  ///< the held deflections (m)
+  void derivative(double t, const Eigen::VectorXd& y, Eigen::VectorXd& dydt) override {
+    loop_.plant(t, y.data(), y.data() + n_, u, dydt.data(), dydt.data() + n_);
+  }
+
+ private:
+  ClosedLoop& loop_;
+  int n_;
+};
+
+ClosedLoopSignals sized_signals(int n, int m) {
+  ClosedLoopSignals s;
+  s.e = Eigen::VectorXd::Zero(n);
+  s.f = Eigen::VectorXd::Zero(n);
+  s.u_d = Eigen::VectorXd::Zero(m);
+  s.v = Eigen::VectorXd::Zero(m);
+  s.u = Eigen::VectorXd::Zero(m);
+  s.clipped = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(m, false);
+  return s;
+}
+
+/// RK4 at the step h for the modes of A and A_m (the controller is not integrated).
+StepStability plant_step_stability(const Scenario& sc, double h) {
+  Eigen::VectorXcd modes(2 * sc.n());
+  modes << Eigen::EigenSolver<Eigen::MatrixXd>(sc.A, false).eigenvalues(),
+      Eigen::EigenSolver<Eigen::MatrixXd>(sc.reference.A_m, false).eigenvalues();
+  return h <= max_stable_rk4_step(modes) ? StepStability::Stable : StepStability::Unstable;
+}
+
+}  // namespace
+
+double effective_sample_period(const Scenario& sc, const SimulationSettings& settings) {
+  return sc.controller.sample_period > 0.0 ? sc.controller.sample_period : rk4_run_step(settings);
+}
+
+SimulationResult simulate_sampled(const Scenario& sc, const SjaParameters& theta_true,
+                                  const SimulationOptions& options) {
+  SimulationResult result;
+  result.theta = theta_true;
+  result.settings = options.settings;
+  result.settings.integrator = Integrator::Rk4;  // between the samples, whatever was configured
+  const SimulationSettings& cfg = result.settings;
+  const double T = cfg.horizon, h_max = cfg.step;
+  const double Ts = effective_sample_period(sc, cfg), tau = sc.controller.delay;
+  // Every sample and every arrival ends a step: at most 2⌈T/T_s⌉ + ⌈T/h⌉ + 2 steps.
+  const double budget = 2.0 * std::ceil(T / Ts) + std::ceil(T / h_max) + 2.0;
+  if (budget > static_cast<double>(cfg.max_steps))
+    fail_constraint(sc.source, "controller.sample_period", Ts,
+                    fmt::format("with simulation.horizon = {:g} s the run takes up to {:.0f} steps, more than "
+                                "simulation.max_steps = {}",
+                                T, budget, cfg.max_steps));
+  result.step_stability = plant_step_stability(sc, h_max);
+
+  const int n = sc.n(), m = sc.m();
+  ClosedLoop loop(sc, theta_true);
+  HeldPlant held(loop, n);
+  Eigen::VectorXd y(2 * n);
+  y << sc.x0, sc.xm0;
+  Eigen::VectorXd k1(2 * n);
+  Rk4Stepper stepper(2 * n);
+  Eigen::VectorXd int_e = Eigen::VectorXd::Zero(n), mu1 = Eigen::VectorXd::Zero(n);
+  const double sign = loop.mu1_sign();
+
+  // Commands on their way to the arrays, oldest first (a ring of ⌈τ/T_s⌉ + 2 slots, allocated
+  // here: the loop below does not allocate).
+  const auto capacity = static_cast<std::size_t>(std::ceil(tau / Ts)) + 2;
+  std::vector<ClosedLoopSignals> ring(capacity, sized_signals(n, m));
+  std::vector<double> arrival(capacity, 0.0);
+  std::size_t head = 0, pending = 0;
+  ClosedLoopSignals held_signals = sized_signals(n, m);  // what the arrays hold, with e and f of the step
+
+  const auto record_capacity = static_cast<Eigen::Index>(std::ceil(T / cfg.record_interval - 1e-9)) + 2;
+  detail::Recorder recorder(options.recording, record_capacity, n, m, result.series);
+  detail::SummaryAccumulator acc{T * (1.0 - options.tail_fraction), sc};
+  double next_record = 0.0;
+  std::int64_t record_index = 0;
+  auto observe = [&](double time) {
+    if (time + 1e-6 * cfg.record_interval >= next_record) {
+      recorder.record(time, y, n, held_signals);
+      ++record_index;
+      next_record = static_cast<double>(record_index) * cfg.record_interval;
+    }
+  };
+  auto take_command = [&](ClosedLoopSignals& into) {
+    const ClosedLoopSignals& c = loop.signals();
+    into.u_d = c.u_d;
+    into.v = c.v;
+    into.u = c.u;
+    into.clipped = c.clipped;
+  };
+
+  // Before the first command arrives the arrays hold the command of the initial state.
+  loop.control(y.data(), y.data() + n, int_e.data(), mu1.data());
+  take_command(held_signals);
+
+  const double tol = 1e-9 * std::min(Ts, h_max);
+  std::int64_t k = 0;
+  double next_sample = 0.0, t = 0.0;
+  while (true) {
+    while (next_sample <= t + tol && t < T - tol) {  // the computer samples, commands, integrates
+      loop.control(y.data(), y.data() + n, int_e.data(), mu1.data());
+      const std::size_t slot = (head + pending) % capacity;
+      take_command(ring[slot]);
+      arrival[slot] = next_sample + tau;
+      ++pending;
+      const Eigen::VectorXd& e = loop.signals().e;
+      for (int i = 0; i < n; ++i) {
+        int_e(i) += Ts * e(i);
+        mu1(i) += Ts * sign * sc.gains.beta(i) * static_cast<double>((e(i) > 0.0) - (e(i) < 0.0));  // (16)
+      }
+      ++k;
+      next_sample = static_cast<double>(k) * Ts;
+    }
+    while (pending > 0 && arrival[head] <= t + tol) {  // a command reaches the arrays
+      held_signals.u_d.swap(ring[head].u_d);
+      held_signals.v.swap(ring[head].v);
+      held_signals.u.swap(ring[head].u);
+      held_signals.clipped.swap(ring[head].clipped);
+      head = (head + 1) % capacity;
+      --pending;
+    }
+    if (t >= T - tol) break;
+    const double t_end = std::min({next_sample, T, pending > 0 ? arrival[head] : T});
+    const double span = t_end - t;
+    const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(span / h_max - 1e-9)));
+    const double h = span / static_cast<double>(steps);
+    held.u = held_signals.u.data();
+    for (std::int64_t i = 0; i < steps; ++i) {
+      const double ti = t + static_cast<double>(i) * h;
+      held.derivative(ti, y, k1);
+      held_signals.e = y.head(n) - y.segment(n, n);
+      held_signals.f = loop.signals().f;
+      observe(ti);
+      acc.step(ti, h, held_signals);
+      stepper.step(held, ti, h, k1, y);
+      ++acc.s.steps;
+      if (detail::diverged(y, n, cfg.divergence_bound)) {
+        result.status = SimulationStatus::Diverged;
+        result.message = fmt::format("diverged at t = {:.6g} s (state non-finite or beyond {:g})", ti + h,
+                                     cfg.divergence_bound);
+        t = ti + h;
+        break;
+      }
+    }
+    if (result.status != SimulationStatus::Completed) break;
+    t = t_end;
+  }
+
+  if (result.status == SimulationStatus::Completed) {
+    t = T;
+    held.derivative(t, y, k1);
+    held_signals.e = y.head(n) - y.segment(n, n);
+    held_signals.f = loop.signals().f;
+    next_record = t;  // force the final sample
+    observe(t);
+    acc.s.final_error = held_signals.e.norm();
+    acc.s.tail_max_error = std::max(acc.s.tail_max_error, acc.s.final_error);
+    acc.s.max_error = std::max(acc.s.max_error, acc.s.final_error);
+  } else {
+    acc.s.final_error = std::numeric_limits<double>::infinity();
+    acc.s.tail_max_error = std::numeric_limits<double>::infinity();
+  }
+  acc.s.end_time = t;
+  acc.s.rms_error = t > 0.0 ? std::sqrt(acc.sum_sq / t) : 0.0;
+  result.summary = acc.s;
+  recorder.finish();
+  return result;
+}
+
+}  // namespace sjacert

@@ -1,0 +1,16 @@
+#pragma once
+/// Renderings of `sjacert robustness`: the largest sample period and delay, text and JSON.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/simulation/sampled_robustness.hpp"
+#include "model/scenario.hpp"
+
+namespace sjacert {
+
+nlohmann::json robustness_json(const Scenario& scenario, const SampledRobustnessResult& result);
+std::string robustness_text(const Scenario& scenario, const SampledRobustnessResult& result);
+
+}  // namespace sjacert
