@@ -18,8 +18,10 @@
 #include "analysis/review/bottom_line.hpp"
 #include "reports/certification_report.hpp"
 #include "reports/envelope_report.hpp"
+#include "reports/falsification_report.hpp"
 #include "reports/gain_optimization_report.hpp"
 #include "reports/json_util.hpp"
+#include "reports/margins_report.hpp"
 #include "reports/region_report.hpp"
 #include "model/sha256.hpp"
 #include "reports/simulation_report.hpp"
@@ -80,6 +82,15 @@ std::string optimization_command(const ReviewPlan& p) {
                      uses_seed(o.global) ? fmt::format(" --seed {}", o.seed) : std::string());
 }
 
+/// The commands that run the review's robustness stage alone on the same configuration.
+std::string falsification_command(const ReviewPlan& p) {
+  return fmt::format("sjacert falsify --measure {} --budget {}", to_string(p.falsification.measure),
+                     p.falsification.budget);
+}
+std::string margins_command(const ReviewPlan& p) {
+  return fmt::format("sjacert margins --frequencies {}", p.margins.frequencies);
+}
+
 json plan_json(const ReviewPlan& p) {
   return {{"depth", p.depth},
           {"box", {{"max_boxes", p.box.max_boxes},
@@ -121,7 +132,34 @@ json plan_json(const ReviewPlan& p) {
                             {"train_seed", p.optimization.problem.train_seed},
                             {"validate_cases", p.optimization.problem.validate_cases},
                             {"validate_seed", p.optimization.problem.validate_seed},
-                            {"command", optimization_command(p)}}}};
+                            {"command", optimization_command(p)}}},
+          {"robustness",
+           {{"falsification", {{"measure", p.falsification.measure},
+                               {"budget", p.falsification.budget},
+                               {"seed", p.falsification.seed},
+                               {"gust_factor", p.falsification.gust_factor},
+                               {"initial_error", p.falsification.initial_error},
+                               {"reference_factor", p.falsification.reference_factor},
+                               {"command", falsification_command(p)}}},
+            {"margins", {{"frequencies", p.margins.frequencies},
+                         {"max_corners", p.margins.max_corners},
+                         {"command", margins_command(p)}}}}}};
+}
+
+/// The configuration options that load `source` ("preset:bantam + extra.toml").
+std::vector<std::string> source_arguments(const std::string& source) {
+  std::vector<std::string> argv;
+  for (std::size_t from = 0; from <= source.size();) {
+    const std::size_t plus = std::min(source.find(" + ", from), source.size());
+    const std::string part = source.substr(from, plus - from);
+    if (part.rfind("preset:", 0) == 0) {
+      argv.insert(argv.end(), {"--preset", part.substr(7)});
+    } else if (!part.empty()) {
+      argv.insert(argv.end(), {"--config", part == "<stdin>" ? "-" : part});
+    }
+    from = plus + 3;
+  }
+  return argv;
 }
 
 }  // namespace
@@ -154,20 +192,18 @@ std::string shell_command(const std::vector<std::string>& argv) {
   return out;
 }
 
+std::string review_falsify_replay(const std::string& source) {
+  std::vector<std::string> argv{"sjacert", "simulate"};
+  for (std::string& a : source_arguments(source)) argv.push_back(std::move(a));
+  argv.insert(argv.end(), {"--config", kReviewFalsifyLayer});
+  return shell_command(argv) + " (review --out writes the layer; worst.toml holds its text)";
+}
+
 std::string review_scenario_toml(const Configuration& configuration) { return configuration_to_toml(configuration); }
 
 std::string review_command(const std::string& source, ReviewDepth depth, const std::set<ReviewStage>& skipped) {
   std::vector<std::string> argv{"sjacert", "review"};
-  for (std::size_t from = 0; from <= source.size();) {
-    const std::size_t plus = std::min(source.find(" + ", from), source.size());
-    const std::string part = source.substr(from, plus - from);
-    if (part.rfind("preset:", 0) == 0) {
-      argv.insert(argv.end(), {"--preset", part.substr(7)});
-    } else if (!part.empty()) {
-      argv.insert(argv.end(), {"--config", part == "<stdin>" ? "-" : part});
-    }
-    from = plus + 3;
-  }
+  for (std::string& a : source_arguments(source)) argv.push_back(std::move(a));
   if (depth == ReviewDepth::Quick) argv.push_back("--quick");
   if (!skipped.empty()) {
     std::string stages;
@@ -268,6 +304,18 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["region"] = r.region ? region_json(s, *r.region) : not_run(ReviewStage::Region, r);
   results["optimization"] =
       r.optimization ? gain_optimization_json(s, *r.optimization) : not_run(ReviewStage::Optimization, r);
+  // The robustness blocks are what `sjacert falsify --json` and `sjacert margins --json` print
+  // for the plan's settings (review.plan.robustness.*.command), the replay command aside (it
+  // names the layer the review writes).  A further part of the stage is one more block here.
+  if (r.robustness) {
+    results["robustness"] = {
+        {"status", "completed"},
+        {"falsification", falsify_json(s, r.plan.falsification, r.robustness->falsification,
+                                       review_falsify_replay(s.source))},
+        {"margins", margins_json(s, r.robustness->margins)}};
+  } else {
+    results["robustness"] = not_run(ReviewStage::Robustness, r);
+  }
   // The execution (threads, processes) is the machine's, not the review's: it goes to the
   // environment block, which --verify reports without comparing.
   json stage_threads = json::object();
@@ -294,7 +342,8 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                 {"region", r.plan.region.settings.seed},
                 {"optimization_search", r.plan.optimization.seed},
                 {"optimization_training", r.plan.optimization.problem.train_seed},
-                {"optimization_validation", r.plan.optimization.problem.validate_seed}};
+                {"optimization_validation", r.plan.optimization.problem.validate_seed},
+                {"falsification_search", r.plan.falsification.seed}};
 
   json notes = json::array();
   for (const std::string& n : certification_warnings(s)) notes.push_back(n);
@@ -338,7 +387,8 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                             {"tolerance", fmt::format("relative {:g}: floating-point numbers of sampled quantities "
                                                       "(Monte Carlo, simulations, the zeta-based beta bound and what "
                                                       "depends on it, sampled fractions, the region's radii, guard "
-                                                      "levels and basins, every number of the gain optimization)",
+                                                      "levels and basins, every number of the gain optimization and "
+                                                      "of the falsification search)",
                                                       VerificationOptions{}.relative_tolerance)},
                             {"reported", "/environment (the command line as typed, compiler, date, threads, processes, "
                                          "run times): reported, not compared; only its fields and their types must be "

@@ -14,7 +14,10 @@
 ///    the envelope and of the design validation, and everything derived from the ζ bounds
 ///    (β_required at θ̂ and over the box, p*_β, the sampled fractions); in the region block the
 ///    certified radii and levels, the guard bound, the box points and the basins; every number
-///    of the optimization block (simulated costs, and the gains that minimise them) — i.e. the
+///    of the optimization block (simulated costs, and the gains that minimise them) and of the
+///    falsification block (simulated measures, the worst case a search found); the margins
+///    read off a frequency response (the robustness block's channels, disk margins and worst
+///    margins) — i.e. the
 ///    numbers that go through the C library's transcendental functions (the sine reference,
 ///    the gust) or through a time integration with a discontinuous right-hand side, whose last
 ///    bits may differ on another platform;
@@ -73,6 +76,15 @@ std::string review_scenario_toml(const Configuration& configuration);
 /// records (and --verify compares) as its reproduction command, free of the options that change
 /// no result (--threads, --out, --force, --json).
 std::string review_command(const std::string& source, ReviewDepth depth, const std::set<ReviewStage>& skipped);
+
+/// The layer that makes a configuration the robustness stage's worst case found by search
+/// (`review --out` writes it; the certificate holds its text at
+/// results.robustness.falsification.worst.toml).
+inline constexpr const char* kReviewFalsifyLayer = "data/falsify_worst.toml";
+
+/// The command that replays the review's worst case found by search: `sjacert simulate` on the
+/// configuration from `source` (as review_command names it) with kReviewFalsifyLayer on top.
+std::string review_falsify_replay(const std::string& source);
 
 /// The certificate (see the README for every field).
 nlohmann::json certificate_json(const ReviewResult& review, const ReviewProvenance& provenance);

@@ -72,6 +72,12 @@ bool enters_sampled_at(const std::string& pointer, const std::string& key) {
       "standard_radius", "boundary_point", "box", "basin", "basin_min", "basin_worst", "basin_worst_min",
       "best_basin_min", "peak_u", "clipped_time"};
   if (pointer.rfind("/results/optimization/", 0) == 0) return true;
+  // The falsification: every number is a simulated measure, a point a search chose or the
+  // worst case's simulation.  The margins: those read off the frequency response (on a grid
+  // log-spaced through the C library's exp); λ and the eigenvalues' abscissa stay bit for bit.
+  static const std::set<std::string> kMarginsSampledKeys = {"channels", "worst", "disk_margin"};
+  if (pointer.rfind("/results/robustness/falsification/", 0) == 0) return true;
+  if (pointer.rfind("/results/robustness/margins/", 0) == 0 && kMarginsSampledKeys.count(key) > 0) return true;
   return pointer.rfind("/results/region/", 0) == 0 && kRegionSampledKeys.count(key) > 0;
 }
 

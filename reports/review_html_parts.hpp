@@ -68,6 +68,8 @@ std::string verdict_line(const json& cert, const std::string& condition);
 std::string text_block(const std::string& summary, const std::string& body);
 std::string region_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures);
 std::string optimization_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures);
+/// The robustness stage: one sub-block per part (the worst case found by search, the margins).
+std::string robustness_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures);
 std::string identification_section(const json& cert);
 std::string reproduction_section(const json& cert);
 

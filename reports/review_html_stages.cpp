@@ -4,7 +4,10 @@
 
 #include <fmt/format.h>
 
+#include "reports/certificate.hpp"
+#include "reports/falsification_report.hpp"
 #include "reports/gain_optimization_report.hpp"
+#include "reports/margins_report.hpp"
 #include "reports/region_report.hpp"
 
 namespace sjacert::review_parts {
@@ -122,9 +125,104 @@ std::string optimization_section(const ReviewResult& r, const json& cert, const 
   return o + "</section>\n";
 }
 
+namespace {
+
+/// The worst case found by search (`sjacert falsify`): what was searched, the worst case, its
+/// replay and trajectory.
+std::string falsification_part(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
+  const json& f = at(cert, {"results", "robustness", "falsification"});
+  const json& plan = at(cert, {"review", "plan", "robustness", "falsification"});
+  std::string o = "<div class=\"robustness-part\" id=\"robustness-falsification\">\n<h3>The worst case found by "
+                  "search</h3>\n";
+  o += verdict_line(cert, "falsification");
+  o += fmt::format("<p>{} <span class=\"muted\">({}; {} of {} simulations, seed {})</span></p>\n",
+                   h(text(at(f, {"message"}))), h(text(at(f, {"search_status"}))), hnum(at(f, {"simulations"})),
+                   hnum(at(plan, {"budget"})), hnum(at(f, {"seed"})));
+  o += "<table class=\"kv\">\n";
+  auto row = [&](const std::string& k, const std::string& v) { o += "<tr><th>" + k + "</th><td>" + v + "</td></tr>\n"; };
+  row(h("worst " + text(at(f, {"measure"}))), hnum(at(f, {"worst", "value"})));
+  row("configured scenario", hnum(at(f, {"nominal_value"})));
+  row("worst case", h(text(at(f, {"worst", "status"}))) + (at(f, {"worst", "converged"}) == true ? ", converges"
+                                                                                                : ", does not converge"));
+  row("&theta;<sub>1</sub> of the worst case", vector_html(at(f, {"worst", "theta1"}), 5));
+  row("&theta;<sub>2</sub> of the worst case", vector_html(at(f, {"worst", "theta2"}), 5));
+  row("replay", "<code>" + h(text(at(f, {"worst", "replay"}))) + "</code>");
+  row("guarantee", h(text(at(f, {"guarantee"}))));
+  o += "</table>\n";
+  o += "<table class=\"data\"><thead><tr><th>searched</th><th>lower</th><th>upper</th><th>worst case</th></tr></thead>"
+       "<tbody>\n";
+  for (const json& v : at(f, {"searched", "parameters"}))
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", h(text(at(v, {"name"}))),
+                     hnum(at(v, {"lower"}), 5), hnum(at(v, {"upper"}), 5), hnum(at(v, {"value"}), 6));
+  o += "</tbody></table>\n";
+  o += figures_html(figures, "robustness");
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  falsify_text(r.configuration.scenario, r.plan.falsification, r.robustness->falsification,
+                               text(at(f, {"worst", "replay"}))));
+  return o + "</div>\n";
+}
+
+/// The classical margins of the linear part (`sjacert margins`): the worst over the points, then
+/// θ̂ and every unstable point; the full table as the command prints it.
+std::string margins_part(const ReviewResult& r, const json& cert) {
+  const json& g = at(cert, {"results", "robustness", "margins"});
+  const json& plan = at(cert, {"review", "plan", "robustness", "margins"});
+  std::string o = "<div class=\"robustness-part\" id=\"robustness-margins\">\n<h3>Classical margins of the linear "
+                  "part</h3>\n";
+  o += verdict_line(cert, "loop_margins");
+  o += "<p>" + h(text(at(g, {"message"}))) + "</p>\n";
+  o += "<table class=\"data\"><thead><tr><th>point</th><th>stable</th><th>max Re &lambda;</th><th>gain margins</th>"
+       "<th>phase margin [deg]</th><th>delay margin [s]</th><th>disk margin</th></tr></thead><tbody>\n";
+  auto margins_row = [&](const std::string& name, const json& stable, const json& abscissa, const json& worst) {
+    o += fmt::format("<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     stable == false ? " class=\"bad\"" : "", name, stable.is_boolean() ? (stable == true ? "yes" : "no") : "",
+                     abscissa.is_number() ? hnum(abscissa, 4) : "", hnum(at(worst, {"gain_margin_lower"}), 4),
+                     hnum(at(worst, {"gain_margin_upper"}), 4), hnum(at(worst, {"phase_margin_deg"}), 4),
+                     hnum(at(worst, {"delay_margin"}), 4), hnum(at(worst, {"disk_margin"}), 4));
+  };
+  margins_row(fmt::format("worst of {} points", at(g, {"points"}).size()), json(), json(), at(g, {"worst"}));
+  for (const json& p : at(g, {"points"})) {
+    if (text(at(p, {"name"})) != "theta_hat" && at(p, {"stable"}) != false) continue;
+    // The point's worst channel: the smallest margins of its channels (the disk margin is the
+    // multivariable one of the point).
+    json worst = {{"disk_margin", at(p, {"disk_margin"})}};
+    for (const char* key : {"gain_margin_lower", "gain_margin_upper", "phase_margin_deg", "delay_margin"}) {
+      json best;
+      for (const json& c : at(p, {"channels"})) {
+        const json& v = at(c, {key});
+        if (!v.is_number()) continue;
+        const bool lower = std::string(key) == "gain_margin_lower";
+        if (best.is_null() || (lower ? v.get<double>() > best.get<double>() : v.get<double>() < best.get<double>())) best = v;
+      }
+      worst[key] = best;
+    }
+    margins_row(h(pretty(text(at(p, {"name"})))), at(p, {"stable"}), at(p, {"spectral_abscissa"}), worst);
+  }
+  o += "</tbody></table>\n";
+  o += "<p class=\"muted\">" + h(text(at(g, {"guarantee"}))) + "</p>\n";
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  margins_text(r.configuration.scenario, r.robustness->margins));
+  return o + "</div>\n";
+}
+
+}  // namespace
+
+std::string robustness_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
+  const json& g = at(cert, {"results", "robustness"});
+  std::string o = "<section id=\"robustness\">\n<h2>10. Robustness</h2>\n";
+  if (!present(g) || !r.robustness) return o + absent_section(g) + "</section>\n";
+  o += "<p>What a flight computer's implementer asks beyond the proof, each part with its own guarantee: the worst "
+       "case a search finds (it finds cases and proves nothing) and the classical margins of the loop's linear "
+       "part.</p>\n";
+  // One sub-block per part of the stage, in order.
+  o += falsification_part(r, cert, figures);
+  o += margins_part(r, cert);
+  return o + "</section>\n";
+}
+
 std::string identification_section(const json& cert) {
   const json& r = at(cert, {"results", "identification"});
-  std::string o = "<section id=\"identification\">\n<h2>10. SJA parameter identification</h2>\n";
+  std::string o = "<section id=\"identification\">\n<h2>11. SJA parameter identification</h2>\n";
   if (!present(r)) return o + absent_section(r) + "</section>\n";
   return o + "<pre>" + h(r.dump(2)) + "</pre>\n</section>\n";
 }
@@ -132,7 +230,7 @@ std::string identification_section(const json& cert) {
 std::string reproduction_section(const json& cert) {
   const json& r = at(cert, {"reproduction"});
   const json& env = at(cert, {"environment"});
-  std::string o = "<section id=\"reproduction\">\n<h2>11. Reproduction</h2>\n<table class=\"kv\">\n";
+  std::string o = "<section id=\"reproduction\">\n<h2>12. Reproduction</h2>\n<table class=\"kv\">\n";
   auto row = [&](const std::string& k, const std::string& v) { o += "<tr><th>" + k + "</th><td>" + v + "</td></tr>\n"; };
   row("command", "<code>" + h(text(at(r, {"command"}))) + "</code>");
   row("check it", "<code>sjacert review --verify certificate.json</code> (recomputes everything from the embedded "

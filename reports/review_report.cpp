@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "reports/certificate.hpp"
 #include "reports/envelope_report.hpp"
+#include "reports/falsification_report.hpp"
 #include "reports/gain_optimization_report.hpp"
 #include "reports/region_report.hpp"
 #include "reports/review_html_parts.hpp"
@@ -161,6 +163,11 @@ std::vector<ReviewFigure> review_figures(const ReviewResult& r) {
   if (r.optimization)
     for (auto& [name, svg] : gain_optimization_figures(s, *r.optimization))
       out.push_back({"figures/optimize_" + name, "optimization", std::move(svg)});
+  // The worst case found by search: its error norm over time (the figure of `sjacert falsify --out`).
+  if (r.robustness)
+    for (auto& [name, svg] : simulation_figures(r.robustness->falsification.worst, r.robustness->falsification.worst_run))
+      if (name == "fig4_error_norm.svg")
+        out.push_back({"figures/falsify_worst_error_norm.svg", "robustness", std::move(svg)});
   return out;
 }
 
@@ -193,6 +200,8 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
   }
   if (r.region) out.emplace_back("data/region.csv", region_csv(*r.region));
   if (r.optimization) out.emplace_back("data/optimized_gains.toml", gains_toml(r.configuration.scenario, *r.optimization));
+  if (r.robustness)
+    out.emplace_back(kReviewFalsifyLayer, falsify_worst_layer(r.configuration.scenario, r.robustness->falsification));
   return out;
 }
 
@@ -210,14 +219,16 @@ std::string review_html(const ReviewResult& r, const json& cert, const std::vect
   if (quick)
     o += fmt::format("<p class=\"banner\" id=\"quick-banner\">Quick review: fewer envelope levels and samples, a "
                      "shorter design search, the configured Monte Carlo cases only, the attraction region at c = 1 alone "
-                     "with {} basin direction(s), and a gain optimization of {} evaluations on {} training and {} "
-                     "validation cases. Sign off on a full review.</p>\n",
+                     "with {} basin direction(s), a gain optimization of {} evaluations on {} training and {} "
+                     "validation cases, and a search for the worst case of {} simulations. Sign off on a full "
+                     "review.</p>\n",
                      r.plan.region.settings.directions, r.plan.optimization.budget,
-                     r.plan.optimization.problem.train_cases, r.plan.optimization.problem.validate_cases);
+                     r.plan.optimization.problem.train_cases, r.plan.optimization.problem.validate_cases,
+                     r.plan.falsification.budget);
   o += "<nav><a href=\"#summary\">summary</a><a href=\"#scenario\">scenario</a><a href=\"#point\">point</a>"
        "<a href=\"#box\">box</a><a href=\"#envelope\">envelope</a><a href=\"#design\">design</a>"
        "<a href=\"#montecarlo\">Monte Carlo</a><a href=\"#region\">region</a><a href=\"#optimization\">optimization</a>"
-       "<a href=\"#identification\">identification</a><a href=\"#reproduction\">reproduction</a></nav>\n</header>\n";
+       "<a href=\"#robustness\">robustness</a><a href=\"#identification\">identification</a><a href=\"#reproduction\">reproduction</a></nav>\n</header>\n";
   o += summary_section(cert);
   o += scenario_section(r, cert);
   o += point_section(cert);
@@ -227,6 +238,7 @@ std::string review_html(const ReviewResult& r, const json& cert, const std::vect
   o += monte_carlo_section(cert, figures, quick);
   o += region_section(r, cert, figures);
   o += optimization_section(r, cert, figures);
+  o += robustness_section(r, cert, figures);
   o += identification_section(cert);
   o += reproduction_section(cert);
   o += "</body>\n</html>\n";

@@ -103,6 +103,12 @@ ReviewPlan review_plan(const Configuration& c, ReviewDepth depth) {
     p.optimization.problem.train_cases = std::min(p.optimization.problem.train_cases, kQuickTrainCases);
     p.optimization.problem.validate_cases = std::min(p.optimization.problem.validate_cases, kQuickValidateCases);
   }
+  // Robustness: `sjacert falsify` with the measure of the Monte Carlo criterion (the tail error)
+  // and its other defaults, and `sjacert margins` (quick: a coarser frequency grid).
+  p.falsification = falsify_options(c.run);
+  p.falsification.measure = FalsifyMeasure::TailError;
+  p.falsification.budget = quick ? kQuickFalsifyBudget : kFullFalsifyBudget;
+  if (quick) p.margins.frequencies = kQuickMarginFrequencies;
   return p;
 }
 
@@ -131,7 +137,10 @@ std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPla
           {ReviewStage::Optimization,
            (static_cast<double>(p.optimization.budget) * static_cast<double>(p.optimization.problem.train_cases) +
             2.0 * static_cast<double>(p.optimization.problem.validate_cases)) *
-               per_simulation / 16.0}};
+               per_simulation / 16.0},
+          // One simulation per evaluation of the search, plus the frequency responses of the
+          // margins (about 3e-5 s per frequency and point, bantam's θ̂ and 64 corners assumed).
+          {ReviewStage::Robustness, (p.falsification.budget + 1.0) * per_simulation + p.margins.frequencies * 65 * 3e-5}};
 }
 
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options) {
@@ -223,6 +232,14 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
                        : p.evaluations * per_evaluation);
     };
     r.optimization = optimize_gains(s, go);
+  });
+  run(ReviewStage::Robustness, [&] {
+    RobustnessReview rb;
+    // The criterion of `sjacert falsify`: the configured Monte Carlo one.
+    rb.falsification = falsify(s, plan.falsification, r.configuration.run.montecarlo.criterion);
+    clock.report(0.9);
+    rb.margins = loop_margins(s, plan.margins);
+    r.robustness = std::move(rb);
   });
   r.verdicts = review_verdicts(r);
   r.total_seconds = clock.elapsed();

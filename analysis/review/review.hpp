@@ -10,6 +10,8 @@
 ///                                                                                analysis/simulation/failure_probability)
 ///   region     the attraction region versus k_s: certified radius and basin      (analysis/region/region_sweep)
 ///   optimization  gains optimized on training cases, validated on held-out ones (analysis/optimization/gain_optimization)
+///   robustness the worst case found by search and the classical margins of the linear part
+///              (analysis/optimization/falsification, analysis/simulation/loop_margins)
 ///
 /// and one verdict per condition (holds / fails / not covered, with its guarantee), the
 /// summary a reviewer reads first.  What each stage runs is a pure function of the
@@ -35,7 +37,9 @@
 #include "analysis/box/design.hpp"
 #include "analysis/box/envelope.hpp"
 #include "analysis/simulation/failure_probability.hpp"
+#include "analysis/optimization/falsification.hpp"
 #include "analysis/optimization/gain_optimization.hpp"
+#include "analysis/simulation/loop_margins.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
 #include "analysis/region/region_sweep.hpp"
 #include "analysis/simulation/step_stability.hpp"
@@ -51,8 +55,9 @@ inline constexpr std::array<std::pair<ReviewDepth, std::string_view>, 2> kReview
     {{ReviewDepth::Full, "full"}, {ReviewDepth::Quick, "quick"}}};
 constexpr const auto& enum_names(ReviewDepth) { return kReviewDepthNames; }
 
-enum class ReviewStage { Point, StepCheck, Box, Envelope, Design, MonteCarlo, Region, Optimization, Identification };
-inline constexpr std::array<std::pair<ReviewStage, std::string_view>, 9> kReviewStageNames{
+enum class ReviewStage {
+  Point, StepCheck, Box, Envelope, Design, MonteCarlo, Region, Optimization, Robustness, Identification };
+inline constexpr std::array<std::pair<ReviewStage, std::string_view>, 10> kReviewStageNames{
     {{ReviewStage::Point, "point"},
      {ReviewStage::StepCheck, "step_check"},
      {ReviewStage::Box, "box"},
@@ -61,6 +66,7 @@ inline constexpr std::array<std::pair<ReviewStage, std::string_view>, 9> kReview
      {ReviewStage::MonteCarlo, "monte_carlo"},
      {ReviewStage::Region, "region"},
      {ReviewStage::Optimization, "optimization"},
+     {ReviewStage::Robustness, "robustness"},
      {ReviewStage::Identification, "identification"}}};
 constexpr const auto& enum_names(ReviewStage) { return kReviewStageNames; }
 
@@ -76,6 +82,10 @@ struct ReviewPlan {
   FailureProbabilityOptions failure;
   RegionSweepOptions region;      ///< the sweep of `sjacert region` with the [region] settings
   GainOptimizationOptions optimization;  ///< `sjacert optimize` with the [optimize] settings
+  /// The robustness stage: `sjacert falsify --measure tail_error` (the Monte Carlo criterion's
+  /// measure) with its defaults and the review's budget, and `sjacert margins`.
+  FalsifyOptions falsification;
+  LoopMarginsOptions margins;
 };
 
 /// The plan of `depth` for a configuration.  Full: the envelope of `sjacert envelope`
@@ -91,6 +101,9 @@ struct ReviewPlan {
 /// optimization settings are ones that `sjacert region` (--ks-scale, --directions) and
 /// `sjacert optimize` (--budget, --train-cases, --validate-cases) accept, so either command
 /// reproduces the review's numbers on the same configuration (review.plan names the command).
+/// Robustness: the falsification of `sjacert falsify --measure tail_error --budget N` with
+/// N = kFullFalsifyBudget (quick: kQuickFalsifyBudget) and the margins of `sjacert margins`
+/// (quick: --frequencies kQuickMarginFrequencies).
 ReviewPlan review_plan(const Configuration& configuration, ReviewDepth depth);
 
 /// The quick review's region: the configured gains (c = 1) and the first two directions (±e1).
@@ -100,6 +113,13 @@ inline constexpr int kQuickRegionDirections = 2;
 inline constexpr int kQuickOptimizationBudget = 6;
 inline constexpr std::int64_t kQuickTrainCases = 4;
 inline constexpr std::int64_t kQuickValidateCases = 8;
+/// The robustness stage's search for the worst case: simulations of `sjacert falsify` (a few
+/// seconds of a 10 s bantam run in the full review, well under a second in the quick one).
+inline constexpr int kFullFalsifyBudget = 60;
+inline constexpr int kQuickFalsifyBudget = 12;
+/// The quick review's margins: a coarser frequency grid (every crossover is still refined by
+/// bisection, so the margins move little; the full review uses the default of `sjacert margins`).
+inline constexpr int kQuickMarginFrequencies = 200;
 
 /// The planned stages, in order, each with its estimated share of the run time.
 std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPlan& plan);
@@ -155,9 +175,11 @@ enum class ReviewCondition {
   StepStability,      ///< the RK4 step is stable for the closed loop's linear part
   Region,             ///< a certified attraction region (48)–(49) for the configured gains
   Optimization,       ///< gain optimization: the start's certificate kept, no worse than the start on validation
+  Falsification,      ///< the worst case found by search still converges by the Monte Carlo criterion
+  LoopMargins,        ///< the linear loop (sign term removed) is stable at θ̂ and every evaluated corner
   Identification,     ///< SJA parameter identification
 };
-inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 16> kReviewConditionNames{
+inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 18> kReviewConditionNames{
     {{ReviewCondition::Decomposition, "decomposition"},
      {ReviewCondition::Assumption3, "assumption3"},
      {ReviewCondition::Dominance, "dominance"},
@@ -173,6 +195,8 @@ inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 16> kR
      {ReviewCondition::StepStability, "step_stability"},
      {ReviewCondition::Region, "region"},
      {ReviewCondition::Optimization, "optimization"},
+     {ReviewCondition::Falsification, "falsification"},
+     {ReviewCondition::LoopMargins, "loop_margins"},
      {ReviewCondition::Identification, "identification"}}};
 constexpr const auto& enum_names(ReviewCondition) { return kReviewConditionNames; }
 
@@ -204,6 +228,15 @@ struct BoxReview {
   long disturbance_samples = 0;
 };
 
+/// Results of the robustness stage: what a flight computer's implementer asks beyond the proof.
+/// Each part is its own command's result; a further part (e.g. a sampled-data implementation's
+/// largest sample period and delay) is one more member here, one more block of the certificate's
+/// results.robustness and one more sub-section of the report's robustness section.
+struct RobustnessReview {
+  FalsifyResult falsification;  ///< `sjacert falsify`: the worst case found by search
+  LoopMarginsResult margins;    ///< `sjacert margins`: the linear part's classical margins
+};
+
 struct ReviewResult {
   Configuration configuration;
   ReviewPlan plan;
@@ -220,6 +253,7 @@ struct ReviewResult {
   std::optional<FailureProbability> failure;     ///< of the Monte Carlo study
   std::optional<RegionSweepResult> region;       ///< the attraction region versus k_s
   std::optional<GainOptimizationResult> optimization;
+  std::optional<RobustnessReview> robustness;
   std::vector<ConditionVerdict> verdicts;        ///< the summary, in ReviewCondition order
   std::vector<StageTiming> timings;
   double total_seconds = 0.0;

@@ -393,6 +393,66 @@ void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
   out.push_back(v);
 }
 
+/// The worst case found by search: a case that does not converge falsifies convergence; one
+/// that does proves nothing (a search finds cases), hence the guarantee "optimized".
+void falsification_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
+  ConditionVerdict v = verdict(ReviewCondition::Falsification,
+                               "the worst case found by search converges (Monte Carlo criterion)", "section 4");
+  if (!r.robustness) {
+    not_covered(v, not_run_message(r, ReviewStage::Robustness, "robustness"));
+    out.push_back(v);
+    return;
+  }
+  const FalsifyResult& f = r.robustness->falsification;
+  const double tolerance = r.configuration.run.montecarlo.criterion.tolerance;
+  v.status = f.worst_converged ? VerdictStatus::Holds : VerdictStatus::Fails;
+  v.guarantee = GuaranteeKind::Optimized;
+  v.guarantee_text = f.guarantee;
+  const std::string measure(to_string(f.measure));
+  set_value(v, "worst_" + measure, f.value,
+            f.measure == FalsifyMeasure::TailError
+                ? fmt::format("worst tail error {} vs tolerance {} ({} simulations)", num(f.value), num(tolerance),
+                              f.simulations)
+                : fmt::format("worst {} {} ({} simulations)", measure, num(f.value), f.simulations));
+  v.message = f.message;
+  out.push_back(v);
+}
+
+/// The linear part's stability at θ̂ and at the corners evaluated, with the smallest margins.
+void loop_margins_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
+  ConditionVerdict v = verdict(ReviewCondition::LoopMargins,
+                               "linear loop (sign term of mu1 removed) stable at theta_hat and the box corners, with "
+                               "its margins",
+                               "-");
+  if (!r.robustness) {
+    not_covered(v, not_run_message(r, ReviewStage::Robustness, "robustness"));
+    out.push_back(v);
+    return;
+  }
+  const LoopMarginsResult& g = r.robustness->margins;
+  const std::size_t points = g.points.size();
+  v.status = g.unstable_points == 0 && points > 0 ? VerdictStatus::Holds : VerdictStatus::Fails;
+  // θ̂ and a finite set of corners: over the box the margins are those of the points evaluated.
+  v.guarantee = GuaranteeKind::Sampled;
+  v.guarantee_text = fmt::format(
+      "sampled ({} points, no seed: theta_hat and {} of the theta1 box; eigenvalues of the linear closed loop and the "
+      "frequency response on {} frequencies at those points only, numerical, not interval-verified)",
+      points, g.corners_all ? fmt::format("every corner ({})", points - 1) : std::string("the two uniform corners"),
+      r.plan.margins.frequencies);
+  if (v.status == VerdictStatus::Holds) {
+    set_value(v, "disk_margin", g.disk_margin,
+              fmt::format("disk margin {}, delay margin {} s (worst of {} points)", num(g.disk_margin),
+                          num(g.delay_margin), points));
+  } else {
+    double abscissa = -std::numeric_limits<double>::infinity();
+    for (const MarginPoint& p : g.points) abscissa = std::max(abscissa, p.spectral_abscissa);
+    set_value(v, "spectral_abscissa", points ? abscissa : kNaN,
+              fmt::format("unstable at {} of {} points (max Re lambda = {})", g.unstable_points, points, num(abscissa)));
+  }
+  v.message = g.message;
+  out.push_back(v);
+}
+
 void identification_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict v = verdict(ReviewCondition::Identification, "SJA parameter identification", "(2)");
   // Identification needs measured data, which a scenario does not hold; an identified box
@@ -414,6 +474,8 @@ std::vector<ConditionVerdict> review_verdicts(const ReviewResult& r) {
   simulation_verdicts(r, v);
   region_verdicts(r, v);
   optimization_verdict(r, v);
+  falsification_verdict(r, v);
+  loop_margins_verdict(r, v);
   identification_verdict(r, v);
   std::stable_sort(v.begin(), v.end(), [](const ConditionVerdict& a, const ConditionVerdict& b) {
     return static_cast<int>(a.condition) < static_cast<int>(b.condition);

@@ -1,7 +1,10 @@
 // The verdicts of the review's region, (46)-over-the-box and optimization rows, from results
 // built by hand: each case states what the row must say for a given outcome of the stage, so
 // the mapping is checked without running the stages (their numbers are compared with
-// `sjacert region --json` and `sjacert optimize --json` by tests/cli/review_check.py).
+// `sjacert region --json` and `sjacert optimize --json` by tests/cli/review_check.py).  The
+// robustness rows against a second method: the worst case found re-simulated and judged by the
+// criterion's definition, and the linear loop's stability from the eigenvalues of its state
+// matrix built here from A, B, the allocation and the gains, at θ̂ and every corner.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,6 +12,8 @@
 #include <string>
 
 #include "analysis/review/review.hpp"
+#include "analysis/simulation/simulation.hpp"
+#include "model/allocation.hpp"
 #include "model/scenario_template.hpp"
 
 using namespace sjacert;
@@ -59,6 +64,40 @@ RegionSweepResult sweep(CertifiedSet paper, CertifiedSet W, RegionStatus box_sta
   return r;
 }
 
+/// The closed loop's linear part [x; ∫e] with θ1* = λ∘θ̂1, from its definition (README
+/// "margins"): ẋ = A x + B u, u = −Λ K (k_s + I)(e + γ∫e) with e = x (the reference and the
+/// sign term removed), so its state matrix is [A − BΛKD, −γBΛKD; I, 0].
+Eigen::MatrixXd linear_loop(const Scenario& s, const Eigen::VectorXd& lambda) {
+  const Eigen::Index n = s.n();
+  const Eigen::MatrixXd F =
+      s.B * lambda.asDiagonal() * allocation_matrix(s) * (s.gains.k_s.array() + 1.0).matrix().asDiagonal();
+  Eigen::MatrixXd M(2 * n, 2 * n);
+  M << s.A - F, -s.gains.gamma * F, Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Zero(n, n);
+  return M;
+}
+
+/// Whether the linear loop is Hurwitz at θ̂ and at every corner of the θ1 box.
+bool linear_loop_stable_over_corners(const Scenario& s) {
+  const int m = s.m();
+  for (long v = -1; v < (1L << m); ++v) {  // v = -1: θ̂
+    Eigen::VectorXd lambda = Eigen::VectorXd::Ones(m);
+    if (v >= 0)
+      for (int j = 0; j < m; ++j)
+        lambda(j) = (v >> j) & 1L ? 1.0 + s.uncertainty.theta1.plus(j) : 1.0 - s.uncertainty.theta1.minus(j);
+    if (linear_loop(s, lambda).eigenvalues().real().maxCoeff() >= 0.0) return false;
+  }
+  return true;
+}
+
+/// The review of the robustness stage alone (quick).
+ReviewResult robustness_review(const Configuration& c) {
+  ReviewOptions o;
+  o.depth = ReviewDepth::Quick;
+  for (const auto& [stage, name] : kReviewStageNames)
+    if (stage != ReviewStage::Robustness) o.skip.insert(stage);
+  return run_review(c, o);
+}
+
 }  // namespace
 
 TEST_CASE("review verdicts: stages that did not run are not covered, never a verdict", "[review]") {
@@ -66,6 +105,7 @@ TEST_CASE("review verdicts: stages that did not run are not covered, never a ver
   const std::vector<ConditionVerdict> v = review_verdicts(r);
   REQUIRE(v.size() == kReviewConditionNames.size());
   for (ReviewCondition c : {ReviewCondition::Region, ReviewCondition::BoxKs, ReviewCondition::Optimization,
+                            ReviewCondition::Falsification, ReviewCondition::LoopMargins,
                             ReviewCondition::Identification}) {
     CHECK(row(v, c).status == VerdictStatus::NotCovered);
     CHECK(row(v, c).guarantee == GuaranteeKind::None);
@@ -200,4 +240,82 @@ TEST_CASE("a scenario beyond the interval box analysis is reviewed without its b
       CHECK_THAT(v.message, Catch::Contains("17 arrays"));
     }
   CHECK(box_row);
+}
+
+TEST_CASE("review robustness: the falsification row is the worst case re-simulated and judged by the criterion",
+          "[review]") {
+  Configuration c = scenario_template(2, 3);
+  c.run.simulation.horizon = 4.0;
+  const ReviewResult r = robustness_review(c);
+  REQUIRE(r.robustness.has_value());
+  CHECK(r.plan.falsification.budget == kQuickFalsifyBudget);
+  CHECK(r.plan.falsification.measure == FalsifyMeasure::TailError);
+  const FalsifyResult& f = r.robustness->falsification;
+  CHECK(f.simulations <= kQuickFalsifyBudget);
+  // The worst case, replayed from its scenario with the configured integration.
+  SimulationOptions so;
+  so.settings = c.run.simulation;
+  so.tail_fraction = c.run.montecarlo.criterion.tail_fraction;
+  const SimulationResult again = simulate(f.worst, f.worst.theta_true, so);
+  CHECK(again.summary.tail_max_error == f.value);
+  // The criterion's definition: completed at a stable step, max ||e|| over the tail below the tolerance.
+  const bool converges = again.status == SimulationStatus::Completed && again.step_stability != StepStability::Unstable &&
+                         again.summary.tail_max_error < c.run.montecarlo.criterion.tolerance;
+  // The recorded samples of the tail lie within the summary's maximum (taken at every step).
+  const TimeSeries& ts = again.series;
+  const double tail_start = (1.0 - so.tail_fraction) * c.run.simulation.horizon;
+  for (Eigen::Index k = 0; k < ts.samples(); ++k)
+    if (ts.t(k) >= tail_start) CHECK(ts.e.row(k).norm() <= f.value * (1.0 + 1e-12));
+  const ConditionVerdict v = row(r.verdicts, ReviewCondition::Falsification);
+  CHECK(v.status == (converges ? VerdictStatus::Holds : VerdictStatus::Fails));
+  CHECK(v.guarantee == GuaranteeKind::Optimized);
+  CHECK(v.value == f.value);
+  CHECK_THAT(v.guarantee_text, Catch::Matchers::Contains("nothing is proven"));
+  // A worst case that does not converge fails the row.
+  ReviewResult bad = r;
+  bad.robustness->falsification.worst_converged = false;
+  CHECK(row(review_verdicts(bad), ReviewCondition::Falsification).status == VerdictStatus::Fails);
+}
+
+TEST_CASE("review robustness: the loop_margins row is the linear loop's eigenvalues at theta_hat and the corners",
+          "[review]") {
+  Configuration c = scenario_template(2, 3);
+  c.run.simulation.horizon = 4.0;
+  ReviewResult r = robustness_review(c);
+  REQUIRE(r.robustness.has_value());
+  const Scenario& s = r.configuration.scenario;
+  REQUIRE(r.robustness->margins.points.size() == 1 + (1u << 3));  // θ̂ and every corner
+  const bool stable = linear_loop_stable_over_corners(s);
+  ConditionVerdict v = row(r.verdicts, ReviewCondition::LoopMargins);
+  CHECK(v.status == (stable ? VerdictStatus::Holds : VerdictStatus::Fails));
+  CHECK(v.guarantee == GuaranteeKind::Sampled);
+  CHECK_THAT(v.guarantee_text, Catch::Matchers::Contains("9 points, no seed"));
+  if (stable) CHECK(v.value == r.robustness->margins.disk_margin);
+  // A strongly unstable plant with weak gains: the linear loop is unstable at some point.
+  Scenario u = s;
+  u.A += 40.0 * Eigen::MatrixXd::Identity(s.n(), s.n());
+  u.gains.k_s = Eigen::VectorXd::Constant(s.n(), 0.01);
+  REQUIRE_FALSE(linear_loop_stable_over_corners(u));
+  r.configuration.scenario = u;
+  r.robustness->margins = loop_margins(u, r.plan.margins);
+  v = row(review_verdicts(r), ReviewCondition::LoopMargins);
+  CHECK(v.status == VerdictStatus::Fails);
+  CHECK(v.value_name == "spectral_abscissa");
+  CHECK(v.value >= 0.0);
+}
+
+TEST_CASE("review robustness: a scenario beyond the interval box analysis gets the margins of two corners",
+          "[review]") {
+  // 17 arrays: 2^17 corners exceed what `sjacert margins` evaluates, so the stage takes θ̂ and
+  // the two uniform corners, as the command does, and says so in its guarantee.
+  Configuration c = scenario_template(1, 17);
+  c.run.simulation.horizon = 2.0;
+  const ReviewResult r = robustness_review(c);
+  REQUIRE(r.robustness.has_value());
+  CHECK(r.not_run.count(ReviewStage::Robustness) == 0);
+  CHECK_FALSE(r.robustness->margins.corners_all);
+  CHECK(r.robustness->margins.points.size() == 3);
+  const ConditionVerdict v = row(r.verdicts, ReviewCondition::LoopMargins);
+  CHECK_THAT(v.guarantee_text, Catch::Matchers::Contains("two uniform corners"));
+  CHECK(v.status != VerdictStatus::NotCovered);
 }

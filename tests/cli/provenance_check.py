@@ -67,7 +67,7 @@ p = run("show-config", "--config", "plant.toml")
 for key in ("scenario.description", "scenario.notes"):
     if key + ": written for another model" not in p.stderr:
         sys.exit(f"no warning for a stale {key}: {p.stderr}")
-cert = json.loads(run("review", "--quick", "--skip", "envelope,design,monte_carlo,region,optimization",
+cert = json.loads(run("review", "--quick", "--skip", "envelope,design,monte_carlo,region,optimization,robustness",
                       "--config", "plant.toml", "--json", code=1).stdout)
 notes = cert["scenario"]["notes"]
 if any("B(3,3)" in n or "(16) prints" in n for n in notes):

@@ -6,10 +6,11 @@
                                              and `analyze --json` print for the embedded scenario
   review_check.py html REPORT CERT           report.html is self-contained (no script, no http URL)
                                              and its verdict table carries the certificate's verdicts
-  review_check.py stages CERT EXE            the region and optimization blocks equal what `region --json` and
-                                             `optimize --json` print for the embedded scenario with the settings
-                                             the plan states (the quick ones as documented), and their verdict
-                                             rows follow from those outputs
+  review_check.py stages CERT EXE            the region, optimization and robustness blocks equal what `region
+                                             --json`, `optimize --json`, `falsify --json` and `margins --json`
+                                             print for the embedded scenario with the settings the plan states
+                                             (the quick ones as documented), and their verdict rows follow from
+                                             those outputs
   review_check.py tamper CERT EXE POINTER... --verify of a copy with the numbers at the POINTERs changed
                                              exits 1 and names every POINTER
   review_check.py edit-scenario CERT EXE MODE  --verify of a copy whose embedded scenario was edited
@@ -44,7 +45,7 @@ NESTED = {
     "counts": ["holds", "fails", "not_covered"],
     "verdict": ["status", "certified", "decided", "binding", "line", "changes", "counts"],
     "results": ["point", "step_stability", "box", "envelope", "design", "monte_carlo", "region", "optimization",
-                "identification"],
+                "robustness", "identification"],
     "reproduction": ["sjacert_version", "git_commit", "command", "seeds", "scenario_sha256", "verify_command"],
     "environment": ["command_line", "argv", "compiler", "date", "threads", "processes", "stage_threads",
                     "run_times"],
@@ -59,7 +60,11 @@ DEEP = {
            "review.plan.optimization.algorithm", "review.plan.optimization.seed",
            "review.plan.optimization.train_cases", "review.plan.optimization.train_seed",
            "review.plan.optimization.validate_cases", "review.plan.optimization.validate_seed",
-           "review.plan.optimization.command", "reproduction.seeds.monte_carlo", "reproduction.seeds.envelope",
+           "review.plan.optimization.command", "review.plan.robustness.falsification.measure",
+           "review.plan.robustness.falsification.budget", "review.plan.robustness.falsification.seed",
+           "review.plan.robustness.falsification.command", "review.plan.robustness.margins.frequencies",
+           "review.plan.robustness.margins.command", "reproduction.seeds.falsification_search",
+           "reproduction.seeds.monte_carlo", "reproduction.seeds.envelope",
            "reproduction.seeds.design_validation", "reproduction.seeds.region",
            "reproduction.seeds.optimization_search", "reproduction.seeds.optimization_training",
            "reproduction.seeds.optimization_validation"],
@@ -69,16 +74,24 @@ DEEP = {
                      "results.optimization.training", "results.optimization.validation",
                      "results.optimization.generalization", "results.optimization.certificate",
                      "results.optimization.history"],
+    "robustness": ["results.robustness.falsification.worst.value", "results.robustness.falsification.worst.replay",
+                   "results.robustness.falsification.worst.toml", "results.robustness.falsification.guarantee",
+                   "results.robustness.margins.points", "results.robustness.margins.worst",
+                   "results.robustness.margins.guarantee"],
 }
 VERDICT_KEYS = ["condition", "title", "equation", "status", "guarantee", "guarantee_text", "value_name", "value",
                 "value_text", "message"]
 # The conditions the verdict table must list (issue 11).
 CONDITIONS = ["decomposition", "assumption3", "dominance", "beta_bound", "ks_condition", "w_test", "box_dominance",
               "box_beta", "box_ks", "guard_clipping", "monte_carlo", "physical_limits", "step_stability", "region",
-              "optimization", "identification"]
+              "optimization", "falsification", "loop_margins", "identification"]
 # The quick review's region and optimization settings (README, "review").
 QUICK_REGION = ["--ks-scale", "1:1:1", "--directions", "2"]
 QUICK_OPTIMIZE = ["--budget", "6", "--train-cases", "4", "--validate-cases", "8"]
+QUICK_FALSIFY = ["--measure", "tail_error", "--budget", "12"]
+QUICK_MARGINS = ["--frequencies", "200"]
+# The layer of the worst case found by search that `review --out` writes (its replay names it).
+FALSIFY_LAYER = "data/falsify_worst.toml"
 GUARANTEES = {"exact", "verified", "optimized", "sampled", "none"}
 
 
@@ -139,7 +152,9 @@ def check_keys(cert_path):
             missing.append(f"summary[{v.get('condition')}].status = {v.get('status')}")
         if v.get("guarantee") not in GUARANTEES:
             missing.append(f"summary[{v.get('condition')}].guarantee = {v.get('guarantee')}")
-        if v.get("guarantee") == "sampled" and not re.search(r"\d+ cases, seed \d+", v.get("guarantee_text", "")):
+        # A sampled row names its sample: a count and a seed, or a fixed set of points (no seed).
+        if v.get("guarantee") == "sampled" and not re.search(r"\d+ cases, seed \d+|\d+ points, no seed",
+                                                               v.get("guarantee_text", "")):
             missing.append(f"summary[{v.get('condition')}].guarantee_text names no count and seed")
     counts = cert.get("counts", {})
     for status in ("holds", "fails", "not_covered"):
@@ -265,7 +280,16 @@ def check_stages(cert_path, exe):
     problems = []
     region_args = plan["region"]["command"].split()[2:]
     optimize_args = plan["optimization"]["command"].split()[2:]
+    robust = cert["results"]["robustness"].get("status") != "not_run"
+    falsify_args = plan["robustness"]["falsification"]["command"].split()[2:]
+    margins_args = plan["robustness"]["margins"]["command"].split()[2:]
+    if falsify_args[:2] != ["--measure", "tail_error"]:
+        problems.append(f"the falsification measures {falsify_args[:2]}, not the Monte Carlo criterion's tail_error")
     if quick:
+        if falsify_args != QUICK_FALSIFY:
+            problems.append(f"quick falsify settings {falsify_args}, documented {QUICK_FALSIFY}")
+        if margins_args != QUICK_MARGINS:
+            problems.append(f"quick margins settings {margins_args}, documented {QUICK_MARGINS}")
         if region_args != QUICK_REGION:
             problems.append(f"quick region settings {region_args}, documented {QUICK_REGION}")
         if optimize_args[:len(QUICK_OPTIMIZE)] != QUICK_OPTIMIZE:
@@ -276,8 +300,22 @@ def check_stages(cert_path, exe):
             f.write(cert["scenario"]["toml"])
         region = run_json(exe, ["region", "--config", toml, *region_args, "--json"])
         optimize = run_json(exe, ["optimize", "--config", toml, *optimize_args, "--json"])
-    for name, own in (("region", region), ("optimization", optimize)):
-        d = first_difference(strip_provenance(own), strip_provenance(cert["results"][name]))
+        if robust:
+            falsify = run_json(exe, ["falsify", "--config", toml, *falsify_args, "--json"])
+            margins = run_json(exe, ["margins", "--config", toml, *margins_args, "--json"])
+    pairs = [("region", region, cert["results"]["region"]), ("optimization", optimize, cert["results"]["optimization"])]
+    if robust:
+        block = cert["results"]["robustness"]
+        # The replay names the layer where each command writes it: the review's under data/.
+        replay = block["falsification"]["worst"]["replay"]
+        if f"--config {FALSIFY_LAYER}" not in replay:
+            problems.append(f"the review's replay '{replay}' does not layer {FALSIFY_LAYER}")
+        review_falsify = json.loads(json.dumps(block["falsification"]))
+        review_falsify["worst"]["replay"] = falsify["worst"]["replay"]
+        pairs += [("robustness.falsification", falsify, review_falsify),
+                  ("robustness.margins", margins, block["margins"])]
+    for name, own, recorded in pairs:
+        d = first_difference(strip_provenance(own), strip_provenance(recorded))
         if d:
             problems.append(f"results.{name} differs from the command's --json at {d}")
     # The region row: a certified set at c = 1 (either test) holds, none fails.
@@ -309,8 +347,24 @@ def check_stages(cert_path, exe):
         problems.append(f"optimization row {by_condition['optimization']['status']} "
                         f"{by_condition['optimization']['value']}, optimize --json: {optimize['status']} "
                         f"{optimize['validation']['best']['cost']}")
+    if robust:
+        # The falsification row: the worst case found converges (the command's own verdict), its value.
+        row = by_condition["falsification"]
+        expected = "holds" if falsify["worst"]["converged"] else "fails"
+        if row["status"] != expected or row["value"] != falsify["worst"]["value"] or row["guarantee"] != "optimized":
+            problems.append(f"falsification row {row['status']} {row['value']} {row['guarantee']}, falsify --json: "
+                            f"converged {falsify['worst']['converged']}, value {falsify['worst']['value']}")
+        # The margins row: stable at every point evaluated; the smallest disk margin as its value.
+        row = by_condition["loop_margins"]
+        stable = margins["unstable_points"] == 0
+        if row["status"] != ("holds" if stable else "fails") or row["guarantee"] != "sampled" or \
+                (stable and row["value"] != margins["worst"]["disk_margin"]):
+            problems.append(f"loop_margins row {row['status']} {row['value']}, margins --json: "
+                            f"{margins['unstable_points']} unstable, disk margin {margins['worst']['disk_margin']}")
+    elif any(by_condition[c]["status"] != "not_covered" for c in ("falsification", "loop_margins")):
+        problems.append("the robustness rows are covered although the stage did not run")
     if problems:
-        fail("review stages disagree with region/optimize: " + "; ".join(problems))
+        fail("review stages disagree with region/optimize/falsify/margins: " + "; ".join(problems))
 
 
 def verdict_rows(html):
@@ -361,11 +415,12 @@ def check_html(report_path, cert_path):
     # Every section is there; an optional section that was not run says so (not an empty section).
     sections = dict(re.findall(r'<section id="([a-z_]+)">(.*?)</section>', html, re.DOTALL))
     for name in ("summary", "scenario", "point", "box", "envelope", "design", "montecarlo", "region",
-                 "optimization", "identification", "reproduction"):
+                 "optimization", "robustness", "identification", "reproduction"):
         if name not in sections:
             fail(f"report.html has no section '{name}'")
     for name, key in (("envelope", "envelope"), ("design", "design"), ("montecarlo", "monte_carlo"),
-                      ("region", "region"), ("optimization", "optimization"), ("identification", "identification")):
+                      ("region", "region"), ("optimization", "optimization"), ("robustness", "robustness"),
+                      ("identification", "identification")):
         status = cert["results"][key].get("status")
         if status in ("not_run", "not_available") and f'class="absent" data-status="{status}"' not in sections[name]:
             fail(f"section '{name}' ({status}) does not say so")
@@ -374,7 +429,9 @@ def check_html(report_path, cert_path):
     for name, conditions, figures in (("region", ["region", "box_ks"], ["figures/region_radius.svg",
                                                                         "figures/region_basin.svg"]),
                                       ("optimization", ["optimization"], ["figures/optimize_convergence.svg",
-                                                                          "figures/optimize_validation_cases.svg"])):
+                                                                          "figures/optimize_validation_cases.svg"]),
+                                      ("robustness", ["falsification", "loop_margins"],
+                                       ["figures/falsify_worst_error_norm.svg"])):
         if cert["results"][name].get("status") in ("not_run", "not_available"):
             continue
         for c in conditions:
@@ -525,6 +582,7 @@ AXIS_TITLES = {
     "figures/optimize_convergence": ("evaluation", "cost (start = about the sum of the weights)"),
     "figures/optimize_validation_cases": ("case rank", "int ||e||^2 dt [(rad/s)^2 s]"),
     "figures/optimize_validation_error": ("t [s]", "||e|| [rad/s]"),
+    "figures/falsify_worst_error_norm": ("t [s]", "||e|| [rad/s]"),
 }
 
 

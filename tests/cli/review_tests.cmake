@@ -24,8 +24,8 @@ sjacert_cli_test(review_diverged CODE 1 ARGS review --quick --config ${D}/paper_
 set_tests_properties(cli.review_refuses_nonempty cli.review_verify_fresh PROPERTIES DEPENDS cli.review_quick_out)
 # Stages skipped on request say so, and --verify reruns the review with the same stages skipped.
 set(RS ${O}/out_review_skipped)
-sjacert_cli_test(review_skip CODE 1 ARGS review --quick --skip envelope,design,monte_carlo,region,optimization --out ${RS}
-  --force STDOUT "not covered +certified attraction region" HAS_FILES out_review_skipped/report.html)
+sjacert_cli_test(review_skip CODE 1 ARGS review --quick --skip envelope,design,monte_carlo,region,optimization,robustness
+  --out ${RS} --force STDOUT "not covered +certified attraction region" HAS_FILES out_review_skipped/report.html)
 sjacert_cli_test(review_verify_skipped CODE 0 ARGS review --verify ${RS}/certificate.json STDOUT "reproduced")
 set_tests_properties(cli.review_verify_skipped PROPERTIES DEPENDS cli.review_skip)
 # A certificate does not depend on the machine: written with 3 threads, verified with 1.
@@ -52,6 +52,11 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/point/dominance/epsilon
             /results/region/points/0/certified/paper/test_margin /results/optimization/validation/best/cost)
   add_test(NAME cli.review_verify_changed_p_star COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/box/p_star)
+  # The robustness blocks: the worst case found (within the tolerance) and an eigenvalue abscissa
+  # of the margins (bit for bit).
+  add_test(NAME cli.review_verify_changed_robustness
+    COMMAND ${CHECK} tamper ${R}/certificate.json ${EXE} /results/robustness/falsification/worst/value
+            /results/robustness/margins/points/0/spectral_abscissa)
   add_test(NAME cli.review_stages_agree_with_region_optimize COMMAND ${CHECK} stages ${R}/certificate.json ${EXE})
   add_test(NAME cli.review_html_skipped COMMAND ${CHECK} html ${RS}/report.html ${RS}/certificate.json)
   set_tests_properties(cli.review_html_skipped PROPERTIES DEPENDS cli.review_skip LABELS cli TIMEOUT 300)
@@ -83,7 +88,8 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(cli.review_verify_mpi PROPERTIES DEPENDS cli.review_mpi_out)
   endif()
   set(review_checks cli.review_certificate_keys cli.review_agrees_with_certify_analyze cli.review_html_self_contained
-      cli.review_verify_changed_number cli.review_verify_changed_p_star cli.review_verify_edited_scenario
+      cli.review_verify_changed_number cli.review_verify_changed_p_star cli.review_verify_changed_robustness
+      cli.review_verify_edited_scenario
       cli.review_verify_edited_scenario_rehashed
       cli.review_stages_agree_with_region_optimize)
   set_tests_properties(${review_checks} PROPERTIES DEPENDS cli.review_quick_out LABELS cli TIMEOUT 300)
