@@ -171,14 +171,16 @@ std::string margins_part(const ReviewResult& r, const json& cert) {
                   "part</h3>\n";
   o += verdict_line(cert, "loop_margins");
   o += "<p>" + h(text(at(g, {"message"}))) + "</p>\n";
-  o += "<table class=\"data\"><thead><tr><th>point</th><th>stable</th><th>max Re &lambda;</th><th>gain margins</th>"
+  o += "<table class=\"data\"><thead><tr><th>point</th><th>stable</th><th>max Re &lambda;</th><th>gain margins (below / above 1)</th>"
        "<th>phase margin [deg]</th><th>delay margin [s]</th><th>disk margin</th></tr></thead><tbody>\n";
+  // null: no crossing, "none" as `sjacert margins` prints it (an unbounded margin, or no lower gain margin).
+  auto margin = [](const json& v) { return v.is_null() ? std::string("none") : hnum(v, 4); };
   auto margins_row = [&](const std::string& name, const json& stable, const json& abscissa, const json& worst) {
     o += fmt::format("<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                      stable == false ? " class=\"bad\"" : "", name, stable.is_boolean() ? (stable == true ? "yes" : "no") : "",
-                     abscissa.is_number() ? hnum(abscissa, 4) : "", hnum(at(worst, {"gain_margin_lower"}), 4),
-                     hnum(at(worst, {"gain_margin_upper"}), 4), hnum(at(worst, {"phase_margin_deg"}), 4),
-                     hnum(at(worst, {"delay_margin"}), 4), hnum(at(worst, {"disk_margin"}), 4));
+                     abscissa.is_number() ? hnum(abscissa, 4) : "", margin(at(worst, {"gain_margin_lower"})),
+                     margin(at(worst, {"gain_margin_upper"})), margin(at(worst, {"phase_margin_deg"})),
+                     margin(at(worst, {"delay_margin"})), margin(at(worst, {"disk_margin"})));
   };
   margins_row(fmt::format("worst of {} points", at(g, {"points"}).size()), json(), json(), at(g, {"worst"}));
   for (const json& p : at(g, {"points"})) {

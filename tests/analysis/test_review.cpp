@@ -65,8 +65,9 @@ RegionSweepResult sweep(CertifiedSet paper, CertifiedSet W, RegionStatus box_sta
 }
 
 /// The closed loop's linear part [x; ∫e] with θ1* = λ∘θ̂1, from its definition (README
-/// "margins"): ẋ = A x + B u, u = −Λ K (k_s + I)(e + γ∫e) with e = x (the reference and the
-/// sign term removed), so its state matrix is [A − BΛKD, −γBΛKD; I, 0].
+/// "margins"): ẋ = A x + B u with u = −Λ K (k_s + I)(e + γ∫e) once the sign term of μ1 is
+/// removed; the reference model enters as an input, so for stability e = x, and the state
+/// matrix is [A − BΛKD, −γBΛKD; I, 0].
 Eigen::MatrixXd linear_loop(const Scenario& s, const Eigen::VectorXd& lambda) {
   const Eigen::Index n = s.n();
   const Eigen::MatrixXd F =
