@@ -63,8 +63,8 @@ constexpr SettingDescription kSettings[] = {
   {"controller.mu1_sign", T::Choice, "", "\"convergent\"", kAny, "\"convergent\", \"paper\"", "", "sign of the integrated sign term; with \"paper\" nothing is certified"},
   {"controller.allocation", T::Matrix, "m×n", "the pseudoinverse of B_hat", kAny, "", "", "allocation K of u_d = K(mu0 - mu1); `sjacert design` finds one"},
   {"controller.state_order", T::IntegerList, "n", "the identity (not written)", kAny, "", "", "the state order the certificate is stated in (a permutation of 0..n-1)"},
-  {"controller.sample_period", T::Number, "", "0.0 (continuous)", kNonNegative, "", "s", "sample period of the flight computer: x sampled, the command held between samples"},
-  {"controller.delay", T::Number, "", "0.0", kNonNegative, "", "s", "transport delay from a sample to the arrays"},
+  {"controller.sample_period", T::Number, "", "0.0 (continuous; not written)", kNonNegative, "", "s", "sample period of the flight computer: x sampled, the command held between samples"},
+  {"controller.delay", T::Number, "", "0.0 (no delay; not written)", kNonNegative, "", "s", "transport delay from a sample to the arrays"},
 
   {"uncertainty.theta1_deviation", T::VectorOrNumber, "m", "0.0", kDeviation, "", "", "relative half-width of the theta1 box: [1 - d, 1 + d] times theta1_hat"},
   {"uncertainty.theta2_deviation", T::VectorOrNumber, "m", "0.0", kDeviation, "", "", "relative half-width of the theta2 box"},

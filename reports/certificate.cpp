@@ -23,6 +23,7 @@
 #include "reports/json_util.hpp"
 #include "reports/margins_report.hpp"
 #include "reports/region_report.hpp"
+#include "reports/robustness_report.hpp"
 #include "model/sha256.hpp"
 #include "reports/simulation_report.hpp"
 #include "reports/version.hpp"
@@ -90,6 +91,9 @@ std::string falsification_command(const ReviewPlan& p) {
 std::string margins_command(const ReviewPlan& p) {
   return fmt::format("sjacert margins --frequencies {}", p.margins.frequencies);
 }
+std::string sampled_data_command(const ReviewPlan& p) {
+  return fmt::format("sjacert robustness --cases {} --bisections {}", p.sampled_data.cases, p.sampled_data.bisections);
+}
 
 json plan_json(const ReviewPlan& p) {
   return {{"depth", p.depth},
@@ -143,7 +147,11 @@ json plan_json(const ReviewPlan& p) {
                                {"command", falsification_command(p)}}},
             {"margins", {{"frequencies", p.margins.frequencies},
                          {"max_corners", p.margins.max_corners},
-                         {"command", margins_command(p)}}}}}};
+                         {"command", margins_command(p)}}},
+            {"sampled_data", {{"cases", p.sampled_data.cases},
+                              {"bisections", p.sampled_data.bisections},
+                              {"seed", p.sampled_data.monte_carlo.settings.seed},
+                              {"command", sampled_data_command(p)}}}}}};
 }
 
 /// The configuration options that load `source` ("preset:bantam + extra.toml").
@@ -312,7 +320,8 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
         {"status", "completed"},
         {"falsification", falsify_json(s, r.plan.falsification, r.robustness->falsification,
                                        review_falsify_replay(s.source))},
-        {"margins", margins_json(s, r.robustness->margins)}};
+        {"margins", margins_json(s, r.robustness->margins)},
+        {"sampled_data", robustness_json(s, r.robustness->sampled_data)}};
   } else {
     results["robustness"] = not_run(ReviewStage::Robustness, r);
   }
@@ -388,7 +397,7 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                                                       "(Monte Carlo, simulations, the zeta-based beta bound and what "
                                                       "depends on it, sampled fractions, the region's radii, guard "
                                                       "levels and basins, every number of the gain optimization and "
-                                                      "of the falsification search)",
+                                                      "of the falsification search and of the sampled-data search)",
                                                       VerificationOptions{}.relative_tolerance)},
                             {"reported", "/environment (the command line as typed, compiler, date, threads, processes, "
                                          "run times): reported, not compared; only its fields and their types must be "

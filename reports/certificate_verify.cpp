@@ -77,6 +77,8 @@ bool enters_sampled_at(const std::string& pointer, const std::string& key) {
   // log-spaced through the C library's exp); λ and the eigenvalues' abscissa stay bit for bit.
   static const std::set<std::string> kMarginsSampledKeys = {"channels", "worst", "disk_margin"};
   if (pointer.rfind("/results/robustness/falsification/", 0) == 0) return true;
+  // The sampled-data search: simulated cases decide every probe.
+  if (pointer.rfind("/results/robustness/sampled_data/", 0) == 0) return true;
   if (pointer.rfind("/results/robustness/margins/", 0) == 0 && kMarginsSampledKeys.count(key) > 0) return true;
   return pointer.rfind("/results/region/", 0) == 0 && kRegionSampledKeys.count(key) > 0;
 }

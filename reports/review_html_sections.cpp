@@ -236,6 +236,14 @@ std::string point_section(const json& cert) {
   const json& step = at(cert, {"results", "step_stability"});
   if (present(step))
     o += "<p class=\"muted\">Simulation step: " + h(text(at(step, {"message"}))) + "</p>\n";
+  // The flight computer's sample period and delay, next to the step check (section 10).
+  const json& sampled = at(cert, {"results", "robustness", "sampled_data"});
+  if (present(sampled))
+    o += "<p class=\"muted\">Flight computer: every case converges up to a sample period of " +
+         (at(sampled, {"max_sample_period"}).is_null() ? std::string("none") : hnum(at(sampled, {"max_sample_period"}), 4) + " s") +
+         " and a delay of " +
+         (at(sampled, {"max_delay"}).is_null() ? std::string("none") : hnum(at(sampled, {"max_delay"}), 4) + " s") +
+         " (sampled; <a href=\"#robustness-sampled-data\">section 10</a>).</p>\n";
   return o + "</section>\n";
 }
 

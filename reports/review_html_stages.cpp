@@ -9,6 +9,7 @@
 #include "reports/gain_optimization_report.hpp"
 #include "reports/margins_report.hpp"
 #include "reports/region_report.hpp"
+#include "reports/robustness_report.hpp"
 
 namespace sjacert::review_parts {
 
@@ -207,6 +208,34 @@ std::string margins_part(const ReviewResult& r, const json& cert) {
   return o + "</div>\n";
 }
 
+/// The flight computer (`sjacert robustness`): the largest sample period and delay at which
+/// every case of a small Monte Carlo set converges, and the probes that found them.
+std::string sampled_data_part(const ReviewResult& r, const json& cert) {
+  const json& d = at(cert, {"results", "robustness", "sampled_data"});
+  const json& plan = at(cert, {"review", "plan", "robustness", "sampled_data"});
+  std::string o = "<div class=\"robustness-part\" id=\"robustness-sampled-data\">\n<h3>The flight computer: sample "
+                  "period and delay</h3>\n";
+  o += verdict_line(cert, "sampled_data");
+  o += "<table class=\"kv\">\n";
+  auto row = [&](const std::string& k, const std::string& v) { o += "<tr><th>" + k + "</th><td>" + v + "</td></tr>\n"; };
+  auto search = [&](const json& s) {
+    if (at(s, {"largest_passing"}).is_null()) return std::string("none: some case fails even at 0");
+    if (at(s, {"smallest_failing"}).is_null())
+      return "at least " + hnum(at(s, {"largest_passing"}), 4) + " s (the search limit)";
+    return hnum(at(s, {"largest_passing"}), 4) + " s (a case fails at " + hnum(at(s, {"smallest_failing"}), 4) + " s)";
+  };
+  row("configured", fmt::format("sample period {} s, delay {} s: {} of {} cases converge",
+                                hnum(at(d, {"configured", "sample_period"})), hnum(at(d, {"configured", "delay"})),
+                                hnum(at(d, {"configured", "converged"})), hnum(at(d, {"configured", "cases"}))));
+  row("largest sample period", search(at(d, {"sample_period"})));
+  row("largest delay", search(at(d, {"delay"})));
+  row("guarantee", h(text(at(d, {"guarantee"}))));
+  o += "</table>\n";
+  o += text_block(fmt::format("as `{}` prints it", text(at(plan, {"command"}))),
+                  robustness_text(r.configuration.scenario, r.robustness->sampled_data));
+  return o + "</div>\n";
+}
+
 }  // namespace
 
 std::string robustness_section(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {
@@ -214,11 +243,12 @@ std::string robustness_section(const ReviewResult& r, const json& cert, const st
   std::string o = "<section id=\"robustness\">\n<h2>10. Robustness</h2>\n";
   if (!present(g) || !r.robustness) return o + absent_section(g) + "</section>\n";
   o += "<p>What a flight computer's implementer asks beyond the proof, each part with its own guarantee: the worst "
-       "case a search finds (it finds cases and proves nothing) and the classical margins of the loop's linear "
-       "part.</p>\n";
+       "case a search finds (it finds cases and proves nothing), the classical margins of the loop's linear "
+       "part, and the largest sample period and delay of a flight computer running the controller.</p>\n";
   // One sub-block per part of the stage, in order.
   o += falsification_part(r, cert, figures);
   o += margins_part(r, cert);
+  o += sampled_data_part(r, cert);
   return o + "</section>\n";
 }
 

@@ -109,6 +109,12 @@ ReviewPlan review_plan(const Configuration& c, ReviewDepth depth) {
   p.falsification.measure = FalsifyMeasure::TailError;
   p.falsification.budget = quick ? kQuickFalsifyBudget : kFullFalsifyBudget;
   if (quick) p.margins.frequencies = kQuickMarginFrequencies;
+  // The flight computer: `sjacert robustness` on the configured Monte Carlo settings.
+  p.sampled_data.monte_carlo = monte_carlo_options(c.run);
+  if (quick) {
+    p.sampled_data.cases = kQuickSampledCases;
+    p.sampled_data.bisections = kQuickSampledBisections;
+  }
   return p;
 }
 
@@ -140,7 +146,10 @@ std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPla
                per_simulation / 16.0},
           // One simulation per evaluation of the search, plus the frequency responses of the
           // margins (about 3e-5 s per frequency and point, bantam's θ̂ and 64 corners assumed).
-          {ReviewStage::Robustness, (p.falsification.budget + 1.0) * per_simulation + p.margins.frequencies * 65 * 3e-5}};
+          // The sampled-data search: about 2 × (10 doublings + the bisections) probes of its cases.
+          {ReviewStage::Robustness, (p.falsification.budget + 1.0) * per_simulation + p.margins.frequencies * 65 * 3e-5 +
+                                        2.0 * (10.0 + p.sampled_data.bisections) *
+                                            static_cast<double>(p.sampled_data.cases) * per_simulation}};
 }
 
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options) {
@@ -152,6 +161,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   ReviewPlan& plan = r.plan;
   plan.envelope.threads = plan.design.threads = plan.monte_carlo.threads = options.threads;
   plan.region.threads = plan.optimization.threads = options.threads;
+  plan.sampled_data.monte_carlo.threads = options.threads;
   const Scenario& s = r.configuration.scenario;
 
   // The stages that prove something over the box need the interval analysis to take the
@@ -237,8 +247,10 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     RobustnessReview rb;
     // The criterion of `sjacert falsify`: the configured Monte Carlo one.
     rb.falsification = falsify(s, plan.falsification, r.configuration.run.montecarlo.criterion);
-    clock.report(0.9);
+    clock.report(0.4);
     rb.margins = loop_margins(s, plan.margins);
+    clock.report(0.6);
+    rb.sampled_data = sampled_robustness(s, plan.sampled_data);
     r.robustness = std::move(rb);
   });
   r.verdicts = review_verdicts(r);

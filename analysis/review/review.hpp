@@ -10,8 +10,10 @@
 ///                                                                                analysis/simulation/failure_probability)
 ///   region     the attraction region versus k_s: certified radius and basin      (analysis/region/region_sweep)
 ///   optimization  gains optimized on training cases, validated on held-out ones (analysis/optimization/gain_optimization)
-///   robustness the worst case found by search and the classical margins of the linear part
-///              (analysis/optimization/falsification, analysis/simulation/loop_margins)
+///   robustness the worst case found by search, the classical margins of the linear part and
+///              the largest sample period and delay of a flight computer
+///              (analysis/optimization/falsification, analysis/simulation/loop_margins,
+///              analysis/simulation/sampled_robustness)
 ///
 /// and one verdict per condition (holds / fails / not covered, with its guarantee), the
 /// summary a reviewer reads first.  What each stage runs is a pure function of the
@@ -41,6 +43,7 @@
 #include "analysis/optimization/gain_optimization.hpp"
 #include "analysis/simulation/loop_margins.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/sampled_robustness.hpp"
 #include "analysis/region/region_sweep.hpp"
 #include "analysis/simulation/step_stability.hpp"
 #include "model/configuration.hpp"
@@ -86,6 +89,9 @@ struct ReviewPlan {
   /// measure) with its defaults and the review's budget, and `sjacert margins`.
   FalsifyOptions falsification;
   LoopMarginsOptions margins;
+  /// `sjacert robustness --cases N --bisections B` (full: its defaults; quick: kQuickSampledCases
+  /// and kQuickSampledBisections).
+  SampledRobustnessOptions sampled_data;
 };
 
 /// The plan of `depth` for a configuration.  Full: the envelope of `sjacert envelope`
@@ -120,6 +126,9 @@ inline constexpr int kQuickFalsifyBudget = 12;
 /// The quick review's margins: a coarser frequency grid (every crossover is still refined by
 /// bisection, so the margins move little; the full review uses the default of `sjacert margins`).
 inline constexpr int kQuickMarginFrequencies = 200;
+/// The quick review's sampled-data search: a few cases, a coarse bisection.
+inline constexpr std::int64_t kQuickSampledCases = 4;
+inline constexpr int kQuickSampledBisections = 4;
 
 /// The planned stages, in order, each with its estimated share of the run time.
 std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPlan& plan);
@@ -173,13 +182,14 @@ enum class ReviewCondition {
   MonteCarlo,         ///< every Monte Carlo case converges
   PhysicalLimits,     ///< the Monte Carlo peaks of u and v within sja.u_limit and sja.v_limit
   StepStability,      ///< the RK4 step is stable for the closed loop's linear part
+  SampledData,        ///< every case converges with the configured sample period and delay (with the largest ones)
   Region,             ///< a certified attraction region (48)–(49) for the configured gains
   Optimization,       ///< gain optimization: the start's certificate kept, no worse than the start on validation
   Falsification,      ///< the worst case found by search still converges by the Monte Carlo criterion
   LoopMargins,        ///< the linear loop (sign term removed) is stable at θ̂ and every evaluated corner
   Identification,     ///< SJA parameter identification
 };
-inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 18> kReviewConditionNames{
+inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 19> kReviewConditionNames{
     {{ReviewCondition::Decomposition, "decomposition"},
      {ReviewCondition::Assumption3, "assumption3"},
      {ReviewCondition::Dominance, "dominance"},
@@ -193,6 +203,7 @@ inline constexpr std::array<std::pair<ReviewCondition, std::string_view>, 18> kR
      {ReviewCondition::MonteCarlo, "monte_carlo"},
      {ReviewCondition::PhysicalLimits, "physical_limits"},
      {ReviewCondition::StepStability, "step_stability"},
+     {ReviewCondition::SampledData, "sampled_data"},
      {ReviewCondition::Region, "region"},
      {ReviewCondition::Optimization, "optimization"},
      {ReviewCondition::Falsification, "falsification"},
@@ -235,6 +246,7 @@ struct BoxReview {
 struct RobustnessReview {
   FalsifyResult falsification;  ///< `sjacert falsify`: the worst case found by search
   LoopMarginsResult margins;    ///< `sjacert margins`: the linear part's classical margins
+  SampledRobustnessResult sampled_data;  ///< `sjacert robustness`: the largest sample period and delay
 };
 
 struct ReviewResult {

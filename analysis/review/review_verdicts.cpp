@@ -453,6 +453,34 @@ void loop_margins_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
   out.push_back(v);
 }
 
+/// The flight computer: every case converges with the configured sample period and delay; the
+/// value is the largest sample period found (the largest delay in the text).
+void sampled_data_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
+  ConditionVerdict v = verdict(ReviewCondition::SampledData,
+                               "sampled-data implementation: every case converges with the configured sample period "
+                               "and delay",
+                               "-");
+  if (!r.robustness) {
+    not_covered(v, not_run_message(r, ReviewStage::Robustness, "robustness"));
+    out.push_back(v);
+    return;
+  }
+  const SampledRobustnessResult& d = r.robustness->sampled_data;
+  v.status = d.configured_converges() ? VerdictStatus::Holds : VerdictStatus::Fails;
+  v.guarantee = GuaranteeKind::Sampled;
+  v.guarantee_text = d.guarantee;
+  auto largest = [](const RobustnessSearch& s) {
+    if (std::isnan(s.largest_passing)) return std::string("none");
+    return std::isnan(s.smallest_failing) ? fmt::format(">= {} s", num(s.largest_passing))
+                                          : fmt::format("{} s", num(s.largest_passing));
+  };
+  set_value(v, "max_sample_period", d.period.largest_passing,
+            fmt::format("largest sample period {}, largest delay {}", largest(d.period), largest(d.delay)));
+  v.message = fmt::format("configured sample period {} s and delay {} s: {} of {} cases converge",
+                          num(d.configured_sample_period), num(d.configured_delay), d.configured_converged, d.cases);
+  out.push_back(v);
+}
+
 void identification_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ConditionVerdict v = verdict(ReviewCondition::Identification, "SJA parameter identification", "(2)");
   // Identification needs measured data, which a scenario does not hold; an identified box
@@ -476,6 +504,7 @@ std::vector<ConditionVerdict> review_verdicts(const ReviewResult& r) {
   optimization_verdict(r, v);
   falsification_verdict(r, v);
   loop_margins_verdict(r, v);
+  sampled_data_verdict(r, v);
   identification_verdict(r, v);
   std::stable_sort(v.begin(), v.end(), [](const ConditionVerdict& a, const ConditionVerdict& b) {
     return static_cast<int>(a.condition) < static_cast<int>(b.condition);

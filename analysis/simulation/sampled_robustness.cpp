@@ -107,7 +107,7 @@ SampledRobustnessResult sampled_robustness(const Scenario& scenario, const Sampl
   r.delay = p.search("delay", step, delay_limit,
                      [&](double v) { return std::pair{scenario.controller.sample_period, v}; });
   r.guarantee = fmt::format(
-      "sampled ({} Monte Carlo cases, seed {}; values probed by doubling from the RK4 step {:g} s, then {} "
+      "sampled ({} cases, seed {} (Monte Carlo draws); values probed by doubling from the RK4 step {:g} s, then {} "
       "bisections): a case or a value between the probes may fail, and a run converges over its horizon only (a "
       "slowly growing mode can pass); nothing is proven",
       r.cases, r.seed, step, options.bisections);

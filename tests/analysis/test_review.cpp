@@ -320,3 +320,47 @@ TEST_CASE("review robustness: a scenario beyond the interval box analysis gets t
   CHECK_THAT(v.guarantee_text, Catch::Matchers::Contains("two uniform corners"));
   CHECK(v.status != VerdictStatus::NotCovered);
 }
+
+TEST_CASE("review robustness: the sampled_data row is the configured computer's cases re-simulated one by one",
+          "[review]") {
+  Configuration c = scenario_template(2, 3);
+  c.run.simulation.horizon = 4.0;
+  ReviewResult r = robustness_review(c);
+  REQUIRE(r.robustness.has_value());
+  const SampledRobustnessResult& d = r.robustness->sampled_data;
+  CHECK(d.cases == kQuickSampledCases);
+  auto converged_cases = [&](const Scenario& s) {
+    // Each case of the set, drawn as the Monte Carlo draws it and simulated alone.
+    const MonteCarloOptions& mo = r.plan.sampled_data.monte_carlo;
+    SimulationOptions so;
+    so.settings = mo.simulation;
+    so.tail_fraction = mo.settings.criterion.tail_fraction;
+    so.recording = SeriesRecording::Off;
+    std::int64_t n = 0;
+    const DeviationBox box = scenario_deviation_box(s);
+    for (std::int64_t k = 0; k < d.cases; ++k) {
+      const SimulationResult one = simulate(s, draw_case(s, box, mo.settings.seed, static_cast<std::uint64_t>(k)), so);
+      n += one.status == SimulationStatus::Completed && one.step_stability != StepStability::Unstable &&
+           one.summary.tail_max_error < mo.settings.criterion.tolerance;
+    }
+    return n;
+  };
+  CHECK(d.configured_converged == converged_cases(r.configuration.scenario));
+  ConditionVerdict v = row(r.verdicts, ReviewCondition::SampledData);
+  CHECK(v.status == (d.configured_converges() ? VerdictStatus::Holds : VerdictStatus::Fails));
+  CHECK(v.guarantee == GuaranteeKind::Sampled);
+  CHECK(v.value == d.period.largest_passing);
+  REQUIRE(d.period.bracketed());
+  // Every case converges at the largest sample period found, and some case fails at the first failure.
+  Scenario at = r.configuration.scenario;
+  at.controller.sample_period = d.period.largest_passing;
+  CHECK(converged_cases(at) == d.cases);
+  at.controller.sample_period = d.period.smallest_failing;
+  CHECK(converged_cases(at) < d.cases);
+  // A computer slower than the first failure fails the row.
+  at.controller.sample_period = d.period.smallest_failing;
+  Configuration slow = c;
+  slow.scenario = at;
+  const ReviewResult rs = robustness_review(slow);
+  CHECK(row(rs.verdicts, ReviewCondition::SampledData).status == VerdictStatus::Fails);
+}

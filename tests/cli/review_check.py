@@ -63,7 +63,9 @@ DEEP = {
            "review.plan.optimization.command", "review.plan.robustness.falsification.measure",
            "review.plan.robustness.falsification.budget", "review.plan.robustness.falsification.seed",
            "review.plan.robustness.falsification.command", "review.plan.robustness.margins.frequencies",
-           "review.plan.robustness.margins.command", "reproduction.seeds.falsification_search",
+           "review.plan.robustness.margins.command", "review.plan.robustness.sampled_data.cases",
+           "review.plan.robustness.sampled_data.bisections", "review.plan.robustness.sampled_data.command",
+           "reproduction.seeds.falsification_search",
            "reproduction.seeds.monte_carlo", "reproduction.seeds.envelope",
            "reproduction.seeds.design_validation", "reproduction.seeds.region",
            "reproduction.seeds.optimization_search", "reproduction.seeds.optimization_training",
@@ -77,16 +79,18 @@ DEEP = {
     "robustness": ["results.robustness.falsification.worst.value", "results.robustness.falsification.worst.replay",
                    "results.robustness.falsification.worst.toml", "results.robustness.falsification.guarantee",
                    "results.robustness.margins.points", "results.robustness.margins.worst",
-                   "results.robustness.margins.guarantee"],
+                   "results.robustness.margins.guarantee", "results.robustness.sampled_data.max_sample_period",
+                   "results.robustness.sampled_data.max_delay", "results.robustness.sampled_data.guarantee"],
 }
 VERDICT_KEYS = ["condition", "title", "equation", "status", "guarantee", "guarantee_text", "value_name", "value",
                 "value_text", "message"]
 # The conditions the verdict table must list (issue 11).
 CONDITIONS = ["decomposition", "assumption3", "dominance", "beta_bound", "ks_condition", "w_test", "box_dominance",
-              "box_beta", "box_ks", "guard_clipping", "monte_carlo", "physical_limits", "step_stability", "region",
+              "box_beta", "box_ks", "guard_clipping", "monte_carlo", "physical_limits", "step_stability", "sampled_data", "region",
               "optimization", "falsification", "loop_margins", "identification"]
 # The quick review's region and optimization settings (README, "review").
 QUICK_REGION = ["--ks-scale", "1:1:1", "--directions", "2"]
+QUICK_SAMPLED = ["--cases", "4", "--bisections", "4"]
 QUICK_OPTIMIZE = ["--budget", "6", "--train-cases", "4", "--validate-cases", "8"]
 QUICK_FALSIFY = ["--measure", "tail_error", "--budget", "12"]
 QUICK_MARGINS = ["--frequencies", "200"]
@@ -283,11 +287,14 @@ def check_stages(cert_path, exe):
     robust = cert["results"]["robustness"].get("status") != "not_run"
     falsify_args = plan["robustness"]["falsification"]["command"].split()[2:]
     margins_args = plan["robustness"]["margins"]["command"].split()[2:]
+    sampled_args = plan["robustness"]["sampled_data"]["command"].split()[2:]
     if falsify_args[:2] != ["--measure", "tail_error"]:
         problems.append(f"the falsification measures {falsify_args[:2]}, not the Monte Carlo criterion's tail_error")
     if quick:
         if falsify_args != QUICK_FALSIFY:
             problems.append(f"quick falsify settings {falsify_args}, documented {QUICK_FALSIFY}")
+        if sampled_args != QUICK_SAMPLED:
+            problems.append(f"quick robustness settings {sampled_args}, documented {QUICK_SAMPLED}")
         if margins_args != QUICK_MARGINS:
             problems.append(f"quick margins settings {margins_args}, documented {QUICK_MARGINS}")
         if region_args != QUICK_REGION:
@@ -303,6 +310,7 @@ def check_stages(cert_path, exe):
         if robust:
             falsify = run_json(exe, ["falsify", "--config", toml, *falsify_args, "--json"])
             margins = run_json(exe, ["margins", "--config", toml, *margins_args, "--json"])
+            sampled = run_json(exe, ["robustness", "--config", toml, *sampled_args, "--json"])
     pairs = [("region", region, cert["results"]["region"]), ("optimization", optimize, cert["results"]["optimization"])]
     if robust:
         block = cert["results"]["robustness"]
@@ -313,7 +321,8 @@ def check_stages(cert_path, exe):
         review_falsify = json.loads(json.dumps(block["falsification"]))
         review_falsify["worst"]["replay"] = falsify["worst"]["replay"]
         pairs += [("robustness.falsification", falsify, review_falsify),
-                  ("robustness.margins", margins, block["margins"])]
+                  ("robustness.margins", margins, block["margins"]),
+                  ("robustness.sampled_data", sampled, block["sampled_data"])]
     for name, own, recorded in pairs:
         d = first_difference(strip_provenance(own), strip_provenance(recorded))
         if d:
@@ -361,7 +370,15 @@ def check_stages(cert_path, exe):
                 (stable and row["value"] != margins["worst"]["disk_margin"]):
             problems.append(f"loop_margins row {row['status']} {row['value']}, margins --json: "
                             f"{margins['unstable_points']} unstable, disk margin {margins['worst']['disk_margin']}")
-    elif any(by_condition[c]["status"] != "not_covered" for c in ("falsification", "loop_margins")):
+        # The sampled-data row: the configured implementation converges on every case; the
+        # largest sample period as its value.
+        row = by_condition["sampled_data"]
+        conf = sampled["configured"]
+        if row["status"] != ("holds" if conf["converged"] == conf["cases"] else "fails") or \
+                row["guarantee"] != "sampled" or row["value"] != sampled["max_sample_period"]:
+            problems.append(f"sampled_data row {row['status']} {row['value']}, robustness --json: "
+                            f"{conf['converged']} of {conf['cases']}, {sampled['max_sample_period']}")
+    elif any(by_condition[c]["status"] != "not_covered" for c in ("falsification", "loop_margins", "sampled_data")):
         problems.append("the robustness rows are covered although the stage did not run")
     if problems:
         fail("review stages disagree with region/optimize/falsify/margins: " + "; ".join(problems))
