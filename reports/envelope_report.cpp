@@ -32,9 +32,11 @@ std::string p_star_line(const char* name, const PStarResult& p) {
     case PStarStatus::BeyondMaximum:
       return fmt::format("{} >= {:.6f} (proven up to the search limit)", name, p.p_star);
     case PStarStatus::Bracketed:
-      return fmt::format("{} = {:.6f}  (proven; {} at p = {:.6f} by {}; bisection tolerance {}; {} rigorous tests)",
-                         name, p.p_star, p.p_fail_refuted ? "refuted" : "undecided", p.p_fail, to_string(p.failing), p.tolerance,
-                         p.tests);
+      return fmt::format("{} = {:.6f}  (proven; {} at p = {:.6f} by {}; bisection tolerance {}; {} rigorous tests){}",
+                         name, p.p_star,
+                         p.p_fail_refuted ? "refuted" : p.p_fail_budget_exhausted ? "BOX BUDGET RAN OUT" : "undecided",
+                         p.p_fail, to_string(p.failing), p.tolerance, p.tests,
+                         p.p_fail_budget_exhausted ? "; a lower bound only: a larger box budget may raise it" : "");
   }
   return "";
 }
@@ -92,6 +94,7 @@ nlohmann::json p_star_json(const PStarResult& p) {
   j["p_star"] = p.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(p.p_star);
   j["p_fail"] = p.status == PStarStatus::BeyondMaximum ? nlohmann::json(nullptr) : nlohmann::json(p.p_fail);
   j["p_fail_refuted"] = p.p_fail_refuted;
+  j["p_fail_budget_exhausted"] = p.p_fail_budget_exhausted;
   j["failing"] = p.failing;
   j["counterexample_lambda"] = p.counterexample.size() ? to_json(p.counterexample) : nlohmann::json(nullptr);
   j["tolerance"] = p.tolerance;

@@ -63,6 +63,7 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
     }
     if (b.status != BranchAndBoundStatus::Proved) {
       r.status = VerifyStatus::Undecided;
+      r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
       r.failing = BoxCheck::Dominance;
       r.counterexample = b.point;
       r.message = fmt::format("dominance undecided: {}", b.message);
@@ -98,6 +99,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
                               -b.upper);
     } else {
       r.status = VerifyStatus::Undecided;
+      r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
       r.failing = BoxCheck::Beta;
       r.counterexample = b.point;
       r.message = fmt::format("beta undecided: {}", b.message);
@@ -122,6 +124,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
       r.message = fmt::format("(46) fails at a point (proven): lambda0 - rho2^2/(4 lambda_min(k_s)) <= {:.6g}", b.upper);
     } else {
       r.status = VerifyStatus::Undecided;
+      r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
       r.failing = BoxCheck::Ks;
       r.counterexample = b.point;
       r.message = fmt::format("(46) undecided: {}", b.message);

@@ -55,6 +55,9 @@ struct VerifyResult {
   Eigen::VectorXd counterexample;  ///< λ where the condition fails (proven), when Counterexample
   BoxCheck failing = BoxCheck::None;  ///< the failing (or undecided) condition
   long boxes = 0;
+  /// Undecided because the branch and bound used up its box budget (max_boxes), not because
+  /// the boxes reached the rounding limit: a larger budget may still decide it.
+  bool budget_exhausted = false;
 };
 
 /// The rigorous test of minors and dominance for X(λ) = B·diag(λ)·K over lo ≤ λ ≤ hi (what

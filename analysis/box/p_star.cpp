@@ -33,6 +33,7 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   auto record_fail = [&](double p, const VerifyResult& v) {
     r.p_fail = p;
     r.p_fail_refuted = v.status == VerifyStatus::Counterexample;
+    r.p_fail_budget_exhausted = v.status == VerifyStatus::Undecided && v.budget_exhausted;
     r.counterexample = v.counterexample;
     r.failing = v.failing;
   };
@@ -69,6 +70,10 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   r.message = fmt::format("{}: proven for p = {:.6f}, {} at p = {:.6f} ({}); bisection tolerance {}",
                           describe(condition), lo, r.p_fail_refuted ? "refuted" : "undecided", hi, to_string(r.failing),
                           options.tolerance);
+  if (r.p_fail_budget_exhausted)
+    r.message += fmt::format("; the box budget of {} boxes per test ran out at p = {:.6f}, so p* is a lower bound that "
+                             "a larger budget may raise",
+                             options.max_boxes, hi);
   return r;
 }
 

@@ -46,6 +46,9 @@ struct PStarResult {
   /// refuted by a counterexample; if it was only undecided, the true p* may exceed it).
   double p_fail = 0.0;
   bool p_fail_refuted = false;     ///< p_fail has a proven counterexample
+  /// p_fail is undecided because the test's box budget (PStarOptions::max_boxes) ran out: the
+  /// true p* may lie well above p_star, which the messages say.
+  bool p_fail_budget_exhausted = false;
   Eigen::VectorXd counterexample;  ///< λ at p_fail
   BoxCheck failing = BoxCheck::None;  ///< the failing condition at p_fail
   double tolerance = 0.0;

@@ -175,6 +175,34 @@ TEST_CASE("p* bracket: proven below, a real counterexample above", "[envelope]")
   CHECK_FALSE(ev.evaluate(p.counterexample).dominance_passed());
 }
 
+TEST_CASE("p* with a box budget that runs out says so, and is below the p* of the full budget", "[envelope]") {
+  const Scenario s = load_preset("bantam");
+  const EnvelopeAnalyzer an(s);
+  const PStarResult full = an.p_star(BoxCondition::Dominance);
+  REQUIRE(full.status == PStarStatus::Bracketed);
+  CHECK_FALSE(full.p_fail_budget_exhausted);
+  int exhausted = 0;
+  for (long budget : {1L, 2L, 4L, 8L}) {
+    PStarOptions o;
+    o.max_boxes = budget;
+    const PStarResult small = an.p_star(BoxCondition::Dominance, o);
+    INFO("max_boxes = " << budget);
+    // What a small budget proves, the full one proves too: never a larger p*.
+    CHECK(small.p_star <= full.p_star);
+    if (small.status != PStarStatus::Bracketed) continue;
+    // An undecided end that is not a counterexample is the budget's (or the rounding limit's):
+    // the budget's is named.
+    if (small.p_fail_budget_exhausted) {
+      ++exhausted;
+      CHECK_FALSE(small.p_fail_refuted);
+      CHECK_THAT(small.message, Catch::Contains("box budget of " + std::to_string(budget)));
+      // A box the small budget could not decide is decided by the full one at the same p.
+      CHECK(an.verify(deviation_box(s, small.p_fail), BoxCondition::Dominance).status != VerifyStatus::Undecided);
+    }
+  }
+  CHECK(exhausted > 0);
+}
+
 TEST_CASE("the sweep does not depend on the thread count", "[envelope]") {
   const Scenario s = load_preset("bantam");
   const EnvelopeAnalyzer an(s);
