@@ -15,16 +15,26 @@ nlohmann::json search_json(const RobustnessSearch& s) {
   return {{"largest_passing", number_or_null(s.largest_passing)},
           {"smallest_failing", number_or_null(s.smallest_failing)},
           {"limit", s.limit},
+          {"spectral_radius", number_or_null(s.spectral_radius)},
           {"bracketed", s.bracketed()}};
 }
 
 /// "0.0123 s (fails at 0.0125 s)", "at least 1 s (the search limit)", "none (fails at 0)".
 std::string search_text(const RobustnessSearch& s) {
   if (std::isnan(s.largest_passing)) return "none: some case fails even at 0";
+  std::string linear;
+  if (!std::isnan(s.spectral_radius))
+    linear = s.spectral_radius < 1.0
+                 ? fmt::format("; linear part at theta_hat stable there, spectral radius {} per sample",
+                               format_number(s.spectral_radius, 6))
+                 : fmt::format("; linear part at theta_hat UNSTABLE there (spectral radius {} per sample): the cases "
+                               "converged over the horizon only",
+                               format_number(s.spectral_radius, 6));
   if (std::isnan(s.smallest_failing))
-    return fmt::format("at least {} s (every case converges up to the search limit)", format_number(s.largest_passing, 4));
-  return fmt::format("{} s (some case fails at {} s)", format_number(s.largest_passing, 4),
-                     format_number(s.smallest_failing, 4));
+    return fmt::format("at least {} s (every case converges up to the search limit){}", format_number(s.largest_passing, 4),
+                       linear);
+  return fmt::format("{} s (some case fails at {} s){}", format_number(s.largest_passing, 4),
+                     format_number(s.smallest_failing, 4), linear);
 }
 
 }  // namespace

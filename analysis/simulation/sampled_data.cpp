@@ -7,10 +7,12 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "analysis/simulation/closed_loop.hpp"
 #include "analysis/simulation/run_record.hpp"
 #include "analysis/simulation/step_stability.hpp"
+#include "model/allocation.hpp"
 #include "model/validation.hpp"
 #include "solvers/ode.hpp"
 
@@ -52,6 +54,49 @@ StepStability plant_step_stability(const Scenario& sc, double h) {
 }
 
 }  // namespace
+
+double sampled_spectral_radius(const Scenario& sc, const Eigen::VectorXd& lambda, double Ts, double tau) {
+  const int n = sc.n(), m = sc.m();
+  auto d = static_cast<long>(std::floor(tau / Ts));
+  double r = tau - static_cast<double>(d) * Ts;
+  if (r >= Ts) {  // rounding
+    ++d;
+    r = 0.0;
+  }
+  r = std::max(r, 0.0);
+  const long size = 2L * n + (d + 1) * m;
+  if (size > kMaxSampledMapSize) return std::numeric_limits<double>::quiet_NaN();
+  // u_k = F [x_k; ∫e_k]
+  Eigen::MatrixXd F(m, 2 * n);
+  const Eigen::VectorXd ks1 = sc.gains.k_s.array() + 1.0;
+  F.leftCols(n) = -(lambda.asDiagonal() * allocation_matrix(sc) * ks1.asDiagonal());
+  F.rightCols(n) = sc.gains.gamma * F.leftCols(n);
+  auto propagators = [&](double h) {  // Φ(h), Γ(h)
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+    M.topLeftCorner(n, n) = sc.A;
+    M.topRightCorner(n, m) = sc.B;
+    const Eigen::MatrixXd E = (M * h).exp();
+    return std::pair<Eigen::MatrixXd, Eigen::MatrixXd>{E.topLeftCorner(n, n), E.topRightCorner(n, m)};
+  };
+  const auto [Phi, G] = propagators(Ts);
+  const auto [Phi_r, G_r] = propagators(r);
+  const auto [Phi_rest, G_rest] = propagators(Ts - r);
+  (void)G;
+  (void)Phi_r;
+  // z = [x; ∫e; q_0 … q_d], q_j = u_{k−1−j}.
+  const auto N = static_cast<Eigen::Index>(size);
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(N, N);
+  auto q = [&](long j) { return static_cast<Eigen::Index>(2 * n + j * m); };
+  Z.topLeftCorner(n, n) = Phi;
+  Z.block(0, q(d), n, m) += Phi_rest * G_r;  // u_{k−d−1} on [t_k, t_k + r)
+  if (d == 0) Z.topLeftCorner(n, 2 * n) += G_rest * F;  // u_k on [t_k + r, t_{k+1})
+  else Z.block(0, q(d - 1), n, m) += G_rest;            // u_{k−d}
+  Z.block(n, 0, n, n) = Ts * Eigen::MatrixXd::Identity(n, n);  // ∫e += T_s e_k
+  Z.block(n, n, n, n) = Eigen::MatrixXd::Identity(n, n);
+  Z.block(q(0), 0, m, 2 * n) = F;  // the command of this sample joins the queue
+  for (long j = 1; j <= d; ++j) Z.block(q(j), q(j - 1), m, m) = Eigen::MatrixXd::Identity(m, m);
+  return Z.eigenvalues().cwiseAbs().maxCoeff();
+}
 
 double effective_sample_period(const Scenario& sc, const SimulationSettings& settings) {
   return sc.controller.sample_period > 0.0 ? sc.controller.sample_period : rk4_run_step(settings);

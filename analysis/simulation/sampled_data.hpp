@@ -27,6 +27,18 @@ namespace sjacert {
 SimulationResult simulate_sampled(const Scenario& scenario, const SjaParameters& theta_true,
                                   const SimulationOptions& options);
 
+/// The spectral radius of the one-sample map of the sampled loop's linear part at λ = θ1*/θ̂1:
+/// the guard (6) inactive, the sign term of μ1 and the exogenous inputs (reference, gust, the
+/// offset of (2)) removed, so that u_k = −ΛK(k_s + I)(e_k + γ∫e_k).  With τ = d·T_s + r
+/// (0 ≤ r < T_s) the command of sample k − d − 1 acts on [t_k, t_k + r) and that of k − d on
+/// [t_k + r, t_{k+1}), so over one sample x_{k+1} = Φ(T_s) x_k + Φ(T_s − r) Γ(r) u_{k−d−1} +
+/// Γ(T_s − r) u_{k−d} (Φ(h) = e^{Ah}, Γ(h) = ∫₀ʰ e^{As} ds B, from one exponential of the
+/// augmented matrix); the state is [x; ∫e; the d + 1 commands on their way].  Below 1 the linear
+/// part is stable; NaN when the state would exceed kMaxSampledMapSize (a delay of very many samples).
+double sampled_spectral_radius(const Scenario& scenario, const Eigen::VectorXd& lambda, double sample_period,
+                               double delay);
+inline constexpr int kMaxSampledMapSize = 600;
+
 /// The sample period the computer runs at: controller.sample_period, or the RK4 step when it is
 /// 0 (a delay alone).
 double effective_sample_period(const Scenario& scenario, const SimulationSettings& settings);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/simulation/sampled_data.hpp"
 #include "analysis/simulation/step_stability.hpp"
 #include "model/validation.hpp"
 
@@ -106,6 +107,14 @@ SampledRobustnessResult sampled_robustness(const Scenario& scenario, const Sampl
                       [&](double v) { return std::pair{v, scenario.controller.delay}; });
   r.delay = p.search("delay", step, delay_limit,
                      [&](double v) { return std::pair{scenario.controller.sample_period, v}; });
+  // The linear part at θ̂ at each largest value (the computer at the RK4 step when T_s = 0).
+  const Eigen::VectorXd nominal = Eigen::VectorXd::Ones(scenario.m());
+  auto radius = [&](double period, double delay) {
+    if (std::isnan(period) || std::isnan(delay)) return kNaN;
+    return sampled_spectral_radius(scenario, nominal, period > 0.0 ? period : step, delay);
+  };
+  r.period.spectral_radius = radius(r.period.largest_passing, scenario.controller.delay);
+  r.delay.spectral_radius = radius(scenario.controller.sample_period, r.delay.largest_passing);
   r.guarantee = fmt::format(
       "sampled ({} cases, seed {} (Monte Carlo draws); values probed by doubling from the RK4 step {:g} s, then {} "
       "bisections): a case or a value between the probes may fail, and a run converges over its horizon only (a "

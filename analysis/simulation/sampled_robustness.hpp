@@ -11,6 +11,7 @@
 /// value, between two probes, is not looked for.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct RobustnessSearch {
   /// and largest_passing is the limit, a lower bound only).
   double smallest_failing = 0.0;
   double limit = 0.0;
+  /// sampled_spectral_radius of the linear part at θ̂ at largest_passing (NaN when not
+  /// computed): at or above 1 the linear part is unstable there, and the cases converged over the
+  /// horizon only, from a small start.
+  double spectral_radius = std::numeric_limits<double>::quiet_NaN();
   bool bracketed() const;
 };
 

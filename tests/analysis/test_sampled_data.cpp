@@ -276,3 +276,41 @@ TEST_CASE("robustness brackets the sample period where the discrete-time loop lo
   }
   CHECK(bracketed >= 3);
 }
+
+TEST_CASE("the spectral radius of the sampled linear part: the one-sample map, and the decay of the exact loop",
+          "[simulation][sampled][robustness]") {
+  std::mt19937_64 gen(82);
+  int compared = 0, decays = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    Scenario s = moderate(gen, trial);
+    s.gains.beta.setZero();
+    s.reference.input.kind = ReferenceInput::Kind::Zero;
+    s.xm0.setZero();
+    s.x0 = Eigen::VectorXd::Constant(s.n(), 1e-6);  // the guard stays inactive
+    const Eigen::VectorXd nominal = Eigen::VectorXd::Ones(s.m());
+    INFO("trial " << trial << ", n = " << s.n() << ", m = " << s.m());
+    for (double Ts : {0.01, 0.03, 0.06}) {
+      // Without a delay: the map of the test built by differences of exact propagation (it also
+      // carries x_m, whose modes e^{A_m T_s} lie inside the unit disc).
+      const double rho = sampled_spectral_radius(s, nominal, Ts, 0.0);
+      const double rho_m = (s.reference.A_m * Ts).exp().eigenvalues().cwiseAbs().maxCoeff();
+      CHECK_THAT(std::max(rho, rho_m), Catch::WithinRel(one_sample_spectral_radius(s, Ts), 1e-9));
+      ++compared;
+      // With delays shorter and longer than a sample: the exact loop decays at the rate ρ per
+      // sample (measured over 300 samples, where a dominant complex pair's phase moves the
+      // estimate by a few per cent at most).
+      for (double delay : {0.37 * Ts, 1.6 * Ts}) {
+        const double r = sampled_spectral_radius(s, nominal, Ts, delay);
+        if (!(r < 0.97 && r > 0.3)) continue;
+        const ExactSampledLoop exact(s, s.theta_hat, Ts, delay);
+        const double T1 = 100 * Ts, T2 = 400 * Ts;
+        const double measured = std::pow(exact.final_error(T2).norm() / exact.final_error(T1).norm(), 1.0 / 300.0);
+        INFO("T_s = " << Ts << ", delay = " << delay << ", rho = " << r << ", measured " << measured);
+        CHECK_THAT(measured, Catch::WithinRel(r, 0.03));
+        ++decays;
+      }
+    }
+  }
+  CHECK(compared == 18);
+  CHECK(decays >= 6);
+}
