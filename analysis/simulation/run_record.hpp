@@ -4,6 +4,8 @@
 /// the sampled-data loop (sampled_data.cpp), so that both summarise a run the same way.
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 
 #include <Eigen/Dense>
@@ -78,6 +80,22 @@ struct SummaryAccumulator {
     if (u_limit.size()) s.u_limit_use = std::max(s.u_limit_use, (sig.u.array().abs() / u_limit.array()).maxCoeff());
     if (v_limit.size()) s.v_limit_use = std::max(s.v_limit_use, (sig.v.array() / v_limit.array()).maxCoeff());
     if (sig.clipped.any()) s.clipped_time += h;
+  }
+
+  /// The run's last numbers: ‖e‖ at the end (which enters the tail and the maximum) when it
+  /// completed, +∞ otherwise; the RMS over [0, end_time].
+  SimulationSummary finish(bool completed, double final_error, double end_time) {
+    if (completed) {
+      s.final_error = final_error;
+      s.tail_max_error = std::max(s.tail_max_error, s.final_error);
+      s.max_error = std::max(s.max_error, s.final_error);
+    } else {
+      s.final_error = std::numeric_limits<double>::infinity();
+      s.tail_max_error = std::numeric_limits<double>::infinity();
+    }
+    s.end_time = end_time;
+    s.rms_error = end_time > 0.0 ? std::sqrt(sum_sq / end_time) : 0.0;
+    return s;
   }
 };
 

@@ -222,16 +222,9 @@ SimulationResult simulate_sampled(const Scenario& sc, const SjaParameters& theta
     held_signals.f = loop.signals().f;
     next_record = t;  // force the final sample
     observe(t);
-    acc.s.final_error = held_signals.e.norm();
-    acc.s.tail_max_error = std::max(acc.s.tail_max_error, acc.s.final_error);
-    acc.s.max_error = std::max(acc.s.max_error, acc.s.final_error);
-  } else {
-    acc.s.final_error = std::numeric_limits<double>::infinity();
-    acc.s.tail_max_error = std::numeric_limits<double>::infinity();
   }
-  acc.s.end_time = t;
-  acc.s.rms_error = t > 0.0 ? std::sqrt(acc.sum_sq / t) : 0.0;
-  result.summary = acc.s;
+  const bool completed = result.status == SimulationStatus::Completed;
+  result.summary = acc.finish(completed, completed ? held_signals.e.norm() : 0.0, t);
   recorder.finish();
   return result;
 }
