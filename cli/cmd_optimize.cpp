@@ -75,18 +75,20 @@ class OptimizeProgress {
     if (process_rank() != 0) return;  // under MPI rank 0 alone reports
     if (p.stage == GainOptimizationStage::Start) {
       per_evaluation_ = elapsed;
-      const double validation = 2.0 * elapsed * static_cast<double>(validate_) / static_cast<double>(train_);
+    } else if (p.stage == GainOptimizationStage::Certificate) {
       std::fprintf(stderr,
-                   "optimize: one evaluation (%lld training cases) took %.2f s; the budget of %d evaluations and "
-                   "the validation (2 x %lld cases) will take about %.0f s\n",
-                   static_cast<long long>(train_), elapsed, budget_, static_cast<long long>(validate_),
-                   elapsed * (budget_ - 1) + validation);
+                   "optimize: one evaluation (%lld training cases) took %.2f s and the start's certificate (p* "
+                   "included) %.2f s; the budget of %d evaluations, the validation (2 x %lld cases)%s will take "
+                   "about %.0f s\n",
+                   static_cast<long long>(train_), per_evaluation_, p.certificate_seconds, budget_,
+                   static_cast<long long>(validate_), p.certificate_repeated ? " and the best's certificate" : "",
+                   estimated_seconds_left(p, per_evaluation_, per_evaluation_ + p.evaluation_certificate_seconds,
+                                          train_, validate_));
       search_start_ = now_seconds();
     } else if (p.stage == GainOptimizationStage::Search && live_) {
       const int done = std::max(1, p.evaluations - 1);
       const double rate = (now_seconds() - search_start_) / done;
-      const double left = rate * std::max(0, budget_ - p.evaluations) +
-                          2.0 * per_evaluation_ * static_cast<double>(validate_) / static_cast<double>(train_);
+      const double left = estimated_seconds_left(p, per_evaluation_, rate, train_, validate_);
       std::fprintf(stderr, "\roptimize %d/%d  best cost %.5g  worst violation %.3g  ~%.0f s left   ", p.evaluations,
                    budget_, p.best_cost, p.best_violation, left);
     } else if (p.stage == GainOptimizationStage::Validation && live_) {

@@ -265,6 +265,7 @@ MinorBoxMinimum leading_minor_box_minimum(const Eigen::MatrixXd& B, const Eigen:
   MinorBoxMinimum out;
   out.minimum.assign(static_cast<std::size_t>(n), Interval(kInf));
   out.argmin.assign(static_cast<std::size_t>(n), Eigen::VectorXd());
+  std::vector<Interval> vertex(std::size_t{1} << m);
   for (int k = 1; k <= n; ++k) {
     // Coefficients c_J = det B_{1:k,J} · det K_{J,1:k} for every k-subset J (as bit masks).
     std::vector<std::uint32_t> masks;
@@ -284,18 +285,28 @@ MinorBoxMinimum leading_minor_box_minimum(const Eigen::MatrixXd& B, const Eigen:
       masks.push_back(mask);
       coefs.push_back(interval_determinant(Bk, k) * interval_determinant(Kk, k));
     }
-    // Vertex v: bit j set ⇒ λ_j = hi_j.  The true minimum lies in
+    // Vertex v: bit j set ⇒ λ_j = hi_j.  The values at all 2^m vertices by the subset
+    // transform, one coordinate at a time: splitting p = p₀ + λ_j p₁ (p₁ the terms with j ∈ J),
+    // entry J without j becomes p at λ_j = lo_j and entry J ∪ {j} p at λ_j = hi_j.  After
+    // coordinate j, bits below j+1 index vertex choices and the bits above index subsets:
+    // m·2^m interval operations instead of 2^m·C(m,k)·k.  The true minimum lies in
     // [min_v lower(v), min_v upper(v)].
+    std::fill(vertex.begin(), vertex.end(), Interval(0.0));
+    for (std::size_t t = 0; t < masks.size(); ++t) vertex[masks[t]] = coefs[t];
+    for (int j = 0; j < m; ++j) {
+      const std::uint32_t bit = 1u << j;
+      const Interval l(lo(j)), h(hi(j));
+      for (std::uint32_t J = 0; J < (1u << m); ++J) {
+        if (J & bit) continue;
+        const Interval p0 = vertex[J], p1 = vertex[J | bit];
+        vertex[J] = p0 + l * p1;
+        vertex[J | bit] = p0 + h * p1;
+      }
+    }
     double best_lower = kInf, best_upper = kInf, best_point = kInf;
     std::uint32_t best_vertex = 0;
     for (std::uint32_t v = 0; v < (1u << m); ++v) {
-      Interval sum(0.0);
-      for (std::size_t t = 0; t < masks.size(); ++t) {
-        Interval term = coefs[t];
-        for (int j = 0; j < m; ++j)
-          if (masks[t] & (1u << j)) term *= Interval((v & (1u << j)) ? hi(j) : lo(j));
-        sum += term;
-      }
+      const Interval& sum = vertex[v];
       best_lower = std::min(best_lower, sum.lo);
       best_upper = std::min(best_upper, sum.hi);
       if (sum.mid() < best_point) {

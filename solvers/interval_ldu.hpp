@@ -108,7 +108,8 @@ struct MinorBoxMinimum {
 
 /// Cauchy–Binet: det X_{1:k,1:k} = Σ_{|J|=k} det B_{1:k,J} det K_{J,1:k} Π_{j∈J} λ_j, a
 /// multilinear polynomial in λ, whose minimum over a box is attained at one of its 2^m
-/// vertices; the coefficients and all vertex values are evaluated in interval arithmetic.
+/// vertices; the coefficients and all vertex values are evaluated in interval arithmetic, the
+/// values by a subset transform in m·2^m operations per minor (m = 16: about a million).
 /// Throws std::invalid_argument for m > 20 (2^m vertices) or mismatched sizes.
 MinorBoxMinimum leading_minor_box_minimum(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K,
                                           const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);

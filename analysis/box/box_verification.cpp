@@ -10,12 +10,55 @@
 #include "analysis/box/rigorous_bounders.hpp"
 #include "model/enum_names.hpp"
 #include "solvers/branch_and_bound.hpp"
+#include "solvers/global_minimize.hpp"
 #include "solvers/interval_ldu.hpp"
 
 namespace sjacert {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Point values of ε for the local search near a hint (Nelder–Mead copes with the kinks of the
+/// minimum in (21)); the evaluations are few, so the search costs far less than one box level.
+constexpr int kHintSearchEvaluations = 60;
+
+/// Fills r and returns true when ε ≤ 0 (or a pivot ≤ 0) is proven at a point found by a local
+/// search of ε from `hint` (clamped into the box).
+bool refute_near(DominanceBounder& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const Eigen::VectorXd& hint,
+                 VerifyResult& r) {
+  const Eigen::Index m = lo.size();
+  if (hint.size() != m) return false;
+  Eigen::VectorXd x = hint.cwiseMax(lo).cwiseMin(hi);
+  // The point value: the midpoint of the thin enclosure; far below anything else where a
+  // pivot is proven non-positive, far above where the factorization cannot be decided.
+  Objective epsilon = [&](const Eigen::Ref<const Eigen::VectorXd>& z) {
+    const LduBoxEnclosure& e = f.at_point(Eigen::VectorXd(z));
+    if (e.pivots == PivotStatus::NotPositive) return -1e300;
+    if (e.pivots != PivotStatus::Positive) return 1e300;
+    return e.epsilon.mid();
+  };
+  GlobalMinimizeOptions go;
+  go.global = GlobalAlgorithm::None;
+  go.local = LocalAlgorithm::NelderMead;
+  go.local_max_evaluations = kHintSearchEvaluations + static_cast<int>(4 * m);
+  go.initial_points = {x};
+  go.local_initial_step = 0.05;
+  Eigen::VectorXd best = x;
+  if (epsilon(x) > 0.0) {
+    const GlobalMinimizeResult g = global_minimize(epsilon, lo, hi, go);
+    best = g.x;
+  }
+  const LduBoxEnclosure& e = f.at_point(best);
+  const bool minors = e.pivots == PivotStatus::NotPositive;
+  if (!minors && !(e.pivots == PivotStatus::Positive && e.epsilon.hi <= 0.0)) return false;
+  r.status = VerifyStatus::Counterexample;
+  r.failing = minors ? BoxCheck::Minors : BoxCheck::Dominance;
+  r.counterexample = best;
+  r.message = fmt::format("{} fails at a point (proven in interval arithmetic), found by a local search from the "
+                          "last counterexample",
+                          to_string(r.failing));
+  return true;
+}
 }  // namespace
 
 std::string_view describe(BoxCondition c) {
@@ -28,7 +71,7 @@ std::string_view describe(BoxCondition c) {
 }
 
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
-                              const Eigen::VectorXd& hi, long max_boxes) {
+                              const Eigen::VectorXd& hi, long max_boxes, const Eigen::VectorXd* hint) {
   VerifyResult r;
   // 1. Minors: exact vertex minimum (Cauchy–Binet) in interval arithmetic.
   const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
@@ -45,12 +88,15 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
     r.message = fmt::format("leading minor {} is <= {:.3g} at a vertex (proven)", worst_k + 1, upper);
     return r;
   }
-  // 2. Dominance (also re-proves the minors inside the LDU enclosure).
+  DominanceBounder f(B, K);
+  // 2. A counterexample near the hint: local search of the point value of ε, then ε ≤ 0
+  // proven by the interval evaluation at the point it ends on.
+  if (hint && refute_near(f, lo, hi, *hint, r)) return r;
+  // 3. Dominance (also re-proves the minors inside the LDU enclosure).
   BranchAndBoundOptions o;
   o.threshold = 0.0;
   o.max_boxes = max_boxes;
   {
-    DominanceBounder f(B, K);
     const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), lo, hi, o);
     r.boxes += b.boxes;
     if (b.status == BranchAndBoundStatus::Counterexample) {
@@ -75,8 +121,9 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
   return r;
 }
 
-VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition condition, long max_boxes) const {
-  VerifyResult r = verify_dominance(scenario_.B, K_, box.lambda_lo, box.lambda_hi, max_boxes);
+VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition condition, long max_boxes,
+                                      const Eigen::VectorXd* dominance_hint) const {
+  VerifyResult r = verify_dominance(scenario_.B, K_, box.lambda_lo, box.lambda_hi, max_boxes, dominance_hint);
   if (r.status != VerifyStatus::Proved) return r;
   if (condition == BoxCondition::Dominance) return r;
   BranchAndBoundOptions o;

@@ -62,7 +62,15 @@ struct VerifyResult {
 
 /// The rigorous test of minors and dominance for X(λ) = B·diag(λ)·K over lo ≤ λ ≤ hi (what
 /// EnvelopeAnalyzer::verify does for BoxCondition::Dominance; it needs only B and K).
+///
+/// `hint`, when given, is a point of the box near which ε ≤ 0 is expected (a p* bisection passes
+/// its last counterexample, mapped into this box).  A local search of ε from it (point values
+/// only) and an interval evaluation at the point where it ends refute the box without the
+/// branch and bound when ε ≤ 0 is proven there; otherwise the branch and bound runs as without
+/// a hint.  A hint never turns a box that would be proven into a failure: a counterexample is a
+/// proof either way.
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
-                              const Eigen::VectorXd& hi, long max_boxes = 400'000);
+                              const Eigen::VectorXd& hi, long max_boxes = 400'000,
+                              const Eigen::VectorXd* hint = nullptr);
 
 }  // namespace sjacert

@@ -51,7 +51,8 @@ class EnvelopeAnalyzer {
 
   /// Rigorous decision: the condition holds on the whole box, or a proven counterexample
   /// (analysis/box/box_verification.cpp).
-  VerifyResult verify(const ParameterBox& box, BoxCondition condition, long max_boxes = 400'000) const;
+  VerifyResult verify(const ParameterBox& box, BoxCondition condition, long max_boxes = 400'000,
+                      const Eigen::VectorXd* dominance_hint = nullptr) const;
 
   /// p* by bisection on p with verify() (analysis/box/p_star.cpp).
   PStarResult p_star(BoxCondition condition, const PStarOptions& options = {}) const;

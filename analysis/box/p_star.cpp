@@ -12,7 +12,7 @@
 namespace sjacert {
 
 PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
-                          const std::function<VerifyResult(double p)>& test_box) {
+                          const std::function<VerifyResult(double p, const PStarHint& last)>& test_box) {
   PStarResult r;
   r.condition = condition;
   r.tolerance = options.tolerance;
@@ -23,8 +23,10 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   const int expected =
       2 + static_cast<int>(std::min(kMaxBisections, std::ceil(std::log2(std::max(1.0, options.max_deviation /
                                                                                         options.tolerance)))));
+  // The last proven counterexample to minors or dominance, for the next test below it.
+  PStarHint last;
   auto test = [&](double p) {
-    const VerifyResult v = test_box(p);
+    const VerifyResult v = test_box(p, last);
     ++r.tests;
     r.boxes += v.boxes;
     if (options.progress) options.progress(std::min(r.tests, expected), expected);
@@ -36,6 +38,11 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
     r.p_fail_budget_exhausted = v.status == VerifyStatus::Undecided && v.budget_exhausted;
     r.counterexample = v.counterexample;
     r.failing = v.failing;
+    const bool dominance = v.failing == BoxCheck::Dominance || v.failing == BoxCheck::Minors;
+    if (v.status == VerifyStatus::Counterexample && dominance && v.counterexample.size() > 0) {
+      last.counterexample = r.counterexample;
+      last.p = p;
+    }
   };
   const VerifyResult v0 = test(0.0);
   if (v0.status != VerifyStatus::Proved) {
@@ -77,16 +84,34 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
   return r;
 }
 
+Eigen::VectorXd PStarHint::mapped(const Eigen::VectorXd& lo_last, const Eigen::VectorXd& hi_last,
+                                   const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const {
+  Eigen::VectorXd x(lo.size());
+  for (Eigen::Index j = 0; j < lo.size(); ++j) {
+    const double w = hi_last(j) - lo_last(j);
+    const double t = w > 0.0 ? (counterexample(j) - lo_last(j)) / w : 0.5;
+    x(j) = std::clamp(lo(j) + t * (hi(j) - lo(j)), lo(j), hi(j));
+  }
+  return x;
+}
+
 PStarResult p_star_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options) {
-  return bisect_p_star(BoxCondition::Dominance, options, [&](double p) {
+  return bisect_p_star(BoxCondition::Dominance, options, [&](double p, const PStarHint& last) {
     const LambdaBounds box = lambda_bounds(B.cols(), p, options.shape);
-    return verify_dominance(B, K, box.lo, box.hi, options.max_boxes);
+    if (!last) return verify_dominance(B, K, box.lo, box.hi, options.max_boxes);
+    const LambdaBounds was = lambda_bounds(B.cols(), last.p, options.shape);
+    const Eigen::VectorXd hint = last.mapped(was.lo, was.hi, box.lo, box.hi);
+    return verify_dominance(B, K, box.lo, box.hi, options.max_boxes, &hint);
   });
 }
 
 PStarResult EnvelopeAnalyzer::p_star(BoxCondition condition, const PStarOptions& options) const {
-  PStarResult r = bisect_p_star(condition, options, [&](double p) {
-    return verify(deviation_box(scenario_, p, options.shape), condition, options.max_boxes);
+  PStarResult r = bisect_p_star(condition, options, [&](double p, const PStarHint& last) {
+    const ParameterBox box = deviation_box(scenario_, p, options.shape);
+    if (!last) return verify(box, condition, options.max_boxes);
+    const ParameterBox was = deviation_box(scenario_, last.p, options.shape);
+    const Eigen::VectorXd hint = last.mapped(was.lambda_lo, was.lambda_hi, box.lambda_lo, box.lambda_hi);
+    return verify(box, condition, options.max_boxes, &hint);
   });
   if (r.status == PStarStatus::FailsAtNominal && condition != BoxCondition::Dominance && beta_min_ <= 0.0)
     r.message += " (the configured beta is zero)";

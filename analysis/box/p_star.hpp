@@ -56,10 +56,23 @@ struct PStarResult {
   long boxes = 0;
 };
 
-/// p* by bisection with `test(p)`, the rigorous test of Θ(p) (see PStarResult).  Throws
-/// InputError when the tolerance is not positive.
+/// The last proven counterexample to minors or dominance of a bisection, at deviation p: a
+/// start for the search of a counterexample in a smaller box (verify_dominance's hint).
+struct PStarHint {
+  Eigen::VectorXd counterexample;  ///< λ in Θ(p); empty before the first one
+  double p = 0.0;
+  explicit operator bool() const { return counterexample.size() > 0; }
+  /// The point at the same relative place in [lo, hi] as the counterexample in [lo_last, hi_last].
+  Eigen::VectorXd mapped(const Eigen::VectorXd& lo_last, const Eigen::VectorXd& hi_last, const Eigen::VectorXd& lo,
+                         const Eigen::VectorXd& hi) const;
+};
+
+/// p* by bisection with `test(p, last)`, the rigorous test of Θ(p) (see PStarResult); `last` is
+/// the bisection's latest counterexample to minors or dominance, which the test may use as a
+/// start to refute Θ(p) quickly (a hint changes the cost, never the verdict of a test that
+/// proves).  Throws InputError when the tolerance is not positive.
 PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
-                          const std::function<VerifyResult(double p)>& test);
+                          const std::function<VerifyResult(double p, const PStarHint& last)>& test);
 
 /// p* for minors and dominance of X(λ) = B·diag(λ)·K (m = B.cols() arrays), by bisection with
 /// verify_dominance.

@@ -1,6 +1,7 @@
 #include "analysis/optimization/gain_optimization.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -26,6 +27,10 @@ namespace {
 
 using namespace gain_search;
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 /// Corners are enumerated only up to this many arrays (2^16 certificate points).
 constexpr int kMaxCornerArrays = 16;
 
@@ -35,6 +40,14 @@ DeviationBox symmetric_box(const Scenario& s, double d) {
 }
 
 }  // namespace
+
+double estimated_seconds_left(const GainOptimizationProgress& p, double study_seconds, double evaluation_seconds,
+                              std::int64_t train_cases, std::int64_t validate_cases) {
+  const double left = static_cast<double>(std::max(0, p.budget - p.evaluations));
+  const double validation = 2.0 * study_seconds * static_cast<double>(validate_cases) /
+                            static_cast<double>(std::max<std::int64_t>(train_cases, 1));
+  return left * evaluation_seconds + validation + (p.certificate_repeated ? p.certificate_seconds : 0.0);
+}
 
 // ------------------------------------------------------------------------------------------
 
@@ -182,9 +195,12 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
   const CertificatePoints which =
       requested_certificate || o.keep_certificate ? o.certificate_points : CertificatePoints::Nominal;
   const std::vector<SjaParameters> points = certificate_points(s, which, res.train_box);
+  const auto certificate_clock = std::chrono::steady_clock::now();
   const std::vector<PointData> start_data = point_data(start_scenario, points);
   const double p_star_start = verified_p_star(s, res.start.K);
   res.certificate_start = summarize_certificate(start_scenario, start_data, which, p_star_start);
+  progress.certificate_seconds = seconds_since(certificate_clock);
+  progress.certificate_repeated = vary_K;
 
   std::vector<ConstraintSpec> specs;
   auto add = [&](ConstraintKind k, ConstraintOrigin origin) {
@@ -228,7 +244,10 @@ GainOptimizationResult optimize_gains(const Scenario& s, const GainOptimizationO
     ++res.evaluations;
     return e;
   };
+  const auto constraint_clock = std::chrono::steady_clock::now();
   const Evaluation start{res.training_start, constraint_values(res.start, start_scenario, start_study)};
+  progress.evaluation_certificate_seconds = vary_K ? seconds_since(constraint_clock) : 0.0;
+  report(GainOptimizationStage::Certificate);
   const double start_violation = violation(start.c);
   progress.best_violation = start_violation;
 

@@ -70,9 +70,10 @@
 namespace sjacert {
 
 /// The stage a progress report comes from.
-enum class GainOptimizationStage { Start, Search, Validation };
-inline constexpr std::array<std::pair<GainOptimizationStage, std::string_view>, 3> kGainOptimizationStageNames{
+enum class GainOptimizationStage { Start, Certificate, Search, Validation };
+inline constexpr std::array<std::pair<GainOptimizationStage, std::string_view>, 4> kGainOptimizationStageNames{
     {{GainOptimizationStage::Start, "start"},
+     {GainOptimizationStage::Certificate, "certificate"},
      {GainOptimizationStage::Search, "search"},
      {GainOptimizationStage::Validation, "validation"}}};
 constexpr const auto& enum_names(GainOptimizationStage) { return kGainOptimizationStageNames; }
@@ -84,7 +85,22 @@ struct GainOptimizationProgress {
   double best_cost = 0.0;     ///< of the best point so far (feasible points first)
   double best_violation = 0.0;  ///< max(0, max_j c_j) at that point (0: feasible)
   int validation_done = 0;    ///< validation studies finished (of 2)
+  /// From the Certificate stage on (measured wall time): the start's certificate (its point
+  /// data and the verified p*, an interval branch and bound whose cost grows with the arrays) ...
+  double certificate_seconds = 0.0;
+  /// ... which the best tuning repeats at the end when the allocation is searched;
+  bool certificate_repeated = false;
+  /// ... and what every further evaluation adds to its training study (point data and the
+  /// vertex p* estimate when the allocation is searched; 0 otherwise).
+  double evaluation_certificate_seconds = 0.0;
 };
+
+/// The time the rest of the run takes: the evaluations left, each of evaluation_seconds (a
+/// training study of study_seconds plus its certificate work), the two validation studies (each
+/// validate/train training studies) and, when the allocation is searched, the best's
+/// certificate (p.certificate_seconds again).
+double estimated_seconds_left(const GainOptimizationProgress& p, double study_seconds, double evaluation_seconds,
+                              std::int64_t train_cases, std::int64_t validate_cases);
 
 struct GainOptimizationOptions {
   OptimizeSettings problem;        ///< bounds, weights, constraints and case sets ([optimize])

@@ -175,6 +175,53 @@ TEST_CASE("p* bracket: proven below, a real counterexample above", "[envelope]")
   CHECK_FALSE(ev.evaluate(p.counterexample).dominance_passed());
 }
 
+TEST_CASE("p* from counterexample hints equals p* from the branch and bound alone, and every refutation is real",
+          "[envelope]") {
+  // Second method: the same bisection whose tests ignore the hint (the branch and bound decides
+  // every box), over random scenarios of 2 and 3 states.
+  std::mt19937_64 gen(77);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int hinted_refutations = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Scenario s = random_scenario(gen, trial % 2 == 0);
+    const EnvelopeAnalyzer an(s);
+    const PStarOptions o;
+    const PStarResult hinted = an.p_star(BoxCondition::Dominance, o);
+    const PStarResult plain = bisect_p_star(BoxCondition::Dominance, o, [&](double p, const PStarHint&) {
+      return an.verify(deviation_box(s, p, o.shape), BoxCondition::Dominance, o.max_boxes);
+    });
+    INFO("trial " << trial);
+    CHECK(hinted.status == plain.status);
+    CHECK(hinted.p_star == plain.p_star);
+    CHECK(hinted.p_fail == plain.p_fail);
+    CHECK(hinted.tests == plain.tests);
+    CHECK(hinted.boxes <= plain.boxes);
+    if (hinted.p_fail_refuted) {
+      const ParameterBox box = deviation_box(s, hinted.p_fail);
+      CHECK((hinted.counterexample.array() >= box.lambda_lo.array()).all());
+      CHECK((hinted.counterexample.array() <= box.lambda_hi.array()).all());
+      PointEvaluator ev(s);
+      CHECK_FALSE(ev.evaluate(hinted.counterexample).dominance_passed());
+    }
+    // Any hint, even a random one, leaves a proof a proof and a refutation a refutation.
+    for (double p : {0.5 * hinted.p_star, hinted.p_star, 0.5 * (hinted.p_star + hinted.p_fail), hinted.p_fail}) {
+      const ParameterBox box = deviation_box(s, p);
+      Eigen::VectorXd hint(s.m());
+      for (Eigen::Index j = 0; j < s.m(); ++j)
+        hint(j) = box.lambda_lo(j) + u(gen) * (box.lambda_hi(j) - box.lambda_lo(j));
+      const VerifyResult with = an.verify(box, BoxCondition::Dominance, 400'000, &hint);
+      const VerifyResult without = an.verify(box, BoxCondition::Dominance);
+      CHECK((with.status == VerifyStatus::Proved) == (without.status == VerifyStatus::Proved));
+      if (with.status == VerifyStatus::Counterexample && with.boxes == 0) {
+        ++hinted_refutations;
+        PointEvaluator ev(s);
+        CHECK_FALSE(ev.evaluate(with.counterexample).dominance_passed());
+      }
+    }
+  }
+  CHECK(hinted_refutations > 0);
+}
+
 TEST_CASE("p* with a box budget that runs out says so, and is below the p* of the full budget", "[envelope]") {
   const Scenario s = load_preset("bantam");
   const EnvelopeAnalyzer an(s);
@@ -290,7 +337,7 @@ TEST_CASE("p* bisection ends for a tolerance below the spacing of doubles", "[en
   const double edge = 0.3;
   PStarOptions o;
   o.tolerance = 1e-300;
-  const PStarResult r = bisect_p_star(BoxCondition::Dominance, o, [&](double p) {
+  const PStarResult r = bisect_p_star(BoxCondition::Dominance, o, [&](double p, const PStarHint&) {
     VerifyResult v;
     v.status = p <= edge ? VerifyStatus::Proved : VerifyStatus::Counterexample;
     return v;

@@ -357,6 +357,45 @@ TEST_CASE("the same seeds give bit-identical gains for any thread count", "[anal
   CHECK_FALSE((e.best.gains.k_s == a.best.gains.k_s && e.best.gains.beta == a.best.gains.beta));
 }
 
+TEST_CASE("the progress reports the start's certificate before the search, and the time left counts the p* work",
+          "[analysis][optimize]") {
+  Configuration c = load_preset_configuration("bantam");
+  for (const bool vary : {false, true}) {
+    GainOptimizationOptions o = gain_optimization_options(c.run);
+    o.simulation.horizon = 2.0;
+    o.problem.train_cases = 3;
+    o.problem.validate_cases = 3;
+    o.problem.vary_allocation = vary;
+    o.budget = 4;
+    std::vector<GainOptimizationStage> stages;
+    GainOptimizationProgress at_certificate;
+    o.progress = [&](const GainOptimizationProgress& p) {
+      stages.push_back(p.stage);
+      if (p.stage == GainOptimizationStage::Certificate) at_certificate = p;
+    };
+    (void)optimize_gains(c.scenario, o);
+    REQUIRE(stages.size() >= 4);
+    CHECK(stages[0] == GainOptimizationStage::Start);
+    CHECK(stages[1] == GainOptimizationStage::Certificate);
+    CHECK(std::count(stages.begin(), stages.end(), GainOptimizationStage::Certificate) == 1);
+    CHECK(stages[stages.size() - 2] == GainOptimizationStage::Validation);
+    CHECK(at_certificate.evaluations == 1);
+    CHECK(at_certificate.certificate_seconds >= 0.0);
+    CHECK(at_certificate.certificate_repeated == vary);
+    if (!vary) CHECK(at_certificate.evaluation_certificate_seconds == 0.0);
+  }
+  // The estimate, in closed form: 7 evaluations left of 2 + 0.5 s, validation 2 x (3/2) x 2 s,
+  // and the best's certificate again (3 s) only when it is repeated.
+  GainOptimizationProgress p;
+  p.budget = 8;
+  p.evaluations = 1;
+  p.certificate_seconds = 3.0;
+  p.certificate_repeated = true;
+  CHECK(estimated_seconds_left(p, 2.0, 2.5, 2, 3) == Approx(7 * 2.5 + 6.0 + 3.0));
+  p.certificate_repeated = false;
+  CHECK(estimated_seconds_left(p, 2.0, 2.5, 2, 3) == Approx(7 * 2.5 + 6.0));
+}
+
 TEST_CASE("the validation figures are those of a fresh Monte Carlo run with the printed gains", "[analysis][optimize]") {
   const Configuration c = load_preset_configuration("bantam");
   GainOptimizationOptions o = gain_optimization_options(c.run);

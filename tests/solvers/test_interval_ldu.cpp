@@ -1,5 +1,7 @@
 // Interval LDU: enclosures contain the point factorization's values at random members of the
 // box and at a point, enclosures shrink with the box, Cauchy–Binet minima match the vertices.
+#include <cstdint>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -200,6 +202,39 @@ TEST_CASE("Cauchy–Binet minor minima agree with vertex evaluation and bound ra
         for (int j = 0; j < m; ++j) lambda(j) = lo(j) + u(gen) * (hi(j) - lo(j));
         CHECK(product(p.B, lambda, p.K).topLeftCorner(k, k).determinant() >= bound.lo - 1e-12);
       }
+    }
+  }
+}
+
+TEST_CASE("the vertex minimum of every leading minor equals a brute-force minimum over all vertices",
+          "[interval_ldu]") {
+  // Second method: each of the 2^m vertices' k×k determinant by Eigen's LU, n = 1 included,
+  // boxes of unequal widths, m up to 11.
+  std::mt19937_64 gen(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % 4, m = n + trial % 8;
+    const Problem p = random_problem(gen, n, m);
+    Eigen::VectorXd lo(m), hi(m);
+    for (int j = 0; j < m; ++j) {
+      lo(j) = 0.2 + 0.7 * u(gen);
+      hi(j) = lo(j) + 0.8 * u(gen);
+    }
+    const MinorBoxMinimum mm = leading_minor_box_minimum(p.B, p.K, lo, hi);
+    for (int k = 1; k <= n; ++k) {
+      double brute = std::numeric_limits<double>::infinity(), scale = 0.0;
+      for (std::uint32_t v = 0; v < (1u << m); ++v) {
+        Eigen::VectorXd lambda(m);
+        for (int j = 0; j < m; ++j) lambda(j) = (v & (1u << j)) ? hi(j) : lo(j);
+        const double d = product(p.B, lambda, p.K).topLeftCorner(k, k).determinant();
+        brute = std::min(brute, d);
+        scale = std::max(scale, std::abs(d));
+      }
+      const Interval bound = mm.minimum[static_cast<std::size_t>(k - 1)];
+      const double tol = 1e-12 * std::max(1.0, scale);
+      CHECK(bound.lo <= brute + tol);
+      CHECK(bound.hi >= brute - tol);
+      CHECK(bound.hi - bound.lo <= tol);
     }
   }
 }
