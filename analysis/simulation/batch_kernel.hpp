@@ -44,6 +44,27 @@ struct Grid {
   double divergence_bound = 0.0;
   /// 6 per step: δ and φ (the gust profile) at t_k, t_k + h/2 and t_k + h, in that order.
   const double* inputs = nullptr;
+  /// With Lanes::series: the recording grid k·record_interval, and δ, φ at T for the final
+  /// sample (simulate() evaluates the loop at t = T itself).
+  double record_interval = 0.0;
+  double final_delta = 0.0, final_phi = 0.0;
+};
+
+/// One case's time series, as simulate() records it (Recorder in run_record.hpp): column-major
+/// arrays of `capacity` rows, element (k, i) at [k + i·capacity]; the kernel fills rows
+/// 0 … rows − 1 and sets rows.
+struct LaneSeries {
+  double* t = nullptr;
+  double* x = nullptr;   ///< capacity × n
+  double* xm = nullptr;  ///< capacity × n
+  double* e = nullptr;   ///< capacity × n
+  double* f = nullptr;   ///< capacity × n
+  double* u_d = nullptr; ///< capacity × m
+  double* u = nullptr;   ///< capacity × m
+  double* v = nullptr;   ///< capacity × m
+  std::uint8_t* clipped = nullptr;  ///< capacity × m, 1 = guard active
+  std::int64_t capacity = 0;
+  std::int64_t rows = 0;
 };
 
 /// Per-lane summary, as analysis/simulation/simulation.cpp defines it.
@@ -68,6 +89,7 @@ struct Lanes {
   const double* y0 = nullptr;  ///< count·4n, or null: every case starts at Model::y0
   const double* e0 = nullptr;  ///< count·n, with y0: e(0) = x0 − x_m0 of each case
   LaneSummary* out = nullptr;
+  LaneSeries* series = nullptr;  ///< count, or null: no time series
 };
 
 void run_avx512(const Model& model, const Grid& grid, const Lanes& lanes);

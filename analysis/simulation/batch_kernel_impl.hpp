@@ -232,10 +232,44 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
     r.u_limit_use = u_use;
     r.v_limit_use = v_use;
   };
+  // The time series (simulate()'s observe and Recorder::record): on the grid k·record_interval
+  // (with its tolerance of a millionth of the interval), from the signals of the k1 evaluation.
+  // u_d is recorded as 0.0 + u_d: simulate() starts the sum of (15) at 0.0, so its zero is +0,
+  // which 0.0 + u_d gives for a −0 and leaves every other value as it is.  The clip flag is
+  // u_d ≥ θ̂2 − ε_sat after the guard, which holds exactly when the guard clipped.
+  LaneSeries* series = lanes.series ? lanes.series + first : nullptr;
+  double next_record = 0.0;
+  std::int64_t record_index = 0;
+  auto record = [&](double t, double phi) {
+    for (int l = 0; l < count; ++l) {
+      LaneSeries& r = series[l];
+      if (!running[l] || r.rows >= r.capacity) continue;
+      const std::int64_t k = r.rows++, c = r.capacity;
+      r.t[k] = t;
+      for (int i = 0; i < n; ++i) {
+        r.x[k + i * c] = w.y[i][l];
+        r.xm[k + i * c] = w.y[n + i][l];
+        r.e[k + i * c] = w.e[i][l];
+        r.f[k + i * c] = md.gust_direction[i] * phi;  // (4)
+      }
+      for (int j = 0; j < m; ++j) {
+        const double ud = 0.0 + w.ud[j][l];
+        r.u_d[k + j * c] = ud;
+        r.u[k + j * c] = w.u[j][l];
+        r.v[k + j * c] = md.theta1_hat[j] / (md.theta2_hat[j] - ud);  // (5)
+        r.clipped[k + j * c] = ud >= md.ceiling[j] ? 1 : 0;
+      }
+    }
+  };
   for (std::int64_t k = 0; k < g.steps && live > 0; ++k) {
     const double t = static_cast<double>(k) * h;
     const double* in = g.inputs + 6 * k;
     const Mask<W> clipped = rhs<true>(md, n, m, w, in[0], in[1], w.y, w.k);
+    if (series && t + 1e-6 * g.record_interval >= next_record) {
+      record(t, in[1]);
+      ++record_index;
+      next_record = static_cast<double>(record_index) * g.record_interval;
+    }
     // Summary from the signals at t_k.
     P s = w.e[0] * w.e[0];
     for (int i = 1; i < n; ++i) s = s + w.e[i] * w.e[i];
@@ -297,6 +331,12 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
     }
   }
 
+  // The final sample of the series at T, for the lanes that completed (simulate() evaluates the
+  // loop at t = T and records it whatever the grid).
+  if (series && live > 0) {
+    rhs<true>(md, n, m, w, g.final_delta, g.final_phi, w.y, w.k);
+    record(g.horizon, g.final_phi);
+  }
   // The final sample at T for the lanes that completed: e(T) enters the final, tail and
   // maximum errors (simulate() evaluates the right-hand side at t = T; only e is used).
   for (int l = 0; l < count; ++l) {

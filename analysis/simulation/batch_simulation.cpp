@@ -117,6 +117,8 @@ BatchSimulator::BatchSimulator(const Scenario& scenario, const BatchSimulationOp
         }
       },
       {.threads = options_.threads, .progress = {}});
+  final_delta_ = reference_value(reference, T);
+  final_phi_ = gust_value(gust, T);
 }
 
 BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) const { return run(cases, {}); }
@@ -155,6 +157,30 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
     }
   }
   std::vector<batch_kernel::LaneSummary> lanes(static_cast<std::size_t>(count));
+  result.cases.resize(static_cast<std::size_t>(count));
+  // The series, when recorded: simulate()'s capacity, filled in place by the kernel.
+  const bool recording = options_.recording == SeriesRecording::Record;
+  std::vector<batch_kernel::LaneSeries> series(recording ? static_cast<std::size_t>(count) : 0);
+  if (recording) {
+    const SimulationSettings& cfg = options_.simulation;
+    const auto capacity = static_cast<Eigen::Index>(std::ceil(cfg.horizon / cfg.record_interval - 1e-9)) + 2;
+    const int n = loop_.n();
+    for (int c = 0; c < count; ++c) {
+      TimeSeries& ts = result.cases[static_cast<std::size_t>(c)].series;
+      ts.t.resize(capacity);
+      ts.x.resize(capacity, n);
+      ts.xm.resize(capacity, n);
+      ts.e.resize(capacity, n);
+      ts.f.resize(capacity, n);
+      ts.u_d.resize(capacity, m);
+      ts.u.resize(capacity, m);
+      ts.v.resize(capacity, m);
+      ts.clipped.resize(capacity, m);
+      batch_kernel::LaneSeries& ls = series[static_cast<std::size_t>(c)];
+      ls = {ts.t.data(), ts.x.data(), ts.xm.data(), ts.e.data(), ts.f.data(), ts.u_d.data(), ts.u.data(),
+            ts.v.data(), ts.clipped.data(), capacity, 0};
+    }
+  }
 
   batch_kernel::Grid grid;
   grid.steps = steps_;
@@ -163,6 +189,9 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
   grid.tail_start = options_.simulation.horizon * (1.0 - options_.tail_fraction);
   grid.divergence_bound = options_.simulation.divergence_bound;
   grid.inputs = inputs_.data();
+  grid.record_interval = options_.simulation.record_interval;
+  grid.final_delta = final_delta_;
+  grid.final_phi = final_phi_;
   const batch_kernel::Model model = loop_.view();
   const KernelEntry kernel = entry(kernel_);
 
@@ -184,6 +213,7 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
           ln.e0 = e0.data() + first * loop_.n();
         }
         ln.out = lanes.data() + first;
+        if (recording) ln.series = series.data() + first;
         kernel(model, grid, ln);
         if (options_.progress) {
           const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -193,7 +223,6 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
       },
       {.threads = options_.threads, .progress = {}});
 
-  result.cases.resize(static_cast<std::size_t>(count));
   for (int c = 0; c < count; ++c) {
     const batch_kernel::LaneSummary& l = lanes[static_cast<std::size_t>(c)];
     BatchCaseResult& r = result.cases[static_cast<std::size_t>(c)];
@@ -209,6 +238,13 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
     r.summary.clipped_time = l.clipped_time;
     r.summary.end_time = l.end_time;
     r.summary.steps = l.steps;
+    if (recording) {  // Recorder::finish
+      const Eigen::Index rows = series[static_cast<std::size_t>(c)].rows;
+      TimeSeries& ts = r.series;
+      ts.t.conservativeResize(rows);
+      for (auto* M : {&ts.x, &ts.xm, &ts.e, &ts.u_d, &ts.u, &ts.v, &ts.f}) M->conservativeResize(rows, Eigen::NoChange);
+      ts.clipped.conservativeResize(rows, Eigen::NoChange);
+    }
     if (l.diverged) ++result.diverged;
   }
   result.message = fmt::format("{} cases, {} diverged (RK4, {} steps of {:g} s, {})", count, result.diverged,
@@ -221,10 +257,11 @@ BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const S
   return BatchSimulator(scenario, options).run(cases);
 }
 
-SimulationResult to_simulation_result(const BatchCaseResult& r, const SjaParameters& theta,
+SimulationResult to_simulation_result(BatchCaseResult r, const SjaParameters& theta,
                                       const SimulationSettings& settings, StepStability step_stability) {
   SimulationResult s;
   s.status = r.status;
+  s.series = std::move(r.series);
   s.step_stability = step_stability;
   s.theta = theta;
   s.settings = settings;
@@ -239,17 +276,18 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
                                   const BatchSimulationOptions& options) {
   BatchSimulationOptions one = options;
   one.threads = 1;
-  const BatchSimulationResult r = BatchSimulator(scenario, one).run(std::span(&theta, 1));
-  return to_simulation_result(r.cases.front(), theta, options.simulation,
+  BatchSimulationResult r = BatchSimulator(scenario, one).run(std::span(&theta, 1));
+  return to_simulation_result(std::move(r.cases.front()), theta, options.simulation,
                               RunStepCheck(scenario, options.simulation)(theta));
 }
 
 SimulationResult simulate_case(const Scenario& s, const SjaParameters& theta, SimulationOptions so) {
   so.settings.integrator = resolved_integrator(s, so.settings);
-  if (so.recording == SeriesRecording::Off && so.settings.integrator == Integrator::Rk4) {
+  if (so.settings.integrator == Integrator::Rk4 && !s.controller.sampled()) {
     BatchSimulationOptions bo;
     bo.simulation = so.settings;
     bo.tail_fraction = so.tail_fraction;
+    bo.recording = so.recording;
     return simulate_batched(s, theta, bo);
   }
   return simulate(s, theta, so);

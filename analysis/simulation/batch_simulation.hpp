@@ -7,8 +7,8 @@
 /// scenario's.  Each case's summary is the one simulate() reports with the RK4 integrator and
 /// the same horizon, step, divergence bound and tail fraction, to the bit: both paths perform the
 /// same floating-point operations in the same order (u of (2) in the division-free form of
-/// sja_deflection_through_inverse, no fused multiply-adds).  Only the summary is computed; for a
-/// time series use simulate().
+/// sja_deflection_through_inverse, no fused multiply-adds).  With `recording`, each case also
+/// keeps the time series simulate() records (the same samples, the same bits).
 ///
 /// Guarantees: a case's numbers depend on the case alone, not on the batch size, its position
 /// in the batch, the thread count or the instruction set used (AVX-512, AVX2 or the baseline);
@@ -46,8 +46,10 @@ bool batch_kernel_supported(BatchKernel kernel);
 struct BatchSimulationOptions {
   /// How every case is integrated: RK4 (the only integrator of the batched path) with its
   /// horizon, step (shortened, as in simulate(), so that a whole number of steps spans the
-  /// horizon) and divergence bound; the recording settings are not used (no series).
+  /// horizon) and divergence bound, and with `recording` its record_interval.
   SimulationSettings simulation;
+  /// Record: every case keeps its time series, as simulate() records it.
+  SeriesRecording recording = SeriesRecording::Off;
   /// summary.tail_max_error is over t ≥ (1 − tail_fraction)·T.
   double tail_fraction = ConvergenceCriterion{}.tail_fraction;
   int threads = 0;  ///< 0: every hardware thread
@@ -65,6 +67,7 @@ struct BatchSimulationOptions {
 struct BatchCaseResult {
   SimulationStatus status = SimulationStatus::Completed;
   SimulationSummary summary;  ///< as SimulationResult::summary
+  TimeSeries series;          ///< as SimulationResult::series (empty without recording)
 };
 
 struct BatchSimulationResult {
@@ -104,15 +107,17 @@ class BatchSimulator {
   std::int64_t steps_;
   double h_;
   std::vector<double> inputs_;  // δ, φ at t_k, t_k + h/2, t_k + h, for every step k
+  double final_delta_ = 0.0, final_phi_ = 0.0;  // δ, φ at T, for the final sample of a series
 };
 
 /// BatchSimulator(scenario, options).run(cases).
 BatchSimulationResult simulate_batch(const Scenario& scenario, std::span<const SjaParameters> cases,
                                      const BatchSimulationOptions& options);
 
-/// One case as a SimulationResult (status, simulate()'s message, theta, settings, summary, and
-/// `step_stability`, the case's RunStepCheck; no series).
-SimulationResult to_simulation_result(const BatchCaseResult& result, const SjaParameters& theta,
+/// One case as a SimulationResult (status, simulate()'s message, theta, settings, summary, the
+/// series when recorded (pass the result as an rvalue to move it), and `step_stability`, the
+/// case's RunStepCheck).
+SimulationResult to_simulation_result(BatchCaseResult result, const SjaParameters& theta,
                                       const SimulationSettings& settings, StepStability step_stability);
 
 /// Replays one case through the batched kernel (a batch of one): the same numbers as that case
@@ -122,9 +127,9 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
 
 /// One run as `sjacert simulate` makes it, the choice made here once: the integrator resolved
 /// for the scenario (auto: RK4 where its step is stable over the theta1 box, else the
-/// exponential integrator), and a fixed-step RK4 run without a time series through the batched
-/// kernel (a batch of one), so that a replayed Monte Carlo case gives that case's numbers bit for
-/// bit; every other run through simulate().
+/// exponential integrator), and a fixed-step RK4 run of the continuous controller, with or
+/// without its time series, through the batched kernel (a batch of one), so that a replayed
+/// Monte Carlo case gives that case's numbers bit for bit; every other run through simulate().
 SimulationResult simulate_case(const Scenario& scenario, const SjaParameters& theta, SimulationOptions options);
 
 }  // namespace sjacert

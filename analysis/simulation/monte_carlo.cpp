@@ -132,10 +132,10 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
 
   // auto is decided once for the study (over the scenario's θ1 box), so every case uses one method.
   const Integrator method = resolved_integrator(s, options.simulation);
-  if (method == Integrator::Rk4 && options.recording == SeriesRecording::Off && !s.controller.sampled()) {
-    // Summaries only, at a fixed step, of the continuous controller: the batched kernel, one case per SIMD lane, which gives
-    // each case the numbers simulate() gives it (analysis/simulation/batch_simulation.hpp), whatever the
-    // other cases of its batch.
+  if (method == Integrator::Rk4 && !s.controller.sampled()) {
+    // At a fixed step, the continuous controller: the batched kernel, one case per SIMD lane, which gives each
+    // case the summary and the time series simulate() gives it (analysis/simulation/batch_simulation.hpp),
+    // whatever the other cases of its batch.
     std::vector<SjaParameters> thetas(static_cast<std::size_t>(count));
     threads_used = parallel_for(
         count,
@@ -149,13 +149,14 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
     batch.tail_fraction = criterion.tail_fraction;
     batch.threads = threads;
     batch.progress = options.progress;
-    const BatchSimulationResult simulated = simulate_batch(s, thetas, batch);
+    batch.recording = options.recording;
+    BatchSimulationResult simulated = simulate_batch(s, thetas, batch);
     const RunStepCheck step_check(s, batch.simulation);  // what simulate() checks for each case
     for (std::int64_t i = 0; i < count; ++i) {
       const auto j = static_cast<std::size_t>(i);
       MonteCarloCase& c = out[j];
       describe(c, first + i, thetas[j]);
-      c.simulation = to_simulation_result(simulated.cases[j], thetas[j], batch.simulation, step_check(thetas[j]));
+      c.simulation = to_simulation_result(std::move(simulated.cases[j]), thetas[j], batch.simulation, step_check(thetas[j]));
       judge(c);
     }
     return out;

@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "analysis/simulation/batch_simulation.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
+#include "analysis/simulation/sampled_data.hpp"
 #include "analysis/simulation/simulation.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
@@ -446,4 +448,89 @@ TEST_CASE("the Monte Carlo study runs the batched kernel; case K replays alone",
   const MonteCarloResult with_series = run_monte_carlo(s, o);
   CHECK(with_series.cases[1].simulation.series.samples() > 0);
   check_same_bits(with_series.cases[1].simulation.summary, r.cases[1].simulation.summary);
+}
+
+namespace {
+
+/// Every matrix of two series, bit for bit (memcmp, so that −0 and +0 differ).
+template <typename M>
+bool same_bits(const M& a, const M& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(typename M::Scalar) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+void check_same_series(const TimeSeries& a, const TimeSeries& b) {
+  CHECK(a.samples() == b.samples());
+  CHECK(same_bits(a.t, b.t));
+  CHECK(same_bits(a.x, b.x));
+  CHECK(same_bits(a.xm, b.xm));
+  CHECK(same_bits(a.e, b.e));
+  CHECK(same_bits(a.f, b.f));
+  CHECK(same_bits(a.u_d, b.u_d));
+  CHECK(same_bits(a.u, b.u));
+  CHECK(same_bits(a.v, b.v));
+  CHECK(same_bits(a.clipped, b.clipped));
+}
+
+}  // namespace
+
+TEST_CASE("recorded on the batched kernel, every case's time series is simulate()'s, bit for bit",
+          "[analysis][batch]") {
+  // Second method: simulate() with recording, case by case.  Shapes: the two fixed-size
+  // specializations (3, 6) and (4, 6), dynamic sizes (2, 3) and the 1-state loop; gust on and
+  // off; record intervals on and off the step grid; diverging and clipping cases; every kernel.
+  struct Setup {
+    Scenario s;
+    double horizon, record_interval;
+  };
+  std::vector<Setup> setups;
+  setups.push_back({testing::bantam(), 6.0, 1e-2});
+  Scenario calm = testing::bantam();
+  calm.gust.enabled = false;
+  setups.push_back({calm, 3.0, 7e-3});
+  setups.push_back({small_2x3(), 4.0, 2.5e-3});
+  setups.push_back({loop_4x6(), 3.0, 1e-2});
+  setups.push_back({testing::unstable_scalar().scenario, 3.0, 1e-2});
+  for (const Setup& st : setups) {
+    const Scenario& s = st.s;
+    std::vector<SjaParameters> cases = monte_carlo_draws(s, 11, 5);
+    cases[3].theta1 = -s.theta_hat.theta1;  // diverges
+    cases[7].theta1 = 3.0 * s.theta_hat.theta1;  // pushes u_d into the guard
+    for (BatchKernel kernel : supported_kernels()) {
+      BatchSimulationOptions o = batch_for(st.horizon);
+      o.simulation.record_interval = st.record_interval;
+      o.recording = SeriesRecording::Record;
+      o.kernel = kernel;
+      const BatchSimulationResult r = simulate_batch(s, cases, o);
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        INFO(s.name << ", case " << c << ", kernel " << to_string(kernel));
+        SimulationOptions so;
+        so.settings = o.simulation;
+        so.tail_fraction = o.tail_fraction;
+        so.recording = SeriesRecording::Record;
+        const SimulationResult expected = simulate(s, cases[c], so);
+        REQUIRE(expected.series.samples() > 1);
+        CHECK(r.cases[c].status == expected.status);
+        check_same_series(r.cases[c].series, expected.series);
+      }
+    }
+  }
+}
+
+TEST_CASE("simulate_case runs a sampled controller as sampled, with or without its series", "[analysis][batch]") {
+  // The batched kernel is the continuous loop's: a sampled controller must never reach it.
+  Scenario s = testing::bantam();
+  s.controller.sample_period = 0.018;
+  SimulationOptions so;
+  so.settings.horizon = 4.0;
+  for (SeriesRecording rec : {SeriesRecording::Off, SeriesRecording::Record}) {
+    so.recording = rec;
+    const SimulationResult got = simulate_case(s, s.theta_hat, so);
+    const SimulationResult sampled = simulate_sampled(s, s.theta_hat, so);
+    Scenario continuous = s;
+    continuous.controller.sample_period = 0.0;
+    const SimulationResult cont = simulate(continuous, s.theta_hat, so);
+    check_same_bits(got.summary, sampled.summary);
+    CHECK(got.summary.max_error != cont.summary.max_error);
+  }
 }
