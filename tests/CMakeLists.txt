@@ -6,6 +6,7 @@ target_link_libraries(sjacert_catch_main PUBLIC Catch2::Catch2)
 
 add_library(sjacert_test_support INTERFACE)
 target_include_directories(sjacert_test_support INTERFACE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sjacert_test_support INTERFACE fmt::fmt)
 
 # sjacert_add_test(NAME source... [LIBS lib...]): a Catch2 executable registered with ctest,
 # test by test (catch_discover_tests), label "unit" (or LABEL), with a timeout; a test case without
@@ -45,7 +46,7 @@ sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_l
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp
   analysis/test_step_stability.cpp analysis/test_exponential_simulation.cpp analysis/test_physical_limits.cpp
   analysis/test_loop_margins.cpp analysis/test_sampled_data.cpp LIBS sjacert::analysis)
-sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis)
+sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS sjacert::analysis fmt::fmt)
 # Allocation counting replaces the global operator new: a separate executable.
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)

@@ -33,6 +33,8 @@ struct Model {
   const double* u_limit = nullptr;        ///< m, the limit of |u| per array, or null: not set
   const double* v_limit = nullptr;        ///< m, the limit of v per array, or null: not set
   double gamma = 0.0;
+  /// 0: the run-time-size code even for a size of kBatchKernelSizes (the same numbers).
+  int fixed_sizes = 1;
 };
 
 /// The fixed RK4 grid t_k = k·h, k < steps, and the inputs on it.
@@ -91,6 +93,10 @@ struct Lanes {
   LaneSummary* out = nullptr;
   LaneSeries* series = nullptr;  ///< count, or null: no time series
 };
+
+/// The (n, m) compiled with fixed sizes (loops unrolled, the workspace in registers and on the
+/// stack); every other size runs the same operations with run-time sizes.
+inline constexpr int kBatchKernelSizes[][2] = {{3, 6}, {4, 6}, {3, 4}, {3, 8}, {3, 12}, {3, 16}, {4, 8}, {6, 6}, {6, 12}};
 
 void run_avx512(const Model& model, const Grid& grid, const Lanes& lanes);
 void run_avx2(const Model& model, const Grid& grid, const Lanes& lanes);

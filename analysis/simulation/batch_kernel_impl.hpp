@@ -369,14 +369,28 @@ void run_sized(const Model& md, const Grid& g, const Lanes& lanes) {
   }
 }
 
+/// The fixed-size instantiation of kBatchKernelSizes (batch_kernel.hpp) for the model's size,
+/// or the run-time-size one.
+template <unsigned I, int W>
+void dispatch(const Model& md, const Grid& g, const Lanes& lanes) {
+  constexpr unsigned count = sizeof(kBatchKernelSizes) / sizeof(kBatchKernelSizes[0]);
+  if constexpr (I == count) {
+    run_sized<0, 0, W>(md, g, lanes);
+  } else if (!md.fixed_sizes) {
+    run_sized<0, 0, W>(md, g, lanes);
+  } else {
+    constexpr int N = kBatchKernelSizes[I][0], M = kBatchKernelSizes[I][1];
+    if (md.n == N && md.m == M) run_sized<N, M, W>(md, g, lanes);
+    else dispatch<I + 1, W>(md, g, lanes);
+  }
+}
+
 }  // namespace
 
 void SJACERT_BATCH_ENTRY(const Model& model, const Grid& grid, const Lanes& lanes) {
   // Sizes specialized at compile time (the loops unroll and the workspace lives in registers
   // and on the stack); any other size runs the same code with run-time sizes.
-  if (model.n == 3 && model.m == 6) run_sized<3, 6, SJACERT_BATCH_WIDTH>(model, grid, lanes);
-  else if (model.n == 4 && model.m == 6) run_sized<4, 6, SJACERT_BATCH_WIDTH>(model, grid, lanes);
-  else run_sized<0, 0, SJACERT_BATCH_WIDTH>(model, grid, lanes);
+  dispatch<0, SJACERT_BATCH_WIDTH>(model, grid, lanes);
 }
 
 }  // namespace sjacert::batch_kernel

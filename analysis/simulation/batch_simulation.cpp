@@ -66,6 +66,12 @@ bool batch_kernel_supported(BatchKernel k) {
   }
 }
 
+std::vector<std::pair<int, int>> batch_kernel_sizes() {
+  std::vector<std::pair<int, int>> out;
+  for (const auto& nm : batch_kernel::kBatchKernelSizes) out.push_back({nm[0], nm[1]});
+  return out;
+}
+
 void BatchSimulationOptions::validate() const {
   simulation.validate("");
   if (simulation.integrator != Integrator::Rk4)
@@ -192,7 +198,8 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
   grid.record_interval = options_.simulation.record_interval;
   grid.final_delta = final_delta_;
   grid.final_phi = final_phi_;
-  const batch_kernel::Model model = loop_.view();
+  batch_kernel::Model model = loop_.view();
+  model.fixed_sizes = options_.fixed_sizes ? 1 : 0;
   const KernelEntry kernel = entry(kernel_);
 
   // One parallel index per group of lanes; a group's cases are contiguous.

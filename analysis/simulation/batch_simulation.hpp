@@ -43,6 +43,10 @@ constexpr const auto& enum_names(BatchKernel) { return kBatchKernelNames; }
 /// Whether this processor (and this build) can run `kernel` (Auto: always).
 bool batch_kernel_supported(BatchKernel kernel);
 
+/// The (n, m) the kernel is compiled for with fixed sizes (faster); every other size runs with
+/// run-time sizes and the same numbers.
+std::vector<std::pair<int, int>> batch_kernel_sizes();
+
 struct BatchSimulationOptions {
   /// How every case is integrated: RK4 (the only integrator of the batched path) with its
   /// horizon, step (shortened, as in simulate(), so that a whole number of steps spans the
@@ -54,6 +58,9 @@ struct BatchSimulationOptions {
   double tail_fraction = ConvergenceCriterion{}.tail_fraction;
   int threads = 0;  ///< 0: every hardware thread
   BatchKernel kernel = BatchKernel::Auto;
+  /// false: the run-time-size code even for the sizes compiled with fixed sizes
+  /// (batch_kernel_sizes()); the same numbers, slower (for tests and benchmarks).
+  bool fixed_sizes = true;
   /// Called with (finished cases, total) after each group of lanes; from any worker, never
   /// concurrently.
   std::function<void(std::int64_t, std::int64_t)> progress;

@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/simulation/batch_simulation.hpp"
@@ -532,5 +535,45 @@ TEST_CASE("simulate_case runs a sampled controller as sampled, with or without i
     const SimulationResult cont = simulate(continuous, s.theta_hat, so);
     check_same_bits(got.summary, sampled.summary);
     CHECK(got.summary.max_error != cont.summary.max_error);
+  }
+}
+
+
+TEST_CASE("every fixed-size specialization of the kernel, and sizes beside them, follow simulate()",
+          "[analysis][batch]") {
+  std::vector<std::pair<int, int>> sizes;
+  for (const auto& nm : batch_kernel_sizes()) sizes.push_back(nm);
+  sizes.push_back({1, 1});
+  sizes.push_back({3, 5});
+  sizes.push_back({5, 6});
+  for (const auto& [n, m] : sizes) {
+    const Scenario s = testing::shaped_loop(n, m);
+    std::vector<SjaParameters> cases = monte_carlo_draws(s, 5, 3);
+    cases[2].theta1 = 3.0 * s.theta_hat.theta1;  // into the guard
+    BatchSimulationOptions o = batch_for(2.0);
+    o.recording = SeriesRecording::Record;
+    for (BatchKernel kernel : supported_kernels()) {
+      o.kernel = kernel;
+      const BatchSimulationResult r = simulate_batch(s, cases, o);
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        INFO("n = " << n << ", m = " << m << ", case " << c << ", kernel " << to_string(kernel));
+        SimulationOptions so;
+        so.settings = o.simulation;
+        so.tail_fraction = o.tail_fraction;
+        so.recording = SeriesRecording::Record;
+        const SimulationResult expected = simulate(s, cases[c], so);
+        check_close(r.cases[c].summary, expected.summary);
+        if (n <= 3) check_same_bits(r.cases[c].summary, expected.summary);
+        check_same_series(r.cases[c].series, expected.series);
+      }
+      // The fixed-size code and the run-time-size code: the same bits.
+      o.fixed_sizes = false;
+      const BatchSimulationResult d = simulate_batch(s, cases, o);
+      o.fixed_sizes = true;
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        check_same_bits(d.cases[c].summary, r.cases[c].summary);
+        check_same_series(d.cases[c].series, r.cases[c].series);
+      }
+    }
   }
 }

@@ -24,6 +24,7 @@
 #include "model/configuration.hpp"
 #include "model/scenario_io.hpp"
 #include "solvers/parallel_for.hpp"
+#include "support/scenarios.hpp"
 
 using namespace sjacert;
 
@@ -185,6 +186,31 @@ BENCHMARK(BM_BatchedKernel)
                     static_cast<int>(BatchKernel::Generic)},
                    {8, 64}})
     ->ArgNames({"kernel", "cases"})
+    ->Unit(benchmark::kMillisecond);
+
+// The batched kernel at other shapes, one thread, the widest kernel: the fixed-size code
+// (fixed:1) against the run-time-size code (fixed:0) for sizes of batch_kernel_sizes().
+void BM_BatchedKernelShape(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), m = static_cast<int>(state.range(1));
+  const Scenario s = testing::shaped_loop(n, m);
+  BatchSimulationOptions o = batch_options();
+  o.threads = 1;
+  o.fixed_sizes = state.range(2) != 0;
+  const BatchSimulator sim(s, o);
+  std::vector<SjaParameters> thetas;
+  for (int k = 0; k < 64; ++k)
+    thetas.push_back(draw_case(s, scenario_deviation_box(s), 1, static_cast<std::uint64_t>(k)));
+  for (auto _ : state) {
+    BatchSimulationResult r = sim.run(thetas);
+    benchmark::DoNotOptimize(r.cases.front().summary.final_error);
+  }
+  state.SetLabel(std::string(to_string(sim.kernel())));
+  count_case_steps(state, 64);
+}
+BENCHMARK(BM_BatchedKernelShape)
+    ->ArgsProduct({{3}, {8, 12, 16}, {0, 1}})
+    ->ArgsProduct({{6}, {6, 12}, {0, 1}})
+    ->ArgNames({"n", "m", "fixed"})
     ->Unit(benchmark::kMillisecond);
 
 // The input table alone (built by every BatchSimulator, once).

@@ -1,7 +1,11 @@
 #pragma once
 /// Scenario fixtures for tests: the embedded presets, modified in code.
 
+#include <random>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "analysis/simulation/simulation.hpp"
 #include "model/configuration.hpp"
@@ -127,6 +131,73 @@ theta2_deviation = 0.3
 x0 = [0.5, -0.5]
 )";
   return parse_scenario(text, "small.toml");
+}
+
+/// A stable n-state loop with m arrays, a gust and a sine reference, its entries drawn from a
+/// generator seeded by (n, m): any shape the batched kernel may be asked to run.
+inline Scenario shaped_loop(int n, int m) {
+  std::mt19937_64 gen(static_cast<std::uint64_t>(100 * n + m));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto row = [](const std::vector<double>& v) {
+    std::string t = "[";
+    for (std::size_t k = 0; k < v.size(); ++k) t += (k ? ", " : "") + fmt::format("{}", v[k]);
+    return t + "]";
+  };
+  auto matrix = [&](int r, int c, auto entry) {
+    std::string t = "[";
+    for (int i = 0; i < r; ++i) {
+      std::vector<double> v;
+      for (int j = 0; j < c; ++j) v.push_back(entry(i, j));
+      t += (i ? ", " : "") + row(v);
+    }
+    return t + "]";
+  };
+  auto vec = [&](int k, auto entry) {
+    std::vector<double> v;
+    for (int j = 0; j < k; ++j) v.push_back(entry(j));
+    return row(v);
+  };
+  const std::string A = matrix(n, n, [&](int i, int j) { return i == j ? -2.0 - i : 0.2 * u(gen); });
+  const std::string B = matrix(n, m, [&](int i, int j) { return (j % n == i ? 1.0 : 0.0) + 0.3 * u(gen); });
+  const std::string Am = matrix(n, n, [&](int i, int j) { return i == j ? -2.5 - 0.5 * i : 0.0; });
+  const std::string text = fmt::format(R"(
+[scenario]
+name = "shaped-{n}x{m}"
+[plant]
+A = {A}
+B = {B}
+[sja]
+theta1_hat = {t1}
+theta2_hat = {t2}
+[reference]
+A_m = {Am}
+B_m = {bm}
+input = {{ kind = "sine", amplitude = 1.0, frequency = 0.7 }}
+[gust]
+enabled = true
+U_ds = 5.0
+H = 10.0
+V0 = 20.0
+onset = 0.5
+direction = {g}
+[gains]
+k_s = 1.0
+beta = {beta}
+gamma = 0.5
+[uncertainty]
+theta1_deviation = 0.3
+theta2_deviation = 0.3
+[initial]
+x0 = {x0}
+)",
+                                       fmt::arg("n", n), fmt::arg("m", m), fmt::arg("A", A), fmt::arg("B", B),
+                                       fmt::arg("Am", Am), fmt::arg("t1", vec(m, [](int j) { return 20.0 - j; })),
+                                       fmt::arg("t2", vec(m, [](int j) { return 9.0 - 0.25 * j; })),
+                                       fmt::arg("bm", vec(n, [](int i) { return 1.0 - 0.2 * i; })),
+                                       fmt::arg("g", vec(n, [&](int) { return u(gen); })),
+                                       fmt::arg("beta", vec(n, [](int) { return 0.4; })),
+                                       fmt::arg("x0", vec(n, [&](int) { return 0.3 * u(gen); })));
+  return parse_scenario(text, fmt::format("shaped-{}x{}.toml", n, m));
 }
 
 }  // namespace sjacert::testing
