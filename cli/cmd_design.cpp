@@ -46,6 +46,11 @@ void register_design(CLI::App& app) {
       cmd->add_option("--evaluations", d.optimizer.global_max_evaluations, "Global optimizer budget of the allocation search")
       ->check(integer_in(1, 10'000'000))
       ->capture_default_str();
+  cmd->add_option("--max-proofs", d.max_ordering_proofs,
+                  "Budget of rigorous p* computations for the orderings, proven in decreasing order of their vertex "
+                  "bound until none left can beat the best")
+      ->check(integer_in(1, 1'000'000))
+      ->capture_default_str();
   add_threads_option(*cmd, d.threads);
   add_output_options(*cmd, o->out,
                      "scenario.toml (the complete configuration of the best design: its state order and K) and "

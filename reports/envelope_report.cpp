@@ -404,10 +404,19 @@ nlohmann::json design_json(const Scenario& s, const DesignResult& r) {
   nlohmann::json ords = nlohmann::json::array();
   for (const OrderingResult& o : r.orderings)
     ords.push_back({{"order", o.order},
-                    {"p_star", o.p_star.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr)
-                                                                              : nlohmann::json(o.p_star.p_star)},
-                    {"detail", p_star_json(o.p_star)}});
+                    {"proven", o.proven},
+                    {"p_star", !o.proven || o.p_star.status == PStarStatus::FailsAtNominal
+                                   ? nlohmann::json(nullptr)
+                                   : nlohmann::json(o.p_star.p_star)},
+                    {"p_star_bound", std::isfinite(o.p_star_bound) ? nlohmann::json(o.p_star_bound) : nlohmann::json(nullptr)},
+                    {"p_star_bound_guarantee", "verified (p* < bound: a vertex where a minor or epsilon <= 0 in interval "
+                                               "arithmetic)"},
+                    {"detail", o.proven ? p_star_json(o.p_star) : nlohmann::json(nullptr)}});
   j["orderings"] = ords;
+  j["orderings_search"] = {{"proven", r.orderings_proven},
+                           {"budget", r.orderings_budget},
+                           {"budget_exhausted", r.orderings_budget_exhausted},
+                           {"message", r.orderings_message}};
   if (r.allocation) {
     const AllocationResult& a = *r.allocation;
     j["allocation"] = {{"K", to_json(a.K)},
@@ -455,10 +464,14 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
   out += fmt::format("as given: p* = {:.6f} (verified)\n", r.nominal_p_star);
   if (!r.orderings.empty()) {
     out += "\nstate orderings (the same controller analysed in another coordinate order; verified p*):\n";
+    out += fmt::format("  {}{}\n", r.orderings_message, r.orderings_budget_exhausted ? " (BUDGET RAN OUT)" : "");
     for (std::size_t k = 0; k < r.orderings.size(); ++k) {
-      const PStarResult& p = r.orderings[k].p_star;
-      out += fmt::format("  order {:<10} p* = {}{}\n", order_text(r.orderings[k].order),
-                         p.status == PStarStatus::FailsAtNominal ? "none" : fmt::format("{:.6f}", p.p_star),
+      const OrderingResult& o = r.orderings[k];
+      const PStarResult& p = o.p_star;
+      const std::string value = !o.proven ? fmt::format("< {:.6f} (not proven: vertex bound)", o.p_star_bound)
+                                : p.status == PStarStatus::FailsAtNominal ? std::string("none")
+                                                                          : fmt::format("{:.6f}", p.p_star);
+      out += fmt::format("  order {:<10} p* = {}{}\n", order_text(o.order), value,
                          static_cast<int>(k) == r.best_ordering ? "   <- best" : "");
     }
   }

@@ -336,9 +336,16 @@ std::string design_section(const json& cert) {
                    hnum(at(d, {"best", "p_star"})), h(text(at(d, {"best", "guarantee"}))));
   const json& ords = at(d, {"orderings"});
   if (ords.is_array() && !ords.empty()) {
+    const json& search = at(d, {"orderings_search"});
+    if (present(search)) o += "<p>" + h(text(at(search, {"message"}))) + "</p>\n";
     o += "<table class=\"data\"><thead><tr><th>state order</th><th>p* (verified)</th></tr></thead><tbody>\n";
-    for (const json& x : ords)
-      o += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", vector_html(at(x, {"order"})), hnum(at(x, {"p_star"})));
+    for (const json& x : ords) {
+      const json& proven = at(x, {"proven"});
+      const std::string value = proven.is_boolean() && !proven.get<bool>()
+                                    ? "&lt; " + hnum(at(x, {"p_star_bound"})) + " (not proven: vertex bound)"
+                                    : hnum(at(x, {"p_star"}));
+      o += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", vector_html(at(x, {"order"})), value);
+    }
     o += "</tbody></table>\n";
   }
   const json& a = at(d, {"allocation"});

@@ -187,7 +187,8 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
         if (!order.empty()) order += ' ';
         order += std::to_string(i);
       }
-      csv += fmt::format("{},{:.17g},{}\n", order, o.p_star.p_star, to_string(o.p_star.status));
+      if (o.proven) csv += fmt::format("{},{:.17g},{}\n", order, o.p_star.p_star, to_string(o.p_star.status));
+      else csv += fmt::format("{},,not_proven (p* < {:.17g})\n", order, o.p_star_bound);
     }
     out.emplace_back("data/orderings.csv", csv);
   }

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 
 #include <fmt/format.h>
 
+#include "analysis/box/rigorous_bounders.hpp"
 #include "analysis/certificate/point_evaluator.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
@@ -17,6 +19,9 @@
 namespace sjacert {
 
 namespace {
+
+/// Vertex bounds of the orderings up to this many arrays (2^12 vertices per test).
+constexpr int kMaxBoundArrays = 12;
 
 /// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices, by
 /// the point evaluator of the corners method (the same factorization and pivot rule, so the
@@ -64,6 +69,36 @@ double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double 
   return lo;
 }
 
+double vertex_p_star_bound(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& po) {
+  PointEvaluator ev(B, K);
+  DominanceBounder rigorous(B, K);
+  const int m = static_cast<int>(B.cols());
+  Eigen::VectorXd x(m);
+  double bound = std::numeric_limits<double>::infinity();
+  // The vertex test at p; a failing vertex refuted in interval arithmetic lowers the bound.
+  auto passes = [&](double p) {
+    const LambdaBounds box = lambda_bounds(m, p, po.shape);
+    const std::uint64_t count = 1ull << m;
+    for (std::uint64_t v = 0; v < count; ++v) {
+      for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? box.hi(j) : box.lo(j);
+      if (ev.evaluate(x).dominance_passed()) continue;
+      const LduBoxEnclosure& e = rigorous.at_point(x);
+      if (e.pivots == PivotStatus::NotPositive || (e.pivots == PivotStatus::Positive && e.epsilon.hi <= 0.0))
+        bound = std::min(bound, p);
+      return false;
+    }
+    return true;
+  };
+  if (!passes(0.0) || passes(po.max_deviation)) return bound;
+  double lo = 0.0, hi = po.max_deviation;
+  while (hi - lo > po.tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;
+    (passes(mid) ? lo : hi) = mid;
+  }
+  return bound;
+}
+
 DesignResult design(const Scenario& s, const DesignOptions& options) {
   require_box_analysis_size(s);
   DesignResult res;
@@ -97,32 +132,90 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   res.best_K = K0;
   tick();
 
-  // --- orderings: X' = P X Pᵀ, i.e. B' = P B, K' = K Pᵀ.
+  // --- orderings: X' = P X Pᵀ, i.e. B' = P B, K' = K Pᵀ.  Branch and bound over the n!
+  // orderings: each gets a proven upper bound of its p* from the vertex test (cheap); they are
+  // proven in decreasing order of that bound, one first and then kRound at a time (fixed rounds,
+  // so that the work does not depend on the thread count), until no bound left exceeds the best
+  // proven p*: an ordering skipped then has p* < bound ≤ best, so it can neither win nor tie,
+  // and the best ordering is that of proving all n!.
   if (options.orderings) {
+    if (options.max_ordering_proofs < 1)
+      throw InputError("design max_ordering_proofs", "must be at least 1");
     std::vector<std::vector<int>> orders;
     std::vector<int> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), 0);
     do orders.push_back(order);
     while (std::next_permutation(order.begin(), order.end()));
+    const auto count = static_cast<std::int64_t>(orders.size());
     res.orderings.resize(orders.size());
     parallel_for(
-        static_cast<std::int64_t>(orders.size()),
+        count,
         [&](std::int64_t k, int) {
           OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
           o.order = orders[static_cast<std::size_t>(k)];
-          o.p_star = p_star_in(o.order, K0);
+          if (s.m() <= kMaxBoundArrays)
+            o.p_star_bound = vertex_p_star_bound(permute_rows(s.B, o.order), permute_columns(K0, o.order), po);
         },
         {threads, {}});
-    for (std::size_t k = 0; k < orders.size(); ++k) tick();
+    std::vector<std::int64_t> rank(orders.size());
+    std::iota(rank.begin(), rank.end(), 0);
+    std::stable_sort(rank.begin(), rank.end(), [&](std::int64_t a, std::int64_t b) {
+      return res.orderings[static_cast<std::size_t>(a)].p_star_bound > res.orderings[static_cast<std::size_t>(b)].p_star_bound;
+    });
+    constexpr std::int64_t kRound = 4;
+    auto value = [](const PStarResult& p) { return p.status == PStarStatus::FailsAtNominal ? 0.0 : p.p_star; };
     double best = -1.0;
+    std::int64_t next = 0;
+    while (next < count) {
+      if (best >= 0.0 && res.orderings[static_cast<std::size_t>(rank[static_cast<std::size_t>(next)])].p_star_bound <= best)
+        break;
+      if (res.orderings_proven >= options.max_ordering_proofs) {
+        res.orderings_budget_exhausted = true;
+        break;
+      }
+      // The first round is one ordering: its bound is often tight enough to settle all others.
+      const std::int64_t round = std::min({next == 0 ? std::int64_t{1} : kRound, count - next,
+                                           static_cast<std::int64_t>(options.max_ordering_proofs - res.orderings_proven)});
+      parallel_for(
+          round,
+          [&](std::int64_t i, int) {
+            OrderingResult& o = res.orderings[static_cast<std::size_t>(rank[static_cast<std::size_t>(next + i)])];
+            o.p_star = p_star_in(o.order, K0);
+            o.proven = true;
+          },
+          {threads, {}});
+      for (std::int64_t i = 0; i < round; ++i) {
+        best = std::max(best, value(res.orderings[static_cast<std::size_t>(rank[static_cast<std::size_t>(next + i)])].p_star));
+        tick();
+      }
+      res.orderings_proven += static_cast<int>(round);
+      next += round;
+    }
+    for (std::int64_t k = next; k < count; ++k) tick();
+    best = -1.0;
     for (std::size_t k = 0; k < res.orderings.size(); ++k) {
-      const PStarResult& p = res.orderings[k].p_star;
-      const double v = p.status == PStarStatus::FailsAtNominal ? 0.0 : p.p_star;
-      if (v > best) {  // first best in lexicographic order wins ties
-        best = v;
+      const OrderingResult& o = res.orderings[k];
+      if (!o.proven) continue;
+      if (value(o.p_star) > best) {  // first best in lexicographic order wins ties
+        best = value(o.p_star);
         res.best_ordering = static_cast<int>(k);
       }
     }
+    const int skipped = static_cast<int>(count) - res.orderings_proven;
+    res.orderings_budget = options.max_ordering_proofs;
+    const std::string bounds =
+        s.m() <= kMaxBoundArrays
+            ? fmt::format("a vertex bound for each ({} vertices)", std::uint64_t{1} << s.m())
+            : fmt::format("no vertex bounds ({} arrays: 2^{} vertices per test), so in lexicographic order", s.m(), s.m());
+    res.orderings_message =
+        res.orderings_budget_exhausted
+            ? fmt::format("{} orderings: {}; {} proven, then the budget of {} proofs ran out with orderings whose "
+                          "bound exceeds the best proven p* unproven: the best ordering is the best proven one, not "
+                          "necessarily the best of all",
+                          count, bounds, res.orderings_proven, options.max_ordering_proofs)
+            : fmt::format("{} orderings: {}; {} proven in decreasing order of the bound; the other {} have p* < bound "
+                          "<= the best proven p*, so the best ordering is the best of all",
+                          count, bounds, res.orderings_proven, skipped);
     if (best > res.best_p_star) {
       res.best_p_star = best;
       res.best_kind = DesignKind::Ordering;

@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -44,7 +45,13 @@ Eigen::MatrixXd null_space_basis(const Eigen::MatrixXd& B_hat);
 
 struct OrderingResult {
   std::vector<int> order;
-  PStarResult p_star;  ///< minors and dominance, rigorous
+  /// Whether p_star was computed.  An ordering is skipped when its p_star_bound is at most the
+  /// best proven p* (it cannot win), or when the budget of proofs ran out.
+  bool proven = false;
+  PStarResult p_star;  ///< minors and dominance, rigorous (when proven)
+  /// A proven upper bound: p* < p_star_bound, from a vertex of Θ(p_star_bound) where a leading
+  /// minor or ε is ≤ 0 in interval arithmetic (the vertex test's bisection); +∞ when none.
+  double p_star_bound = std::numeric_limits<double>::infinity();
 };
 
 struct AllocationResult {
@@ -81,6 +88,10 @@ struct DesignOptions {
   RunSettings run;            ///< integration and convergence criterion of the validation
   std::uint64_t seed = 1;
   int threads = 0;            ///< orderings and Monte Carlo; 0: every hardware thread
+  /// Budget of rigorous p* computations for the orderings (each an interval branch and bound
+  /// bisection).  The orderings are proven in decreasing order of their vertex bound until no
+  /// bound left exceeds the best proven p*, which usually takes a few of the n! (n = 6: 720).
+  int max_ordering_proofs = 120;
   std::function<void(int, int)> progress;  ///< (step, steps), from the calling thread
 
   static GlobalMinimizeOptions default_optimizer() {
@@ -113,8 +124,15 @@ std::string_view describe(DesignKind kind);
 struct DesignResult {
   DesignStatus status = DesignStatus::NoImprovement;
   std::string message;
-  std::vector<OrderingResult> orderings;  ///< all n! (empty when not requested)
+  std::vector<OrderingResult> orderings;  ///< all n! (empty when not requested), lexicographic
   int best_ordering = -1;                 ///< index into orderings
+  int orderings_proven = 0;               ///< how many have a rigorous p*
+  int orderings_budget = 0;               ///< DesignOptions::max_ordering_proofs
+  /// The budget (max_ordering_proofs) ran out while some unproven ordering's bound still
+  /// exceeded the best proven p*: the best ordering is the best proven one, not necessarily the
+  /// best of all.
+  bool orderings_budget_exhausted = false;
+  std::string orderings_message;          ///< how the orderings were searched and what it cost
   std::optional<AllocationResult> allocation;
   double nominal_p_star = 0.0;            ///< the scenario as given (its state order, its K)
   double best_p_star = 0.0;
@@ -128,6 +146,13 @@ struct DesignResult {
 /// X(λ) = B·diag(λ)·K (exact for the minors; optimistic for ε when its worst case is not at a
 /// vertex).  Used inside the allocation search only.
 double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance);
+
+/// The bisection of the vertex test on Θ(p) of `shape` (the vertices of lambda_bounds), and a
+/// proven upper bound of the rigorous p*: the smallest deviation tested at which a failing
+/// vertex is also refuted in interval arithmetic (a leading minor or ε ≤ 0 proven there), so
+/// that no proof can reach it; +∞ when no failing vertex was refuted.  Floating-point vertex
+/// values, 2^m per test.
+double vertex_p_star_bound(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options);
 
 /// The scenario as given is analysed in its `controller.state_order` (the identity when it
 /// sets none); the orderings are all n! orders of its states, and best_order names the states

@@ -26,11 +26,66 @@ TEST_CASE("ordering search returns the p* of the permuted scenario analysed dire
   for (const OrderingResult& ord : r.orderings) {
     const Scenario t = permute_scenario(s, ord.order);
     const PStarResult direct = EnvelopeAnalyzer(t).p_star(BoxCondition::Dominance, o.p_star);
-    CHECK(direct.p_star == ord.p_star.p_star);
-    CHECK(direct.p_fail == ord.p_star.p_fail);
+    if (ord.proven) {
+      CHECK(direct.p_star == ord.p_star.p_star);
+      CHECK(direct.p_fail == ord.p_star.p_fail);
+    } else {
+      CHECK(direct.p_star < ord.p_star_bound);
+    }
   }
-  // The identity ordering is the scenario as given.
-  CHECK(r.orderings.front().p_star.p_star == r.nominal_p_star);
+}
+
+TEST_CASE("the orderings proven best-first give the best ordering of an exhaustive search, and every bound holds",
+          "[design]") {
+  // Second method: the rigorous p* of every ordering, each computed directly on the permuted
+  // scenario; n = 1 (one ordering) to 4 (24 orderings), random B.
+  std::mt19937_64 gen(404);
+  std::normal_distribution<double> z(0.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 1 + trial % 4, m = n + 1 + trial % 3;
+    Scenario s = testing::shaped_loop(n, m);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < m; ++j) s.B(i, j) = (j % n == i ? 1.0 : 0.0) + 0.45 * z(gen);
+    s.B_hat = s.B;
+    validate_scenario(s);
+    DesignOptions o;
+    o.allocation = false;
+    o.validate = false;
+    const DesignResult r = design(s, o);
+    INFO("trial " << trial << ", n = " << n << ", m = " << m);
+    REQUIRE(!r.orderings.empty());
+    CHECK_FALSE(r.orderings_budget_exhausted);
+    double best = -1.0;
+    int best_index = -1;
+    for (std::size_t k = 0; k < r.orderings.size(); ++k) {
+      const OrderingResult& ord = r.orderings[k];
+      const PStarResult direct = EnvelopeAnalyzer(permute_scenario(s, ord.order)).p_star(BoxCondition::Dominance);
+      const double v = direct.status == PStarStatus::FailsAtNominal ? 0.0 : direct.p_star;
+      if (v > best) {
+        best = v;
+        best_index = static_cast<int>(k);
+      }
+      CHECK(v < ord.p_star_bound);  // the bound is proven
+      if (ord.proven) CHECK(ord.p_star.p_star == direct.p_star);
+    }
+    CHECK(r.best_ordering == best_index);
+    CHECK(r.orderings[static_cast<std::size_t>(r.best_ordering)].proven);
+    // Every ordering left unproven has a bound at most the best: it cannot win.
+    for (const OrderingResult& ord : r.orderings)
+      if (!ord.proven) CHECK(ord.p_star_bound <= best);
+    // A budget of one proof: the best proven of one, flagged when others could still win.
+    o.max_ordering_proofs = 1;
+    const DesignResult one = design(s, o);
+    CHECK(one.orderings_proven == 1);
+    const OrderingResult& first = one.orderings[static_cast<std::size_t>(one.best_ordering)];
+    REQUIRE(first.proven);
+    const double first_value = first.p_star.status == PStarStatus::FailsAtNominal ? 0.0 : first.p_star.p_star;
+    bool could_win = false;
+    for (const OrderingResult& ord : one.orderings)
+      if (!ord.proven && ord.p_star_bound > first_value) could_win = true;
+    CHECK(one.orderings_budget_exhausted == could_win);
+    if (could_win) CHECK_THAT(one.orderings_message, Catch::Contains("budget of 1 proofs ran out"));
+  }
 }
 
 TEST_CASE("the ordering search finds the ordering of a closed-form optimum", "[design]") {
