@@ -23,6 +23,7 @@ sjacert_library(model FOLDER model
     toml_reader.cpp
     edit_distance.cpp
     validation.cpp
+    number_text.cpp
     csv_table.cpp
     bench_data.cpp
     flight_log.cpp

@@ -8,24 +8,6 @@
 
 namespace sjacert {
 
-namespace {
-
-std::string non_finite(double v, const NonFiniteNames& names) {
-  return std::string(std::isnan(v) ? names.nan : v > 0 ? names.plus_inf : names.minus_inf);
-}
-
-}  // namespace
-
-std::string format_number(double v, int digits, const NonFiniteNames& names) {
-  if (!std::isfinite(v)) return non_finite(v, names);
-  return fmt::format("{:.{}g}", v, digits);
-}
-
-std::string format_shortest(double v, const NonFiniteNames& names) {
-  if (!std::isfinite(v)) return non_finite(v, names);
-  return fmt::format("{}", v);
-}
-
 std::string format_json_value(const nlohmann::json& v, int digits) {
   if (v.is_null()) return "n/a";
   if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";

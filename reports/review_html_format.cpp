@@ -61,7 +61,7 @@ std::string matrix_html(const Eigen::MatrixXd& M, int digits) {
 
 std::string vector_html(const Eigen::VectorXd& v) {
   std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt::format("{:.6g}", v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v(i));
   return h(s + "]");
 }
 

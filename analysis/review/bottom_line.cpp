@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "model/enum_names.hpp"
+#include "model/number_text.hpp"
 
 namespace sjacert {
 
@@ -23,11 +24,6 @@ const ConditionVerdict* row(const ReviewResult& r, ReviewCondition c) {
   return nullptr;
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "n/a" : v > 0 ? "+inf" : "-inf";
-  return fmt::format("{:.6g}", v);
-}
-
 /// The configured index of analysis state i.
 int configured_state(const CertificationResult& p, Eigen::Index i) {
   return i < static_cast<Eigen::Index>(p.state_order.size()) ? p.state_order[static_cast<std::size_t>(i)]
@@ -38,16 +34,16 @@ std::string scaling_change(const ScalingWindow& w, const char* test) {
   switch (w.status) {
     case ScalingStatus::None: return fmt::format("no scaling c of k_s satisfies {}", test);
     case ScalingStatus::Unbounded:
-      return w.c_lower > 1.0 ? fmt::format("scale k_s by at least {} for {} (it holds for every c > {})", num(w.c_lower), test,
-                                           num(w.c_lower))
-                             : fmt::format("{} holds for every scaling c > {} of k_s", test, num(w.c_lower));
+      return w.c_lower > 1.0 ? fmt::format("scale k_s by at least {} for {} (it holds for every c > {})", format_number(w.c_lower), test,
+                                           format_number(w.c_lower))
+                             : fmt::format("{} holds for every scaling c > {} of k_s", test, format_number(w.c_lower));
     case ScalingStatus::Window:
       if (w.c_lower > 1.0)
-        return fmt::format("scale k_s by c in ({}, {}) for {} (it holds exactly there)", num(w.c_lower), num(w.c_upper), test);
+        return fmt::format("scale k_s by c in ({}, {}) for {} (it holds exactly there)", format_number(w.c_lower), format_number(w.c_upper), test);
       if (w.c_upper < 1.0)
-        return fmt::format("scale k_s down by c in ({}, {}) for {} (it holds exactly there)", num(w.c_lower),
-                           num(w.c_upper), test);
-      return fmt::format("{} holds for k_s scaled by c in ({}, {})", test, num(w.c_lower), num(w.c_upper));
+        return fmt::format("scale k_s down by c in ({}, {}) for {} (it holds exactly there)", format_number(w.c_lower),
+                           format_number(w.c_upper), test);
+      return fmt::format("{} holds for k_s scaled by c in ({}, {})", test, format_number(w.c_lower), format_number(w.c_upper));
   }
   return "";
 }
@@ -70,7 +66,7 @@ void changes_for(const ReviewResult& r, ReviewCondition c, std::vector<std::stri
           if (!(p->beta.given(i) > p->beta.required)) {
             const int k = configured_state(*p, i);
             out.push_back(fmt::format("beta_{0}{0} (gains.beta[{1}]) must exceed {2} (it is {3})", k + 1, k,
-                                      num(p->beta.required), num(p->beta.given(i))));
+                                      format_number(p->beta.required), format_number(p->beta.given(i))));
           }
       break;
     case ReviewCondition::KsCondition:
@@ -82,12 +78,12 @@ void changes_for(const ReviewResult& r, ReviewCondition c, std::vector<std::stri
     case ReviewCondition::Assumption3:
     case ReviewCondition::BoxDominance:
       if (r.box && r.box->p_star.status != PStarStatus::FailsAtNominal) {
-        std::string s = fmt::format("p* = {} < box {}: shrink the box to a deviation of at most {}", num(r.box->p_star.p_star),
-                                    num(box), num(r.box->p_star.p_star));
+        std::string s = fmt::format("p* = {} < box {}: shrink the box to a deviation of at most {}", format_number(r.box->p_star.p_star),
+                                    format_number(box), format_number(r.box->p_star.p_star));
         if (r.design && r.design->best_p_star > r.box->p_star.p_star)
           s += fmt::format(", or use the designed {} (p* = {}, sjacert design --out)",
                            r.design->best_kind == DesignKind::Allocation ? "allocation" : "state order",
-                           num(r.design->best_p_star));
+                           format_number(r.design->best_p_star));
         out.push_back(s);
       }
       break;
@@ -97,12 +93,12 @@ void changes_for(const ReviewResult& r, ReviewCondition c, std::vector<std::stri
           if (w.method == BoxMethod::Verified && std::isfinite(w.worst))
             out.push_back(fmt::format("every beta_ii must exceed {} (the proven bound of beta_required over the box; "
                                       "min beta_ii is {})",
-                                      num(w.worst), num(r.box->analysis.beta_given)));
+                                      format_number(w.worst), format_number(r.box->analysis.beta_given)));
       break;
     case ReviewCondition::BoxKs:
       if (r.box && r.box->p_star_certificate.status == PStarStatus::Bracketed)
         out.push_back(fmt::format("p*_cert = {} < box {}: every condition holds up to that deviation only",
-                                  num(r.box->p_star_certificate.p_star), num(box)));
+                                  format_number(r.box->p_star_certificate.p_star), format_number(box)));
       break;
     default: break;
   }

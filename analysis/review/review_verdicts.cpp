@@ -11,18 +11,13 @@
 
 #include "analysis/certificate/parameter_point.hpp"
 #include "analysis/simulation/physical_limits.hpp"
+#include "model/number_text.hpp"
 
 namespace sjacert {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
-  return fmt::format("{:.6g}", v);
-}
 
 /// Why a stage has no result: the scenario rules it out (ReviewResult::not_run), or it was
 /// skipped on request.
@@ -78,7 +73,7 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   dec.guarantee = GuaranteeKind::Exact;
   dec.guarantee_text = kExact;
   const double min_minor = d.minors.size() ? d.minors.minCoeff() : kNaN;
-  set_value(dec, "min_leading_minor", min_minor, "min leading minor = " + num(min_minor));
+  set_value(dec, "min_leading_minor", min_minor, "min leading minor = " + format_number(min_minor));
   dec.message = d.message;
   out.push_back(dec);
   if (!exists || !p.conditions_evaluated) {
@@ -91,9 +86,9 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   dom.status = p.dominance.passed() ? VerdictStatus::Holds : VerdictStatus::Fails;
   dom.guarantee = GuaranteeKind::Exact;
   dom.guarantee_text = kExact;
-  set_value(dom, "epsilon", p.dominance.epsilon, "epsilon = " + num(p.dominance.epsilon));
-  dom.message = p.dominance.message.empty() ? fmt::format("epsilon = min_i m_i = {}, Q = {}", num(p.dominance.epsilon),
-                                                          num(p.dominance.Q))
+  set_value(dom, "epsilon", p.dominance.epsilon, "epsilon = " + format_number(p.dominance.epsilon));
+  dom.message = p.dominance.message.empty() ? fmt::format("epsilon = min_i m_i = {}, Q = {}", format_number(p.dominance.epsilon),
+                                                          format_number(p.dominance.Q))
                                             : p.dominance.message;
   out.push_back(dom);
 
@@ -106,7 +101,7 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
       p.samples, p.horizon);
   const double beta_min = b.given.size() ? b.given.minCoeff() : kNaN;
   set_value(beta, "beta_required", b.required,
-            fmt::format("beta_required = {} vs min beta_ii = {}", num(b.required), num(beta_min)));
+            fmt::format("beta_required = {} vs min beta_ii = {}", format_number(b.required), format_number(beta_min)));
   beta.message = b.message;
   out.push_back(beta);
 
@@ -115,15 +110,15 @@ void point_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   ks.guarantee = GuaranteeKind::Exact;
   ks.guarantee_text = kExact;
   set_value(ks, "margin", k.margin,
-            fmt::format("lambda0 - rho2^2/(4 lambda_min(k_s)) = {}", num(k.margin)));
-  ks.message = fmt::format("rho2 = {}, lambda0 = {}, needs lambda0 > {}; scaling c*k_s: {}", num(k.rho2), num(k.lambda0),
-                           num(k.required), k.scaling.message);
+            fmt::format("lambda0 - rho2^2/(4 lambda_min(k_s)) = {}", format_number(k.margin)));
+  ks.message = fmt::format("rho2 = {}, lambda0 = {}, needs lambda0 > {}; scaling c*k_s: {}", format_number(k.rho2), format_number(k.lambda0),
+                           format_number(k.required), k.scaling.message);
   out.push_back(ks);
 
   w.status = k.W_passed ? VerdictStatus::Holds : VerdictStatus::Fails;
   w.guarantee = GuaranteeKind::Exact;
   w.guarantee_text = kExact;
-  set_value(w, "W_min_eig", k.W_min_eig, "lambda_min(W) = " + num(k.W_min_eig));
+  set_value(w, "W_min_eig", k.W_min_eig, "lambda_min(W) = " + format_number(k.W_min_eig));
   w.message = "scaling c*k_s: " + k.W_scaling.message;
   out.push_back(w);
 }
@@ -171,7 +166,7 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   decide(a3, vm);
   if (vm) {
     set_value(a3, "min_leading_minor_lower_bound", vm->worst,
-              fmt::format("min leading minor >= {} on the box p = {:.4g}", num(vm->worst), p_box));
+              fmt::format("min leading minor >= {} on the box p = {:.4g}", format_number(vm->worst), p_box));
     if (r.point)
       a3.message = fmt::format("{}; at theta_hat: {}", vm->holds ? "proven on the whole box" : vm->counterexample ? "a vertex has a minor <= 0" : "undecided",
                                r.point->assumption3.message);
@@ -184,7 +179,7 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
     dom.status = vm && vm->holds && ve->holds ? VerdictStatus::Holds : dom.status;
     set_value(dom, "p_star", p_star_value(b.p_star),
               fmt::format("{} vs box {:.4g}", p_star_text("p*", b.p_star), p_box));
-    dom.message = fmt::format("worst epsilon over the box in [{}, {}]; {}", num(ve->worst), num(ve->attained),
+    dom.message = fmt::format("worst epsilon over the box in [{}, {}]; {}", format_number(ve->worst), format_number(ve->attained),
                               b.p_star.message);
   }
   out.push_back(dom);
@@ -195,8 +190,8 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
     beta.guarantee = GuaranteeKind::Verified;  // verified over the box and in time
     set_value(beta, "p_star_beta", p_star_value(b.p_star_beta),
               fmt::format("{} vs box {:.4g}", p_star_text("p*_beta", b.p_star_beta), p_box));
-    beta.message = fmt::format("worst beta_required over the box <= {} against min beta_ii = {}; {}", num(vb->worst),
-                               num(b.analysis.beta_given), b.p_star_beta.message);
+    beta.message = fmt::format("worst beta_required over the box <= {} against min beta_ii = {}; {}", format_number(vb->worst),
+                               format_number(b.analysis.beta_given), b.p_star_beta.message);
   }
   out.push_back(beta);
 
@@ -209,7 +204,7 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
               fmt::format("{} vs box {:.4g}", p_star_text("p*_cert", b.p_star_certificate), p_box));
     ks.message = fmt::format("worst (46) margin lambda0 - rho2^2/(4 lambda_min(k_s)) over the box >= {}; W > 0 over the "
                              "box: {}; {}",
-                             num(vk->worst),
+                             format_number(vk->worst),
                              !vw ? "not analysed" : vw->holds ? "proven" : vw->counterexample ? "refuted" : "undecided",
                              b.p_star_certificate.message);
   }
@@ -244,7 +239,7 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
     guard.guarantee = GuaranteeKind::Sampled;
     guard.guarantee_text = sampled;
     set_value(guard, "max_clipped_time", worst_clip,
-              fmt::format("clipped in {}/{} cases, up to {} s", clipped, m.total, num(worst_clip)));
+              fmt::format("clipped in {}/{} cases, up to {} s", clipped, m.total, format_number(worst_clip)));
     guard.message = clipped == 0
                         ? "u_d stayed below theta2_hat - epsilon_sat in every case: the unclipped loop the proof covers"
                         : "the guard clipped u_d: the certificate covers the unclipped loop only, so these runs are outside it";
@@ -272,7 +267,7 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
       limits.guarantee_text = sampled;
       const double use = std::max(lc.u_set ? lc.u_use : 0.0, lc.v_set ? lc.v_use : 0.0);
       set_value(limits, "max_limit_use", use,
-                fmt::format("{}/{} cases exceed; up to {} % of a limit", lc.exceeded, lc.runs, num(100.0 * use)));
+                fmt::format("{}/{} cases exceed; up to {} % of a limit", lc.exceeded, lc.runs, format_number(100.0 * use)));
       limits.message = lc.message;
     }
     out.push_back(limits);
@@ -291,7 +286,7 @@ void simulation_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& o
                                             "necessary condition for the nonlinear loop)",
                                             s.points);
     set_value(step, "max_stable_step", s.max_stable_step,
-              fmt::format("step {} s, largest stable {} s", num(s.step), num(s.max_stable_step)));
+              fmt::format("step {} s, largest stable {} s", format_number(s.step), format_number(s.max_stable_step)));
     step.message = s.message;
   }
   out.push_back(step);
@@ -311,7 +306,7 @@ std::string basin_sentence(const RegionScalePoint& p, const RegionSweepResult& r
   if (b.status == BasinStatus::NotSimulated) return "basin not simulated (the stable RK4 step exceeds region.max_run_steps)";
   if (b.status == BasinStatus::OriginFails) return "simulated basin: the loop fails near the origin";
   return fmt::format("simulated basin at theta_hat: min ||e(0)|| {}{} over {} directions (sampled, seed {})",
-                     b.min_beyond_limit ? ">= " : "", num(b.min_radius), b.directions.size(), r.seed);
+                     b.min_beyond_limit ? ">= " : "", format_number(b.min_radius), b.directions.size(), r.seed);
 }
 
 void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
@@ -328,10 +323,10 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
   // The region at theta_hat for the configured gains: either test gives a certified set.
   const bool paper = c1.point_paper.status == RegionStatus::Certified;
   const bool W = c1.point_W.status == RegionStatus::Certified;
-  const auto first = [](const std::optional<double>& c) { return c ? num(*c) : std::string("none"); };
+  const auto first = [](const std::optional<double>& c) { return c ? format_number(*c) : std::string("none"); };
   const std::string grid = g.points.size() == 1 ? std::string("c = 1 only")
-                                                : fmt::format("c in [{}, {}], {} scales", num(g.points.front().scale),
-                                                              num(g.points.back().scale), g.points.size());
+                                                : fmt::format("c in [{}, {}], {} scales", format_number(g.points.front().scale),
+                                                              format_number(g.points.back().scale), g.points.size());
   if ((paper || W) && r.configuration.scenario.controller.mu1_sign != Mu1Sign::Convergent) {
     // The sets rest on the proof, whose premise the printed sign of (16) breaks.
     reg.status = VerdictStatus::Fails;
@@ -346,10 +341,10 @@ void region_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) 
     reg.guarantee_text = "certified by the Lyapunov argument with the guard (exact radius for V(0) over the ball); "
                          "beta_required (33) rests on proven bounds of zeta in time";
     set_value(reg, "certified_radius", best.radius,
-              fmt::format("||e(0)|| < {} ({} test, {} limit)", num(best.radius), best.test == LyapunovTest::W ? "W" : "(46)",
+              fmt::format("||e(0)|| < {} ({} test, {} limit)", format_number(best.radius), best.test == LyapunovTest::W ? "W" : "(46)",
                           to_string(best.binding)));
-    reg.message = fmt::format("(46): {}; W: {}; {}", paper ? "R = " + num(c1.point_paper.radius) : c1.point_paper.message,
-                              W ? "R = " + num(c1.point_W.radius) : c1.point_W.message, basin_sentence(c1, g));
+    reg.message = fmt::format("(46): {}; W: {}; {}", paper ? "R = " + format_number(c1.point_paper.radius) : c1.point_paper.message,
+                              W ? "R = " + format_number(c1.point_W.radius) : c1.point_W.message, basin_sentence(c1, g));
   } else {
     reg.status = VerdictStatus::Fails;
     reg.guarantee = region_failure_guarantee(c1.point_W.status);
@@ -388,7 +383,7 @@ void optimization_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
                                  "optimality); validated: sampled ({} cases, seed {})",
                                  o.evaluations, o.training_start.total, o.training_start.seed, vs.total, vs.seed);
   set_value(v, "validation_cost_best", vb.cost,
-            fmt::format("validation cost {} vs start {} ({})", num(vb.cost), num(vs.cost), to_string(o.status)));
+            fmt::format("validation cost {} vs start {} ({})", format_number(vb.cost), format_number(vs.cost), to_string(o.status)));
   v.message = o.message + (o.generalization == GeneralizationVerdict::Overfit ? "; " + o.generalization_message : "");
   out.push_back(v);
 }
@@ -411,9 +406,9 @@ void falsification_verdict(const ReviewResult& r, std::vector<ConditionVerdict>&
   const std::string measure(to_string(f.measure));
   set_value(v, "worst_" + measure, f.value,
             f.measure == FalsifyMeasure::TailError
-                ? fmt::format("worst tail error {} vs tolerance {} ({} simulations)", num(f.value), num(tolerance),
+                ? fmt::format("worst tail error {} vs tolerance {} ({} simulations)", format_number(f.value), format_number(tolerance),
                               f.simulations)
-                : fmt::format("worst {} {} ({} simulations)", measure, num(f.value), f.simulations));
+                : fmt::format("worst {} {} ({} simulations)", measure, format_number(f.value), f.simulations));
   v.message = f.message;
   out.push_back(v);
 }
@@ -441,13 +436,13 @@ void loop_margins_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
       r.plan.margins.frequencies);
   if (v.status == VerdictStatus::Holds) {
     set_value(v, "disk_margin", g.disk_margin,
-              fmt::format("disk margin {}, delay margin {} s (worst of {} points)", num(g.disk_margin),
-                          num(g.delay_margin), points));
+              fmt::format("disk margin {}, delay margin {} s (worst of {} points)", format_number(g.disk_margin),
+                          format_number(g.delay_margin), points));
   } else {
     double abscissa = -std::numeric_limits<double>::infinity();
     for (const MarginPoint& p : g.points) abscissa = std::max(abscissa, p.spectral_abscissa);
     set_value(v, "spectral_abscissa", points ? abscissa : kNaN,
-              fmt::format("unstable at {} of {} points (max Re lambda = {})", g.unstable_points, points, num(abscissa)));
+              fmt::format("unstable at {} of {} points (max Re lambda = {})", g.unstable_points, points, format_number(abscissa)));
   }
   v.message = g.message;
   out.push_back(v);
@@ -471,13 +466,13 @@ void sampled_data_verdict(const ReviewResult& r, std::vector<ConditionVerdict>& 
   v.guarantee_text = d.guarantee;
   auto largest = [](const RobustnessSearch& s) {
     if (std::isnan(s.largest_passing)) return std::string("none");
-    return std::isnan(s.smallest_failing) ? fmt::format(">= {} s", num(s.largest_passing))
-                                          : fmt::format("{} s", num(s.largest_passing));
+    return std::isnan(s.smallest_failing) ? fmt::format(">= {} s", format_number(s.largest_passing))
+                                          : fmt::format("{} s", format_number(s.largest_passing));
   };
   set_value(v, "max_sample_period", d.period.largest_passing,
             fmt::format("largest sample period {}, largest delay {}", largest(d.period), largest(d.delay)));
   v.message = fmt::format("configured sample period {} s and delay {} s: {} of {} cases converge",
-                          num(d.configured_sample_period), num(d.configured_delay), d.configured_converged, d.cases);
+                          format_number(d.configured_sample_period), format_number(d.configured_delay), d.configured_converged, d.cases);
   out.push_back(v);
 }
 
