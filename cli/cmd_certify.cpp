@@ -36,28 +36,15 @@ void register_certify(CLI::App& app) {
   cmd->callback([o] {
     const Configuration c = load_configuration(o->scenario);
     const Scenario& s = c.scenario;
-    const EnvelopeAnalyzer analyzer(s);
-    const ParameterBox box = o->deviation ? deviation_box(s, *o->deviation) : scenario_box(s);
-    BoxAnalysisOptions bo;
-    bo.max_boxes = o->p_star.max_boxes;
-    CertifyReport report;
-    report.box_source = o->deviation ? fmt::format("--deviation {}", *o->deviation)
-                        : !s.uncertainty.source.empty()
-                            ? s.uncertainty.source
-                            : fmt::format("the [uncertainty] section of {}", s.source);
-    report.box = analyzer.analyze(box, bo);
-    report.disturbance_samples = analyzer.samples().samples();
-    PStarOptions po = o->p_star;
     Progress progress("certify p*", progress_display(o->json));
-    po.progress = [&progress](int done, int total) { progress(done, 3 * total); };
-    report.p_star = analyzer.p_star(BoxCondition::Dominance, po);
-    po.progress = [&progress](int done, int total) { progress(total + done, 3 * total); };
-    report.p_star_beta = analyzer.p_star(BoxCondition::Beta, po);
-    po.progress = [&progress](int done, int total) { progress(2 * total + done, 3 * total); };
-    report.p_star_certificate = analyzer.p_star(BoxCondition::Certificate, po);
+    BoxCertificationOptions bo;
+    bo.deviation = o->deviation;
+    bo.p_star = o->p_star;
+    bo.progress = [&progress](int done, int total) { progress(done, total); };
+    const BoxCertification report = certify_box(EnvelopeAnalyzer(s), bo);
     if (o->json) fmt::print("{}\n", json_text(certify_json(s, report)));
     else fmt::print("{}", certify_text(s, report));
-    if (!report.box.certified) throw CommandExit{kNegativeVerdict};
+    if (!report.analysis.certified) throw CommandExit{kNegativeVerdict};
   });
 }
 

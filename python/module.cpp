@@ -326,27 +326,12 @@ Output run_certify(const Configuration& c, std::optional<double> deviation, doub
   return run_released<Output>(
       [c, deviation, tolerance, max_boxes](Progress& p) {
         const Scenario& s = c.scenario;
-        const EnvelopeAnalyzer analyzer(s);
-        const ParameterBox box = deviation ? deviation_box(s, *deviation) : scenario_box(s);
-        BoxAnalysisOptions bo;
-        bo.max_boxes = max_boxes;
-        CertifyReport report;
-        report.box_source = deviation ? fmt::format("--deviation {}", *deviation)
-                            : !s.uncertainty.source.empty()
-                                ? s.uncertainty.source
-                                : fmt::format("the [uncertainty] section of {}", s.source);
-        report.box = analyzer.analyze(box, bo);
-        report.disturbance_samples = analyzer.samples().samples();
-        PStarOptions po;
-        po.tolerance = tolerance;
-        po.max_boxes = max_boxes;
-        po.progress = [&p](int done, int total) { p(done, 3.0 * total); };
-        report.p_star = analyzer.p_star(BoxCondition::Dominance, po);
-        po.progress = [&p](int done, int total) { p(total + done, 3.0 * total); };
-        report.p_star_beta = analyzer.p_star(BoxCondition::Beta, po);
-        po.progress = [&p](int done, int total) { p(2.0 * total + done, 3.0 * total); };
-        report.p_star_certificate = analyzer.p_star(BoxCondition::Certificate, po);
-        return Output{json_text(certify_json(s, report)), {}};
+        BoxCertificationOptions bo;
+        bo.deviation = deviation;
+        bo.p_star.tolerance = tolerance;
+        bo.p_star.max_boxes = max_boxes;
+        bo.progress = [&p](int done, int total) { p(done, total); };
+        return Output{json_text(certify_json(s, certify_box(EnvelopeAnalyzer(s), bo))), {}};
       },
       progress);
 }

@@ -291,16 +291,7 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
   results["point"] = r.point ? certification_json(s, *r.point) : not_run(ReviewStage::Point, r);
   results["step_stability"] = r.step ? step_json(*r.step) : not_run(ReviewStage::StepCheck, r);
   if (r.box) {
-    CertifyReport report;
-    report.box = r.box->analysis;
-    report.p_star = r.box->p_star;
-    report.p_star_beta = r.box->p_star_beta;
-    report.p_star_certificate = r.box->p_star_certificate;
-    report.disturbance_samples = r.box->disturbance_samples;
-    // The configured box, named as `sjacert certify` names it.
-    report.box_source = !s.uncertainty.source.empty() ? s.uncertainty.source
-                                                      : fmt::format("the [uncertainty] section of {}", s.source);
-    results["box"] = certify_json(s, report);
+    results["box"] = certify_json(s, *r.box);
   } else {
     results["box"] = not_run(ReviewStage::Box, r);
   }

@@ -133,14 +133,14 @@ nlohmann::json worst_case_json(const Scenario& s, const BoxWorstCase& w) {
 nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   nlohmann::json j;
   j["scenario"] = s.name;
-  j["deviation"] = r.box.box.p;
-  j["box"] = {{"lambda_lo", to_json(r.box.box.lambda_lo)}, {"lambda_hi", to_json(r.box.box.lambda_hi)},
+  j["deviation"] = r.analysis.box.p;
+  j["box"] = {{"lambda_lo", to_json(r.analysis.box.lambda_lo)}, {"lambda_hi", to_json(r.analysis.box.lambda_hi)},
               {"source", r.box_source}};
   nlohmann::json conds = nlohmann::json::array();
-  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
+  for (const auto* list : {&r.analysis.minors, &r.analysis.epsilon, &r.analysis.beta, &r.analysis.ks, &r.analysis.W})
     for (const BoxWorstCase& w : *list) conds.push_back(worst_case_json(s, w));
   j["conditions"] = conds;
-  j["beta_given"] = r.box.beta_given;
+  j["beta_given"] = r.analysis.beta_given;
   j["beta_given_meaning"] = "min_i beta_ii: (33) must hold for every diagonal entry";
   j["p_star"] = r.p_star.status == PStarStatus::FailsAtNominal ? nlohmann::json(nullptr) : nlohmann::json(r.p_star.p_star);
   j["p_star_beta"] =
@@ -151,23 +151,23 @@ nlohmann::json certify_json(const Scenario& s, const CertifyReport& r) {
   j["p_star_detail"] = p_star_json(r.p_star);
   j["p_star_beta_detail"] = p_star_json(r.p_star_beta);
   j["p_star_certificate_detail"] = p_star_json(r.p_star_certificate);
-  j["verdict"] = box_verdict(r.box);
-  j["verdict_line"] = box_verdict_line(r.box);
-  j["certified"] = r.box.certified;
-  j["certified_with_W"] = r.box.certified_with_W;
-  j["controller_sign_ok"] = r.box.controller_sign_ok;
-  j["verified"] = {{"minors", r.box.verified_minors}, {"dominance", r.box.verified_dominance},
-                   {"beta", r.box.verified_beta},     {"ks", r.box.verified_ks},
-                   {"W", r.box.verified_W}};
+  j["verdict"] = box_verdict(r.analysis);
+  j["verdict_line"] = box_verdict_line(r.analysis);
+  j["certified"] = r.analysis.certified;
+  j["certified_with_W"] = r.analysis.certified_with_W;
+  j["controller_sign_ok"] = r.analysis.controller_sign_ok;
+  j["verified"] = {{"minors", r.analysis.verified_minors}, {"dominance", r.analysis.verified_dominance},
+                   {"beta", r.analysis.verified_beta},     {"ks", r.analysis.verified_ks},
+                   {"W", r.analysis.verified_W}};
   j["disturbance_time_samples"] = r.disturbance_samples;
-  j["message"] = r.box.message;
+  j["message"] = r.analysis.message;
   add_state_order(j, s);
   return j;
 }
 
 std::string certify_text(const Scenario& s, const CertifyReport& r) {
   std::string out;
-  const ParameterBox& b = r.box.box;
+  const ParameterBox& b = r.analysis.box;
   const bool symmetric = ((1.0 - b.lambda_lo.array()) - (b.lambda_hi.array() - 1.0)).abs().maxCoeff() < 1e-12 &&
                          (b.lambda_hi.array() == b.lambda_hi(0)).all();
   if (symmetric)
@@ -181,7 +181,7 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
   out += state_order_line(s) + "\n";
   out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", "quantity", "method", "worst", "attained", "verdict",
                      "guarantee");
-  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
+  for (const auto* list : {&r.analysis.minors, &r.analysis.epsilon, &r.analysis.beta, &r.analysis.ks, &r.analysis.W})
     for (const BoxWorstCase& w : *list)
       out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", to_string(w.quantity), to_string(w.method),
                          format_number(w.worst), format_number(w.attained), verdict(w), w.guarantee);
@@ -190,8 +190,8 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
          "(46), w_min_eig = lambda_min(W), both at the configured k_s.\n";
   out += fmt::format("beta condition: beta_min = min_i beta_ii = {} must exceed beta_required (33); zeta from {} "
                      "time samples of N_d with a proven interpolation bound and tail.\n",
-                     format_number(r.box.beta_given), r.disturbance_samples);
-  for (const auto* list : {&r.box.minors, &r.box.epsilon, &r.box.beta, &r.box.ks, &r.box.W})
+                     format_number(r.analysis.beta_given), r.disturbance_samples);
+  for (const auto* list : {&r.analysis.minors, &r.analysis.epsilon, &r.analysis.beta, &r.analysis.ks, &r.analysis.W})
     for (const BoxWorstCase& w : *list)
       if (w.method == BoxMethod::Verified && w.counterexample && w.at.size())
         out += fmt::format("counterexample ({}): lambda = [{}]\n", condition_name(w.quantity),
@@ -199,7 +199,7 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
   out += "\n" + p_star_line("p*   (minors and epsilon > 0)", r.p_star) + "\n";
   out += p_star_line("p*_beta (beta bound (33))", r.p_star_beta) + "\n";
   out += p_star_line("p*_cert (every condition, (46) at the configured k_s)", r.p_star_certificate) + "\n";
-  out += fmt::format("\nverdict: {}\n", box_verdict_line(r.box));
+  out += fmt::format("\nverdict: {}\n", box_verdict_line(r.analysis));
   out += "  note: the certificate rests on Lemma 2 as stated; its appendix proof is complete for T = I only "
          "(docs/paper-notes.md §5.7)\n";
   return out;

@@ -12,24 +12,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/box/certify_box.hpp"
 #include "analysis/box/design.hpp"
 #include "analysis/box/envelope.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
 
-/// The box verdict of `sjacert certify`.
-struct CertifyReport {
-  BoxAnalysis box;
-  PStarResult p_star;       ///< minors and dominance
-  PStarResult p_star_beta;  ///< with the configured β
-  /// every condition of Theorem 1 ((20), (21), (33), (46) at the configured k_s)
-  PStarResult p_star_certificate;
-  long disturbance_samples = 0;
-  /// Where the box came from: "--deviation 0.2", an identification ("identify --bench …: 95 %
-  /// confidence intervals"), or the configuration's [uncertainty] section.
-  std::string box_source;
-};
+/// The box verdict of `sjacert certify` (analysis/box/certify_box.hpp).
+using CertifyReport = BoxCertification;
 
 /// The box verdict in the words every command uses (README "Verdicts"): "certified" when every
 /// condition of Theorem 1 is proven over the box, "not_certified" when one is refuted (a proven

@@ -3,6 +3,7 @@ sjacert_library(box FOLDER analysis/box
   SOURCES
     box_analysis.cpp
     box_verification.cpp
+    certify_box.cpp
     design.cpp
     envelope.cpp
     envelope_sweep.cpp

@@ -193,18 +193,11 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     return *analyzer;
   };
   run(ReviewStage::Box, [&] {
-    const EnvelopeAnalyzer& a = get_analyzer();
-    BoxReview b;
-    b.analysis = a.analyze(scenario_box(s), plan.box);
-    b.disturbance_samples = a.samples().samples();
-    PStarOptions po = plan.p_star;
-    po.progress = [&](int done, int total) { clock.report(0.3 + 0.25 * done / std::max(total, 1)); };
-    b.p_star = a.p_star(BoxCondition::Dominance, po);
-    po.progress = [&](int done, int total) { clock.report(0.55 + 0.25 * done / std::max(total, 1)); };
-    b.p_star_beta = a.p_star(BoxCondition::Beta, po);
-    po.progress = [&](int done, int total) { clock.report(0.8 + 0.2 * done / std::max(total, 1)); };
-    b.p_star_certificate = a.p_star(BoxCondition::Certificate, po);
-    r.box = std::move(b);
+    BoxCertificationOptions bo;
+    bo.p_star = plan.p_star;
+    bo.analysis = plan.box;
+    bo.progress = [&](int done, int total) { clock.report(0.3 + 0.7 * done / std::max(total, 1)); };
+    r.box = certify_box(get_analyzer(), bo);
   });
   run(ReviewStage::Envelope, [&] {
     EnvelopeOptions eo = plan.envelope;

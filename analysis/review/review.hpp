@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "analysis/certificate/certification.hpp"
+#include "analysis/box/certify_box.hpp"
 #include "analysis/box/design.hpp"
 #include "analysis/box/envelope.hpp"
 #include "analysis/simulation/failure_probability.hpp"
@@ -231,13 +232,8 @@ struct StageTiming {
 };
 
 /// Results of the box stage (the numbers of `sjacert certify`).
-struct BoxReview {
-  BoxAnalysis analysis;
-  PStarResult p_star;       ///< minors and dominance
-  PStarResult p_star_beta;  ///< with the configured β
-  PStarResult p_star_certificate;  ///< every condition of Theorem 1, (46) at the configured k_s
-  long disturbance_samples = 0;
-};
+/// The box stage: `sjacert certify` on the configured box.
+using BoxReview = BoxCertification;
 
 /// Results of the robustness stage: what a flight computer's implementer asks beyond the proof.
 /// Each part is its own command's result; a further part (e.g. a sampled-data implementation's
