@@ -283,7 +283,7 @@ std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tas
   // direction per worker.
   std::vector<std::size_t> scalar, batched;
   for (std::size_t k = 0; k < tasks.size(); ++k)
-    (o.batched && method_of(tasks[k]) == Integrator::Rk4 ? batched : scalar).push_back(k);
+    (o.batched && runs_on_batched_kernel(*tasks[k].scenario, method_of(tasks[k])) ? batched : scalar).push_back(k);
   std::int64_t finished = 0;
   if (!scalar.empty()) {
     ParallelForOptions po;

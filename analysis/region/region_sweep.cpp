@@ -99,8 +99,14 @@ Eigen::VectorXd scaled_ks(const Eigen::VectorXd& k_s0, double c, std::optional<i
   return k;
 }
 
-RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOptions& o) {
-  o.validate(scenario);
+RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOptions& o) {
+  o.validate(configured);
+  // The region is that of the continuous controller (the certificate's): every simulation of
+  // the sweep, on the batched kernel or through simulate(), runs it, whatever the configured
+  // sample period and delay (the report says so when they are set).
+  Scenario scenario = configured;
+  scenario.controller.sample_period = 0.0;
+  scenario.controller.delay = 0.0;
   AttractionRegionOptions ao;
   ao.rho_f = o.settings.rho_f;
   const AttractionRegionAnalyzer analyzer(scenario, ao);
@@ -111,7 +117,7 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
   r.axis = o.axis;
   r.rho_f = o.settings.rho_f;
   r.k_s0 = scenario.gains.k_s;
-  r.sampled_controller = scenario.controller.sampled();
+  r.sampled_controller = configured.controller.sampled();
   r.radius_method = analyzer.radius_method();
   r.sampling_message = analyzer.certifier().sampling_message();
   r.time_samples = analyzer.certifier().time_samples();
@@ -255,7 +261,7 @@ RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOption
         [&](std::int64_t k, int) {
           const Task& t = tasks[static_cast<std::size_t>(runs[static_cast<std::size_t>(k)])];
           const StableStep& st = step_nominal[t.scale];
-          if (st.method == Integrator::Rk4) {  // on the batched kernel, a batch of one: simulate()'s numbers
+          if (runs_on_batched_kernel(gains[t.scale], st.method)) {  // a batch of one: simulate()'s numbers
             BatchSimulationOptions bs;
             bs.simulation = o.simulation;
             bs.simulation.integrator = Integrator::Rk4;

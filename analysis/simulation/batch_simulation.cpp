@@ -288,9 +288,13 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
                               RunStepCheck(scenario, options.simulation)(theta));
 }
 
+bool runs_on_batched_kernel(const Scenario& s, Integrator integrator) {
+  return integrator == Integrator::Rk4 && !s.controller.sampled();
+}
+
 SimulationResult simulate_case(const Scenario& s, const SjaParameters& theta, SimulationOptions so) {
   so.settings.integrator = resolved_integrator(s, so.settings);
-  if (so.settings.integrator == Integrator::Rk4 && !s.controller.sampled()) {
+  if (runs_on_batched_kernel(s, so.settings.integrator)) {
     BatchSimulationOptions bo;
     bo.simulation = so.settings;
     bo.tail_fraction = so.tail_fraction;

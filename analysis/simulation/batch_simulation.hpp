@@ -132,6 +132,11 @@ SimulationResult to_simulation_result(BatchCaseResult result, const SjaParameter
 SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters& theta,
                                   const BatchSimulationOptions& options);
 
+/// Whether a run of `scenario` with `integrator` (resolved: never auto) goes through the batched
+/// kernel: fixed-step RK4 of the continuous controller.  The one place this is decided
+/// (simulate_case, the Monte Carlo study, the region's basins and reference runs).
+bool runs_on_batched_kernel(const Scenario& scenario, Integrator integrator);
+
 /// One run as `sjacert simulate` makes it, the choice made here once: the integrator resolved
 /// for the scenario (auto: RK4 where its step is stable over the theta1 box, else the
 /// exponential integrator), and a fixed-step RK4 run of the continuous controller, with or

@@ -132,7 +132,7 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
 
   // auto is decided once for the study (over the scenario's θ1 box), so every case uses one method.
   const Integrator method = resolved_integrator(s, options.simulation);
-  if (method == Integrator::Rk4 && !s.controller.sampled()) {
+  if (runs_on_batched_kernel(s, method)) {
     // At a fixed step, the continuous controller: the batched kernel, one case per SIMD lane, which gives each
     // case the summary and the time series simulate() gives it (analysis/simulation/batch_simulation.hpp),
     // whatever the other cases of its batch.

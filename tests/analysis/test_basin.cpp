@@ -389,3 +389,29 @@ TEST_CASE("exponential and RK4 basins agree where RK4 is affordable", "[analysis
     }
   }
 }
+
+TEST_CASE("the region of a sampled controller is that of the continuous one, as its report says",
+          "[analysis][region][exponential]") {
+  // Both integrators of the sweep (the batched RK4 and simulate()'s exponential one) must run
+  // the continuous controller: the same basins to the bit, with or without a sample period.
+  const Scenario s = bantam_without_gust();
+  RegionSweepOptions o = high_gain_sweep();
+  o.scale_min = 1.0;
+  o.scale_steps = 2;
+  Scenario sampled = s;
+  sampled.controller.sample_period = 0.05;
+  sampled.controller.delay = 0.01;
+  const RegionSweepResult a = sweep_region(s, o), b = sweep_region(sampled, o);
+  CHECK_FALSE(a.sampled_controller);
+  CHECK(b.sampled_controller);
+  REQUIRE(a.points.size() == b.points.size());
+  bool exponential = false;
+  for (std::size_t k = 0; k < a.points.size(); ++k) {
+    REQUIRE(a.points[k].basin);
+    REQUIRE(b.points[k].basin);
+    CHECK(a.points[k].basin->min_radius == b.points[k].basin->min_radius);
+    CHECK(a.points[k].basin_worst->min_radius == b.points[k].basin_worst->min_radius);
+    exponential = exponential || a.points[k].basin->step.method == Integrator::Exponential;
+  }
+  CHECK(exponential);
+}
