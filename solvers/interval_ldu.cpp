@@ -266,24 +266,34 @@ MinorBoxMinimum leading_minor_box_minimum(const Eigen::MatrixXd& B, const Eigen:
   out.minimum.assign(static_cast<std::size_t>(n), Interval(kInf));
   out.argmin.assign(static_cast<std::size_t>(n), Eigen::VectorXd());
   std::vector<Interval> vertex(std::size_t{1} << m);
+  // det B_{1:|J|,J} and det K_{J,1:|J|} for every subset J, by |J|: Laplace expansion along the
+  // last row of B_{1:k,J} (the last column of K_{J,1:k}) from the (k−1)-subsets, k operations
+  // per subset instead of a k!-term Leibniz sum.  Subsets of different sizes never share an
+  // index, so one array holds every size.
+  std::vector<Interval> det_B(std::size_t{1} << m), det_K(std::size_t{1} << m);
+  det_B[0] = det_K[0] = Interval(1.0);
   for (int k = 1; k <= n; ++k) {
     // Coefficients c_J = det B_{1:k,J} · det K_{J,1:k} for every k-subset J (as bit masks).
     std::vector<std::uint32_t> masks;
     std::vector<Interval> coefs;
-    std::vector<Interval> Bk(static_cast<std::size_t>(k * k)), Kk(static_cast<std::size_t>(k * k));
     for (std::uint32_t mask = 0; mask < (1u << m); ++mask) {
       if (std::popcount(mask) != k) continue;
-      int col = 0;
-      for (int j = 0; j < m; ++j)
-        if (mask & (1u << j)) {
-          for (int r = 0; r < k; ++r) {
-            Bk[static_cast<std::size_t>(r * k + col)] = Interval(B(r, j));
-            Kk[static_cast<std::size_t>(col * k + r)] = Interval(K(j, r));
-          }
-          ++col;
-        }
+      Interval b(0.0), c(0.0);
+      int position = 0;
+      for (int j = 0; j < m; ++j) {
+        if (!(mask & (1u << j))) continue;
+        const std::uint32_t rest = mask & ~(1u << j);
+        const Interval tb = Interval(B(k - 1, j)) * det_B[rest];
+        const Interval tk = Interval(K(j, k - 1)) * det_K[rest];
+        const bool negative = (k - 1 + position) % 2 != 0;  // the cofactor sign (−1)^{(k−1)+position}
+        b = negative ? b - tb : b + tb;
+        c = negative ? c - tk : c + tk;
+        ++position;
+      }
+      det_B[mask] = b;
+      det_K[mask] = c;
       masks.push_back(mask);
-      coefs.push_back(interval_determinant(Bk, k) * interval_determinant(Kk, k));
+      coefs.push_back(b * c);
     }
     // Vertex v: bit j set ⇒ λ_j = hi_j.  The values at all 2^m vertices by the subset
     // transform, one coordinate at a time: splitting p = p₀ + λ_j p₁ (p₁ the terms with j ∈ J),
