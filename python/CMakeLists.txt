@@ -4,7 +4,7 @@
 set(SJACERT_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/sjacert)
 # NO_EXTRAS: no link-time optimization of one source file against shared libraries that are not
 # recompiled (the numbers are those of the command line's build).
-pybind11_add_module(sjacert_python_core MODULE NO_EXTRAS module.cpp)
+pybind11_add_module(sjacert_python_core MODULE NO_EXTRAS module.cpp commands_analysis.cpp commands_design.cpp)
 set_target_properties(sjacert_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${SJACERT_PYTHON_PACKAGE_DIR})
