@@ -18,6 +18,7 @@
 #include "reports/simulation_figures.hpp"
 #include "reports/shard_file.hpp"
 #include "reports/simulation_report.hpp"
+#include "reports/version.hpp"
 
 namespace sjacert::cli {
 
@@ -38,6 +39,7 @@ struct MonteCarloCliOptions {
   OutputOptions out;
   bool allow_unstable_step = false;
   bool json = false;
+  bool jsonl = false;  ///< JSON Lines: the study, then one line per case
   bool per_case_csv = false;
   bool fail_on_diverge = false;
   std::optional<std::int64_t> cases;
@@ -177,7 +179,11 @@ void register_montecarlo(CLI::App& app) {
   add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--per-case-csv", o->per_case_csv, "With --out, also one case_NNN.csv time series per case");
   cmd->add_flag("--fail-on-diverge", o->fail_on_diverge, "Exit 1 when a case diverges or does not converge");
-  cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  auto* json_flag = cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  cmd->add_flag("--jsonl", o->jsonl,
+                "JSON Lines on stdout instead of the table, written line by line: the study (--json without "
+                "\"cases\", and \"case_lines\"), then one line per case")
+      ->excludes(json_flag);
   cmd->add_option("--shard", o->shard,
                   "Run only shard K of S of the study (K/S, 0 <= K < S) and write it to --shard-file; "
                   "'sjacert merge' joins the shards");
@@ -221,8 +227,9 @@ void register_montecarlo(CLI::App& app) {
       demo.validate(s);
       mo.settings.cases = cases_to_demonstrate(demo.target, demo.confidence);
     }
+    if (o->jsonl && sharded) throw InputError("--jsonl", "not with --shard (a shard prints one line; --json formats it)");
     check_work("montecarlo", montecarlo_work(s, mo, o->json || o->out.requested(), o->out.requested(), o->per_case_csv));
-    Progress progress("montecarlo", progress_display(o->json));
+    Progress progress("montecarlo", progress_display(o->json || o->jsonl));
     mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
 
     std::optional<FailureDemonstration> demonstration;
@@ -268,7 +275,13 @@ void register_montecarlo(CLI::App& app) {
         for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
         write_outputs(o->out, files);
       }
-      if (o->json) {
+      if (o->jsonl) {
+        // One line at a time to stdout: the study, then each case.
+        const nlohmann::json version = {{"sjacert", {{"version", kVersion}, {"commit", kGitCommit}}}};
+        nlohmann::json extra = version;
+        if (demonstration) extra["demonstration"] = failure_demonstration_json(*demonstration);
+        write_monte_carlo_jsonl(s, r, extra, [](const std::string& line) { fmt::print("{}\n", line); });
+      } else if (o->json) {
         fmt::print("{}\n", json_text(j));
       } else {
         fmt::print("{}", monte_carlo_text(s, r, scenario_arguments(o->scenario)));

@@ -135,34 +135,50 @@ std::string simulation_text(const Scenario& sc, const SimulationResult& r) {
   return out;
 }
 
+nlohmann::json monte_carlo_case_json(const Scenario& sc, const MonteCarloResult& r, const MonteCarloCase& c) {
+  const SimulationSummary& s = c.simulation.summary;
+  return {{"index", c.index},
+          {"seed", r.seed},
+          {"theta1", to_json(c.simulation.theta.theta1)},
+          {"theta2", to_json(c.simulation.theta.theta2)},
+          {"theta1_ratio", to_json(c.theta1_ratio)},
+          {"theta2_ratio", to_json(c.theta2_ratio)},
+          {"max_relative_deviation", c.max_relative_deviation},
+          {"status", c.simulation.status},
+          {"step_stability", c.simulation.step_stability},
+          {"final_error", number_or_null(s.final_error)},
+          {"tail_max_error", number_or_null(s.tail_max_error)},
+          {"rms_error", number_or_null(s.rms_error)},
+          {"peak_u", number_or_null(s.peak_u)},
+          {"peak_v", number_or_null(s.peak_v)},
+          {"u_limit_use", limit_use_json(sc.u_limit, s.u_limit_use)},
+          {"v_limit_use", limit_use_json(sc.v_limit, s.v_limit_use)},
+          {"clipped_time", s.clipped_time},
+          {"converged", c.converged}};
+}
+
 nlohmann::json monte_carlo_json(const Scenario& sc, const MonteCarloResult& r) {
+  nlohmann::json j = monte_carlo_summary_json(sc, r);
   nlohmann::json cases = nlohmann::json::array();
-  for (const MonteCarloCase& c : r.cases) {
-    const SimulationSummary& s = c.simulation.summary;
-    cases.push_back({{"index", c.index},
-                     {"seed", r.seed},
-                     {"theta1", to_json(c.simulation.theta.theta1)},
-                     {"theta2", to_json(c.simulation.theta.theta2)},
-                     {"theta1_ratio", to_json(c.theta1_ratio)},
-                     {"theta2_ratio", to_json(c.theta2_ratio)},
-                     {"max_relative_deviation", c.max_relative_deviation},
-                     {"status", c.simulation.status},
-                     {"step_stability", c.simulation.step_stability},
-                     {"final_error", number_or_null(s.final_error)},
-                     {"tail_max_error", number_or_null(s.tail_max_error)},
-                     {"rms_error", number_or_null(s.rms_error)},
-                     {"peak_u", number_or_null(s.peak_u)},
-                     {"peak_v", number_or_null(s.peak_v)},
-                     {"u_limit_use", limit_use_json(sc.u_limit, s.u_limit_use)},
-                     {"v_limit_use", limit_use_json(sc.v_limit, s.v_limit_use)},
-                     {"clipped_time", s.clipped_time},
-                     {"converged", c.converged}});
-  }
+  for (const MonteCarloCase& c : r.cases) cases.push_back(monte_carlo_case_json(sc, r, c));
+  j["cases"] = std::move(cases);
+  return j;
+}
+
+void write_monte_carlo_jsonl(const Scenario& sc, const MonteCarloResult& r, const nlohmann::json& header_extra,
+                             const std::function<void(const std::string&)>& line) {
+  nlohmann::json head = monte_carlo_summary_json(sc, r);
+  for (const auto& [k, v] : header_extra.items()) head[k] = v;
+  head["case_lines"] = r.cases.size();
+  line(head.dump());
+  for (const MonteCarloCase& c : r.cases) line(monte_carlo_case_json(sc, r, c).dump());
+}
+
+nlohmann::json monte_carlo_summary_json(const Scenario& sc, const MonteCarloResult& r) {
   nlohmann::json worst = nullptr;
   if (r.worst_index >= 0) worst = {{"index", r.worst_index}, {"seed", r.seed},
                                    {"tail_max_error", number_or_null(r.cases[static_cast<std::size_t>(r.worst_index - r.cases.front().index)].simulation.summary.tail_max_error)}};
   return {{"scenario", sc.name},
-          {"cases", cases},
           {"converged", r.converged},
           {"diverged", r.diverged},
           {"unstable_step", r.unstable_step},

@@ -2,6 +2,7 @@
 /// Renderings of simulation and Monte Carlo results: text tables, JSON and CSV.
 /// Nothing here prints or writes files; the command line does.
 
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,14 @@ nlohmann::json simulation_json(const Scenario& scenario, const SimulationResult&
 std::string simulation_text(const Scenario& scenario, const SimulationResult& result);
 
 nlohmann::json monte_carlo_json(const Scenario& scenario, const MonteCarloResult& result);
+/// monte_carlo_json without "cases", and one case's entry of "cases".
+nlohmann::json monte_carlo_summary_json(const Scenario& scenario, const MonteCarloResult& result);
+nlohmann::json monte_carlo_case_json(const Scenario& scenario, const MonteCarloResult& result, const MonteCarloCase& c);
+/// JSON Lines, written line by line to `line` (no document of every case is built): first the
+/// study (monte_carlo_summary_json with header_extra's keys and "case_lines", the number of
+/// lines that follow), then one line per case (monte_carlo_case_json), in case order.
+void write_monte_carlo_jsonl(const Scenario& scenario, const MonteCarloResult& result,
+                             const nlohmann::json& header_extra, const std::function<void(const std::string&)>& line);
 /// `replay_options`: the configuration options that the printed replay command of the worst
 /// case repeats (" --preset bantam --config my.toml", as the study was given them), so that the
 /// command reproduces the case.

@@ -150,6 +150,12 @@ if(Python3_Interpreter_FOUND)
                                            ${O}/falsify)
   set_tests_properties(cli.falsify_replay PROPERTIES LABELS cli TIMEOUT 300)
 endif()
+# --- montecarlo --jsonl: the study and every case line by line, as --json gives them
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.montecarlo_jsonl COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jsonl_check.py
+                                             $<TARGET_FILE:sjacert>)
+  set_tests_properties(cli.montecarlo_jsonl PROPERTIES LABELS cli TIMEOUT 300 WORKING_DIRECTORY ${O})
+endif()
 # --- provenance: a preset's note follows its value (fingerprint), the user's changes are the user's
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.provenance COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/provenance_check.py
