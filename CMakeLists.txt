@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(sjacert VERSION 0.2.0 LANGUAGES CXX)
+project(sjacert VERSION 0.3.0 LANGUAGES CXX)
 
 # Tests, benchmarks, warnings and the output layout are the project's own business: a parent
 # project that uses sjacert through add_subdirectory or FetchContent gets the libraries only.
