@@ -168,20 +168,10 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
   const bool recording = options_.recording == SeriesRecording::Record;
   std::vector<batch_kernel::LaneSeries> series(recording ? static_cast<std::size_t>(count) : 0);
   if (recording) {
-    const SimulationSettings& cfg = options_.simulation;
-    const auto capacity = static_cast<Eigen::Index>(std::ceil(cfg.horizon / cfg.record_interval - 1e-9)) + 2;
-    const int n = loop_.n();
+    const Eigen::Index capacity = record_capacity(options_.simulation);
     for (int c = 0; c < count; ++c) {
       TimeSeries& ts = result.cases[static_cast<std::size_t>(c)].series;
-      ts.t.resize(capacity);
-      ts.x.resize(capacity, n);
-      ts.xm.resize(capacity, n);
-      ts.e.resize(capacity, n);
-      ts.f.resize(capacity, n);
-      ts.u_d.resize(capacity, m);
-      ts.u.resize(capacity, m);
-      ts.v.resize(capacity, m);
-      ts.clipped.resize(capacity, m);
+      ts.allocate(capacity, loop_.n(), m);
       batch_kernel::LaneSeries& ls = series[static_cast<std::size_t>(c)];
       ls = {ts.t.data(), ts.x.data(), ts.xm.data(), ts.e.data(), ts.f.data(), ts.u_d.data(), ts.u.data(),
             ts.v.data(), ts.clipped.data(), capacity, 0};
@@ -245,13 +235,7 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
     r.summary.clipped_time = l.clipped_time;
     r.summary.end_time = l.end_time;
     r.summary.steps = l.steps;
-    if (recording) {  // Recorder::finish
-      const Eigen::Index rows = series[static_cast<std::size_t>(c)].rows;
-      TimeSeries& ts = r.series;
-      ts.t.conservativeResize(rows);
-      for (auto* M : {&ts.x, &ts.xm, &ts.e, &ts.u_d, &ts.u, &ts.v, &ts.f}) M->conservativeResize(rows, Eigen::NoChange);
-      ts.clipped.conservativeResize(rows, Eigen::NoChange);
-    }
+    if (recording) r.series.truncate(series[static_cast<std::size_t>(c)].rows);
     if (l.diverged) ++result.diverged;
   }
   result.message = fmt::format("{} cases, {} diverged (RK4, {} steps of {:g} s, {})", count, result.diverged,

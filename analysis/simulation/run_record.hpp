@@ -19,16 +19,7 @@ class Recorder {
  public:
   Recorder(SeriesRecording recording, Eigen::Index capacity, int n, int m, TimeSeries& series)
       : enabled_(recording == SeriesRecording::Record), series_(series) {
-    if (!enabled_) return;
-    series_.t.resize(capacity);
-    series_.x.resize(capacity, n);
-    series_.xm.resize(capacity, n);
-    series_.e.resize(capacity, n);
-    series_.u_d.resize(capacity, m);
-    series_.u.resize(capacity, m);
-    series_.v.resize(capacity, m);
-    series_.f.resize(capacity, n);
-    series_.clipped.resize(capacity, m);
+    if (enabled_) series_.allocate(capacity, n, m);
   }
 
   void record(double t, const Eigen::VectorXd& y, int n, const ClosedLoopSignals& s) {
@@ -46,12 +37,7 @@ class Recorder {
   }
 
   void finish() {
-    if (!enabled_) return;
-    const Eigen::Index k = count_;
-    series_.t.conservativeResize(k);
-    for (auto* M : {&series_.x, &series_.xm, &series_.e, &series_.u_d, &series_.u, &series_.v, &series_.f})
-      M->conservativeResize(k, Eigen::NoChange);
-    series_.clipped.conservativeResize(k, Eigen::NoChange);
+    if (enabled_) series_.truncate(count_);
   }
 
  private:

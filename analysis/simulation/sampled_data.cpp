@@ -138,8 +138,7 @@ SimulationResult simulate_sampled(const Scenario& sc, const SjaParameters& theta
   std::size_t head = 0, pending = 0;
   ClosedLoopSignals held_signals = sized_signals(n, m);  // what the arrays hold, with e and f of the step
 
-  const auto record_capacity = static_cast<Eigen::Index>(std::ceil(T / cfg.record_interval - 1e-9)) + 2;
-  detail::Recorder recorder(options.recording, record_capacity, n, m, result.series);
+  detail::Recorder recorder(options.recording, record_capacity(cfg), n, m, result.series);
   detail::SummaryAccumulator acc{T * (1.0 - options.tail_fraction), sc};
   double next_record = 0.0;
   std::int64_t record_index = 0;

@@ -43,8 +43,7 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
   Eigen::VectorXd y = loop.initial_state();
   Eigen::VectorXd k1(y.size());
   // Both counts are bounded by cfg.max_steps (SimulationSettings::validate), so the casts are safe.
-  const auto record_capacity = static_cast<Eigen::Index>(std::ceil(T / cfg.record_interval - 1e-9)) + 2;
-  Recorder recorder(options.recording, record_capacity, n, loop.m(), result.series);
+  Recorder recorder(options.recording, record_capacity(cfg), n, loop.m(), result.series);
   SummaryAccumulator acc{T * (1.0 - options.tail_fraction), sc};
 
   double t = 0.0;
@@ -137,6 +136,24 @@ SimulationResult simulate(const Scenario& sc, const SjaParameters& theta_true,
   result.summary = acc.finish(completed, completed ? loop.signals().e.norm() : 0.0, t);
   recorder.finish();
   return result;
+}
+
+void TimeSeries::allocate(Eigen::Index capacity, int n, int m) {
+  t.resize(capacity);
+  for (auto* M : {&x, &xm, &e, &f}) M->resize(capacity, n);
+  for (auto* M : {&u_d, &u, &v}) M->resize(capacity, m);
+  clipped.resize(capacity, m);
+}
+
+void TimeSeries::truncate(Eigen::Index rows) {
+  t.conservativeResize(rows);
+  for (auto* M : {&x, &xm, &e, &u_d, &u, &v, &f}) M->conservativeResize(rows, Eigen::NoChange);
+  clipped.conservativeResize(rows, Eigen::NoChange);
+}
+
+Eigen::Index record_capacity(const SimulationSettings& s) {
+  // Bounded by simulation.max_steps (SimulationSettings::validate), so the cast is safe.
+  return static_cast<Eigen::Index>(std::ceil(s.horizon / s.record_interval - 1e-9)) + 2;
 }
 
 bool completed_stably(const SimulationResult& r) {

@@ -46,7 +46,16 @@ struct TimeSeries {
   Eigen::MatrixXd f;         ///< n columns
   Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic> clipped;  ///< m columns, 1 = guard active
   Eigen::Index samples() const { return t.size(); }
+
+  /// Room for `capacity` samples of n states and m arrays (the recorders fill it row by row).
+  void allocate(Eigen::Index capacity, int n, int m);
+  /// Keeps the first `rows` samples.
+  void truncate(Eigen::Index rows);
 };
+
+/// The samples a run of `settings` can record: the grid k·record_interval over the horizon and
+/// the final sample (one spare for rounding).
+Eigen::Index record_capacity(const SimulationSettings& settings);
 
 /// Figures of merit computed at every integration step (not only at recorded samples).
 struct SimulationSummary {
