@@ -73,17 +73,18 @@ CLI::Option* add_deviation_option(CLI::App& cmd, std::optional<double>& deviatio
       ->check(number_below(1.0, "must be below 1 (100 %)"));
 }
 
-/// The cost of a study: its integration steps, the case summaries, the time series kept for
-/// the figures (--out), their CSV text (--per-case-csv: a sample's line at full precision is
-/// about three times its binary size) and the JSON document (--json, --out).
-WorkEstimate montecarlo_work(const Scenario& s, const MonteCarloOptions& mo, bool json, bool out, bool per_case_csv) {
+/// The cost of a study: its integration steps, the case summaries, the time series of one slice
+/// of the study (--out streams them through the figures) and their CSV text (--per-case-csv: a
+/// sample's line at full precision is about three times its binary size).
+WorkEstimate montecarlo_work(const Scenario& s, const MonteCarloOptions& mo, bool per_case_csv) {
   const MonteCarloWork work = estimate_work(s, mo);
   const double cases = static_cast<double>(mo.range ? mo.range->count : mo.settings.cases);
   const double cores = run_cores(mo.threads);
   WorkEstimate w;
   w.seconds = work.case_steps * kCaseStepSeconds / cores;
-  w.bytes = work.result_bytes + work.series_bytes * (per_case_csv ? 4.0 : 1.0) + (json ? cases * kJsonBytesPerCase : 0.0) +
-            (out ? cases * kCsvBytesPerCase : 0.0);
+  // The JSON and CSV are written case by case (one entry in memory at a time), the per-case CSV
+  // files as each slice finishes.
+  w.bytes = work.result_bytes + work.series_bytes * (per_case_csv ? 4.0 : 1.0);
   w.what = fmt::format("{} cases x {:.0f} RK4 steps on {:.0f} cores", static_cast<long long>(cases),
                        work.case_steps / std::max(1.0, cases), cores);
   if (work.series_bytes > 0.0) w.what += fmt::format(", {:.3g} GB of time series for the figures", work.series_bytes / 1e9);
@@ -228,9 +229,24 @@ void register_montecarlo(CLI::App& app) {
       mo.settings.cases = cases_to_demonstrate(demo.target, demo.confidence);
     }
     if (o->jsonl && sharded) throw InputError("--jsonl", "not with --shard (a shard prints one line; --json formats it)");
-    check_work("montecarlo", montecarlo_work(s, mo, o->json || o->out.requested(), o->out.requested(), o->per_case_csv));
+    // With --out the cases stream through the figures (and --per-case-csv files) as they are
+    // computed: the series of one slice of the study are in memory at a time.
+    std::unique_ptr<MonteCarloFigureStream> figures;
+    std::unique_ptr<StagedOutput> staged;
+    if (o->out.requested()) {
+      figures = std::make_unique<MonteCarloFigureStream>(s);
+      mo.series_sink = [&figures, &staged, per_case = o->per_case_csv, threads = mo.threads](
+                           std::span<const MonteCarloCase> slice) {
+        figures->add(slice, threads);
+        if (per_case)
+          for (const MonteCarloCase& k : slice)
+            staged->write(fmt::format("case_{:03d}.csv", k.index), time_series_csv(k.simulation.series));
+      };
+    }
+    check_work("montecarlo", montecarlo_work(s, mo, o->per_case_csv));
     Progress progress("montecarlo", progress_display(o->json || o->jsonl));
     mo.progress = [&progress](std::int64_t done, std::int64_t total) { progress(done, total); };
+    if (o->out.requested()) staged = std::make_unique<StagedOutput>(o->out);
 
     std::optional<FailureDemonstration> demonstration;
     MonteCarloResult r;
@@ -263,17 +279,19 @@ void register_montecarlo(CLI::App& app) {
     }
     // Under MPI every rank holds the result; rank 0 alone renders and writes it.
     if (process_rank() == 0) {
-      // The JSON document (several kB a case) only when it is printed or written.
-      nlohmann::json j;
-      if (o->json || o->out.requested()) j = monte_carlo_json(s, r);
-      if (demonstration && !j.is_null()) j["demonstration"] = failure_demonstration_json(*demonstration);
-      if (o->out.requested()) {
-        OutputFiles files{{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}, {"montecarlo.json", json_text(j) + "\n"}};
-        if (o->per_case_csv)
-          for (const MonteCarloCase& k : r.cases)
-            files.emplace_back(fmt::format("case_{:03d}.csv", k.index), time_series_csv(k.simulation.series));
-        for (auto& figure : monte_carlo_figures(s, r)) files.push_back(std::move(figure));
-        write_outputs(o->out, files);
+      // The JSON document (several kB a case) is written case by case, never whole in memory.
+      nlohmann::json summary = monte_carlo_summary_json(s, r);
+      if (demonstration) summary["demonstration"] = failure_demonstration_json(*demonstration);
+      const auto entry = [&](std::int64_t i) { return monte_carlo_case_json(s, r, r.cases[static_cast<std::size_t>(i)]); };
+      const auto count = static_cast<std::int64_t>(r.cases.size());
+      if (staged) {
+        staged->append("montecarlo_cases.csv", monte_carlo_cases_csv_header(r));
+        for (const MonteCarloCase& k : r.cases) staged->append("montecarlo_cases.csv", monte_carlo_case_csv_row(r, k));
+        write_json_text(summary, "cases", count, entry,
+                        [&staged](std::string_view text) { staged->append("montecarlo.json", text); });
+        staged->append("montecarlo.json", "\n");
+        for (auto& [name, svg] : figures->figures(r.simulation.horizon)) staged->write(name, svg);
+        staged->commit();
       }
       if (o->jsonl) {
         // One line at a time to stdout: the study, then each case.
@@ -282,7 +300,8 @@ void register_montecarlo(CLI::App& app) {
         if (demonstration) extra["demonstration"] = failure_demonstration_json(*demonstration);
         write_monte_carlo_jsonl(s, r, extra, [](const std::string& line) { fmt::print("{}\n", line); });
       } else if (o->json) {
-        fmt::print("{}\n", json_text(j));
+        write_json_text(summary, "cases", count, entry, [](std::string_view text) { fmt::print("{}", text); });
+        fmt::print("\n");
       } else {
         fmt::print("{}", monte_carlo_text(s, r, scenario_arguments(o->scenario)));
         if (demonstration) fmt::print("target failure probability: {}\n", demonstration->message);
@@ -331,11 +350,22 @@ void register_merge(CLI::App& app) {
     for (const std::string& f : o->files) shards.push_back(parse_shard_file(read_shard_text(f), f));
     const MergedStudy merged = merge_shards(std::move(shards));
     const Scenario& s = merged.configuration.scenario;
-    const nlohmann::json j = monte_carlo_json(s, merged.result);
-    if (o->out.requested())
-      write_outputs(o->out, {{"montecarlo_cases.csv", monte_carlo_cases_csv(merged.result)},
-                             {"montecarlo.json", json_text(j) + "\n"}});
-    if (o->json) fmt::print("{}\n", json_text(j));
+    const MonteCarloResult& r = merged.result;
+    const nlohmann::json summary = monte_carlo_summary_json(s, r);
+    const auto entry = [&](std::int64_t i) { return monte_carlo_case_json(s, r, r.cases[static_cast<std::size_t>(i)]); };
+    const auto count = static_cast<std::int64_t>(r.cases.size());
+    if (o->out.requested()) {
+      StagedOutput staged(o->out);
+      staged.append("montecarlo_cases.csv", monte_carlo_cases_csv_header(r));
+      for (const MonteCarloCase& k : r.cases) staged.append("montecarlo_cases.csv", monte_carlo_case_csv_row(r, k));
+      write_json_text(summary, "cases", count, entry, [&staged](std::string_view text) { staged.append("montecarlo.json", text); });
+      staged.append("montecarlo.json", "\n");
+      staged.commit();
+    }
+    if (o->json) {
+      write_json_text(summary, "cases", count, entry, [](std::string_view text) { fmt::print("{}", text); });
+      fmt::print("\n");
+    }
     else
       fmt::print("{}(replay: STUDY.toml is the study's resolved configuration, the \"configuration\" string of the "
                  "\"study\" object of any of the shard files)\n",

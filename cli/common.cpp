@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <pthread.h>
 #include <random>
@@ -223,52 +224,117 @@ fs::path temporary_sibling(const fs::path& target) {
 
 }  // namespace
 
-void write_outputs(const OutputOptions& options, const OutputFiles& files) {
+struct StagedOutput::Files {
+  std::map<std::string, std::ofstream> open;  // the files being appended to
+};
+
+StagedOutput::StagedOutput(const OutputOptions& options) : directory_(options.directory) {
   if (process_rank() != 0) return;  // under MPI rank 0 alone writes
   check_output_target(options);
-  fs::path target = fs::path(options.directory);
-  if (target.filename().empty()) target = target.parent_path();  // "dir/" → "dir"
+  target_ = fs::path(options.directory);
+  if (target_.filename().empty()) target_ = target_.parent_path();  // "dir/" → "dir"
   std::error_code ec;
-  if (!target.parent_path().empty()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw OutputError(fmt::format("{}: cannot create the parent directory: {}", options.directory, ec.message()));
+  if (!target_.parent_path().empty()) {
+    fs::create_directories(target_.parent_path(), ec);
+    if (ec) throw OutputError(fmt::format("{}: cannot create the parent directory: {}", directory_, ec.message()));
   }
-  const fs::path tmp = temporary_sibling(target);
-  OutputTransaction transaction(tmp);
-
-  auto fail = [&](const std::string& what) {
-    fs::remove_all(tmp, ec);
-    throw OutputError(fmt::format("{}: {}", options.directory, what));
-  };
-  fs::create_directories(tmp, ec);
+  const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
+  temporary_ = temporary_sibling(target_);
+  interrupt_state().writing.push_back(temporary_);
+  fs::create_directories(temporary_, ec);
   if (ec) fail("cannot create directory: " + ec.message());
-  for (const auto& [name, content] : files) {
-    transaction.stop_if_interrupted();
-    const fs::path file = tmp / name;
-    fs::create_directories(file.parent_path(), ec);
-    if (ec) fail(fmt::format("cannot create {}: {}", file.parent_path().lexically_relative(tmp).string(), ec.message()));
-    std::ofstream out(file, std::ios::binary);
-    out << content;
+  files_ = std::make_unique<Files>();
+}
+
+StagedOutput::~StagedOutput() {
+  if (temporary_.empty() || committed_) return;
+  const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
+  files_.reset();
+  std::error_code ec;
+  fs::remove_all(temporary_, ec);
+  std::erase(interrupt_state().writing, temporary_);
+}
+
+void StagedOutput::fail(const std::string& what) {
+  files_.reset();
+  std::error_code ec;
+  fs::remove_all(temporary_, ec);
+  throw OutputError(fmt::format("{}: {}", directory_, what));
+}
+
+/// After a signal, the temporary tree (and any output committed before) goes and the process ends.
+void StagedOutput::stop_if_interrupted() const {
+  if (const int signal_number = interrupt_state().signal.load()) end_interrupted(interrupt_state(), signal_number);
+}
+
+std::ofstream& StagedOutput::stream(const std::string& name, bool append) {
+  const fs::path file = temporary_ / name;
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  if (ec) fail(fmt::format("cannot create {}: {}", file.parent_path().lexically_relative(temporary_).string(), ec.message()));
+  auto [it, inserted] = files_->open.try_emplace(name);
+  if (inserted || !append) {
+    it->second = std::ofstream(file, std::ios::binary);
+    if (!it->second) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
+  }
+  return it->second;
+}
+
+void StagedOutput::write(const std::string& name, std::string_view content) {
+  if (temporary_.empty()) return;
+  const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
+  stop_if_interrupted();
+  std::ofstream& out = stream(name, false);
+  out << content;
+  out.close();
+  files_->open.erase(name);
+  if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
+}
+
+void StagedOutput::append(const std::string& name, std::string_view content) {
+  if (temporary_.empty()) return;
+  const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
+  stop_if_interrupted();
+  std::ofstream& out = stream(name, true);
+  out << content;
+  if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
+}
+
+void StagedOutput::commit() {
+  if (temporary_.empty()) return;
+  const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
+  stop_if_interrupted();
+  for (auto& [name, out] : files_->open) {
     out.close();
     if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
   }
-  transaction.stop_if_interrupted();  // the last point at which a signal leaves nothing
-  if (fs::exists(target, ec)) {
-    // --force (checked above): the old directory goes aside and is removed after the rename.
-    const fs::path old = temporary_sibling(target);
-    fs::rename(target, old, ec);
+  files_.reset();
+  stop_if_interrupted();  // the last point at which a signal leaves nothing
+  std::error_code ec;
+  if (fs::exists(target_, ec)) {
+    // --force (checked before): the old directory goes aside and is removed after the rename.
+    const fs::path old = temporary_sibling(target_);
+    fs::rename(target_, old, ec);
     if (ec) fail("cannot replace the existing directory: " + ec.message());
-    fs::rename(tmp, target, ec);
+    fs::rename(temporary_, target_, ec);
     if (ec) {
-      fs::rename(old, target, ec);
+      fs::rename(old, target_, ec);
       fail("cannot rename the output into place: " + ec.message());
     }
     fs::remove_all(old, ec);
   } else {
-    fs::rename(tmp, target, ec);
+    fs::rename(temporary_, target_, ec);
     if (ec) fail("cannot rename the output into place: " + ec.message());
   }
-  transaction.commit(target);
+  std::erase(interrupt_state().writing, temporary_);
+  interrupt_state().committed.push_back(target_);
+  committed_ = true;
+}
+
+void write_outputs(const OutputOptions& options, const OutputFiles& files) {
+  StagedOutput out(options);
+  for (const auto& [name, content] : files) out.write(name, content);
+  out.commit();
 }
 
 void check_output_file(const std::string& option, const std::string& path, bool force) {
@@ -347,6 +413,37 @@ void Progress::operator()(std::int64_t done, std::int64_t total) {
 std::string json_text(nlohmann::json j) {
   if (j.is_object()) j["sjacert"] = {{"version", kVersion}, {"commit", kGitCommit}};
   return j.dump(2);
+}
+
+void write_json_text(nlohmann::json j, const std::string& key, std::int64_t count,
+                     const std::function<nlohmann::json(std::int64_t)>& entry,
+                     const std::function<void(std::string_view)>& out) {
+  // A top-level key is the only place where a newline, two spaces and a quote precede it.
+  constexpr std::string_view kMark = "sjacert-array-placeholder";
+  j[key] = std::string(kMark);
+  const std::string text = json_text(std::move(j));
+  const std::string slot = fmt::format("\n  {}: \"{}\"", nlohmann::json(key).dump(), kMark);
+  const std::size_t at = text.find(slot);
+  if (at == std::string::npos) throw std::logic_error("write_json_text: the placeholder is not in the text");
+  const std::size_t value = at + slot.size() - kMark.size() - 2;
+  out(std::string_view(text).substr(0, value));
+  if (count == 0) {
+    out("[]");
+  } else {
+    out("[\n");
+    for (std::int64_t i = 0; i < count; ++i) {
+      const std::string item = entry(i).dump(2);
+      std::string indented = "    ";
+      for (char ch : item) {
+        indented += ch;
+        if (ch == '\n') indented += "    ";
+      }
+      indented += i + 1 < count ? ",\n" : "\n";
+      out(indented);
+    }
+    out("  ]");
+  }
+  out(std::string_view(text).substr(at + slot.size()));
 }
 
 void add_threads_option(CLI::App& command, int& threads) {

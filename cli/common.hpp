@@ -10,7 +10,13 @@
 ///   4  internal error
 ///   130 / 143  interrupted by SIGINT / SIGTERM (no partial output is left)
 
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <memory>
 #include <optional>
+#include <string_view>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -93,6 +99,34 @@ using OutputFiles = std::vector<std::pair<std::string, std::string>>;
 /// Under MPI only rank 0 writes (the others return).
 void write_outputs(const OutputOptions& options, const OutputFiles& files);
 
+/// An output directory written file by file while a command runs (a study too large to hold
+/// its files in memory): into a temporary directory beside the target, renamed into place by
+/// commit() as write_outputs does.  Destroyed without commit() (an error, an exception), it
+/// leaves nothing; a signal between two writes removes it (handle_interrupts).  Failures throw
+/// OutputError (exit 3).  Under MPI only rank 0 writes (on the others every call does nothing).
+class StagedOutput {
+ public:
+  explicit StagedOutput(const OutputOptions& options);
+  ~StagedOutput();
+  StagedOutput(const StagedOutput&) = delete;
+  StagedOutput& operator=(const StagedOutput&) = delete;
+  /// One whole file (relative path).
+  void write(const std::string& name, std::string_view content);
+  /// More of a file that stays open until commit() (created by the first call).
+  void append(const std::string& name, std::string_view content);
+  void commit();
+
+ private:
+  struct Files;
+  [[noreturn]] void fail(const std::string& what);
+  void stop_if_interrupted() const;
+  std::ofstream& stream(const std::string& name, bool append);
+  std::string directory_;
+  std::filesystem::path target_, temporary_;
+  std::unique_ptr<Files> files_;
+  bool committed_ = false;
+};
+
 /// One file (`option` names it in messages), written to a temporary sibling and renamed into
 /// place; an existing file is refused (exit 2) unless `force`.  Under MPI only rank 0 writes.
 void check_output_file(const std::string& option, const std::string& path, bool force);
@@ -101,6 +135,12 @@ void write_output_file(const std::string& option, const std::string& path, const
 /// A JSON document as printed or written: `j` with the version and commit of the program that
 /// produced it ("sjacert": {"version", "commit"}), indented.
 std::string json_text(nlohmann::json j);
+/// json_text(j) with j[key] the array of `count` entries made by entry(0), entry(1), ...: the
+/// same text, handed to `out` piece by piece, so that the array is never in memory whole.
+/// `j` must be an object without `key`.
+void write_json_text(nlohmann::json j, const std::string& key, std::int64_t count,
+                     const std::function<nlohmann::json(std::int64_t)>& entry,
+                     const std::function<void(std::string_view)>& out);
 
 /// The output could not be written (exit 3).
 class OutputError : public std::runtime_error {

@@ -35,10 +35,6 @@ inline constexpr double kRegionBoxPointSeconds = 8e-4;
 inline constexpr double kCsvLineSeconds = 1e-6;
 /// runs of one basin direction search (README: 231 runs for 16 directions).
 inline constexpr double kRunsPerBasinSearch = 15.0;
-/// Memory of one Monte Carlo case in the JSON document (nlohmann::json objects, 3.7 kB at m = 6
-/// measured with heaptrack) and its text, and in montecarlo_cases.csv.
-inline constexpr double kJsonBytesPerCase = 5e3;
-inline constexpr double kCsvBytesPerCase = 500.0;
 /// One bench sample line "j,v,u,w" at full precision.
 inline constexpr double kCsvBytesPerBenchSample = 64.0;
 /// Bytes of the batched kernel's input table per RK4 step (analysis/simulation/batch_simulation.hpp: six

@@ -64,6 +64,8 @@ Output run_monte_carlo_command(const Configuration& c, std::optional<std::int64_
   if (seed) mo.settings.seed = *seed;
   if (deviation) mo.box = symmetric_box(s, *deviation);
   mo.recording = figures ? SeriesRecording::Record : SeriesRecording::Off;
+  // With figures the series stream through them slice by slice (set in the run below).
+  if (figures) mo.series_sink = [](std::span<const MonteCarloCase>) {};
   check_step(s, mo.simulation, allow_unstable_step);
   FailureDemonstrationOptions demo;
   if (target_pfail) {
@@ -79,6 +81,13 @@ Output run_monte_carlo_command(const Configuration& c, std::optional<std::int64_
         mo.progress = [&p](std::int64_t done, std::int64_t total) {
           p(static_cast<double>(done), static_cast<double>(total));
         };
+        std::unique_ptr<MonteCarloFigureStream> stream;
+        if (figures) {
+          stream = std::make_unique<MonteCarloFigureStream>(s);
+          mo.series_sink = [&stream, threads = mo.threads](std::span<const MonteCarloCase> slice) {
+            stream->add(slice, threads);
+          };
+        }
         std::optional<FailureDemonstration> demonstration;
         MonteCarloResult r;
         if (target_pfail) {
@@ -93,7 +102,7 @@ Output run_monte_carlo_command(const Configuration& c, std::optional<std::int64_
         Output out{json_text(j), {}};
         if (figures) {
           out.files = {{"montecarlo_cases.csv", monte_carlo_cases_csv(r)}, {"montecarlo.json", out.json + "\n"}};
-          for (auto& f : monte_carlo_figures(s, r)) out.files.push_back(std::move(f));
+          for (auto& f : stream->figures(r.simulation.horizon)) out.files.push_back(std::move(f));
         }
         return out;
       },

@@ -194,7 +194,7 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
   }
   if (r.monte_carlo) {
     out.emplace_back("data/montecarlo_cases.csv", monte_carlo_cases_csv(*r.monte_carlo));
-    const std::string bands = monte_carlo_bands_csv(*r.monte_carlo);
+    const std::string bands = monte_carlo_bands_csv(r.configuration.scenario, *r.monte_carlo);
     if (!bands.empty()) out.emplace_back("data/montecarlo_bands.csv", bands);
     if (!r.monte_carlo->cases.empty() && r.monte_carlo->cases.front().simulation.series.samples() > 0)
       out.emplace_back("data/case_000.csv", time_series_csv(r.monte_carlo->cases.front().simulation.series));

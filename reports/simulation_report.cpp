@@ -289,21 +289,30 @@ std::string time_series_csv(const TimeSeries& ts) {
   return out;
 }
 
-std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
+std::string monte_carlo_cases_csv_header(const MonteCarloResult& r) {
   const Eigen::Index m = r.box.theta1.minus.size();
   std::string out = "index,seed";
   for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta1_{}", i + 1);
   for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",theta2_{}", i + 1);
   out += ",status,final_error,tail_max_error,rms_error,peak_u,peak_v,clipped_time,converged,step_stability\n";
-  for (const MonteCarloCase& c : r.cases) {
-    const SimulationSummary& s = c.simulation.summary;
-    out += fmt::format("{},{}", c.index, r.seed);
-    for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta1(i));
-    for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta2(i));
-    out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", to_string(c.simulation.status),
-                       s.final_error, s.tail_max_error, s.rms_error, s.peak_u, s.peak_v, s.clipped_time,
-                       c.converged ? 1 : 0, to_string(c.simulation.step_stability));
-  }
+  return out;
+}
+
+std::string monte_carlo_case_csv_row(const MonteCarloResult& r, const MonteCarloCase& c) {
+  const Eigen::Index m = r.box.theta1.minus.size();
+  const SimulationSummary& s = c.simulation.summary;
+  std::string out = fmt::format("{},{}", c.index, r.seed);
+  for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta1(i));
+  for (Eigen::Index i = 0; i < m; ++i) out += fmt::format(",{:.17g}", c.simulation.theta.theta2(i));
+  out += fmt::format(",{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n", to_string(c.simulation.status),
+                     s.final_error, s.tail_max_error, s.rms_error, s.peak_u, s.peak_v, s.clipped_time,
+                     c.converged ? 1 : 0, to_string(c.simulation.step_stability));
+  return out;
+}
+
+std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
+  std::string out = monte_carlo_cases_csv_header(r);
+  for (const MonteCarloCase& c : r.cases) out += monte_carlo_case_csv_row(r, c);
   return out;
 }
 

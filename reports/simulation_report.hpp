@@ -43,6 +43,9 @@ std::string time_series_csv(const TimeSeries& series);
 
 /// One row per Monte Carlo case with its drawn parameters and summary.
 std::string monte_carlo_cases_csv(const MonteCarloResult& result);
+/// Its header line and one case's row (for writing it row by row).
+std::string monte_carlo_cases_csv_header(const MonteCarloResult& result);
+std::string monte_carlo_case_csv_row(const MonteCarloResult& result, const MonteCarloCase& c);
 
 /// The failure probability of a study: non-converged cases out of all, with the one-sided
 /// 95 % Clopper–Pearson upper bound (analysis/simulation/failure_probability.hpp).  Sampled evidence.

@@ -66,8 +66,10 @@ sjacert_add_test(test_claims claims/test_claims.cpp LABEL claims LIBS sjacert::a
 # --- reports ---
 sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_review.cpp analysis/test_bottom_line.cpp
   LIBS sjacert::reports)
-sjacert_add_test(test_shard_file reports/test_shard_file.cpp reports/test_number_format.cpp LIBS sjacert::reports)
-# --- command line (exit codes and messages of the real binary) ---
+sjacert_add_test(test_shard_file reports/test_shard_file.cpp reports/test_number_format.cpp reports/test_simulation_figures.cpp
+  LIBS sjacert::reports)
+# --- command line: its streamed outputs, then the exit codes and messages of the real binary ---
+sjacert_add_test(test_cli_outputs cli/test_output_streams.cpp LIBS sjacert::cli)
 add_subdirectory(cli)
 # --- identification (issue 10) ---
 sjacert_add_test(test_identification_solvers solvers/test_student_t.cpp solvers/test_least_squares.cpp

@@ -62,13 +62,15 @@ double physical_memory_bytes() {
 /// What a study's results hold: per case the record, its parameters and ratios, and with
 /// recording its time series (t, x, x_m, e, f, u_d, u, v and the clip flags per sample).
 double study_bytes(const Scenario& s, const MonteCarloOptions& o, std::int64_t cases) {
-  const double n = s.n(), m = s.m();
-  double per_case = sizeof(MonteCarloCase) + 8.0 * 6.0 * m + 64.0;
+  const double m = s.m();
+  const double counted = static_cast<double>(std::max<std::int64_t>(cases, 0));
+  double bytes = (sizeof(MonteCarloCase) + 8.0 * 6.0 * m + 64.0) * counted;
   if (o.recording == SeriesRecording::Record) {
-    const double samples = std::ceil(o.simulation.horizon / o.simulation.record_interval) + 2.0;
-    per_case += samples * (8.0 * (1.0 + 4.0 * n + 3.0 * m) + m);
+    const double slice = static_cast<double>(o.slice_cases > 0 ? o.slice_cases : stream_chunk_cases(s, o.simulation));
+    const double held = o.series_sink ? std::min(counted, slice) : counted;
+    bytes += held * case_series_bytes(s, o.simulation);
   }
-  return per_case * static_cast<double>(std::max<std::int64_t>(cases, 0));
+  return bytes;
 }
 
 }  // namespace
@@ -77,6 +79,7 @@ void MonteCarloOptions::validate(const Scenario& s) const {
   settings.validate("");
   simulation.validate("");
   require_at_least("", "threads", threads, 0.0);
+  require_at_least("", "slice_cases", static_cast<double>(slice_cases), 0.0);
   if (box) {
     check_bounds(box->theta1, s.m(), "deviation (theta1)");
     check_bounds(box->theta2, s.m(), "deviation (theta2)");
@@ -93,6 +96,18 @@ void MonteCarloOptions::validate(const Scenario& s) const {
                                 bytes / kGiB, recording == SeriesRecording::Record ? " with every case's time series" : "",
                                 memory / kGiB,
                                 recording == SeriesRecording::Record ? ", or without the time series" : ", or shards"));
+}
+
+double case_series_bytes(const Scenario& s, const SimulationSettings& sim) {
+  // Per sample: t, x, x_m, e, f (n each), u_d, u, v (m each) as doubles, the clip flags as bytes.
+  const double n = s.n(), m = s.m();
+  const double samples = std::floor(sim.horizon / sim.record_interval) + 2.0;
+  return samples * (8.0 * (1.0 + 4.0 * n + 3.0 * m) + m);
+}
+
+std::int64_t stream_chunk_cases(const Scenario& s, const SimulationSettings& sim) {
+  const double fit = std::floor(kStreamSliceBytes / std::max(1.0, case_series_bytes(s, sim)));
+  return std::max<std::int64_t>(64, fit >= 1e9 ? std::int64_t{1000000000} : static_cast<std::int64_t>(fit));
 }
 
 MonteCarloOptions monte_carlo_options(const RunSettings& run) {
@@ -273,16 +288,45 @@ MonteCarloResult run_monte_carlo(const Scenario& s, const MonteCarloOptions& opt
   const bool spread = options.distribution == CaseDistribution::AcrossProcesses && process_count() > 1;
   const int threads = spread ? threads_per_process(options.threads) : options.threads;
   result.processes = spread ? process_count() : 1;
-  if (!spread) {
-    result.cases = run_cases(s, options, result.box, range.first, range.count, threads, result.threads_used);
-  } else {
+  // Cases [first, first + count) of the study, over the ranks or here.
+  auto run_slice = [&](const MonteCarloOptions& o, std::int64_t first, std::int64_t count) {
+    if (!spread) return run_cases(s, o, result.box, first, count, threads, result.threads_used);
     const std::vector<std::string> slices =
-        compute_across_processes(range.count, [&](std::int64_t first, std::int64_t count) {
-          return encode_cases(run_cases(s, options, result.box, range.first + first, count, threads, result.threads_used));
+        compute_across_processes(count, [&](std::int64_t from, std::int64_t size) {
+          return encode_cases(run_cases(s, o, result.box, first + from, size, threads, result.threads_used));
         });
-    result.cases.reserve(static_cast<std::size_t>(range.count));
+    std::vector<MonteCarloCase> cases;
+    cases.reserve(static_cast<std::size_t>(count));
     for (const std::string& bytes : slices)
-      for (MonteCarloCase& c : decode_cases(bytes, options.simulation)) result.cases.push_back(std::move(c));
+      for (MonteCarloCase& c : decode_cases(bytes, options.simulation)) cases.push_back(std::move(c));
+    return cases;
+  };
+  const bool recorded = options.recording == SeriesRecording::Record;
+  const bool streamed = recorded && options.series_sink;
+  if (recorded && !streamed) {
+    result.cases = run_slice(options, range.first, range.count);
+  } else {
+    // Slice by slice, so that the work space of one slice (drawn parameters, the kernel's
+    // results, with a sink the series) is all that is held beside the summaries; streamed, each
+    // slice goes to the sink with its series, then is kept without them.
+    const std::int64_t chunk = options.slice_cases > 0 ? options.slice_cases
+                               : streamed              ? stream_chunk_cases(s, options.simulation)
+                                                       : kSummarySliceCases;
+    result.cases.reserve(static_cast<std::size_t>(range.count));
+    MonteCarloOptions slice_options = options;
+    std::int64_t done = 0;
+    if (options.progress)
+      slice_options.progress = [&](std::int64_t finished, std::int64_t) { options.progress(done + finished, range.count); };
+    for (; done < range.count;) {
+      const std::int64_t count = std::min(chunk, range.count - done);
+      std::vector<MonteCarloCase> cases = run_slice(slice_options, range.first + done, count);
+      if (streamed) options.series_sink(cases);
+      for (MonteCarloCase& c : cases) {
+        c.simulation.series = TimeSeries{};
+        result.cases.push_back(std::move(c));
+      }
+      done += count;
+    }
   }
   tally_cases(result);
   return result;
@@ -412,18 +456,25 @@ MonteCarloWork estimate_work(const Scenario& scenario, const MonteCarloOptions& 
   const SimulationSettings& sim = options.simulation;
   w.case_steps = cases * std::ceil(sim.horizon / sim.step);
   if (options.recording == SeriesRecording::Record) {
-    // Per sample: t, x, x_m, e, f (n each), u_d, u, v (m each) as doubles, the clip flags as bytes.
-    const double n = static_cast<double>(scenario.n()), m = static_cast<double>(scenario.m());
-    const double samples = std::floor(sim.horizon / sim.record_interval) + 2.0;
-    w.series_bytes = cases * samples * (8.0 * (1.0 + 4.0 * n + 3.0 * m) + m);
+    const double slice =
+        static_cast<double>(options.slice_cases > 0 ? options.slice_cases : stream_chunk_cases(scenario, sim));
+    const double held = options.series_sink ? std::min(cases, slice) : cases;
+    w.series_bytes = held * case_series_bytes(scenario, sim);
   }
-  // Per case: the MonteCarloCase, the drawn SjaParameters and the kernel's BatchCaseResult,
-  // six heap vectors of m doubles (θ1, θ2 drawn and kept, the two ratios) and the status
-  // message, each heap block with malloc's 16-byte header, rounded to 16 bytes.
+  // Per case kept: the MonteCarloCase with four heap vectors of m doubles (θ1, θ2 and the two
+  // ratios); per case of the slice being computed: the drawn SjaParameters, the kernel's
+  // BatchCaseResult, two more vectors and the status message.  Each heap block with malloc's
+  // 16-byte header, rounded to 16 bytes.
   const auto block = [](double bytes) { return 16.0 * std::ceil((bytes + 8.0) / 16.0); };
   const double m = static_cast<double>(scenario.m());
-  w.result_bytes = cases * (static_cast<double>(sizeof(MonteCarloCase) + sizeof(SjaParameters) + sizeof(BatchCaseResult)) +
-                            6.0 * block(8.0 * m) + block(80.0));
+  const bool recorded_whole = options.recording == SeriesRecording::Record && !options.series_sink;
+  const double slice = recorded_whole ? cases
+                       : static_cast<double>(options.slice_cases > 0 ? options.slice_cases
+                                             : options.series_sink ? stream_chunk_cases(scenario, sim)
+                                                                   : kSummarySliceCases);
+  w.result_bytes = cases * (static_cast<double>(sizeof(MonteCarloCase)) + 4.0 * block(8.0 * m)) +
+                   std::min(cases, slice) * (static_cast<double>(sizeof(SjaParameters) + sizeof(BatchCaseResult)) +
+                                             2.0 * block(8.0 * m) + block(80.0));
   return w;
 }
 

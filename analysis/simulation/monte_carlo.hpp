@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,6 +51,8 @@ inline constexpr std::array<std::pair<CaseDistribution, std::string_view>, 2> kC
     {{CaseDistribution::AcrossProcesses, "across_processes"}, {CaseDistribution::ThisProcess, "this_process"}}};
 constexpr const auto& enum_names(CaseDistribution) { return kCaseDistributionNames; }
 
+struct MonteCarloCase;
+
 struct MonteCarloOptions {
   MonteCarloSettings settings;        ///< cases, seed, convergence criterion
   SimulationSettings simulation;      ///< how each case is integrated
@@ -60,12 +63,36 @@ struct MonteCarloOptions {
   /// 0: every hardware thread, shared by the ranks of an MPI run on the same machine
   int threads = 0;
   SeriesRecording recording = SeriesRecording::Off;  ///< keep each case's time series (figures, CSV)
+  /// With recording == Record, where the series go instead of the result.  Set: the study runs
+  /// in consecutive slices of at most stream_chunk_cases() cases (each slice over every thread
+  /// and rank), the cases of each slice are handed to the sink with their time series, in case
+  /// order, on the calling thread (every rank of an MPI run), and the result keeps the summaries only.
+  /// The series in memory are then those of one slice, whatever the number of cases; the
+  /// numbers are the same bits as without a sink.  Empty: every case keeps its series.
+  std::function<void(std::span<const MonteCarloCase>)> series_sink;
+  /// The cases of a slice, streamed or without series (0: stream_chunk_cases(), from the bytes of
+  /// a case's series, or kSummarySliceCases).
+  std::int64_t slice_cases = 0;
   /// Called after each finished case with (finished, total); from any worker, never concurrently.
   std::function<void(std::int64_t, std::int64_t)> progress;
 
   /// Throws InputError naming the field for the first violated constraint.
   void validate(const Scenario& scenario) const;
 };
+
+/// The recorded series a streamed study keeps at a time: 32 MiB of them.
+inline constexpr double kStreamSliceBytes = 32.0 * 1024.0 * 1024.0;
+
+/// A study without recorded series runs in slices of this many cases (the kernel's work space of
+/// one slice is held at a time, beside the summaries).
+inline constexpr std::int64_t kSummarySliceCases = 65536;
+
+/// The bytes of one case's recorded time series (t, x, x_m, e, f, u_d, u, v, the clip flags).
+double case_series_bytes(const Scenario& scenario, const SimulationSettings& simulation);
+
+/// The cases of one slice of a streamed study (MonteCarloOptions::series_sink): as many as fit
+/// in kStreamSliceBytes of series, at least 64.
+std::int64_t stream_chunk_cases(const Scenario& scenario, const SimulationSettings& simulation);
 
 /// Options of the run settings of a configuration.
 MonteCarloOptions monte_carlo_options(const RunSettings& run);
@@ -139,7 +166,8 @@ MonteCarloResult decode_study(std::string_view bytes);
 
 /// What a study will cost, known before it runs: the integration steps over all cases (fixed
 /// steps for RK4; the initial-step count, a nominal figure, for DP5(4)), the bytes of the
-/// recorded time series that are kept in memory (0 unless options.recording == Record) and
+/// recorded time series that are kept in memory (0 unless options.recording == Record; one
+/// slice of them with a series_sink) and
 /// the bytes of the case summaries at their peak (the result, with the drawn parameters and
 /// the kernel's results while it is assembled).
 struct MonteCarloWork {

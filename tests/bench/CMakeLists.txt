@@ -5,4 +5,4 @@ add_executable(sjacert_bench
   bench_certification.cpp
   bench_simulation.cpp
   bench_region.cpp)
-target_link_libraries(sjacert_bench PRIVATE sjacert::analysis benchmark::benchmark sjacert_test_support)
+target_link_libraries(sjacert_bench PRIVATE sjacert::analysis sjacert::reports benchmark::benchmark sjacert_test_support)

@@ -18,6 +18,7 @@
 
 #include "analysis/simulation/batch_simulation.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
+#include "reports/simulation_figures.hpp"
 #include "analysis/simulation/simulation.hpp"
 #include "model/allocation.hpp"
 #include "model/enum_names.hpp"
@@ -275,6 +276,28 @@ BENCHMARK(BM_MonteCarlo)
     ->ArgNames({"cases", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// --- montecarlo --out without the files: the study streamed slice by slice through the figures
+// (analysis/simulation/monte_carlo.hpp series_sink, reports/simulation_figures.hpp), then the
+// figures and the band table rendered.  Memory stays bounded (one slice of series, the quantile
+// sample); the time grows with the cases.
+void BM_MonteCarloOut(benchmark::State& state) {
+  const Scenario s = bantam();
+  MonteCarloOptions o = monte_carlo_options(bantam_run());
+  o.settings.cases = state.range(0);
+  o.recording = SeriesRecording::Record;
+  for (auto _ : state) {
+    MonteCarloFigureStream figures(s);
+    o.series_sink = [&figures](std::span<const MonteCarloCase> slice) { figures.add(slice); };
+    MonteCarloResult r = run_monte_carlo(s, o);
+    const Figures svg = figures.figures(r.simulation.horizon);
+    const std::string bands = figures.bands_csv();
+    benchmark::DoNotOptimize(svg.size() + bands.size());
+    state.counters["MB_held"] = figures.bytes() / 1e6;
+  }
+}
+BENCHMARK(BM_MonteCarloOut)->Arg(10000)->ArgName("cases")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MonteCarloOut)->Arg(1000000)->ArgName("cases")->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

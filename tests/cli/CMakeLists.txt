@@ -294,10 +294,12 @@ sjacert_cli_test(state_order_short CODE 2 ARGS analyze --config ${D}/state_order
 sjacert_edited_preset(state_order_range.toml "\nmu1_sign = [^\n]*" "\\0\nstate_order = [0, 1, 3]")
 sjacert_cli_test(state_order_range CODE 2 ARGS envelope --config ${D}/state_order_range.toml
   STDERR "state_order_range.toml:[0-9]+: controller.state_order\\[2\\]: 3 must lie in \\[0, 2\\]")
-# Memory does not grow without bound: a study whose figures would keep too many time series is
-# refused before it starts, and a large one is announced.
+# Memory does not grow with the figures: --out streams the series through them, so the series of
+# one slice (tens of MB) are all a million-case study holds beside its summaries, which the budget
+# still bounds (here refused under a budget of 500 MB, naming --cases, before any output).
 sjacert_cli_test(montecarlo_series_memory CODE 2 ARGS montecarlo --cases 1000000 --out ${O}/out_huge
-  STDERR "--out: 1000000 cases .* GB of time series for the figures would need about .* GB of memory, above the memory budget"
+  STDERR "--cases: 1000000 cases .*, 0\\.0[0-9]+ GB of time series for the figures would need about [0-9]+ MB of memory, above the memory budget of 500 MB"
   NO_DIR ${O}/out_huge)
+set_tests_properties(cli.montecarlo_series_memory PROPERTIES ENVIRONMENT SJACERT_MEMORY_BUDGET=500M)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scale_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/command_line_tests.cmake)
