@@ -287,8 +287,9 @@ void StagedOutput::write(const std::string& name, std::string_view content) {
   std::ofstream& out = stream(name, false);
   out << content;
   out.close();
-  files_->open.erase(name);
-  if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
+  const bool written = static_cast<bool>(out);
+  files_->open.erase(name);  // destroys `out`
+  if (!written) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
 }
 
 void StagedOutput::append(const std::string& name, std::string_view content) {
