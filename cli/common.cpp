@@ -280,25 +280,20 @@ std::ofstream& StagedOutput::stream(const std::string& name, bool append) {
   return it->second;
 }
 
-void StagedOutput::write(const std::string& name, std::string_view content) {
-  if (temporary_.empty()) return;
-  const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
-  stop_if_interrupted();
-  std::ofstream& out = stream(name, false);
-  out << content;
-  out.close();
-  const bool written = static_cast<bool>(out);
-  files_->open.erase(name);  // destroys `out`
-  if (!written) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
-}
+void StagedOutput::write(const std::string& name, std::string_view content) { put(name, content, true); }
 
-void StagedOutput::append(const std::string& name, std::string_view content) {
+void StagedOutput::append(const std::string& name, std::string_view content) { put(name, content, false); }
+
+void StagedOutput::put(const std::string& name, std::string_view content, bool whole) {
   if (temporary_.empty()) return;
   const std::lock_guard<std::mutex> lock(interrupt_state().mutex);
   stop_if_interrupted();
-  std::ofstream& out = stream(name, true);
+  std::ofstream& out = stream(name, !whole);
   out << content;
-  if (!out) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
+  if (whole) out.close();
+  const bool written = static_cast<bool>(out);
+  if (whole) files_->open.erase(name);  // destroys `out`
+  if (!written) fail(fmt::format("cannot write {}: {}", name, std::strerror(errno)));
 }
 
 void StagedOutput::commit() {

@@ -121,6 +121,8 @@ class StagedOutput {
   [[noreturn]] void fail(const std::string& what);
   void stop_if_interrupted() const;
   std::ofstream& stream(const std::string& name, bool append);
+  /// One whole file (closed at once) or more of a file that stays open.
+  void put(const std::string& name, std::string_view content, bool whole);
   std::string directory_;
   std::filesystem::path target_, temporary_;
   std::unique_ptr<Files> files_;
