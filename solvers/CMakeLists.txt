@@ -19,8 +19,8 @@ sjacert_library(solvers FOLDER solvers
     residual_whiteness.cpp)
 target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)
 # The RK4 stepper is the reference for the batched kernel (analysis/simulation/batch_kernel_impl.hpp),
-# which does not fuse multiply-adds; neither may the stepper.
-set_source_files_properties(ode.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# which does not fuse multiply-adds; neither may the steppers (RK4, and ETD2RK for its exponential mode).
+set_source_files_properties(ode.cpp exponential_integrator.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SJACERT_WITH_MPI)
   target_link_libraries(sjacert_solvers PRIVATE MPI::MPI_CXX)
   set_source_files_properties(distributed.cpp PROPERTIES COMPILE_DEFINITIONS SJACERT_HAVE_MPI)

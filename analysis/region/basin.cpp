@@ -5,6 +5,7 @@
 #include <complex>
 #include <map>
 #include <numbers>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -149,7 +150,7 @@ namespace {
 /// search names the next run it needs (radius() along its direction with step()), is told
 /// whether that run converged (report()), and so on until done().  The scalar and the batched
 /// drivers below feed it the same outcomes, so they find the same result.
-class DirectionSearch {
+class DirectionSearch final : public RaySearch {
  public:
   DirectionSearch(const Eigen::VectorXd& direction, const BasinOptions& o, double step, Integrator method)
       : o_(o), fixed_step_(method != Integrator::DormandPrince54), h_(step) {
@@ -157,10 +158,14 @@ class DirectionSearch {
     begin_attempt();
   }
 
-  bool done() const { return phase_ == Phase::Done; }
-  double radius() const { return s_run_; }  ///< the next run starts at e(0) = radius()·d...
-  double step() const { return h_run_; }    ///< ...and is integrated with this RK4 step
+  bool done() const override { return phase_ == Phase::Done; }
+  double radius() const override { return s_run_; }  ///< the next run starts at e(0) = radius()·d...
+  double step() const override { return h_run_; }    ///< ...and is integrated with this step
   const Eigen::VectorXd& direction() const { return out_.direction; }
+
+  void report(SimulationStatus status, const SimulationSummary& summary) override {
+    report(converged_by(status, summary, o_.criterion));
+  }
 
   void report(bool converged) {
     ++out_.simulations;
@@ -275,6 +280,49 @@ BasinDirection search_direction(const Scenario& scenario, const SjaParameters& t
   return search.take();
 }
 
+void advance_on_batched_kernel(std::span<RaySearch* const> searches, std::span<const DirectionTask> tasks,
+                               const BasinOptions& o, const std::function<void(std::int64_t)>& after_round) {
+  auto method_of = [&](const DirectionTask& t) { return t.method.value_or(o.simulation.integrator); };
+  // Rounds: every unfinished search asks for one run; the runs of one (scenario, step, method)
+  // form one batch.  A simulator (its closed loop, input table and, for the exponential
+  // integrator, its step matrices) is built once per triple.
+  using Key = std::tuple<const Scenario*, double, Integrator>;
+  std::map<Key, BatchSimulator> simulators;
+  auto simulator = [&](const Key& key) -> const BatchSimulator& {
+    auto it = simulators.find(key);
+    if (it != simulators.end()) return it->second;
+    BatchSimulationOptions bo;
+    bo.simulation = o.simulation;
+    bo.simulation.integrator = std::get<2>(key);
+    bo.simulation.step = std::get<1>(key);
+    bo.tail_fraction = o.criterion.tail_fraction;
+    bo.threads = o.threads;
+    return simulators.try_emplace(key, *std::get<0>(key), bo).first->second;
+  };
+  while (true) {
+    std::map<Key, std::vector<std::size_t>> batches;
+    for (std::size_t k = 0; k < searches.size(); ++k)
+      if (!searches[k]->done()) batches[{tasks[k].scenario, searches[k]->step(), method_of(tasks[k])}].push_back(k);
+    if (batches.empty()) break;
+    for (const auto& [key, members] : batches) {
+      std::vector<SjaParameters> thetas;
+      std::vector<Eigen::VectorXd> x0;
+      thetas.reserve(members.size());
+      x0.reserve(members.size());
+      for (std::size_t k : members) {
+        thetas.push_back(*tasks[k].theta);
+        // x(0) = x_m(0) + s·d, as with_initial_error forms it.
+        x0.push_back(std::get<0>(key)->xm0 + searches[k]->radius() * tasks[k].direction);
+      }
+      const BatchSimulationResult r = simulator(key).run(thetas, x0);
+      for (std::size_t i = 0; i < members.size(); ++i) searches[members[i]]->report(r.cases[i].status, r.cases[i].summary);
+    }
+    std::int64_t done = 0;
+    for (RaySearch* s : searches) done += s->done() ? 1 : 0;
+    if (after_round) after_round(done);
+  }
+}
+
 std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tasks, const BasinOptions& o) {
   std::vector<BasinDirection> out(tasks.size());
   const auto total = static_cast<std::int64_t>(tasks.size());
@@ -301,48 +349,20 @@ std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tas
   }
   if (batched.empty()) return out;
 
-  // Rounds: every unfinished search asks for one run; the runs of one (scenario, step) form
-  // one batch.  A simulator (its closed loop and input table) is built once per pair.
   std::vector<DirectionSearch> searches;
   searches.reserve(batched.size());
-  for (std::size_t k : batched) searches.emplace_back(tasks[k].direction, o, tasks[k].step, Integrator::Rk4);
-  const std::int64_t scalar_done = finished;
-  std::map<std::pair<const Scenario*, double>, BatchSimulator> simulators;
-  auto simulator = [&](const Scenario* scenario, double step) -> const BatchSimulator& {
-    auto it = simulators.find({scenario, step});
-    if (it != simulators.end()) return it->second;
-    BatchSimulationOptions bo;
-    bo.simulation = o.simulation;
-    bo.simulation.integrator = Integrator::Rk4;
-    bo.simulation.step = step;
-    bo.tail_fraction = o.criterion.tail_fraction;
-    bo.threads = o.threads;
-    return simulators.try_emplace({scenario, step}, *scenario, bo).first->second;
-  };
-  while (true) {
-    std::map<std::pair<const Scenario*, double>, std::vector<std::size_t>> batches;
-    for (std::size_t k = 0; k < searches.size(); ++k)
-      if (!searches[k].done()) batches[{tasks[batched[k]].scenario, searches[k].step()}].push_back(k);
-    if (batches.empty()) break;
-    for (const auto& [key, members] : batches) {
-      std::vector<SjaParameters> thetas;
-      std::vector<Eigen::VectorXd> x0;
-      thetas.reserve(members.size());
-      x0.reserve(members.size());
-      for (std::size_t k : members) {
-        thetas.push_back(*tasks[batched[k]].theta);
-        // x(0) = x_m(0) + s·d, as with_initial_error forms it.
-        x0.push_back(key.first->xm0 + searches[k].radius() * searches[k].direction());
-      }
-      const BatchSimulationResult r = simulator(key.first, key.second).run(thetas, x0);
-      for (std::size_t i = 0; i < members.size(); ++i)
-        searches[members[i]].report(converged_by(r.cases[i].status, r.cases[i].summary, o.criterion));
-    }
-    std::int64_t now = scalar_done;
-    for (const DirectionSearch& s : searches) now += s.done() ? 1 : 0;
-    if (o.progress && now != finished) o.progress(now, total);
-    finished = now;
+  std::vector<DirectionTask> batched_tasks;
+  std::vector<RaySearch*> rays;
+  for (std::size_t k : batched) {
+    searches.emplace_back(tasks[k].direction, o, tasks[k].step, method_of(tasks[k]));
+    batched_tasks.push_back(tasks[k]);
   }
+  for (DirectionSearch& s : searches) rays.push_back(&s);
+  const std::int64_t scalar_done = finished;
+  advance_on_batched_kernel(rays, batched_tasks, o, [&](std::int64_t done) {
+    if (o.progress && scalar_done + done != finished) o.progress(scalar_done + done, total);
+    finished = scalar_done + done;
+  });
   for (std::size_t k = 0; k < searches.size(); ++k) out[batched[k]] = searches[k].take();
   return out;
 }

@@ -38,7 +38,7 @@
 /// first order, and a failure that half the step turns into convergence is the step's.  Only when even the exponential integrator needs more than
 /// max_run_steps steps (horizon/step) is a basin not simulated, and its message names the budget.
 ///
-/// Batched.  With RK4 the searches of all directions advance together: each round collects the
+/// Batched.  With RK4 and with the exponential integrator the searches of all directions advance together: each round collects the
 /// one run every unfinished search asks for next and simulates them on the batched kernel
 /// (analysis/simulation/batch_simulation.hpp), one run per SIMD lane, each with its own x(0).  A search is
 /// a sequence of runs whose next s depends only on the outcomes before it, and a lane's numbers
@@ -85,7 +85,7 @@ struct BasinOptions {
   double stability_safety = 1.2;
   int max_step_halvings = 4;       ///< confirmations that may halve the step
   int threads = 0;                 ///< 0: every hardware thread
-  /// RK4 runs on the batched kernel (the default); false: one simulate() per run, the reference
+  /// RK4 and exponential runs on the batched kernel (the default); false: one simulate() per run, the reference
   /// path (same results; for tests and benchmarks).
   bool batched = true;
   /// (finished, total) directions; from any worker, never concurrently.
@@ -191,8 +191,29 @@ struct DirectionTask {
   std::optional<Integrator> method;  ///< nullopt: options.simulation.integrator
 };
 
+/// A search along a ray as a sequence of runs, whose next run depends only on the outcomes
+/// before it: the next run starts at e(0) = radius()·d and is integrated with step(); report()
+/// gives it that run's outcome.  The basin's and the guard-clip search (guard_clip.hpp) are two.
+class RaySearch {
+ public:
+  virtual ~RaySearch() = default;
+  virtual bool done() const = 0;
+  virtual double radius() const = 0;
+  virtual double step() const = 0;
+  virtual void report(SimulationStatus status, const SimulationSummary& summary) = 0;
+};
+
+/// Advances searches[k] along tasks[k] (its scenario, θ*, direction d and method; the task's own
+/// step is not used) until every one is done: each round simulates the one run every unfinished
+/// search asks for, the runs of one (scenario, step, method) as one batch on the batched kernel
+/// (analysis/simulation/batch_simulation.hpp; the method must run there).  A lane's numbers are
+/// simulate()'s, so each search ends as it would with one simulate() per run.  after_round gets
+/// the count of finished searches.
+void advance_on_batched_kernel(std::span<RaySearch* const> searches, std::span<const DirectionTask> tasks,
+                               const BasinOptions& options, const std::function<void(std::int64_t)>& after_round);
+
 /// Searches every task (each as search_direction would) and returns the results in task order.
-/// With RK4 and options.batched the searches advance together on the batched kernel, tasks of
+/// With RK4 or exponential and options.batched the searches advance together on the batched kernel, tasks of
 /// the same scenario and step sharing batches (see the file comment); otherwise one by one in
 /// parallel.  options.progress counts finished tasks.
 std::vector<BasinDirection> search_directions(std::span<const DirectionTask> tasks, const BasinOptions& options);

@@ -12,6 +12,7 @@
 /// The runs use the basin's step and integrator (basin_step).
 
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ struct GuardClipDirection {
 GuardClipDirection search_guard_clip(const Scenario& scenario, const SjaParameters& theta,
                                      const Eigen::VectorXd& direction, const BasinOptions& options,
                                      const StableStep& step);
+
+/// The search of every task (its scenario, θ*, direction, step and method), in task order: on the
+/// batched kernel where the method runs there (options.batched), the searches advancing together
+/// (advance_on_batched_kernel), else one by one in parallel; the same results either way.
+std::vector<GuardClipDirection> search_guard_clips(std::span<const DirectionTask> tasks, const BasinOptions& options);
 
 struct GuardClipResult {
   std::vector<GuardClipDirection> directions;

@@ -211,6 +211,7 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
   BasinOptions bo = basin_options(o.settings, o.simulation, o.criterion);
   bo.directions = D;
   bo.threads = threads;
+  bo.batched = o.batched;
   r.basin_options = bo;
   std::vector<Scenario> gains(scales.size(), scenario);
   std::vector<StableStep> step_nominal(scales.size()), step_worst(scales.size());
@@ -261,10 +262,10 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
         [&](std::int64_t k, int) {
           const Task& t = tasks[static_cast<std::size_t>(runs[static_cast<std::size_t>(k)])];
           const StableStep& st = step_nominal[t.scale];
-          if (runs_on_batched_kernel(gains[t.scale], st.method)) {  // a batch of one: simulate()'s numbers
+          if (o.batched && runs_on_batched_kernel(gains[t.scale], st.method)) {  // a batch of one: simulate()'s numbers
             BatchSimulationOptions bs;
             bs.simulation = o.simulation;
-            bs.simulation.integrator = Integrator::Rk4;
+            bs.simulation.integrator = st.method;
             bs.simulation.step = step_nominal[t.scale].step;
             bs.tail_fraction = o.criterion.tail_fraction;
             reference[t.scale] = simulate_batched(gains[t.scale], r.theta, bs);
@@ -361,17 +362,13 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
     for (std::size_t k = 0; k < scales.size(); ++k)
       if (affordable(step_nominal[k]))
         for (int d = 0; d < D; ++d) clip_tasks.emplace_back(k, d);
-    std::vector<GuardClipDirection> clips(clip_tasks.size());
+    std::vector<DirectionTask> clip_searches;
+    for (const auto& [k, d] : clip_tasks)
+      clip_searches.push_back({&gains[k], &r.theta, directions.col(d), step_nominal[k].step, step_nominal[k].method});
     offset = total;
     total += static_cast<std::int64_t>(clip_tasks.size());
-    parallel_for(
-        static_cast<std::int64_t>(clip_tasks.size()),
-        [&](std::int64_t i, int) {
-          const auto [k, d] = clip_tasks[static_cast<std::size_t>(i)];
-          clips[static_cast<std::size_t>(i)] =
-              search_guard_clip(gains[k], r.theta, directions.col(d), bo, step_nominal[k]);
-        },
-        po);
+    const std::vector<GuardClipDirection> clips = search_guard_clips(clip_searches, bo);
+    if (o.progress) o.progress(total, total);
     std::size_t i = 0;
     for (std::size_t k = 0; k < scales.size(); ++k) {
       if (!affordable(step_nominal[k])) continue;

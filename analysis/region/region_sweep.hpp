@@ -57,6 +57,10 @@ struct RegionSweepOptions {
   std::optional<double> beta_margin;         ///< F > 1: β_ii = F·β_required (not the paper's β)
   std::optional<Eigen::VectorXd> deviation;  ///< analysis point θ̂∘(1 + d); nullopt: θ̂
   RegionBasins basins = RegionBasins::Simulate;
+  /// The runs (basins, guard clips, reference runs) on the batched kernel wherever their method
+  /// runs there (the default); false: one simulate() per run, the reference path (the same
+  /// results, bit for bit; for tests and benchmarks).
+  bool batched = true;
   int threads = 0;                 ///< 0: every hardware thread
   /// (done, total) over the box points, scales and simulation searches; never concurrently.
   std::function<void(std::int64_t, std::int64_t)> progress;

@@ -1,5 +1,6 @@
 #pragma once
-/// Internal interface between analysis/simulation/batch_simulation.cpp and the batched RK4 kernel, which is
+/// Internal interface between analysis/simulation/batch_simulation.cpp and the batched kernel (RK4, or
+/// ETD2RK for the high-gain loop), which is
 /// compiled once per instruction set (batch_kernel_avx512.cpp, batch_kernel_avx2.cpp,
 /// batch_kernel_generic.cpp, all from batch_kernel_impl.hpp).
 ///
@@ -37,8 +38,12 @@ struct Model {
   int fixed_sizes = 1;
 };
 
-/// The fixed RK4 grid t_k = k·h, k < steps, and the inputs on it.
+/// The integrator of every lane: simulate()'s fixed-step methods.
+enum Method : int { kRk4 = 0, kEtd2rk = 1 };
+
+/// The fixed grid t_k = k·h, k < steps, and the inputs on it.
 struct Grid {
+  int method = kRk4;
   std::int64_t steps = 0;
   double h = 0.0;
   double horizon = 0.0;         ///< T (the final sample is at T, as in simulate())
@@ -92,6 +97,13 @@ struct Lanes {
   const double* e0 = nullptr;  ///< count·n, with y0: e(0) = x0 − x_m0 of each case
   LaneSummary* out = nullptr;
   LaneSeries* series = nullptr;  ///< count, or null: no time series
+  /// ETD2RK (Grid::method = kEtd2rk): the step matrices of case c (0 ≤ c < count) for the guard
+  /// pattern `clipped_mask` (bit j set: the guard (6) clips array j at the step's start), as
+  /// analysis/simulation/linear_split.hpp defines them: L_P, e^{hL_P}, hφ1(hL_P), hφ2(hL_P), each
+  /// 4n×4n row-major, one after the other.  The pointer stays valid until the kernel returns.
+  /// Called when a lane's pattern changes, never concurrently for one Lanes.
+  const double* (*patterns)(void* context, int case_index, std::uint64_t clipped_mask) = nullptr;
+  void* pattern_context = nullptr;
 };
 
 /// The (n, m) compiled with fixed sizes (loops unrolled, the workspace in registers and on the

@@ -1,4 +1,4 @@
-// The batched fixed-step RK4 kernel: one case per SIMD lane, structure of arrays.
+// The batched fixed-step kernel, RK4 or ETD2RK: one case per SIMD lane, structure of arrays.
 //
 // Included once by each of batch_kernel_{avx512,avx2,generic}.cpp, which define the entry
 // point's name (SJACERT_BATCH_ENTRY) and the lanes per register (SJACERT_BATCH_WIDTH) and are
@@ -10,9 +10,17 @@
 // √, comparison, selection), the same sequence for every lane, register width and instruction
 // set, with no fused multiply-add.  So a case gives the same bits in any batch, at any lane, on
 // any thread and in any variant.  The sequence is that of ClosedLoop::derivative(),
-// Rk4Stepper::step() and simulate()'s summary, term by term and in the same order, so the
-// batched path also reproduces the scalar one (see run_group for the two rewritings that keep
-// its value exact).
+// Rk4Stepper::step() (or Etd2rkStepper::step()) and simulate()'s summary, term by term and in the
+// same order, so the batched path also reproduces the scalar one (see run_group for the two
+// rewritings that keep its value exact).
+//
+// ETD2RK.  Its step matrices depend on the lane's guard pattern (which arrays clip at the step's
+// start, analysis/simulation/linear_split.hpp) and on its θ1*; the caller forms them
+// (Lanes::patterns) and each lane keeps a pointer to its current ones.  When every lane of the
+// group points at the same matrices (one θ1*, one pattern: the basin search, unclipped), each
+// coefficient is one broadcast scalar; otherwise the product is formed with each distinct set and
+// each lane takes its own set's.  Either way lane l multiplies by the same doubles in the same
+// order, so its numbers do not depend on the other lanes.
 //
 // Measured on this kind of kernel (n = 3, m = 6): it is bound by instruction throughput, not by
 // latency.  Interleaving two or four registers per lane group was tried and gains nothing, and
@@ -167,6 +175,51 @@ template <bool Observe, int N, int M, int W>
   return any_clipped;
 }
 
+/// Row products with the lanes' step matrices, Σ_j C(row, j)·v_j added from j = 0 up
+/// (Etd2rkStepper's order): one set of matrices shared by every lane (each coefficient a
+/// broadcast scalar)...
+template <int W>
+struct SharedMatrices {
+  const double* base;
+  [[gnu::always_inline]] Pack<W> row(int offset, int S, const Pack<W>* v) const {
+    Pack<W> s = base[offset] * v[0];
+    for (int j = 1; j < S; ++j) s = s + base[offset + j] * v[j];
+    return s;
+  }
+};
+/// ...or a few sets, each shared by some lanes: the product with each set, every lane taking
+/// the one of its own set (so lane l's value is the shared product with its matrices).
+template <int W>
+struct GroupedMatrices {
+  int count = 0;
+  const double* base[W];
+  Mask<W> member[W];  // member[p][l]: lane l uses base[p]
+  [[gnu::always_inline]] Pack<W> row(int offset, int S, const Pack<W>* v) const {
+    Pack<W> r = SharedMatrices<W>{base[0]}.row(offset, S, v);
+    for (int p = 1; p < count; ++p) {
+      const Pack<W> q = SharedMatrices<W>{base[p]}.row(offset, S, v);
+      r = member[p] ? q : r;
+    }
+    return r;
+  }
+};
+
+/// One ETD2RK step of every lane (Etd2rkStepper::step, the same operations in the same order):
+/// on entry w.k = f(t, y); `c` multiplies by rows of L_P, e^{hL_P}, hφ1, hφ2 (each S×S, row-major,
+/// one after the other); δ, φ are the inputs at t + h.
+template <int N, int M, int W, class C>
+[[gnu::always_inline]] inline void etd2rk_step(const Model& md, int n, int m, Workspace<N, M, W>& w, const C& c,
+                                               double delta, double phi) {
+  const int S = 4 * n, SS = S * S;
+  // N1 = f1 − L y (in acc);  a = e^{hL} y + hφ1 N1 (in stage).
+  for (int i = 0; i < S; ++i) w.acc[i] = w.k[i] - c.row(i * S, S, w.y);
+  for (int i = 0; i < S; ++i) w.stage[i] = c.row(SS + i * S, S, w.y) + c.row(2 * SS + i * S, S, w.acc);
+  rhs<false>(md, n, m, w, delta, phi, w.stage, w.k);
+  // N2 − N1 = (f2 − L a) − N1 (in k);  y = a + hφ2 (N2 − N1).
+  for (int i = 0; i < S; ++i) w.k[i] = (w.k[i] - c.row(i * S, S, w.stage)) - w.acc[i];
+  for (int i = 0; i < S; ++i) w.y[i] = w.stage[i] + c.row(3 * SS + i * S, S, w.k);
+}
+
 /// Runs `count` ≤ W cases starting at case `first` as one group of W lanes.  Lanes beyond
 /// `count` repeat the last case; their results are discarded.
 template <int N, int M, int W>
@@ -213,6 +266,9 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
   int live = count;
 
   const double h = g.h, half_h = 0.5 * h, sixth_h = h / 6.0;
+  // ETD2RK: each lane's guard pattern and step matrices (null: not looked up yet).
+  std::uint64_t pattern[W] = {};
+  const double* matrices[W] = {};
   LaneSummary* out = lanes.out + first;
   // The peaks and the shares of the limits used, from the per-array maxima (max is exact, so
   // the order of the maxima does not matter; dividing by a positive limit is monotone, so
@@ -283,23 +339,47 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
     }
     clipped_time = clipped ? clipped_time + h : clipped_time;
 
-    // RK4 (Rk4Stepper::step): y += (h/6)(((k1 + 2 k2) + 2 k3) + k4).
-    for (int c = 0; c < S; ++c) {
-      w.stage[c] = w.y[c] + half_h * w.k[c];
-      w.acc[c] = w.k[c];
+    if (g.method == kEtd2rk) {
+      // Each lane's guard pattern at t_k, from the guarded u_d of the k1 evaluation (it clipped
+      // exactly when u_d ≥ θ̂2 − ε_sat), selects its step matrices.
+      Mask<W> bits{};
+      for (int j = 0; j < m; ++j) bits = bits | ((w.ud[j] >= md.ceiling[j]) & (long long)(1ULL << j));
+      GroupedMatrices<W> sets;
+      for (int l = 0; l < W; ++l) {
+        const auto mask = static_cast<std::uint64_t>(bits[l]);
+        if (!matrices[l] || mask != pattern[l]) {
+          pattern[l] = mask;
+          matrices[l] = lanes.patterns(lanes.pattern_context, first + (l < count ? l : count - 1), mask);
+        }
+        int p = 0;
+        while (p < sets.count && sets.base[p] != matrices[l]) ++p;
+        if (p == sets.count) {
+          sets.base[sets.count] = matrices[l];
+          sets.member[sets.count++] = Mask<W>{};
+        }
+        sets.member[p][l] = -1;
+      }
+      if (sets.count == 1) etd2rk_step(md, n, m, w, SharedMatrices<W>{sets.base[0]}, in[4], in[5]);
+      else etd2rk_step(md, n, m, w, sets, in[4], in[5]);
+    } else {
+      // RK4 (Rk4Stepper::step): y += (h/6)(((k1 + 2 k2) + 2 k3) + k4).
+      for (int c = 0; c < S; ++c) {
+        w.stage[c] = w.y[c] + half_h * w.k[c];
+        w.acc[c] = w.k[c];
+      }
+      rhs<false>(md, n, m, w, in[2], in[3], w.stage, w.k);
+      for (int c = 0; c < S; ++c) {
+        w.stage[c] = w.y[c] + half_h * w.k[c];
+        w.acc[c] = w.acc[c] + 2.0 * w.k[c];
+      }
+      rhs<false>(md, n, m, w, in[2], in[3], w.stage, w.k);
+      for (int c = 0; c < S; ++c) {
+        w.stage[c] = w.y[c] + h * w.k[c];
+        w.acc[c] = w.acc[c] + 2.0 * w.k[c];
+      }
+      rhs<false>(md, n, m, w, in[4], in[5], w.stage, w.k);
+      for (int c = 0; c < S; ++c) w.y[c] = w.y[c] + sixth_h * (w.acc[c] + w.k[c]);
     }
-    rhs<false>(md, n, m, w, in[2], in[3], w.stage, w.k);
-    for (int c = 0; c < S; ++c) {
-      w.stage[c] = w.y[c] + half_h * w.k[c];
-      w.acc[c] = w.acc[c] + 2.0 * w.k[c];
-    }
-    rhs<false>(md, n, m, w, in[2], in[3], w.stage, w.k);
-    for (int c = 0; c < S; ++c) {
-      w.stage[c] = w.y[c] + h * w.k[c];
-      w.acc[c] = w.acc[c] + 2.0 * w.k[c];
-    }
-    rhs<false>(md, n, m, w, in[4], in[5], w.stage, w.k);
-    for (int c = 0; c < S; ++c) w.y[c] = w.y[c] + sixth_h * (w.acc[c] + w.k[c]);
 
     // Divergence, simulate()'s test: some component non-finite, or max |x_i|, |x_m,i| beyond
     // the bound.  Σ y_c·0 is ±0 when every y_c is finite and NaN otherwise, in any order of

@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <compare>
+#include <cstring>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "analysis/simulation/batch_kernel.hpp"
+#include "analysis/simulation/linear_split.hpp"
 #include "analysis/simulation/step_stability.hpp"
+#include "model/allocation.hpp"
 #include "model/enum_names.hpp"
 #include "model/gust.hpp"
 #include "model/input_error.hpp"
@@ -52,6 +59,66 @@ BatchKernel resolve(BatchKernel requested) {
 
 }  // namespace
 
+/// The ETD2RK step matrices of (λ, guard pattern) pairs, formed once and shared by every group
+/// and run() of one simulator, up to kShared entries (the basin search: one θ*, a few patterns);
+/// beyond that each group keeps its own (a Monte Carlo study: one θ* per case), so memory stays
+/// bounded by the groups in flight.
+class BatchSimulator::PatternCache {
+ public:
+  struct Key {
+    std::vector<std::uint64_t> lambda_bits;  // λ bit for bit: equal keys, equal matrices
+    std::uint64_t mask = 0;
+    auto operator<=>(const Key&) const = default;
+  };
+  using Block = std::unique_ptr<std::vector<double>>;
+
+  PatternCache(const Scenario& scenario, double h)
+      : scenario_(scenario), K_(allocation_matrix(scenario)), h_(h), S_(4 * scenario.n()) {}
+
+  /// The matrices of the lane with λ = lambda[0..m) and this pattern: from the shared cache, or
+  /// formed into `local` (the group's) when the cache is full.
+  const double* find(const double* lambda, std::uint64_t mask, std::vector<std::pair<Key, Block>>& local) {
+    Key key{std::vector<std::uint64_t>(static_cast<std::size_t>(scenario_.m())), mask};
+    for (int j = 0; j < scenario_.m(); ++j) std::memcpy(&key.lambda_bits[static_cast<std::size_t>(j)], lambda + j, 8);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (auto it = shared_.find(key); it != shared_.end()) return it->second->data();
+    }
+    for (const auto& [k, block] : local)
+      if (k == key) return block->data();
+    Block block = form(lambda, mask);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (shared_.size() < kShared) return shared_.try_emplace(std::move(key), std::move(block)).first->second->data();
+    local.emplace_back(std::move(key), std::move(block));
+    return local.back().second->data();
+  }
+
+ private:
+  static constexpr std::size_t kShared = 256;
+
+  // L_P, e^{hL_P}, hφ1, hφ2 row-major (batch_kernel::Lanes::patterns), as ClosedLoopLinearSplit forms them.
+  Block form(const double* lambda, std::uint64_t mask) const {
+    const Eigen::VectorXd l = Eigen::Map<const Eigen::VectorXd>(lambda, scenario_.m());
+    const Eigen::MatrixXd L = closed_loop_pattern_linear_part(scenario_, K_, l, mask);
+    const ExponentialStepMatrices M = exponential_step_matrices(L, h_);
+    auto block = std::make_unique<std::vector<double>>(static_cast<std::size_t>(4 * S_ * S_));
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::MatrixXd* parts[4] = {&L, &M.E, &M.P1, &M.P2};
+    for (int p = 0; p < 4; ++p) Eigen::Map<RowMajor>(block->data() + p * S_ * S_, S_, S_) = *parts[p];
+    return block;
+  }
+
+  Scenario scenario_;
+  Eigen::MatrixXd K_;
+  double h_;
+  int S_;
+  std::mutex mutex_;
+  std::map<Key, Block> shared_;
+};
+
+BatchSimulator::~BatchSimulator() = default;
+BatchSimulator::BatchSimulator(BatchSimulator&&) noexcept = default;
+
 bool batch_kernel_supported(BatchKernel k) {
   switch (k) {
     case BatchKernel::Auto:
@@ -74,9 +141,9 @@ std::vector<std::pair<int, int>> batch_kernel_sizes() {
 
 void BatchSimulationOptions::validate() const {
   simulation.validate("");
-  if (simulation.integrator != Integrator::Rk4)
+  if (simulation.integrator != Integrator::Rk4 && simulation.integrator != Integrator::Exponential)
     fail_constraint("", "simulation.integrator", to_string(simulation.integrator),
-                    "the batched simulation integrates with rk4 only (simulate() also has dp54)");
+                    "the batched simulation integrates with rk4 or exponential only (simulate() also has dp54)");
   require_in("", "tail_fraction", tail_fraction, 0.0, 1.0, "must lie in (0, 1]");
   require_non_negative("", "threads", threads);
   if (!batch_kernel_supported(kernel))
@@ -125,6 +192,7 @@ BatchSimulator::BatchSimulator(const Scenario& scenario, const BatchSimulationOp
       {.threads = options_.threads, .progress = {}});
   final_delta_ = reference_value(reference, T);
   final_phi_ = gust_value(gust, T);
+  if (options_.simulation.integrator == Integrator::Exponential) patterns_ = std::make_unique<PatternCache>(scenario, h_);
 }
 
 BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases) const { return run(cases, {}); }
@@ -179,6 +247,7 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
   }
 
   batch_kernel::Grid grid;
+  grid.method = patterns_ ? batch_kernel::kEtd2rk : batch_kernel::kRk4;
   grid.steps = steps_;
   grid.h = h_;
   grid.horizon = options_.simulation.horizon;
@@ -211,6 +280,25 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
         }
         ln.out = lanes.data() + first;
         if (recording) ln.series = series.data() + first;
+        // ETD2RK: the group's lanes find their step matrices through the simulator's cache.
+        struct GroupPatterns {
+          PatternCache* cache;
+          const double* lambda;
+          int m;
+          std::vector<std::pair<PatternCache::Key, PatternCache::Block>> local;
+          std::vector<std::tuple<int, std::uint64_t, const double*>> seen;  // this group's lookups so far
+        } group{patterns_.get(), ln.lambda, m, {}, {}};
+        if (patterns_) {
+          ln.pattern_context = &group;
+          ln.patterns = [](void* context, int c, std::uint64_t mask) {
+            auto* gp = static_cast<GroupPatterns*>(context);
+            for (const auto& [case_index, seen_mask, matrices] : gp->seen)
+              if (case_index == c && seen_mask == mask) return matrices;
+            const double* matrices = gp->cache->find(gp->lambda + c * gp->m, mask, gp->local);
+            gp->seen.emplace_back(c, mask, matrices);
+            return matrices;
+          };
+        }
         kernel(model, grid, ln);
         if (options_.progress) {
           const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -238,8 +326,8 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
     if (recording) r.series.truncate(series[static_cast<std::size_t>(c)].rows);
     if (l.diverged) ++result.diverged;
   }
-  result.message = fmt::format("{} cases, {} diverged (RK4, {} steps of {:g} s, {})", count, result.diverged,
-                               steps_, h_, to_string(kernel_));
+  result.message = fmt::format("{} cases, {} diverged ({}, {} steps of {:g} s, {})", count, result.diverged,
+                               patterns_ ? "exponential ETD2RK" : "RK4", steps_, h_, to_string(kernel_));
   return result;
 }
 
@@ -273,7 +361,9 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
 }
 
 bool runs_on_batched_kernel(const Scenario& s, Integrator integrator) {
-  return integrator == Integrator::Rk4 && !s.controller.sampled();
+  // ETD2RK's guard pattern is a 64-bit mask (linear_split.hpp).
+  return (integrator == Integrator::Rk4 || (integrator == Integrator::Exponential && s.m() <= 64)) &&
+         !s.controller.sampled();
 }
 
 SimulationResult simulate_case(const Scenario& s, const SjaParameters& theta, SimulationOptions so) {

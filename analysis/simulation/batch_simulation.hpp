@@ -1,10 +1,11 @@
 #pragma once
-/// Fixed-step RK4 simulation of many cases of one scenario at once: one case per SIMD lane,
+/// Fixed-step simulation (RK4, or the exponential integrator ETD2RK of the high-gain loop) of many
+/// cases of one scenario at once: one case per SIMD lane,
 /// structure of arrays (analysis/simulation/batch_kernel_impl.hpp), groups of lanes spread over threads.
 ///
 /// A case differs from the others only by its true SJA parameters θ1*, θ2* (a Monte Carlo
 /// draw); everything else (plant, reference, gust, gains, allocation, initial state) is the
-/// scenario's.  Each case's summary is the one simulate() reports with the RK4 integrator and
+/// scenario's.  Each case's summary is the one simulate() reports with the same integrator and
 /// the same horizon, step, divergence bound and tail fraction, to the bit: both paths perform the
 /// same floating-point operations in the same order (u of (2) in the division-free form of
 /// sja_deflection_through_inverse, no fused multiply-adds).  With `recording`, each case also
@@ -17,6 +18,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -48,7 +50,7 @@ bool batch_kernel_supported(BatchKernel kernel);
 std::vector<std::pair<int, int>> batch_kernel_sizes();
 
 struct BatchSimulationOptions {
-  /// How every case is integrated: RK4 (the only integrator of the batched path) with its
+  /// How every case is integrated: RK4 or exponential (the batched path's integrators) with its
   /// horizon, step (shortened, as in simulate(), so that a whole number of steps spans the
   /// horizon) and divergence bound, and with `recording` its record_interval.
   SimulationSettings simulation;
@@ -66,7 +68,7 @@ struct BatchSimulationOptions {
   std::function<void(std::int64_t, std::int64_t)> progress;
 
   /// Throws InputError naming the field for the first violated constraint (the settings'
-  /// own constraints, an integrator other than RK4, a tail fraction outside (0, 1], negative
+  /// own constraints, an integrator other than RK4 and exponential, a tail fraction outside (0, 1], negative
   /// threads, a kernel this processor or build cannot run).
   void validate() const;
 };
@@ -103,6 +105,9 @@ class BatchSimulator {
   BatchSimulationResult run(std::span<const SjaParameters> cases,
                             std::span<const Eigen::VectorXd> initial_states) const;
 
+  ~BatchSimulator();
+  BatchSimulator(BatchSimulator&&) noexcept;
+
   BatchKernel kernel() const { return kernel_; }
   std::int64_t steps() const { return steps_; }
   double step() const { return h_; }  ///< the step actually used, T/steps
@@ -115,6 +120,8 @@ class BatchSimulator {
   double h_;
   std::vector<double> inputs_;  // δ, φ at t_k, t_k + h/2, t_k + h, for every step k
   double final_delta_ = 0.0, final_phi_ = 0.0;  // δ, φ at T, for the final sample of a series
+  class PatternCache;
+  std::unique_ptr<PatternCache> patterns_;  // ETD2RK's step matrices (null with RK4)
 };
 
 /// BatchSimulator(scenario, options).run(cases).
@@ -133,13 +140,13 @@ SimulationResult simulate_batched(const Scenario& scenario, const SjaParameters&
                                   const BatchSimulationOptions& options);
 
 /// Whether a run of `scenario` with `integrator` (resolved: never auto) goes through the batched
-/// kernel: fixed-step RK4 of the continuous controller.  The one place this is decided
-/// (simulate_case, the Monte Carlo study, the region's basins and reference runs).
+/// kernel: fixed-step RK4, or exponential up to 64 arrays, of the continuous controller.  The one
+/// place this is decided (simulate_case, the Monte Carlo study, the region's basins and reference runs).
 bool runs_on_batched_kernel(const Scenario& scenario, Integrator integrator);
 
 /// One run as `sjacert simulate` makes it, the choice made here once: the integrator resolved
 /// for the scenario (auto: RK4 where its step is stable over the theta1 box, else the
-/// exponential integrator), and a fixed-step RK4 run of the continuous controller, with or
+/// exponential integrator), and a fixed-step run of the continuous controller, with or
 /// without its time series, through the batched kernel (a batch of one), so that a replayed
 /// Monte Carlo case gives that case's numbers bit for bit; every other run through simulate().
 SimulationResult simulate_case(const Scenario& scenario, const SjaParameters& theta, SimulationOptions options);

@@ -160,7 +160,7 @@ std::vector<MonteCarloCase> run_cases(const Scenario& s, const MonteCarloOptions
         {.threads = threads, .progress = {}});
     BatchSimulationOptions batch;
     batch.simulation = options.simulation;
-    batch.simulation.integrator = Integrator::Rk4;
+    batch.simulation.integrator = method;
     batch.tail_fraction = criterion.tail_fraction;
     batch.threads = threads;
     batch.progress = options.progress;

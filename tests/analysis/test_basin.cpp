@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "analysis/region/basin.hpp"
+#include "analysis/region/guard_clip.hpp"
 #include "analysis/region/region_sweep.hpp"
 #include "model/scenario_io.hpp"
 #include "support/scenarios.hpp"
@@ -412,6 +413,90 @@ TEST_CASE("the region of a sampled controller is that of the continuous one, as 
     CHECK(a.points[k].basin->min_radius == b.points[k].basin->min_radius);
     CHECK(a.points[k].basin_worst->min_radius == b.points[k].basin_worst->min_radius);
     exponential = exponential || a.points[k].basin->step.method == Integrator::Exponential;
+  }
+  CHECK(exponential);
+}
+
+TEST_CASE("batched exponential searches, basin and guard clip, find what the scalar searches find",
+          "[analysis][basin][batch][exponential]") {
+  // The high-gain loop (k_s × 1e4: RK4's stable step is beyond the run budget), 4 s runs; the
+  // 6 axes and 2 random directions.  Second method: one simulate() (scalar ETD2RK) per run.
+  Scenario s = bantam_without_gust();
+  s.gains.k_s *= 1e4;
+  BasinOptions o;
+  o.simulation.horizon = 4.0;
+  o.simulation.integrator = Integrator::Exponential;
+  o.directions = 8;
+  o.max_radius = 64.0;
+  o.relative_tolerance = 0.05;
+  o.threads = 2;
+  o.batched = false;
+  const BasinResult scalar = simulated_basin(s, s.theta_hat, o);
+  o.batched = true;
+  const BasinResult batched = simulated_basin(s, s.theta_hat, o);
+  REQUIRE(batched.step.method == Integrator::Exponential);
+  REQUIRE(batched.directions.size() == scalar.directions.size());
+  int bracketed = 0;
+  for (std::size_t k = 0; k < scalar.directions.size(); ++k) {
+    INFO("direction " << k);
+    check_same_search(batched.directions[k], scalar.directions[k]);
+    bracketed += scalar.directions[k].status == BasinDirectionStatus::Bracketed ? 1 : 0;
+  }
+  CHECK(bracketed > 0);
+  // The guard-clip searches along the same directions, batched and one by one.
+  const Eigen::MatrixXd D = basin_directions(3, o.directions, o.seed);
+  std::vector<DirectionTask> tasks;
+  for (int k = 0; k < o.directions; ++k) tasks.push_back({&s, &s.theta_hat, D.col(k), batched.step.step, batched.step.method});
+  const std::vector<GuardClipDirection> clips = search_guard_clips(tasks, o);
+  REQUIRE(clips.size() == tasks.size());
+  int finite = 0;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    INFO("guard clip, direction " << k);
+    const GuardClipDirection one = search_guard_clip(s, s.theta_hat, D.col(static_cast<Eigen::Index>(k)), o, batched.step);
+    CHECK(clips[k].radius == one.radius);
+    CHECK(clips[k].below == one.below);
+    CHECK(clips[k].simulations == one.simulations);
+    finite += std::isfinite(one.radius) && one.below > 0.0 ? 1 : 0;
+  }
+  CHECK(finite > 0);
+}
+
+TEST_CASE("the region sweep on the batched kernel gives the reference path's results, bit for bit",
+          "[analysis][region][batch][exponential]") {
+  // Scales where RK4 is kept and where the exponential integrator takes over; second method:
+  // one simulate() per run (RegionSweepOptions::batched off).
+  const Scenario s = bantam_without_gust();
+  RegionSweepOptions o = high_gain_sweep();
+  o.simulation.horizon = 8.0;
+  const RegionSweepResult batched = sweep_region(s, o);
+  o.batched = false;
+  const RegionSweepResult scalar = sweep_region(s, o);
+  REQUIRE(batched.points.size() == scalar.points.size());
+  bool exponential = false;
+  for (std::size_t k = 0; k < scalar.points.size(); ++k) {
+    const RegionScalePoint& a = batched.points[k];
+    const RegionScalePoint& b = scalar.points[k];
+    INFO("c = " << b.scale);
+    REQUIRE(a.basin);
+    REQUIRE(b.basin);
+    exponential = exponential || b.basin->step.method == Integrator::Exponential;
+    for (const auto& [x, y] : {std::pair{&*a.basin, &*b.basin}, std::pair{&*a.basin_worst, &*b.basin_worst}}) {
+      CHECK(x->min_radius == y->min_radius);
+      CHECK(x->simulations == y->simulations);
+      REQUIRE(x->directions.size() == y->directions.size());
+      for (std::size_t d = 0; d < y->directions.size(); ++d) check_same_search(x->directions[d], y->directions[d]);
+    }
+    REQUIRE(a.guard_clip);
+    REQUIRE(b.guard_clip);
+    for (std::size_t d = 0; d < b.guard_clip->directions.size(); ++d) {
+      CHECK(a.guard_clip->directions[d].radius == b.guard_clip->directions[d].radius);
+      CHECK(a.guard_clip->directions[d].below == b.guard_clip->directions[d].below);
+    }
+    REQUIRE(a.reference);
+    REQUIRE(b.reference);
+    CHECK(a.reference->peak_u == b.reference->peak_u);
+    CHECK(a.reference->clipped_time == b.reference->clipped_time);
+    CHECK(a.reference->tail_max_error == b.reference->tail_max_error);
   }
   CHECK(exponential);
 }

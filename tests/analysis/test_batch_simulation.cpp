@@ -577,3 +577,93 @@ TEST_CASE("every fixed-size specialization of the kernel, and sizes beside them,
     }
   }
 }
+
+TEST_CASE("the exponential integrator on the batched kernel: every case is simulate()'s, bit for bit",
+          "[analysis][batch][exponential]") {
+  // Second method: simulate() with the scalar ETD2RK, case by case.  Shapes: fixed sizes (3, 6)
+  // and (4, 6), dynamic (2, 3) and (1, 1); the high-gain loop (k_s × 1e4, where RK4 would need a
+  // step 100 times smaller); lanes with their own θ* (each its own step matrices) and lanes
+  // sharing θ* but starting apart, so that some clip and others do not (the grouped products);
+  // clipping and diverging cases; every kernel, fixed and run-time sizes.
+  std::vector<Scenario> scenarios = {testing::bantam(), loop_4x6(), small_2x3(), testing::shaped_loop(1, 1)};
+  for (Scenario& s : scenarios) {
+    s.gains.k_s *= 1e4;
+    // A low ceiling of the guard (6), θ̂2 − ε_sat, so that lanes clip at their own times.
+    s.controller.epsilon_sat = 0.9 * s.theta_hat.theta2.minCoeff();
+  }
+  int mixed = 0, clipped = 0;  // the coverage, over the scenarios
+  for (const Scenario& s : scenarios) {
+    std::vector<SjaParameters> cases = monte_carlo_draws(s, 10, 9);
+    cases[3].theta1 = -s.theta_hat.theta1;       // diverges
+    cases[6].theta1 = 3.0 * s.theta_hat.theta1;  // into the guard
+    std::vector<SjaParameters> shared(9, s.theta_hat);
+    std::vector<Eigen::VectorXd> x0;
+    for (int c = 0; c < 9; ++c) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(s.n());
+      e(c % s.n()) = (c % 2 == 0 ? 1.0 : -1.0) * 0.1 * (c * c + 1);  // the larger ones clip
+      x0.push_back(s.xm0 + e);
+    }
+    BatchSimulationOptions o = batch_for(4.0);
+    o.simulation.integrator = Integrator::Exponential;
+    o.simulation.record_interval = 7e-3;
+    o.recording = SeriesRecording::Record;
+    SimulationOptions so;
+    so.settings = o.simulation;
+    so.tail_fraction = o.tail_fraction;
+    so.recording = SeriesRecording::Record;
+    std::vector<SimulationResult> expected, expected_shared;
+    for (const SjaParameters& theta : cases) expected.push_back(simulate(s, theta, so));
+    for (std::size_t c = 0; c < shared.size(); ++c) expected_shared.push_back(simulate(starting_at(s, x0[c]), shared[c], so));
+    INFO(s.name);
+    CHECK(expected[3].status == SimulationStatus::Diverged);
+    clipped += expected[6].summary.clipped_time > 0.0 ? 1 : 0;
+    int clipping = 0;
+    for (const SimulationResult& r : expected_shared) clipping += r.summary.clipped_time > 0.0 ? 1 : 0;
+    mixed += clipping > 0 && clipping < 9 ? 1 : 0;
+    for (BatchKernel kernel : supported_kernels()) {
+      for (bool fixed : {true, false}) {
+        o.kernel = kernel;
+        o.fixed_sizes = fixed;
+        const BatchSimulator sim(s, o);
+        const BatchSimulationResult r = sim.run(cases);
+        const BatchSimulationResult rs = sim.run(shared, x0);
+        CHECK_THAT(r.message, Catch::Contains("exponential"));
+        for (std::size_t c = 0; c < cases.size(); ++c) {
+          INFO(s.name << ", case " << c << ", kernel " << to_string(kernel) << (fixed ? "" : ", run-time sizes"));
+          CHECK(r.cases[c].status == expected[c].status);
+          check_close(r.cases[c].summary, expected[c].summary);
+          if (s.n() <= 3) check_same_bits(r.cases[c].summary, expected[c].summary);
+          check_same_series(r.cases[c].series, expected[c].series);
+        }
+        for (std::size_t c = 0; c < shared.size(); ++c) {
+          INFO(s.name << ", shared theta, start " << c << ", kernel " << to_string(kernel));
+          CHECK(rs.cases[c].status == expected_shared[c].status);
+          if (s.n() <= 3) check_same_bits(rs.cases[c].summary, expected_shared[c].summary);
+          check_same_series(rs.cases[c].series, expected_shared[c].series);
+        }
+      }
+    }
+  }
+  CHECK(clipped >= 2);
+  CHECK(mixed >= 2);
+}
+
+TEST_CASE("a Monte Carlo study with the exponential integrator runs the batched kernel, as simulate() would",
+          "[analysis][batch][exponential][montecarlo]") {
+  Scenario s = testing::bantam();
+  s.gains.k_s *= 1e4;
+  MonteCarloOptions o;
+  o.simulation.horizon = 1.0;
+  o.simulation.integrator = Integrator::Exponential;
+  o.settings.cases = 9;
+  o.settings.seed = 4;
+  o.threads = 2;
+  const MonteCarloResult r = run_monte_carlo(s, o);
+  for (std::int64_t k = 0; k < 9; ++k) {
+    const MonteCarloCase& c = r.cases[static_cast<std::size_t>(k)];
+    SimulationOptions so;
+    so.settings = o.simulation;
+    so.tail_fraction = o.settings.criterion.tail_fraction;
+    check_same_bits(c.simulation.summary, simulate(s, c.simulation.theta, so).summary);
+  }
+}

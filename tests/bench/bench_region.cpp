@@ -68,17 +68,35 @@ void BM_Basin16Directions(benchmark::State& state) {
 BENCHMARK(BM_Basin16Directions)->ArgName("batched")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The default sweep: 13 scales 1..1e6, box analysis, 16 directions at the analysis point and at
-/// the box's worst point, all cores.
+/// the box's worst point, the guard-clip searches, all cores.  batched:0 runs one simulate() per
+/// run (the reference path, and the sweep as it ran before the exponential integrator had a
+/// batched kernel); batched:1 advances every search on the batched kernel, RK4 and ETD2RK alike.
+/// Same results (tests/analysis/test_basin.cpp).
 void BM_RegionSweep13Scales(benchmark::State& state) {
   const Configuration c = bantam_without_gust();
   RegionSweepOptions o = region_sweep_options(c.run);
   o.beta_margin = 1.1;
   o.threads = all_threads();
+  o.batched = state.range(0) != 0;
   for (auto _ : state) {
     const RegionSweepResult r = sweep_region(c.scenario, o);
     benchmark::DoNotOptimize(r.best_basin_min);
   }
 }
-BENCHMARK(BM_RegionSweep13Scales)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_RegionSweep13Scales)->ArgName("batched")->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+/// `sjacert region` on the embedded default (bantam, gust on, the paper's β): 13 scales, the six
+/// above c = 1000 with the exponential integrator.
+void BM_RegionSweepDefault(benchmark::State& state) {
+  const Configuration c = load_preset_configuration("bantam");
+  RegionSweepOptions o = region_sweep_options(c.run);
+  o.threads = all_threads();
+  o.batched = state.range(0) != 0;
+  for (auto _ : state) {
+    const RegionSweepResult r = sweep_region(c.scenario, o);
+    benchmark::DoNotOptimize(r.best_basin_min);
+  }
+}
+BENCHMARK(BM_RegionSweepDefault)->ArgName("batched")->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
