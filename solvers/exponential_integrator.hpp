@@ -17,6 +17,8 @@
 ///     y_new = a + h φ2(hL) (N(t + h, a) − N1)
 /// Second order for smooth N, exact when N = 0 (y_new = e^{hL} y), and when N is constant.
 
+#include <cstdint>
+
 #include <Eigen/Dense>
 
 #include "solvers/ode.hpp"
@@ -29,10 +31,24 @@ struct ExponentialStepMatrices {
   Eigen::MatrixXd E;   ///< e^{hL}
   Eigen::MatrixXd P1;  ///< h φ1(hL)
   Eigen::MatrixXd P2;  ///< h φ2(hL)
+  /// The stepper's products skip the blocks of this many columns that a row has no nonzero in
+  /// (row_times); 0: one block, the whole row.
+  Eigen::Index block_width = 0;
 };
 
-/// The matrices of the file comment, from one augmented exponential.  L must be square and h > 0.
-ExponentialStepMatrices exponential_step_matrices(const Eigen::MatrixXd& L, double h);
+/// The matrices of the file comment, from one augmented exponential.  L must be square and h > 0;
+/// block_width (0, or a divisor of L's size giving at most 64 blocks) as in ExponentialStepMatrices.
+ExponentialStepMatrices exponential_step_matrices(const Eigen::MatrixXd& L, double h, Eigen::Index block_width = 0);
+
+/// Bit q set: row i of M has a nonzero entry in columns [q·w, (q + 1)·w) (w = block_width, or the
+/// whole row for 0).
+std::uint64_t row_blocks(const Eigen::MatrixXd& M, Eigen::Index i, Eigen::Index block_width);
+
+/// Row i of M times v as the stepper forms it: Σ_j M(i, j)·v(j) from +0, over the columns of
+/// row_blocks(M, i, block_width), in increasing j.  Leaving out blocks of exact zeros changes no
+/// finite sum but the sign of a zero; a non-finite v(j) still reaches every row that uses it.
+/// The batched kernel's ETD2RK (analysis/simulation/batch_kernel_impl.hpp) adds in this order.
+double row_times(const Eigen::MatrixXd& M, Eigen::Index i, const Eigen::VectorXd& v, Eigen::Index block_width);
 
 /// ETD2RK on a preallocated workspace: step() never allocates.
 class Etd2rkStepper {

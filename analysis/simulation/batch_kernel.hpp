@@ -83,6 +83,17 @@ struct LaneSummary {
   bool diverged = false;
 };
 
+/// ETD2RK's step matrices of one guard pattern: row r = p·4n + i (i < 4n) is row i of L_P (p = 0),
+/// e^{hL_P} (1), hφ1(hL_P) (2) or hφ2(hL_P) (3), its entries at value[r·4n + j].  The state has
+/// four blocks of n (x, x_m, ∫e, μ1); bit q of blocks[r] is set when row r has a nonzero entry in
+/// block q.  A row's product with a vector is Σ_j value·v_j from +0 over the columns of its
+/// flagged blocks, in increasing column order (Etd2rkStepper with block width n): the blocks a
+/// row does not touch (x_m's rows see only x_m, μ1's rows of L_P are zero) cost nothing.
+struct StepMatrices {
+  const double* value = nullptr;        ///< 4 · 4n · 4n
+  const std::uint8_t* blocks = nullptr;  ///< 16n
+};
+
 /// Simulates `count` cases.  Case c has the true parameters θ1*, θ2*; the kernel reads
 /// lambda[c·m + j] = θ1*_j/θ̂1_j and theta2[c·m + j] = θ2*_j and writes out[c].  Its initial
 /// state is the model's, or, when y0 is set, y0[c·4n + k] (k < 4n) with e(0) = e0[c·n + i]
@@ -99,10 +110,9 @@ struct Lanes {
   LaneSeries* series = nullptr;  ///< count, or null: no time series
   /// ETD2RK (Grid::method = kEtd2rk): the step matrices of case c (0 ≤ c < count) for the guard
   /// pattern `clipped_mask` (bit j set: the guard (6) clips array j at the step's start), as
-  /// analysis/simulation/linear_split.hpp defines them: L_P, e^{hL_P}, hφ1(hL_P), hφ2(hL_P), each
-  /// 4n×4n row-major, one after the other.  The pointer stays valid until the kernel returns.
-  /// Called when a lane's pattern changes, never concurrently for one Lanes.
-  const double* (*patterns)(void* context, int case_index, std::uint64_t clipped_mask) = nullptr;
+  /// analysis/simulation/linear_split.hpp defines them.  The pointer stays valid until the kernel
+  /// returns.  Called when a lane's pattern changes, never concurrently for one Lanes.
+  const StepMatrices* (*patterns)(void* context, int case_index, std::uint64_t clipped_mask) = nullptr;
   void* pattern_context = nullptr;
 };
 

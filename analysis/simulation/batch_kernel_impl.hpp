@@ -175,49 +175,59 @@ template <bool Observe, int N, int M, int W>
   return any_clipped;
 }
 
-/// Row products with the lanes' step matrices, Σ_j C(row, j)·v_j added from j = 0 up
-/// (Etd2rkStepper's order): one set of matrices shared by every lane (each coefficient a
-/// broadcast scalar)...
-template <int W>
+/// Row products with the lanes' step matrices (StepMatrices: Σ_j C(r, j)·v_j from +0 over the
+/// row's flagged blocks of n columns, in increasing j; Etd2rkStepper's order): one set of matrices
+/// shared by every lane (each coefficient a broadcast scalar)...
+template <int N, int W>
 struct SharedMatrices {
-  const double* base;
-  [[gnu::always_inline]] Pack<W> row(int offset, int S, const Pack<W>* v) const {
-    Pack<W> s = base[offset] * v[0];
-    for (int j = 1; j < S; ++j) s = s + base[offset + j] * v[j];
+  const StepMatrices* c;
+  int n;
+  [[gnu::always_inline]] Pack<W> row(int r, const Pack<W>* v) const {
+    const int nn = N > 0 ? N : n, S = 4 * nn;
+    const double* a = c->value + r * S;
+    const unsigned flags = c->blocks[r];
+    Pack<W> s = splat<W>(0.0);
+#pragma GCC unroll 4
+    for (int q = 0; q < 4; ++q) {
+      if (!((flags >> q) & 1u)) continue;
+#pragma GCC unroll 8
+      for (int j = q * nn; j < (q + 1) * nn; ++j) s = s + a[j] * v[j];
+    }
     return s;
   }
 };
 /// ...or a few sets, each shared by some lanes: the product with each set, every lane taking
 /// the one of its own set (so lane l's value is the shared product with its matrices).
-template <int W>
+template <int N, int W>
 struct GroupedMatrices {
   int count = 0;
-  const double* base[W];
-  Mask<W> member[W];  // member[p][l]: lane l uses base[p]
-  [[gnu::always_inline]] Pack<W> row(int offset, int S, const Pack<W>* v) const {
-    Pack<W> r = SharedMatrices<W>{base[0]}.row(offset, S, v);
+  int n = 0;
+  const StepMatrices* sets[W];
+  Mask<W> member[W];  // member[p][l]: lane l uses sets[p]
+  [[gnu::always_inline]] Pack<W> row(int r, const Pack<W>* v) const {
+    Pack<W> out = SharedMatrices<N, W>{sets[0], n}.row(r, v);
     for (int p = 1; p < count; ++p) {
-      const Pack<W> q = SharedMatrices<W>{base[p]}.row(offset, S, v);
-      r = member[p] ? q : r;
+      const Pack<W> q = SharedMatrices<N, W>{sets[p], n}.row(r, v);
+      out = member[p] ? q : out;
     }
-    return r;
+    return out;
   }
 };
 
 /// One ETD2RK step of every lane (Etd2rkStepper::step, the same operations in the same order):
-/// on entry w.k = f(t, y); `c` multiplies by rows of L_P, e^{hL_P}, hφ1, hφ2 (each S×S, row-major,
-/// one after the other); δ, φ are the inputs at t + h.
+/// on entry w.k = f(t, y); `c` multiplies by rows of L_P, e^{hL_P}, hφ1, hφ2 (StepMatrices); δ, φ
+/// are the inputs at t + h.
 template <int N, int M, int W, class C>
 [[gnu::always_inline]] inline void etd2rk_step(const Model& md, int n, int m, Workspace<N, M, W>& w, const C& c,
                                                double delta, double phi) {
-  const int S = 4 * n, SS = S * S;
+  const int S = 4 * n;
   // N1 = f1 − L y (in acc);  a = e^{hL} y + hφ1 N1 (in stage).
-  for (int i = 0; i < S; ++i) w.acc[i] = w.k[i] - c.row(i * S, S, w.y);
-  for (int i = 0; i < S; ++i) w.stage[i] = c.row(SS + i * S, S, w.y) + c.row(2 * SS + i * S, S, w.acc);
+  for (int i = 0; i < S; ++i) w.acc[i] = w.k[i] - c.row(i, w.y);
+  for (int i = 0; i < S; ++i) w.stage[i] = c.row(S + i, w.y) + c.row(2 * S + i, w.acc);
   rhs<false>(md, n, m, w, delta, phi, w.stage, w.k);
   // N2 − N1 = (f2 − L a) − N1 (in k);  y = a + hφ2 (N2 − N1).
-  for (int i = 0; i < S; ++i) w.k[i] = (w.k[i] - c.row(i * S, S, w.stage)) - w.acc[i];
-  for (int i = 0; i < S; ++i) w.y[i] = w.stage[i] + c.row(3 * SS + i * S, S, w.k);
+  for (int i = 0; i < S; ++i) w.k[i] = (w.k[i] - c.row(i, w.stage)) - w.acc[i];
+  for (int i = 0; i < S; ++i) w.y[i] = w.stage[i] + c.row(3 * S + i, w.k);
 }
 
 /// Runs `count` ≤ W cases starting at case `first` as one group of W lanes.  Lanes beyond
@@ -268,7 +278,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
   const double h = g.h, half_h = 0.5 * h, sixth_h = h / 6.0;
   // ETD2RK: each lane's guard pattern and step matrices (null: not looked up yet).
   std::uint64_t pattern[W] = {};
-  const double* matrices[W] = {};
+  const StepMatrices* matrices[W] = {};
   LaneSummary* out = lanes.out + first;
   // The peaks and the shares of the limits used, from the per-array maxima (max is exact, so
   // the order of the maxima does not matter; dividing by a positive limit is monotone, so
@@ -344,7 +354,8 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
       // exactly when u_d ≥ θ̂2 − ε_sat), selects its step matrices.
       Mask<W> bits{};
       for (int j = 0; j < m; ++j) bits = bits | ((w.ud[j] >= md.ceiling[j]) & (long long)(1ULL << j));
-      GroupedMatrices<W> sets;
+      GroupedMatrices<N, W> sets;
+      sets.n = n;
       for (int l = 0; l < W; ++l) {
         const auto mask = static_cast<std::uint64_t>(bits[l]);
         if (!matrices[l] || mask != pattern[l]) {
@@ -352,14 +363,14 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
           matrices[l] = lanes.patterns(lanes.pattern_context, first + (l < count ? l : count - 1), mask);
         }
         int p = 0;
-        while (p < sets.count && sets.base[p] != matrices[l]) ++p;
+        while (p < sets.count && sets.sets[p] != matrices[l]) ++p;
         if (p == sets.count) {
-          sets.base[sets.count] = matrices[l];
+          sets.sets[sets.count] = matrices[l];
           sets.member[sets.count++] = Mask<W>{};
         }
         sets.member[p][l] = -1;
       }
-      if (sets.count == 1) etd2rk_step(md, n, m, w, SharedMatrices<W>{sets.base[0]}, in[4], in[5]);
+      if (sets.count == 1) etd2rk_step(md, n, m, w, SharedMatrices<N, W>{sets.sets[0], n}, in[4], in[5]);
       else etd2rk_step(md, n, m, w, sets, in[4], in[5]);
     } else {
       // RK4 (Rk4Stepper::step): y += (h/6)(((k1 + 2 k2) + 2 k3) + k4).

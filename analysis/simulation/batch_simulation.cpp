@@ -70,41 +70,53 @@ class BatchSimulator::PatternCache {
     std::uint64_t mask = 0;
     auto operator<=>(const Key&) const = default;
   };
-  using Block = std::unique_ptr<std::vector<double>>;
+  /// One pattern's matrices and the blocks their rows touch (batch_kernel::StepMatrices).
+  struct Matrices {
+    std::vector<double> value;
+    std::vector<std::uint8_t> blocks;
+    batch_kernel::StepMatrices view;
+  };
+  using Block = std::unique_ptr<Matrices>;
 
   PatternCache(const Scenario& scenario, double h)
       : scenario_(scenario), K_(allocation_matrix(scenario)), h_(h), S_(4 * scenario.n()) {}
 
   /// The matrices of the lane with λ = lambda[0..m) and this pattern: from the shared cache, or
   /// formed into `local` (the group's) when the cache is full.
-  const double* find(const double* lambda, std::uint64_t mask, std::vector<std::pair<Key, Block>>& local) {
+  const batch_kernel::StepMatrices* find(const double* lambda, std::uint64_t mask,
+                                         std::vector<std::pair<Key, Block>>& local) {
     Key key{std::vector<std::uint64_t>(static_cast<std::size_t>(scenario_.m())), mask};
     for (int j = 0; j < scenario_.m(); ++j) std::memcpy(&key.lambda_bits[static_cast<std::size_t>(j)], lambda + j, 8);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
-      if (auto it = shared_.find(key); it != shared_.end()) return it->second->data();
+      if (auto it = shared_.find(key); it != shared_.end()) return &it->second->view;
     }
     for (const auto& [k, block] : local)
-      if (k == key) return block->data();
+      if (k == key) return &block->view;
     Block block = form(lambda, mask);
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (shared_.size() < kShared) return shared_.try_emplace(std::move(key), std::move(block)).first->second->data();
+    if (shared_.size() < kShared) return &shared_.try_emplace(std::move(key), std::move(block)).first->second->view;
     local.emplace_back(std::move(key), std::move(block));
-    return local.back().second->data();
+    return &local.back().second->view;
   }
 
  private:
   static constexpr std::size_t kShared = 256;
 
-  // L_P, e^{hL_P}, hφ1, hφ2 row-major (batch_kernel::Lanes::patterns), as ClosedLoopLinearSplit forms them.
+  // L_P, e^{hL_P}, hφ1, hφ2 row-major with the blocks of n columns each row touches, as
+  // ClosedLoopLinearSplit forms them and Etd2rkStepper (block width n) reads them.
   Block form(const double* lambda, std::uint64_t mask) const {
     const Eigen::VectorXd l = Eigen::Map<const Eigen::VectorXd>(lambda, scenario_.m());
     const Eigen::MatrixXd L = closed_loop_pattern_linear_part(scenario_, K_, l, mask);
-    const ExponentialStepMatrices M = exponential_step_matrices(L, h_);
-    auto block = std::make_unique<std::vector<double>>(static_cast<std::size_t>(4 * S_ * S_));
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const Eigen::MatrixXd* parts[4] = {&L, &M.E, &M.P1, &M.P2};
-    for (int p = 0; p < 4; ++p) Eigen::Map<RowMajor>(block->data() + p * S_ * S_, S_, S_) = *parts[p];
+    const ExponentialStepMatrices M = exponential_step_matrices(L, h_, scenario_.n());
+    auto block = std::make_unique<Matrices>();
+    block->value.reserve(static_cast<std::size_t>(4 * S_ * S_));
+    for (const Eigen::MatrixXd* part : {&L, &M.E, &M.P1, &M.P2})
+      for (int i = 0; i < S_; ++i) {
+        for (int j = 0; j < S_; ++j) block->value.push_back((*part)(i, j));
+        block->blocks.push_back(static_cast<std::uint8_t>(row_blocks(*part, i, scenario_.n())));
+      }
+    block->view = {block->value.data(), block->blocks.data()};
     return block;
   }
 
@@ -286,7 +298,7 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
           const double* lambda;
           int m;
           std::vector<std::pair<PatternCache::Key, PatternCache::Block>> local;
-          std::vector<std::tuple<int, std::uint64_t, const double*>> seen;  // this group's lookups so far
+          std::vector<std::tuple<int, std::uint64_t, const batch_kernel::StepMatrices*>> seen;  // lookups so far
         } group{patterns_.get(), ln.lambda, m, {}, {}};
         if (patterns_) {
           ln.pattern_context = &group;
@@ -294,7 +306,7 @@ BatchSimulationResult BatchSimulator::run(std::span<const SjaParameters> cases,
             auto* gp = static_cast<GroupPatterns*>(context);
             for (const auto& [case_index, seen_mask, matrices] : gp->seen)
               if (case_index == c && seen_mask == mask) return matrices;
-            const double* matrices = gp->cache->find(gp->lambda + c * gp->m, mask, gp->local);
+            const batch_kernel::StepMatrices* matrices = gp->cache->find(gp->lambda + c * gp->m, mask, gp->local);
             gp->seen.emplace_back(c, mask, matrices);
             return matrices;
           };

@@ -36,7 +36,8 @@ const PatternSplit& ClosedLoopLinearSplit::split(const Eigen::Array<bool, Eigen:
   PatternSplit p;
   p.clipped_mask = mask;
   p.L = closed_loop_pattern_linear_part(*scenario_, K_, lambda_, mask);
-  p.step = exponential_step_matrices(p.L, h_);
+  // Rows in blocks of n columns (x, x_m, ∫e, μ1): the stepper skips those a row does not touch.
+  p.step = exponential_step_matrices(p.L, h_, scenario_->n());
   splits_.push_back(std::move(p));
   last_ = splits_.size() - 1;
   return splits_.back();

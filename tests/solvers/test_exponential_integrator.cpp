@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
 
 #include "solvers/exponential_integrator.hpp"
 #include "solvers/matrix_exponential.hpp"
@@ -130,4 +133,35 @@ TEST_CASE("ETD2RK converges at second order on a stiff semilinear system", "[exp
   // RK4 at h = 0.01 is unstable here (|hλ| = 100): the exponential method is the one that runs.
   const Eigen::VectorXd unstable = rk4(sys, 0.01, T);
   CHECK_FALSE((unstable.allFinite() && unstable.norm() < 1e3));
+}
+
+TEST_CASE("the stepper's row products skip only blocks of exact zeros", "[exponential]") {
+  // Second method: Eigen's dense product.  A 12×12 matrix in blocks of 3 columns, some blocks of a
+  // row zero, some entries inside a kept block zero too.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::MatrixXd M(12, 12);
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j) M(i, j) = u(rng);
+    for (int i = 0; i < 12; ++i)
+      for (int q = 0; q < 4; ++q)
+        if (u(rng) < -0.3) M.block(i, 3 * q, 1, 3).setZero();
+    M(trial % 12, (trial * 5) % 12) = 0.0;
+    Eigen::VectorXd v(12);
+    for (int j = 0; j < 12; ++j) v(j) = u(rng);
+    const Eigen::VectorXd dense = M * v;
+    for (int i = 0; i < 12; ++i) {
+      std::uint64_t expected = 0;
+      for (int q = 0; q < 4; ++q)
+        if (M.block(i, 3 * q, 1, 3).cwiseAbs().maxCoeff() > 0.0) expected |= std::uint64_t{1} << q;
+      CHECK(row_blocks(M, i, 3) == expected);
+      CHECK_THAT(row_times(M, i, v, 3), WithinAbs(dense(i), 1e-14));
+      CHECK(row_times(M, i, v, 0) == row_times(M, i, v, 12));
+    }
+    // A non-finite entry of v reaches every row with a nonzero coefficient on it, and no other.
+    Eigen::VectorXd bad = v;
+    bad(7) = std::numeric_limits<double>::quiet_NaN();
+    for (int i = 0; i < 12; ++i) CHECK(std::isnan(row_times(M, i, bad, 3)) == (((row_blocks(M, i, 3) >> 2) & 1u) != 0));
+  }
 }
