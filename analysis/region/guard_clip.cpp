@@ -29,40 +29,14 @@ class GuardClipSearch final : public RaySearch {
 
   void report(bool clips) {
     ++out_.simulations;
-    switch (phase_) {
-      case Phase::First:
-        if (clips) {
-          hi_ = s_;
-          shrink();
-        } else {
-          lo_ = s_;
-          expand();
-        }
-        break;
-      case Phase::Shrink:  // s clipped before: divide until it does not
-        if (clips) {
-          hi_ = s_;
-          shrink();
-        } else {
-          lo_ = s_;
-          bisect();
-        }
-        break;
-      case Phase::Expand:  // s did not clip before: multiply until it does
-        if (clips) {
-          hi_ = s_;
-          bisect();
-        } else {
-          lo_ = s_;
-          expand();
-        }
-        break;
-      case Phase::Bisect:
-        (clips ? hi_ : lo_) = s_;
-        bisect();
-        break;
-      case Phase::Done: break;
-    }
+    if (phase_ == Phase::Done) return;
+    // A clipping s is the new upper end, another the new lower one.  Before the bracket closes,
+    // s is divided while it clips and multiplied while it does not; the first change of outcome
+    // closes the bracket, which is then bisected.
+    (clips ? hi_ : lo_) = s_;
+    if (phase_ == Phase::Bisect) return bisect();
+    if (clips) phase_ == Phase::Expand ? bisect() : shrink();
+    else phase_ == Phase::Shrink ? bisect() : expand();
   }
 
   GuardClipDirection take() const { return out_; }

@@ -162,6 +162,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   plan.envelope.threads = plan.design.threads = plan.monte_carlo.threads = options.threads;
   plan.region.threads = plan.optimization.threads = options.threads;
   plan.sampled_data.monte_carlo.threads = options.threads;
+  plan.margins.threads = options.threads;
   const Scenario& s = r.configuration.scenario;
 
   // The stages that prove something over the box need the interval analysis to take the

@@ -9,6 +9,7 @@
 
 #include "model/allocation.hpp"
 #include "model/validation.hpp"
+#include "solvers/parallel_for.hpp"
 
 namespace sjacert {
 
@@ -81,6 +82,7 @@ double refined_max(F f, const std::vector<double>& w, std::size_t k, double at_g
 void LoopMarginsOptions::validate() const {
   if (frequencies < 10 || frequencies > 1'000'000) fail_constraint("", "frequencies", frequencies, "must lie in [10, 1000000]");
   if (max_corners < 2) fail_constraint("", "max_corners", max_corners, "must be at least 2");
+  require_non_negative("", "threads", threads);
 }
 
 Eigen::MatrixXcd loop_transfer(const Scenario& s, const Eigen::VectorXd& lambda, double omega) {
@@ -212,9 +214,17 @@ LoopMarginsResult loop_margins(const Scenario& s, const LoopMarginsOptions& o) {
   res.phase_margin = kInf;
   res.delay_margin = kInf;
   res.disk_margin = kInf;
-  for (const auto& [name, lambda] : points) {
-    MarginPoint p = margins_at(s, lambda, o);
-    p.name = name;
+  // Each point on its own (in parallel), then the worst over them in their order.
+  std::vector<MarginPoint> computed(points.size());
+  parallel_for(
+      static_cast<std::int64_t>(points.size()),
+      [&](std::int64_t k, int) {
+        const auto& [name, lambda] = points[static_cast<std::size_t>(k)];
+        computed[static_cast<std::size_t>(k)] = margins_at(s, lambda, o);
+        computed[static_cast<std::size_t>(k)].name = name;
+      },
+      {.threads = o.threads, .progress = {}});
+  for (MarginPoint& p : computed) {
     if (!p.stable) {
       ++res.unstable_points;
     } else {

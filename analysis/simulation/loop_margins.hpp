@@ -51,6 +51,7 @@ struct MarginPoint {
 struct LoopMarginsOptions {
   int frequencies = 2000;        ///< grid points, log-spaced
   int max_corners = 1024;        ///< the corners of the θ1 box searched when 2^m is at most this
+  int threads = 0;               ///< workers over the points (0: every core); the result does not depend on it
   void validate() const;
 };
 

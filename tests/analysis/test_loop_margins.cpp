@@ -12,6 +12,7 @@
 #include "analysis/simulation/loop_margins.hpp"
 #include "claims/random_scenarios.hpp"
 #include "model/input_error.hpp"
+#include "support/scenarios.hpp"
 
 using namespace sjacert;
 using sjacert::testing::kClaimShapes;
@@ -142,4 +143,27 @@ TEST_CASE("a scalar loop's phase and delay margins have closed forms", "[margins
   LoopMarginsOptions bad;
   bad.frequencies = 3;
   CHECK_THROWS_AS(loop_margins(s, bad), InputError);
+}
+
+TEST_CASE("the margins do not depend on the thread count", "[margins]") {
+  const Scenario s = testing::bantam();
+  LoopMarginsOptions o;
+  o.frequencies = 200;
+  o.threads = 1;
+  const LoopMarginsResult one = loop_margins(s, o);
+  o.threads = 2;
+  const LoopMarginsResult two = loop_margins(s, o);
+  REQUIRE(one.points.size() == two.points.size());
+  REQUIRE(one.points.size() == 65);  // θ̂ and the 2^6 corners
+  CHECK(one.disk_margin == two.disk_margin);
+  CHECK(one.delay_margin == two.delay_margin);
+  CHECK(one.phase_margin == two.phase_margin);
+  CHECK(one.gain_margin_lower == two.gain_margin_lower);
+  CHECK(one.gain_margin_upper == two.gain_margin_upper);
+  for (std::size_t k = 0; k < one.points.size(); ++k) {
+    CHECK(one.points[k].name == two.points[k].name);
+    CHECK(one.points[k].disk_margin == two.points[k].disk_margin);
+  }
+  o.threads = -1;
+  CHECK_THROWS_AS(loop_margins(s, o), InputError);
 }

@@ -189,6 +189,38 @@ BENCHMARK(BM_BatchedKernel)
     ->ArgNames({"kernel", "cases"})
     ->Unit(benchmark::kMillisecond);
 
+// The exponential integrator (ETD2RK) on the batched kernel, one thread, the widest kernel, on the
+// high-gain loop (bantam without the gust, k_s × 1e4, θ̂): the region's basin runs.  shared:1 —
+// 8 lanes from small initial errors that never clip, so every lane has the same step matrices
+// (one broadcast coefficient each); shared:0 — the initial errors of a basin bisection, where
+// lanes clip at their own times and the products are formed per distinct set.
+void BM_BatchedExponential(benchmark::State& state) {
+  Scenario s = bantam();
+  s.gust.enabled = false;
+  s.gains.k_s *= 1e4;
+  BatchSimulationOptions o = batch_options();
+  o.simulation.integrator = Integrator::Exponential;
+  o.threads = 1;
+  const BatchSimulator sim(s, o);
+  const std::vector<SjaParameters> thetas(8, s.theta_hat);
+  std::vector<Eigen::VectorXd> x0;
+  for (int c = 0; c < 8; ++c) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(3);
+    e(c % 3) = (c % 2 == 0 ? 1.0 : -1.0) * (state.range(0) != 0 ? 1e-3 : 0.05 * (c + 1));
+    x0.push_back(s.xm0 + e);
+  }
+  double clipped = 0.0;
+  for (auto _ : state) {
+    BatchSimulationResult r = sim.run(thetas, x0);
+    clipped = 0.0;
+    for (const BatchCaseResult& c : r.cases) clipped += c.summary.clipped_time > 0.0 ? 1.0 : 0.0;
+    benchmark::DoNotOptimize(r.cases.front().summary.final_error);
+  }
+  state.counters["clipping_lanes"] = clipped;
+  count_case_steps(state, 8);
+}
+BENCHMARK(BM_BatchedExponential)->ArgName("shared")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
 // The batched kernel at other shapes, one thread, the widest kernel: the fixed-size code
 // (fixed:1) against the run-time-size code (fixed:0) for sizes of batch_kernel_sizes().
 void BM_BatchedKernelShape(benchmark::State& state) {
