@@ -53,7 +53,7 @@ void register_analyze(CLI::App& app) {
       theta.theta2 = to_vector(o->theta2);
       validate_point(s, theta, "--theta1", "--theta2");
     }
-    const CertificationResult r = certify(s, theta);
+    const CertificationResult r = analyze(s, theta);
     if (o->json) fmt::print("{}\n", json_text(certification_json(s, r)));
     else fmt::print("{}", certification_text(s, r));
     if (!r.certified()) throw CommandExit{kNegativeVerdict};

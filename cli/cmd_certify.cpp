@@ -41,7 +41,7 @@ void register_certify(CLI::App& app) {
     bo.deviation = o->deviation;
     bo.p_star = o->p_star;
     bo.progress = [&progress](int done, int total) { progress(done, total); };
-    const BoxCertification report = certify_box(EnvelopeAnalyzer(s), bo);
+    const BoxCertification report = certify(EnvelopeAnalyzer(s), bo);
     if (o->json) fmt::print("{}\n", json_text(certify_json(s, report)));
     else fmt::print("{}", certify_text(s, report));
     if (!report.analysis.certified) throw CommandExit{kNegativeVerdict};

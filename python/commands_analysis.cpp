@@ -124,7 +124,7 @@ Output run_analyze(const Configuration& c, const std::vector<double>& deviation,
     validate_point(s, theta, "theta1", "theta2");
   }
   return run_released<Output>(
-      [c, theta](Progress&) { return Output{json_text(certification_json(c.scenario, certify(c.scenario, theta))), {}}; },
+      [c, theta](Progress&) { return Output{json_text(certification_json(c.scenario, analyze(c.scenario, theta))), {}}; },
       py::none());
 }
 
@@ -144,7 +144,7 @@ Output run_certify(const Configuration& c, std::optional<double> deviation, doub
         bo.p_star.tolerance = tolerance;
         bo.p_star.max_boxes = max_boxes;
         bo.progress = [&p](int done, int total) { p(done, total); };
-        return Output{json_text(certify_json(s, certify_box(EnvelopeAnalyzer(s), bo))), {}};
+        return Output{json_text(certify_json(s, certify(EnvelopeAnalyzer(s), bo))), {}};
       },
       progress);
 }

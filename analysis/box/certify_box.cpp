@@ -15,7 +15,7 @@ void BoxCertificationOptions::validate() const {
   if (p_star.max_boxes < 1) fail_constraint("", "p_star.max_boxes", static_cast<double>(p_star.max_boxes), "must be >= 1");
 }
 
-BoxCertification certify_box(const EnvelopeAnalyzer& analyzer, const BoxCertificationOptions& options) {
+BoxCertification certify(const EnvelopeAnalyzer& analyzer, const BoxCertificationOptions& options) {
   options.validate();
   const Scenario& s = analyzer.scenario();
   BoxCertification r;

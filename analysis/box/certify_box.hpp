@@ -42,6 +42,6 @@ struct BoxCertificationOptions {
 /// The analysis and the three p* over the configured box (or Θ(deviation)).  The analyzer's
 /// scenario is the one analysed; pass a shared analyzer to reuse its ζ samples (the review's
 /// envelope stage does).
-BoxCertification certify_box(const EnvelopeAnalyzer& analyzer, const BoxCertificationOptions& options);
+BoxCertification certify(const EnvelopeAnalyzer& analyzer, const BoxCertificationOptions& options);
 
 }  // namespace sjacert

@@ -35,7 +35,7 @@ Certifier::Certifier(const Scenario& scenario, const CertificationOptions& optio
       zeta_blocks_(samples_),
       zeta_blocks_no_gust_(samples_no_gust_) {}
 
-CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
+CertificationResult Certifier::analyze(const SjaParameters& theta_star) const {
   const Scenario& sc = scenario_;
   validate_point(sc, theta_star, "theta1*", "theta2*");
   CertificationResult r;
@@ -136,9 +136,9 @@ CertificationResult Certifier::certify(const SjaParameters& theta_star) const {
   return r;
 }
 
-CertificationResult certify(const Scenario& scenario, const SjaParameters& theta_star,
+CertificationResult analyze(const Scenario& scenario, const SjaParameters& theta_star,
                             const CertificationOptions& options) {
-  return Certifier(scenario, options).certify(theta_star);
+  return Certifier(scenario, options).analyze(theta_star);
 }
 
 }  // namespace sjacert

@@ -133,14 +133,15 @@ struct CertificationResult {
 };
 
 /// The scenario-constant part of the certification (K and the N_d samples with the gust on and
-/// off), built once; certify() can then be called for many θ* (thread-safe: const).
+/// off), built once; analyze() can then be called for many θ* (thread-safe: const).
 class Certifier {
  public:
   /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ (through
   /// allocation_matrix).
   explicit Certifier(const Scenario& scenario, const CertificationOptions& options = {});
 
-  CertificationResult certify(const SjaParameters& theta_star) const;
+  /// `sjacert analyze`: every condition at θ*.
+  CertificationResult analyze(const SjaParameters& theta_star) const;
 
   /// The scenario as analysed: in its state order (in_state_order).
   const Scenario& scenario() const { return scenario_; }
@@ -159,8 +160,10 @@ class Certifier {
   ZetaBlocks zeta_blocks_, zeta_blocks_no_gust_;
 };
 
-/// One-shot form: Certifier(scenario, options).certify(theta_star).
-CertificationResult certify(const Scenario& scenario, const SjaParameters& theta_star,
+/// One-shot form: Certifier(scenario, options).analyze(theta_star).
+/// `sjacert analyze`'s library entry point (`sjacert certify`'s, over the box, is certify() of
+/// analysis/box/certify_box.hpp).
+CertificationResult analyze(const Scenario& scenario, const SjaParameters& theta_star,
                             const CertificationOptions& options = {});
 
 }  // namespace sjacert

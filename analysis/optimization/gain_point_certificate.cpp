@@ -28,7 +28,7 @@ std::vector<PointData> point_data(const Scenario& tuned, const std::vector<SjaPa
   std::vector<PointData> out;
   out.reserve(points.size());
   for (const SjaParameters& theta : points) {
-    const CertificationResult r = certifier.certify(theta);
+    const CertificationResult r = certifier.analyze(theta);
     PointData d;
     d.exists = r.conditions_evaluated;
     if (d.exists) {

@@ -186,7 +186,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     clock.end();
   };
 
-  run(ReviewStage::Point, [&] { r.point = Certifier(s, plan.certification).certify(nominal_point(s)); });
+  run(ReviewStage::Point, [&] { r.point = Certifier(s, plan.certification).analyze(nominal_point(s)); });
   run(ReviewStage::StepCheck, [&] { r.step = check_rk4_step(s, plan.monte_carlo.simulation); });
   std::optional<EnvelopeAnalyzer> analyzer;
   auto get_analyzer = [&]() -> const EnvelopeAnalyzer& {
@@ -198,7 +198,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     bo.p_star = plan.p_star;
     bo.analysis = plan.box;
     bo.progress = [&](int done, int total) { clock.report(0.3 + 0.7 * done / std::max(total, 1)); };
-    r.box = certify_box(get_analyzer(), bo);
+    r.box = certify(get_analyzer(), bo);
   });
   run(ReviewStage::Envelope, [&] {
     EnvelopeOptions eo = plan.envelope;

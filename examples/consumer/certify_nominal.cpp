@@ -6,7 +6,7 @@
 
 int main() {
   const sjacert::Scenario scenario = sjacert::load_preset("bantam");
-  const sjacert::CertificationResult result = sjacert::certify(scenario, sjacert::nominal_point(scenario));
+  const sjacert::CertificationResult result = sjacert::analyze(scenario, sjacert::nominal_point(scenario));
   std::printf("%s: %s\n%s\n", scenario.name.c_str(),
               result.status == sjacert::CertificationStatus::Certified ? "certified" : "not certified",
               result.message.c_str());

@@ -18,7 +18,7 @@ namespace {
 ReviewResult point_review(const Scenario& s) {
   ReviewResult r;
   r.configuration.scenario = s;
-  r.point = certify(s, nominal_point(s));
+  r.point = analyze(s, nominal_point(s));
   r.verdicts = review_verdicts(r);
   return r;
 }
@@ -44,13 +44,13 @@ TEST_CASE("bottom line: the failing beta entries and the value each must exceed"
     ++named;
   }
   CHECK(named == 3);  // bantam: all three entries are far below beta_required ~ 754
-  CHECK(certify(s, nominal_point(s)).beta.passed);
+  CHECK(analyze(s, nominal_point(s)).beta.passed);
 }
 
 TEST_CASE("bottom line: a k_s scaling that makes (46) hold", "[review][bottom_line]") {
   // bantam with a beta that passes (33): (46) binds, and the scaling it names passes it.
   Scenario s = load_preset("bantam");
-  const CertificationResult first = certify(s, nominal_point(s));
+  const CertificationResult first = analyze(s, nominal_point(s));
   s.gains.beta = Eigen::VectorXd::Constant(3, 2.0 * first.beta.required);
   const ReviewResult r = point_review(s);
   const BottomLine b = bottom_line(r);
@@ -60,7 +60,7 @@ TEST_CASE("bottom line: a k_s scaling that makes (46) hold", "[review][bottom_li
   REQUIRE(std::regex_search(b.changes.front(), m, window));
   const double lo = std::stod(m[1]), hi = std::stod(m[2]);
   s.gains.k_s *= std::sqrt(lo * hi);  // inside the window
-  CHECK(certify(s, nominal_point(s)).ks.passed);
+  CHECK(analyze(s, nominal_point(s)).ks.passed);
 }
 
 TEST_CASE("bottom line: certified when every certificate row holds; counts keep kinds apart", "[review][bottom_line]") {

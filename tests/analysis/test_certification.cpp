@@ -73,7 +73,7 @@ TEST_CASE("X = I and epsilon = 1 at the nominal point with full-row-rank B", "[a
   for (const Scenario& s : {load_preset("bantam"), load_preset("bantam-b33"), testing::small_2x4()}) {
     INFO(s.name);
     const Certifier c(s);
-    const CertificationResult r = c.certify(nominal_point(s));
+    const CertificationResult r = c.analyze(nominal_point(s));
     const Eigen::Index n = s.n();
     const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
     CHECK((r.X - I).norm() <= 1e-12);
@@ -95,7 +95,7 @@ TEST_CASE("X = I and epsilon = 1 at the nominal point with full-row-rank B", "[a
   Scenario s = testing::small_2x4();
   s.B = s.B_hat = Eigen::MatrixXd::NullaryExpr(2, 4, [&] { return u(rng); });
   s.theta_hat.theta1 = Eigen::VectorXd::NullaryExpr(4, [&] { return p(rng); });
-  const CertificationResult r = certify(s, nominal_point(s));
+  const CertificationResult r = analyze(s, nominal_point(s));
   CHECK((r.X - Eigen::MatrixXd::Identity(2, 2)).norm() <= 1e-12);
   CHECK(r.dominance.epsilon == Approx(1.0).epsilon(1e-12));
 }
@@ -104,7 +104,7 @@ TEST_CASE("a point without an S*T factorization is a result, not an error", "[an
   const Scenario s = two_by_two();
   const Certifier c(s);
   // λ = (3, 1): X_11 = 2·1 − 3 < 0.
-  const CertificationResult r = c.certify(point_from_deviation(s, Eigen::Vector2d(2.0, 0.0), "deviation"));
+  const CertificationResult r = c.analyze(point_from_deviation(s, Eigen::Vector2d(2.0, 0.0), "deviation"));
   CHECK_FALSE(r.decomposition.exists());
   CHECK(r.decomposition.failed_minor == 0);
   CHECK(r.decomposition.minors(0) == Approx(-1.0));
@@ -118,7 +118,7 @@ TEST_CASE("a point without an S*T factorization is a result, not an error", "[an
 TEST_CASE("Assumption 3: positive minors with an indefinite symmetric part", "[analysis][certification]") {
   const Scenario s = two_by_two();
   // λ = (1, 3): X = [[5, −4], [2, −1]], minors 5 and 3, ½(X + Xᵀ) indefinite.
-  const CertificationResult r = certify(s, point_from_deviation(s, Eigen::Vector2d(0.0, 2.0), "deviation"));
+  const CertificationResult r = analyze(s, point_from_deviation(s, Eigen::Vector2d(0.0, 2.0), "deviation"));
   CHECK(r.X.isApprox((Eigen::Matrix2d() << 5.0, -4.0, 2.0, -1.0).finished(), 1e-12));
   CHECK(r.decomposition.exists());
   CHECK(r.assumption3.minors_positive);
@@ -130,7 +130,7 @@ TEST_CASE("Assumption 3: positive minors with an indefinite symmetric part", "[a
 
 TEST_CASE("a hand-made scalar loop is certified, and failing one condition names it", "[analysis][certification]") {
   Scenario s = scalar_certifiable();
-  CertificationResult r = certify(s, nominal_point(s));
+  CertificationResult r = analyze(s, nominal_point(s));
   CHECK(r.ks.rho2 == Approx(1.0).epsilon(1e-12));
   CHECK(r.ks.lambda0 == 1.0);
   CHECK(r.ks.passed);
@@ -143,7 +143,7 @@ TEST_CASE("a hand-made scalar loop is certified, and failing one condition names
   CHECK(r.ks.scaling.c_lower == Approx(0.25 / s.gains.k_s(0)).epsilon(1e-8));
   // β below the bound.
   s.gains.beta(0) = 0.5 * r.beta.required;
-  r = certify(s, nominal_point(s));
+  r = analyze(s, nominal_point(s));
   CHECK_FALSE(r.certified());
   REQUIRE(r.failing.size() == 1);
   CHECK(r.failing[0] == CertificationCondition::Beta);
@@ -173,7 +173,7 @@ TEST_CASE("the fast point path agrees with the full certification", "[analysis][
   for (int trial = 0; trial < 40; ++trial) {
     const Eigen::VectorXd dev = Eigen::VectorXd::NullaryExpr(s.m(), [&] { return d(rng); });
     const SjaParameters theta = point_from_deviation(s, dev, "deviation");
-    const CertificationResult full = c.certify(theta);
+    const CertificationResult full = c.analyze(theta);
     const PointAnalysis& p = ev.evaluate_theta1(theta.theta1);
     CHECK((ev.X() - full.X).norm() <= 1e-14 * full.X.norm());
     CHECK(p.exists() == full.decomposition.exists());
@@ -209,14 +209,14 @@ TEST_CASE("the sign of mu1' printed in (16) certifies nothing, and the simulatio
   const SimulationOptions sim = testing::simulation_for(10.0);
   // With the convergent sign every condition holds and the error decays.
   s.controller.mu1_sign = Mu1Sign::Convergent;
-  const CertificationResult good = certify(s, nominal_point(s));
+  const CertificationResult good = analyze(s, nominal_point(s));
   REQUIRE(good.certified());
   const SimulationResult converging = simulate(s, nominal_point(s), sim);
   CHECK(converging.summary.final_error < 1e-3);
   // The printed sign: the same matrices, conditions (21), (33), (46) unchanged, yet the error
   // grows; the verdict must be "not certified" and name the sign.
   s.controller.mu1_sign = Mu1Sign::Paper;
-  const CertificationResult bad = certify(s, nominal_point(s));
+  const CertificationResult bad = analyze(s, nominal_point(s));
   CHECK_FALSE(bad.certified());
   CHECK_FALSE(bad.certified_with_W);
   REQUIRE_FALSE(bad.failing.empty());

@@ -67,8 +67,8 @@ TEST_CASE("a state_order key certifies like the scenario permuted by hand", "[st
 
   SECTION("the point certificate") {
     const SjaParameters theta = point_from_deviation(s, Eigen::VectorXd::LinSpaced(s.m(), -0.2, 0.15), "test");
-    const CertificationResult a = certify(keyed, theta), b = certify(hand, theta);
-    const CertificationResult plain = certify(s, theta);
+    const CertificationResult a = analyze(keyed, theta), b = analyze(hand, theta);
+    const CertificationResult plain = analyze(s, theta);
     REQUIRE(a.conditions_evaluated);
     REQUIRE(b.conditions_evaluated);
     CHECK(a.state_order == order);
@@ -159,7 +159,7 @@ TEST_CASE("the identity state_order changes nothing, bit for bit", "[state_order
   Scenario keyed = s;
   keyed.controller.state_order = std::vector<int>{0, 1, 2};
   const SjaParameters theta = point_from_deviation(s, Eigen::VectorXd::Constant(s.m(), 0.1), "test");
-  const CertificationResult a = certify(keyed, theta), b = certify(s, theta);
+  const CertificationResult a = analyze(keyed, theta), b = analyze(s, theta);
   CHECK(a.X == b.X);
   CHECK(a.decomposition.S == b.decomposition.S);
   CHECK(a.beta.required == b.beta.required);

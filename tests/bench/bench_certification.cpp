@@ -68,7 +68,7 @@ void BM_CertifyPoint(benchmark::State& state) {
   const Certifier c(s);
   const SjaParameters theta = nominal_point(s);
   for (auto _ : state) {
-    CertificationResult r = c.certify(theta);
+    CertificationResult r = c.analyze(theta);
     benchmark::DoNotOptimize(r.certified());
   }
 }

@@ -71,7 +71,7 @@ BENCHMARK(BM_EnvelopeSweepBantam)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Ite
 void BM_CertifyShaped(benchmark::State& state) {
   const Scenario s = testing::shaped_loop(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    const BoxCertification r = certify_box(EnvelopeAnalyzer(s), {});
+    const BoxCertification r = certify(EnvelopeAnalyzer(s), {});
     benchmark::DoNotOptimize(r.p_star.p_star);
     state.counters["p_star"] = r.p_star.p_star;
     state.counters["boxes"] = static_cast<double>(r.p_star.boxes);

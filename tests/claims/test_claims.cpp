@@ -173,7 +173,7 @@ TEST_CASE("claims: what certify proves over the box holds at every sampled point
       return false;
     };
     std::vector<CertificationResult> sampled;
-    for (int k = 0; k < 12; ++k) sampled.push_back(certifier.certify(theta_at(s, uniform_point(gen, box))));
+    for (int k = 0; k < 12; ++k) sampled.push_back(certifier.analyze(theta_at(s, uniform_point(gen, box))));
     for (const Claim& c : claims) {
       REQUIRE(c.w);
       INFO("condition " << to_string(c.check));
@@ -183,7 +183,7 @@ TEST_CASE("claims: what certify proves over the box holds at every sampled point
       }
       if (c.w->counterexample && c.w->at.size() == s.m()) {
         ++refutations;
-        const CertificationResult r = certifier.certify(theta_at(s, c.w->at));
+        const CertificationResult r = certifier.analyze(theta_at(s, c.w->at));
         // A condition undefined at the point (no S*T, or ε <= 0 for beta) fails there too.
         CHECK_FALSE(holds_at(r, c.check));
       }
