@@ -61,9 +61,10 @@ class StageProgress {
   void operator()(const ReviewProgress& p) const {
     if (!enabled_) return;
     const std::string stage(to_string(p.stage));
-    std::fprintf(stderr, "\rreview [%d/%d] %-12s %3.0f %%  %5.1f s elapsed, ~%.0f s left   ", p.stage_index + 1, p.stages,
+    // Stages run side by side: the whole review's share, and the stage that reported last.
+    std::fprintf(stderr, "\rreview %3.0f %% (%-12s %3.0f %%)  %5.1f s elapsed, ~%.0f s left   ", 100.0 * p.fraction,
                  stage.c_str(), 100.0 * p.stage_fraction, p.elapsed, p.seconds_left);
-    if (p.stage_fraction >= 1.0 && p.stage_index + 1 == p.stages) std::fprintf(stderr, "\n");
+    if (p.fraction >= 1.0) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
 

@@ -173,7 +173,7 @@ Output run_review_command(const Configuration& c, bool quick, const std::vector<
   ro.threads = threads;
   return run_released<Output>(
       [c, ro, files](Progress& p) mutable {
-        ro.progress = [&p](const ReviewProgress& r) { p(r.stage_index + r.stage_fraction, r.stages); };
+        ro.progress = [&p](const ReviewProgress& r) { p(r.fraction * r.stages, r.stages); };
         const ReviewResult r = run_review(c, ro);
         ReviewProvenance provenance;
         provenance.argv = process_command_line({"python3"});

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
+#include <mutex>
 #include <limits>
 
 #include <fmt/format.h>
@@ -18,44 +20,52 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-/// Progress over stages of known relative cost: the time left is the remaining planned cost at
-/// the speed observed so far.
+/// Progress over stages of known relative cost, which may run side by side: the time left is the
+/// remaining planned cost at the speed observed so far.  Thread-safe; the sink is called under
+/// its lock, so never concurrently.
 class StageClock {
  public:
   StageClock(std::vector<std::pair<ReviewStage, double>> stages, std::function<void(const ReviewProgress&)> sink)
-      : stages_(std::move(stages)), sink_(std::move(sink)), start_(Clock::now()) {
+      : stages_(std::move(stages)), fraction_(stages_.size(), 0.0), sink_(std::move(sink)), start_(Clock::now()) {
     for (const auto& [stage, weight] : stages_) total_ += weight;
   }
 
-  void begin(ReviewStage stage) {
-    while (index_ < stages_.size() && stages_[index_].first != stage) done_ += stages_[index_++].second;
-    report(0.0);
-  }
-  void report(double fraction) const {
-    if (!sink_ || index_ >= stages_.size()) return;
-    fraction = std::clamp(fraction, 0.0, 1.0);
+  void begin(ReviewStage stage) { report(stage, 0.0); }
+  /// `fraction` of `stage` is done (never less than before).
+  void report(ReviewStage stage, double fraction) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const std::size_t i = index_of(stage);
+    if (i >= stages_.size()) return;
+    fraction_[i] = std::max(fraction_[i], std::clamp(fraction, 0.0, 1.0));
+    if (!sink_) return;
+    double done = 0.0;
+    for (std::size_t k = 0; k < stages_.size(); ++k) done += fraction_[k] * stages_[k].second;
     ReviewProgress p;
-    p.stage = stages_[index_].first;
-    p.stage_index = static_cast<int>(index_);
+    p.stage = stage;
+    p.stage_index = static_cast<int>(i);
     p.stages = static_cast<int>(stages_.size());
-    p.stage_fraction = fraction;
+    p.stage_fraction = fraction_[i];
+    p.fraction = total_ > 0.0 ? done / total_ : 1.0;
     p.elapsed = seconds_since(start_);
-    const double done = done_ + fraction * stages_[index_].second;
     p.seconds_left = done > 0.0 ? p.elapsed * (total_ - done) / done : 0.0;
     sink_(p);
   }
-  void end() {
-    report(1.0);
-    if (index_ < stages_.size()) done_ += stages_[index_++].second;
-  }
+  void end(ReviewStage stage) { report(stage, 1.0); }
   double elapsed() const { return seconds_since(start_); }
 
  private:
+  std::size_t index_of(ReviewStage stage) const {
+    std::size_t i = 0;
+    while (i < stages_.size() && stages_[i].first != stage) ++i;
+    return i;
+  }
+
   std::vector<std::pair<ReviewStage, double>> stages_;
+  std::vector<double> fraction_;
   std::function<void(const ReviewProgress&)> sink_;
   Clock::time_point start_;
-  std::size_t index_ = 0;
-  double done_ = 0.0, total_ = 0.0;
+  double total_ = 0.0;
+  std::mutex mutex_;
 };
 
 }  // namespace
@@ -177,14 +187,53 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   for (const auto& st : review_stage_weights(plan))
     if (!options.skip.count(st.first) && !r.not_run.count(st.first)) stages.push_back(st);
   StageClock clock(stages, options.progress);
+  std::mutex timings_mutex;
   auto run = [&](ReviewStage stage, auto&& body) {
     if (options.skip.count(stage) || r.not_run.count(stage)) return;
     clock.begin(stage);
     const Clock::time_point start = Clock::now();
     body();
+    const std::lock_guard<std::mutex> lock(timings_mutex);
     r.timings.push_back({stage, seconds_since(start)});
-    clock.end();
+    clock.end(stage);
   };
+
+  // Two tracks side by side, each stage still spreading its own work over every core: the
+  // certificate stages and the Monte Carlo study, and the simulation-heavy region, optimization
+  // and robustness stages.  The stages share nothing but the scenario and the plan (read only),
+  // each writes its own part of the result, and no number depends on the threads, so the result
+  // is the one of running them one after the other.  (The design search is serial, so overlapping
+  // it with other work is most of the gain.)
+  auto second_track = std::async(std::launch::async, [&] {
+    run(ReviewStage::Region, [&] {
+      RegionSweepOptions ro = plan.region;
+      ro.progress = [&](std::int64_t done, std::int64_t total) {
+        clock.report(ReviewStage::Region, static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
+      };
+      r.region = sweep_region(s, ro);
+    });
+    run(ReviewStage::Optimization, [&] {
+      GainOptimizationOptions go = plan.optimization;
+      const double per_evaluation = 1.0 / (go.budget + 2.0 * static_cast<double>(go.problem.validate_cases) /
+                                                           static_cast<double>(std::max<std::int64_t>(go.problem.train_cases, 1)));
+      go.progress = [&](const GainOptimizationProgress& p) {
+        clock.report(ReviewStage::Optimization, p.stage == GainOptimizationStage::Validation
+                         ? 1.0 - (2 - p.validation_done) * (1.0 - go.budget * per_evaluation) / 2.0
+                         : p.evaluations * per_evaluation);
+      };
+      r.optimization = optimize_gains(s, go);
+    });
+    run(ReviewStage::Robustness, [&] {
+      RobustnessReview rb;
+      // The criterion of `sjacert falsify`: the configured Monte Carlo one.
+      rb.falsification = falsify(s, plan.falsification, r.configuration.run.montecarlo.criterion);
+      clock.report(ReviewStage::Robustness, 0.4);
+      rb.margins = loop_margins(s, plan.margins);
+      clock.report(ReviewStage::Robustness, 0.6);
+      rb.sampled_data = sampled_robustness(s, plan.sampled_data);
+      r.robustness = std::move(rb);
+    });
+  });
 
   run(ReviewStage::Point, [&] { r.point = Certifier(s, plan.certification).analyze(nominal_point(s)); });
   run(ReviewStage::StepCheck, [&] { r.step = check_rk4_step(s, plan.monte_carlo.simulation); });
@@ -197,56 +246,32 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     BoxCertificationOptions bo;
     bo.p_star = plan.p_star;
     bo.analysis = plan.box;
-    bo.progress = [&](int done, int total) { clock.report(0.3 + 0.7 * done / std::max(total, 1)); };
+    bo.progress = [&](int done, int total) { clock.report(ReviewStage::Box, 0.3 + 0.7 * done / std::max(total, 1)); };
     r.box = certify(get_analyzer(), bo);
   });
   run(ReviewStage::Envelope, [&] {
     EnvelopeOptions eo = plan.envelope;
-    eo.progress = [&](int done, int total) { clock.report(static_cast<double>(done) / std::max(total, 1)); };
+    eo.progress = [&](int done, int total) { clock.report(ReviewStage::Envelope, static_cast<double>(done) / std::max(total, 1)); };
     r.envelope = get_analyzer().sweep(eo);
   });
   run(ReviewStage::Design, [&] {
     DesignOptions d = plan.design;
-    d.progress = [&](int done, int total) { clock.report(static_cast<double>(done) / std::max(total, 1)); };
+    d.progress = [&](int done, int total) { clock.report(ReviewStage::Design, static_cast<double>(done) / std::max(total, 1)); };
     r.design = design(s, d);
   });
   run(ReviewStage::MonteCarlo, [&] {
     MonteCarloOptions mo = plan.monte_carlo;
     mo.progress = [&](std::int64_t done, std::int64_t total) {
-      clock.report(static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
+      clock.report(ReviewStage::MonteCarlo, static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
     };
     r.monte_carlo = run_monte_carlo(s, mo);
     r.failure = failure_probability_bound(r.monte_carlo->total - r.monte_carlo->converged, r.monte_carlo->total,
                                           plan.failure);
   });
-  run(ReviewStage::Region, [&] {
-    RegionSweepOptions ro = plan.region;
-    ro.progress = [&](std::int64_t done, std::int64_t total) {
-      clock.report(static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
-    };
-    r.region = sweep_region(s, ro);
-  });
-  run(ReviewStage::Optimization, [&] {
-    GainOptimizationOptions go = plan.optimization;
-    const double per_evaluation = 1.0 / (go.budget + 2.0 * static_cast<double>(go.problem.validate_cases) /
-                                                         static_cast<double>(std::max<std::int64_t>(go.problem.train_cases, 1)));
-    go.progress = [&](const GainOptimizationProgress& p) {
-      clock.report(p.stage == GainOptimizationStage::Validation
-                       ? 1.0 - (2 - p.validation_done) * (1.0 - go.budget * per_evaluation) / 2.0
-                       : p.evaluations * per_evaluation);
-    };
-    r.optimization = optimize_gains(s, go);
-  });
-  run(ReviewStage::Robustness, [&] {
-    RobustnessReview rb;
-    // The criterion of `sjacert falsify`: the configured Monte Carlo one.
-    rb.falsification = falsify(s, plan.falsification, r.configuration.run.montecarlo.criterion);
-    clock.report(0.4);
-    rb.margins = loop_margins(s, plan.margins);
-    clock.report(0.6);
-    rb.sampled_data = sampled_robustness(s, plan.sampled_data);
-    r.robustness = std::move(rb);
-  });
+  second_track.get();  // rethrows what the second track threw
+  // In the order of the stages, whichever finished first.
+  std::sort(r.timings.begin(), r.timings.end(),
+            [](const StageTiming& a, const StageTiming& b) { return a.stage < b.stage; });
   r.verdicts = review_verdicts(r);
   r.total_seconds = clock.elapsed();
   return r;

@@ -134,11 +134,13 @@ inline constexpr int kQuickSampledBisections = 4;
 /// The planned stages, in order, each with its estimated share of the run time.
 std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPlan& plan);
 
+/// Stages run side by side (run_review), so successive reports may name different stages.
 struct ReviewProgress {
   ReviewStage stage = ReviewStage::Point;
   int stage_index = 0;           ///< 0-based among the stages run
   int stages = 0;
-  double stage_fraction = 0.0;   ///< of the current stage, in [0, 1]
+  double stage_fraction = 0.0;   ///< of this stage, in [0, 1]
+  double fraction = 0.0;         ///< of the whole review (planned cost), in [0, 1]; never decreases
   double elapsed = 0.0;          ///< s since the review started
   /// Estimated seconds left: the remaining share of the planned work at the speed so far.
   double seconds_left = 0.0;

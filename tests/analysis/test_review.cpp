@@ -7,13 +7,16 @@
 // matrix built here from A, B, the allocation and the gains, at θ̂ and every corner.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
+#include <vector>
 #include <regex>
 #include <string>
 
 #include "analysis/review/review.hpp"
 #include "analysis/simulation/simulation.hpp"
 #include "model/allocation.hpp"
+#include "model/scenario_io.hpp"
 #include "model/scenario_template.hpp"
 
 using namespace sjacert;
@@ -363,4 +366,48 @@ TEST_CASE("review robustness: the sampled_data row is the configured computer's 
   slow.scenario = at;
   const ReviewResult rs = robustness_review(slow);
   CHECK(row(rs.verdicts, ReviewCondition::SampledData).status == VerdictStatus::Fails);
+}
+
+TEST_CASE("the review's stages side by side give the stages' own results, with one monotone progress",
+          "[review]") {
+  // Second method: each stage's entry point run alone with the review's plan.
+  Configuration c = load_preset_configuration("bantam");
+  c.run.simulation.horizon = 5.0;
+  ReviewOptions o;
+  o.depth = ReviewDepth::Quick;
+  o.skip = {ReviewStage::Envelope, ReviewStage::Design, ReviewStage::Optimization};
+  std::atomic<int> inside{0};
+  bool overlapped = false;
+  std::vector<ReviewProgress> reports;
+  o.progress = [&](const ReviewProgress& p) {
+    overlapped = overlapped || inside.fetch_add(1) != 0;
+    reports.push_back(p);
+    inside.fetch_sub(1);
+  };
+  const ReviewResult r = run_review(c, o);
+  CHECK_FALSE(overlapped);  // the sink is never called concurrently
+  REQUIRE(reports.size() >= 2);
+  for (std::size_t k = 1; k < reports.size(); ++k) CHECK(reports[k].fraction >= reports[k - 1].fraction);
+  CHECK(reports.back().fraction == 1.0);
+  for (std::size_t k = 1; k < r.timings.size(); ++k) CHECK(r.timings[k - 1].stage < r.timings[k].stage);
+
+  const Scenario& s = r.configuration.scenario;
+  REQUIRE(r.monte_carlo);
+  const MonteCarloResult mc = run_monte_carlo(s, r.plan.monte_carlo);
+  REQUIRE(mc.cases.size() == r.monte_carlo->cases.size());
+  for (std::size_t k = 0; k < mc.cases.size(); ++k)
+    CHECK(mc.cases[k].simulation.summary.tail_max_error == r.monte_carlo->cases[k].simulation.summary.tail_max_error);
+  REQUIRE(r.region);
+  const RegionSweepResult region = sweep_region(s, r.plan.region);
+  REQUIRE(region.points.size() == r.region->points.size());
+  REQUIRE(region.points[0].basin);
+  CHECK(region.points[0].basin->min_radius == r.region->points[0].basin->min_radius);
+  REQUIRE(r.robustness);
+  const LoopMarginsResult margins = loop_margins(s, r.plan.margins);
+  CHECK(margins.disk_margin == r.robustness->margins.disk_margin);
+  REQUIRE(r.box);
+  BoxCertificationOptions bo;
+  bo.p_star = r.plan.p_star;
+  bo.analysis = r.plan.box;
+  CHECK(r.box->p_star.p_star == certify(EnvelopeAnalyzer(s), bo).p_star.p_star);
 }
