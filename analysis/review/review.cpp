@@ -199,8 +199,8 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   };
 
   // Two tracks side by side, each stage still spreading its own work over every core: the
-  // certificate stages and the Monte Carlo study, and the simulation-heavy region, optimization
-  // and robustness stages.  The stages share nothing but the scenario and the plan (read only),
+  // certificate stages, the Monte Carlo study and the robustness stage in one, the region and
+  // optimization stages in the other (about half the CPU time each on bantam).  The stages share nothing but the scenario and the plan (read only),
   // each writes its own part of the result, and no number depends on the threads, so the result
   // is the one of running them one after the other.  (The design search is serial, so overlapping
   // it with other work is most of the gain.)
@@ -222,16 +222,6 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
                          : p.evaluations * per_evaluation);
       };
       r.optimization = optimize_gains(s, go);
-    });
-    run(ReviewStage::Robustness, [&] {
-      RobustnessReview rb;
-      // The criterion of `sjacert falsify`: the configured Monte Carlo one.
-      rb.falsification = falsify(s, plan.falsification, r.configuration.run.montecarlo.criterion);
-      clock.report(ReviewStage::Robustness, 0.4);
-      rb.margins = loop_margins(s, plan.margins);
-      clock.report(ReviewStage::Robustness, 0.6);
-      rb.sampled_data = sampled_robustness(s, plan.sampled_data);
-      r.robustness = std::move(rb);
     });
   });
 
@@ -267,6 +257,16 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     r.monte_carlo = run_monte_carlo(s, mo);
     r.failure = failure_probability_bound(r.monte_carlo->total - r.monte_carlo->converged, r.monte_carlo->total,
                                           plan.failure);
+  });
+  run(ReviewStage::Robustness, [&] {
+    RobustnessReview rb;
+    // The criterion of `sjacert falsify`: the configured Monte Carlo one.
+    rb.falsification = falsify(s, plan.falsification, r.configuration.run.montecarlo.criterion);
+    clock.report(ReviewStage::Robustness, 0.4);
+    rb.margins = loop_margins(s, plan.margins);
+    clock.report(ReviewStage::Robustness, 0.6);
+    rb.sampled_data = sampled_robustness(s, plan.sampled_data);
+    r.robustness = std::move(rb);
   });
   second_track.get();  // rethrows what the second track threw
   // In the order of the stages, whichever finished first.

@@ -4,5 +4,6 @@ add_executable(sjacert_bench
   bench_gain_optimization.cpp
   bench_certification.cpp
   bench_simulation.cpp
-  bench_region.cpp)
+  bench_region.cpp
+  bench_review.cpp)
 target_link_libraries(sjacert_bench PRIVATE sjacert::analysis sjacert::reports benchmark::benchmark sjacert_test_support)
