@@ -82,12 +82,8 @@ std::string monte_carlo_guarantee(const MonteCarloResult& r) {
       r.criterion.tolerance);
 }
 
-FailureProbability monte_carlo_failure_probability(const MonteCarloResult& r) {
-  return failure_probability_bound(r.total - r.converged, r.total);
-}
-
 nlohmann::json failure_probability_json(const MonteCarloResult& r) {
-  const FailureProbability f = monte_carlo_failure_probability(r);
+  const FailureProbability f = r.failure_probability();
   return {{"failures", f.failures},
           {"trials", f.trials},
           {"observed", f.observed},
@@ -234,7 +230,7 @@ std::string monte_carlo_text(const Scenario& sc, const MonteCarloResult& r, std:
     out += fmt::format("; worst case {} (replay: sjacert simulate{} --case {} --seed {}{})", r.worst_index,
                        replay_options, r.worst_index, r.seed, replay_deviation(r.box));
   out += fmt::format("\n{}\n", monte_carlo_guarantee(r));
-  out += fmt::format("failure probability (sampled): {}\n", monte_carlo_failure_probability(r).message);
+  out += fmt::format("failure probability (sampled): {}\n", r.failure_probability().message);
   out += fmt::format("physical limits: {}\n", check_limits(sc, r).message);
   return out;
 }

@@ -47,9 +47,6 @@ std::string monte_carlo_cases_csv(const MonteCarloResult& result);
 std::string monte_carlo_cases_csv_header(const MonteCarloResult& result);
 std::string monte_carlo_case_csv_row(const MonteCarloResult& result, const MonteCarloCase& c);
 
-/// The failure probability of a study: non-converged cases out of all, with the one-sided
-/// 95 % Clopper–Pearson upper bound (analysis/simulation/failure_probability.hpp).  Sampled evidence.
-FailureProbability monte_carlo_failure_probability(const MonteCarloResult& result);
 /// {"failures", "trials", "observed", "confidence", "upper_bound", "method", "guarantee", "message"}.
 nlohmann::json failure_probability_json(const MonteCarloResult& result);
 /// The verdict of `montecarlo --target-pfail` (the cases themselves are in monte_carlo_json).

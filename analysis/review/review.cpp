@@ -255,8 +255,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
       clock.report(ReviewStage::MonteCarlo, static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
     };
     r.monte_carlo = run_monte_carlo(s, mo);
-    r.failure = failure_probability_bound(r.monte_carlo->total - r.monte_carlo->converged, r.monte_carlo->total,
-                                          plan.failure);
+    r.failure = r.monte_carlo->failure_probability(plan.failure);
   });
   run(ReviewStage::Robustness, [&] {
     RobustnessReview rb;

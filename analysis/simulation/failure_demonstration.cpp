@@ -63,7 +63,7 @@ FailureDemonstration demonstrate_failure_probability(const Scenario& s, const Fa
     if (d.study.converged < d.study.total) break;
   }
   const std::int64_t failures = d.study.total - d.study.converged;
-  d.bound = failure_probability_bound(failures, d.study.total, {.confidence = options.confidence});
+  d.bound = d.study.failure_probability({.confidence = options.confidence});
   d.status = failures == 0 && d.study.total == d.cases_needed ? DemonstrationStatus::Demonstrated
                                                                : DemonstrationStatus::FailureFound;
   d.message = d.status == DemonstrationStatus::Demonstrated

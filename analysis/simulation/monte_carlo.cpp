@@ -478,4 +478,8 @@ MonteCarloWork estimate_work(const Scenario& scenario, const MonteCarloOptions& 
   return w;
 }
 
+FailureProbability MonteCarloResult::failure_probability(const FailureProbabilityOptions& options) const {
+  return failure_probability_bound(total - converged, total, options);
+}
+
 }  // namespace sjacert

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/simulation/failure_probability.hpp"
 #include "analysis/simulation/simulation.hpp"
 #include "model/configuration.hpp"
 #include "model/scenario.hpp"
@@ -126,6 +127,11 @@ struct MonteCarloResult {
   DeviationBox box;
   ConvergenceCriterion criterion;
   SimulationSettings simulation;  ///< how every case was integrated
+
+  /// The Clopper–Pearson bound on the failure probability from this study's unconverged cases
+  /// (analysis/simulation/failure_probability.hpp; sampled): what `montecarlo`, `merge` and the
+  /// review report.
+  FailureProbability failure_probability(const FailureProbabilityOptions& options = {}) const;
 };
 
 /// What is wrong with `c` as a case of `study` (its seed, box, criterion and integration), or
