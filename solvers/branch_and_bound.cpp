@@ -28,14 +28,15 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
                                                const BranchAndBoundOptions& options) {
   const int d = static_cast<int>(lo0.size());
   if (d < 1 || d > kMaxBranchDimension || hi0.size() != d)
-    throw std::invalid_argument("branch_and_bound_minimize: dimension must be in [1, 16] and lo, hi agree");
+    throw std::invalid_argument(fmt::format("branch_and_bound_minimize: dimension must be in [1, {}] and lo, hi agree", kMaxBranchDimension));
   for (int j = 0; j < d; ++j)
     if (!(std::isfinite(lo0(j)) && std::isfinite(hi0(j)) && lo0(j) <= hi0(j)))
       throw std::invalid_argument(fmt::format("branch_and_bound_minimize: bad box side {}: [{}, {}]", j, lo0(j), hi0(j)));
   const bool decision = std::isfinite(options.threshold);
   const auto ud = static_cast<std::size_t>(d);
 
-  // Arena of boxes: slot s holds lo at [2 d s, 2 d s + d) and hi after it; freed slots reused.
+  // Arena of boxes: slot s holds lo at [3 d s, 3 d s + d), hi after it and then the influences
+  // its bound reported; freed slots reused.
   std::vector<double> arena;
   std::vector<std::size_t> free_slots;
   auto alloc = [&]() -> std::size_t {
@@ -44,11 +45,12 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
       free_slots.pop_back();
       return s;
     }
-    arena.resize(arena.size() + 2 * ud);
-    return arena.size() / (2 * ud) - 1;
+    arena.resize(arena.size() + 3 * ud);
+    return arena.size() / (3 * ud) - 1;
   };
-  auto lo_of = [&](std::size_t s) { return &arena[2 * ud * s]; };
-  auto hi_of = [&](std::size_t s) { return &arena[2 * ud * s + ud]; };
+  auto lo_of = [&](std::size_t s) { return &arena[3 * ud * s]; };
+  auto hi_of = [&](std::size_t s) { return &arena[3 * ud * s + ud]; };
+  auto influence_of = [&](std::size_t s) { return &arena[3 * ud * s + 2 * ud]; };
 
   std::array<double, kMaxBranchDimension> root_width{};
   for (int j = 0; j < d; ++j) root_width[static_cast<std::size_t>(j)] = hi0(j) - lo0(j);
@@ -65,12 +67,14 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
     double* lo = lo_of(s);
     double* hi = hi_of(s);
     for (int pass = 0; pass <= d; ++pass) {
+      bb.relevant_below = decision ? options.threshold : result.upper;
       bb.lower = -kInf;
       bb.upper = kInf;
       for (int j = 0; j < d; ++j) {
         const auto uj = static_cast<std::size_t>(j);
         bb.point[uj] = lo[j] == hi[j] ? lo[j] : std::clamp(0.5 * lo[j] + 0.5 * hi[j], lo[j], hi[j]);
         bb.monotone[uj] = 0;
+        bb.influence[uj] = 0.0;
       }
       bound(lo, hi, bb);
       ++result.boxes;
@@ -88,6 +92,7 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
       }
       if (!reduced) break;
     }
+    std::copy(bb.influence.begin(), bb.influence.begin() + d, influence_of(s));
     return bb.lower;
   };
 
@@ -148,15 +153,19 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
     }
     queue.pop();
     const std::size_t s = top.slot;
-    // Widest side relative to the root box.
-    int split = -1;
-    double widest = 0.0;
+    // The side of largest influence among those that may still be split, else the widest side
+    // relative to the root box.
+    int split = -1, widest_side = -1;
+    double widest = 0.0, largest = 0.0;
     for (int j = 0; j < d; ++j) {
       const auto uj = static_cast<std::size_t>(j);
       if (root_width[uj] == 0.0) continue;
       const double rel = (hi_of(s)[j] - lo_of(s)[j]) / root_width[uj];
-      if (rel > widest) { widest = rel; split = j; }
+      if (rel > widest) { widest = rel; widest_side = j; }
+      const double influence = influence_of(s)[j];
+      if (rel >= options.min_relative_width && influence > largest) { largest = influence; split = j; }
     }
+    if (split < 0) split = widest_side;
     if (split < 0 || widest < options.min_relative_width) {
       unsplittable = true;
       unsplittable_lower = std::min(unsplittable_lower, top.lower);

@@ -14,9 +14,9 @@
 /// rel_tolerance·|upper|.  Decision (finite threshold): stop as soon as either every box has a
 /// lower bound > threshold (Proved: f > threshold on the whole box) or a point has
 /// upper ≤ threshold (Counterexample: f(point) ≤ threshold, proven).  Best-first order (the
-/// box with the smallest lower bound is split next, at the midpoint of its widest side
-/// relative to the root box), so the work is deterministic: it depends on the box count
-/// budget, never on time or threads.
+/// box with the smallest lower bound is split next, at the midpoint of its side of largest
+/// influence, BoxBound::influence, or else of its widest side relative to the root box), so the
+/// work is deterministic: it depends on the box count budget, never on time or threads.
 
 #include <array>
 #include <functional>
@@ -29,17 +29,28 @@
 
 namespace sjacert {
 
-inline constexpr int kMaxBranchDimension = 16;
+inline constexpr int kMaxBranchDimension = 32;
 
 struct BoxBound {
+  /// Input: only whether f ≤ `relevant_below` somewhere in the box matters (the decision
+  /// threshold, or in minimisation the best upper bound so far).  A bounder of f = min_i f_i
+  /// may therefore judge monotonicity from the components f_i not proven > relevant_below on
+  /// the box: f > relevant_below on the box exactly when the minimum of those is, and where f
+  /// is at most relevant_below it equals that minimum.
+  double relevant_below = std::numeric_limits<double>::infinity();
   double lower = -std::numeric_limits<double>::infinity();  ///< f ≥ lower on the box
   double upper = std::numeric_limits<double>::infinity();   ///< f(point) ≤ upper
   std::array<double, kMaxBranchDimension> point{};          ///< a point of the box
   std::array<signed char, kMaxBranchDimension> monotone{};  ///< +1 / −1 / 0 per coordinate
+  /// Optional: how much of the enclosure's width coordinate j accounts for (for example its
+  /// width times the magnitude of the gradient enclosure, the "maximal smear").  When any is
+  /// positive the box is split in the coordinate with the largest value, otherwise in its
+  /// widest side relative to the root box.  It steers the work only, never the result's validity.
+  std::array<double, kMaxBranchDimension> influence{};
 };
 
 /// bound(lo, hi, out): fill `out` for the box lo ≤ x ≤ hi (arrays of the dimension).  `out`
-/// arrives with monotone = 0 and point = the box centre.
+/// arrives with monotone = 0, influence = 0, point = the box centre and relevant_below set.
 using BoxBounder = std::function<void(const double* lo, const double* hi, BoxBound& out)>;
 
 struct BranchAndBoundOptions {

@@ -14,6 +14,7 @@
 #include "analysis/certificate/gain_conditions.hpp"
 #include "analysis/certificate/point_evaluator.hpp"
 #include "analysis/box/rigorous_bounders.hpp"
+#include "analysis/box/vertex_descent.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "solvers/branch_and_bound.hpp"
@@ -267,6 +268,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       vb.message = "undefined where epsilon <= 0 or no S*T factorization exists";
     } else {
       BetaBounder g(in.scenario.B, in.K, in.blocks, in.scenario.gains.gamma);
+      g.probe(descend_vertices([&](const double* x) { return g.point_value(x); }, box.lambda_lo, box.lambda_hi));
       BranchAndBoundOptions ob = o;
       ob.abs_tolerance = 0.0;
       ob.rel_tolerance = options.beta_relative_tolerance;
@@ -312,6 +314,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       // needs no more, and the interval M and W widen with k_s, which would make a tight
       // bracket of the minimum costly.
       LyapunovBounder h(in.scenario.B, in.K, in.scenario.A, in.scenario.gains.gamma, in.scenario.gains.k_s, which);
+      h.probe(descend_vertices([&](const double* x) { return h.point_value(x); }, box.lambda_lo, box.lambda_hi));
       BranchAndBoundOptions od = o;
       od.threshold = 0.0;
       const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, od);

@@ -8,6 +8,7 @@
 
 #include "analysis/box/envelope.hpp"
 #include "analysis/box/rigorous_bounders.hpp"
+#include "analysis/box/vertex_descent.hpp"
 #include "model/enum_names.hpp"
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/global_minimize.hpp"
@@ -22,20 +23,32 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// minimum in (21)); the evaluations are few, so the search costs far less than one box level.
 constexpr int kHintSearchEvaluations = 60;
 
+/// The vertex minimum of the minors runs before the branch and bound up to this many arrays
+/// (m = 12: 12·4096 operations per minor), and only to explain an undecided one up to
+/// kMinorVerticesMax (m = 20: about 2·10⁷).
+constexpr Eigen::Index kMinorVerticesFirst = 12;
+constexpr Eigen::Index kMinorVerticesMax = 20;
+
+/// The point value of ε for the searches: the midpoint of the thin enclosure; far below
+/// anything else where a pivot is proven non-positive, far above where the factorization
+/// cannot be decided.
+double epsilon_value(DominanceBounder& f, const double* x) {
+  const LduBoxEnclosure& e = f.at_point(x);
+  if (e.pivots == PivotStatus::NotPositive) return -1e300;
+  if (e.pivots != PivotStatus::Positive) return 1e300;
+  return e.epsilon.mid();
+}
+
 /// Fills r and returns true when ε ≤ 0 (or a pivot ≤ 0) is proven at a point found by a local
-/// search of ε from `hint` (clamped into the box).
+/// search of ε from `hint` (clamped into the box); `from` names where the hint came from.
 bool refute_near(DominanceBounder& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const Eigen::VectorXd& hint,
-                 VerifyResult& r) {
+                 std::string_view from, VerifyResult& r) {
   const Eigen::Index m = lo.size();
   if (hint.size() != m) return false;
   Eigen::VectorXd x = hint.cwiseMax(lo).cwiseMin(hi);
-  // The point value: the midpoint of the thin enclosure; far below anything else where a
-  // pivot is proven non-positive, far above where the factorization cannot be decided.
   Objective epsilon = [&](const Eigen::Ref<const Eigen::VectorXd>& z) {
-    const LduBoxEnclosure& e = f.at_point(Eigen::VectorXd(z));
-    if (e.pivots == PivotStatus::NotPositive) return -1e300;
-    if (e.pivots != PivotStatus::Positive) return 1e300;
-    return e.epsilon.mid();
+    const Eigen::VectorXd point = z;
+    return epsilon_value(f, point.data());
   };
   GlobalMinimizeOptions go;
   go.global = GlobalAlgorithm::None;
@@ -54,11 +67,11 @@ bool refute_near(DominanceBounder& f, const Eigen::VectorXd& lo, const Eigen::Ve
   r.status = VerifyStatus::Counterexample;
   r.failing = minors ? BoxCheck::Minors : BoxCheck::Dominance;
   r.counterexample = best;
-  r.message = fmt::format("{} fails at a point (proven in interval arithmetic), found by a local search from the "
-                          "last counterexample",
-                          to_string(r.failing));
+  r.message = fmt::format("{} fails at a point (proven in interval arithmetic), found by a local search from {}",
+                          to_string(r.failing), from);
   return true;
 }
+
 }  // namespace
 
 std::string_view describe(BoxCondition c) {
@@ -73,48 +86,60 @@ std::string_view describe(BoxCondition c) {
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
                               const Eigen::VectorXd& hi, long max_boxes, const Eigen::VectorXd* hint) {
   VerifyResult r;
-  // 1. Minors: exact vertex minimum (Cauchy–Binet) in interval arithmetic.
-  const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
-  double upper = kInf;
-  int worst_k = 0;
-  for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
-    if (mm.minimum[k].hi < upper) worst_k = static_cast<int>(k);
-    upper = std::min(upper, mm.minimum[k].hi);
-  }
-  if (upper <= 0.0) {
+  const Eigen::Index m = lo.size();
+  // Minors: the exact vertex minimum (Cauchy–Binet) in interval arithmetic, m·2^m operations
+  // per minor.  Up to kMinorVerticesFirst arrays it is cheap and runs first; above, the branch
+  // and bound (whose LDU enclosure proves the pivots, hence the minors, on every box) runs
+  // first, and the vertices only explain an undecided result, up to kMinorVerticesMax arrays.
+  auto minors_at_vertices = [&]() {
+    const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
+    double upper = kInf;
+    int worst_k = 0;
+    for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
+      if (mm.minimum[k].hi < upper) worst_k = static_cast<int>(k);
+      upper = std::min(upper, mm.minimum[k].hi);
+    }
+    if (upper > 0.0) return false;
     r.status = VerifyStatus::Counterexample;
     r.failing = BoxCheck::Minors;
     r.counterexample = mm.argmin[static_cast<std::size_t>(worst_k)];
     r.message = fmt::format("leading minor {} is <= {:.3g} at a vertex (proven)", worst_k + 1, upper);
-    return r;
-  }
+    return true;
+  };
+  if (m <= kMinorVerticesFirst && minors_at_vertices()) return r;
   DominanceBounder f(B, K);
-  // 2. A counterexample near the hint: local search of the point value of ε, then ε ≤ 0
-  // proven by the interval evaluation at the point it ends on.
-  if (hint && refute_near(f, lo, hi, *hint, r)) return r;
-  // 3. Dominance (also re-proves the minors inside the LDU enclosure).
+  // A counterexample near the hint, else near the vertex the descent ends on: a local search of
+  // the point value of ε, then ε ≤ 0 (or a pivot ≤ 0) proven by the interval evaluation at the
+  // point it ends on.
+  if (hint && refute_near(f, lo, hi, *hint, "the last counterexample", r)) return r;
+  if (refute_near(f, lo, hi, descend_vertices([&](const double* x) { return epsilon_value(f, x); }, lo, hi),
+                  "the vertex of least epsilon", r)) return r;
+  // Dominance (also proves the minors inside the LDU enclosure).
   BranchAndBoundOptions o;
   o.threshold = 0.0;
   o.max_boxes = max_boxes;
-  {
-    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), lo, hi, o);
-    r.boxes += b.boxes;
-    if (b.status == BranchAndBoundStatus::Counterexample) {
-      r.status = VerifyStatus::Counterexample;
-      r.counterexample = b.point;
-      const LduBoxEnclosure& e = f.at_point(b.point);
-      r.failing = e.pivots == PivotStatus::Positive ? BoxCheck::Dominance : BoxCheck::Minors;
-      r.message = fmt::format("{} fails at a point (proven in interval arithmetic), {} boxes", to_string(r.failing), b.boxes);
+  const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), lo, hi, o);
+  r.boxes += b.boxes;
+  if (b.status == BranchAndBoundStatus::Counterexample) {
+    r.status = VerifyStatus::Counterexample;
+    r.counterexample = b.point;
+    const LduBoxEnclosure& e = f.at_point(b.point);
+    r.failing = e.pivots == PivotStatus::Positive ? BoxCheck::Dominance : BoxCheck::Minors;
+    r.message = fmt::format("{} fails at a point (proven in interval arithmetic), {} boxes", to_string(r.failing), b.boxes);
+    return r;
+  }
+  if (b.status != BranchAndBoundStatus::Proved) {
+    const long boxes = r.boxes;
+    if (m > kMinorVerticesFirst && m <= kMinorVerticesMax && minors_at_vertices()) {
+      r.boxes = boxes;
       return r;
     }
-    if (b.status != BranchAndBoundStatus::Proved) {
-      r.status = VerifyStatus::Undecided;
-      r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
-      r.failing = BoxCheck::Dominance;
-      r.counterexample = b.point;
-      r.message = fmt::format("dominance undecided: {}", b.message);
-      return r;
-    }
+    r.status = VerifyStatus::Undecided;
+    r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
+    r.failing = BoxCheck::Dominance;
+    r.counterexample = b.point;
+    r.message = fmt::format("dominance undecided: {}", b.message);
+    return r;
   }
   r.status = VerifyStatus::Proved;
   r.message = fmt::format("minors > 0 and epsilon > 0 proven on the whole box ({} boxes)", r.boxes);
@@ -131,6 +156,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
   // 3. β: prove −β_required > −β_min.
   {
     BetaBounder g(scenario_.B, K_, zeta_blocks_, scenario_.gains.gamma);
+    g.probe(descend_vertices([&](const double* x) { return g.point_value(x); }, box.lambda_lo, box.lambda_hi));
     o.threshold = -beta_min_;
     const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, o);
     r.boxes += b.boxes;
@@ -156,6 +182,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
   // 4. (46) at the configured k_s: prove λ0 − ρ2²/(4λ_min(k_s)) > 0.
   {
     LyapunovBounder h(scenario_.B, K_, scenario_.A, scenario_.gains.gamma, scenario_.gains.k_s, LyapunovMargin::Paper);
+    h.probe(descend_vertices([&](const double* x) { return h.point_value(x); }, box.lambda_lo, box.lambda_hi));
     o.threshold = 0.0;
     const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, o);
     r.boxes += b.boxes;

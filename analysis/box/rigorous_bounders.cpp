@@ -10,6 +10,30 @@ namespace sjacert {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool contains(const Eigen::VectorXd& x, const double* lo, const double* hi) {
+  for (Eigen::Index j = 0; j < x.size(); ++j)
+    if (!(x(j) >= lo[j] && x(j) <= hi[j])) return false;
+  return x.size() > 0;
+}
+
+/// Offer the probe as the box's point when it gives a smaller upper bound.
+template <class UpperAt>
+void offer_probe(const Eigen::VectorXd& probe, const double* lo, const double* hi, UpperAt&& upper_at, BoxBound& out) {
+  if (!contains(probe, lo, hi)) return;
+  const double u = upper_at(probe.data());
+  if (u < out.upper) {
+    out.upper = u;
+    std::copy(probe.data(), probe.data() + probe.size(), out.point.begin());
+  }
+}
+
+/// The point value of a quantity from its upper bound u and lower bound l at a point.
+double search_value(double l, double u) {
+  if (u == -kInf) return -1e300;
+  if (!std::isfinite(u) || !std::isfinite(l)) return 1e300;
+  return 0.5 * l + 0.5 * u;
+}
 }  // namespace
 
 DominanceBounder::DominanceBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K)
@@ -17,27 +41,64 @@ DominanceBounder::DominanceBounder(const Eigen::MatrixXd& B, const Eigen::Matrix
 
 void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Skip);
+  // Where the box's enclosure leaves room for a smaller value: a second point, the vertex the
+  // gradient of the weakest margin points to (ε's minimum is mostly at a vertex).
+  bool guess = false;
   if (e.pivots == PivotStatus::Positive) {
     out.lower = e.epsilon.lo;
+    // Only the margins not proven above relevant_below decide (BoxBound::relevant_below); the
+    // constant 1 of ε is monotone both ways.
+    std::array<bool, kMaxIntervalStates> relevant{};
+    int weakest = -1;
+    for (int i = 0; i + 1 < e.n; ++i) {
+      const Interval& mi = e.margins[static_cast<std::size_t>(i)];
+      relevant[static_cast<std::size_t>(i)] = !(mi.lo > out.relevant_below);
+      if (relevant[static_cast<std::size_t>(i)] &&
+          (weakest < 0 || mi.lo < e.margins[static_cast<std::size_t>(weakest)].lo))
+        weakest = i;
+    }
     for (int j = 0; j < m_; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
       bool up = true, down = true;
+      double magnitude = 0.0;
       for (int i = 0; i + 1 < e.n; ++i) {
-        const Interval& g = e.margin_gradient[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        if (!relevant[static_cast<std::size_t>(i)]) continue;
+        const Interval& g = e.margin_gradient[static_cast<std::size_t>(i)][uj];
         up = up && g.lo >= 0.0;
         down = down && g.hi <= 0.0;
+        magnitude = std::max({magnitude, std::fabs(g.lo), std::fabs(g.hi)});
       }
-      out.monotone[static_cast<std::size_t>(j)] = (up && e.n > 1) ? 1 : (down && e.n > 1) ? -1 : 0;
+      out.monotone[uj] = weakest < 0 ? 0 : up ? 1 : down ? -1 : 0;
+      out.influence[uj] = (hi[j] - lo[j]) * magnitude;
+      if (weakest >= 0 && lo[j] != hi[j]) {
+        const double g = e.margin_gradient[static_cast<std::size_t>(weakest)][uj].mid();
+        vertex_[uj] = g > 0.0 ? lo[j] : g < 0.0 ? hi[j] : out.point[uj];
+        guess = true;
+      } else {
+        vertex_[uj] = out.point[uj];
+      }
     }
   } else {
     out.lower = -kInf;
   }
-  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Skip);
-  out.upper = p.pivots == PivotStatus::Positive ? p.epsilon.hi
-              : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
+  auto upper_at = [&](const double* x) {
+    const LduBoxEnclosure& p = ldu_.enclose(x, x, SInverse::Skip);
+    return p.pivots == PivotStatus::Positive ? p.epsilon.hi : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
+  };
+  out.upper = upper_at(out.point.data());
+  if (guess) {
+    const double at_vertex = upper_at(vertex_.data());
+    if (at_vertex < out.upper) {
+      out.upper = at_vertex;
+      std::copy(vertex_.begin(), vertex_.begin() + m_, out.point.begin());
+    }
+  }
 }
 
-const LduBoxEnclosure& DominanceBounder::at_point(const Eigen::VectorXd& lambda) {
-  return ldu_.enclose(lambda.data(), lambda.data(), SInverse::Skip);
+const LduBoxEnclosure& DominanceBounder::at_point(const Eigen::VectorXd& lambda) { return at_point(lambda.data()); }
+
+const LduBoxEnclosure& DominanceBounder::at_point(const double* lambda) {
+  return ldu_.enclose(lambda, lambda, SInverse::Skip);
 }
 
 BetaBounder::BetaBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const ZetaBlocks& blocks, double gamma)
@@ -66,15 +127,26 @@ Interval BetaBounder::beta_range(const LduBoxEnclosure& e) {
   return beta_required_formula(z1, z2, gamma_, e.epsilon);
 }
 
+double BetaBounder::upper_at(const double* x) {
+  const LduBoxEnclosure& p = ldu_.enclose(x, x, SInverse::Enclose);
+  if (p.pivots == PivotStatus::NotPositive) return -kInf;
+  if (p.pivots == PivotStatus::Unknown) return kInf;
+  if (p.epsilon.hi <= 0.0) return -kInf;  // ε ≤ 0 proven: β_required undefined
+  if (p.epsilon.lo <= 0.0) return kInf;
+  return -beta_range(p).lo;
+}
+
+double BetaBounder::point_value(const double* x) {
+  const double u = upper_at(x);
+  if (!std::isfinite(u)) return search_value(u, u);
+  return search_value(-beta_range(ldu_.enclose(x, x, SInverse::Enclose)).hi, u);
+}
+
 void BetaBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
   out.lower = (e.pivots == PivotStatus::Positive && e.epsilon.lo > 0.0) ? -beta_range(e).hi : -kInf;
-  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Enclose);
-  if (p.pivots == PivotStatus::NotPositive) out.upper = -kInf;
-  else if (p.pivots == PivotStatus::Unknown) out.upper = kInf;
-  else if (p.epsilon.hi <= 0.0) out.upper = -kInf;  // ε ≤ 0 proven: β_required undefined
-  else if (p.epsilon.lo <= 0.0) out.upper = kInf;
-  else out.upper = -beta_range(p).lo;
+  out.upper = upper_at(out.point.data());
+  offer_probe(probe_, lo, hi, [&](const double* x) { return upper_at(x); }, out);
 }
 
 namespace {
@@ -144,12 +216,23 @@ Interval LyapunovBounder::margin_range(const LduBoxEnclosure& e) {
                   (Interval(lmin) + Interval(allowance) + Interval(rf)).hi);
 }
 
+Interval LyapunovBounder::at(const double* x) {
+  const LduBoxEnclosure& p = ldu_.enclose(x, x, SInverse::Enclose);
+  if (p.pivots == PivotStatus::Positive) return margin_range(p);
+  if (p.pivots == PivotStatus::NotPositive) return Interval(-kInf, -kInf);
+  return Interval::entire();
+}
+
+double LyapunovBounder::point_value(const double* x) {
+  const Interval v = at(x);
+  return search_value(v.lo, v.hi);
+}
+
 void LyapunovBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
   out.lower = e.pivots == PivotStatus::Positive ? margin_range(e).lo : -kInf;
-  const LduBoxEnclosure& p = ldu_.enclose(out.point.data(), out.point.data(), SInverse::Enclose);
-  out.upper = p.pivots == PivotStatus::Positive ? margin_range(p).hi
-              : p.pivots == PivotStatus::NotPositive ? -kInf : kInf;
+  out.upper = at(out.point.data()).hi;
+  offer_probe(probe_, lo, hi, [&](const double* x) { return at(x).hi; }, out);
 }
 
 }  // namespace sjacert

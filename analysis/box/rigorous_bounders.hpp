@@ -4,6 +4,11 @@
 /// from the interval LDU enclosures of X(λ) = B·diag(λ)·K (solvers/interval_ldu.hpp).
 ///
 ///   DominanceBounder:  F(λ) = ε(λ), (21), where all leading minors are positive, −∞ elsewhere.
+///                      Monotone in λ_j when every margin m_i not proven above
+///                      BoxBound::relevant_below has a gradient enclosure of one sign in λ_j;
+///                      the influence of λ_j is its width times the largest such gradient; the
+///                      upper bound is the smaller of ε at the centre and at the vertex the
+///                      weakest margin's gradient points to.
 ///   BetaBounder:       G(λ) = −β_required(λ), (33) (its minimum is the worst β), −∞ where ε ≤ 0
 ///                      or no S·T.  ζ over the box: for M = S⁻¹ in the interval matrix
 ///                      [M] = M_c ± R,  ζ⁻(M_c) − Lip·‖R‖_F ≤ ζ(M) ≤ ζ⁺(M_c) + Lip·‖R‖_F
@@ -19,6 +24,7 @@
 ///                      floating-point ‖C‖₂ and λ_min(C) with a relative allowance.
 /// One instance per thread (each holds workspaces).
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -36,10 +42,13 @@ class DominanceBounder {
   void operator()(const double* lo, const double* hi, BoxBound& out);
   /// The enclosure at one point (e.g. to name the failing condition of a counterexample).
   const LduBoxEnclosure& at_point(const Eigen::VectorXd& lambda);
+  const LduBoxEnclosure& at_point(const double* lambda);
+  int m() const { return m_; }
 
  private:
   IntervalLdu ldu_;
   int m_;
+  std::array<double, kMaxBranchDimension> vertex_{};
 };
 
 class BetaBounder {
@@ -47,15 +56,25 @@ class BetaBounder {
   /// `blocks` must outlive the bounder.
   BetaBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const ZetaBlocks& blocks, double gamma);
   void operator()(const double* lo, const double* hi, BoxBound& out);
+  /// A point that every later call also evaluates for its upper bound when it lies in the box
+  /// (the vertex a descent found, analysis/box/vertex_descent.hpp), so that a counterexample
+  /// there ends a decision at the first box and a minimisation starts from its value.
+  void probe(const Eigen::VectorXd& x) { probe_ = x; }
+  /// The point value for searches: the midpoint of the rigorous enclosure at x, −1e300 where the
+  /// quantity is proven undefined (a failure), +1e300 where it cannot be decided.
+  double point_value(const double* x);
 
  private:
   /// [lower, upper] of β_required given the S⁻¹ and ε enclosures (requires ε.lo > 0).
   Interval beta_range(const LduBoxEnclosure& e);
+  /// A rigorous upper bound of −β_required at the point x.
+  double upper_at(const double* x);
 
   IntervalLdu ldu_;
   ZetaEvaluator zeta_;
   Interval gamma_;
   Eigen::MatrixXd Mc_;
+  Eigen::VectorXd probe_;
 };
 
 /// The Lyapunov test a LyapunovBounder bounds.
@@ -70,6 +89,13 @@ class LyapunovBounder {
   LyapunovBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::MatrixXd& A, double gamma,
                   const Eigen::VectorXd& k_s, LyapunovMargin margin);
   void operator()(const double* lo, const double* hi, BoxBound& out);
+  /// A point that every later call also evaluates for its upper bound when it lies in the box
+  /// (the vertex a descent found, analysis/box/vertex_descent.hpp), so that a counterexample
+  /// there ends a decision at the first box and a minimisation starts from its value.
+  void probe(const Eigen::VectorXd& x) { probe_ = x; }
+  /// The point value for searches: the midpoint of the rigorous enclosure at x, −1e300 where the
+  /// quantity is proven undefined (a failure), +1e300 where it cannot be decided.
+  double point_value(const double* x);
   /// Rigorous enclosure of the margin over an enclosure whose pivots are positive.
   Interval margin_range(const LduBoxEnclosure& e);
 
@@ -80,6 +106,10 @@ class LyapunovBounder {
   std::vector<Interval> A_, ks_, ks1_, M_, W_;
   Interval gamma_, lambda0_, lambda_min_ks_;
   Eigen::MatrixXd C_;
+  Eigen::VectorXd probe_;
+  /// A rigorous enclosure of the margin at the point x; [−∞, −∞] where the pivots fail, entire
+  /// where they cannot be decided.
+  Interval at(const double* x);
 };
 
 }  // namespace sjacert

@@ -10,6 +10,7 @@
 
 #include "analysis/certificate/parameter_point.hpp"
 #include "model/input_error.hpp"
+#include "solvers/distributed.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -203,8 +204,12 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   // optimization stages in the other (about half the CPU time each on bantam).  The stages share nothing but the scenario and the plan (read only),
   // each writes its own part of the result, and no number depends on the threads, so the result
   // is the one of running them one after the other.  (The design search is serial, so overlapping
-  // it with other work is most of the gain.)
-  auto second_track = std::async(std::launch::async, [&] {
+  // it with other work is most of the gain.)  Under MPI with more than one process the second
+  // track runs after the first, on the main thread: the Monte Carlo, region and optimization
+  // stages make collective calls, which every rank must make in the same order and from its
+  // main thread (solvers/distributed.hpp).
+  const std::launch second_track_policy = process_count() > 1 ? std::launch::deferred : std::launch::async;
+  auto second_track = std::async(second_track_policy, [&] {
     run(ReviewStage::Region, [&] {
       RegionSweepOptions ro = plan.region;
       ro.progress = [&](std::int64_t done, std::int64_t total) {
@@ -267,7 +272,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     rb.sampled_data = sampled_robustness(s, plan.sampled_data);
     r.robustness = std::move(rb);
   });
-  second_track.get();  // rethrows what the second track threw
+  second_track.get();  // rethrows what the second track threw (runs it first when deferred)
   // In the order of the stages, whichever finished first.
   std::sort(r.timings.begin(), r.timings.end(),
             [](const StageTiming& a, const StageTiming& b) { return a.stage < b.stage; });

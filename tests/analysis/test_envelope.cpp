@@ -2,11 +2,16 @@
 // dense sampling, p* with known answers, the fast ζ against the reference evaluator, thread
 // independence of the sweep.
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
 
 #include "analysis/box/envelope.hpp"
+#include "analysis/box/rigorous_bounders.hpp"
+#include "analysis/box/vertex_descent.hpp"
+#include "solvers/branch_and_bound.hpp"
+#include "solvers/interval_ldu.hpp"
 #include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
 #include "support/scenarios.hpp"
@@ -346,4 +351,91 @@ TEST_CASE("p* bisection ends for a tolerance below the spacing of doubles", "[en
   CHECK(r.p_star == edge);
   CHECK(r.p_fail == std::nextafter(edge, 1.0));
   CHECK(r.tests < 70);
+}
+
+TEST_CASE("the vertex descent ends on a vertex no single flip improves; separable: the exact minimum", "[envelope]") {
+  // Second method: enumeration of the vertices and of the single flips.
+  std::mt19937_64 gen(41);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int d = 1 + trial % 9;
+    Eigen::VectorXd lo(d), hi(d), a(d);
+    for (int j = 0; j < d; ++j) {
+      lo(j) = u(gen);
+      hi(j) = lo(j) + (trial % 5 == 0 && j == 0 ? 0.0 : 0.5 + u(gen) * 0.4);  // a side of zero width too
+      a(j) = u(gen);
+    }
+    const Eigen::MatrixXd Q = Eigen::MatrixXd::NullaryExpr(d, d, [&](Eigen::Index, Eigen::Index) { return u(gen); });
+    // Multilinear: a·x + Σ_{i<j} Q_ij x_i x_j.
+    auto value = [&](const double* x) {
+      double v = 0.0;
+      for (int i = 0; i < d; ++i) {
+        v += a(i) * x[i];
+        for (int j = i + 1; j < d; ++j) v += Q(i, j) * x[i] * x[j];
+      }
+      return v;
+    };
+    INFO("trial " << trial << ", d = " << d);
+    Eigen::VectorXd v = descend_vertices(value, lo, hi, 1000);
+    for (int j = 0; j < d; ++j) CHECK((v(j) == lo(j) || v(j) == hi(j)));
+    const double at = value(v.data());
+    for (int j = 0; j < d; ++j) {
+      Eigen::VectorXd w = v;
+      w(j) = v(j) == lo(j) ? hi(j) : lo(j);
+      CHECK(value(w.data()) >= at);
+    }
+    // Separable (Q = 0): every coordinate at its own best end.
+    auto linear = [&](const double* x) {
+      double s = 0.0;
+      for (int j = 0; j < d; ++j) s += a(j) * x[j];
+      return s;
+    };
+    const Eigen::VectorXd s = descend_vertices(linear, lo, hi);
+    for (int j = 0; j < d; ++j)
+      if (lo(j) < hi(j)) CHECK(s(j) == (a(j) >= 0.0 ? lo(j) : hi(j)));
+  }
+}
+
+TEST_CASE("p* with the smear split, the relevant margins and the searches equals p* of the plain branch and bound",
+          "[envelope]") {
+  // Second method: each bisection test decided by the branch and bound alone, with every margin
+  // judged for monotonicity, the widest side split and no counterexample search.
+  std::mt19937_64 gen(78);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Scenario s = random_scenario(gen, trial % 2 == 0);
+    const EnvelopeAnalyzer an(s);
+    const PStarOptions o;
+    const PStarResult fast = an.p_star(BoxCondition::Dominance, o);
+    const Eigen::MatrixXd& B = an.scenario().B;
+    const Eigen::MatrixXd& K = an.K();
+    const PStarResult plain = bisect_p_star(BoxCondition::Dominance, o, [&](double p, const PStarHint&) {
+      const ParameterBox box = deviation_box(s, p, o.shape);
+      VerifyResult r;
+      const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, box.lambda_lo, box.lambda_hi);
+      for (const Interval& k : mm.minimum)
+        if (k.hi <= 0.0) {
+          r.status = VerifyStatus::Counterexample;
+          return r;
+        }
+      DominanceBounder f(B, K);
+      BoxBounder bounder = [&](const double* lo, const double* hi, BoxBound& out) {
+        out.relevant_below = std::numeric_limits<double>::infinity();
+        f(lo, hi, out);
+        out.influence.fill(0.0);
+      };
+      BranchAndBoundOptions bo;
+      bo.threshold = 0.0;
+      bo.max_boxes = 2'000'000;
+      const BranchAndBoundResult b = branch_and_bound_minimize(bounder, box.lambda_lo, box.lambda_hi, bo);
+      r.status = b.status == BranchAndBoundStatus::Proved           ? VerifyStatus::Proved
+                 : b.status == BranchAndBoundStatus::Counterexample ? VerifyStatus::Counterexample
+                                                                    : VerifyStatus::Undecided;
+      return r;
+    });
+    INFO("trial " << trial << ": " << plain.message);
+    CHECK_FALSE(plain.p_fail_budget_exhausted);
+    CHECK(fast.status == plain.status);
+    CHECK(fast.p_star == plain.p_star);
+    CHECK(fast.p_fail == plain.p_fail);
+  }
 }
