@@ -170,10 +170,14 @@ IntervalLdu::IntervalLdu(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K) {
         coef_[idx] = Interval(B(a, j)) * Interval(K(j, b));
       }
   work_ = new Workspace();
+  pieces_.reserve(std::size_t{1} << n_);  // Σ_i 2^{n−1−i} < 2^n: enclose() never allocates
 }
 
 IntervalLdu::IntervalLdu(const IntervalLdu& other)
-    : n_(other.n_), m_(other.m_), coef_(other.coef_), work_(new Workspace()), box_(other.box_) {}
+    : n_(other.n_), m_(other.m_), coef_(other.coef_), work_(new Workspace()), box_(other.box_), pieces_(other.pieces_),
+      want_pieces_(other.want_pieces_) {
+  pieces_.reserve(std::size_t{1} << n_);
+}
 
 IntervalLdu::~IntervalLdu() { delete work_; }
 
@@ -210,6 +214,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
   out.m = m_;
   out.pivots = outcome.pivots;
   out.first_bad_pivot = outcome.failed;
+  pieces_.clear();
   const int valid = outcome.pivots == PivotStatus::Positive ? n_ : outcome.failed + 1;
   for (int i = 0; i < valid; ++i) {
     out.D[static_cast<std::size_t>(i)] = r.D(i).v;
@@ -228,6 +233,29 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
           ar.point ? Interval::entire() : mi.g[static_cast<std::size_t>(j)];
   }
   out.epsilon = r.eps.v;
+  if (want_pieces_ && !ar.point) {
+    // The pieces f_{i,s} = 1 − Σ_k s_k T_ik, each a centred-form node like the margins.
+    for (int i = 0; i + 1 < n_; ++i) {
+      const int terms = n_ - 1 - i;
+      for (std::uint32_t negative = 0; negative < (1u << terms); ++negative) {
+        bool needed = true;
+        for (int t = 0; t < terms && needed; ++t) {
+          const Interval& tik = r.T(i, i + 1 + t).v;
+          const bool minus = (negative >> t) & 1u;
+          needed = minus ? !(tik.lo > 0.0) : !(tik.hi < 0.0);
+        }
+        if (!needed) continue;
+        CNode f = ar.constant(1.0);
+        for (int t = 0; t < terms; ++t)
+          f = ((negative >> t) & 1u) ? ar.add(f, r.T(i, i + 1 + t)) : ar.sub(f, r.T(i, i + 1 + t));
+        DominancePiece& piece = pieces_.emplace_back();
+        piece.row = i;
+        piece.negative = negative;
+        piece.value = f.v;
+        for (int j = 0; j < m_; ++j) piece.gradient[static_cast<std::size_t>(j)] = f.g[static_cast<std::size_t>(j)];
+      }
+    }
+  }
   if (s_inverse == SInverse::Enclose)
     for (int a = 0; a < n_; ++a)
       for (int b = 0; b < n_; ++b) out.S_inv[Nodes::at(a, b)] = r.s_inv[Nodes::at(a, b)].v;

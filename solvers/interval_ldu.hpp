@@ -25,6 +25,7 @@
 /// a vertex), evaluated in interval arithmetic.
 
 #include <array>
+#include <cstdint>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -65,6 +66,20 @@ struct LduBoxEnclosure {
   }
 };
 
+/// One smooth piece of ε: for row i of T and signs s_k = ±1 of its entries to the right of the
+/// diagonal, f_{i,s}(λ) = 1 − Σ_{k>i} s_k T_ik(λ).  Since |t| = max(t, −t),
+///     m_i = 1 − Σ_k |T_ik| = min_s f_{i,s}   and   ε = min(1, min_{i,s} f_{i,s}),
+/// and unlike m_i each piece has no kink where a T_ik vanishes, so its gradient enclosure can
+/// have one sign on a box around the nominal point (where T = 0 and every m_i has a kink).
+/// A sign s_k is left out where T_ik has the other sign on the whole box (that piece is never
+/// the smaller one there).
+struct DominancePiece {
+  int row = 0;
+  std::uint32_t negative = 0;  ///< bit t set: s = −1 for T(row, row + 1 + t)
+  Interval value;              ///< enclosure of f_{i,s} over the box (centred form)
+  std::array<Interval, kMaxIntervalParameters> gradient{};  ///< ∂f_{i,s}/∂λ_j over the box
+};
+
 /// Whether an enclosure includes S⁻¹ (which costs about as much as the factorization).
 enum class SInverse { Skip, Enclose };
 inline constexpr std::array<std::pair<SInverse, std::string_view>, 2> kSInverseNames{
@@ -89,6 +104,12 @@ class IntervalLdu {
   /// Rigorous enclosures over the box lo ≤ λ ≤ hi (arrays of m; lo == hi is a point and
   /// gives a thin rigorous enclosure of the point values); S⁻¹ only with SInverse::Enclose.
   const LduBoxEnclosure& enclose(const double* lo, const double* hi, SInverse s_inverse);
+  /// Whether enclose() also forms the pieces of ε (off by default: only the dominance bounder
+  /// uses them).
+  void enclose_dominance_pieces(bool on) { want_pieces_ = on; }
+  /// The pieces of ε over the box of the last enclose() (empty when they are off, its pivots
+  /// were not all positive or the box was a point); at most Σ_i 2^{n−1−i} ≤ 62 of them.
+  const std::vector<DominancePiece>& dominance_pieces() const { return pieces_; }
 
  private:
   struct Workspace;
@@ -96,6 +117,8 @@ class IntervalLdu {
   std::vector<Interval> coef_;  ///< B(a,j)·K(j,b) enclosed, index (a*n + b)*m + j
   Workspace* work_ = nullptr;
   LduBoxEnclosure box_;
+  std::vector<DominancePiece> pieces_;
+  bool want_pieces_ = false;
 };
 
 /// Rigorous bounds on min over the box of each leading principal minor of B·diag(λ)·K.

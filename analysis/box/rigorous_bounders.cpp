@@ -37,41 +37,42 @@ double search_value(double l, double u) {
 }  // namespace
 
 DominanceBounder::DominanceBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K)
-    : ldu_(B, K), m_(static_cast<int>(B.cols())) {}
+    : ldu_(B, K), m_(static_cast<int>(B.cols())) {
+  ldu_.enclose_dominance_pieces(true);
+}
 
 void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Skip);
   // Where the box's enclosure leaves room for a smaller value: a second point, the vertex the
-  // gradient of the weakest margin points to (ε's minimum is mostly at a vertex).
+  // gradient of the weakest piece points to (ε's minimum is mostly at a vertex).
   bool guess = false;
   if (e.pivots == PivotStatus::Positive) {
-    out.lower = e.epsilon.lo;
-    // Only the margins not proven above relevant_below decide (BoxBound::relevant_below); the
-    // constant 1 of ε is monotone both ways.
-    std::array<bool, kMaxIntervalStates> relevant{};
-    int weakest = -1;
-    for (int i = 0; i + 1 < e.n; ++i) {
-      const Interval& mi = e.margins[static_cast<std::size_t>(i)];
-      relevant[static_cast<std::size_t>(i)] = !(mi.lo > out.relevant_below);
-      if (relevant[static_cast<std::size_t>(i)] &&
-          (weakest < 0 || mi.lo < e.margins[static_cast<std::size_t>(weakest)].lo))
-        weakest = i;
+    // ε = min(1, min over the pieces f_{i,s}) (IntervalLdu::dominance_pieces): each piece's
+    // centred form bounds it, and only the pieces not proven above relevant_below decide
+    // monotonicity (BoxBound::relevant_below); the constant 1 is monotone both ways.
+    const std::vector<DominancePiece>& pieces = ldu_.dominance_pieces();
+    double lower = 1.0;
+    const DominancePiece* weakest = nullptr;
+    for (const DominancePiece& f : pieces) {
+      lower = std::min(lower, f.value.lo);
+      if (!(f.value.lo > out.relevant_below) && (!weakest || f.value.lo < weakest->value.lo)) weakest = &f;
     }
+    out.lower = std::max(e.epsilon.lo, lower);  // both bound ε from below on the box
     for (int j = 0; j < m_; ++j) {
       const auto uj = static_cast<std::size_t>(j);
       bool up = true, down = true;
       double magnitude = 0.0;
-      for (int i = 0; i + 1 < e.n; ++i) {
-        if (!relevant[static_cast<std::size_t>(i)]) continue;
-        const Interval& g = e.margin_gradient[static_cast<std::size_t>(i)][uj];
+      for (const DominancePiece& f : pieces) {
+        if (f.value.lo > out.relevant_below) continue;
+        const Interval& g = f.gradient[uj];
         up = up && g.lo >= 0.0;
         down = down && g.hi <= 0.0;
         magnitude = std::max({magnitude, std::fabs(g.lo), std::fabs(g.hi)});
       }
-      out.monotone[uj] = weakest < 0 ? 0 : up ? 1 : down ? -1 : 0;
+      out.monotone[uj] = !weakest ? 0 : up ? 1 : down ? -1 : 0;
       out.influence[uj] = (hi[j] - lo[j]) * magnitude;
-      if (weakest >= 0 && lo[j] != hi[j]) {
-        const double g = e.margin_gradient[static_cast<std::size_t>(weakest)][uj].mid();
+      if (weakest && lo[j] != hi[j]) {
+        const double g = weakest->gradient[uj].mid();
         vertex_[uj] = g > 0.0 ? lo[j] : g < 0.0 ? hi[j] : out.point[uj];
         guess = true;
       } else {

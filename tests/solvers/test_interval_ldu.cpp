@@ -238,3 +238,79 @@ TEST_CASE("the vertex minimum of every leading minor equals a brute-force minimu
     }
   }
 }
+
+TEST_CASE("the pieces of epsilon: their minimum is the margin, their enclosures contain values and slopes",
+          "[interval_ldu]") {
+  // Second method: the point factorization's T at members of the box; the slopes by central
+  // differences of the point values.  n = 1 (no piece) to 6, m up to 3 more than n.
+  std::mt19937_64 gen(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 48; ++trial) {
+    const int n = 1 + trial % 6, m = n + trial % 4;
+    const Problem p = random_problem(gen, n, m);
+    IntervalLdu ldu(p.B, p.K);
+    ldu.enclose_dominance_pieces(true);
+    Eigen::VectorXd lo(m), hi(m);
+    const double half = 0.01 + 0.1 * u(gen);
+    for (int j = 0; j < m; ++j) {
+      const double c = 0.9 + 0.2 * u(gen);
+      lo(j) = c - half * u(gen);
+      hi(j) = c + half * u(gen);
+    }
+    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Skip);
+    if (box.pivots != PivotStatus::Positive) continue;
+    const std::vector<DominancePiece> pieces = ldu.dominance_pieces();
+    INFO("trial " << trial << ", n = " << n << ", m = " << m);
+    // Every sign pattern of every row, less those T's proven signs exclude.
+    std::size_t expected = 0;
+    for (int i = 0; i + 1 < n; ++i) {
+      std::size_t patterns = 1;
+      for (int k = i + 1; k < n; ++k) {
+        const Interval& t = box.T_at(i, k);
+        patterns *= (t.lo > 0.0 || t.hi < 0.0) ? 1 : 2;
+      }
+      expected += patterns;
+    }
+    CHECK(pieces.size() == expected);
+    auto piece_at = [&](const DominancePiece& f, const Eigen::VectorXd& lambda) {
+      const PointValues v = point_values(p, lambda);
+      double value = 1.0;
+      for (int k = f.row + 1; k < n; ++k) value -= (((f.negative >> (k - f.row - 1)) & 1u) ? -1.0 : 1.0) * v.T(f.row, k);
+      return value;
+    };
+    for (int s = 0; s < 50; ++s) {
+      Eigen::VectorXd lambda(m);
+      for (int j = 0; j < m; ++j) lambda(j) = lo(j) + u(gen) * (hi(j) - lo(j));
+      const PointValues v = point_values(p, lambda);
+      REQUIRE(v.status == StStatus::Exists);
+      const double slack = 1e-12;
+      // min over the pieces of row i is m_i: the excluded patterns never attain it.
+      for (int i = 0; i + 1 < n; ++i) {
+        double smallest = INFINITY;
+        for (const DominancePiece& f : pieces)
+          if (f.row == i) smallest = std::min(smallest, piece_at(f, lambda));
+        CHECK(smallest == Approx(v.margins(i)).margin(1e-12));
+      }
+      for (const DominancePiece& f : pieces) {
+        const double value = piece_at(f, lambda);
+        CHECK(f.value.lo <= value + slack);
+        CHECK(f.value.hi >= value - slack);
+        // The slope along λ_j lies in the gradient enclosure (a small step inside the box).
+        for (int j = 0; j < m; ++j) {
+          const double h = 1e-6 * (hi(j) - lo(j));
+          if (!(h > 0.0) || lambda(j) - h < lo(j) || lambda(j) + h > hi(j)) continue;
+          Eigen::VectorXd a = lambda, b = lambda;
+          a(j) -= h;
+          b(j) += h;
+          const double slope = (piece_at(f, b) - piece_at(f, a)) / (2.0 * h);
+          const Interval& g = f.gradient[static_cast<std::size_t>(j)];
+          CHECK(g.lo <= slope + 1e-5 * (1.0 + std::fabs(slope)));
+          CHECK(g.hi >= slope - 1e-5 * (1.0 + std::fabs(slope)));
+        }
+      }
+      ++checked;
+    }
+  }
+  CHECK(checked > 1000);
+}
