@@ -62,7 +62,8 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
   bool unsplittable = false;
   BoxBound bb;
 
-  // Bound box s (with face reduction by monotonicity); returns its lower bound.
+  // Bound box s (with face reduction by monotonicity); returns its lower bound (bb.proved says
+  // whether the bounder settled it otherwise).
   auto evaluate = [&](std::size_t s) {
     double* lo = lo_of(s);
     double* hi = hi_of(s);
@@ -76,13 +77,14 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
         bb.monotone[uj] = 0;
         bb.influence[uj] = 0.0;
       }
+      bb.proved = false;
       bound(lo, hi, bb);
       ++result.boxes;
       if (bb.upper < result.upper) {
         result.upper = bb.upper;
         result.point = Eigen::Map<const Eigen::VectorXd>(bb.point.data(), d);
       }
-      if (!options.use_monotonicity) break;
+      if (!options.use_monotonicity || (decision && bb.proved)) break;
       bool reduced = false;
       for (int j = 0; j < d; ++j) {
         const auto uj = static_cast<std::size_t>(j);
@@ -110,7 +112,7 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
   // Offer a freshly bounded box to the queue (or drop it).
   auto offer = [&](std::size_t s, double lower) -> bool {  // true: stop (counterexample)
     if (decision && result.upper <= options.threshold) return true;
-    if (decision ? lower > options.threshold : lower >= result.upper - tolerance()) {
+    if (decision ? (lower > options.threshold || bb.proved) : lower >= result.upper - tolerance()) {
       discarded_lower = std::min(discarded_lower, lower);
       free_slots.push_back(s);
       return false;

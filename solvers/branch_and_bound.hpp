@@ -47,10 +47,16 @@ struct BoxBound {
   /// positive the box is split in the coordinate with the largest value, otherwise in its
   /// widest side relative to the root box.  It steers the work only, never the result's validity.
   std::array<double, kMaxBranchDimension> influence{};
+  /// Optional, decision mode only: f > threshold is proven on the whole box by a test other than
+  /// `lower` (for example: a matrix is positive definite because its leading minors are proven
+  /// positive, although the eigenvalue bound `lower` is not above 0).  The box is then settled;
+  /// `lower` stays a valid bound and enters the result's bracket.
+  bool proved = false;
 };
 
 /// bound(lo, hi, out): fill `out` for the box lo ≤ x ≤ hi (arrays of the dimension).  `out`
-/// arrives with monotone = 0, influence = 0, point = the box centre and relevant_below set.
+/// arrives with monotone = 0, influence = 0, proved = false, point = the box centre and
+/// relevant_below set.
 using BoxBounder = std::function<void(const double* lo, const double* hi, BoxBound& out)>;
 
 struct BranchAndBoundOptions {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -26,7 +27,9 @@ struct CNode {
   std::array<Interval, NP> g;
 };
 
-struct CentredArith {
+}  // namespace
+
+struct CentredArithmetic {
   using S = CNode;
   int m = 0;
   bool point = false;              // the box is a point: gradients are irrelevant
@@ -122,15 +125,38 @@ struct CentredArith {
   PivotStatus accept(const S& d) const {
     return d.v.lo > 0.0 ? PivotStatus::Positive : d.v.hi <= 0.0 ? PivotStatus::NotPositive : PivotStatus::Unknown;
   }
+  CentredScalar wrap(const S& x) const {
+    CentredScalar r;
+    r.ar_ = this;
+    r.v_ = x.v;
+    r.c_ = x.c;
+    r.g_ = x.g;
+    return r;
+  }
+  static S unwrap(const CentredScalar& x) { return {x.v_, x.c_, x.g_}; }
 };
 
-/// Node storage of the recurrence (fixed capacity, row-major) and what is computed after it.
-struct Nodes {
-  std::array<CNode, NS * NS> x, up, l, u, w, t, s_inv;
-  std::array<CNode, NS> d, m, margins;
+CentredScalar operator+(const CentredScalar& a, const CentredScalar& b) {
+  return a.ar_->wrap(a.ar_->add(CentredArithmetic::unwrap(a), CentredArithmetic::unwrap(b)));
+}
+CentredScalar operator-(const CentredScalar& a, const CentredScalar& b) {
+  return a.ar_->wrap(a.ar_->sub(CentredArithmetic::unwrap(a), CentredArithmetic::unwrap(b)));
+}
+CentredScalar operator*(const CentredScalar& a, const CentredScalar& b) {
+  return a.ar_->wrap(a.ar_->mul(CentredArithmetic::unwrap(a), CentredArithmetic::unwrap(b)));
+}
+
+namespace {
+using CentredArith = CentredArithmetic;
+
+/// Node storage of the recurrence (fixed capacity C, row-major) and what is computed after it.
+template <int C>
+struct NodesOf {
+  std::array<CNode, C * C> x, up, l, u, w, t, s_inv;
+  std::array<CNode, C> d, m, margins;
   CNode eps, q;
 
-  static std::size_t at(int i, int j) { return static_cast<std::size_t>(i * NS + j); }
+  static std::size_t at(int i, int j) { return static_cast<std::size_t>(i * C + j); }
   const CNode& X(int i, int j) const { return x[at(i, j)]; }
   CNode& Up(int i, int j) { return up[at(i, j)]; }
   CNode& L(int i, int j) { return l[at(i, j)]; }
@@ -145,12 +171,14 @@ struct Nodes {
   CNode& Q() { return q; }
   CNode& S_inv(int a, int b) { return s_inv[at(a, b)]; }
 };
+using Nodes = NodesOf<NS>;
 
 }  // namespace
 
 struct IntervalLdu::Workspace {
   CentredArith ca;
   Nodes nodes;
+  std::unique_ptr<NodesOf<kMaxCentredMatrix>> matrix;  // minors_of, made on first use
 };
 
 IntervalLdu::IntervalLdu(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K) {
@@ -260,6 +288,35 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
     for (int a = 0; a < n_; ++a)
       for (int b = 0; b < n_; ++b) out.S_inv[Nodes::at(a, b)] = r.s_inv[Nodes::at(a, b)].v;
   return out;
+}
+
+CentredScalar IntervalLdu::T_scalar(int i, int k) const {
+  if (i == k) return constant(Interval(1.0));
+  if (i > k) return constant(Interval(0.0));
+  return work_->ca.wrap(work_->nodes.T(i, k));
+}
+
+CentredScalar IntervalLdu::S_inv_scalar(int a, int b) const { return work_->ca.wrap(work_->nodes.S_inv(a, b)); }
+
+CentredScalar IntervalLdu::constant(const Interval& x) const {
+  CNode r = work_->ca.constant(0.0);
+  r.v = r.c = x;
+  return work_->ca.wrap(r);
+}
+
+PivotStatus IntervalLdu::minors_of(const std::vector<CentredScalar>& Y, int r, std::vector<CentredScalar>& minors) const {
+  if (r < 1 || r > kMaxCentredMatrix || Y.size() < static_cast<std::size_t>(r * r))
+    throw std::invalid_argument("IntervalLdu::minors_of: r must be in [1, " + std::to_string(kMaxCentredMatrix) +
+                                "] and Y hold r*r entries");
+  if (!work_->matrix) work_->matrix = std::make_unique<NodesOf<kMaxCentredMatrix>>();
+  NodesOf<kMaxCentredMatrix>& st = *work_->matrix;
+  for (int a = 0; a < r; ++a)
+    for (int b = 0; b < r; ++b) st.x[st.at(a, b)] = CentredArith::unwrap(Y[static_cast<std::size_t>(a * r + b)]);
+  const LduOutcome outcome = ldu_recurrence(work_->ca, st, r);
+  const int valid = outcome.pivots == PivotStatus::Positive ? r : outcome.failed + 1;
+  minors.clear();
+  for (int k = 0; k < valid; ++k) minors.push_back(work_->ca.wrap(st.minors(k)));
+  return outcome.pivots;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -80,6 +80,33 @@ struct DominancePiece {
   std::array<Interval, kMaxIntervalParameters> gradient{};  ///< ∂f_{i,s}/∂λ_j over the box
 };
 
+struct CentredArithmetic;  // the arithmetic of the recurrence's nodes (interval_ldu.cpp)
+
+/// A quantity q(λ) over the box of the last IntervalLdu::enclose() in centred form, like every
+/// node of the recurrence: an enclosure over the box, an enclosure at the box centre and
+/// enclosures of ∂q/∂λ_j over the box; +, − and × keep the form (the mean-value intersection
+/// after each operation).  Quantities built from T and S⁻¹ by these operations (the matrices M
+/// and W of the Lyapunov tests) so keep the second-order accuracy of the enclosures.  Valid
+/// until the next enclose() of the IntervalLdu that made it.
+class CentredScalar {
+ public:
+  const Interval& value() const { return v_; }
+  const Interval& gradient(int j) const { return g_[static_cast<std::size_t>(j)]; }
+  friend CentredScalar operator+(const CentredScalar& a, const CentredScalar& b);
+  friend CentredScalar operator-(const CentredScalar& a, const CentredScalar& b);
+  friend CentredScalar operator*(const CentredScalar& a, const CentredScalar& b);
+
+ private:
+  friend class IntervalLdu;
+  friend struct CentredArithmetic;
+  const CentredArithmetic* ar_ = nullptr;
+  Interval v_, c_;
+  std::array<Interval, kMaxIntervalParameters> g_{};
+};
+
+/// The capacity of IntervalLdu::minors_of: matrices up to 2·kMaxIntervalStates (W is 2n×2n).
+inline constexpr int kMaxCentredMatrix = 2 * kMaxIntervalStates;
+
 /// Whether an enclosure includes S⁻¹ (which costs about as much as the factorization).
 enum class SInverse { Skip, Enclose };
 inline constexpr std::array<std::pair<SInverse, std::string_view>, 2> kSInverseNames{
@@ -104,6 +131,18 @@ class IntervalLdu {
   /// Rigorous enclosures over the box lo ≤ λ ≤ hi (arrays of m; lo == hi is a point and
   /// gives a thin rigorous enclosure of the point values); S⁻¹ only with SInverse::Enclose.
   const LduBoxEnclosure& enclose(const double* lo, const double* hi, SInverse s_inverse);
+  /// After an enclose() with positive pivots: T(i, k) (1 on the diagonal, 0 below it), S⁻¹(a, b)
+  /// (only after SInverse::Enclose) and constants, as centred scalars over that box.
+  CentredScalar T_scalar(int i, int k) const;
+  CentredScalar S_inv_scalar(int a, int b) const;
+  CentredScalar constant(const Interval& x) const;
+  /// The leading principal minors of the r×r matrix Y (row-major, r ≤ kMaxCentredMatrix) by
+  /// the same recurrence (solvers/ldu_recurrence.hpp) in the same centred arithmetic.  Returns
+  /// whether every pivot is proven positive (then Y ≻ 0 when Y is symmetric: Sylvester), proven
+  /// to fail, or undecided; `minors` receives the minors up to and including the first pivot
+  /// not accepted.
+  PivotStatus minors_of(const std::vector<CentredScalar>& Y, int r, std::vector<CentredScalar>& minors) const;
+
   /// Whether enclose() also forms the pieces of ε (off by default: only the dominance bounder
   /// uses them).
   void enclose_dominance_pieces(bool on) { want_pieces_ = on; }

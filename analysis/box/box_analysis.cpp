@@ -318,7 +318,9 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       BranchAndBoundOptions od = o;
       od.threshold = 0.0;
       const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, od);
-      w.worst = b.lower;
+      // A proof by the leading minors (BoxBound::proved) shows margin > 0 without lifting the
+      // eigenvalue bound above 0; 0 is then the lower bound.
+      w.worst = b.status == BranchAndBoundStatus::Proved ? std::max(b.lower, 0.0) : b.lower;
       w.attained = b.upper;
       w.at = b.point;
       w.evaluations = b.boxes;
@@ -328,6 +330,13 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       w.message = fmt::format("min {} in [{:.9g}, {:.9g}] (decision at 0: {})", to_string(q), w.worst, w.attained,
                               b.message);
       w.guarantee = boxes_label(w.evaluations);
+      if (b.status == BranchAndBoundStatus::Proved && !(b.lower > 0.0))
+        w.guarantee.insert(w.guarantee.size() - 1,
+                           q == BoxQuantity::WMinEig
+                               ? "; W > 0 where the eigenvalue bound is not above 0 by its leading minors, so the "
+                                 "proven lower bound is 0"
+                               : "; rho2^2 < 4 lambda0 lambda_min(k_s) where the norm bound does not show it by the "
+                                 "leading minors of 4 lambda0 lambda_min(k_s) I - M M^T, so the proven lower bound is 0");
       return w;
     };
     r.ks = lyapunov(BoxQuantity::KsMargin, LyapunovMargin::Paper);

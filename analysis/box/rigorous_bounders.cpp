@@ -229,9 +229,62 @@ double LyapunovBounder::point_value(const double* x) {
   return search_value(v.lo, v.hi);
 }
 
+bool LyapunovBounder::proven_by_minors(const double* lo, const double* hi, BoxBound& out) {
+  const int n = n_;
+  auto A = [&](int i, int j) { return ldu_.constant(A_[static_cast<std::size_t>(i * n + j)]); };
+  const CentredScalar gamma = ldu_.constant(gamma_), one = ldu_.constant(Interval(1.0));
+  std::array<CentredScalar, kMaxIntervalStates> ks1{}, ks{};
+  for (int j = 0; j < n; ++j) {
+    ks1[static_cast<std::size_t>(j)] = ldu_.constant(ks1_[static_cast<std::size_t>(j)]);
+    ks[static_cast<std::size_t>(j)] = ldu_.constant(ks_[static_cast<std::size_t>(j)]);
+  }
+  Mc_.resize(static_cast<std::size_t>(2 * n * n), one);
+  ntilde2_entries<CentredScalar>(
+      n, gamma, one, A, [&](int i, int j) { return ldu_.S_inv_scalar(i, j); },
+      [&](int i, int j) { return ldu_.T_scalar(i, j); }, ks1.data(),
+      [&](int i, int j, const CentredScalar& v) { Mc_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
+  int r = 0;
+  if (which_ == LyapunovMargin::Paper) {
+    // φ > 0 ⇔ ‖M‖₂² < c = 4λ0λ_min(k_s) ⇔ c·I − M Mᵀ ≻ 0 (n×n).
+    if (!(lambda_min_ks_.lo > 0.0) || !(lambda0_.lo > 0.0)) return false;
+    const CentredScalar c = ldu_.constant(Interval(4.0) * lambda0_ * lambda_min_ks_);
+    r = n;
+    Yc_.resize(static_cast<std::size_t>(r * r), one);
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) {
+        CentredScalar s = Mc_[static_cast<std::size_t>(i * 2 * n)] * Mc_[static_cast<std::size_t>(j * 2 * n)];
+        for (int q = 1; q < 2 * n; ++q)
+          s = s + Mc_[static_cast<std::size_t>(i * 2 * n + q)] * Mc_[static_cast<std::size_t>(j * 2 * n + q)];
+        const CentredScalar y = i == j ? c - s : ldu_.constant(Interval(0.0)) - s;
+        Yc_[static_cast<std::size_t>(i * r + j)] = y;
+        Yc_[static_cast<std::size_t>(j * r + i)] = y;
+      }
+  } else {
+    r = 2 * n;
+    Yc_.resize(static_cast<std::size_t>(r * r), one);
+    lyapunov_derivative_entries<CentredScalar>(
+        n, gamma, one, ldu_.constant(Interval(0.5)),
+        [&](int i, int j) { return Mc_[static_cast<std::size_t>(i * 2 * n + j)]; }, ks.data(),
+        [&](int i, int j, const CentredScalar& v) { Yc_[static_cast<std::size_t>(i * r + j)] = v; });
+  }
+  const PivotStatus status = ldu_.minors_of(Yc_, r, minors_);
+  if (status == PivotStatus::Positive) return true;
+  // Split where the undecided minor is most sensitive.
+  const CentredScalar& open = minors_.back();
+  for (int j = 0; j < ldu_.m(); ++j) {
+    const Interval& g = open.gradient(j);
+    out.influence[static_cast<std::size_t>(j)] = (hi[j] - lo[j]) * std::max(std::fabs(g.lo), std::fabs(g.hi));
+  }
+  return false;
+}
+
 void LyapunovBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
   out.lower = e.pivots == PivotStatus::Positive ? margin_range(e).lo : -kInf;
+  // Sylvester's criterion decides margin > 0, so only a decision at 0 may use it (there
+  // relevant_below is the threshold; a minimisation ignores `proved`).
+  if (e.pivots == PivotStatus::Positive && !(out.lower > 0.0) && out.relevant_below == 0.0)
+    out.proved = proven_by_minors(lo, hi, out);
   out.upper = at(out.point.data()).hi;
   offer_probe(probe_, lo, hi, [&](const double* x) { return at(x).hi; }, out);
 }

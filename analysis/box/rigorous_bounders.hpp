@@ -21,7 +21,12 @@
 ///                      analysis/certificate/gain_conditions.hpp) in interval arithmetic; for the interval
 ///                      matrix C ± R (centre, entrywise radius) ‖C‖₂ − ‖R‖_F ≤ ‖M‖₂ ≤ ‖C‖₂ +
 ///                      ‖R‖_F and λ_min(C) − ‖R‖_F ≤ λ_min(W) ≤ λ_min(C) + ‖R‖_F (Weyl), the
-///                      floating-point ‖C‖₂ and λ_min(C) with a relative allowance.
+///                      floating-point ‖C‖₂ and λ_min(C) with a relative allowance.  Where that
+///                      bound is not above 0, the decision at 0 is also tried by Sylvester's
+///                      criterion: M and W formed in the centred arithmetic of the enclosure
+///                      (IntervalLdu::T_scalar, S_inv_scalar), and W ≻ 0, or
+///                      4λ0λ_min(k_s)·I − M Mᵀ ≻ 0 for (46), proven by its leading minors
+///                      (BoxBound::proved).  Decision mode only.
 /// One instance per thread (each holds workspaces).
 
 #include <array>
@@ -107,6 +112,11 @@ class LyapunovBounder {
   Interval gamma_, lambda0_, lambda_min_ks_;
   Eigen::MatrixXd C_;
   Eigen::VectorXd probe_;
+  std::vector<CentredScalar> Mc_, Yc_, minors_;
+  /// Proven on the box by the leading minors of W (W test) or of 4λ0λ_min(k_s)·I − M Mᵀ
+  /// ((46): ρ2² < 4λ0λ_min(k_s)) in centred form; the minor that could not be decided steers the
+  /// split (BoxBound::influence).
+  bool proven_by_minors(const double* lo, const double* hi, BoxBound& out);
   /// A rigorous enclosure of the margin at the point x; [−∞, −∞] where the pivots fail, entire
   /// where they cannot be decided.
   Interval at(const double* x);

@@ -174,6 +174,13 @@ TEST_CASE("claims: what certify proves over the box holds at every sampled point
     };
     std::vector<CertificationResult> sampled;
     for (int k = 0; k < 12; ++k) sampled.push_back(certifier.analyze(theta_at(s, uniform_point(gen, box))));
+    // Vertices too, where the worst cases mostly are.
+    for (int k = 0; k < 4; ++k) {
+      Eigen::VectorXd v = uniform_point(gen, box);
+      for (Eigen::Index j = 0; j < v.size(); ++j)
+        v(j) = 2.0 * v(j) < box.lambda_lo(j) + box.lambda_hi(j) ? box.lambda_lo(j) : box.lambda_hi(j);
+      sampled.push_back(certifier.analyze(theta_at(s, v)));
+    }
     for (const Claim& c : claims) {
       REQUIRE(c.w);
       INFO("condition " << to_string(c.check));

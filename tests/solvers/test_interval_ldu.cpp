@@ -314,3 +314,70 @@ TEST_CASE("the pieces of epsilon: their minimum is the margin, their enclosures 
   }
   CHECK(checked > 1000);
 }
+
+TEST_CASE("centred scalars and the minors of a matrix built from T and S^-1 contain the point values",
+          "[interval_ldu]") {
+  // Second method: Y(λ) = c·I + G ∘ (S⁻¹ + S⁻¹ T + Tᵀ S⁻¹) (symmetric; G a fixed symmetric
+  // weight, ∘ entrywise) from the point factorization at members of the box; its leading
+  // minors by Eigen's determinant.  A proven positive status implies Y ≻ 0 at every member.
+  std::mt19937_64 gen(57);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0, proven = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % 4, m = n + trial % 3;
+    const Problem p = random_problem(gen, n, m);
+    IntervalLdu ldu(p.B, p.K);
+    Eigen::VectorXd lo(m), hi(m);
+    const double half = 0.01 + 0.1 * u(gen);
+    for (int j = 0; j < m; ++j) {
+      const double c = 0.9 + 0.2 * u(gen);
+      lo(j) = c - half * u(gen);
+      hi(j) = c + half * u(gen);
+    }
+    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Enclose);
+    if (box.pivots != PivotStatus::Positive) continue;
+    Eigen::MatrixXd G = Eigen::MatrixXd::NullaryExpr(n, n, [&](Eigen::Index, Eigen::Index) { return u(gen) - 0.5; });
+    G = (G + G.transpose()).eval();
+    const double shift = trial % 2 == 0 ? 2.0 : 0.1;
+    auto point_Y = [&](const Eigen::MatrixXd& S, const Eigen::MatrixXd& T) {
+      const Eigen::MatrixXd inner = S + S * T + T.transpose() * S;
+      return Eigen::MatrixXd(shift * Eigen::MatrixXd::Identity(n, n) + G.cwiseProduct(inner));
+    };
+    std::vector<CentredScalar> Y(static_cast<std::size_t>(n * n), ldu.constant(Interval(0.0)));
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        CentredScalar inner = ldu.S_inv_scalar(a, b);
+        for (int q = 0; q < n; ++q)
+          inner = inner + ldu.S_inv_scalar(a, q) * ldu.T_scalar(q, b) + ldu.T_scalar(q, a) * ldu.S_inv_scalar(q, b);
+        Y[static_cast<std::size_t>(a * n + b)] =
+            ldu.constant(Interval(a == b ? shift : 0.0)) + ldu.constant(Interval(G(a, b))) * inner;
+      }
+    std::vector<CentredScalar> minors;
+    const PivotStatus status = ldu.minors_of(Y, n, minors);
+    INFO("trial " << trial << ", n = " << n << ", m = " << m);
+    REQUIRE(!minors.empty());
+    if (status == PivotStatus::Positive) ++proven;
+    for (int s = 0; s < 40; ++s) {
+      Eigen::VectorXd lambda(m);
+      for (int j = 0; j < m; ++j) lambda(j) = s == 0 ? lo(j) : lo(j) + u(gen) * (hi(j) - lo(j));
+      const PointValues v = point_values(p, lambda);
+      REQUIRE(v.status == StStatus::Exists);
+      Eigen::MatrixXd T = v.T;
+      T.diagonal().setOnes();
+      T.triangularView<Eigen::StrictlyLower>().setZero();
+      const Eigen::MatrixXd y = point_Y(v.S_inv, T);
+      for (std::size_t k = 0; k < minors.size(); ++k) {
+        const auto kk = static_cast<Eigen::Index>(k + 1);
+        const double det = y.topLeftCorner(kk, kk).determinant();
+        const double slack = 1e-10 * (1.0 + std::fabs(det));
+        CHECK(minors[k].value().lo <= det + slack);
+        CHECK(minors[k].value().hi >= det - slack);
+      }
+      if (status == PivotStatus::Positive)
+        CHECK(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(y, Eigen::EigenvaluesOnly).eigenvalues()(0) > 0.0);
+      ++checked;
+    }
+  }
+  CHECK(checked > 600);
+  CHECK(proven > 5);
+}
