@@ -3,6 +3,7 @@
 #include "solvers/ldu_recurrence.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -284,9 +285,19 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
       }
     }
   }
-  if (s_inverse == SInverse::Enclose)
+  std::fill(out.S_inv_smear.begin(), out.S_inv_smear.end(), 0.0);
+  if (s_inverse == SInverse::Enclose) {
     for (int a = 0; a < n_; ++a)
       for (int b = 0; b < n_; ++b) out.S_inv[Nodes::at(a, b)] = r.s_inv[Nodes::at(a, b)].v;
+    if (!ar.point)
+      for (int a = 0; a < n_; ++a)
+        for (int b = a; b < n_; ++b)
+          for (int j = 0; j < m_; ++j) {
+            const Interval& g = r.s_inv[Nodes::at(a, b)].g[static_cast<std::size_t>(j)];
+            double& smear = out.S_inv_smear[static_cast<std::size_t>(j)];
+            smear = std::max(smear, (hi[j] - lo[j]) * std::max(std::fabs(g.lo), std::fabs(g.hi)));
+          }
+  }
   return out;
 }
 

@@ -59,6 +59,11 @@ struct LduBoxEnclosure {
   Interval epsilon;
   /// S⁻¹(a, b), row-major (only when pivots == Positive and SInverse::Enclose).
   std::array<Interval, kMaxIntervalStates * kMaxIntervalStates> S_inv{};
+  /// How much of the width of the S⁻¹ enclosure λ_j accounts for: (hi_j − lo_j) times the largest
+  /// magnitude of ∂S⁻¹_ab/∂λ_j over the box (only when pivots == Positive, SInverse::Enclose and
+  /// the box is not a point; 0 otherwise).  A branching guide for bounds formed from the S⁻¹
+  /// enclosure's radius (ζ and β_required), not a bound.
+  std::array<double, kMaxIntervalParameters> S_inv_smear{};
 
   const Interval& T_at(int i, int k) const { return T[static_cast<std::size_t>(i * kMaxIntervalStates + k)]; }
   const Interval& S_inv_at(int a, int b) const {

@@ -227,7 +227,8 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
   BranchAndBoundOptions o;
   o.abs_tolerance = options.epsilon_tolerance;
   o.rel_tolerance = 0.0;
-  o.max_boxes = options.max_boxes;
+  // The bracket's refinement on a share of the budget; the decisions below on all of it.
+  o.max_boxes = std::max(1L, options.max_boxes / kBracketBudgetShare);
   DominanceBounder f(in.scenario.B, in.K);
   if (vm.counterexample) {
     ve.worst = ve.attained = -kInf;
@@ -243,6 +244,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
     if (ve.worst <= 0.0 && ve.attained > 0.0) {  // bracket straddles 0: decide it
       BranchAndBoundOptions od = o;
       od.threshold = 0.0;
+      od.max_boxes = options.max_boxes;
       const BranchAndBoundResult d = branch_and_bound_minimize(std::ref(f), box.lambda_lo, box.lambda_hi, od);
       ve.evaluations += d.boxes;
       if (d.status == BranchAndBoundStatus::Proved) ve.worst = std::max(ve.worst, d.lower);
@@ -280,6 +282,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       if (vb.worst >= in.beta_min && vb.attained < in.beta_min) {
         BranchAndBoundOptions od = ob;
         od.threshold = -in.beta_min;
+        od.max_boxes = options.max_boxes;
         const BranchAndBoundResult d = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, od);
         vb.evaluations += d.boxes;
         if (d.status == BranchAndBoundStatus::Proved) vb.worst = std::min(vb.worst, -d.lower);
@@ -317,6 +320,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       h.probe(descend_vertices([&](const double* x) { return h.point_value(x); }, box.lambda_lo, box.lambda_hi));
       BranchAndBoundOptions od = o;
       od.threshold = 0.0;
+      od.max_boxes = options.max_boxes;
       const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, od);
       // A proof by the leading minors (BoxBound::proved) shows margin > 0 without lifting the
       // eigenvalue bound above 0; 0 is then the lower bound.

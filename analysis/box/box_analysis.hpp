@@ -83,9 +83,15 @@ struct BoxAnalysisOptions {
   double epsilon_tolerance = 1e-6;
   /// Relative bracket width for the verified β_required maximum.
   double beta_relative_tolerance = 1e-4;
-  /// Box budget of one verified branch and bound (deterministic; no time limit).
+  /// Box budget of one verified branch and bound (deterministic; no time limit).  A decision
+  /// (is the condition proven, or refuted?) gets all of it; the refinement of a bracket, which
+  /// only narrows the reported worst value, gets max_boxes / kBracketBudgetShare, and a bracket
+  /// whose refinement ran out says so in its message.
   long max_boxes = 400'000;
 };
+
+/// The share of BoxAnalysisOptions::max_boxes a bracket's refinement may use.
+inline constexpr long kBracketBudgetShare = 8;
 
 struct BoxAnalysis {
   ParameterBox box;

@@ -146,6 +146,7 @@ double BetaBounder::point_value(const double* x) {
 void BetaBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Enclose);
   out.lower = (e.pivots == PivotStatus::Positive && e.epsilon.lo > 0.0) ? -beta_range(e).hi : -kInf;
+  if (e.pivots == PivotStatus::Positive) std::copy(e.S_inv_smear.begin(), e.S_inv_smear.begin() + e.m, out.influence.begin());
   out.upper = upper_at(out.point.data());
   offer_probe(probe_, lo, hi, [&](const double* x) { return upper_at(x); }, out);
 }

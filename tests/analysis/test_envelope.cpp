@@ -439,3 +439,34 @@ TEST_CASE("p* with the smear split, the relevant margins and the searches equals
     CHECK(fast.p_fail == plain.p_fail);
   }
 }
+
+TEST_CASE("a bracket refined on a share of the budget stays a valid bracket, and the verdicts do not change",
+          "[envelope]") {
+  // Second method: the same analysis with 64 times the budget.
+  std::mt19937_64 gen(79);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Scenario s = random_scenario(gen, trial % 2 == 0);
+    const EnvelopeAnalyzer an(s);
+    BoxAnalysisOptions small, large;
+    small.corners = large.corners = small.optimized = large.optimized = false;
+    small.max_boxes = 2 * kBracketBudgetShare;
+    large.max_boxes = 64 * small.max_boxes;
+    const ParameterBox box = scenario_box(s);
+    const BoxAnalysis a = an.analyze(box, small), b = an.analyze(box, large);
+    INFO("trial " << trial);
+    for (auto quantity : {&BoxAnalysis::epsilon, &BoxAnalysis::beta}) {
+      const BoxWorstCase& x = by_method(a.*quantity, BoxMethod::Verified);
+      const BoxWorstCase& y = by_method(b.*quantity, BoxMethod::Verified);
+      const bool lower_is_worse = quantity == &BoxAnalysis::epsilon;
+      // Both brackets contain the true extreme value, so they overlap.
+      if (lower_is_worse) {
+        CHECK(x.worst <= y.attained);
+        CHECK(y.worst <= x.attained);
+      } else {
+        CHECK(x.worst >= y.attained);
+        CHECK(y.worst >= x.attained);
+      }
+      if (!x.undecided && !y.undecided) CHECK(x.holds == y.holds);
+    }
+  }
+}
