@@ -39,6 +39,15 @@ double epsilon_value(DominanceBounder& f, const double* x) {
   return e.epsilon.mid();
 }
 
+/// A branch and bound that neither proved nor refuted: the budget's or the rounding limit's.
+void set_undecided(VerifyResult& r, const BranchAndBoundResult& b, BoxCheck check, std::string_view what) {
+  r.status = VerifyStatus::Undecided;
+  r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
+  r.failing = check;
+  r.counterexample = b.point;
+  r.message = fmt::format("{} undecided: {}", what, b.message);
+}
+
 /// Fills r and returns true when ε ≤ 0 (or a pivot ≤ 0) is proven at a point found by a local
 /// search of ε from `hint` (clamped into the box); `from` names where the hint came from.
 bool refute_near(DominanceBounder& f, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const Eigen::VectorXd& hint,
@@ -134,11 +143,7 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
       r.boxes = boxes;
       return r;
     }
-    r.status = VerifyStatus::Undecided;
-    r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
-    r.failing = BoxCheck::Dominance;
-    r.counterexample = b.point;
-    r.message = fmt::format("dominance undecided: {}", b.message);
+    set_undecided(r, b, BoxCheck::Dominance, "dominance");
     return r;
   }
   r.status = VerifyStatus::Proved;
@@ -171,11 +176,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
       r.message = fmt::format("beta_required >= beta_min = {:.6g} at a point (beta_required >= {:.6g})", beta_min_,
                               -b.upper);
     } else {
-      r.status = VerifyStatus::Undecided;
-      r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
-      r.failing = BoxCheck::Beta;
-      r.counterexample = b.point;
-      r.message = fmt::format("beta undecided: {}", b.message);
+      set_undecided(r, b, BoxCheck::Beta, "beta");
     }
   }
   if (condition == BoxCondition::Beta || r.status != VerifyStatus::Proved) return r;
@@ -197,11 +198,7 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
       r.counterexample = b.point;
       r.message = fmt::format("(46) fails at a point (proven): lambda0 - rho2^2/(4 lambda_min(k_s)) <= {:.6g}", b.upper);
     } else {
-      r.status = VerifyStatus::Undecided;
-      r.budget_exhausted = b.status == BranchAndBoundStatus::BudgetExhausted;
-      r.failing = BoxCheck::Ks;
-      r.counterexample = b.point;
-      r.message = fmt::format("(46) undecided: {}", b.message);
+      set_undecided(r, b, BoxCheck::Ks, "(46)");
     }
   }
   return r;

@@ -55,6 +55,19 @@ PointValues point_values(const Problem& p, const Eigen::VectorXd& lambda) {
   return v;
 }
 
+/// A random box near λ = 1: centres in [0.9, 1.1], half-widths up to half = base + spread·U.
+void random_box(std::mt19937_64& gen, int m, double base, double spread, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  lo.resize(m);
+  hi.resize(m);
+  const double half = base + spread * u(gen);
+  for (int j = 0; j < m; ++j) {
+    const double c = 0.9 + 0.2 * u(gen);
+    lo(j) = c - half * u(gen);
+    hi(j) = c + half * u(gen);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("a point enclosure contains the point factorization's values", "[interval_ldu]") {
@@ -102,13 +115,8 @@ TEST_CASE("box enclosures contain the values at random members of the box", "[in
     const int n = 2 + trial % 3, m = n + trial % 4;
     const Problem p = random_problem(gen, n, m);
     IntervalLdu ldu(p.B, p.K);
-    Eigen::VectorXd lo(m), hi(m);
-    const double half = 0.02 + 0.15 * u(gen);
-    for (int j = 0; j < m; ++j) {
-      const double c = 0.9 + 0.2 * u(gen);
-      lo(j) = c - half * u(gen);
-      hi(j) = c + half * u(gen);
-    }
+    Eigen::VectorXd lo, hi;
+    random_box(gen, m, 0.02, 0.15, lo, hi);
     const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Enclose);
     if (box.pivots != PivotStatus::Positive) continue;
     for (int s = 0; s < 200; ++s) {
@@ -251,13 +259,8 @@ TEST_CASE("the pieces of epsilon: their minimum is the margin, their enclosures 
     const Problem p = random_problem(gen, n, m);
     IntervalLdu ldu(p.B, p.K);
     ldu.enclose_dominance_pieces(true);
-    Eigen::VectorXd lo(m), hi(m);
-    const double half = 0.01 + 0.1 * u(gen);
-    for (int j = 0; j < m; ++j) {
-      const double c = 0.9 + 0.2 * u(gen);
-      lo(j) = c - half * u(gen);
-      hi(j) = c + half * u(gen);
-    }
+    Eigen::VectorXd lo, hi;
+    random_box(gen, m, 0.01, 0.1, lo, hi);
     const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Skip);
     if (box.pivots != PivotStatus::Positive) continue;
     const std::vector<DominancePiece> pieces = ldu.dominance_pieces();
@@ -327,13 +330,8 @@ TEST_CASE("centred scalars and the minors of a matrix built from T and S^-1 cont
     const int n = 1 + trial % 4, m = n + trial % 3;
     const Problem p = random_problem(gen, n, m);
     IntervalLdu ldu(p.B, p.K);
-    Eigen::VectorXd lo(m), hi(m);
-    const double half = 0.01 + 0.1 * u(gen);
-    for (int j = 0; j < m; ++j) {
-      const double c = 0.9 + 0.2 * u(gen);
-      lo(j) = c - half * u(gen);
-      hi(j) = c + half * u(gen);
-    }
+    Eigen::VectorXd lo, hi;
+    random_box(gen, m, 0.01, 0.1, lo, hi);
     const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Enclose);
     if (box.pivots != PivotStatus::Positive) continue;
     Eigen::MatrixXd G = Eigen::MatrixXd::NullaryExpr(n, n, [&](Eigen::Index, Eigen::Index) { return u(gen) - 0.5; });
