@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "solvers/parallel_for.hpp"
+
 namespace sjacert {
 
 namespace {
@@ -26,9 +28,16 @@ struct Entry {
 BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo0,
                                                const Eigen::VectorXd& hi0,
                                                const BranchAndBoundOptions& options) {
+  return branch_and_bound_minimize(std::vector<BoxBounder>{bound}, lo0, hi0, options);
+}
+
+BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& workers, const Eigen::VectorXd& lo0,
+                                               const Eigen::VectorXd& hi0,
+                                               const BranchAndBoundOptions& options) {
   const int d = static_cast<int>(lo0.size());
   if (d < 1 || d > kMaxBranchDimension || hi0.size() != d)
     throw std::invalid_argument(fmt::format("branch_and_bound_minimize: dimension must be in [1, {}] and lo, hi agree", kMaxBranchDimension));
+  if (workers.empty()) throw std::invalid_argument("branch_and_bound_minimize: no bounder");
   for (int j = 0; j < d; ++j)
     if (!(std::isfinite(lo0(j)) && std::isfinite(hi0(j)) && lo0(j) <= hi0(j)))
       throw std::invalid_argument(fmt::format("branch_and_bound_minimize: bad box side {}: [{}, {}]", j, lo0(j), hi0(j)));
@@ -60,15 +69,24 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
   double discarded_lower = kInf;  // min lower bound of boxes dropped as proved or pruned
   double unsplittable_lower = kInf;
   bool unsplittable = false;
-  BoxBound bb;
 
-  // Bound box s (with face reduction by monotonicity); returns its lower bound (bb.proved says
-  // whether the bounder settled it otherwise).
-  auto evaluate = [&](std::size_t s) {
+  // What bounding one box gave: its lower bound, whether the bounder settled it otherwise, the
+  // best upper bound met on the way and its point, and the boxes bounded (with the faces).
+  struct Evaluation {
+    double lower = -kInf, upper = kInf;
+    bool proved = false;
+    long boxes = 0;
+    std::array<double, kMaxBranchDimension> point{};
+  };
+  // Bound box s with worker w's bounder (with face reduction by monotonicity).  Reads only the
+  // box's slot and `relevant_below`, writes only the slot and `ev`: boxes of a round may be
+  // bounded side by side.
+  auto evaluate = [&](std::size_t s, int w, double relevant_below, Evaluation& ev) {
     double* lo = lo_of(s);
     double* hi = hi_of(s);
+    BoxBound bb;
     for (int pass = 0; pass <= d; ++pass) {
-      bb.relevant_below = decision ? options.threshold : result.upper;
+      bb.relevant_below = relevant_below;
       bb.lower = -kInf;
       bb.upper = kInf;
       for (int j = 0; j < d; ++j) {
@@ -78,11 +96,11 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
         bb.influence[uj] = 0.0;
       }
       bb.proved = false;
-      bound(lo, hi, bb);
-      ++result.boxes;
-      if (bb.upper < result.upper) {
-        result.upper = bb.upper;
-        result.point = Eigen::Map<const Eigen::VectorXd>(bb.point.data(), d);
+      workers[static_cast<std::size_t>(w)](lo, hi, bb);
+      ++ev.boxes;
+      if (bb.upper < ev.upper) {
+        ev.upper = bb.upper;
+        ev.point = bb.point;
       }
       if (!options.use_monotonicity || (decision && bb.proved)) break;
       bool reduced = false;
@@ -95,7 +113,17 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
       if (!reduced) break;
     }
     std::copy(bb.influence.begin(), bb.influence.begin() + d, influence_of(s));
-    return bb.lower;
+    ev.lower = bb.lower;
+    ev.proved = bb.proved;
+  };
+  // Take an evaluation into the result (in the order of the round, so the result does not
+  // depend on which worker bounded what).
+  auto account = [&](const Evaluation& ev) {
+    result.boxes += ev.boxes;
+    if (ev.upper < result.upper) {
+      result.upper = ev.upper;
+      result.point = Eigen::Map<const Eigen::VectorXd>(ev.point.data(), d);
+    }
   };
 
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
@@ -110,14 +138,14 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
   auto tolerance = [&] { return options.abs_tolerance + options.rel_tolerance * std::fabs(result.upper); };
 
   // Offer a freshly bounded box to the queue (or drop it).
-  auto offer = [&](std::size_t s, double lower) -> bool {  // true: stop (counterexample)
+  auto offer = [&](std::size_t s, const Evaluation& ev) -> bool {  // true: stop (counterexample)
     if (decision && result.upper <= options.threshold) return true;
-    if (decision ? (lower > options.threshold || bb.proved) : lower >= result.upper - tolerance()) {
-      discarded_lower = std::min(discarded_lower, lower);
+    if (decision ? (ev.lower > options.threshold || ev.proved) : ev.lower >= result.upper - tolerance()) {
+      discarded_lower = std::min(discarded_lower, ev.lower);
       free_slots.push_back(s);
       return false;
     }
-    queue.push({lower, next_id++, s});
+    queue.push({ev.lower, next_id++, s});
     result.max_queue = std::max<long>(result.max_queue, static_cast<long>(queue.size()));
     return false;
   };
@@ -126,12 +154,19 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
     const std::size_t s = alloc();
     std::copy(lo0.data(), lo0.data() + d, lo_of(s));
     std::copy(hi0.data(), hi0.data() + d, hi_of(s));
-    const double lower = evaluate(s);
-    if (offer(s, lower)) {
+    Evaluation ev;
+    evaluate(s, 0, decision ? options.threshold : result.upper, ev);
+    account(ev);
+    if (offer(s, ev)) {
       result.message = "counterexample at the first point";
-      return finish(BranchAndBoundStatus::Counterexample, lower);
+      return finish(BranchAndBoundStatus::Counterexample, ev.lower);
     }
   }
+  const int threads = std::max(1, std::min<int>(static_cast<int>(workers.size()), resolve_threads(options.threads)));
+  const int round_size = std::max(1, options.round_size);
+  std::vector<std::size_t> children;
+  std::vector<Evaluation> evaluations;
+  children.reserve(2 * static_cast<std::size_t>(round_size));
   long last_progress = 0;
   while (!queue.empty()) {
     const Entry top = queue.top();
@@ -153,40 +188,64 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
       last_progress = result.boxes;
       options.progress(result.boxes, options.max_boxes);
     }
-    queue.pop();
-    const std::size_t s = top.slot;
-    // The side of largest influence among those that may still be split, else the widest side
-    // relative to the root box.
-    int split = -1, widest_side = -1;
-    double widest = 0.0, largest = 0.0;
-    for (int j = 0; j < d; ++j) {
-      const auto uj = static_cast<std::size_t>(j);
-      if (root_width[uj] == 0.0) continue;
-      const double rel = (hi_of(s)[j] - lo_of(s)[j]) / root_width[uj];
-      if (rel > widest) { widest = rel; widest_side = j; }
-      const double influence = influence_of(s)[j];
-      if (rel >= options.min_relative_width && influence > largest) { largest = influence; split = j; }
+    // A round: the round_size boxes of smallest lower bound (fewer when the queue holds fewer or
+    // a minimisation would prune the rest), each split in two; the children are bounded side by
+    // side and then offered in order.
+    children.clear();
+    for (int k = 0; k < round_size && !queue.empty(); ++k) {
+      const Entry e = queue.top();
+      if (k > 0 && !decision && e.lower >= result.upper - tolerance()) break;
+      queue.pop();
+      const std::size_t s = e.slot;
+      // The side of largest influence among those that may still be split, else the widest
+      // side relative to the root box.
+      int split = -1, widest_side = -1;
+      double widest = 0.0, largest = 0.0;
+      for (int j = 0; j < d; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (root_width[uj] == 0.0) continue;
+        const double rel = (hi_of(s)[j] - lo_of(s)[j]) / root_width[uj];
+        if (rel > widest) { widest = rel; widest_side = j; }
+        const double influence = influence_of(s)[j];
+        if (rel >= options.min_relative_width && influence > largest) { largest = influence; split = j; }
+      }
+      if (split < 0) split = widest_side;
+      if (split < 0 || widest < options.min_relative_width) {
+        unsplittable = true;
+        unsplittable_lower = std::min(unsplittable_lower, e.lower);
+        free_slots.push_back(s);
+        continue;
+      }
+      const std::size_t t = alloc();  // may reallocate the arena: take pointers afterwards
+      std::copy(lo_of(s), lo_of(s) + d, lo_of(t));
+      std::copy(hi_of(s), hi_of(s) + d, hi_of(t));
+      const double cut = 0.5 * lo_of(s)[split] + 0.5 * hi_of(s)[split];
+      hi_of(s)[split] = cut;
+      lo_of(t)[split] = cut;
+      children.push_back(s);
+      children.push_back(t);
     }
-    if (split < 0) split = widest_side;
-    if (split < 0 || widest < options.min_relative_width) {
-      unsplittable = true;
-      unsplittable_lower = std::min(unsplittable_lower, top.lower);
-      free_slots.push_back(s);
-      continue;
-    }
-    const std::size_t t = alloc();  // may reallocate the arena: take pointers afterwards
-    std::copy(lo_of(s), lo_of(s) + d, lo_of(t));
-    std::copy(hi_of(s), hi_of(s) + d, hi_of(t));
-    const double cut = 0.5 * lo_of(s)[split] + 0.5 * hi_of(s)[split];
-    hi_of(s)[split] = cut;
-    lo_of(t)[split] = cut;
-    for (const std::size_t child : {s, t}) {
-      const double lower = evaluate(child);
-      if (offer(child, lower)) {
+    evaluations.assign(children.size(), Evaluation{});
+    const double relevant_below = decision ? options.threshold : result.upper;
+    const auto count = static_cast<std::int64_t>(children.size());
+    if (threads > 1 && count > 1)
+      parallel_for(
+          count,
+          [&](std::int64_t i, int w) {
+            evaluate(children[static_cast<std::size_t>(i)], w, relevant_below, evaluations[static_cast<std::size_t>(i)]);
+          },
+          {threads, {}});
+    else
+      for (std::size_t i = 0; i < children.size(); ++i) evaluate(children[i], 0, relevant_below, evaluations[i]);
+    for (std::size_t i = 0; i < children.size(); ++i) account(evaluations[i]);
+    for (std::size_t i = 0; i < children.size(); ++i)
+      if (offer(children[i], evaluations[i])) {
+        for (std::size_t k = i + 1; k < children.size(); ++k) free_slots.push_back(children[k]);
         result.message = fmt::format("counterexample found after {} boxes", result.boxes);
+        double lower = evaluations[i].lower;
+        for (std::size_t k = i + 1; k < children.size(); ++k) lower = std::min(lower, evaluations[k].lower);
         return finish(BranchAndBoundStatus::Counterexample, std::min(lower, queue.empty() ? kInf : queue.top().lower));
       }
-    }
   }
   if (unsplittable) {
     result.message = fmt::format(

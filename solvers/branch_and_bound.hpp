@@ -13,10 +13,12 @@
 /// Two modes.  Minimisation (threshold = −∞): refine until upper − lower ≤ abs_tolerance +
 /// rel_tolerance·|upper|.  Decision (finite threshold): stop as soon as either every box has a
 /// lower bound > threshold (Proved: f > threshold on the whole box) or a point has
-/// upper ≤ threshold (Counterexample: f(point) ≤ threshold, proven).  Best-first order (the
-/// box with the smallest lower bound is split next, at the midpoint of its side of largest
-/// influence, BoxBound::influence, or else of its widest side relative to the root box), so the
-/// work is deterministic: it depends on the box count budget, never on time or threads.
+/// upper ≤ threshold (Counterexample: f(point) ≤ threshold, proven).  Best-first order in
+/// rounds (the round_size boxes with the smallest lower bounds are split next, each at the
+/// midpoint of its side of largest influence, BoxBound::influence, or else of its widest side
+/// relative to the root box; their children are bounded side by side and taken in order), so
+/// the work is deterministic: it depends on the box count budget and the round size, never on
+/// time or threads.
 
 #include <array>
 #include <functional>
@@ -24,6 +26,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -71,6 +74,13 @@ struct BranchAndBoundOptions {
   /// above the ulp of the coordinates.
   double min_relative_width = 0x1.0p-40;
   bool use_monotonicity = true;
+  /// Boxes split per round: the round_size live boxes of smallest lower bound are split
+  /// together and their children bounded side by side, then offered in order.  The result
+  /// depends on round_size, never on the thread count.
+  int round_size = 8;
+  /// Workers bounding a round's children (0: every hardware thread), at most one per bounder
+  /// given (the overload with a bounder per worker).
+  int threads = 0;
   /// (boxes bounded so far, budget); called every `progress_interval` boxes.
   std::function<void(long, long)> progress;
   long progress_interval = 10'000;
@@ -104,6 +114,11 @@ struct BranchAndBoundResult {
 /// Throws std::invalid_argument for a bad box (dimension 0 or > kMaxBranchDimension,
 /// lo > hi, non-finite bounds).
 BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo,
+                                               const Eigen::VectorXd& hi,
+                                               const BranchAndBoundOptions& options = {});
+/// The same with one bounder per worker (bounders hold workspaces): worker w calls only
+/// workers[w], and the result is the one of the single-bounder overload.
+BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& workers, const Eigen::VectorXd& lo,
                                                const Eigen::VectorXd& hi,
                                                const BranchAndBoundOptions& options = {});
 

@@ -236,7 +236,8 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
     ve.counterexample = true;
     ve.message = "undefined where a leading minor is <= 0 (no S*T factorization)";
   } else {
-    BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), box.lambda_lo, box.lambda_hi, o);
+    BounderPool<DominanceBounder> pool(f, o.threads);
+    BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, o);
     ve.worst = b.lower;
     ve.attained = b.upper;
     ve.at = b.point;
@@ -245,7 +246,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       BranchAndBoundOptions od = o;
       od.threshold = 0.0;
       od.max_boxes = options.max_boxes;
-      const BranchAndBoundResult d = branch_and_bound_minimize(std::ref(f), box.lambda_lo, box.lambda_hi, od);
+      const BranchAndBoundResult d = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, od);
       ve.evaluations += d.boxes;
       if (d.status == BranchAndBoundStatus::Proved) ve.worst = std::max(ve.worst, d.lower);
       if (d.status == BranchAndBoundStatus::Counterexample) {
@@ -274,7 +275,8 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       BranchAndBoundOptions ob = o;
       ob.abs_tolerance = 0.0;
       ob.rel_tolerance = options.beta_relative_tolerance;
-      const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, ob);
+      BounderPool<BetaBounder> pool(g, ob.threads);
+      const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, ob);
       vb.worst = -b.lower;
       vb.attained = -b.upper;
       vb.at = b.point;
@@ -283,7 +285,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
         BranchAndBoundOptions od = ob;
         od.threshold = -in.beta_min;
         od.max_boxes = options.max_boxes;
-        const BranchAndBoundResult d = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, od);
+        const BranchAndBoundResult d = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, od);
         vb.evaluations += d.boxes;
         if (d.status == BranchAndBoundStatus::Proved) vb.worst = std::min(vb.worst, -d.lower);
         if (d.status == BranchAndBoundStatus::Counterexample) {
@@ -321,7 +323,8 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
       BranchAndBoundOptions od = o;
       od.threshold = 0.0;
       od.max_boxes = options.max_boxes;
-      const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, od);
+      BounderPool<LyapunovBounder> pool(h, od.threads);
+      const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, od);
       // A proof by the leading minors (BoxBound::proved) shows margin > 0 without lifting the
       // eigenvalue bound above 0; 0 is then the lower bound.
       w.worst = b.status == BranchAndBoundStatus::Proved ? std::max(b.lower, 0.0) : b.lower;

@@ -127,7 +127,8 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
   BranchAndBoundOptions o;
   o.threshold = 0.0;
   o.max_boxes = max_boxes;
-  const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(f), lo, hi, o);
+  BounderPool<DominanceBounder> pool(f, o.threads);
+  const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, lo, hi, o);
   r.boxes += b.boxes;
   if (b.status == BranchAndBoundStatus::Counterexample) {
     r.status = VerifyStatus::Counterexample;
@@ -163,7 +164,8 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
     BetaBounder g(scenario_.B, K_, zeta_blocks_, scenario_.gains.gamma);
     g.probe(descend_vertices([&](const double* x) { return g.point_value(x); }, box.lambda_lo, box.lambda_hi));
     o.threshold = -beta_min_;
-    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(g), box.lambda_lo, box.lambda_hi, o);
+    BounderPool<BetaBounder> pool(g, o.threads);
+    const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, o);
     r.boxes += b.boxes;
     if (b.status == BranchAndBoundStatus::Proved) {
       r.status = VerifyStatus::Proved;
@@ -185,7 +187,8 @@ VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition cond
     LyapunovBounder h(scenario_.B, K_, scenario_.A, scenario_.gains.gamma, scenario_.gains.k_s, LyapunovMargin::Paper);
     h.probe(descend_vertices([&](const double* x) { return h.point_value(x); }, box.lambda_lo, box.lambda_hi));
     o.threshold = 0.0;
-    const BranchAndBoundResult b = branch_and_bound_minimize(std::ref(h), box.lambda_lo, box.lambda_hi, o);
+    BounderPool<LyapunovBounder> pool(h, o.threads);
+    const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, o);
     r.boxes += b.boxes;
     if (b.status == BranchAndBoundStatus::Proved) {
       r.status = VerifyStatus::Proved;

@@ -30,6 +30,7 @@
 /// One instance per thread (each holds workspaces).
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -38,6 +39,7 @@
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/interval.hpp"
 #include "solvers/interval_ldu.hpp"
+#include "solvers/parallel_for.hpp"
 
 namespace sjacert {
 
@@ -120,6 +122,18 @@ class LyapunovBounder {
   /// A rigorous enclosure of the margin at the point x; [−∞, −∞] where the pivots fail, entire
   /// where they cannot be decided.
   Interval at(const double* x);
+};
+
+/// Copies of a bounder, one per worker of a branch and bound (bounders hold workspaces), and
+/// their BoxBounder handles for branch_and_bound_minimize.  Copy after configuring (a probe is
+/// copied too).
+template <class Bounder>
+struct BounderPool {
+  std::vector<Bounder> copies;
+  std::vector<BoxBounder> workers;
+  BounderPool(const Bounder& bounder, int threads) : copies(static_cast<std::size_t>(resolve_threads(threads)), bounder) {
+    for (Bounder& b : copies) workers.emplace_back(std::ref(b));
+  }
 };
 
 }  // namespace sjacert

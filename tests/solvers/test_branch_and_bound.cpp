@@ -169,3 +169,40 @@ TEST_CASE("more than 32 dimensions is refused", "[branch_and_bound]") {
   CHECK_THROWS_AS(branch_and_bound_minimize(f, Eigen::VectorXd::Zero(33), Eigen::VectorXd::Ones(33)),
                   std::invalid_argument);
 }
+
+TEST_CASE("the result does not depend on the number of workers bounding a round", "[branch_and_bound]") {
+  // Second method: the same search on one worker.  Decisions and minimisations, d = 1 to 20.
+  std::mt19937_64 gen(2027);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 24; ++trial) {
+    const int d = std::array<int, 4>{1, 3, 8, 20}[static_cast<std::size_t>(trial % 4)];
+    MinOfTwo f;
+    for (int j = 0; j < d; ++j) {
+      f.a.push_back(u(gen));
+      f.q.push_back(1.0 + u(gen));
+    }
+    f.c = u(gen);
+    f.b = f.c + 2.0 * u(gen);
+    const Eigen::VectorXd lo = Eigen::VectorXd::Zero(d), hi = Eigen::VectorXd::Ones(d);
+    BranchAndBoundOptions o;
+    if (trial % 2 == 0) {
+      o.threshold = f.exact_minimum() + (trial % 4 == 0 ? -0.05 : 0.05);
+    } else {
+      o.abs_tolerance = 1e-9;
+      o.rel_tolerance = 0.0;
+    }
+    o.threads = 1;
+    const BranchAndBoundResult one = branch_and_bound_minimize(std::cref(f), lo, hi, o);
+    for (int threads : {2, 3}) {
+      o.threads = threads;
+      const std::vector<BoxBounder> workers(static_cast<std::size_t>(threads), std::cref(f));
+      const BranchAndBoundResult many = branch_and_bound_minimize(workers, lo, hi, o);
+      INFO("trial " << trial << ", d = " << d << ", threads = " << threads);
+      CHECK(many.status == one.status);
+      CHECK(many.lower == one.lower);
+      CHECK(many.upper == one.upper);
+      CHECK(many.boxes == one.boxes);
+      CHECK(many.point == one.point);
+    }
+  }
+}
