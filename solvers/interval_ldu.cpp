@@ -254,13 +254,7 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
   if (s_inverse == SInverse::Enclose) s_inverse_recurrence(ar, r, n_);
   for (int i = 0; i < n_; ++i)
     for (int kk = i + 1; kk < n_; ++kk) out.T[Nodes::at(i, kk)] = r.T(i, kk).v;
-  for (int i = 0; i + 1 < n_; ++i) {
-    const CNode& mi = r.margins[static_cast<std::size_t>(i)];
-    out.margins[static_cast<std::size_t>(i)] = mi.v;
-    for (int j = 0; j < m_; ++j)
-      out.margin_gradient[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
-          ar.point ? Interval::entire() : mi.g[static_cast<std::size_t>(j)];
-  }
+  for (int i = 0; i + 1 < n_; ++i) out.margins[static_cast<std::size_t>(i)] = r.margins[static_cast<std::size_t>(i)].v;
   out.epsilon = r.eps.v;
   if (want_pieces_ && !ar.point) {
     // The pieces f_{i,s} = 1 − Σ_k s_k T_ik, each a centred-form node like the margins.

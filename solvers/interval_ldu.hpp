@@ -52,8 +52,6 @@ struct LduBoxEnclosure {
   std::array<Interval, kMaxIntervalStates * kMaxIntervalStates> T{};
   /// m_i of (21), i = 0..n−2 (only when pivots == Positive).
   std::array<Interval, kMaxIntervalStates> margins{};
-  /// ∂m_i/∂λ_j over the box (Clarke gradient enclosure), row i.
-  std::array<std::array<Interval, kMaxIntervalParameters>, kMaxIntervalStates> margin_gradient{};
   /// ε = min(1, m_0, …, m_{n−2}) of (21) (only when pivots == Positive; n = 1: [1, 1]);
   /// the definition of solvers/ldu_recurrence.hpp (dominance_recurrence).
   Interval epsilon;

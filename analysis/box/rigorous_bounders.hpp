@@ -4,11 +4,12 @@
 /// from the interval LDU enclosures of X(λ) = B·diag(λ)·K (solvers/interval_ldu.hpp).
 ///
 ///   DominanceBounder:  F(λ) = ε(λ), (21), where all leading minors are positive, −∞ elsewhere.
-///                      Monotone in λ_j when every margin m_i not proven above
-///                      BoxBound::relevant_below has a gradient enclosure of one sign in λ_j;
-///                      the influence of λ_j is its width times the largest such gradient; the
-///                      upper bound is the smaller of ε at the centre and at the vertex the
-///                      weakest margin's gradient points to.
+///                      From the smooth pieces f_{i,s} of ε (IntervalLdu::dominance_pieces):
+///                      monotone in λ_j when every piece not proven above
+///                      BoxBound::relevant_below has a gradient enclosure of one sign in λ_j
+///                      (the same sign for all); the influence of λ_j is its width times the
+///                      largest such gradient; the upper bound is the smaller of ε at the centre
+///                      and at the vertex the weakest piece's gradient points to.
 ///   BetaBounder:       G(λ) = −β_required(λ), (33) (its minimum is the worst β), −∞ where ε ≤ 0
 ///                      or no S·T.  ζ over the box: for M = S⁻¹ in the interval matrix
 ///                      [M] = M_c ± R,  ζ⁻(M_c) − Lip·‖R‖_F ≤ ζ(M) ≤ ζ⁺(M_c) + Lip·‖R‖_F
