@@ -68,6 +68,24 @@ void random_box(std::mt19937_64& gen, int m, double base, double spread, Eigen::
   }
 }
 
+/// One trial of the box tests: a random problem, its evaluator, a random box (random_box) and the
+/// enclosure over it, drawn in that order.  `ok` is false when the pivots are not proven
+/// positive on the box (the tests then skip the trial).
+struct BoxTrial {
+  Problem p;
+  IntervalLdu ldu;
+  Eigen::VectorXd lo, hi;
+  LduBoxEnclosure box;
+  bool ok = false;
+  BoxTrial(std::mt19937_64& gen, int n, int m, double base, double spread, SInverse s_inverse, bool pieces = false)
+      : p(random_problem(gen, n, m)), ldu(p.B, p.K) {
+    ldu.enclose_dominance_pieces(pieces);
+    random_box(gen, m, base, spread, lo, hi);
+    box = ldu.enclose(lo.data(), hi.data(), s_inverse);
+    ok = box.pivots == PivotStatus::Positive;
+  }
+};
+
 }  // namespace
 
 TEST_CASE("a point enclosure contains the point factorization's values", "[interval_ldu]") {
@@ -113,12 +131,11 @@ TEST_CASE("box enclosures contain the values at random members of the box", "[in
   int checked = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const int n = 2 + trial % 3, m = n + trial % 4;
-    const Problem p = random_problem(gen, n, m);
-    IntervalLdu ldu(p.B, p.K);
-    Eigen::VectorXd lo, hi;
-    random_box(gen, m, 0.02, 0.15, lo, hi);
-    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Enclose);
-    if (box.pivots != PivotStatus::Positive) continue;
+    BoxTrial trial_box(gen, n, m, 0.02, 0.15, SInverse::Enclose);
+    if (!trial_box.ok) continue;
+    const Problem& p = trial_box.p;
+    const Eigen::VectorXd &lo = trial_box.lo, &hi = trial_box.hi;
+    const LduBoxEnclosure& box = trial_box.box;
     for (int s = 0; s < 200; ++s) {
       Eigen::VectorXd lambda(m);
       for (int j = 0; j < m; ++j) lambda(j) = lo(j) + u(gen) * (hi(j) - lo(j));
@@ -256,13 +273,12 @@ TEST_CASE("the pieces of epsilon: their minimum is the margin, their enclosures 
   int checked = 0;
   for (int trial = 0; trial < 48; ++trial) {
     const int n = 1 + trial % 6, m = n + trial % 4;
-    const Problem p = random_problem(gen, n, m);
-    IntervalLdu ldu(p.B, p.K);
-    ldu.enclose_dominance_pieces(true);
-    Eigen::VectorXd lo, hi;
-    random_box(gen, m, 0.01, 0.1, lo, hi);
-    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Skip);
-    if (box.pivots != PivotStatus::Positive) continue;
+    BoxTrial trial_box(gen, n, m, 0.01, 0.1, SInverse::Skip, true);
+    if (!trial_box.ok) continue;
+    const Problem& p = trial_box.p;
+    const IntervalLdu& ldu = trial_box.ldu;
+    const Eigen::VectorXd &lo = trial_box.lo, &hi = trial_box.hi;
+    const LduBoxEnclosure& box = trial_box.box;
     const std::vector<DominancePiece> pieces = ldu.dominance_pieces();
     INFO("trial " << trial << ", n = " << n << ", m = " << m);
     // Every sign pattern of every row, less those T's proven signs exclude.
@@ -328,12 +344,11 @@ TEST_CASE("centred scalars and the minors of a matrix built from T and S^-1 cont
   int checked = 0, proven = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 1 + trial % 4, m = n + trial % 3;
-    const Problem p = random_problem(gen, n, m);
-    IntervalLdu ldu(p.B, p.K);
-    Eigen::VectorXd lo, hi;
-    random_box(gen, m, 0.01, 0.1, lo, hi);
-    const LduBoxEnclosure box = ldu.enclose(lo.data(), hi.data(), SInverse::Enclose);
-    if (box.pivots != PivotStatus::Positive) continue;
+    BoxTrial trial_box(gen, n, m, 0.01, 0.1, SInverse::Enclose);
+    if (!trial_box.ok) continue;
+    const Problem& p = trial_box.p;
+    const IntervalLdu& ldu = trial_box.ldu;
+    const Eigen::VectorXd &lo = trial_box.lo, &hi = trial_box.hi;
     Eigen::MatrixXd G = Eigen::MatrixXd::NullaryExpr(n, n, [&](Eigen::Index, Eigen::Index) { return u(gen) - 0.5; });
     G = (G + G.transpose()).eval();
     const double shift = trial % 2 == 0 ? 2.0 : 0.1;
