@@ -115,6 +115,20 @@ void ZetaEvaluator::block_squared_norms(const ZetaSignal& signal, const Eigen::M
   }
 }
 
+/// M times the centres c0 .. c0 + count − 1 into the first columns of `out`: coefficient-based
+/// (n×n times n×(a few), where the blocked matrix product's packing costs more than the
+/// arithmetic), fixed-size for n = 3.
+void ZetaEvaluator::centre_products(const Eigen::MatrixXd& M, const Eigen::MatrixXd& centres, Eigen::Index c0,
+                                    Eigen::Index count, Eigen::MatrixXd& out) const {
+  if (M.rows() == 3) {
+    const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> C(centres.data(), 3, centres.cols());
+    Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>> O(out.data(), 3, out.cols());
+    for (Eigen::Index j = 0; j < count; ++j) O.col(j).noalias() = M3_ * C.col(c0 + j);
+  } else {
+    out.leftCols(count).noalias() = M.lazyProduct(centres.middleCols(c0, count));
+  }
+}
+
 ZetaEvaluator::Scan ZetaEvaluator::scan(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, Track track) {
   Scan r;
   const Eigen::Index K = signal.samples.cols();
@@ -147,7 +161,7 @@ ZetaEvaluator::Scan ZetaEvaluator::scan(const ZetaSignal& signal, const Eigen::M
   };
   auto scan_group = [&](Eigen::Index g) {
     const Eigen::Index b0 = g * G, nbg = std::min(G, nb - b0);
-    MC_.leftCols(nbg).noalias() = M * signal.block_centres.middleCols(b0, nbg);
+    centre_products(M, signal.block_centres, b0, nbg, MC_);
     for (Eigen::Index i = 0; i < nbg; ++i) block_bound_(i) = MC_.col(i).norm() + sigma_ * signal.block_radii(b0 + i);
     // The block with the largest bound first, so that the running max is high early.
     Eigen::Index top = 0;
@@ -159,7 +173,7 @@ ZetaEvaluator::Scan ZetaEvaluator::scan(const ZetaSignal& signal, const Eigen::M
       scan_block(b0 + i);
     }
   };
-  MG_.leftCols(ng).noalias() = M * signal.group_centres;
+  centre_products(M, signal.group_centres, 0, ng, MG_);
   Eigen::Index first = -1;
   double best_bound = -1.0;
   for (Eigen::Index g = 0; g < ng; ++g) {

@@ -131,6 +131,8 @@ class ZetaEvaluator {
   Scan scan(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, Track track);
   template <int N>
   void block_squared_norms(const ZetaSignal& signal, const Eigen::MatrixXd& M, Eigen::Index k0, Eigen::Index len);
+  void centre_products(const Eigen::MatrixXd& M, const Eigen::MatrixXd& centres, Eigen::Index c0, Eigen::Index count,
+                       Eigen::MatrixXd& out) const;
   /// σ_max(M P), with M P left in MP_.
   double periodic_amplitude(const ZetaSignal& signal, const Eigen::MatrixXd& M);
   ZetaBound report_one(const ZetaSignal& signal, const Eigen::MatrixXd& M);

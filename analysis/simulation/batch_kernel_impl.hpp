@@ -18,8 +18,9 @@
 // start, analysis/simulation/linear_split.hpp) and on its θ1*; the caller forms them
 // (Lanes::patterns) and each lane keeps a pointer to its current ones.  When every lane of the
 // group points at the same matrices (one θ1*, one pattern: the basin search, unclipped), each
-// coefficient is one broadcast scalar; otherwise the product is formed with each distinct set and
-// each lane takes its own set's.  Either way lane l multiplies by the same doubles in the same
+// coefficient is one broadcast scalar; otherwise each lane's coefficients are interleaved into
+// packs (LaneMatrices), rewritten for a lane when its matrices change.  Either way lane l
+// multiplies by the same doubles in the same
 // order, so its numbers do not depend on the other lanes.
 //
 // Measured on this kind of kernel (n = 3, m = 6): it is bound by instruction throughput, not by
@@ -30,6 +31,9 @@
 #if !defined(SJACERT_BATCH_ENTRY) || !defined(SJACERT_BATCH_WIDTH)
 #error "define SJACERT_BATCH_ENTRY and SJACERT_BATCH_WIDTH first"
 #endif
+
+#include <optional>
+#include <vector>
 
 #include "analysis/simulation/batch_kernel.hpp"
 
@@ -196,17 +200,91 @@ struct SharedMatrices {
     return s;
   }
 };
+/// ...or each lane its own (when the lanes' matrices differ): lane l's coefficients interleaved
+/// into packs, column l of each, rewritten only when the lane's matrices change.  A row sums
+/// over the blocks some lane flags; a block that only some lanes flag is summed on a copy and
+/// kept by those lanes alone, so each lane adds exactly its own terms, in SharedMatrices' order.
+/// Steps a lane's matrices must hold before it gets its own copy of them (LaneMatrices).
+inline constexpr int kSteadySteps = 4;
+
+template <int N, int W>
+struct LaneMatrices {
+  int n = 0;
+  std::vector<Pack<W>> value;        // 4S × S packs, lane l's coefficient in lane l
+  std::vector<Mask<W>> flagged;      // 4S × 4: lane l's row r touches block q
+  std::vector<unsigned> some, every; // 4S: blocks some lane / every lane flags
+  const StepMatrices* loaded[W] = {};
+  explicit LaneMatrices(int n_) : n(n_) {
+    const int S = 4 * n;
+    value.assign(static_cast<std::size_t>(4 * S * S), Pack<W>{});
+    flagged.assign(static_cast<std::size_t>(4 * S * 4), Mask<W>{});
+    some.assign(static_cast<std::size_t>(4 * S), 0u);
+    every.assign(static_cast<std::size_t>(4 * S), 0u);
+  }
+  /// Makes lane l's coefficients those of `c` (nothing to do when they already are).
+  void load(int l, const StepMatrices* c) {
+    if (loaded[l] == c) return;
+    loaded[l] = c;
+    const int S = 4 * n, rows = 4 * S;
+    for (int r = 0; r < rows; ++r) {
+      for (int j = 0; j < S; ++j) value[static_cast<std::size_t>(r * S + j)][l] = c->value[r * S + j];
+      for (int q = 0; q < 4; ++q) flagged[static_cast<std::size_t>(r * 4 + q)][l] = ((c->blocks[r] >> q) & 1u) ? -1 : 0;
+    }
+  }
+  /// The union and intersection of the lanes' flags, after the last load().
+  void summarize() {
+    const int rows = 16 * n;
+    for (int r = 0; r < rows; ++r) {
+      unsigned any_flag = 0, all_flag = 0xfu;
+      for (int l = 0; l < W; ++l) {
+        const unsigned f = loaded[l] ? loaded[l]->blocks[r] : 0u;
+        any_flag |= f;
+        all_flag &= f;
+      }
+      some[static_cast<std::size_t>(r)] = any_flag;
+      every[static_cast<std::size_t>(r)] = all_flag;
+    }
+  }
+  [[gnu::always_inline]] Pack<W> row(int r, const Pack<W>* v) const {
+    const int nn = N > 0 ? N : n, S = 4 * nn;
+    const Pack<W>* a = value.data() + r * S;
+    const unsigned any_flag = some[static_cast<std::size_t>(r)], all_flag = every[static_cast<std::size_t>(r)];
+    Pack<W> s = splat<W>(0.0);
+#pragma GCC unroll 4
+    for (int q = 0; q < 4; ++q) {
+      if (!((any_flag >> q) & 1u)) continue;
+      Pack<W> t = s;
+#pragma GCC unroll 8
+      for (int j = q * nn; j < (q + 1) * nn; ++j) t = t + a[j] * v[j];
+      s = ((all_flag >> q) & 1u) ? t : (flagged[static_cast<std::size_t>(r * 4 + q)] ? t : s);
+    }
+    return s;
+  }
+};
+
 /// ...or a few sets, each shared by some lanes: the product with each set, every lane taking
-/// the one of its own set (so lane l's value is the shared product with its matrices).
+/// the one of its own set (so lane l's value is the shared product with its matrices); with a
+/// `base`, the lanes of no set take the base's product (their own interleaved coefficients).
 template <int N, int W>
 struct GroupedMatrices {
+  const LaneMatrices<N, W>* base = nullptr;
   int count = 0;
   int n = 0;
   const StepMatrices* sets[W];
   Mask<W> member[W];  // member[p][l]: lane l uses sets[p]
+  void add(int l, const StepMatrices* c) {
+    int p = 0;
+    while (p < count && sets[p] != c) ++p;
+    if (p == count) {
+      sets[count] = c;
+      member[count++] = Mask<W>{};
+    }
+    member[p][l] = -1;
+  }
   [[gnu::always_inline]] Pack<W> row(int r, const Pack<W>* v) const {
-    Pack<W> out = SharedMatrices<N, W>{sets[0], n}.row(r, v);
-    for (int p = 1; p < count; ++p) {
+    int p = base ? 0 : 1;
+    Pack<W> out = base ? base->row(r, v) : SharedMatrices<N, W>{sets[0], n}.row(r, v);
+    for (; p < count; ++p) {
       const Pack<W> q = SharedMatrices<N, W>{sets[p], n}.row(r, v);
       out = member[p] ? q : out;
     }
@@ -279,6 +357,8 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
   // ETD2RK: each lane's guard pattern and step matrices (null: not looked up yet).
   std::uint64_t pattern[W] = {};
   const StepMatrices* matrices[W] = {};
+  std::optional<LaneMatrices<N, W>> per_lane;  // allocated when the lanes' matrices first differ
+  int steady[W] = {};                          // steps lane l has kept its current matrices
   LaneSummary* out = lanes.out + first;
   // The peaks and the shares of the limits used, from the per-array maxima (max is exact, so
   // the order of the maxima does not matter; dividing by a positive limit is monotone, so
@@ -354,24 +434,45 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
       // exactly when u_d ≥ θ̂2 − ε_sat), selects its step matrices.
       Mask<W> bits{};
       for (int j = 0; j < m; ++j) bits = bits | ((w.ud[j] >= md.ceiling[j]) & (long long)(1ULL << j));
-      GroupedMatrices<N, W> sets;
-      sets.n = n;
+      GroupedMatrices<N, W> all;
+      all.n = n;
       for (int l = 0; l < W; ++l) {
         const auto mask = static_cast<std::uint64_t>(bits[l]);
         if (!matrices[l] || mask != pattern[l]) {
           pattern[l] = mask;
-          matrices[l] = lanes.patterns(lanes.pattern_context, first + (l < count ? l : count - 1), mask);
+          const StepMatrices* c = lanes.patterns(lanes.pattern_context, first + (l < count ? l : count - 1), mask);
+          steady[l] = c == matrices[l] ? steady[l] + 1 : 0;
+          matrices[l] = c;
+        } else {
+          ++steady[l];
         }
-        int p = 0;
-        while (p < sets.count && sets.sets[p] != matrices[l]) ++p;
-        if (p == sets.count) {
-          sets.sets[sets.count] = matrices[l];
-          sets.member[sets.count++] = Mask<W>{};
-        }
-        sets.member[p][l] = -1;
+        all.add(l, matrices[l]);
       }
-      if (sets.count == 1) etd2rk_step(md, n, m, w, SharedMatrices<N, W>{sets.sets[0], n}, in[4], in[5]);
-      else etd2rk_step(md, n, m, w, sets, in[4], in[5]);
+      if (all.count == 1) {
+        etd2rk_step(md, n, m, w, SharedMatrices<N, W>{all.sets[0], n}, in[4], in[5]);
+      } else {
+        // A lane whose matrices have held for a few steps gets its own interleaved copy (the
+        // copy costs about one product with a set); the lanes without an up-to-date copy (the
+        // guard switching often) are served by products with their sets.  The cheaper of the
+        // two ways is taken; each gives every lane its own matrices' product.
+        bool changed = false;
+        for (int l = 0; l < W; ++l) {
+          if (steady[l] < kSteadySteps || (per_lane && per_lane->loaded[l] == matrices[l])) continue;
+          if (!per_lane) per_lane.emplace(n);
+          per_lane->load(l, matrices[l]);
+          changed = true;
+        }
+        if (changed) per_lane->summarize();
+        GroupedMatrices<N, W> stale;
+        stale.n = n;
+        if (per_lane) {
+          stale.base = &*per_lane;
+          for (int l = 0; l < W; ++l)
+            if (per_lane->loaded[l] != matrices[l]) stale.add(l, matrices[l]);
+        }
+        if (per_lane && stale.count + 1 < all.count) etd2rk_step(md, n, m, w, stale, in[4], in[5]);
+        else etd2rk_step(md, n, m, w, all, in[4], in[5]);
+      }
     } else {
       // RK4 (Rk4Stepper::step): y += (h/6)(((k1 + 2 k2) + 2 k3) + k4).
       for (int c = 0; c < S; ++c) {
