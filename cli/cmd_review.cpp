@@ -93,18 +93,15 @@ void run_review_command(const ReviewCliOptions& o) {
   provenance.date = utc_timestamp();
   provenance.processes = process_count();
   const auto rendering = std::chrono::steady_clock::now();
-  std::vector<ReviewFigure> figures;
-  std::vector<std::pair<std::string, std::string>> data;
-  if (o.out.requested()) {
-    figures = review_figures(r);
-    data = review_data(r);
-  }
+  ReviewOutputs outputs;
+  if (o.out.requested()) outputs = review_outputs(r);
   provenance.report_seconds = seconds_since(rendering);
   const nlohmann::json certificate = certificate_json(r, provenance);
   if (o.out.requested()) {
-    OutputFiles files{{"report.html", review_html(r, certificate, figures)}, {"certificate.json", certificate.dump(2) + "\n"}};
-    for (ReviewFigure& f : figures) files.emplace_back(f.file, std::move(f.svg));
-    for (auto& d : data) files.push_back(std::move(d));
+    OutputFiles files{{"report.html", review_html(r, certificate, outputs.figures)},
+                      {"certificate.json", certificate.dump(2) + "\n"}};
+    for (ReviewFigure& f : outputs.figures) files.emplace_back(f.file, std::move(f.svg));
+    for (auto& d : outputs.data) files.push_back(std::move(d));
     write_outputs(o.out, files);
   }
   // Exit 1 when a condition fails (after the output is written and printed).

@@ -180,20 +180,16 @@ Output run_review_command(const Configuration& c, bool quick, const std::vector<
         provenance.date = utc_timestamp();
         provenance.processes = process_count();
         const auto rendering = std::chrono::steady_clock::now();
-        std::vector<ReviewFigure> figures;
-        Files data;
-        if (files) {
-          figures = review_figures(r);
-          data = review_data(r);
-        }
+        ReviewOutputs outputs;
+        if (files) outputs = review_outputs(r);
         provenance.report_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - rendering).count();
         const nlohmann::json certificate = certificate_json(r, provenance);
         Output out{certificate.dump(2), {}};
         if (files) {
-          out.files = {{"report.html", review_html(r, certificate, figures)}, {"certificate.json", out.json + "\n"}};
-          for (ReviewFigure& f : figures) out.files.emplace_back(f.file, std::move(f.svg));
-          for (auto& d : data) out.files.push_back(std::move(d));
+          out.files = {{"report.html", review_html(r, certificate, outputs.figures)}, {"certificate.json", out.json + "\n"}};
+          for (ReviewFigure& f : outputs.figures) out.files.emplace_back(f.file, std::move(f.svg));
+          for (auto& d : outputs.data) out.files.push_back(std::move(d));
         }
         return out;
       },

@@ -1,6 +1,8 @@
 #include "reports/review_report.hpp"
 
 #include <cmath>
+#include <optional>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -150,13 +152,15 @@ std::string inline_svg(const std::string& svg, const std::string& prefix, const 
   return first == std::string::npos ? s : s.substr(first);
 }
 
-std::vector<ReviewFigure> review_figures(const ReviewResult& r) {
+namespace {
+
+std::vector<ReviewFigure> review_figures(const ReviewResult& r, const MonteCarloFigureStream* mc) {
   std::vector<ReviewFigure> out;
   const Scenario& s = r.configuration.scenario;
   if (r.envelope)
     for (auto& [name, svg] : envelope_figures(s, *r.envelope)) out.push_back({"figures/" + name, "envelope", std::move(svg)});
-  if (r.monte_carlo)
-    for (auto& [name, svg] : monte_carlo_figures(s, *r.monte_carlo))
+  if (mc)
+    for (auto& [name, svg] : mc->figures(r.monte_carlo->simulation.horizon))
       out.push_back({"figures/" + name, "monte_carlo", std::move(svg)});
   if (r.region)
     for (auto& [name, svg] : region_figures(s, *r.region)) out.push_back({"figures/" + name, "region", std::move(svg)});
@@ -171,7 +175,7 @@ std::vector<ReviewFigure> review_figures(const ReviewResult& r) {
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& r) {
+std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& r, const MonteCarloFigureStream* mc) {
   std::vector<std::pair<std::string, std::string>> out;
   std::string summary = "condition,status,guarantee,value_name,value\n";
   for (const ConditionVerdict& v : r.verdicts)
@@ -194,7 +198,7 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
   }
   if (r.monte_carlo) {
     out.emplace_back("data/montecarlo_cases.csv", monte_carlo_cases_csv(*r.monte_carlo));
-    const std::string bands = monte_carlo_bands_csv(r.configuration.scenario, *r.monte_carlo);
+    const std::string bands = mc->bands_csv();
     if (!bands.empty()) out.emplace_back("data/montecarlo_bands.csv", bands);
     if (!r.monte_carlo->cases.empty() && r.monte_carlo->cases.front().simulation.series.samples() > 0)
       out.emplace_back("data/case_000.csv", time_series_csv(r.monte_carlo->cases.front().simulation.series));
@@ -204,6 +208,21 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
   if (r.robustness)
     out.emplace_back(kReviewFalsifyLayer, falsify_worst_layer(r.configuration.scenario, r.robustness->falsification));
   return out;
+}
+
+}  // namespace
+
+ReviewOutputs review_outputs(const ReviewResult& r) {
+  // The Monte Carlo figures and their band table from one pass over the cases.
+  std::optional<MonteCarloFigureStream> mc;
+  if (r.monte_carlo) {
+    mc.emplace(r.configuration.scenario);
+    mc->add(std::span(r.monte_carlo->cases), 0);
+  }
+  ReviewOutputs o;
+  o.figures = review_figures(r, mc ? &*mc : nullptr);
+  o.data = review_data(r, mc ? &*mc : nullptr);
+  return o;
 }
 
 std::string review_html(const ReviewResult& r, const json& cert, const std::vector<ReviewFigure>& figures) {

@@ -25,18 +25,21 @@ struct ReviewFigure {
   std::string svg;
 };
 
-/// The envelope figures, the paper-style Figures 2–9 of the Monte Carlo study, the region's
-/// figures (figures/region_*.svg, as `sjacert region --out`) and the optimization's
-/// (figures/optimize_*.svg, as `sjacert optimize --out`) and the error norm of the worst case
-/// found by search (figures/falsify_worst_error_norm.svg, Fig. 4 of `sjacert falsify --out`).
-std::vector<ReviewFigure> review_figures(const ReviewResult& review);
-
-/// (relative path, text): data/summary.csv, data/envelope.csv, data/orderings.csv,
-/// data/montecarlo_cases.csv, data/montecarlo_bands.csv, data/case_000.csv, data/region.csv —
-/// the data of the summary and the figures — and data/optimized_gains.toml (the optimized gains
-/// as a fragment to layer with --config) and data/falsify_worst.toml (the layer that replays the
-/// worst case found by search).
-std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& review);
+/// The files of the report beside report.html and certificate.json.
+struct ReviewOutputs {
+  /// The envelope figures, the paper-style Figures 2–9 of the Monte Carlo study, the region's
+  /// figures (figures/region_*.svg, as `sjacert region --out`) and the optimization's
+  /// (figures/optimize_*.svg, as `sjacert optimize --out`) and the error norm of the worst case
+  /// found by search (figures/falsify_worst_error_norm.svg, Fig. 4 of `sjacert falsify --out`).
+  std::vector<ReviewFigure> figures;
+  /// (relative path, text): data/summary.csv, data/envelope.csv, data/orderings.csv,
+  /// data/montecarlo_cases.csv, data/montecarlo_bands.csv, data/case_000.csv, data/region.csv —
+  /// the data of the summary and the figures — and data/optimized_gains.toml (the optimized
+  /// gains as a fragment to layer with --config) and data/falsify_worst.toml (the layer that
+  /// replays the worst case found by search).
+  std::vector<std::pair<std::string, std::string>> data;
+};
+ReviewOutputs review_outputs(const ReviewResult& review);
 
 /// The report (see the file comment).
 std::string review_html(const ReviewResult& review, const nlohmann::json& certificate,

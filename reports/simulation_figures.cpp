@@ -744,13 +744,13 @@ std::string MonteCarloFigureStream::bands_csv() const {
 
 Figures monte_carlo_figures(const Scenario& sc, const MonteCarloResult& r, const MonteCarloFigureOptions& options) {
   MonteCarloFigureStream stream(sc, options);
-  for (const MonteCarloCase& c : r.cases) stream.add(c);
+  stream.add(std::span(r.cases), 0);  // the same as one at a time, on every core
   return stream.figures(r.simulation.horizon);
 }
 
 std::string monte_carlo_bands_csv(const Scenario& sc, const MonteCarloResult& r, const MonteCarloFigureOptions& options) {
   MonteCarloFigureStream stream(sc, options);
-  for (const MonteCarloCase& c : r.cases) stream.add(c);
+  stream.add(std::span(r.cases), 0);  // the same as one at a time, on every core
   return stream.bands_csv();
 }
 

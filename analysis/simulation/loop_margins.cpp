@@ -17,6 +17,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
+/// Relative headroom of a norm bound over a computed singular value (whose rounding error is a
+/// few ulps of the norm).
+constexpr double kNormBoundHeadroom = 1e-9;
 using Complex = std::complex<double>;
 
 /// l_j(jω) = 1/S_jj − 1 and S = (I + L)⁻¹ at one frequency.
@@ -25,8 +28,11 @@ struct Response {
   Eigen::VectorXcd l;
 };
 
-Response response(const Scenario& s, const Eigen::VectorXd& lambda, double omega) {
-  const Eigen::MatrixXcd L = loop_transfer(s, lambda, omega);
+Eigen::MatrixXcd loop_transfer_with(const Scenario& s, const Eigen::MatrixXcd& gain, double omega);
+
+/// `gain` is loop_gain(s, λ) of the point.
+Response response(const Scenario& s, const Eigen::MatrixXcd& gain, double omega) {
+  const Eigen::MatrixXcd L = loop_transfer_with(s, gain, omega);
   const Eigen::Index m = L.rows();
   Response r;
   r.S = (Eigen::MatrixXcd::Identity(m, m) + L).partialPivLu().inverse();
@@ -85,15 +91,29 @@ void LoopMarginsOptions::validate() const {
   require_non_negative("", "threads", threads);
 }
 
-Eigen::MatrixXcd loop_transfer(const Scenario& s, const Eigen::VectorXd& lambda, double omega) {
+namespace {
+
+/// The frequency-independent factor Λ K (k_s + I) of the loop transfer, once per point.
+Eigen::MatrixXcd loop_gain(const Scenario& s, const Eigen::VectorXd& lambda) {
+  const Eigen::MatrixXd K = allocation_matrix(s);
+  const Eigen::VectorXd D = s.gains.k_s.array() + 1.0;
+  return (lambda.asDiagonal() * K * D.asDiagonal()).cast<Complex>();
+}
+
+/// loop_transfer with its factor `gain` (loop_gain) formed already.
+Eigen::MatrixXcd loop_transfer_with(const Scenario& s, const Eigen::MatrixXcd& gain, double omega) {
   const Eigen::Index n = s.n();
   const Complex jw(0.0, omega);
   const Eigen::MatrixXcd G = (jw * Eigen::MatrixXcd::Identity(n, n) - s.A.cast<Complex>()).partialPivLu().solve(
       s.B.cast<Complex>());  // (sI − A)⁻¹ B
-  const Eigen::MatrixXd K = allocation_matrix(s);
-  const Eigen::VectorXd D = s.gains.k_s.array() + 1.0;
   const Complex integral = 1.0 + s.gains.gamma / jw;
-  return (lambda.asDiagonal() * K * D.asDiagonal()).cast<Complex>() * integral * G;
+  return gain * integral * G;
+}
+
+}  // namespace
+
+Eigen::MatrixXcd loop_transfer(const Scenario& s, const Eigen::VectorXd& lambda, double omega) {
+  return loop_transfer_with(s, loop_gain(s, lambda), omega);
 }
 
 Eigen::MatrixXd closed_loop_matrix(const Scenario& s, const Eigen::VectorXd& lambda, const Eigen::VectorXd& gain) {
@@ -113,6 +133,7 @@ MarginPoint margins_at(const Scenario& s, const Eigen::VectorXd& lambda, const L
   MarginPoint p;
   p.lambda = lambda;
   const Eigen::MatrixXd M = closed_loop_matrix(s, lambda, Eigen::VectorXd::Ones(m));
+  const Eigen::MatrixXcd gain = loop_gain(s, lambda);
   const Eigen::VectorXcd eig = M.eigenvalues();
   p.spectral_abscissa = eig.real().maxCoeff();
   p.stable = p.spectral_abscissa < 0.0;
@@ -133,16 +154,32 @@ MarginPoint margins_at(const Scenario& s, const Eigen::VectorXd& lambda, const L
   r.reserve(w.size());
   for (int k = 0; k < N; ++k) {
     w[static_cast<std::size_t>(k)] = w_lo * std::pow(w_hi / w_lo, static_cast<double>(k) / (N - 1));
-    r.push_back(response(s, lambda, w[static_cast<std::size_t>(k)]));
+    r.push_back(response(s, gain, w[static_cast<std::size_t>(k)]));
   }
   auto mimo_at = [&](const Eigen::MatrixXcd& S) {
     return Eigen::JacobiSVD<Eigen::MatrixXcd>(S - 0.5 * Eigen::MatrixXcd::Identity(m, m)).singularValues()(0);
   };
+  // The grid maximum of σ_max(S − I/2) and its first index.  σ_max(X) ≤ √(‖X‖₁‖X‖_∞), so a
+  // grid point whose bound (with headroom for the SVD's rounding) is below the largest value
+  // found so far can neither exceed nor tie it: the points are taken in decreasing bound and
+  // the scan stops there, with the maximum and the index of the full scan.
+  std::vector<double> bound(r.size());
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const Eigen::MatrixXcd X = r[k].S - 0.5 * Eigen::MatrixXcd::Identity(m, m);
+    const Eigen::MatrixXd a = X.cwiseAbs();
+    bound[k] = std::sqrt(a.colwise().sum().maxCoeff() * a.rowwise().sum().maxCoeff()) * (1.0 + kNormBoundHeadroom) + 1e-300;
+  }
+  std::vector<std::size_t> order(r.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bound[a] > bound[b]; });
   double worst_mimo = 0.0;
   std::size_t worst_k = 0;
-  for (std::size_t k = 0; k < r.size(); ++k)
-    if (const double v = mimo_at(r[k].S); v > worst_mimo) worst_mimo = v, worst_k = k;
-  worst_mimo = refined_max([&](double om) { return mimo_at(response(s, lambda, om).S); }, w, worst_k, worst_mimo);
+  for (const std::size_t k : order) {
+    if (bound[k] < worst_mimo) break;
+    const double v = mimo_at(r[k].S);
+    if (v > worst_mimo || (v == worst_mimo && v > 0.0 && k < worst_k)) worst_mimo = v, worst_k = k;
+  }
+  worst_mimo = refined_max([&](double om) { return mimo_at(response(s, gain, om).S); }, w, worst_k, worst_mimo);
   p.disk_margin = worst_mimo > 0.0 ? 1.0 / worst_mimo : kInf;
 
   for (Eigen::Index j = 0; j < m; ++j) {
@@ -154,7 +191,7 @@ MarginPoint margins_at(const Scenario& s, const Eigen::VectorXd& lambda, const L
     c.delay_margin = kInf;
     double worst_disk = 0.0;
     std::size_t worst_k = 0;
-    auto l_at = [&](double omega) { return response(s, lambda, omega).l(j); };
+    auto l_at = [&](double omega) { return response(s, gain, omega).l(j); };
     for (std::size_t k = 0; k < w.size(); ++k) {
       if (const double v = std::abs(r[k].S(j, j) - 0.5); v > worst_disk) worst_disk = v, worst_k = k;
       if (k == 0) continue;
@@ -184,7 +221,7 @@ MarginPoint margins_at(const Scenario& s, const Eigen::VectorXd& lambda, const L
         c.delay_margin = std::min(c.delay_margin, phi * kPi / 180.0 / wc);
       }
     }
-    worst_disk = refined_max([&](double om) { return std::abs(response(s, lambda, om).S(j, j) - 0.5); }, w, worst_k,
+    worst_disk = refined_max([&](double om) { return std::abs(response(s, gain, om).S(j, j) - 0.5); }, w, worst_k,
                              worst_disk);
     c.disk_margin = worst_disk > 0.0 ? 1.0 / worst_disk : kInf;
   }
