@@ -167,3 +167,36 @@ TEST_CASE("the margins do not depend on the thread count", "[margins]") {
   o.threads = -1;
   CHECK_THROWS_AS(loop_margins(s, o), InputError);
 }
+
+TEST_CASE("the multivariable disk margin is no larger than the full grid scan of sigma_max(S - I/2) allows", "[margins]") {
+  // Second method: every grid frequency's SVD (the margins skip the frequencies a norm bound
+  // rules out), on the grid the margins use (file comment of loop_margins.hpp).  The refined
+  // peak can only be higher than the grid's, so 1/disk margin is at least the grid maximum.
+  std::mt19937_64 gen(20261224);
+  LoopMarginsOptions o;
+  o.frequencies = 300;
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Scenario s = rough_scenario(gen);
+    const Eigen::VectorXd lambda = Eigen::VectorXd::Ones(s.m());
+    const MarginPoint p = margins_at(s, lambda, o);
+    if (!p.stable) continue;
+    const Eigen::MatrixXd M = closed_loop_matrix(s, lambda, Eigen::VectorXd::Ones(s.m()));
+    const double scale = std::max({1.0, s.gains.gamma, M.eigenvalues().cwiseAbs().maxCoeff(),
+                                   s.A.eigenvalues().cwiseAbs().maxCoeff()});
+    const double lo = 1e-5 * scale, hi = 1e3 * scale;
+    const Eigen::Index m = s.m();
+    double grid_max = 0.0;
+    for (int k = 0; k < o.frequencies; ++k) {
+      const double w = lo * std::pow(hi / lo, static_cast<double>(k) / (o.frequencies - 1));
+      const Eigen::MatrixXcd L = loop_transfer(s, lambda, w);
+      const Eigen::MatrixXcd S = (Eigen::MatrixXcd::Identity(m, m) + L).inverse();
+      grid_max = std::max(grid_max, Eigen::JacobiSVD<Eigen::MatrixXcd>(S - 0.5 * Eigen::MatrixXcd::Identity(m, m))
+                                        .singularValues()(0));
+    }
+    INFO("trial " << trial << " n = " << s.n() << " m = " << m);
+    CHECK(1.0 / p.disk_margin >= grid_max * (1.0 - 1e-12));
+    ++checked;
+  }
+  CHECK(checked >= 10);
+}
