@@ -41,6 +41,7 @@ ZetaSignal make_signal(const Eigen::MatrixXd& V, const Eigen::MatrixXd& P, doubl
                        double interpolation) {
   ZetaSignal s;
   s.samples = V;
+  s.samples_by_row = V;
   s.norms = V.colwise().norm().transpose();
   ranges(V, kZetaBlockSamples, s.block_centres, s.block_radii);
   ranges(V, kZetaBlockSamples * kZetaBlocksPerGroup, s.group_centres, s.group_radii);
@@ -107,8 +108,24 @@ template <int N>
 void ZetaEvaluator::block_squared_norms(const ZetaSignal& signal, const Eigen::MatrixXd& M, Eigen::Index k0,
                                         Eigen::Index len) {
   if constexpr (N == 3) {
-    const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> V(signal.samples.data(), 3, signal.samples.cols());
-    for (Eigen::Index j = 0; j < len; ++j) q_(j) = (M3_ * V.col(k0 + j)).squaredNorm();
+    // (M3_ * v).squaredNorm() with Eigen's own operations in Eigen's order (so the same bits,
+    // tested against it): rows 0 and 1 of the product from the left (one SSE packet), row 2 as
+    // x0 + (x1 + x2) (its unrolled sum), then (a² + b²) + c².  The samples by row make the
+    // loop one over contiguous arrays, which the compiler vectorizes across samples.
+    const Eigen::Index K = signal.samples_by_row.cols();
+    const double* x = signal.samples_by_row.data() + k0;
+    const double* y = x + K;
+    const double* z = y + K;
+    const double m00 = M3_(0, 0), m01 = M3_(0, 1), m02 = M3_(0, 2);
+    const double m10 = M3_(1, 0), m11 = M3_(1, 1), m12 = M3_(1, 2);
+    const double m20 = M3_(2, 0), m21 = M3_(2, 1), m22 = M3_(2, 2);
+    double* q = q_.data();
+    for (Eigen::Index j = 0; j < len; ++j) {
+      const double a = (m00 * x[j] + m01 * y[j]) + m02 * z[j];
+      const double b = (m10 * x[j] + m11 * y[j]) + m12 * z[j];
+      const double c = m20 * x[j] + (m21 * y[j] + m22 * z[j]);
+      q[j] = (a * a + b * b) + c * c;
+    }
   } else {
     MB_.leftCols(len).noalias() = M.lazyProduct(signal.samples.middleCols(k0, len));
     q_.head(len) = MB_.leftCols(len).colwise().squaredNorm();

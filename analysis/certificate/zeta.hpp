@@ -44,6 +44,8 @@ inline constexpr Eigen::Index kZetaBlocksPerGroup = 16;
 /// One sampled signal (N_d or Ṅ_d) arranged for ζ.
 struct ZetaSignal {
   Eigen::MatrixXd samples;         ///< n×K, v_k in time order
+  /// The same by row (each component's K values contiguous), for the products with n = 3.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> samples_by_row;
   Eigen::VectorXd norms;           ///< ‖v_k‖ (decides ties of the max, see attained_at)
   Eigen::MatrixXd block_centres;   ///< mean of each block of kZetaBlockSamples samples
   Eigen::VectorXd block_radii;     ///< max ‖v_k − c‖ over the block, rounded up

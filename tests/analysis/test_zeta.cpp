@@ -227,3 +227,27 @@ TEST_CASE("the branch and bound over blocks finds the max over every sample", "[
     CHECK(v.zeta_Nd1_dot == full.Nd1_dot.value);
   }
 }
+
+TEST_CASE("the n = 3 sample products give the bits of Eigen's fixed-size product and norm", "[analysis][zeta]") {
+  // The evaluator's n = 3 loop spells out (M v).squaredNorm() in Eigen's order; the sampled max
+  // must be exactly the max of Eigen's own values, for matrices over many decades.
+  const Scenario s = load_preset("bantam");
+  const DisturbanceSamples samples = sample_disturbances(s);
+  const ZetaBlocks blocks(samples);
+  ZetaEvaluator ev(blocks);
+  std::mt19937_64 gen(31);
+  std::normal_distribution<double> z(0.0, 1.0);
+  std::uniform_real_distribution<double> decade(-8.0, 8.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
+    const Eigen::Matrix3d M3 = std::pow(10.0, decade(gen)) * (G * G.transpose());
+    const Eigen::MatrixXd M = M3;
+    for (const auto& [V, report] : {std::pair{&samples.Nd, &ZetaBounds::Nd1}, std::pair{&samples.Nd_dot, &ZetaBounds::Nd1_dot}}) {
+      double best = 0.0;
+      for (Eigen::Index k = 0; k < V->cols(); ++k)
+        best = std::max(best, (M3 * Eigen::Vector3d(V->col(k))).squaredNorm());
+      INFO("trial " << trial);
+      CHECK((ev.report(M).*report).sampled == std::sqrt(best));
+    }
+  }
+}
