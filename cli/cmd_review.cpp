@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -86,6 +87,12 @@ void run_review_command(const ReviewCliOptions& o) {
   ro.skip = skipped_stages(o.skip);
   ro.threads = o.threads;
   ro.progress = [&progress](const ReviewProgress& p) { progress(p); };
+  // With --out the Monte Carlo cases stream through the figures as they are computed.
+  std::optional<ReviewMonteCarloStream> streamed;
+  if (o.out.requested()) {
+    streamed.emplace(c.scenario, o.threads);
+    ro.monte_carlo_series = streamed->sink();
+  }
   const ReviewResult r = run_review(c, ro);
 
   ReviewProvenance provenance;
@@ -94,7 +101,7 @@ void run_review_command(const ReviewCliOptions& o) {
   provenance.processes = process_count();
   const auto rendering = std::chrono::steady_clock::now();
   ReviewOutputs outputs;
-  if (o.out.requested()) outputs = review_outputs(r);
+  if (o.out.requested()) outputs = review_outputs(r, &*streamed);
   provenance.report_seconds = seconds_since(rendering);
   const nlohmann::json certificate = certificate_json(r, provenance);
   if (o.out.requested()) {

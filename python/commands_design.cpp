@@ -174,6 +174,11 @@ Output run_review_command(const Configuration& c, bool quick, const std::vector<
   return run_released<Output>(
       [c, ro, files](Progress& p) mutable {
         ro.progress = [&p](const ReviewProgress& r) { p(r.fraction * r.stages, r.stages); };
+        std::optional<ReviewMonteCarloStream> streamed;
+        if (files) {
+          streamed.emplace(c.scenario, ro.threads);
+          ro.monte_carlo_series = streamed->sink();
+        }
         const ReviewResult r = run_review(c, ro);
         ReviewProvenance provenance;
         provenance.argv = process_command_line({"python3"});
@@ -181,7 +186,7 @@ Output run_review_command(const Configuration& c, bool quick, const std::vector<
         provenance.processes = process_count();
         const auto rendering = std::chrono::steady_clock::now();
         ReviewOutputs outputs;
-        if (files) outputs = review_outputs(r);
+        if (files) outputs = review_outputs(r, &*streamed);
         provenance.report_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - rendering).count();
         const nlohmann::json certificate = certificate_json(r, provenance);

@@ -175,7 +175,8 @@ std::vector<ReviewFigure> review_figures(const ReviewResult& r, const MonteCarlo
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& r, const MonteCarloFigureStream* mc) {
+std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult& r, const MonteCarloFigureStream* mc,
+                                                             const TimeSeries* first_case) {
   std::vector<std::pair<std::string, std::string>> out;
   std::string summary = "condition,status,guarantee,value_name,value\n";
   for (const ConditionVerdict& v : r.verdicts)
@@ -200,8 +201,7 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
     out.emplace_back("data/montecarlo_cases.csv", monte_carlo_cases_csv(*r.monte_carlo));
     const std::string bands = mc->bands_csv();
     if (!bands.empty()) out.emplace_back("data/montecarlo_bands.csv", bands);
-    if (!r.monte_carlo->cases.empty() && r.monte_carlo->cases.front().simulation.series.samples() > 0)
-      out.emplace_back("data/case_000.csv", time_series_csv(r.monte_carlo->cases.front().simulation.series));
+    if (first_case && first_case->samples() > 0) out.emplace_back("data/case_000.csv", time_series_csv(*first_case));
   }
   if (r.region) out.emplace_back("data/region.csv", region_csv(*r.region));
   if (r.optimization) out.emplace_back("data/optimized_gains.toml", gains_toml(r.configuration.scenario, *r.optimization));
@@ -212,16 +212,38 @@ std::vector<std::pair<std::string, std::string>> review_data(const ReviewResult&
 
 }  // namespace
 
-ReviewOutputs review_outputs(const ReviewResult& r) {
-  // The Monte Carlo figures and their band table from one pass over the cases.
-  std::optional<MonteCarloFigureStream> mc;
-  if (r.monte_carlo) {
-    mc.emplace(r.configuration.scenario);
-    mc->add(std::span(r.monte_carlo->cases), 0);
+ReviewMonteCarloStream::ReviewMonteCarloStream(const Scenario& scenario, int threads)
+    : figures_(std::make_unique<MonteCarloFigureStream>(scenario)), threads_(threads) {}
+
+ReviewMonteCarloStream::~ReviewMonteCarloStream() = default;
+
+std::function<void(std::span<const MonteCarloCase>)> ReviewMonteCarloStream::sink() {
+  return [this](std::span<const MonteCarloCase> slice) {
+    figures_->add(slice, threads_);
+    for (const MonteCarloCase& c : slice)
+      if (c.index == 0) first_case_ = c.simulation.series;
+  };
+}
+
+ReviewOutputs review_outputs(const ReviewResult& r, const ReviewMonteCarloStream* streamed) {
+  // The Monte Carlo figures and their band table from one pass over the cases: the pass made
+  // during the run, or one over the series the result holds.
+  std::optional<MonteCarloFigureStream> own;
+  const MonteCarloFigureStream* mc = nullptr;
+  const TimeSeries* first_case = nullptr;
+  if (r.monte_carlo && streamed) {
+    mc = &streamed->figures();
+    first_case = streamed->first_case();
+  } else if (r.monte_carlo) {
+    own.emplace(r.configuration.scenario);
+    own->add(std::span(r.monte_carlo->cases), 0);
+    mc = &*own;
+    for (const MonteCarloCase& c : r.monte_carlo->cases)
+      if (c.index == 0) first_case = &c.simulation.series;
   }
   ReviewOutputs o;
-  o.figures = review_figures(r, mc ? &*mc : nullptr);
-  o.data = review_data(r, mc ? &*mc : nullptr);
+  o.figures = review_figures(r, mc);
+  o.data = review_data(r, mc, first_case);
   return o;
 }
 

@@ -9,6 +9,10 @@
 /// condition, status and value as data attributes (data-condition, data-status, data-value:
 /// the shortest decimal of the double) for machine checks.  Nothing here prints or writes.
 
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/review/review.hpp"
+#include "reports/simulation_figures.hpp"
 
 namespace sjacert {
 
@@ -39,7 +44,30 @@ struct ReviewOutputs {
   /// replays the worst case found by search).
   std::vector<std::pair<std::string, std::string>> data;
 };
-ReviewOutputs review_outputs(const ReviewResult& review);
+/// The review's Monte Carlo figures built while the study runs: its sink() goes to
+/// ReviewOptions::monte_carlo_series (the figures' statistics and case 0's series are what it
+/// keeps).
+class ReviewMonteCarloStream {
+ public:
+  explicit ReviewMonteCarloStream(const Scenario& scenario, int threads = 0);
+  ~ReviewMonteCarloStream();
+  ReviewMonteCarloStream(const ReviewMonteCarloStream&) = delete;
+  ReviewMonteCarloStream& operator=(const ReviewMonteCarloStream&) = delete;
+  /// Takes the slices in case order (it must outlive the review's run).
+  std::function<void(std::span<const MonteCarloCase>)> sink();
+  const MonteCarloFigureStream& figures() const { return *figures_; }
+  /// Case 0's series, when case 0 was streamed with one.
+  const TimeSeries* first_case() const { return first_case_ ? &*first_case_ : nullptr; }
+
+ private:
+  std::unique_ptr<MonteCarloFigureStream> figures_;
+  std::optional<TimeSeries> first_case_;
+  int threads_ = 0;
+};
+
+/// The files; `streamed`: the Monte Carlo figures as built during the run (else from the
+/// cases' series, which the result then holds).
+ReviewOutputs review_outputs(const ReviewResult& review, const ReviewMonteCarloStream* streamed = nullptr);
 
 /// The report (see the file comment).
 std::string review_html(const ReviewResult& review, const nlohmann::json& certificate,

@@ -256,6 +256,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
   });
   run(ReviewStage::MonteCarlo, [&] {
     MonteCarloOptions mo = plan.monte_carlo;
+    mo.series_sink = options.monte_carlo_series;
     mo.progress = [&](std::int64_t done, std::int64_t total) {
       clock.report(ReviewStage::MonteCarlo, static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
     };

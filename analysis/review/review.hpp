@@ -30,6 +30,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -153,6 +154,10 @@ struct ReviewOptions {
   /// Called at the start and end of each stage and as stages progress; from any thread, never
   /// concurrently.
   std::function<void(const ReviewProgress&)> progress;
+  /// When set, the Monte Carlo stage streams its cases with their time series to it, slice by
+  /// slice in case order, and keeps them without (MonteCarloOptions::series_sink): the series in
+  /// memory are one slice's whatever the number of cases, and the numbers are the same bits.
+  std::function<void(std::span<const MonteCarloCase>)> monte_carlo_series;
 };
 
 /// One line of the verdict summary.

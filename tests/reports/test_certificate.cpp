@@ -7,6 +7,8 @@
 
 #include "model/input_error.hpp"
 #include "reports/certificate.hpp"
+#include "reports/review_report.hpp"
+#include "model/scenario_io.hpp"
 #include "model/sha256.hpp"
 
 using namespace sjacert;
@@ -235,4 +237,38 @@ TEST_CASE("a certificate's skipped stages are read back for --verify", "[reports
   CHECK(read_certificate_input(c, "c.json").skipped == std::set<ReviewStage>{ReviewStage::Region, ReviewStage::Optimization});
   c["review"]["skipped"] = json::array({"regoin"});
   CHECK_THROWS_WITH(read_certificate_input(c, "c.json"), Catch::Matchers::Contains("review.skipped"));
+}
+
+TEST_CASE("the review's Monte Carlo figures streamed during the run are those built from the held series",
+          "[review]") {
+  // Second method: the same quick review without the stream keeps every case's series, and its
+  // files are built from them; every figure and data file must be the same text.
+  Configuration c = load_preset_configuration("bantam");
+  c.run.simulation.horizon = 4.0;
+  c.run.montecarlo.cases = 45;  // more than the figures' trace limit: bands
+  ReviewOptions o;
+  o.depth = ReviewDepth::Quick;
+  o.skip = {ReviewStage::Box, ReviewStage::Envelope, ReviewStage::Design, ReviewStage::Region,
+            ReviewStage::Optimization, ReviewStage::Robustness};
+  const ReviewResult held = run_review(c, o);
+  REQUIRE(held.monte_carlo);
+  ReviewMonteCarloStream streamed(c.scenario);
+  o.monte_carlo_series = streamed.sink();
+  const ReviewResult run = run_review(c, o);
+  REQUIRE(run.monte_carlo);
+  for (const MonteCarloCase& k : run.monte_carlo->cases) CHECK(k.simulation.series.samples() == 0);
+  const ReviewOutputs a = review_outputs(held), b = review_outputs(run, &streamed);
+  REQUIRE(a.figures.size() == b.figures.size());
+  for (std::size_t k = 0; k < a.figures.size(); ++k) {
+    CHECK(a.figures[k].file == b.figures[k].file);
+    CHECK(a.figures[k].svg == b.figures[k].svg);
+  }
+  REQUIRE(a.data.size() == b.data.size());
+  bool has_case0 = false;
+  for (std::size_t k = 0; k < a.data.size(); ++k) {
+    CHECK(a.data[k].first == b.data[k].first);
+    CHECK(a.data[k].second == b.data[k].second);
+    has_case0 = has_case0 || a.data[k].first == "data/case_000.csv";
+  }
+  CHECK(has_case0);
 }
