@@ -62,6 +62,13 @@ double brute_sup(F f, double T, int points) {
   return std::max(best, std::abs(f(0.5 * (lo + hi))));
 }
 
+/// The bantam preset's samples arranged for ζ, with an evaluator of them.
+struct BantamZeta {
+  DisturbanceSamples samples = sample_disturbances(load_preset("bantam"));
+  ZetaBlocks blocks{samples};
+  ZetaEvaluator ev{blocks};
+};
+
 }  // namespace
 
 TEST_CASE("zeta of a pure sinusoidal steady state is the closed-form amplitude", "[analysis][zeta]") {
@@ -190,10 +197,9 @@ TEST_CASE("an unstable reference model gives infinite zeta, not an exception", "
 TEST_CASE("the branch and bound over blocks finds the max over every sample", "[analysis][zeta]") {
   // Against a plain scan of every sample (scalar loops, nothing shared with the evaluator), for
   // random symmetric positive definite S⁻¹ on the bantam preset's samples.
-  const Scenario s = load_preset("bantam");
-  const DisturbanceSamples samples = sample_disturbances(s);
-  const ZetaBlocks blocks(samples);
-  ZetaEvaluator ev(blocks);
+  BantamZeta bantam;
+  const DisturbanceSamples& samples = bantam.samples;
+  ZetaEvaluator& ev = bantam.ev;
   std::mt19937_64 gen(9);
   std::normal_distribution<double> z(0.0, 1.0);
   for (int trial = 0; trial < 60; ++trial) {
@@ -231,10 +237,9 @@ TEST_CASE("the branch and bound over blocks finds the max over every sample", "[
 TEST_CASE("the n = 3 sample products give the bits of Eigen's fixed-size product and norm", "[analysis][zeta]") {
   // The evaluator's n = 3 loop spells out (M v).squaredNorm() in Eigen's order; the sampled max
   // must be exactly the max of Eigen's own values, for matrices over many decades.
-  const Scenario s = load_preset("bantam");
-  const DisturbanceSamples samples = sample_disturbances(s);
-  const ZetaBlocks blocks(samples);
-  ZetaEvaluator ev(blocks);
+  BantamZeta bantam;
+  const DisturbanceSamples& samples = bantam.samples;
+  ZetaEvaluator& ev = bantam.ev;
   std::mt19937_64 gen(31);
   std::normal_distribution<double> z(0.0, 1.0);
   std::uniform_real_distribution<double> decade(-8.0, 8.0);
