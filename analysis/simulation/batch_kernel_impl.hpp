@@ -32,6 +32,7 @@
 #error "define SJACERT_BATCH_ENTRY and SJACERT_BATCH_WIDTH first"
 #endif
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -204,9 +205,6 @@ struct SharedMatrices {
 /// into packs, column l of each, rewritten only when the lane's matrices change.  A row sums
 /// over the blocks some lane flags; a block that only some lanes flag is summed on a copy and
 /// kept by those lanes alone, so each lane adds exactly its own terms, in SharedMatrices' order.
-/// Steps a lane's matrices must hold before it gets its own copy of them (LaneMatrices).
-inline constexpr int kSteadySteps = 4;
-
 template <int N, int W>
 struct LaneMatrices {
   int n = 0;
@@ -308,6 +306,9 @@ template <int N, int M, int W, class C>
   for (int i = 0; i < S; ++i) w.y[i] = w.stage[i] + c.row(3 * S + i, w.k);
 }
 
+/// Steps a lane's matrices must hold before it gets its own copy of them (LaneMatrices).
+inline constexpr int kSteadySteps = 4;
+
 /// Runs `count` ≤ W cases starting at case `first` as one group of W lanes.  Lanes beyond
 /// `count` repeat the last case; their results are discarded.
 template <int N, int M, int W>
@@ -358,7 +359,7 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
   std::uint64_t pattern[W] = {};
   const StepMatrices* matrices[W] = {};
   std::optional<LaneMatrices<N, W>> per_lane;  // allocated when the lanes' matrices first differ
-  int steady[W] = {};                          // steps lane l has kept its current matrices
+  int steady[W] = {};  // steps lane l has kept its current matrices (up to kSteadySteps)
   LaneSummary* out = lanes.out + first;
   // The peaks and the shares of the limits used, from the per-array maxima (max is exact, so
   // the order of the maxima does not matter; dividing by a positive limit is monotone, so
@@ -441,10 +442,10 @@ void run_group(const Model& md, const Grid& g, const Lanes& lanes, int first, in
         if (!matrices[l] || mask != pattern[l]) {
           pattern[l] = mask;
           const StepMatrices* c = lanes.patterns(lanes.pattern_context, first + (l < count ? l : count - 1), mask);
-          steady[l] = c == matrices[l] ? steady[l] + 1 : 0;
+          steady[l] = c == matrices[l] ? std::min(steady[l] + 1, kSteadySteps) : 0;
           matrices[l] = c;
         } else {
-          ++steady[l];
+          steady[l] = std::min(steady[l] + 1, kSteadySteps);
         }
         all.add(l, matrices[l]);
       }
