@@ -2,6 +2,7 @@
 // the gust alone.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -67,7 +68,19 @@ struct BantamZeta {
   DisturbanceSamples samples = sample_disturbances(load_preset("bantam"));
   ZetaBlocks blocks{samples};
   ZetaEvaluator ev{blocks};
+  /// Each sampled signal with the ζ of it in a report.
+  std::array<std::pair<const Eigen::MatrixXd*, ZetaBound ZetaBounds::*>, 2> signals() const {
+    return {{{&samples.Nd, &ZetaBounds::Nd1}, {&samples.Nd_dot, &ZetaBounds::Nd1_dot}}};
+  }
 };
+
+/// G Gᵀ with G = I + spread·(standard normal entries, drawn column by column): symmetric
+/// positive definite (almost surely), as an S⁻¹ is.
+Eigen::Matrix3d random_spd(std::mt19937_64& gen, double spread) {
+  std::normal_distribution<double> z(0.0, 1.0);
+  const Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + spread * Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
+  return G * G.transpose();
+}
 
 }  // namespace
 
@@ -201,11 +214,9 @@ TEST_CASE("the branch and bound over blocks finds the max over every sample", "[
   const DisturbanceSamples& samples = bantam.samples;
   ZetaEvaluator& ev = bantam.ev;
   std::mt19937_64 gen(9);
-  std::normal_distribution<double> z(0.0, 1.0);
   for (int trial = 0; trial < 60; ++trial) {
-    Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + 0.4 * Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
-    const Eigen::MatrixXd M = G * G.transpose();
-    for (const auto& [V, report] : {std::pair{&samples.Nd, &ZetaBounds::Nd1}, std::pair{&samples.Nd_dot, &ZetaBounds::Nd1_dot}}) {
+    const Eigen::MatrixXd M = random_spd(gen, 0.4);
+    for (const auto& [V, report] : bantam.signals()) {
       double best = 0.0, t_best = 0.0;
       for (Eigen::Index k = 0; k < V->cols(); ++k) {
         double sq = 0.0;
@@ -238,21 +249,18 @@ TEST_CASE("the n = 3 sample products give the bits of Eigen's fixed-size product
   // The evaluator's n = 3 loop spells out (M v).squaredNorm() in Eigen's order; the sampled max
   // must be exactly the max of Eigen's own values, for matrices over many decades.
   BantamZeta bantam;
-  const DisturbanceSamples& samples = bantam.samples;
-  ZetaEvaluator& ev = bantam.ev;
   std::mt19937_64 gen(31);
-  std::normal_distribution<double> z(0.0, 1.0);
   std::uniform_real_distribution<double> decade(-8.0, 8.0);
   for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Matrix3d G = Eigen::Matrix3d::Identity() + Eigen::Matrix3d::NullaryExpr([&] { return z(gen); });
-    const Eigen::Matrix3d M3 = std::pow(10.0, decade(gen)) * (G * G.transpose());
+    const Eigen::Matrix3d G_Gt = random_spd(gen, 1.0);
+    const Eigen::Matrix3d M3 = std::pow(10.0, decade(gen)) * G_Gt;
     const Eigen::MatrixXd M = M3;
-    for (const auto& [V, report] : {std::pair{&samples.Nd, &ZetaBounds::Nd1}, std::pair{&samples.Nd_dot, &ZetaBounds::Nd1_dot}}) {
+    for (const auto& [V, report] : bantam.signals()) {
       double best = 0.0;
       for (Eigen::Index k = 0; k < V->cols(); ++k)
         best = std::max(best, (M3 * Eigen::Vector3d(V->col(k))).squaredNorm());
       INFO("trial " << trial);
-      CHECK((ev.report(M).*report).sampled == std::sqrt(best));
+      CHECK((bantam.ev.report(M).*report).sampled == std::sqrt(best));
     }
   }
 }
