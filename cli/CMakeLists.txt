@@ -10,6 +10,7 @@ add_library(sjacert_cli STATIC
   cmd_robustness.cpp
   common.cpp
   numbers.cpp
+  setting_options.cpp
   usage.cpp
   work.cpp
   cmd_analyze.cpp

@@ -57,6 +57,7 @@ void register_design(CLI::App& app) {
                      "design.json");
   add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  name_option_flags(*cmd, {{"max_ordering_proofs", "--max-proofs"}, {"validation_cases", "--cases"}});
   cmd->callback([o, evaluations] {
     if (evaluations->count() > 0 && o->orderings && !o->allocation)
       throw InputError("--evaluations", "only with the allocation search (--allocation, or neither flag): --orderings "

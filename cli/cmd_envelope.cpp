@@ -47,6 +47,7 @@ void register_envelope(CLI::App& app) {
   add_output_options(*cmd, o->out, "envelope.json, envelope.csv and the SVG figures");
   add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  name_option_flags(*cmd, {{"steps", "--steps"}, {"samples", "--samples"}, {"max_deviation", "--max-deviation"}, {"simulation_cases", "--cases"}});
   cmd->callback([o] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);

@@ -39,7 +39,7 @@ void register_falsify(CLI::App& app) {
                                                        to_string(defaults.measure)));
   cmd->add_option("--budget", o->budget, fmt::format("Simulations of the search (default {})", defaults.budget))
       ->check(integer_in(3, 1'000'000));
-  cmd->add_option("--seed", o->seed, "Seed of the global search (default: montecarlo.seed)")->check(seed_range());
+  add_setting_option(*cmd, "--seed", "montecarlo.seed", o->seed, "Seed of the global search");
   cmd->add_option("--gust-factor", o->gust_factor,
                   fmt::format("Gust amplitude searched in [0, F*U_ds], onset in [0, T/2], H in [H/2, 2H]; 0 keeps the "
                               "configured gust (default {:g}; a scenario without a gust has none)",
@@ -58,6 +58,7 @@ void register_falsify(CLI::App& app) {
   add_unstable_step_option(*cmd, o->allow_unstable_step);
   add_output_options(*cmd, o->out, fmt::format("falsify.json, {} (the replay layer) and the worst case's figures", kWorstLayer));
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the summary");
+  name_option_flags(*cmd, {{"budget", "--budget"}, {"gust_factor", "--gust-factor"}, {"initial_error", "--initial-error"}, {"reference_factor", "--reference-factor"}});
   cmd->callback([o] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);

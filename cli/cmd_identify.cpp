@@ -133,6 +133,7 @@ void register_identify(CLI::App& app) {
   cmd->add_option("--box-out", o->box_out, "Write the identified box as a TOML fragment for --config");
   add_output_options(*cmd, o->out, "identification.json and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  name_option_flags(*cmd, {{"level", "--level"}, {"loss_scale", "--loss-scale"}, {"variance_ratio", "--variance-ratio"}, {"gust_scale", "--gust-scale"}});
   cmd->callback([o] {
     if (o->bench.empty() == o->flight.empty())
       throw InputError("--bench/--flight", "give exactly one data file: --bench FILE or --flight FILE");
@@ -224,6 +225,7 @@ void register_bench_data(CLI::App& app) {
   cmd->add_option("--points", o->points, fmt::format("Samples per array (default {})", BenchDataOptions{}.points))
       ->check(integer_in(1, std::numeric_limits<int>::max()));
   cmd->add_option("--out", o->out, "The CSV file to write")->required();
+  name_option_flags(*cmd, {{"points", "--points"}, {"noise", "--noise"}, {"voltage_noise", "--voltage-noise"}, {"outlier_fraction", "--outliers"}});
   cmd->callback([o] {
     check_file_path("--out", o->out);
     const Scenario s = load_configuration(o->scenario).scenario;

@@ -28,6 +28,7 @@ void register_margins(CLI::App& app) {
                   fmt::format("Log-spaced frequencies of the response per point (default {})", o->frequencies))
       ->check(integer_in(10, 1'000'000));
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  name_option_flags(*cmd, {{"frequencies", "--frequencies"}});
   cmd->callback([o] {
     const Configuration c = load_configuration(o->scenario);
     LoopMarginsOptions lo;

@@ -137,18 +137,12 @@ void register_optimize(CLI::App& app) {
                   "global and a local stage, 2 with one stage")
       ->check(integer_in(2, 10'000'000, "[3 (2 with one stage), 10000000]"))
       ->capture_default_str();
-  cmd->add_option("--train-cases", o->train_cases, "Training cases (default: optimize.train_cases)")
-      ->check(integer_in(1, 1'000'000));
-  cmd->add_option("--validate-cases", o->validate_cases, "Validation cases (default: optimize.validate_cases)")
-      ->check(integer_in(1, 10'000'000));
-  cmd->add_option("--validate-seed", o->validate_seed,
-                  "Seed of the validation set; must differ from optimize.train_seed (default: optimize.validate_seed)")
-      ->check(seed_range());
-  cmd->add_option("--deviation", o->deviation,
-                  "Deviation bound of the validation set for theta1 and theta2, e.g. 0.5 (default: the training box)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->check(kFinite)
-      ->check(number_below(1.0, "must be below 1 (100 %)"));
+  add_setting_option(*cmd, "--train-cases", "optimize.train_cases", o->train_cases, "Training cases");
+  add_setting_option(*cmd, "--validate-cases", "optimize.validate_cases", o->validate_cases, "Validation cases");
+  add_setting_option(*cmd, "--validate-seed", "optimize.validate_seed", o->validate_seed,
+                     "Seed of the validation set; must differ from optimize.train_seed");
+  add_setting_option(*cmd, "--deviation", "optimize.validate_deviation", o->deviation,
+                     "Deviation bound of the validation set for theta1 and theta2, e.g. 0.5");
   cmd->add_option("--algorithm", o->algorithm,
                   fmt::format("GLOBAL+LOCAL (default {}+{}), or one stage alone; GLOBAL: {}; LOCAL: {}",
                               to_string(g.global), to_string(g.local), enum_choices<GlobalAlgorithm>(),
@@ -162,6 +156,7 @@ void register_optimize(CLI::App& app) {
   add_output_options(*cmd, o->out, "gains.toml, optimize.json, optimize.txt and the SVG figures");
   add_unstable_step_option(*cmd, o->allow_unstable_step);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  name_option_flags(*cmd, {{"algorithm", "--algorithm"}, {"budget", "--budget"}});
   cmd->callback([o, seed] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);

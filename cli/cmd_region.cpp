@@ -89,11 +89,8 @@ void register_region(CLI::App& app) {
                               defaults.scale_max, defaults.scale_steps));
   cmd->add_option("--axis", o->axis, "Scale only the diagonal entry i of k_s (1-based); default: all of k_s")
       ->check(integer_in(1, 1'000'000));
-  auto* directions = cmd->add_option("--directions", o->directions,
-                  fmt::format("Basin search directions: the +-axes, then random unit vectors (default: region.directions "
-                              "= {})",
-                              RegionSettings{}.directions))
-      ->check(integer_in(1, 100'000));
+  auto* directions = add_setting_option(*cmd, "--directions", "region.directions", o->directions,
+                                        "Basin search directions: the +-axes, then random unit vectors");
   cmd->add_option("--beta-margin", o->beta_margin,
                   "Use beta_ii = F * beta_required (33) at the analysis point (F > 1; not the paper's beta)")
       ->check(kFinite)
@@ -108,6 +105,7 @@ void register_region(CLI::App& app) {
       ->excludes(directions);
   add_output_options(*cmd, o->out, "region.json, region.csv and the SVG figures");
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the table");
+  name_option_flags(*cmd, {{"deviation", "--deviation"}, {"beta_margin", "--beta-margin"}, {"axis", "--axis"}});
   cmd->callback([o] {
     check_output_target(o->out);
     const Configuration c = load_configuration(o->scenario);

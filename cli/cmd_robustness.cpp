@@ -42,6 +42,7 @@ void register_robustness(CLI::App& app) {
       ->check(integer_in(0, 60));
   add_threads_option(*cmd, o->threads);
   cmd->add_flag("--json", o->json, "One JSON document on stdout instead of the summary");
+  name_option_flags(*cmd, {{"cases", "--cases"}, {"period_limit", "--period-limit"}, {"delay_limit", "--delay-limit"}, {"bisections", "--bisections"}});
   cmd->callback([o] {
     const Configuration c = load_configuration(o->scenario);
     SampledRobustnessOptions ro;

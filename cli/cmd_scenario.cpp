@@ -40,6 +40,7 @@ void register_init(CLI::App& app) {
   auto arrays = std::make_shared<int>(6);
   cmd->add_option("--states", *states, "Number of states n (the size of A)")->required();
   cmd->add_option("--arrays", *arrays, "Number of SJA arrays m (the columns of B), at least n")->required();
+  name_option_flags(*cmd, {{"states", "--states"}, {"arrays", "--arrays"}});
   cmd->callback([states, arrays] {
     const Configuration c = scenario_template(*states, *arrays);
     const std::string text = configuration_to_toml(c);

@@ -115,9 +115,7 @@ void register_simulate(CLI::App& app) {
   auto* replay = cmd->add_option("--case", o->replay_case,
                                  "Replay Monte Carlo case K (with the same --seed and --deviation as the study)")
                      ->check(integer_in(0, std::numeric_limits<std::int64_t>::max(), "[0, 2^63-1]"));
-  cmd->add_option("--seed", o->seed, "Seed of the study to replay (default: the configuration's)")
-      ->check(seed_range())
-      ->needs(replay);
+  add_setting_option(*cmd, "--seed", "montecarlo.seed", o->seed, "Seed of the study to replay")->needs(replay);
   add_deviation_option(*cmd, o->deviation, "Deviation bound of the study to replay (default: the scenario's box)")
       ->needs(replay);
   cmd->callback([o] {
@@ -169,12 +167,10 @@ void register_montecarlo(CLI::App& app) {
                                  "Monte Carlo over the uncertain SJA parameters (the paper's 20-case study)");
   auto o = std::make_shared<MonteCarloCliOptions>();
   add_scenario_options(*cmd, o->scenario);
-  cmd->add_option("--cases", o->cases, "Number of cases (default: the configuration's montecarlo.cases)")
-      ->check(integer_in(1, MonteCarloSettings::kMaxCases));
+  add_setting_option(*cmd, "--cases", "montecarlo.cases", o->cases, "Number of cases");
   add_deviation_option(*cmd, o->deviation,
                        "Relative deviation bound for theta1 and theta2, e.g. 0.357 (default: the scenario's box)");
-  cmd->add_option("--seed", o->seed, "Seed; case k draws from the stream (seed, k) only (default: the configuration's)")
-      ->check(seed_range());
+  add_setting_option(*cmd, "--seed", "montecarlo.seed", o->seed, "Seed; case k draws from the stream (seed, k) only");
   add_threads_option(*cmd, o->run.threads);
   add_output_options(*cmd, o->out, "montecarlo_cases.csv and the SVG figures");
   add_unstable_step_option(*cmd, o->allow_unstable_step);
@@ -196,6 +192,7 @@ void register_montecarlo(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))->check(kFinite);
   cmd->add_option("--confidence", o->confidence, "Confidence of the --target-pfail bound (default 0.95)")
       ->check(CLI::Range(0.0, 1.0))->check(kFinite);
+  name_option_flags(*cmd, {{"target", "--target-pfail"}, {"confidence", "--confidence"}});
   cmd->callback([o] {
     const bool sharded = !o->shard.empty();
     if (o->per_case_csv && !o->out.requested()) throw InputError("--per-case-csv", "needs --out");

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/configuration.hpp"
+#include "model/input_error.hpp"
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 #include "cli/numbers.hpp"
@@ -56,6 +57,42 @@ extern const CLI::Validator kFinite;
 /// A number below / above `limit`, else `why` (for bounds CLI::Range cannot state: open ones).
 CLI::Validator number_below(double limit, std::string why);
 CLI::Validator number_above(double limit, std::string why);
+
+/// A flag that sets one configuration key (model/settings.hpp) for one run.  Its check is the
+/// key's type and range as the description states them, so that the flag and the file accept
+/// the same values, and its help is `what` followed by the key, its default and its range.
+/// `command` is the command's name (the registry below names it).
+/// The option's help is set here, so `add_option` gets none.
+CLI::Option* setting_option(CLI::Option* option, const CLI::App& command, std::string_view key, const std::string& what);
+template <class T>
+CLI::Option* add_setting_option(CLI::App& command, const std::string& flag, std::string_view key, T& target,
+                                const std::string& what) {
+  return setting_option(command.add_option(flag, target), command, key, what);
+}
+/// The check of a setting's flag: an integer or a number in the key's range (named
+/// "INTEGER_RANGE" or "NUMBER_RANGE").  Throws std::logic_error for a key that is not described.
+CLI::Validator setting_check(std::string_view key);
+/// Every flag registered by add_setting_option: (command, flag, key).
+struct SettingFlag {
+  std::string command, flag, key;
+};
+std::vector<SettingFlag> setting_flags();
+
+/// The flags that set library options of a command: {"beta_margin", "--beta-margin"}.  The
+/// library names an option it refuses by its own name (InputError::option_name); for these, the
+/// command's message names the flag the user typed instead (flag_message).
+struct OptionFlag {
+  std::string option, flag;
+};
+void name_option_flags(const CLI::App& command, std::vector<OptionFlag> flags);
+/// The message of `e` for a run of `command`: with its option's flag when that flag set it.
+std::string flag_message(const CLI::App& command, const InputError& e);
+/// The flags of name_option_flags(command).
+std::vector<OptionFlag> option_flags(const std::string& command);
+
+/// Registers every command (cli/cmd_*.cpp), the exact-number checks and the help footers: the
+/// program's whole command line.
+void register_commands(CLI::App& app);
 
 /// --out DIR [--force]: where a command writes its files, all or nothing.  --force replaces an
 /// existing non-empty --out whole (and nothing else: see --allow-unstable-step).

@@ -40,26 +40,7 @@ int main(int argc, char** argv) {
                "synthetic jet actuator arrays"};
   app.set_version_flag("--version", std::string(sjacert::version_line()));
   app.require_subcommand(1);
-  cli::register_presets(app);
-  cli::register_show_config(app);
-  cli::register_init(app);
-  cli::register_simulate(app);
-  cli::register_montecarlo(app);
-  cli::register_merge(app);
-  cli::register_analyze(app);
-  cli::register_certify(app);
-  cli::register_envelope(app);
-  cli::register_design(app);
-  cli::register_identify(app);
-  cli::register_bench_data(app);
-  cli::register_region(app);
-  cli::register_optimize(app);
-  cli::register_falsify(app);
-  cli::register_margins(app);
-  cli::register_robustness(app);
-  cli::register_review(app);
-  cli::exact_numbers(app);
-  cli::add_help_footers(app);
+  cli::register_commands(app);
   if (const auto code = cli::handle_command_word(app, argc, argv)) return *code;
   // Parsing and input checks are the same on every rank: their errors are collective.
   try {
@@ -71,7 +52,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return finish(cli::kBadInput, cli::parse_error_message(app, e).c_str(), true);
   } catch (const sjacert::InputError& e) {
-    return finish(cli::kBadInput, e.what(), true);
+    // A library option refused: named by the flag that set it.
+    const auto commands = app.get_subcommands();
+    const std::string what = commands.empty() ? std::string(e.what()) : cli::flag_message(*commands.front(), e);
+    return finish(cli::kBadInput, what.c_str(), true);
   } catch (const sjacert::RankFailure& e) {
     const bool input = e.kind() == sjacert::RankFailureKind::BadInput;
     const std::string what = input ? e.what() : std::string("internal error: ") + e.what();

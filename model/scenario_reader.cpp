@@ -395,7 +395,7 @@ std::vector<std::string> unused_key_warnings(const TomlReader& r, const Scenario
 }  // namespace
 
 Configuration parse_configuration(const std::vector<ConfigurationText>& texts) {
-  if (texts.empty()) throw InputError("--config", "no configuration given");
+  if (texts.empty()) throw InputError("configuration", "no configuration text given");
   std::vector<TomlReader::Layer> layers;
   for (const ConfigurationText& t : texts) layers.push_back(TomlReader::parse(t.text, t.source));
   const TomlReader r(std::move(layers));

@@ -4,6 +4,7 @@
 
 #include "model/input_error.hpp"
 #include "model/settings.hpp"
+#include "model/validation.hpp"
 
 namespace sjacert {
 
@@ -21,11 +22,12 @@ std::string describe(const SettingDescription& s, bool placeholder) {
 }  // namespace
 
 Configuration scenario_template(int states, int arrays) {
-  if (states < 1 || states > 64) throw InputError("--states", fmt::format("{}: must lie in [1, 64]", states));
+  if (states < 1 || states > 64) fail_constraint("", "states", std::to_string(states), "must lie in [1, 64]");
   if (arrays < states || arrays > 64)
-    throw InputError("--arrays", fmt::format("{}: must lie in [--states = {}, 64] (the allocation inverts B_hat, which "
-                                             "needs rank n, so at least as many arrays as states)",
-                                             arrays, states));
+    fail_constraint("", "arrays", std::to_string(arrays),
+                    fmt::format("must lie in [states = {}, 64] (the allocation inverts B_hat, which needs rank n, so "
+                                "at least as many arrays as states)",
+                                states));
   const Eigen::Index n = states, m = arrays;
   Configuration c;
   Scenario& s = c.scenario;

@@ -12,6 +12,7 @@ std::string format_value(double value) { return fmt::format("{}", value); }
 
 void fail_constraint(std::string_view where, std::string_view key, std::string_view value,
                      std::string_view constraint) {
+  if (where.empty()) throw InputError::option(std::string(key), fmt::format(" = {}: {}", value, constraint));
   throw InputError(std::string(where), fmt::format("{} = {}: {}", key, value, constraint));
 }
 

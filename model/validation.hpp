@@ -1,7 +1,8 @@
 #pragma once
 /// One-line messages for violated constraints, in one format:
 ///     "<where>: <key> = <value>: <constraint>"
-/// where `where` names the file (or is empty for command-line options and library options).
+/// where `where` names the file (or is empty for library options: the error then keeps the
+/// option's name apart, InputError::option, so that the command line can name its flag instead).
 
 #include <string>
 #include <string_view>

@@ -53,6 +53,7 @@ sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/tes
 sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_zeta.cpp analysis/test_enum_names.cpp
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp analysis/test_state_order.cpp
+  analysis/test_options_validation.cpp
   LIBS sjacert::analysis)
 sjacert_add_test(test_region analysis/test_attraction_region.cpp analysis/test_basin.cpp
   LIBS sjacert::analysis fmt::fmt)
@@ -69,7 +70,7 @@ sjacert_add_test(test_certificate reports/test_certificate.cpp analysis/test_rev
 sjacert_add_test(test_shard_file reports/test_shard_file.cpp reports/test_number_format.cpp reports/test_simulation_figures.cpp
   LIBS sjacert::reports)
 # --- command line: its streamed outputs, then the exit codes and messages of the real binary ---
-sjacert_add_test(test_cli_outputs cli/test_output_streams.cpp LIBS sjacert::cli)
+sjacert_add_test(test_cli_outputs cli/test_output_streams.cpp cli/test_setting_flags.cpp LIBS sjacert::cli)
 add_subdirectory(cli)
 # --- identification (issue 10) ---
 sjacert_add_test(test_identification_solvers solvers/test_student_t.cpp solvers/test_least_squares.cpp

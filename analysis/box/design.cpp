@@ -14,6 +14,7 @@
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
 #include "model/state_order.hpp"
+#include "model/validation.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -101,6 +102,15 @@ double vertex_p_star_bound(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, c
 
 DesignResult design(const Scenario& s, const DesignOptions& options) {
   require_box_analysis_size(s);
+  // The options, each named by its field (DesignOptions has a field `validate`, hence no member).
+  options.p_star.validate();
+  require_positive("", "z_bound", options.z_bound);
+  require_positive("", "search_tolerance", options.search_tolerance);
+  if (options.orderings && options.max_ordering_proofs < 1)
+    fail_constraint("", "max_ordering_proofs", std::to_string(options.max_ordering_proofs), "must be at least 1");
+  if (options.validate && options.validation_cases < 1)
+    fail_constraint("", "validation_cases", std::to_string(options.validation_cases), "must be at least 1");
+  if (options.threads < 0) fail_constraint("", "threads", std::to_string(options.threads), "must be >= 0");
   DesignResult res;
   const int n = s.n();
   const int threads = resolve_threads(options.threads);
@@ -139,8 +149,6 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
   // proven p*: an ordering skipped then has p* < bound ≤ best, so it can neither win nor tie,
   // and the best ordering is that of proving all n!.
   if (options.orderings) {
-    if (options.max_ordering_proofs < 1)
-      throw InputError("design max_ordering_proofs", "must be at least 1");
     std::vector<std::vector<int>> orders;
     std::vector<int> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), 0);

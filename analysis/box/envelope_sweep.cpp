@@ -12,6 +12,7 @@
 #include "analysis/simulation/monte_carlo.hpp"
 #include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "solvers/parallel_for.hpp"
 #include "solvers/random_stream.hpp"
 
@@ -21,10 +22,18 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
+void EnvelopeOptions::validate() const {
+  if (steps < 1) fail_constraint("", "steps", std::to_string(steps), "must be at least 1");
+  if (samples < 0) fail_constraint("", "samples", std::to_string(samples), "must be >= 0");
+  require_non_negative("", "max_deviation", max_deviation);
+  if (threads < 0) fail_constraint("", "threads", std::to_string(threads), "must be >= 0");
+  if (simulate && simulation_cases < 1)
+    fail_constraint("", "simulation_cases", std::to_string(simulation_cases), "must be at least 1");
+  p_star.validate();
+}
+
 EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
-  if (options.steps < 1) throw InputError("--steps", "must be at least 1");
-  if (options.samples < 0) throw InputError("--samples", "must be >= 0");
-  if (!(options.max_deviation >= 0.0)) throw InputError("--max-deviation", "must be >= 0");
+  options.validate();
   EnvelopeResult res;
   res.seed = options.seed;
   res.threads_used = resolve_threads(options.threads);

@@ -40,6 +40,10 @@ struct EnvelopeOptions {
   BoxAnalysisOptions box;       ///< per-level verified settings (optimized is ignored)
   /// (done, total) over levels and samples; called from the calling thread only.
   std::function<void(int, int)> progress;
+
+  /// Throws InputError naming the field: steps >= 1, samples >= 0, max_deviation >= 0 (finite),
+  /// threads >= 0, simulation_cases >= 1 with simulate, and p_star's (PStarOptions::validate).
+  void validate() const;
 };
 
 struct EnvelopeLevel {

@@ -8,15 +8,22 @@
 #include "analysis/box/envelope.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 
 namespace sjacert {
+
+void PStarOptions::validate() const {
+  require_non_negative("", "max_deviation", max_deviation);
+  require_positive("", "tolerance", tolerance);
+  if (max_boxes < 1) fail_constraint("", "max_boxes", std::to_string(max_boxes), "must be >= 1");
+}
 
 PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
                           const std::function<VerifyResult(double p, const PStarHint& last)>& test_box) {
   PStarResult r;
   r.condition = condition;
   r.tolerance = options.tolerance;
-  if (!(options.tolerance > 0.0)) throw InputError("p_star tolerance", "must be > 0");
+  options.validate();
   // Bisection halves [0, max] until the bracket is below the tolerance or no double lies strictly
   // inside it: at most about 1100 halvings for any tolerance, however small.
   constexpr double kMaxBisections = 1100.0;

@@ -24,6 +24,10 @@ struct PStarOptions {
   BoxShape shape;
   /// Called after each bisection step with (step, expected steps).
   std::function<void(int, int)> progress;
+
+  /// Throws InputError naming the field: max_deviation >= 0, tolerance > 0 (both finite),
+  /// max_boxes >= 1.
+  void validate() const;
 };
 
 enum class PStarStatus {

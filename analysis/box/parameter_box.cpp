@@ -6,11 +6,12 @@
 #include <fmt/format.h>
 
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 
 namespace sjacert {
 
 LambdaBounds lambda_bounds(Eigen::Index m, double p, const BoxShape& shape) {
-  if (!(p >= 0.0) || !std::isfinite(p)) throw InputError("deviation", fmt::format("{} must be a finite number >= 0", p));
+  if (!(p >= 0.0) || !std::isfinite(p)) fail_constraint("", "deviation", p, "must be a finite number >= 0");
   const Eigen::VectorXd wm = shape.minus.size() ? shape.minus : Eigen::VectorXd::Ones(m);
   const Eigen::VectorXd wp = shape.plus.size() ? shape.plus : Eigen::VectorXd::Ones(m);
   if (wm.size() != m || wp.size() != m)
@@ -18,7 +19,7 @@ LambdaBounds lambda_bounds(Eigen::Index m, double p, const BoxShape& shape) {
   if ((wm.array() < 0.0).any() || (wp.array() < 0.0).any()) throw InputError("box shape", "weights must be >= 0");
   LambdaBounds b{Eigen::VectorXd::Ones(m) - p * wm, Eigen::VectorXd::Ones(m) + p * wp};
   if ((b.lo.array() <= 0.0).any())
-    throw InputError("deviation", fmt::format("{} makes theta1* <= 0 (p * weight must stay below 1)", p));
+    fail_constraint("", "deviation", p, "makes theta1* <= 0 (p * weight must stay below 1)");
   return b;
 }
 

@@ -14,22 +14,22 @@ SjaParameters point_from_deviation(const Scenario& scenario, const Eigen::Vector
                                    const std::string& where) {
   const Eigen::Index m = scenario.m();
   if (deviation.size() != m)
-    throw InputError(where, fmt::format("expected {} entries (one per SJA array), got {}", m,
-                                        deviation.size()));
+    throw InputError::option(where, fmt::format(": expected {} entries (one per SJA array), got {}", m,
+                                                deviation.size()));
   for (Eigen::Index j = 0; j < m; ++j) {
     if (!std::isfinite(deviation(j)))
-      throw InputError(where, fmt::format("entry {} is not finite", j + 1));
+      throw InputError::option(where, fmt::format(": entry {} is not finite", j + 1));
     if (deviation(j) <= -1.0)
-      throw InputError(where, fmt::format("entry {} is {:g}, a deviation of -100 % or less would make "
-                                          "theta* non-positive (need > -1)",
-                                          j + 1, deviation(j)));
+      throw InputError::option(where, fmt::format(": entry {} is {:g}, a deviation of -100 % or less would make "
+                                                  "theta* non-positive (need > -1)",
+                                                  j + 1, deviation(j)));
   }
   SjaParameters p;
   p.theta1 = scenario.theta_hat.theta1.array() * (1.0 + deviation.array());
   p.theta2 = scenario.theta_hat.theta2.array() * (1.0 + deviation.array());
   for (Eigen::Index j = 0; j < m; ++j)
     if (!std::isfinite(p.theta1(j)) || !std::isfinite(p.theta2(j)))
-      throw InputError(where, fmt::format("entry {} is {:g}: theta_hat*(1 + d) overflows", j + 1, deviation(j)));
+      throw InputError::option(where, fmt::format(": entry {} is {:g}: theta_hat*(1 + d) overflows", j + 1, deviation(j)));
   return p;
 }
 

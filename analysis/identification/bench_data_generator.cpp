@@ -6,22 +6,25 @@
 #include <fmt/format.h>
 
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "model/sja_actuator.hpp"
 #include "solvers/random_stream.hpp"
 
 namespace sjacert {
 
+void BenchDataOptions::validate() const {
+  if (points < kMinBenchSamples)
+    fail_constraint("", "points", std::to_string(points), fmt::format("must be at least {}", kMinBenchSamples));
+  require_non_negative("", "noise", noise);
+  require_non_negative("", "voltage_noise", voltage_noise);
+  if (!(outlier_fraction >= 0.0 && outlier_fraction < 1.0))
+    fail_constraint("", "outlier_fraction", outlier_fraction, "must lie in [0, 1) (a fraction, 0.1 = 10 %)");
+  if (!std::isfinite(outlier_offset))
+    fail_constraint("", "outlier_offset", outlier_offset, "must be finite");
+}
+
 BenchData generate_bench_data(const Scenario& sc, const BenchDataOptions& o) {
-  if (o.points < kMinBenchSamples)
-    throw InputError("--points", fmt::format("{} must be at least {}", o.points, kMinBenchSamples));
-  if (!(o.noise >= 0.0) || !std::isfinite(o.noise))
-    throw InputError("--noise", fmt::format("{:g} must be non-negative", o.noise));
-  if (!(o.voltage_noise >= 0.0) || !std::isfinite(o.voltage_noise))
-    throw InputError("--voltage-noise", fmt::format("{:g} must be non-negative", o.voltage_noise));
-  if (!(o.outlier_fraction >= 0.0 && o.outlier_fraction < 1.0))
-    throw InputError("--outliers", fmt::format("{:g} must lie in [0, 1) (a fraction, 0.1 = 10 %)", o.outlier_fraction));
-  if (!std::isfinite(o.outlier_offset))
-    throw InputError("outlier_offset", fmt::format("{:g} must be finite", o.outlier_offset));
+  o.validate();
 
   BenchData data;
   data.source = fmt::format("bench-data seed {}", o.seed);
@@ -41,8 +44,8 @@ BenchData generate_bench_data(const Scenario& sc, const BenchDataOptions& o) {
       s.u = sja_deflection(th1, th2, v_true) + o.noise * zu;
       s.v = v_true + o.voltage_noise * zv;
       if (!(s.v > 0.0))
-        throw InputError("--voltage-noise", fmt::format("{:g} is too large: array {} drew a non-positive voltage",
-                                                        o.voltage_noise, j + 1));
+        fail_constraint("", "voltage_noise", o.voltage_noise,
+                        fmt::format("is too large: array {} drew a non-positive voltage", j + 1));
       samples.push_back(s);
     }
     // Outlier positions: the first `outliers` entries of a partial Fisher–Yates shuffle.

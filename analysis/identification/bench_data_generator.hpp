@@ -26,10 +26,14 @@ struct BenchDataOptions {
   double voltage_noise = 0.0;     ///< σ_v of the recorded voltage (units of v)
   double outlier_fraction = 0.0;  ///< in [0, 1)
   double outlier_offset = 0.5;    ///< gross error, as a fraction of the array's θ2
+
+  /// Throws InputError naming the field (points, noise, voltage_noise, outlier_fraction,
+  /// outlier_offset).
+  void validate() const;
 };
 
 /// The data set; its source reads "bench-data seed S".  Throws InputError for invalid options
-/// (naming the command-line option) and when a noisy voltage would be non-positive.
+/// (validate()) and when a noisy voltage would be non-positive (naming voltage_noise).
 BenchData generate_bench_data(const Scenario& scenario, const BenchDataOptions& options = {});
 
 }  // namespace sjacert

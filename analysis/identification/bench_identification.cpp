@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "solvers/identification/identification_residuals.hpp"
 #include "solvers/residual_whiteness.hpp"
 #include "solvers/student_t.hpp"
@@ -92,21 +93,21 @@ int severity(LeastSquaresTermination t) {
   return 2;
 }
 
-void validate(const BenchIdentificationOptions& o) {
-  if (!(o.level > 0.0 && o.level < 1.0))
-    throw InputError("--level", fmt::format("{:g} must lie strictly between 0 and 1 (0.95 = 95 %)", o.level));
-  if (!(o.loss_scale >= 0.0) || !std::isfinite(o.loss_scale))
-    throw InputError("--loss-scale", fmt::format("{:g} must be positive (or 0: estimated)", o.loss_scale));
-  if (!(o.variance_ratio >= 0.0) || !std::isfinite(o.variance_ratio))
-    throw InputError("--variance-ratio", fmt::format("{:g} must be non-negative (0: v exact)", o.variance_ratio));
-  if (!(o.outlier_weight > 0.0 && o.outlier_weight <= 1.0))
-    throw InputError("outlier_weight", fmt::format("{:g} must lie in (0, 1]", o.outlier_weight));
-  if (!(o.runs_level > 0.0 && o.runs_level < 1.0))
-    throw InputError("runs_level", fmt::format("{:g} must lie strictly between 0 and 1", o.runs_level));
-  if (auto reason = o.solver.invalid_reason()) throw InputError("solver options", *reason);
-}
-
 }  // namespace
+
+void BenchIdentificationOptions::validate() const {
+  if (!(level > 0.0 && level < 1.0))
+    fail_constraint("", "level", level, "must lie strictly between 0 and 1 (0.95 = 95 %)");
+  if (!(loss_scale >= 0.0) || !std::isfinite(loss_scale))
+    fail_constraint("", "loss_scale", loss_scale, "must be positive (or 0: estimated)");
+  if (!(variance_ratio >= 0.0) || !std::isfinite(variance_ratio))
+    fail_constraint("", "variance_ratio", variance_ratio, "must be non-negative (0: v exact)");
+  if (!(outlier_weight > 0.0 && outlier_weight <= 1.0))
+    fail_constraint("", "outlier_weight", outlier_weight, "must lie in (0, 1]");
+  if (!(runs_level > 0.0 && runs_level < 1.0))
+    fail_constraint("", "runs_level", runs_level, "must lie strictly between 0 and 1");
+  if (auto reason = solver.invalid_reason()) throw InputError("solver options", *reason);
+}
 
 double robust_tuning_constant(RobustLoss loss) {
   switch (loss) {
@@ -133,7 +134,7 @@ double robust_sigma(std::vector<double> r) {
 }
 
 IdentificationResult identify_bench(const BenchData& data, const BenchIdentificationOptions& options) {
-  validate(options);
+  options.validate();
   IdentificationResult result;
   result.method = options.variance_ratio > 0.0 ? IdentificationMethod::BenchErrorsInVariables
                                                : IdentificationMethod::Bench;

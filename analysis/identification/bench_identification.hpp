@@ -52,6 +52,10 @@ struct BenchIdentificationOptions {
   /// Level of the runs test of each array (p-value below it: the curve (2) does not fit).
   double runs_level = 1e-3;
   LeastSquaresOptions solver;
+
+  /// Throws InputError naming the field (level, loss_scale, variance_ratio, outlier_weight,
+  /// runs_level, or the solver's options).
+  void validate() const;
 };
 
 /// Identifies (θ1, θ2) of every array of `data`.  Throws InputError for invalid options

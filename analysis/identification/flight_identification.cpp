@@ -11,6 +11,7 @@
 #include "model/enum_names.hpp"
 #include "model/gust.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "solvers/identification/identification_residuals.hpp"
 #include "solvers/student_t.hpp"
 
@@ -20,20 +21,20 @@ namespace {
 
 void validate(const FlightIdentificationOptions& o, const Scenario& sc, const FlightLog& log) {
   if (!(o.level > 0.0 && o.level < 1.0))
-    throw InputError("--level", fmt::format("{:g} must lie strictly between 0 and 1 (0.95 = 95 %)", o.level));
+    fail_constraint("", "level", o.level, "must lie strictly between 0 and 1 (0.95 = 95 %)");
   if (!(o.step_factor > 0.0) || !std::isfinite(o.step_factor))
-    throw InputError("step_factor", fmt::format("{:g} must be positive", o.step_factor));
+    fail_constraint("", "step_factor", o.step_factor, "must be positive");
   if (!(o.max_step >= 0.0) || !std::isfinite(o.max_step))
     throw InputError("simulation.step", fmt::format("{:g} must be positive (or 0: no limit)", o.max_step));
   if (o.max_steps < 1) throw InputError("simulation.max_steps", fmt::format("{} must be at least 1", o.max_steps));
   if (!(o.alignment_factor > 0.0) || !std::isfinite(o.alignment_factor))
-    throw InputError("alignment_factor", fmt::format("{:g} must be positive", o.alignment_factor));
+    fail_constraint("", "alignment_factor", o.alignment_factor, "must be positive");
   if (!(o.min_dof_per_parameter >= 0.0) || !std::isfinite(o.min_dof_per_parameter))
-    throw InputError("min_dof_per_parameter", fmt::format("{:g} must be non-negative", o.min_dof_per_parameter));
+    fail_constraint("", "min_dof_per_parameter", o.min_dof_per_parameter, "must be non-negative");
   if (!(o.max_residual_persistence > -1.0 && o.max_residual_persistence <= 1.0))
-    throw InputError("max_residual_persistence", fmt::format("{:g} must lie in (-1, 1]", o.max_residual_persistence));
+    fail_constraint("", "max_residual_persistence", o.max_residual_persistence, "must lie in (-1, 1]");
   if (o.gust_scale == FitChoice::Fit && !sc.gust.enabled)
-    throw InputError("--gust-scale", "the scenario " + sc.source + " has no gust whose amplitude could be fitted");
+    fail_constraint("", "gust_scale", "fit", "the scenario " + sc.source + " has no gust whose amplitude could be fitted");
   if (auto reason = o.solver.invalid_reason()) throw InputError("solver options", *reason);
   if (log.x.cols() != sc.n() || log.v.cols() != sc.m())
     throw InputError(log.source, fmt::format("has {} states and {} arrays, the scenario {} has {} and {}",

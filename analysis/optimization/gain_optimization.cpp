@@ -69,10 +69,10 @@ void GainOptimizationOptions::validate(const Scenario& s) const {
   simulation.validate("");
   criterion.validate("", "");
   if (global == GlobalAlgorithm::None && local == LocalAlgorithm::None)
-    throw InputError("--algorithm", "none+none: at least one of the global and local stages is needed");
+    fail_constraint("", "algorithm", "none+none", "at least one of the global and local stages is needed");
   const double minimum_budget = global == GlobalAlgorithm::None || local == LocalAlgorithm::None ? 2.0 : 3.0;
   if (!(budget >= minimum_budget))
-    fail_constraint("", "--budget", std::to_string(budget),
+    fail_constraint("", "budget", std::to_string(budget),
                     fmt::format("must be >= {} with {} (the start and one evaluation per stage)", minimum_budget,
                                 minimum_budget > 2.0 ? "a global and a local stage" : "one stage"));
   if (!(global_share > 0.0 && global_share < 1.0))

@@ -68,7 +68,7 @@ void RegionSweepOptions::validate(const Scenario& s) const {
   require_at_least("", "scale_steps", scale_steps, 1.0);
   if (scale_steps > 10'000) fail_constraint("", "scale_steps", scale_steps, "must be at most 10000");
   if (axis && !(*axis >= 0 && *axis < s.n()))
-    throw InputError("axis", fmt::format("{} is not a state index (1..{})", *axis + 1, s.n()));
+    fail_constraint("", "axis", std::to_string(*axis + 1), fmt::format("is not a state index (1..{})", s.n()));
   if (beta_margin && !(std::isfinite(*beta_margin) && *beta_margin > 1.0))
     fail_constraint("", "beta_margin", *beta_margin, "must be a finite number above 1");
   require_at_least("", "threads", threads, 0.0);
@@ -122,7 +122,7 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
   r.sampling_message = analyzer.certifier().sampling_message();
   r.time_samples = analyzer.certifier().time_samples();
   r.threads_used = threads;
-  r.theta = o.deviation ? point_from_deviation(scenario, *o.deviation, "--deviation") : nominal_point(scenario);
+  r.theta = o.deviation ? point_from_deviation(scenario, *o.deviation, "deviation") : nominal_point(scenario);
 
   // The controller: β from the configuration or from the margin at the analysis point.
   const PointCertificate cert = analyzer.certificate(r.theta);
@@ -134,9 +134,9 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
     r.beta = Eigen::VectorXd::Constant(scenario.n(), *o.beta_margin * cert.beta_required);
     // A margin near the largest double overflows: refused rather than a table of infinite gains.
     if (!r.beta.allFinite())
-      throw InputError("--beta-margin", fmt::format("{} x beta_required {} = {} is not a finite gain",
-                                                    format_value(*o.beta_margin), format_value(cert.beta_required),
-                                                    format_value(*o.beta_margin * cert.beta_required)));
+      fail_constraint("", "beta_margin", *o.beta_margin,
+                      fmt::format("times beta_required {} is {}, not a finite gain", format_value(cert.beta_required),
+                                  format_value(*o.beta_margin * cert.beta_required)));
   }
   r.point = analyzer.prepare(r.theta, r.beta);
 

@@ -26,14 +26,14 @@ std::vector<std::int64_t> demonstration_rounds(std::int64_t needed) {
 }
 
 void FailureDemonstrationOptions::validate(const Scenario& scenario) const {
-  if (!(target > 0.0 && target < 1.0)) fail_constraint("", "--target-pfail", target, "must lie in (0, 1)");
-  if (!(confidence > 0.0 && confidence < 1.0)) fail_constraint("", "--confidence", confidence, "must lie in (0, 1)");
+  if (!(target > 0.0 && target < 1.0)) fail_constraint("", "target", target, "must lie in (0, 1)");
+  if (!(confidence > 0.0 && confidence < 1.0)) fail_constraint("", "confidence", confidence, "must lie in (0, 1)");
   const double needed = std::log1p(-confidence) / std::log1p(-target);
   if (!(needed < static_cast<double>(MonteCarloSettings::kMaxCases)))
-    throw InputError("--target-pfail", fmt::format("{:g} at {:g} % confidence needs about {:.3g} failure-free cases, "
-                                                   "more than the {} one run holds: run it as shards "
-                                                   "(--shard K/S) and merge them",
-                                                   target, 100.0 * confidence, needed, MonteCarloSettings::kMaxCases));
+    fail_constraint("", "target", target,
+                    fmt::format("at {:g} % confidence needs about {:.3g} failure-free cases, more than the {} one run "
+                                "holds: run it as shards and merge them",
+                                100.0 * confidence, needed, MonteCarloSettings::kMaxCases));
   MonteCarloOptions probe = monte_carlo;
   probe.settings.cases = 1;
   probe.validate(scenario);

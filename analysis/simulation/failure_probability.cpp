@@ -98,7 +98,7 @@ FailureProbability failure_probability_bound(std::int64_t failures, std::int64_t
   options.validate();
   if (trials < 0) fail_constraint("", "trials", static_cast<double>(trials), "must be >= 0");
   if (failures < 0 || failures > trials)
-    throw InputError("failures", fmt::format("{} failures out of {} trials: must lie in [0, trials]", failures, trials));
+    fail_constraint("", "failures", std::to_string(failures), fmt::format("must lie in [0, trials = {}]", trials));
   FailureProbability r;
   r.failures = failures;
   r.trials = trials;

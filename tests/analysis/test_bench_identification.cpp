@@ -229,7 +229,7 @@ TEST_CASE("robust sigma is 1.4826 MAD, and options name the bad one", "[bench_id
   const BenchData d = generate_bench_data(load_preset("bantam"), {});
   BenchIdentificationOptions o;
   o.level = 1.0;
-  CHECK_THROWS_WITH(identify_bench(d, o), Catch::Contains("--level"));
+  CHECK_THROWS_WITH(identify_bench(d, o), Catch::Contains("level = "));
 }
 
 TEST_CASE("bench data of another law are rejected by the runs of their residuals", "[bench_identification]") {

@@ -246,7 +246,7 @@ TEST_CASE("flight options and logs that do not fit are input errors", "[flight_i
   FlightIdentificationOptions o;
   o.level = 0.0;
   log.x = Eigen::MatrixXd::Zero(3, s.n());
-  CHECK_THROWS_WITH(identify_flight(s, log, o), Catch::Contains("--level"));
+  CHECK_THROWS_WITH(identify_flight(s, log, o), Catch::Contains("level = "));
 }
 
 TEST_CASE("samples far apart are refused before any work, naming the line", "[flight_identification]") {

@@ -468,6 +468,8 @@ TEST_CASE("invalid options name the field", "[analysis][optimize]") {
       FAIL("accepted " << key);
     } catch (const InputError& e) {
       CHECK(std::string(e.what()).find(key) != std::string::npos);
+      // An option of the call (no dot) is kept apart, for the command line to name its flag.
+      if (key.find('.') == std::string::npos) CHECK(e.option_name() == key);
     }
   };
   GainOptimizationOptions o = gain_optimization_options(c.run);
@@ -480,7 +482,7 @@ TEST_CASE("invalid options name the field", "[analysis][optimize]") {
   o = gain_optimization_options(c.run);
   o.global = GlobalAlgorithm::None;
   o.local = LocalAlgorithm::None;
-  rejected(o, "--algorithm");
+  rejected(o, "algorithm");
   o = gain_optimization_options(c.run);
   o.problem.validate_seed = o.problem.train_seed;
   rejected(o, "optimize.validate_seed");

@@ -22,7 +22,7 @@ sjacert_cli_test(toml_inline_beyond_64_bits CODE 2 ARGS simulate --preset bantam
   STDERR "inline_beyond_64_bits.toml:2: reference.input.amplitude: 99999999999999999999 is outside")
 # Derived values are checked finite: beta = margin x beta_required, the scaled k_s.
 sjacert_cli_test(beta_margin_overflow CODE 2 ARGS region --beta-margin 1e308 --ks-scale 1:1:1 --no-basin
-  STDERR "--beta-margin: 1e\\+308 x beta_required .* = inf is not a finite gain")
+  STDERR "--beta-margin = 1e\\+308: times beta_required .* is inf, not a finite gain")
 sjacert_cli_test(ks_scale_overflow CODE 2 ARGS region --ks-scale 1:1e308:2 --no-basin
   STDERR "--ks-scale 1:1e308:2: the last scale b = 1e\\+308 times k_s .* is not a finite number")
 # The printed replay repeats the deviation to the last digit (it was rounded to 6).
@@ -122,8 +122,8 @@ sjacert_cli_test(init_one_state CODE 0 ARGS init --states 1 --arrays 1 STDOUT "P
 sjacert_cli_test(init_three_by_four CODE 0 ARGS init --states 3 --arrays 4
   STDOUT "B = \\[\\[1.0, 0.0, 0.0, 1.0\\],")
 sjacert_cli_test(init_fewer_arrays_than_states CODE 2 ARGS init --states 3 --arrays 2
-  STDERR "--arrays: 2: must lie in \\[--states = 3, 64\\]")
-sjacert_cli_test(init_zero_states CODE 2 ARGS init --states 0 --arrays 2 STDERR "--states: 0")
+  STDERR "--arrays = 2: must lie in \\[states = 3, 64\\]")
+sjacert_cli_test(init_zero_states CODE 2 ARGS init --states 0 --arrays 2 STDERR "--states = 0: must lie in \\[1, 64\\]")
 sjacert_cli_test(settings_table CODE 0 ARGS show-config --settings-table
   STDOUT "\\| `simulation.step` \\| number \\| 0.001 \\| > 0 \\| s \\|")
 

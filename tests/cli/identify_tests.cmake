@@ -24,7 +24,7 @@ sjacert_bench_csv(bench_short.csv "array,v,u\n${_short}")
 sjacert_cli_test(bench_data_out CODE 0 ARGS bench-data --seed 4 --outliers 0.1 --points 30 --out ${O}/bench_ok.csv
   STDOUT "6 arrays x 30 samples" HAS_FILES bench_ok.csv)
 set_tests_properties(cli.bench_data_out PROPERTIES FIXTURES_SETUP bench_csv)
-sjacert_cli_test(bench_data_bad_points CODE 2 ARGS bench-data --points 2 --out ${O}/bench_bad.csv STDERR "--points: 2 must be at least 3")
+sjacert_cli_test(bench_data_bad_points CODE 2 ARGS bench-data --points 2 --out ${O}/bench_bad.csv STDERR "--points = 2: must be at least 3")
 sjacert_cli_test(bench_data_bad_outliers CODE 2 ARGS bench-data --outliers 1.5 --out ${O}/bench_bad.csv STDERR "--outliers")
 sjacert_cli_test(bench_data_no_out CODE 2 ARGS bench-data STDERR "--out")
 
@@ -47,7 +47,7 @@ sjacert_cli_test(identify_missing_file CODE 2 ARGS identify --bench ${D}/nope.cs
 sjacert_cli_test(identify_bad_loss CODE 2 ARGS identify --bench ${D}/bench_one_voltage.csv --loss nope
   STDERR "--loss: unknown loss 'nope' \\(expected none, huber or cauchy\\)")
 sjacert_cli_test(identify_bad_level CODE 2 ARGS identify --bench ${D}/bench_one_voltage.csv --level 1.5
-  STDERR "--level: 1.5 must lie strictly between 0 and 1")
+  STDERR "--level = 1.5: must lie strictly between 0 and 1")
 sjacert_cli_test(identify_scale_without_loss CODE 2 ARGS identify --bench ${D}/bench_one_voltage.csv --loss-scale 0.1
   STDERR "--loss-scale: needs --loss huber or --loss cauchy")
 sjacert_cli_test(identify_loss_on_flight CODE 2 ARGS identify --flight ${D}/nope.csv --loss huber STDERR "--loss: only for --bench")

@@ -48,7 +48,7 @@ sjacert_cli_test(target_pfail_demonstrated CODE 0 ARGS montecarlo --target-pfail
   STDOUT "\"status\": \"demonstrated\"")
 sjacert_cli_test(target_pfail_failure_found CODE 1 ARGS montecarlo --config ${D}/paper_sign.toml --target-pfail 0.2
   STDOUT "target failure probability: not demonstrated")
-sjacert_cli_test(target_pfail_too_many_cases CODE 2 ARGS montecarlo --target-pfail 1e-9 STDERR "--target-pfail: .* needs about")
+sjacert_cli_test(target_pfail_too_many_cases CODE 2 ARGS montecarlo --target-pfail 1e-9 STDERR "--target-pfail = 1e-09: .* needs about")
 sjacert_cli_test(target_pfail_not_with_cases CODE 2 ARGS montecarlo --target-pfail 0.1 --cases 5
   STDERR "--cases: not with --target-pfail")
 sjacert_cli_test(confidence_needs_target CODE 2 ARGS montecarlo --confidence 0.9 STDERR "--confidence: needs --target-pfail")

@@ -13,34 +13,14 @@
 #include "model/scenario_io.hpp"
 #include "model/scenario_template.hpp"
 #include "model/settings.hpp"
+#include "support/setting_layers.hpp"
 
 #include <Eigen/SVD>
 
 using namespace sjacert;
+using namespace sjacert::testing;
 
 namespace {
-
-/// The smallest scenario the reader accepts: n = m = 1, only the required keys.
-const std::string kMinimal = R"(
-[plant]
-A = [[-1.0]]
-B = [[1.0]]
-[sja]
-theta1_hat = [30.0]
-theta2_hat = [15.0]
-[reference]
-A_m = [[-2.0]]
-B_m = [1.0]
-[gust]
-U_ds = 1.0
-H = 10.0
-V0 = 20.0
-direction = [1.0]
-[gains]
-k_s = [1.0]
-beta = [1.0]
-gamma = 1.0
-)";
 
 /// Every leaf key of a TOML table, dotted ("reference.input.kind").
 void leaves(const toml::table& t, const std::string& prefix, std::set<std::string>& out) {
@@ -64,41 +44,6 @@ bool same(const toml::node& a, const toml::node& b) {
     return true;
   }
   return false;
-}
-
-/// A layer that sets `key` to the TOML literal `value` (a dotted key under its table).
-std::string layer(const std::string& key, const std::string& value) {
-  const auto dot = key.find('.');
-  return fmt::format("[{}]\n{} = {}\n", key.substr(0, dot), key.substr(dot + 1), value);
-}
-
-/// The error message of parsing the minimal scenario with `extra` on top, or "" when accepted.
-std::string parse_error(const std::string& extra) {
-  try {
-    parse_configuration({{kMinimal, "minimal.toml"}, {extra, "extra.toml"}});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool numeric(const SettingDescription& s) {
-  return s.type == SettingType::Number || s.type == SettingType::Integer || s.type == SettingType::Vector ||
-         s.type == SettingType::VectorOrNumber;
-}
-
-/// A TOML literal of the setting's type holding `v` (a one-entry array for a vector: n = m = 1).
-std::string literal(const SettingDescription& s, const std::string& v) {
-  return s.type == SettingType::Vector || s.type == SettingType::VectorOrNumber ? "[" + v + "]" : v;
-}
-
-std::string number_literal(const SettingDescription& s, double v) {
-  if (s.type == SettingType::Integer) {
-    if (v >= 9.2e18) return "9223372036854775808";
-    return fmt::format("{}", static_cast<long long>(v));
-  }
-  return fmt::format("{:.17g}", v).find_first_of(".e") == std::string::npos ? fmt::format("{:.17g}.0", v)
-                                                                            : fmt::format("{:.17g}", v);
 }
 
 }  // namespace
@@ -132,7 +77,7 @@ TEST_CASE("every described key is one the reader knows", "[settings]") {
 }
 
 TEST_CASE("every literal default is the one the reader fills in", "[settings]") {
-  const Configuration c = parse_configuration(kMinimal, "minimal.toml");
+  const Configuration c = parse_configuration(kMinimalScenario, "minimal.toml");
   const toml::table written = toml::parse(configuration_to_toml(c));
   int compared = 0;
   for (const SettingDescription& s : settings()) {

@@ -1,0 +1,85 @@
+// The options structures' own validation: the defaults pass, and each field given a value outside
+// its range is refused by an InputError that names that field (InputError::option_name), which is
+// what the command line turns into the flag's name.
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "analysis/box/envelope_sweep.hpp"
+#include "analysis/box/p_star.hpp"
+#include "analysis/identification/bench_data_generator.hpp"
+#include "analysis/identification/bench_identification.hpp"
+#include "model/input_error.hpp"
+
+using namespace sjacert;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// `field` refused when `spoil` is applied to the defaults, named by its own name.
+template <class Options>
+void refused(const std::string& field, const std::function<void(Options&)>& spoil) {
+  Options o;
+  spoil(o);
+  INFO(field);
+  try {
+    o.validate();
+    FAIL("accepted");
+  } catch (const InputError& e) {
+    CHECK(e.option_name() == field);
+    CHECK(std::string(e.what()).rfind(field + " = ", 0) == 0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the defaults of the options pass their own validation", "[options]") {
+  CHECK_NOTHROW(BenchDataOptions{}.validate());
+  CHECK_NOTHROW(BenchIdentificationOptions{}.validate());
+  CHECK_NOTHROW(PStarOptions{}.validate());
+  CHECK_NOTHROW(EnvelopeOptions{}.validate());
+}
+
+TEST_CASE("a field out of its range is refused naming the field", "[options]") {
+  using B = BenchDataOptions;
+  refused<B>("points", [](B& o) { o.points = kMinBenchSamples - 1; });
+  for (double bad : {-1e-300, -1.0, kNaN, kInf}) {
+    refused<B>("noise", [bad](B& o) { o.noise = bad; });
+    refused<B>("voltage_noise", [bad](B& o) { o.voltage_noise = bad; });
+  }
+  for (double bad : {-0.1, 1.0, 2.0, kNaN}) refused<B>("outlier_fraction", [bad](B& o) { o.outlier_fraction = bad; });
+  refused<B>("outlier_offset", [](B& o) { o.outlier_offset = kInf; });
+
+  using I = BenchIdentificationOptions;
+  for (double bad : {0.0, 1.0, -0.5, kNaN}) refused<I>("level", [bad](I& o) { o.level = bad; });
+  refused<I>("loss_scale", [](I& o) { o.loss_scale = -1.0; });
+  refused<I>("variance_ratio", [](I& o) { o.variance_ratio = kInf; });
+  refused<I>("outlier_weight", [](I& o) { o.outlier_weight = 0.0; });
+  refused<I>("runs_level", [](I& o) { o.runs_level = 1.0; });
+
+  using P = PStarOptions;
+  refused<P>("max_deviation", [](P& o) { o.max_deviation = -0.1; });
+  for (double bad : {0.0, -1e-4, kNaN, kInf}) refused<P>("tolerance", [bad](P& o) { o.tolerance = bad; });
+  refused<P>("max_boxes", [](P& o) { o.max_boxes = 0; });
+
+  using E = EnvelopeOptions;
+  refused<E>("steps", [](E& o) { o.steps = 0; });
+  refused<E>("samples", [](E& o) { o.samples = -1; });
+  refused<E>("max_deviation", [](E& o) { o.max_deviation = kNaN; });
+  refused<E>("threads", [](E& o) { o.threads = -1; });
+  refused<E>("simulation_cases", [](E& o) {
+    o.simulate = true;
+    o.simulation_cases = 0;
+  });
+  refused<E>("tolerance", [](E& o) { o.p_star.tolerance = 0.0; });
+  // Without simulations their count is not used, and not checked.
+  E e;
+  e.simulate = false;
+  e.simulation_cases = 0;
+  CHECK_NOTHROW(e.validate());
+}
