@@ -25,22 +25,6 @@ const SettingDescription& described(std::string_view key) {
   return *s;
 }
 
-/// The integers of a range: [lo_i, hi_i].
-std::pair<std::int64_t, std::int64_t> integer_bounds(const SettingRange& r) {
-  constexpr auto kMin = std::numeric_limits<std::int64_t>::min(), kMax = std::numeric_limits<std::int64_t>::max();
-  std::int64_t lo = kMin, hi = kMax;
-  if (r.lo > -std::numeric_limits<double>::infinity()) {
-    const double c = std::ceil(r.lo);
-    lo = static_cast<std::int64_t>(c) + (r.lo_open && c == r.lo ? 1 : 0);
-  }
-  // 2^63 − 1 is not a double: a bound at 9.22e18 is the largest integer.
-  if (r.hi < 9.2e18) {
-    const double f = std::floor(r.hi);
-    hi = static_cast<std::int64_t>(f) - (r.hi_open && f == r.hi ? 1 : 0);
-  }
-  return {lo, hi};
-}
-
 std::string integer_text(std::int64_t v) {
   return v == std::numeric_limits<std::int64_t>::max() ? "2^63-1" : std::to_string(v);
 }
@@ -58,7 +42,7 @@ CLI::Validator setting_check(std::string_view key) {
   const SettingRange r = s.range;
   const std::string name(s.key);
   if (s.type == SettingType::Integer) {
-    const auto [lo, hi] = integer_bounds(r);
+    const auto [lo, hi] = r.integer_bounds();
     const std::string range = fmt::format("[{}, {}]", integer_text(lo), integer_text(hi));
     const CLI::Validator base = integer_in(lo, hi, range);
     return CLI::Validator(

@@ -14,6 +14,7 @@
 
 #include "model/input_error.hpp"
 #include "model/scenario_io.hpp"
+#include "model/settings.hpp"
 #include "model/scenario_validation.hpp"
 #include "model/toml_reader.hpp"
 #include "model/validation.hpp"
@@ -118,6 +119,13 @@ Scenario read_scenario(const TomlReader& r) {
 }
 
 /// [optimize] (issue 9): every key optional, the defaults those of OptimizeSettings.
+/// An integer key read within the range of its description (model/settings.cpp), the one place
+/// that states it.
+std::int64_t described_integer(const TomlReader& r, const std::string& key, std::int64_t fallback) {
+  const auto [lo, hi] = integer_setting_bounds(key);
+  return r.integer(key, fallback, lo, hi);
+}
+
 OptimizeSettings read_optimize_settings(const TomlReader& r) {
   OptimizeSettings o;
   auto bounds = [&](const std::string& key, GainBounds b) {
@@ -143,10 +151,8 @@ OptimizeSettings read_optimize_settings(const TomlReader& r) {
     return r.number(key);
   };
   auto seed = [&](const std::string& key, std::uint64_t fallback) {
-    return static_cast<std::uint64_t>(
-        r.integer(key, static_cast<std::int64_t>(fallback), 0, std::numeric_limits<std::int64_t>::max()));
+    return static_cast<std::uint64_t>(described_integer(r, key, static_cast<std::int64_t>(fallback)));
   };
-  constexpr std::int64_t kMaxCases = MonteCarloSettings::kMaxCases;
   o.k_s = optional_bounds("optimize.k_s_bounds");
   o.beta = optional_bounds("optimize.beta_bounds");
   o.gamma = optional_bounds("optimize.gamma_bounds");
@@ -170,10 +176,10 @@ OptimizeSettings read_optimize_settings(const TomlReader& r) {
   o.beta_condition = r.enumeration("optimize.beta_condition", o.beta_condition);
   o.certificate_points = r.enumeration("optimize.certificate_points", o.certificate_points);
   o.min_p_star = optional_number("optimize.min_p_star");
-  o.train_cases = r.integer("optimize.train_cases", o.train_cases, 1, kMaxCases);
+  o.train_cases = described_integer(r, "optimize.train_cases", o.train_cases);
   o.train_seed = seed("optimize.train_seed", o.train_seed);
   o.train_deviation = optional_number("optimize.train_deviation");
-  o.validate_cases = r.integer("optimize.validate_cases", o.validate_cases, 1, kMaxCases);
+  o.validate_cases = described_integer(r, "optimize.validate_cases", o.validate_cases);
   o.validate_seed = seed("optimize.validate_seed", o.validate_seed);
   o.validate_deviation = optional_number("optimize.validate_deviation");
   return o;
@@ -190,12 +196,12 @@ RunSettings read_run_settings(const TomlReader& r) {
   sim.min_step = r.number("simulation.min_step", sim.min_step);
   sim.record_interval = r.number("simulation.record_interval", sim.record_interval);
   sim.divergence_bound = r.number("simulation.divergence_bound", sim.divergence_bound);
-  sim.max_steps = r.integer("simulation.max_steps", sim.max_steps, 1, std::numeric_limits<std::int64_t>::max());
+  sim.max_steps = described_integer(r, "simulation.max_steps", sim.max_steps);
 
   MonteCarloSettings& mc = run.montecarlo;
-  mc.cases = r.integer("montecarlo.cases", mc.cases, 1, MonteCarloSettings::kMaxCases);
+  mc.cases = described_integer(r, "montecarlo.cases", mc.cases);
   mc.seed = static_cast<std::uint64_t>(
-      r.integer("montecarlo.seed", static_cast<std::int64_t>(mc.seed), 0, std::numeric_limits<std::int64_t>::max()));
+      described_integer(r, "montecarlo.seed", static_cast<std::int64_t>(mc.seed)));
   mc.criterion.tail_fraction = r.number("montecarlo.tail_fraction", mc.criterion.tail_fraction);
   mc.criterion.tolerance = r.number("montecarlo.converged_tolerance", mc.criterion.tolerance);
 
@@ -206,14 +212,14 @@ RunSettings read_run_settings(const TomlReader& r) {
   } else {
     r.declare({"region.rho_f"});
   }
-  rg.directions = static_cast<int>(r.integer("region.directions", rg.directions, 1, 100'000));
+  rg.directions = static_cast<int>(described_integer(r, "region.directions", rg.directions));
   rg.seed = static_cast<std::uint64_t>(
-      r.integer("region.seed", static_cast<std::int64_t>(rg.seed), 0, std::numeric_limits<std::int64_t>::max()));
+      described_integer(r, "region.seed", static_cast<std::int64_t>(rg.seed)));
   rg.relative_tolerance = r.number("region.relative_tolerance", rg.relative_tolerance);
   rg.initial_radius = r.number("region.initial_radius", rg.initial_radius);
   rg.max_radius = r.number("region.max_radius", rg.max_radius);
-  rg.box_samples = static_cast<int>(r.integer("region.box_samples", rg.box_samples, 0, 100'000'000));
-  rg.max_run_steps = r.integer("region.max_run_steps", rg.max_run_steps, 1, std::numeric_limits<std::int64_t>::max());
+  rg.box_samples = static_cast<int>(described_integer(r, "region.box_samples", rg.box_samples));
+  rg.max_run_steps = described_integer(r, "region.max_run_steps", rg.max_run_steps);
   run.optimize = read_optimize_settings(r);
   return run;
 }

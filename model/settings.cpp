@@ -1,6 +1,7 @@
 #include "model/settings.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -144,6 +145,28 @@ std::string SettingRange::text() const {
   if (has_lo) return fmt::format("{} {}", lo_open ? ">" : ">=", bound_text(lo));
   if (has_hi) return fmt::format("{} {}", hi_open ? "<" : "<=", bound_text(hi));
   return "";
+}
+
+std::pair<std::int64_t, std::int64_t> SettingRange::integer_bounds() const {
+  constexpr auto kMin = std::numeric_limits<std::int64_t>::min(), kMax = std::numeric_limits<std::int64_t>::max();
+  std::int64_t first = kMin, second = kMax;
+  if (lo > -kInf) {
+    const double c = std::ceil(lo);
+    first = c <= -9.2e18 ? kMin : static_cast<std::int64_t>(c) + (lo_open && c == lo ? 1 : 0);
+  }
+  // 2^63 − 1 is not a double: a bound at 9.22e18 or above is the largest integer.
+  if (hi < 9.2e18) {
+    const double f = std::floor(hi);
+    second = static_cast<std::int64_t>(f) - (hi_open && f == hi ? 1 : 0);
+  }
+  return {first, second};
+}
+
+std::pair<std::int64_t, std::int64_t> integer_setting_bounds(std::string_view key) {
+  const SettingDescription* s = find_setting(key);
+  if (!s || s->type != SettingType::Integer)
+    throw std::logic_error(fmt::format("{} is not a described integer setting", key));
+  return s->range.integer_bounds();
 }
 
 std::span<const SettingDescription> settings() { return kSettings; }

@@ -9,10 +9,12 @@
 /// choice is one the reader accepts, and a value just outside every stated range is refused
 /// with a message that names the key.
 
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace sjacert {
 
@@ -38,6 +40,8 @@ struct SettingRange {
   bool lo_open = true, hi_open = true;
 
   bool bounded() const { return lo > -std::numeric_limits<double>::infinity() || hi < std::numeric_limits<double>::infinity(); }
+  /// The integers in the range, [first, second] (a bound beyond 64 bits: the int64 limit).
+  std::pair<std::int64_t, std::int64_t> integer_bounds() const;
   /// "> 0", ">= 1", "(0, 1]", "[0, 1)", or "" for any finite value.
   std::string text() const;
 };
@@ -60,6 +64,9 @@ std::span<const SettingDescription> settings();
 
 /// The description of `key`, or nullptr.
 const SettingDescription* find_setting(std::string_view key);
+/// The integers the described integer setting `key` may take (the reader reads it in these;
+/// throws std::logic_error for a key that is not a described integer).
+std::pair<std::int64_t, std::int64_t> integer_setting_bounds(std::string_view key);
 
 /// "number", "integer", "vector (m)", "matrix (n×m)", "one of \"rk4\", \"dp54\"", ...
 std::string type_text(const SettingDescription& s);
