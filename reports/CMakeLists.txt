@@ -30,6 +30,7 @@ sjacert_library(reports FOLDER reports
     shard_file.cpp
     certificate.cpp
     certificate_verify.cpp
+    sampled_fields.cpp
     review_report.cpp
     review_html_format.cpp
     review_html_sections.cpp
@@ -39,6 +40,7 @@ sjacert_library(reports FOLDER reports
     identification_report.cpp
   INTERNAL_HEADERS
     number_format.hpp
+    sampled_fields.hpp
     plot_labels.hpp
     review_html_parts.hpp)
 target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

@@ -276,6 +276,19 @@ json bottom_line_json(const BottomLine& b) {
                       {"not_covered", b.counts.not_covered}}}};
 }
 
+json certificate_sampled_fields() {
+  return {{"/results/point", certification_sampled_fields().to_json()},
+          {"/results/box", certify_sampled_fields().to_json()},
+          {"/results/envelope", envelope_sampled_fields().to_json()},
+          {"/results/design", design_sampled_fields().to_json()},
+          {"/results/monte_carlo", monte_carlo_sampled_fields().to_json()},
+          {"/results/region", region_sampled_fields().to_json()},
+          {"/results/optimization", gain_optimization_sampled_fields().to_json()},
+          {"/results/robustness/falsification", falsify_sampled_fields().to_json()},
+          {"/results/robustness/margins", margins_sampled_fields().to_json()},
+          {"/results/robustness/sampled_data", robustness_sampled_fields().to_json()}};
+}
+
 json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance) {
   const Scenario& s = r.configuration.scenario;
   const std::string toml = review_scenario_toml(r.configuration);
@@ -382,7 +395,8 @@ json certificate_json(const ReviewResult& r, const ReviewProvenance& provenance)
                            {"processes", provenance.processes},
                            {"stage_threads", stage_threads},
                            {"run_times", run_times}}},
-          {"verification", {{"exact", "every string, boolean, integer and null, every verdict and count, and every "
+          {"verification", {{"sampled", certificate_sampled_fields()},
+                            {"exact", "every string, boolean, integer and null, every verdict and count, and every "
                                       "floating-point number not listed under 'tolerance', bit for bit"},
                             {"tolerance", fmt::format("relative {:g}: floating-point numbers of sampled quantities "
                                                       "(Monte Carlo, simulations, the zeta-based beta bound and what "

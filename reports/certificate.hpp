@@ -26,7 +26,12 @@
 ///    seeds, the scenario's SHA-256), and every other floating-point number (S, T, the margins,
 ///    ε, the (46) and W tests — in the region block too —, the interval-verified bounds, p*, the
 ///    orderings and allocations, the region's scales and exact scaling windows).
-/// A field that one document has and the other lacks is a difference, wherever it is.  No
+/// Which numbers are sampled is stated by each block's producer (reports/sampled_fields.hpp;
+/// certificate_sampled_fields), carried at /verification/sampled, and decided by the recomputed
+/// certificate's statements; an object whose own "guarantee" begins with "sampled" is sampled
+/// wherever it is.
+/// A field that one document has and the other lacks is a difference, wherever it is (except
+/// /verification/sampled in a certificate written before it was carried).  No
 /// compared field depends on the machine (a message never states the thread count), so a
 /// certificate verifies on another core count and under `mpirun`.  On the build that wrote a
 /// certificate every number reproduces bit for bit (every stage is seeded and independent of
@@ -88,6 +93,13 @@ std::string review_falsify_replay(const std::string& source);
 
 /// The certificate (see the README for every field).
 nlohmann::json certificate_json(const ReviewResult& review, const ReviewProvenance& provenance);
+
+/// Every block's statement of its sampled numbers (reports/sampled_fields.hpp), by the block's
+/// JSON pointer: what the certificate carries at /verification/sampled, from each block's producer
+/// (region_sampled_fields beside region_json, ...).  verify_certificate compares by the
+/// recomputed certificate's; a recorded certificate that carries them must carry the same (they
+/// are compared like any other field), one written before they were carried may lack them.
+nlohmann::json certificate_sampled_fields();
 
 /// What a certificate says must be recomputed: the embedded configuration and the depth.
 /// Throws InputError naming `source` and the key for a document that is not a certificate

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -11,12 +12,16 @@
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "model/sha256.hpp"
+#include "reports/sampled_fields.hpp"
 
 namespace sjacert {
 
 namespace {
 
 using nlohmann::json;
+
+/// Where the certificate carries its blocks' statements of their sampled numbers.
+constexpr const char* kSampledFieldsPointer = "/verification/sampled";
 
 // --- comparison ---------------------------------------------------------------------------
 
@@ -36,53 +41,6 @@ std::string escape_pointer_token(const std::string& key) {
   return out;
 }
 
-bool guarantee_is_sampled(const json& object) {
-  if (!object.is_object()) return false;
-  const auto g = object.find("guarantee");
-  return g != object.end() && g->is_string() && g->get<std::string>().rfind("sampled", 0) == 0;
-}
-
-bool enters_sampled(const std::string& key, const json& child) {
-  // Subtrees of sampled quantities (see the header): the Monte Carlo study and the other
-  // simulations, the β bound (it rests on the ζ bounds) and the envelope's sampled fractions.
-  static const std::set<std::string> kSampledKeys = {
-      "monte_carlo", "simulation", "validation", "failure_probability", "sampled", "beta",
-      "beta_corners", "beta_verified", "p_star_beta", "p_star_beta_detail", "p_star_certificate",
-      "p_star_certificate_detail"};
-  if (kSampledKeys.count(key)) return true;
-  if (!child.is_object()) return false;
-  if (guarantee_is_sampled(child)) return true;
-  for (const char* k : {"quantity", "name"}) {
-    const auto q = child.find(k);
-    if (q != child.end() && q->is_string() && (q->get<std::string>() == "beta_required" || q->get<std::string>() == "beta"))
-      return true;
-  }
-  return false;
-}
-
-/// Path-dependent sampled subtrees.  Optimization: every number there is a simulated cost or a
-/// minimiser of one.  Region: the numbers that rest on ζ (β_required), on the rigorous signal
-/// bound of the guard (the sine reference and the gust go through the C library), or on the
-/// basin simulations; S, T, ε, ρ2, the (46) and W margins, the scales and the exact scaling
-/// windows stay bit for bit.
-bool enters_sampled_at(const std::string& pointer, const std::string& key) {
-  static const std::set<std::string> kRegionSampledKeys = {
-      "beta_required", "beta_required_box_max", "zeta_Nd1", "zeta_dNd1", "guard_level", "guard", "origin_level",
-      "certified_radius", "certified_radius_W", "radius", "level", "lyapunov_level", "lyapunov_radius",
-      "standard_radius", "boundary_point", "box", "basin", "basin_min", "basin_worst", "basin_worst_min",
-      "best_basin_min", "peak_u", "clipped_time"};
-  if (pointer.rfind("/results/optimization/", 0) == 0) return true;
-  // The falsification: every number is a simulated measure, a point a search chose or the
-  // worst case's simulation.  The margins: those read off the frequency response (on a grid
-  // log-spaced through the C library's exp); λ and the eigenvalues' abscissa stay bit for bit.
-  static const std::set<std::string> kMarginsSampledKeys = {"channels", "worst", "disk_margin"};
-  if (pointer.rfind("/results/robustness/falsification/", 0) == 0) return true;
-  // The sampled-data search: simulated cases decide every probe.
-  if (pointer.rfind("/results/robustness/sampled_data/", 0) == 0) return true;
-  if (pointer.rfind("/results/robustness/margins/", 0) == 0 && kMarginsSampledKeys.count(key) > 0) return true;
-  return pointer.rfind("/results/region/", 0) == 0 && kRegionSampledKeys.count(key) > 0;
-}
-
 /// The keys of two objects, each once, in order.
 std::set<std::string> union_keys(const json& a, const json& b) {
   std::set<std::string> keys;
@@ -94,6 +52,9 @@ std::set<std::string> union_keys(const json& a, const json& b) {
 struct Comparer {
   const VerificationOptions& options;
   VerificationResult& result;
+  /// The blocks' statements of their sampled numbers (/verification/sampled of the recomputed
+  /// certificate: this build's producers), by JSON pointer.
+  std::map<std::string, SampledFields> blocks;
 
   void differ(const std::string& pointer, FieldRule rule, const json* a, const json* b) {
     result.differences.push_back({pointer, rule, a ? shorten(*a) : "(missing)", b ? shorten(*b) : "(missing)"});
@@ -124,17 +85,24 @@ struct Comparer {
     if (!same_kind) differ(pointer, FieldRule::Reported, &a, &b);
   }
 
-  void walk(const std::string& pointer, const json& a, const json& b, bool sampled) {
+  /// `block`: the statement of the innermost block around `pointer` (nullptr outside blocks).
+  void walk(const std::string& pointer, const json& a, const json& b, bool sampled, const SampledFields* block) {
     if (pointer == "/environment") return same_shape(pointer, a, b);
     if (a.is_object() && b.is_object()) {
       for (const std::string& k : union_keys(a, b)) {
         const std::string child = pointer + "/" + escape_pointer_token(k);
         const auto ia = a.find(k), ib = b.find(k);
+        // A certificate written before the blocks stated their sampled numbers lacks them.
+        if (child == kSampledFieldsPointer && ia == a.end()) continue;
         if (ia == a.end() || ib == b.end()) {
           differ(child, FieldRule::Exact, ia == a.end() ? nullptr : &*ia, ib == b.end() ? nullptr : &*ib);
           continue;
         }
-        walk(child, *ia, *ib, sampled || enters_sampled(k, *ia) || enters_sampled_at(child, k));
+        const auto own = blocks.find(child);
+        const SampledFields* inner = own != blocks.end() ? &own->second : block;
+        walk(child, *ia, *ib,
+             sampled || states_sampled(*ia) || (block && block->marks(k, *ia)) || (inner && inner != block && inner->whole),
+             inner);
       }
       return;
     }
@@ -144,7 +112,8 @@ struct Comparer {
         return;
       }
       for (std::size_t i = 0; i < a.size(); ++i)
-        walk(pointer + "/" + std::to_string(i), a[i], b[i], sampled || enters_sampled("", a[i]));
+        walk(pointer + "/" + std::to_string(i), a[i], b[i],
+             sampled || states_sampled(a[i]) || (block && block->marks("", a[i])), block);
       return;
     }
     const FieldRule rule = field_rule(pointer, sampled, a);
@@ -248,7 +217,11 @@ VerificationResult verify_certificate(const json& recorded, const json& recomput
       result.differences.push_back({"/scenario/sha256", FieldRule::Exact, json(stated).dump(),
                                     json(actual).dump() + " (the SHA-256 of the embedded scenario text)"});
   }
-  Comparer{options, result}.walk("", recorded, recomputed, false);
+  Comparer comparer{options, result, {}};
+  const json::json_pointer at(kSampledFieldsPointer);
+  if (recomputed.contains(at) && recomputed.at(at).is_object())
+    for (const auto& [pointer, fields] : recomputed.at(at).items()) comparer.blocks[pointer] = SampledFields::from_json(fields);
+  comparer.walk("", recorded, recomputed, false, nullptr);
   // One entry per field (the SHA-256 check and the walk may both name /scenario/sha256).
   std::set<std::string> seen;
   std::erase_if(result.differences, [&](const FieldDifference& d) { return !seen.insert(d.field).second; });

@@ -273,4 +273,6 @@ std::string certification_text(const Scenario& sc, const CertificationResult& r)
   return o;
 }
 
+SampledFields certification_sampled_fields() { return {false, {"beta"}, {}}; }
+
 }  // namespace sjacert

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/sampled_fields.hpp"
+
 #include "analysis/certificate/certification.hpp"
 #include "model/scenario.hpp"
 
@@ -28,6 +30,8 @@ std::string zeta_guarantee(const CertificationResult& result, const ZetaBound& z
 std::string_view point_verdict(const CertificationResult& result);
 
 nlohmann::json certification_json(const Scenario& scenario, const CertificationResult& result);
+/// Sampled in certification_json: the β bound (33), which rests on ζ's time samples.
+SampledFields certification_sampled_fields();
 
 /// Readable report: matrices, then each condition with value, pass/fail, margin, guarantee.
 std::string certification_text(const Scenario& scenario, const CertificationResult& result);

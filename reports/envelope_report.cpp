@@ -499,4 +499,16 @@ std::string design_text(const Scenario& s, const DesignResult& r) {
   return out;
 }
 
+SampledFields certify_sampled_fields() {
+  return {false, {"beta", "p_star_beta", "p_star_beta_detail", "p_star_certificate", "p_star_certificate_detail"},
+          {"beta_required", "beta"}};
+}
+
+SampledFields envelope_sampled_fields() {
+  return {false, {"sampled", "simulation", "beta_corners", "beta_verified", "p_star_beta", "p_star_beta_detail"},
+          {"beta_required", "beta"}};
+}
+
+SampledFields design_sampled_fields() { return {false, {"validation", "monte_carlo"}, {}}; }
+
 }  // namespace sjacert

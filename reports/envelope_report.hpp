@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/sampled_fields.hpp"
+
 #include "analysis/box/certify_box.hpp"
 #include "analysis/box/design.hpp"
 #include "analysis/box/envelope.hpp"
@@ -30,9 +32,15 @@ std::string_view box_verdict(const BoxAnalysis& box);
 std::string box_verdict_line(const BoxAnalysis& box);
 
 nlohmann::json certify_json(const Scenario& scenario, const CertifyReport& report);
+/// Sampled in certify_json: the β bound and what rests on it (p*_β, p*_cert and their
+/// details, the β conditions).
+SampledFields certify_sampled_fields();
 std::string certify_text(const Scenario& scenario, const CertifyReport& report);
 
 nlohmann::json envelope_json(const Scenario& scenario, const EnvelopeResult& result);
+/// Sampled in envelope_json: the sampled fractions, the simulations and the β worst cases and
+/// p*_β.
+SampledFields envelope_sampled_fields();
 std::string envelope_text(const Scenario& scenario, const EnvelopeResult& result);
 /// (file name, SVG) pairs: worst ε vs p, β_required vs p, fractions vs p; p* and the preset's
 /// box marked.
@@ -42,6 +50,8 @@ std::vector<std::pair<std::string, std::string>> envelope_figures(const Scenario
 std::string envelope_csv(const EnvelopeResult& result);
 
 nlohmann::json design_json(const Scenario& scenario, const DesignResult& result);
+/// Sampled in design_json: the Monte Carlo validation.
+SampledFields design_sampled_fields();
 std::string design_text(const Scenario& scenario, const DesignResult& result);
 
 /// JSON of one p* result and of one worst case (shared by the three reports).

@@ -96,4 +96,6 @@ std::string falsify_text(const Scenario& searched, const FalsifyOptions& o, cons
   return out;
 }
 
+SampledFields falsify_sampled_fields() { return {true, {}, {}}; }
+
 }  // namespace sjacert

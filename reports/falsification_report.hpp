@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/sampled_fields.hpp"
+
 #include "analysis/optimization/falsification.hpp"
 #include "model/scenario.hpp"
 
@@ -20,6 +22,9 @@ std::string falsify_worst_layer(const Scenario& searched, const FalsifyResult& r
 /// and --config of the layer).
 nlohmann::json falsify_json(const Scenario& searched, const FalsifyOptions& options, const FalsifyResult& result,
                             std::string_view replay);
+/// Sampled in falsify_json: all of it (every number is a simulated measure, a point a search
+/// chose or the worst case's simulation).
+SampledFields falsify_sampled_fields();
 std::string falsify_text(const Scenario& searched, const FalsifyOptions& options, const FalsifyResult& result,
                          std::string_view replay);
 

@@ -452,4 +452,6 @@ std::vector<std::pair<std::string, std::string>> gain_optimization_figures(const
   return figs;
 }
 
+SampledFields gain_optimization_sampled_fields() { return {true, {}, {}}; }
+
 }  // namespace sjacert

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/sampled_fields.hpp"
+
 #include "analysis/optimization/gain_optimization.hpp"
 #include "model/scenario.hpp"
 
@@ -20,6 +22,9 @@ namespace sjacert {
 std::string gain_optimization_text(const Scenario& scenario, const GainOptimizationResult& result);
 
 nlohmann::json gain_optimization_json(const Scenario& scenario, const GainOptimizationResult& result);
+/// Sampled in gain_optimization_json: all of it (every number is a simulated cost or a minimiser
+/// of one).
+SampledFields gain_optimization_sampled_fields();
 
 /// `[gains] k_s, beta, gamma` (and `[controller] epsilon_sat, allocation` when searched) with
 /// the shortest decimals that read back to the same doubles, and comment lines saying where

@@ -82,4 +82,6 @@ std::string margins_text(const Scenario& s, const LoopMarginsResult& r) {
   return out;
 }
 
+SampledFields margins_sampled_fields() { return {false, {"channels", "worst", "disk_margin"}, {}}; }
+
 }  // namespace sjacert

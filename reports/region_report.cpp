@@ -431,4 +431,13 @@ std::vector<std::pair<std::string, std::string>> region_figures(const Scenario& 
   return figs;
 }
 
+SampledFields region_sampled_fields() {
+  return {false,
+          {"beta", "beta_required", "beta_required_box_max", "zeta_Nd1", "zeta_dNd1", "guard_level", "guard",
+           "origin_level", "certified_radius", "certified_radius_W", "radius", "level", "lyapunov_level",
+           "lyapunov_radius", "standard_radius", "boundary_point", "box", "basin", "basin_min", "basin_worst",
+           "basin_worst_min", "best_basin_min", "peak_u", "clipped_time"},
+          {}};
+}
+
 }  // namespace sjacert

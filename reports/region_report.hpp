@@ -12,12 +12,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/sampled_fields.hpp"
+
 #include "analysis/region/region_sweep.hpp"
 #include "model/scenario.hpp"
 
 namespace sjacert {
 
 nlohmann::json region_json(const Scenario& scenario, const RegionSweepResult& result);
+/// Sampled in region_json: what rests on ζ (β_required and the margin's β), on the guard's
+/// signal bound (the sine reference and the gust go through the C library) or on the basin
+/// simulations; S, T, ε, ρ2, the (46) and W margins, the scales and the exact scaling windows
+/// are reproduced bit for bit.
+SampledFields region_sampled_fields();
 std::string region_text(const Scenario& scenario, const RegionSweepResult& result);
 /// One row per scale.
 std::string region_csv(const RegionSweepResult& result);

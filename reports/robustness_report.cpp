@@ -72,4 +72,6 @@ std::string robustness_text(const Scenario& sc, const SampledRobustnessResult& r
   return out;
 }
 
+SampledFields robustness_sampled_fields() { return {true, {}, {}}; }
+
 }  // namespace sjacert

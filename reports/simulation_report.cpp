@@ -312,4 +312,6 @@ std::string monte_carlo_cases_csv(const MonteCarloResult& r) {
   return out;
 }
 
+SampledFields monte_carlo_sampled_fields() { return {true, {}, {}}; }
+
 }  // namespace sjacert

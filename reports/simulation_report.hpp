@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/sampled_fields.hpp"
+
 #include "analysis/simulation/failure_probability.hpp"
 #include "analysis/simulation/failure_demonstration.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
@@ -21,6 +23,8 @@ nlohmann::json simulation_json(const Scenario& scenario, const SimulationResult&
 std::string simulation_text(const Scenario& scenario, const SimulationResult& result);
 
 nlohmann::json monte_carlo_json(const Scenario& scenario, const MonteCarloResult& result);
+/// Sampled in monte_carlo_json: all of it.
+SampledFields monte_carlo_sampled_fields();
 /// monte_carlo_json without "cases", and one case's entry of "cases".
 nlohmann::json monte_carlo_summary_json(const Scenario& scenario, const MonteCarloResult& result);
 nlohmann::json monte_carlo_case_json(const Scenario& scenario, const MonteCarloResult& result, const MonteCarloCase& c);

@@ -7,6 +7,7 @@
 
 #include "model/input_error.hpp"
 #include "reports/certificate.hpp"
+#include "reports/sampled_fields.hpp"
 #include "reports/review_report.hpp"
 #include "model/scenario_io.hpp"
 #include "model/sha256.hpp"
@@ -52,7 +53,8 @@ json small_certificate() {
                            {"argv", json::array({"sjacert", "review", "--quick", "--threads", "2"})},
                            {"threads", 2},
                            {"processes", 1},
-                           {"run_times", {{"point", 0.5}}}}}};
+                           {"run_times", {{"point", 0.5}}}}},
+          {"verification", {{"sampled", certificate_sampled_fields()}}}};
 }
 
 bool names(const VerificationResult& v, const std::string& field) {
@@ -158,6 +160,60 @@ TEST_CASE("verification: a sampled number agrees within the relative tolerance",
   const VerificationResult c = verify_certificate(recorded, recomputed, options);
   REQUIRE(c.differences.size() == 1);
   CHECK(c.differences[0].rule == FieldRule::Exact);
+}
+
+TEST_CASE("verification: the blocks' statements of their sampled numbers decide, and are compared",
+          "[reports][certificate]") {
+  const VerificationOptions options;
+  const json recorded = small_certificate();
+  // A certificate written before the blocks stated their sampled numbers: the recomputed
+  // statements decide, and their absence is no difference.
+  json older = recorded;
+  older["verification"].erase("sampled");
+  json recomputed = recorded;
+  recomputed["results"]["monte_carlo"]["cases"][0]["rms_error"] = 1.0 + 0.5 * options.relative_tolerance;
+  const VerificationResult v = verify_certificate(older, recomputed, options);
+  CHECK(v.status == VerificationStatus::Reproduced);
+  CHECK(v.tolerance_fields == 1);
+  // A recorded certificate that calls the point block sampled does not loosen its comparison:
+  // the recomputed statements decide, and the recorded one is itself a difference.
+  json forged = recorded;
+  forged["verification"]["sampled"]["/results/point"] = "all";
+  json shifted = recorded;
+  shifted["results"]["point"]["dominance"]["epsilon"] = 0.25 * (1.0 + 0.5 * options.relative_tolerance);
+  const VerificationResult f = verify_certificate(forged, shifted, options);
+  CHECK(names(f, "/results/point/dominance/epsilon"));
+  CHECK(names(f, "/verification/sampled/~1results~1point"));
+  for (const FieldDifference& d : f.differences) CHECK(d.rule == FieldRule::Exact);
+  // Without any statement, nothing but an object's own sampled guarantee is sampled.
+  json bare = recorded;
+  bare["verification"].erase("sampled");
+  json bare_recomputed = bare;
+  bare_recomputed["results"]["monte_carlo"]["cases"][0]["rms_error"] = 1.0 + 0.5 * options.relative_tolerance;
+  CHECK(verify_certificate(bare, bare_recomputed, options).status == VerificationStatus::Differs);
+  bare["results"]["monte_carlo"]["guarantee"] = "sampled (20 cases, seed 1)";
+  bare_recomputed["results"]["monte_carlo"]["guarantee"] = "sampled (20 cases, seed 1)";
+  CHECK(verify_certificate(bare, bare_recomputed, options).status == VerificationStatus::Reproduced);
+}
+
+TEST_CASE("every block of a certificate states its sampled numbers, and every statement names a block",
+          "[reports][certificate]") {
+  const json statements = certificate_sampled_fields();
+  // The blocks a review writes under /results, the robustness stage's three among them.
+  for (const char* block : {"/results/point", "/results/box", "/results/envelope", "/results/design",
+                            "/results/monte_carlo", "/results/region", "/results/optimization",
+                            "/results/robustness/falsification", "/results/robustness/margins",
+                            "/results/robustness/sampled_data"}) {
+    INFO(block);
+    CHECK(statements.contains(block));
+  }
+  CHECK(statements.size() == 10);
+  for (const auto& [pointer, fields] : statements.items()) {
+    INFO(pointer);
+    const SampledFields f = SampledFields::from_json(fields);
+    CHECK(f.to_json() == fields);  // the statement reads back as written
+    CHECK((f.whole || !f.members.empty()));
+  }
 }
 
 TEST_CASE("verification: an edited scenario no longer matches its SHA-256", "[reports][certificate]") {
