@@ -211,10 +211,11 @@ sjacert_cli_test(montecarlo_too_many_cases_option CODE 2 ARGS montecarlo --cases
 # documented JSON keys of analyze (README, "JSON fields").
 set(G ${PROJECT_SOURCE_DIR}/tests/golden)
 function(sjacert_golden name)
-  cmake_parse_arguments(ARG "" "" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "ARGS;JSON_NULL" ${ARGN})
   add_test(NAME cli.golden_${name}
            COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:sjacert>" "-DCMD=${ARG_ARGS}" -DGOLDEN=${G}/${name}.txt
-                   -DACTUAL=${CMAKE_CURRENT_BINARY_DIR}/${name}.actual -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+                   "-DJSON_NULL=${ARG_JSON_NULL}" -DACTUAL=${CMAKE_CURRENT_BINARY_DIR}/${name}.actual
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
   set_tests_properties(cli.golden_${name} PROPERTIES LABELS cli TIMEOUT 300)
 endfunction()
 sjacert_golden(analyze_small ARGS analyze --config ${G}/small_2x4.toml)
@@ -243,6 +244,11 @@ sjacert_golden(robustness_small_json ARGS robustness --config ${G}/small_2x4.tom
 sjacert_golden(identify_small ARGS identify --bench ${G}/bench_small.csv)
 sjacert_golden(identify_small_json ARGS identify --bench ${G}/bench_small.csv --json)
 sjacert_golden(review_small ARGS review --config ${G}/small_2x4.toml --quick --skip identification)
+# The certificate, without what names the machine, the moment, the build and the checkout's path
+# (the embedded scenario names it, so its SHA-256 does).
+sjacert_golden(review_small_json ARGS review --config ${G}/small_2x4.toml --quick --skip identification --json
+  JSON_NULL environment sjacert reproduction.git_commit reproduction.sjacert_version reproduction.scenario_sha256
+  scenario.sha256)
 set(_analyze_keys
   decomposition.exists decomposition.minors decomposition.pivots decomposition.pivot_threshold
   decomposition.failed_minor decomposition.S decomposition.T decomposition.S_eigenvalues decomposition.residual
