@@ -249,6 +249,14 @@ sjacert_golden(review_small ARGS review --config ${G}/small_2x4.toml --quick --s
 sjacert_golden(review_small_json ARGS review --config ${G}/small_2x4.toml --quick --skip identification --json
   JSON_NULL environment sjacert reproduction.git_commit reproduction.sjacert_version reproduction.scenario_sha256
   scenario.sha256)
+# The HTML report, its figures reduced to <svg/>.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.golden_review_html
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/html_golden.py $<TARGET_FILE:sjacert>
+                   ${G}/small_2x4.toml ${G}/review_small_html.txt ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(cli.golden_review_html PROPERTIES LABELS cli TIMEOUT 300)
+endif()
 set(_analyze_keys
   decomposition.exists decomposition.minors decomposition.pivots decomposition.pivot_threshold
   decomposition.failed_minor decomposition.S decomposition.T decomposition.S_eigenvalues decomposition.residual
