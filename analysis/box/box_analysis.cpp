@@ -17,6 +17,7 @@
 #include "analysis/box/vertex_descent.hpp"
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/interval_ldu.hpp"
 
@@ -369,7 +370,14 @@ BoxCheck condition_of(BoxQuantity q) {
 
 std::string_view condition_name(BoxQuantity q) { return to_string(condition_of(q)); }
 
+void BoxAnalysisOptions::validate() const {
+  require_positive("", "epsilon_tolerance", epsilon_tolerance);
+  require_positive("", "beta_relative_tolerance", beta_relative_tolerance);
+  if (max_boxes < 1) fail_constraint("", "max_boxes", std::to_string(max_boxes), "must be >= 1");
+}
+
 BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysisOptions& options) const {
+  options.validate();
   BoxAnalysis a;
   a.box = box;
   a.beta_given = beta_min_;

@@ -88,6 +88,10 @@ struct BoxAnalysisOptions {
   /// only narrows the reported worst value, gets max_boxes / kBracketBudgetShare, and a bracket
   /// whose refinement ran out says so in its message.
   long max_boxes = 400'000;
+
+  /// Throws InputError naming the field: epsilon_tolerance > 0, beta_relative_tolerance > 0
+  /// (both finite), max_boxes >= 1.
+  void validate() const;
 };
 
 /// The share of BoxAnalysisOptions::max_boxes a bracket's refinement may use.

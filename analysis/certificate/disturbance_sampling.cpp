@@ -9,6 +9,7 @@
 
 #include "analysis/certificate/disturbance_model.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "solvers/lyapunov.hpp"
 
 namespace sjacert {
@@ -110,7 +111,17 @@ struct Sampler {
 
 }  // namespace
 
+void DisturbanceSamplingOptions::validate() const {
+  require_positive("", "relative_tolerance", relative_tolerance);
+  require_positive("", "tail_tolerance", tail_tolerance);
+  require_positive("", "max_horizon", max_horizon);
+  if (max_refinement_depth < 0)
+    fail_constraint("", "max_refinement_depth", std::to_string(max_refinement_depth), "must be >= 0");
+  if (max_samples < 1) fail_constraint("", "max_samples", std::to_string(max_samples), "must be >= 1");
+}
+
 DisturbanceSamples sample_disturbances(const Scenario& scenario, const DisturbanceSamplingOptions& options) {
+  options.validate();
   DisturbanceSamples out;
   const Eigen::Index n = scenario.n();
   out.gust_included = options.include_gust && scenario.gust.enabled;

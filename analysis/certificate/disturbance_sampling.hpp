@@ -49,6 +49,10 @@ struct DisturbanceSamplingOptions {
   /// window); the adaptive refinement stops refining once it is reached (flagged in the
   /// message as "refinement limited").
   std::int64_t max_samples = 2'000'000;
+
+  /// Throws InputError naming the field: relative_tolerance, tail_tolerance and max_horizon
+  /// > 0 (finite), max_refinement_depth >= 0, max_samples >= 1.
+  void validate() const;
 };
 
 enum class DisturbanceStatus {

@@ -1,4 +1,5 @@
 #include "analysis/certificate/gain_conditions.hpp"
+#include "model/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -183,9 +184,18 @@ Eigen::MatrixXd lyapunov_derivative_matrix(const Eigen::MatrixXd& M, double gamm
   return W;
 }
 
+void KsConditionOptions::validate() const {
+  require_positive("", "scan_min", scan_min);
+  require_positive("", "scan_max", scan_max);
+  if (!(scan_max > scan_min)) fail_constraint("", "scan_max", scan_max, fmt::format("must exceed scan_min = {}", format_value(scan_min)));
+  if (scan_points < 2) fail_constraint("", "scan_points", std::to_string(scan_points), "must be >= 2");
+  require_positive("", "relative_tolerance", relative_tolerance);
+}
+
 KsConditionResult ks_condition(const Eigen::MatrixXd& A, double gamma, const Eigen::VectorXd& k_s,
                                const Eigen::MatrixXd& S_inv, const Eigen::MatrixXd& T,
                                const KsConditionOptions& options) {
+  options.validate();
   KsConditionResult r;
   const Eigen::Index n = A.rows();
   r.M = ntilde2_matrix(A, gamma, k_s, S_inv, T);

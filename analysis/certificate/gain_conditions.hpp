@@ -39,6 +39,10 @@ struct KsConditionOptions {
   /// Whether to search the scaling windows (a few hundred evaluations); the tests at k_s itself
   /// are always computed.
   bool compute_scalings = true;
+
+  /// Throws InputError naming the field: 0 < scan_min < scan_max (finite), scan_points >= 2,
+  /// relative_tolerance > 0.
+  void validate() const;
 };
 
 enum class ScalingStatus {

@@ -8,7 +8,10 @@
 
 #include <catch2/catch.hpp>
 
+#include "analysis/box/box_analysis.hpp"
 #include "analysis/box/envelope_sweep.hpp"
+#include "analysis/certificate/disturbance_sampling.hpp"
+#include "analysis/certificate/gain_conditions.hpp"
 #include "analysis/box/p_star.hpp"
 #include "analysis/identification/bench_data_generator.hpp"
 #include "analysis/identification/bench_identification.hpp"
@@ -43,6 +46,9 @@ TEST_CASE("the defaults of the options pass their own validation", "[options]") 
   CHECK_NOTHROW(BenchIdentificationOptions{}.validate());
   CHECK_NOTHROW(PStarOptions{}.validate());
   CHECK_NOTHROW(EnvelopeOptions{}.validate());
+  CHECK_NOTHROW(BoxAnalysisOptions{}.validate());
+  CHECK_NOTHROW(DisturbanceSamplingOptions{}.validate());
+  CHECK_NOTHROW(KsConditionOptions{}.validate());
 }
 
 TEST_CASE("a field out of its range is refused naming the field", "[options]") {
@@ -77,6 +83,24 @@ TEST_CASE("a field out of its range is refused naming the field", "[options]") {
     o.simulation_cases = 0;
   });
   refused<E>("tolerance", [](E& o) { o.p_star.tolerance = 0.0; });
+  using X = BoxAnalysisOptions;
+  refused<X>("epsilon_tolerance", [](X& o) { o.epsilon_tolerance = 0.0; });
+  refused<X>("beta_relative_tolerance", [](X& o) { o.beta_relative_tolerance = kNaN; });
+  refused<X>("max_boxes", [](X& o) { o.max_boxes = 0; });
+
+  using D = DisturbanceSamplingOptions;
+  refused<D>("relative_tolerance", [](D& o) { o.relative_tolerance = -1e-6; });
+  refused<D>("tail_tolerance", [](D& o) { o.tail_tolerance = 0.0; });
+  refused<D>("max_horizon", [](D& o) { o.max_horizon = kInf; });
+  refused<D>("max_refinement_depth", [](D& o) { o.max_refinement_depth = -1; });
+  refused<D>("max_samples", [](D& o) { o.max_samples = 0; });
+
+  using K = KsConditionOptions;
+  refused<K>("scan_min", [](K& o) { o.scan_min = 0.0; });
+  refused<K>("scan_max", [](K& o) { o.scan_max = 0.5 * o.scan_min; });
+  refused<K>("scan_points", [](K& o) { o.scan_points = 1; });
+  refused<K>("relative_tolerance", [](K& o) { o.relative_tolerance = 0.0; });
+
   // Without simulations their count is not used, and not checked.
   E e;
   e.simulate = false;
