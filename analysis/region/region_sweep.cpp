@@ -237,6 +237,14 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
   total = offset + static_cast<std::int64_t>(tasks.size());
   std::vector<BasinDirection> found(tasks.size());
   std::vector<SimulationResult> reference(scales.size());
+  // The settings a scale's reference run uses (and reports): the configured ones at that scale's
+  // integrator and stable step, whichever simulator runs it.
+  auto reference_settings = [&](std::size_t scale) {
+    SimulationSettings s = o.simulation;
+    s.integrator = step_nominal[scale].method;
+    s.step = step_nominal[scale].step;
+    return s;
+  };
   // The tasks are shared by the processes of an MPI run (analysis/simulation/distributed_items.hpp): each
   // computes its slice, and every process decodes every slice into the same places.
   // The reference runs one by one (one per scale, each a batch of one with RK4); the direction
@@ -264,18 +272,14 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
           const StableStep& st = step_nominal[t.scale];
           if (o.batched && runs_on_batched_kernel(gains[t.scale], st.method)) {  // a batch of one: simulate()'s numbers
             BatchSimulationOptions bs;
-            bs.simulation = o.simulation;
-            bs.simulation.integrator = st.method;
-            bs.simulation.step = step_nominal[t.scale].step;
+            bs.simulation = reference_settings(t.scale);
             bs.tail_fraction = o.criterion.tail_fraction;
             reference[t.scale] = simulate_batched(gains[t.scale], r.theta, bs);
-            reference[t.scale].settings = o.simulation;
+            reference[t.scale].settings = bs.simulation;
             return;
           }
           SimulationOptions so;
-          so.settings = o.simulation;
-          so.settings.integrator = st.method;
-          so.settings.step = st.step;
+          so.settings = reference_settings(t.scale);
           so.recording = SeriesRecording::Off;
           so.tail_fraction = o.criterion.tail_fraction;
           reference[t.scale] = simulate(gains[t.scale], r.theta, so);
@@ -307,7 +311,7 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
       for (; !in.done(); ++i) {
         const Task& t = tasks[static_cast<std::size_t>(i)];
         if (t.kind == Task::Reference) {
-          reference[t.scale].settings = o.simulation;
+          reference[t.scale].settings = reference_settings(t.scale);
           get_simulation_outcome(in, reference[t.scale]);
         }
         else found[static_cast<std::size_t>(i)] = decode_direction(in);
