@@ -51,6 +51,7 @@ sjacert_add_test(test_batch_simulation analysis/test_batch_simulation.cpp LIBS s
 sjacert_add_test(test_no_allocation analysis/test_no_allocation.cpp analysis/test_point_no_allocation.cpp
   analysis/test_envelope_no_allocation.cpp support/allocation_counter.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_certification analysis/test_certification.cpp analysis/test_zeta.cpp analysis/test_enum_names.cpp
+  analysis/test_prepared_scenario.cpp
   analysis/test_gain_conditions.cpp LIBS sjacert::analysis)
 sjacert_add_test(test_envelope analysis/test_envelope.cpp analysis/test_design.cpp analysis/test_state_order.cpp
   analysis/test_options_validation.cpp

@@ -22,13 +22,17 @@ void require_box_analysis_size(const Scenario& scenario) {
 }
 
 EnvelopeAnalyzer::EnvelopeAnalyzer(const Scenario& scenario, const DisturbanceSamplingOptions& sampling)
-    : configured_(scenario),
-      scenario_(in_state_order(scenario)),
-      K_(allocation_matrix(scenario_)),
-      samples_(sample_disturbances(scenario_, sampling)),
-      zeta_blocks_(samples_) {
-  require_box_analysis_size(scenario);
-  beta_min_ = scenario.gains.beta.size() ? scenario.gains.beta.minCoeff() : 0.0;
+    : EnvelopeAnalyzer(prepare_scenario(scenario, sampling)) {}
+
+EnvelopeAnalyzer::EnvelopeAnalyzer(std::shared_ptr<const PreparedScenario> prepared)
+    : prepared_(std::move(prepared)),
+      configured_(prepared_->configured),
+      scenario_(prepared_->ordered),
+      K_(prepared_->K),
+      samples_(prepared_->samples),
+      zeta_blocks_(prepared_->blocks) {
+  require_box_analysis_size(configured_);
+  beta_min_ = configured_.gains.beta.size() ? configured_.gains.beta.minCoeff() : 0.0;
 }
 
 }  // namespace sjacert

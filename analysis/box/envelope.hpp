@@ -21,6 +21,7 @@
 #include "analysis/box/box_analysis.hpp"
 #include "analysis/box/box_verification.hpp"
 #include "analysis/certificate/disturbance_sampling.hpp"
+#include "analysis/certificate/prepared_scenario.hpp"
 #include "analysis/box/envelope_sweep.hpp"
 #include "analysis/box/p_star.hpp"
 #include "analysis/box/parameter_box.hpp"
@@ -45,6 +46,9 @@ class EnvelopeAnalyzer {
   /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ or sizes
   /// beyond the interval capacities.
   explicit EnvelopeAnalyzer(const Scenario& scenario, const DisturbanceSamplingOptions& sampling = {});
+  /// A view of a prepared scenario (analysis/certificate/prepared_scenario.hpp), sharing its
+  /// samples with the other views of it.
+  explicit EnvelopeAnalyzer(std::shared_ptr<const PreparedScenario> prepared);
 
   /// Worst cases over one box by the requested methods (analysis/box/box_analysis.cpp).
   BoxAnalysis analyze(const ParameterBox& box, const BoxAnalysisOptions& options = {}) const;
@@ -69,11 +73,12 @@ class EnvelopeAnalyzer {
   double beta_given() const { return beta_min_; }
 
  private:
-  Scenario configured_;  ///< as given (simulated)
-  Scenario scenario_;    ///< in its state order (analysed)
-  Eigen::MatrixXd K_;
-  DisturbanceSamples samples_;
-  ZetaBlocks zeta_blocks_;
+  std::shared_ptr<const PreparedScenario> prepared_;
+  const Scenario& configured_;  ///< as given (simulated)
+  const Scenario& scenario_;    ///< in its state order (analysed)
+  const Eigen::MatrixXd& K_;
+  const DisturbanceSamples& samples_;
+  const ZetaBlocks& zeta_blocks_;
   double beta_min_ = 0.0;
 };
 

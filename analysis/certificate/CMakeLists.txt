@@ -9,5 +9,6 @@ sjacert_library(certificate FOLDER analysis/certificate
     parameter_point.cpp
     point_certificate.cpp
     point_evaluator.cpp
+    prepared_scenario.cpp
     zeta.cpp)
 target_link_libraries(sjacert_certificate PUBLIC sjacert::model sjacert::solvers PRIVATE fmt::fmt)

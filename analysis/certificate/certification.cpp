@@ -1,5 +1,7 @@
 #include "analysis/certificate/certification.hpp"
 
+#include <stdexcept>
+
 #include <cmath>
 #include <limits>
 
@@ -12,28 +14,32 @@
 
 namespace sjacert {
 
+DisturbanceSamplingOptions certifier_sampling(const CertificationOptions& options) { return with_gust(options.sampling, true); }
+
 namespace {
-
-DisturbanceSamplingOptions gust_on(DisturbanceSamplingOptions o) {
-  o.include_gust = true;
-  return o;
+/// The prepared scenario, checked to be one a Certifier with `options` can view.
+std::shared_ptr<const PreparedScenario> checked(std::shared_ptr<const PreparedScenario> p,
+                                                const CertificationOptions& options) {
+  if (!p || !p->samples_no_gust || !(p->sampling == certifier_sampling(options)))
+    throw std::invalid_argument("Certifier: the prepared scenario was not prepared for these options "
+                                "(certifier_sampling(options), without_gust)");
+  return p;
 }
-DisturbanceSamplingOptions gust_off(DisturbanceSamplingOptions o) {
-  o.include_gust = false;
-  return o;
-}
-
 }  // namespace
 
 Certifier::Certifier(const Scenario& scenario, const CertificationOptions& options)
-    : order_(analysis_order(scenario)),
-      scenario_(in_state_order(scenario)),
+    : Certifier(prepare_scenario(scenario, certifier_sampling(options), true), options) {}
+
+Certifier::Certifier(std::shared_ptr<const PreparedScenario> prepared, const CertificationOptions& options)
+    : prepared_(checked(std::move(prepared), options)),
+      order_(prepared_->order),
+      scenario_(prepared_->ordered),
       options_(options),
-      K_(allocation_matrix(scenario_)),
-      samples_(sample_disturbances(scenario_, gust_on(options.sampling))),
-      samples_no_gust_(sample_disturbances(scenario_, gust_off(options.sampling))),
-      zeta_blocks_(samples_),
-      zeta_blocks_no_gust_(samples_no_gust_) {}
+      K_(prepared_->K),
+      samples_(prepared_->samples),
+      samples_no_gust_(*prepared_->samples_no_gust),
+      zeta_blocks_(prepared_->blocks),
+      zeta_blocks_no_gust_(*prepared_->blocks_no_gust) {}
 
 CertificationResult Certifier::analyze(const SjaParameters& theta_star) const {
   const Scenario& sc = scenario_;

@@ -29,6 +29,7 @@
 #include "analysis/certificate/disturbance_sampling.hpp"
 #include "analysis/certificate/dominance.hpp"
 #include "analysis/certificate/gain_conditions.hpp"
+#include "analysis/certificate/prepared_scenario.hpp"
 #include "analysis/certificate/zeta.hpp"
 #include "model/scenario.hpp"
 #include "solvers/st_decomposition.hpp"
@@ -139,6 +140,10 @@ class Certifier {
   /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ (through
   /// allocation_matrix).
   explicit Certifier(const Scenario& scenario, const CertificationOptions& options = {});
+  /// A view of a prepared scenario, sharing its samples with the other views of it.  It must have
+  /// been prepared with options.sampling (the gust on) and without_gust (certifier_sampling);
+  /// anything else is a std::invalid_argument.
+  Certifier(std::shared_ptr<const PreparedScenario> prepared, const CertificationOptions& options = {});
 
   /// `sjacert analyze`: every condition at θ*.
   CertificationResult analyze(const SjaParameters& theta_star) const;
@@ -152,13 +157,17 @@ class Certifier {
   const CertificationOptions& options() const { return options_; }
 
  private:
-  std::vector<int> order_;  ///< the configured state order (analysis_order)
-  Scenario scenario_;
+  std::shared_ptr<const PreparedScenario> prepared_;
+  const std::vector<int>& order_;  ///< the configured state order (analysis_order)
+  const Scenario& scenario_;
   CertificationOptions options_;
-  Eigen::MatrixXd K_;
-  DisturbanceSamples samples_, samples_no_gust_;
-  ZetaBlocks zeta_blocks_, zeta_blocks_no_gust_;
+  const Eigen::MatrixXd& K_;
+  const DisturbanceSamples &samples_, &samples_no_gust_;
+  const ZetaBlocks &zeta_blocks_, &zeta_blocks_no_gust_;
 };
+
+/// The sampling a Certifier's prepared scenario needs: options.sampling with the gust on.
+DisturbanceSamplingOptions certifier_sampling(const CertificationOptions& options);
 
 /// One-shot form: Certifier(scenario, options).analyze(theta_star).
 /// `sjacert analyze`'s library entry point (`sjacert certify`'s, over the box, is certify() of

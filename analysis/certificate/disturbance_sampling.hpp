@@ -53,6 +53,8 @@ struct DisturbanceSamplingOptions {
   /// Throws InputError naming the field: relative_tolerance, tail_tolerance and max_horizon
   /// > 0 (finite), max_refinement_depth >= 0, max_samples >= 1.
   void validate() const;
+  /// Every field equal: the same samples.
+  bool operator==(const DisturbanceSamplingOptions&) const = default;
 };
 
 enum class DisturbanceStatus {

@@ -1,6 +1,7 @@
 #include "analysis/certificate/point_certificate.hpp"
 
 #include <limits>
+#include <stdexcept>
 
 #include "analysis/certificate/gain_conditions.hpp"
 #include "analysis/certificate/parameter_point.hpp"
@@ -10,12 +11,23 @@
 
 namespace sjacert {
 
-PointCertifier::PointCertifier(const Scenario& scenario)
-    : order_(analysis_order(scenario)),
-      scenario_(in_state_order(scenario)),
-      K_(allocation_matrix(scenario_)),
-      samples_(sample_disturbances(scenario_, DisturbanceSamplingOptions{})),
-      blocks_(samples_) {}
+PointCertifier::PointCertifier(const Scenario& scenario) : PointCertifier(prepare_scenario(scenario)) {}
+
+namespace {
+std::shared_ptr<const PreparedScenario> checked(std::shared_ptr<const PreparedScenario> p) {
+  if (!p || !(p->sampling == DisturbanceSamplingOptions{}))
+    throw std::invalid_argument("PointCertifier: the prepared scenario was not prepared with the default sampling");
+  return p;
+}
+}  // namespace
+
+PointCertifier::PointCertifier(std::shared_ptr<const PreparedScenario> prepared)
+    : prepared_(checked(std::move(prepared))),
+      order_(prepared_->order),
+      scenario_(prepared_->ordered),
+      K_(prepared_->K),
+      samples_(prepared_->samples),
+      blocks_(prepared_->blocks) {}
 
 PointCertificate PointCertifier::evaluate(const SjaParameters& theta_star) const {
   validate_point(scenario_, theta_star, "theta1*", "theta2*");

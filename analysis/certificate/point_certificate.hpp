@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 
 #include "analysis/certificate/disturbance_sampling.hpp"
+#include "analysis/certificate/prepared_scenario.hpp"
 #include "analysis/certificate/zeta.hpp"
 #include "model/scenario.hpp"
 
@@ -77,6 +78,9 @@ class PointCertifier {
   /// Analyses in_state_order(scenario).  Throws InputError for a rank-deficient B̂ (through
   /// the allocation).
   explicit PointCertifier(const Scenario& scenario);
+  /// A view of a prepared scenario (prepared with the default sampling, gust on), sharing its
+  /// samples with the other views of it; another sampling is a std::invalid_argument.
+  explicit PointCertifier(std::shared_ptr<const PreparedScenario> prepared);
 
   PointCertificate evaluate(const SjaParameters& theta_star) const;
   /// (46) and W at k_s (diagonal, configured order) for a Decomposed certificate.
@@ -93,11 +97,12 @@ class PointCertifier {
   Eigen::Index time_samples() const;
 
  private:
-  std::vector<int> order_;
-  Scenario scenario_;  ///< in its state order
-  Eigen::MatrixXd K_;
-  DisturbanceSamples samples_;
-  ZetaBlocks blocks_;  ///< of samples_ (declared after it: built from it)
+  std::shared_ptr<const PreparedScenario> prepared_;
+  const std::vector<int>& order_;
+  const Scenario& scenario_;  ///< in its state order
+  const Eigen::MatrixXd& K_;
+  const DisturbanceSamples& samples_;
+  const ZetaBlocks& blocks_;  ///< of samples_
 };
 
 }  // namespace sjacert

@@ -230,11 +230,24 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     });
   });
 
-  run(ReviewStage::Point, [&] { r.point = Certifier(s, plan.certification).analyze(nominal_point(s)); });
+  // One prepared scenario (the ordered scenario, K, the N_d samples and their ζ blocks) for the
+  // point, box and envelope stages, which run one after the other on this track; built by the
+  // first stage that needs it, so that its errors are that stage's.
+  std::shared_ptr<const PreparedScenario> prepared;
+  auto get_prepared = [&] {
+    if (!prepared) prepared = prepare_scenario(s, certifier_sampling(plan.certification), true);
+    return prepared;
+  };
+  run(ReviewStage::Point, [&] { r.point = Certifier(get_prepared(), plan.certification).analyze(nominal_point(s)); });
   run(ReviewStage::StepCheck, [&] { r.step = check_rk4_step(s, plan.monte_carlo.simulation); });
   std::optional<EnvelopeAnalyzer> analyzer;
   auto get_analyzer = [&]() -> const EnvelopeAnalyzer& {
-    if (!analyzer) analyzer.emplace(s);
+    // The box stages sample with the default options: they share the point stage's samples when
+    // those are the default's too.
+    if (!analyzer) {
+      if (get_prepared()->sampling == DisturbanceSamplingOptions{}) analyzer.emplace(get_prepared());
+      else analyzer.emplace(s);
+    }
     return *analyzer;
   };
   run(ReviewStage::Box, [&] {
