@@ -36,13 +36,15 @@ sjacert_library(reports FOLDER reports
     review_html_sections.cpp
     review_html_stages.cpp
     simulation_figures.cpp
+    monte_carlo_figures.cpp
     simulation_report.cpp
     identification_report.cpp
   INTERNAL_HEADERS
     number_format.hpp
     sampled_fields.hpp
     plot_labels.hpp
-    review_html_parts.hpp)
+    review_html_parts.hpp
+    figure_views.hpp)
 target_include_directories(sjacert_reports PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 if(SJACERT_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/generated/reports/version.hpp DESTINATION ${SJACERT_INCLUDE_INSTALL_DIR}/reports)

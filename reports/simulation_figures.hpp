@@ -33,7 +33,7 @@ struct MonteCarloFigureOptions {
   /// Up to this many cases every trace is drawn; above it, percentile bands.  A few dozen
   /// traces are what a reader can still tell apart.
   std::int64_t trace_limit = 40;
-  int worst_cases = 3;      ///< band mode: the cases with the largest tail error drawn on top
+  int worst_cases = 3;      ///< band mode: the cases with the largest transient max ||e|| drawn on top
   int diverged_notes = 4;   ///< diverged traces drawn (band mode) or annotated (trace mode)
   /// The 5 %, median and 95 % curves are over at most this many completed cases (a sampled
   /// estimate above it; min and max are always over every case) ...
@@ -41,6 +41,10 @@ struct MonteCarloFigureOptions {
   /// ... and over no more than fit in these bytes (8 per value of each band signal and recorded
   /// time), but never fewer than 100 cases.
   double quantile_sample_bytes = 64.0 * 1024.0 * 1024.0;
+
+  /// Refuses a negative count, a quantile sample below one case, or a byte budget that is not
+  /// a positive finite number (InputError naming the field).
+  void validate() const;
 };
 
 /// Per recorded time, over the completed cases of a study: min, max and the 5 %, 50 % and 95 %

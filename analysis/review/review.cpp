@@ -10,6 +10,7 @@
 
 #include "analysis/certificate/parameter_point.hpp"
 #include "model/input_error.hpp"
+#include "model/validation.hpp"
 #include "solvers/distributed.hpp"
 #include "solvers/parallel_for.hpp"
 
@@ -163,7 +164,10 @@ std::vector<std::pair<ReviewStage, double>> review_stage_weights(const ReviewPla
                                             static_cast<double>(p.sampled_data.cases) * per_simulation}};
 }
 
+void ReviewOptions::validate() const { require_at_least("", "threads", threads, 0.0); }
+
 ReviewResult run_review(const Configuration& configuration, const ReviewOptions& options) {
+  options.validate();
   ReviewResult r;
   r.configuration = configuration;
   r.plan = review_plan(configuration, options.depth);

@@ -158,6 +158,9 @@ struct ReviewOptions {
   /// slice in case order, and keeps them without (MonteCarloOptions::series_sink): the series in
   /// memory are one slice's whatever the number of cases, and the numbers are the same bits.
   std::function<void(std::span<const MonteCarloCase>)> monte_carlo_series;
+
+  /// Refuses a negative thread count (InputError naming the field).
+  void validate() const;
 };
 
 /// One line of the verdict summary.

@@ -30,9 +30,17 @@ set_source_files_properties(closed_loop.cpp simulation.cpp sampled_data.cpp batc
   PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT}")
 set_source_files_properties(batch_kernel_generic.cpp
   PROPERTIES COMPILE_OPTIONS "${SJACERT_NO_CONTRACT};-fno-math-errno")
+# SJACERT_BATCH_ISA_VARIANTS=OFF builds the baseline variant only: the sanitizer build does, since
+# the variants are one source compiled three times (the tests compare whichever are present, and
+# under the sanitizers each variant costs minutes to compile).
 include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag(-mavx512f SJACERT_CXX_HAS_AVX512F)
-check_cxx_compiler_flag(-mavx2 SJACERT_CXX_HAS_AVX2)
+if(SJACERT_BATCH_ISA_VARIANTS)
+  check_cxx_compiler_flag(-mavx512f SJACERT_CXX_HAS_AVX512F)
+  check_cxx_compiler_flag(-mavx2 SJACERT_CXX_HAS_AVX2)
+else()
+  set(SJACERT_CXX_HAS_AVX512F OFF)
+  set(SJACERT_CXX_HAS_AVX2 OFF)
+endif()
 if(SJACERT_CXX_HAS_AVX512F)
   target_sources(sjacert_simulation PRIVATE batch_kernel_avx512.cpp)
   set_source_files_properties(batch_kernel_avx512.cpp

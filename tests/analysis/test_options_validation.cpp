@@ -15,29 +15,17 @@
 #include "analysis/box/p_star.hpp"
 #include "analysis/identification/bench_data_generator.hpp"
 #include "analysis/identification/bench_identification.hpp"
+#include "analysis/review/review.hpp"
 #include "model/input_error.hpp"
+#include "support/option_refusal.hpp"
 
 using namespace sjacert;
+using sjacert::testing::refused;
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// `field` refused when `spoil` is applied to the defaults, named by its own name.
-template <class Options>
-void refused(const std::string& field, const std::function<void(Options&)>& spoil) {
-  Options o;
-  spoil(o);
-  INFO(field);
-  try {
-    o.validate();
-    FAIL("accepted");
-  } catch (const InputError& e) {
-    CHECK(e.option_name() == field);
-    CHECK(std::string(e.what()).rfind(field + " = ", 0) == 0);
-  }
-}
 
 }  // namespace
 
@@ -49,6 +37,7 @@ TEST_CASE("the defaults of the options pass their own validation", "[options]") 
   CHECK_NOTHROW(BoxAnalysisOptions{}.validate());
   CHECK_NOTHROW(DisturbanceSamplingOptions{}.validate());
   CHECK_NOTHROW(KsConditionOptions{}.validate());
+  CHECK_NOTHROW(ReviewOptions{}.validate());
 }
 
 TEST_CASE("a field out of its range is refused naming the field", "[options]") {
@@ -100,6 +89,9 @@ TEST_CASE("a field out of its range is refused naming the field", "[options]") {
   refused<K>("scan_max", [](K& o) { o.scan_max = 0.5 * o.scan_min; });
   refused<K>("scan_points", [](K& o) { o.scan_points = 1; });
   refused<K>("relative_tolerance", [](K& o) { o.relative_tolerance = 0.0; });
+
+  using R = ReviewOptions;
+  refused<R>("threads", [](R& o) { o.threads = -1; });
 
   // Without simulations their count is not used, and not checked.
   E e;

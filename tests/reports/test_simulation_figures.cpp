@@ -2,6 +2,7 @@
 // streamed study (MonteCarloOptions::series_sink) that feeds them.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -9,6 +10,8 @@
 
 #include "analysis/simulation/monte_carlo.hpp"
 #include "reports/simulation_figures.hpp"
+#include "model/input_error.hpp"
+#include "support/option_refusal.hpp"
 #include "support/scenarios.hpp"
 
 using namespace sjacert;
@@ -231,4 +234,28 @@ TEST_CASE("the figure stream's memory does not grow with the number of cases", "
   CHECK(largest <= std::max(bound, (fo.trace_limit + 1.0) * series + 2.0 * 8.0 * signals * samples +
                                        static_cast<double>(fo.quantile_sample) * 8.0 * (signals * samples + 1.0)));
   CHECK(stream.bytes() <= bound);
+}
+
+TEST_CASE("the figure options refuse a field out of its range, naming it", "[reports][figures][options]") {
+  using sjacert::testing::refused;
+  using F = MonteCarloFigureOptions;
+  CHECK_NOTHROW(F{}.validate());
+  refused<F>("trace_limit", [](F& o) { o.trace_limit = -1; });
+  refused<F>("worst_cases", [](F& o) { o.worst_cases = -1; });
+  refused<F>("diverged_notes", [](F& o) { o.diverged_notes = -1; });
+  refused<F>("quantile_sample", [](F& o) { o.quantile_sample = 0; });
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    refused<F>("quantile_sample_bytes", [bad](F& o) { o.quantile_sample_bytes = bad; });
+  // The edges of each range pass: no traces, no worst case, no note, a one-case sample.
+  F edge;
+  edge.trace_limit = 0;
+  edge.worst_cases = 0;
+  edge.diverged_notes = 0;
+  edge.quantile_sample = 1;
+  edge.quantile_sample_bytes = 1e-300;
+  CHECK_NOTHROW(edge.validate());
+  // The stream refuses what its options refuse.
+  F bad;
+  bad.quantile_sample = 0;
+  CHECK_THROWS_AS(MonteCarloFigureStream(testing::bantam(), bad), InputError);
 }
