@@ -122,6 +122,9 @@ constexpr const auto& enum_names(FieldRule) { return kFieldRuleNames; }
 struct VerificationOptions {
   /// For the sampled floating-point fields (see the file comment): |a − b| ≤ tol·max(|a|, |b|).
   double relative_tolerance = 1e-6;
+
+  /// Refuses a tolerance that is negative or not finite (InputError naming it).
+  void validate() const;
 };
 
 struct FieldDifference {

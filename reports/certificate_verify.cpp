@@ -12,6 +12,7 @@
 #include "model/enum_names.hpp"
 #include "model/input_error.hpp"
 #include "model/sha256.hpp"
+#include "model/validation.hpp"
 #include "reports/sampled_fields.hpp"
 
 namespace sjacert {
@@ -203,7 +204,13 @@ FieldRule field_rule(const std::string& pointer, bool in_sampled_context, const 
   return FieldRule::Exact;
 }
 
+void VerificationOptions::validate() const {
+  require_non_negative("", "relative_tolerance", relative_tolerance);
+  require_finite("", "relative_tolerance", relative_tolerance);
+}
+
 VerificationResult verify_certificate(const json& recorded, const json& recomputed, const VerificationOptions& options) {
+  options.validate();
   VerificationResult result;
   // The recorded scenario must be the one its SHA-256 names: an edited scenario is a difference
   // even when the edit happens to leave every result unchanged.

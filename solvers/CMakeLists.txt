@@ -16,7 +16,8 @@ sjacert_library(solvers FOLDER solvers
     student_t.cpp
     least_squares.cpp
 
-    residual_whiteness.cpp)
+    residual_whiteness.cpp
+  INTERNAL_HEADERS option_check.hpp)
 target_link_libraries(sjacert_solvers PUBLIC Eigen3::Eigen Threads::Threads PRIVATE NLopt::nlopt Ceres::ceres fmt::fmt)
 # The RK4 stepper is the reference for the batched kernel (analysis/simulation/batch_kernel_impl.hpp),
 # which does not fuse multiply-adds; neither may the steppers (RK4, and ETD2RK for its exponential mode).

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "solvers/option_check.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -25,6 +26,23 @@ struct Entry {
 
 }  // namespace
 
+void BranchAndBoundOptions::validate() const {
+  using option_check::require;
+  constexpr std::string_view o = "BranchAndBoundOptions";
+  require(!std::isnan(threshold), o, "threshold", threshold, "must not be NaN (-inf: minimisation mode)");
+  require(abs_tolerance >= 0.0 && std::isfinite(abs_tolerance), o, "abs_tolerance", abs_tolerance,
+          "must be finite and >= 0");
+  require(rel_tolerance >= 0.0 && std::isfinite(rel_tolerance), o, "rel_tolerance", rel_tolerance,
+          "must be finite and >= 0");
+  require(max_boxes >= 1, o, "max_boxes", static_cast<double>(max_boxes), "must be at least 1");
+  require(min_relative_width > 0.0 && min_relative_width < 1.0, o, "min_relative_width", min_relative_width,
+          "must lie in (0, 1)");
+  require(round_size >= 1, o, "round_size", round_size, "must be at least 1");
+  require(threads >= 0, o, "threads", threads, "must be at least 0 (0: every hardware thread)");
+  require(progress_interval >= 1, o, "progress_interval", static_cast<double>(progress_interval),
+          "must be at least 1");
+}
+
 BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Eigen::VectorXd& lo0,
                                                const Eigen::VectorXd& hi0,
                                                const BranchAndBoundOptions& options) {
@@ -34,6 +52,7 @@ BranchAndBoundResult branch_and_bound_minimize(const BoxBounder& bound, const Ei
 BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& workers, const Eigen::VectorXd& lo0,
                                                const Eigen::VectorXd& hi0,
                                                const BranchAndBoundOptions& options) {
+  options.validate();
   const int d = static_cast<int>(lo0.size());
   if (d < 1 || d > kMaxBranchDimension || hi0.size() != d)
     throw std::invalid_argument(fmt::format("branch_and_bound_minimize: dimension must be in [1, {}] and lo, hi agree", kMaxBranchDimension));

@@ -84,6 +84,9 @@ struct BranchAndBoundOptions {
   /// (boxes bounded so far, budget); called every `progress_interval` boxes.
   std::function<void(long, long)> progress;
   long progress_interval = 10'000;
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
 };
 
 enum class BranchAndBoundStatus {

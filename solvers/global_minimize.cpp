@@ -8,9 +8,12 @@
 #include <memory>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlopt.hpp>
+
+#include "solvers/option_check.hpp"
 
 namespace sjacert {
 
@@ -283,6 +286,26 @@ nlopt_result run_phase(Context& c, Opt inner, nlopt_algorithm code, unsigned dim
   return run(c, outer.get(), x);
 }
 
+}  // namespace
+
+void GlobalMinimizeOptions::validate() const {
+  using option_check::require;
+  constexpr std::string_view o = "GlobalMinimizeOptions";
+  require(global_max_evaluations >= 1, o, "global_max_evaluations", global_max_evaluations, "must be at least 1");
+  require(local_max_evaluations >= 0, o, "local_max_evaluations", local_max_evaluations, "must be at least 0");
+  require(global_population >= 0, o, "global_population", global_population, "must be at least 0 (0: NLopt's)");
+  for (const auto& [field, value] : {std::pair<std::string_view, double>{"global_xtol_rel", global_xtol_rel},
+                                     {"local_xtol_rel", local_xtol_rel},
+                                     {"local_ftol_abs", local_ftol_abs},
+                                     {"local_ftol_rel", local_ftol_rel},
+                                     {"local_xtol_abs", local_xtol_abs},
+                                     {"local_initial_step", local_initial_step},
+                                     {"constraint_tolerance", constraint_tolerance}})
+    require(value >= 0.0 && std::isfinite(value), o, field, value, "must be finite and >= 0");
+}
+
+namespace {
+
 GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
                               const GlobalMinimizeOptions& options) {
   const Eigen::Index d = lo.size();
@@ -290,11 +313,7 @@ GlobalMinimizeResult minimize(Context& c, const Eigen::VectorXd& lo, const Eigen
   for (Eigen::Index j = 0; j < d; ++j)
     if (!(std::isfinite(lo(j)) && std::isfinite(hi(j)) && lo(j) <= hi(j)))
       throw std::invalid_argument("global_minimize: bad box side " + std::to_string(j));
-  if (options.global_max_evaluations < 1 || options.local_max_evaluations < 0)
-    throw std::invalid_argument("global_minimize: evaluation budgets must be positive");
-  if (options.global_population < 0 || options.local_initial_step < 0.0 || options.local_ftol_rel < 0.0 ||
-      options.local_xtol_abs < 0.0)
-    throw std::invalid_argument("global_minimize: population, initial step and tolerances must not be negative");
+  options.validate();
   if (options.global_start && options.global_start->size() != d)
     throw std::invalid_argument("global_minimize: global start of the wrong size");
   for (const Eigen::VectorXd& p : options.initial_points)

@@ -137,6 +137,9 @@ struct GlobalMinimizeOptions {
   bool cap_crs2_evaluations = false;
   /// Called after every evaluation, from the calling thread.
   std::function<void(const MinimizeProgress&)> progress;
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
 };
 
 enum class GlobalMinimizeStatus {

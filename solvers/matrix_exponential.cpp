@@ -5,9 +5,17 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "solvers/option_check.hpp"
+
 namespace sjacert {
 
+void MatrixExponentialOptions::validate() const {
+  option_check::require(max_eigenvector_condition >= 1.0, "MatrixExponentialOptions", "max_eigenvector_condition",
+                        max_eigenvector_condition, "must be at least 1 (inf: the eigendecomposition whenever it exists)");
+}
+
 MatrixExponential::MatrixExponential(const Eigen::MatrixXd& A, const MatrixExponentialOptions& options) : A_(A) {
+  options.validate();
   assert(A.rows() == A.cols());
   Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   if (es.info() == Eigen::Success) {

@@ -29,6 +29,9 @@ struct MatrixExponentialOptions {
   /// Largest cond₂(V) (ratio of the extreme singular values of the eigenvector matrix) for
   /// which the eigendecomposition is used: it loses about log10 of it in digits, 6 of 16 here.
   double max_eigenvector_condition = 1e6;
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
 };
 
 class MatrixExponential {

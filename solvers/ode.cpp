@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "solvers/option_check.hpp"
+
 namespace sjacert {
 
 Rk4Stepper::Rk4Stepper(Eigen::Index n) : k2_(n), k3_(n), k4_(n), stage_(n) {}
@@ -37,8 +39,22 @@ constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -
                  e6 = 22.0 / 525, e7 = -1.0 / 40;
 }  // namespace
 
+void AdaptiveStepOptions::validate() const {
+  using option_check::require;
+  constexpr std::string_view o = "AdaptiveStepOptions";
+  require(abs_tol >= 0.0 && std::isfinite(abs_tol), o, "abs_tol", abs_tol, "must be finite and >= 0");
+  require(rel_tol >= 0.0 && std::isfinite(rel_tol), o, "rel_tol", rel_tol, "must be finite and >= 0");
+  require(abs_tol + rel_tol > 0.0, o, "rel_tol", rel_tol, "abs_tol and rel_tol must not both be 0");
+  require(min_step > 0.0 && std::isfinite(min_step), o, "min_step", min_step, "must be finite and > 0");
+  require(safety > 0.0 && safety <= 1.0, o, "safety", safety, "must lie in (0, 1]");
+  require(min_factor > 0.0 && min_factor <= 1.0, o, "min_factor", min_factor, "must lie in (0, 1]");
+  require(max_factor >= 1.0 && std::isfinite(max_factor), o, "max_factor", max_factor, "must be finite and >= 1");
+}
+
 DormandPrince54Stepper::DormandPrince54Stepper(Eigen::Index n, AdaptiveStepOptions options)
-    : options_(options), k2_(n), k3_(n), k4_(n), k5_(n), k6_(n), k7_(n), stage_(n), y5_(n), err_(n) {}
+    : options_(options), k2_(n), k3_(n), k4_(n), k5_(n), k6_(n), k7_(n), stage_(n), y5_(n), err_(n) {
+  options_.validate();
+}
 
 AdaptiveStepOutcome DormandPrince54Stepper::step(OdeSystem& sys, double t, double h, double t_end,
                                                  const Eigen::VectorXd& k1, Eigen::VectorXd& y) {

@@ -34,6 +34,9 @@ struct AdaptiveStepOptions {
   double safety = 0.9;      ///< the usual safety factor on the optimal step
   double min_factor = 0.2;  ///< limits on the step-size change per attempt
   double max_factor = 5.0;
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
 };
 
 struct AdaptiveStepOutcome {

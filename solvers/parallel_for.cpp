@@ -8,14 +8,22 @@
 #include <thread>
 #include <vector>
 
+#include "solvers/option_check.hpp"
+
 namespace sjacert {
 
 int resolve_threads(int requested) {
   return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+void ParallelForOptions::validate() const {
+  option_check::require(threads >= 0, "ParallelForOptions", "threads", threads,
+                        "must be at least 0 (0: every hardware thread)");
+}
+
 int parallel_for(std::int64_t count, const std::function<void(std::int64_t, int)>& body,
                  const ParallelForOptions& options) {
+  options.validate();
   if (count <= 0) return 0;
   const int threads = static_cast<int>(std::min<std::int64_t>(resolve_threads(options.threads), count));
   std::atomic<std::int64_t> next{0};

@@ -19,6 +19,9 @@ struct ParallelForOptions {
   int threads = 0;  ///< 0: every hardware thread (resolve_threads)
   /// Called with (finished, count) after each index; from any worker, never concurrently.
   std::function<void(std::int64_t, std::int64_t)> progress;
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
 };
 
 /// Calls body(index, worker) for every index in [0, count).  When a body throws, the

@@ -1,6 +1,7 @@
 #include "solvers/st_decomposition.hpp"
 
 #include "solvers/ldu_recurrence.hpp"
+#include "solvers/option_check.hpp"
 
 #include <cassert>
 #include <cstdio>
@@ -8,8 +9,14 @@
 
 namespace sjacert {
 
+void StDecompositionOptions::validate() const {
+  option_check::require(pivot_tolerance_factor >= 0.0 && std::isfinite(pivot_tolerance_factor), "StDecompositionOptions",
+                        "pivot_tolerance_factor", pivot_tolerance_factor, "must be finite and >= 0");
+}
+
 double st_pivot_threshold(const Eigen::Ref<const Eigen::MatrixXd>& X,
                           const StDecompositionOptions& options) {
+  options.validate();
   const double norm_inf = X.size() == 0 ? 0.0 : X.cwiseAbs().rowwise().sum().maxCoeff();
   return options.pivot_tolerance_factor * static_cast<double>(X.rows()) *
          std::numeric_limits<double>::epsilon() * norm_inf;

@@ -39,6 +39,9 @@ struct StDecompositionOptions {
   /// Multiplies τ = n·ε_mach·‖X‖_∞ (see the file comment).  1 is the rounding-error level;
   /// raise it to demand a safety margin above roundoff.
   double pivot_tolerance_factor = 1.0;
+
+  /// Throws std::invalid_argument naming the first field out of its range.
+  void validate() const;
 };
 
 /// Pivot threshold τ of the file comment for a square X.

@@ -37,7 +37,7 @@ target_compile_definitions(test_settings PRIVATE SJACERT_SOURCE_DIR="${PROJECT_S
 # --- solvers ---
 sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponential.cpp solvers/test_lyapunov.cpp
   solvers/test_trust_region.cpp
-  solvers/test_exponential_integrator.cpp
+  solvers/test_exponential_integrator.cpp solvers/test_option_validation.cpp
   LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
 sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp

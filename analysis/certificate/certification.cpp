@@ -16,10 +16,17 @@ namespace sjacert {
 
 DisturbanceSamplingOptions certifier_sampling(const CertificationOptions& options) { return with_gust(options.sampling, true); }
 
+void CertificationOptions::validate() const {
+  decomposition.validate();
+  sampling.validate();
+  ks.validate();
+}
+
 namespace {
 /// The prepared scenario, checked to be one a Certifier with `options` can view.
 std::shared_ptr<const PreparedScenario> checked(std::shared_ptr<const PreparedScenario> p,
                                                 const CertificationOptions& options) {
+  options.validate();
   if (!p || !p->samples_no_gust || !(p->sampling == certifier_sampling(options)))
     throw std::invalid_argument("Certifier: the prepared scenario was not prepared for these options "
                                 "(certifier_sampling(options), without_gust)");

@@ -40,6 +40,10 @@ struct CertificationOptions {
   StDecompositionOptions decomposition;
   DisturbanceSamplingOptions sampling;  ///< include_gust is ignored: both are computed
   KsConditionOptions ks;
+
+  /// Each part's own validation (InputError naming the field; std::invalid_argument for the
+  /// decomposition's, which no file sets).
+  void validate() const;
 };
 
 /// Assumption 3 in its two readings.

@@ -90,6 +90,8 @@ class PointCertifier {
   TestWindows scaling_windows(const PointCertificate& point, const Eigen::VectorXd& k_s0) const;
 
   const Eigen::MatrixXd& K() const { return K_; }  ///< in the state order
+  /// The prepared scenario this is a view of.
+  const PreparedScenario& prepared() const { return *prepared_; }
   /// The configured state order (analysis state i is configured state order()[i]).
   const std::vector<int>& order() const { return order_; }
   /// How ζ was sampled (horizon, samples, tolerances), for the reports.

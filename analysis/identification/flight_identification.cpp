@@ -17,25 +17,27 @@
 
 namespace sjacert {
 
+void FlightIdentificationOptions::validate() const {
+  if (!(level > 0.0 && level < 1.0)) fail_constraint("", "level", level, "must lie strictly between 0 and 1 (0.95 = 95 %)");
+  if (!(step_factor > 0.0) || !std::isfinite(step_factor)) fail_constraint("", "step_factor", step_factor, "must be positive");
+  if (!(max_step >= 0.0) || !std::isfinite(max_step))
+    fail_constraint("", "max_step", max_step, "must be positive (or 0: no limit)");
+  require_at_least("", "max_steps", static_cast<double>(max_steps), 1.0);
+  if (!(alignment_factor > 0.0) || !std::isfinite(alignment_factor))
+    fail_constraint("", "alignment_factor", alignment_factor, "must be positive");
+  if (!(min_dof_per_parameter >= 0.0) || !std::isfinite(min_dof_per_parameter))
+    fail_constraint("", "min_dof_per_parameter", min_dof_per_parameter, "must be non-negative");
+  if (!(max_residual_persistence > -1.0 && max_residual_persistence <= 1.0))
+    fail_constraint("", "max_residual_persistence", max_residual_persistence, "must lie in (-1, 1]");
+  if (auto reason = solver.invalid_reason()) throw InputError("solver options", *reason);
+}
+
 namespace {
 
-void validate(const FlightIdentificationOptions& o, const Scenario& sc, const FlightLog& log) {
-  if (!(o.level > 0.0 && o.level < 1.0))
-    fail_constraint("", "level", o.level, "must lie strictly between 0 and 1 (0.95 = 95 %)");
-  if (!(o.step_factor > 0.0) || !std::isfinite(o.step_factor))
-    fail_constraint("", "step_factor", o.step_factor, "must be positive");
-  if (!(o.max_step >= 0.0) || !std::isfinite(o.max_step))
-    throw InputError("simulation.step", fmt::format("{:g} must be positive (or 0: no limit)", o.max_step));
-  if (o.max_steps < 1) throw InputError("simulation.max_steps", fmt::format("{} must be at least 1", o.max_steps));
-  if (!(o.alignment_factor > 0.0) || !std::isfinite(o.alignment_factor))
-    fail_constraint("", "alignment_factor", o.alignment_factor, "must be positive");
-  if (!(o.min_dof_per_parameter >= 0.0) || !std::isfinite(o.min_dof_per_parameter))
-    fail_constraint("", "min_dof_per_parameter", o.min_dof_per_parameter, "must be non-negative");
-  if (!(o.max_residual_persistence > -1.0 && o.max_residual_persistence <= 1.0))
-    fail_constraint("", "max_residual_persistence", o.max_residual_persistence, "must lie in (-1, 1]");
+/// What the options' own validation cannot see: the scenario and the log they are used with.
+void validate_inputs(const FlightIdentificationOptions& o, const Scenario& sc, const FlightLog& log) {
   if (o.gust_scale == FitChoice::Fit && !sc.gust.enabled)
     fail_constraint("", "gust_scale", "fit", "the scenario " + sc.source + " has no gust whose amplitude could be fitted");
-  if (auto reason = o.solver.invalid_reason()) throw InputError("solver options", *reason);
   if (log.x.cols() != sc.n() || log.v.cols() != sc.m())
     throw InputError(log.source, fmt::format("has {} states and {} arrays, the scenario {} has {} and {}",
                                              log.x.cols(), log.v.cols(), sc.source, sc.n(), sc.m()));
@@ -77,7 +79,8 @@ SampledPlant sampled_plant(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, d
 
 IdentificationResult identify_flight(const Scenario& sc, const FlightLog& log,
                                      const FlightIdentificationOptions& options) {
-  validate(options, sc, log);
+  options.validate();
+  validate_inputs(options, sc, log);
   const int n = sc.n(), m = sc.m();
   const Eigen::Index K = log.t.size();
   IdentificationResult result;

@@ -114,6 +114,10 @@ struct FlightIdentificationOptions {
   /// Residuals more persistent than this (energy-weighted lag-1 autocorrelation): ModelRejected.
   double max_residual_persistence = 0.8;
   LeastSquaresOptions solver;
+
+  /// Refuses a field out of its range (InputError naming it); identify_flight also checks the
+  /// options against its scenario and log.
+  void validate() const;
 };
 
 /// Identifies θ1 (and θ2, s as chosen) from a log of the scenario's plant.  The initial values

@@ -53,13 +53,17 @@ double InitialLevel::value(const Eigen::VectorXd& e) const {
 }
 
 AttractionRegionAnalyzer::AttractionRegionAnalyzer(const Scenario& scenario, const AttractionRegionOptions& options)
-    : order_(analysis_order(scenario)),
-      scenario_(in_state_order(scenario)),
-      options_((options.validate(), options)),
-      certifier_(scenario),
-      guard_model_(scenario_) {
+    : AttractionRegionAnalyzer((options.validate(), prepare_scenario(scenario)), options) {}
+
+AttractionRegionAnalyzer::AttractionRegionAnalyzer(std::shared_ptr<const PreparedScenario> prepared,
+                                                   const AttractionRegionOptions& options)
+    : options_((options.validate(), options)),
+      certifier_(std::move(prepared)),
+      guard_model_(certifier_.prepared().ordered) {
+  order_ = certifier_.prepared().order;
+  scenario_ = certifier_.prepared().ordered;
   for (std::size_t k = 0; k < options_.rho_f.size(); ++k) has_rho_f_ = has_rho_f_ || options_.rho_f[k] > 0.0;
-  method_ = scenario.n() <= kMaxSignPatternStates ? RadiusMethod::SignPatterns : RadiusMethod::CauchySchwarz;
+  method_ = scenario_.n() <= kMaxSignPatternStates ? RadiusMethod::SignPatterns : RadiusMethod::CauchySchwarz;
 }
 
 double AttractionRegionAnalyzer::rho_f(double s) const {

@@ -70,6 +70,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -80,6 +81,7 @@
 
 #include "analysis/region/guard_bound.hpp"
 #include "analysis/certificate/point_certificate.hpp"
+#include "analysis/certificate/prepared_scenario.hpp"
 #include "model/run_settings.hpp"
 #include "model/scenario.hpp"
 
@@ -220,6 +222,10 @@ class AttractionRegionAnalyzer {
  public:
   /// Throws InputError for invalid options or a rank-deficient B̂.
   explicit AttractionRegionAnalyzer(const Scenario& scenario, const AttractionRegionOptions& options = {});
+  /// A view of a prepared scenario (prepared with the default sampling, as PointCertifier
+  /// requires): the same numbers as the analyzer of its scenario, without preparing it again.
+  explicit AttractionRegionAnalyzer(std::shared_ptr<const PreparedScenario> prepared,
+                                    const AttractionRegionOptions& options = {});
 
   /// The certificate ingredients at θ* (β_required etc.).
   PointCertificate certificate(const SjaParameters& theta_star) const;

@@ -99,7 +99,8 @@ Eigen::VectorXd scaled_ks(const Eigen::VectorXd& k_s0, double c, std::optional<i
   return k;
 }
 
-RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOptions& o) {
+RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOptions& o,
+                               std::shared_ptr<const PreparedScenario> prepared_scenario) {
   o.validate(configured);
   // The region is that of the continuous controller (the certificate's): every simulation of
   // the sweep, on the batched kernel or through simulate(), runs it, whatever the configured
@@ -109,7 +110,10 @@ RegionSweepResult sweep_region(const Scenario& configured, const RegionSweepOpti
   scenario.controller.delay = 0.0;
   AttractionRegionOptions ao;
   ao.rho_f = o.settings.rho_f;
-  const AttractionRegionAnalyzer analyzer(scenario, ao);
+  // The certificate does not depend on the sample period and delay: a scenario prepared with
+  // them is the one prepared without.
+  const AttractionRegionAnalyzer analyzer =
+      prepared_scenario ? AttractionRegionAnalyzer(std::move(prepared_scenario), ao) : AttractionRegionAnalyzer(scenario, ao);
   const int threads = resolve_threads(threads_per_process(o.threads));
 
   RegionSweepResult r;

@@ -24,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -155,8 +156,11 @@ struct RegionSweepResult {
   BasinOptions basin_options;        ///< how the basins were searched
 };
 
-/// Runs the sweep.  Throws InputError for invalid options.
-RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOptions& options);
+/// Runs the sweep.  Throws InputError for invalid options.  `prepared`, when given, is
+/// `scenario` prepared with the default sampling (prepare_scenario): the certificates are views
+/// of it (a review shares its own) instead of a preparation of their own, with the same numbers.
+RegionSweepResult sweep_region(const Scenario& scenario, const RegionSweepOptions& options,
+                               std::shared_ptr<const PreparedScenario> prepared = nullptr);
 
 /// The grid c_k of the options (log-spaced).
 std::vector<double> region_scales(const RegionSweepOptions& options);

@@ -203,10 +203,24 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     clock.end(stage);
   };
 
+  // One prepared scenario (the ordered scenario, K, the N_d samples and their ζ blocks) for the
+  // point, box, envelope and region stages; built by the first stage that needs it, so that its
+  // errors are that stage's (the region stage, on the other track, may be first).
+  std::shared_ptr<const PreparedScenario> prepared;
+  std::mutex prepared_mutex;
+  auto get_prepared = [&] {
+    const std::lock_guard<std::mutex> lock(prepared_mutex);
+    if (!prepared) prepared = prepare_scenario(s, certifier_sampling(plan.certification), true);
+    return prepared;
+  };
+  // The region's certificates sample with the default options: they share it when it has those.
+  const bool region_shares = certifier_sampling(plan.certification) == DisturbanceSamplingOptions{};
+
   // Two tracks side by side, each stage still spreading its own work over every core: the
   // certificate stages, the Monte Carlo study and the robustness stage in one, the region and
-  // optimization stages in the other (about half the CPU time each on bantam).  The stages share nothing but the scenario and the plan (read only),
-  // each writes its own part of the result, and no number depends on the threads, so the result
+  // optimization stages in the other (about half the CPU time each on bantam).  The stages share
+  // nothing but the scenario, the plan and the prepared scenario (read only once built), each
+  // writes its own part of the result, and no number depends on the threads, so the result
   // is the one of running them one after the other.  (The design search is serial, so overlapping
   // it with other work is most of the gain.)  Under MPI with more than one process the second
   // track runs after the first, on the main thread: the Monte Carlo, region and optimization
@@ -219,7 +233,7 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
       ro.progress = [&](std::int64_t done, std::int64_t total) {
         clock.report(ReviewStage::Region, static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1)));
       };
-      r.region = sweep_region(s, ro);
+      r.region = sweep_region(s, ro, region_shares ? get_prepared() : nullptr);
     });
     run(ReviewStage::Optimization, [&] {
       GainOptimizationOptions go = plan.optimization;
@@ -234,14 +248,6 @@ ReviewResult run_review(const Configuration& configuration, const ReviewOptions&
     });
   });
 
-  // One prepared scenario (the ordered scenario, K, the N_d samples and their ζ blocks) for the
-  // point, box and envelope stages, which run one after the other on this track; built by the
-  // first stage that needs it, so that its errors are that stage's.
-  std::shared_ptr<const PreparedScenario> prepared;
-  auto get_prepared = [&] {
-    if (!prepared) prepared = prepare_scenario(s, certifier_sampling(plan.certification), true);
-    return prepared;
-  };
   run(ReviewStage::Point, [&] { r.point = Certifier(get_prepared(), plan.certification).analyze(nominal_point(s)); });
   run(ReviewStage::StepCheck, [&] { r.step = check_rk4_step(s, plan.monte_carlo.simulation); });
   std::optional<EnvelopeAnalyzer> analyzer;

@@ -3,6 +3,7 @@
 // what the command line turns into the flag's name.
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,11 +11,13 @@
 
 #include "analysis/box/box_analysis.hpp"
 #include "analysis/box/envelope_sweep.hpp"
+#include "analysis/certificate/certification.hpp"
 #include "analysis/certificate/disturbance_sampling.hpp"
 #include "analysis/certificate/gain_conditions.hpp"
 #include "analysis/box/p_star.hpp"
 #include "analysis/identification/bench_data_generator.hpp"
 #include "analysis/identification/bench_identification.hpp"
+#include "analysis/identification/flight_identification.hpp"
 #include "analysis/review/review.hpp"
 #include "model/input_error.hpp"
 #include "support/option_refusal.hpp"
@@ -38,6 +41,8 @@ TEST_CASE("the defaults of the options pass their own validation", "[options]") 
   CHECK_NOTHROW(DisturbanceSamplingOptions{}.validate());
   CHECK_NOTHROW(KsConditionOptions{}.validate());
   CHECK_NOTHROW(ReviewOptions{}.validate());
+  CHECK_NOTHROW(FlightIdentificationOptions{}.validate());
+  CHECK_NOTHROW(CertificationOptions{}.validate());
 }
 
 TEST_CASE("a field out of its range is refused naming the field", "[options]") {
@@ -92,6 +97,30 @@ TEST_CASE("a field out of its range is refused naming the field", "[options]") {
 
   using R = ReviewOptions;
   refused<R>("threads", [](R& o) { o.threads = -1; });
+
+  // A certification's options are its parts': each part's refusal, under the part's own name.
+  using C = CertificationOptions;
+  refused<C>("relative_tolerance", [](C& o) { o.sampling.relative_tolerance = -1e-6; });
+  refused<C>("scan_points", [](C& o) { o.ks.scan_points = 1; });
+  C bad_pivot;
+  bad_pivot.decomposition.pivot_tolerance_factor = -1.0;
+  CHECK_THROWS_AS(bad_pivot.validate(), std::invalid_argument);
+
+  using F = FlightIdentificationOptions;
+  for (double bad : {0.0, 1.0, kNaN}) refused<F>("level", [bad](F& o) { o.level = bad; });
+  for (double bad : {0.0, kInf}) refused<F>("step_factor", [bad](F& o) { o.step_factor = bad; });
+  for (double bad : {-1e-3, kNaN, kInf}) refused<F>("max_step", [bad](F& o) { o.max_step = bad; });
+  refused<F>("max_steps", [](F& o) { o.max_steps = 0; });
+  refused<F>("alignment_factor", [](F& o) { o.alignment_factor = 0.0; });
+  refused<F>("min_dof_per_parameter", [](F& o) { o.min_dof_per_parameter = -1.0; });
+  for (double bad : {-1.0, 1.0 + 1e-12, kNaN})
+    refused<F>("max_residual_persistence", [bad](F& o) { o.max_residual_persistence = bad; });
+  F edge;
+  edge.max_step = 0.0;  // no limit
+  edge.max_steps = 1;
+  edge.min_dof_per_parameter = 0.0;
+  edge.max_residual_persistence = 1.0;
+  CHECK_NOTHROW(edge.validate());
 
   // Without simulations their count is not used, and not checked.
   E e;

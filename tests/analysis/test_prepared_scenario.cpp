@@ -1,6 +1,7 @@
 // One prepared scenario (analysis/certificate/prepared_scenario.hpp) and its views: each view
 // gives the numbers of the same evaluator built from the scenario alone, bit for bit, and the
-// views of one share its samples.  Over loops of several shapes, n = 1 included.
+// views of one share its samples (the certifiers, the box's analyzer and the region's).  Over
+// loops of several shapes, n = 1 included.
 #include <stdexcept>
 #include <utility>
 
@@ -11,6 +12,7 @@
 #include "analysis/certificate/parameter_point.hpp"
 #include "analysis/certificate/point_certificate.hpp"
 #include "analysis/certificate/prepared_scenario.hpp"
+#include "analysis/region/attraction_region.hpp"
 #include "support/scenarios.hpp"
 
 using namespace sjacert;
@@ -80,4 +82,42 @@ TEST_CASE("a view refuses a scenario prepared for other options", "[certificate]
   other.relative_tolerance = 1e-3;
   CHECK_THROWS_AS(PointCertifier(prepare_scenario(s, other)), std::invalid_argument);
   CHECK_NOTHROW(Certifier(prepared, CertificationOptions{}));
+}
+
+TEST_CASE("the region's analyzer as a view of a prepared scenario gives the numbers of one built alone",
+          "[certificate][prepared][region]") {
+  for (const auto& [n, m] : {std::pair{1, 1}, std::pair{2, 2}, std::pair{3, 6}}) {
+    const Scenario s = testing::shaped_loop(n, m);
+    INFO(n << " states, " << m << " arrays");
+    // The review's prepared scenario: with the samples without the gust too, and of the
+    // scenario with its sample period and delay, which the region's certificate does not read.
+    Scenario sampled = s;
+    sampled.controller.sample_period = 0.01;
+    sampled.controller.delay = 0.002;
+    const auto prepared = prepare_scenario(sampled, certifier_sampling(CertificationOptions{}), true);
+    const AttractionRegionAnalyzer shared(prepared), alone(s);
+    CHECK(&shared.certifier().prepared() == prepared.get());
+    CHECK(shared.certifier().order() == alone.certifier().order());
+    CHECK(shared.radius_method() == alone.radius_method());
+    for (double d : {-0.3, 0.0, 0.25}) {
+      INFO("deviation " << d);
+      const SjaParameters theta = deviated(s, d);
+      const RegionPoint a = shared.prepare(theta, s.gains.beta), b = alone.prepare(theta, s.gains.beta);
+      CHECK(a.status == b.status);
+      CHECK(a.message == b.message);
+      CHECK(same(a.certificate.epsilon, b.certificate.epsilon));
+      CHECK(same(a.certificate.beta_required, b.certificate.beta_required));
+      CHECK(same(a.guard_level, b.guard_level));
+      CHECK(same(a.guard_radius, b.guard_radius));
+      for (double c : {0.5, 1.0, 4.0})
+        for (LyapunovTest test : {LyapunovTest::Paper, LyapunovTest::W}) {
+          const CertifiedSet x = shared.certified_set(a, c * s.gains.k_s, test),
+                             y = alone.certified_set(b, c * s.gains.k_s, test);
+          CHECK(x.status == y.status);
+          CHECK(same(x.test_margin, y.test_margin));
+          CHECK(same(x.radius, y.radius));
+          CHECK(same(x.level, y.level));
+        }
+    }
+  }
 }

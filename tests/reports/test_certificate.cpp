@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "reports/review_report.hpp"
 #include "model/scenario_io.hpp"
 #include "model/sha256.hpp"
+#include "support/option_refusal.hpp"
 
 using namespace sjacert;
 using nlohmann::json;
@@ -327,4 +329,14 @@ TEST_CASE("the review's Monte Carlo figures streamed during the run are those bu
     has_case0 = has_case0 || a.data[k].first == "data/case_000.csv";
   }
   CHECK(has_case0);
+}
+
+TEST_CASE("the verification's tolerance is refused when negative or not finite, naming it", "[certificate][options]") {
+  using V = VerificationOptions;
+  CHECK_NOTHROW(V{}.validate());
+  for (double bad : {-1e-300, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    sjacert::testing::refused<V>("relative_tolerance", [bad](V& o) { o.relative_tolerance = bad; });
+  V exact;
+  exact.relative_tolerance = 0.0;  // every sampled number bit for bit
+  CHECK_NOTHROW(exact.validate());
 }
