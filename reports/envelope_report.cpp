@@ -185,6 +185,7 @@ std::string certify_text(const Scenario& s, const CertifyReport& r) {
     for (const BoxWorstCase& w : *list)
       out += fmt::format("{:<18} {:<10} {:>14} {:>14}  {:<26} {}\n", to_string(w.quantity), to_string(w.method),
                          format_number(w.worst), format_number(w.attained), verdict(w), w.guarantee);
+  if (!r.analysis.corners_skipped.empty()) out += "(" + r.analysis.corners_skipped + ")\n";
   out += "\nworst = proven bound for 'verified' (lower for minors, epsilon and the k_s margins, upper for "
          "beta_required), the worst value found otherwise; ks_margin = lambda0 - rho2^2/(4 lambda_min(k_s)) of "
          "(46), w_min_eig = lambda_min(W), both at the configured k_s.\n";

@@ -3,6 +3,7 @@ sjacert_library(solvers FOLDER solvers
     interval.cpp
     st_decomposition.cpp
     interval_ldu.cpp
+    interval_ldu_affine.cpp
     lyapunov.cpp
     matrix_exponential.cpp
     exponential_integrator.cpp

@@ -258,26 +258,15 @@ const LduBoxEnclosure& IntervalLdu::enclose(const double* lo, const double* hi, 
   out.epsilon = r.eps.v;
   if (want_pieces_ && !ar.point) {
     // The pieces f_{i,s} = 1 − Σ_k s_k T_ik, each a centred-form node like the margins.
-    for (int i = 0; i + 1 < n_; ++i) {
-      const int terms = n_ - 1 - i;
-      for (std::uint32_t negative = 0; negative < (1u << terms); ++negative) {
-        bool needed = true;
-        for (int t = 0; t < terms && needed; ++t) {
-          const Interval& tik = r.T(i, i + 1 + t).v;
-          const bool minus = (negative >> t) & 1u;
-          needed = minus ? !(tik.lo > 0.0) : !(tik.hi < 0.0);
-        }
-        if (!needed) continue;
-        CNode f = ar.constant(1.0);
-        for (int t = 0; t < terms; ++t)
-          f = ((negative >> t) & 1u) ? ar.add(f, r.T(i, i + 1 + t)) : ar.sub(f, r.T(i, i + 1 + t));
-        DominancePiece& piece = pieces_.emplace_back();
-        piece.row = i;
-        piece.negative = negative;
-        piece.value = f.v;
-        for (int j = 0; j < m_; ++j) piece.gradient[static_cast<std::size_t>(j)] = f.g[static_cast<std::size_t>(j)];
-      }
-    }
+    for_each_dominance_piece(
+        ar, r, n_, [](const CNode& t) { return t.v; },
+        [&](int i, std::uint32_t negative, const CNode& f) {
+          DominancePiece& piece = pieces_.emplace_back();
+          piece.row = i;
+          piece.negative = negative;
+          piece.value = f.v;
+          for (int j = 0; j < m_; ++j) piece.gradient[static_cast<std::size_t>(j)] = f.g[static_cast<std::size_t>(j)];
+        });
   }
   std::fill(out.S_inv_smear.begin(), out.S_inv_smear.end(), 0.0);
   if (s_inverse == SInverse::Enclose) {

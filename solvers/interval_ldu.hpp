@@ -39,7 +39,7 @@ namespace sjacert {
 
 /// Capacity of the fixed-size (allocation-free) workspaces.
 inline constexpr int kMaxIntervalStates = 6;       ///< n
-inline constexpr int kMaxIntervalParameters = 16;  ///< m (number of λ's)
+inline constexpr int kMaxIntervalParameters = 32;  ///< m (number of λ's)
 
 /// Enclosures over one box; entries beyond the valid pivots are left unset.
 struct LduBoxEnclosure {

@@ -22,6 +22,7 @@
 /// the unit diagonals and the zeros are the storage's.
 
 #include <array>
+#include <cstdint>
 #include <string_view>
 #include <utility>
 
@@ -128,6 +129,33 @@ void dominance_recurrence(const A& ar, Store& st, int n) {
   }
   st.epsilon() = epsilon;
   st.Q() = q;
+}
+
+/// The smooth pieces of ε (solvers/interval_ldu.hpp, DominancePiece), written once for the
+/// enclosing arithmetics: for each row i and each sign pattern s of T(i, i+1..n−1) (bit t of
+/// `negative` set: s = −1 for T(i, i+1+t)), f_{i,s} = 1 − Σ_k s_k T_ik, summed left to right.  A
+/// pattern is left out when `range(T(i, k))` (an enclosure over the box) has the other sign than
+/// s_k: that piece is then never the smaller one.  `emit(i, negative, f)` receives each piece.
+/// Policy: constant(double), add, sub.  Store: T(i, k) (read, i < k).
+template <class A, class Store, class Range, class Emit>
+void for_each_dominance_piece(const A& ar, Store& st, int n, Range&& range, Emit&& emit) {
+  using S = typename A::S;
+  for (int i = 0; i + 1 < n; ++i) {
+    const int terms = n - 1 - i;
+    for (std::uint32_t negative = 0; negative < (1u << terms); ++negative) {
+      bool needed = true;
+      for (int t = 0; t < terms && needed; ++t) {
+        const auto tik = range(st.T(i, i + 1 + t));
+        const bool minus = (negative >> t) & 1u;
+        needed = minus ? !(tik.lo > 0.0) : !(tik.hi < 0.0);
+      }
+      if (!needed) continue;
+      S f = ar.constant(1.0);
+      for (int t = 0; t < terms; ++t)
+        f = ((negative >> t) & 1u) ? ar.add(f, st.T(i, i + 1 + t)) : ar.sub(f, st.T(i, i + 1 + t));
+      emit(i, negative, f);
+    }
+  }
 }
 
 }  // namespace sjacert

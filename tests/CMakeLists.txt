@@ -40,7 +40,7 @@ sjacert_add_test(test_solvers solvers/test_ode.cpp solvers/test_matrix_exponenti
   solvers/test_exponential_integrator.cpp solvers/test_option_validation.cpp
   LIBS sjacert::solvers)
 sjacert_add_test(test_st_decomposition solvers/test_st_decomposition.cpp LIBS sjacert::solvers)
-sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp
+sjacert_add_test(test_interval solvers/test_interval.cpp solvers/test_interval_ldu.cpp solvers/test_interval_ldu_affine.cpp
   solvers/test_branch_and_bound.cpp solvers/test_global_minimize.cpp LIBS sjacert::solvers)
 # --- analysis ---
 sjacert_add_test(test_analysis analysis/test_simulation.cpp analysis/test_monte_carlo.cpp

@@ -27,6 +27,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// The corners method runs up to this many arrays (2^16 vertices, each a full point
+/// certificate); beyond, it is skipped and the analysis's message says so.
+constexpr Eigen::Index kMaxCornerArrays = 16;
+
 /// Value given to the optimizer where the quantity is undefined (no S·T factorization, ε ≤ 0
 /// for β): NLopt needs finite values; ε ≤ 1 always and the optimizer only has to recognise the
 /// point as worse than any defined one, which this does for any practical problem (the result
@@ -91,7 +95,6 @@ LyapunovMargins lyapunov_margins(const MethodInputs& in, const PointEvaluator& e
 MethodResult corners(const MethodInputs& in, const ParameterBox& box, const BoxAnalysisOptions& options,
                      PointEvaluator& ev) {
   const Eigen::Index m = box.lambda_lo.size();
-  if (m > 24) throw InputError("corners", "more than 2^24 vertices");
   BoxWorstCase cm = make_worst(BoxQuantity::MinLeadingMinor, BoxMethod::Corners),
                ce = make_worst(BoxQuantity::Epsilon, BoxMethod::Corners),
                cb = make_worst(BoxQuantity::BetaRequired, BoxMethod::Corners),
@@ -205,23 +208,78 @@ MethodResult optimized(const MethodInputs& in, const ParameterBox& box, const Bo
   return r;
 }
 
-MethodResult verified(const MethodInputs& in, const ParameterBox& box, const BoxAnalysisOptions& options) {
+/// A bracket [w.worst, w.attained] of a quantity that passes above 0, refined on a share of the
+/// budget, that straddles 0 is decided at 0 with the whole budget: a proof raises the bound, a
+/// counterexample lowers the attained value.
+void decide_at_zero(const std::vector<BoxBounder>& workers, const ParameterBox& box, BranchAndBoundOptions o,
+                    long max_boxes, BoxWorstCase& w) {
+  if (!(w.worst <= 0.0 && w.attained > 0.0)) return;
+  o.threshold = 0.0;
+  o.max_boxes = max_boxes;
+  const BranchAndBoundResult d = branch_and_bound_minimize(workers, box.lambda_lo, box.lambda_hi, o);
+  w.evaluations += d.boxes;
+  if (d.status == BranchAndBoundStatus::Proved) w.worst = std::max(w.worst, d.lower);
+  if (d.status == BranchAndBoundStatus::Counterexample) {
+    w.attained = d.upper;
+    w.at = d.point;
+  }
+}
+
+/// The verified minimum of the leading minors: exact (Cauchy–Binet, the vertex minimum of a
+/// multilinear function, in interval arithmetic) up to kMaxMinorVertexArrays arrays; beyond,
+/// a branch and bound of their centred-form enclosures (MinorBounder), which decides positivity
+/// and brackets the minimum on a share of the budget.
+BoxWorstCase verified_minors(const MethodInputs& in, const ParameterBox& box, const BoxAnalysisOptions& options) {
   const Eigen::Index m = box.lambda_lo.size();
   BoxWorstCase vm = make_worst(BoxQuantity::MinLeadingMinor, BoxMethod::Verified);
-  const MinorBoxMinimum mm = leading_minor_box_minimum(in.scenario.B, in.K, box.lambda_lo, box.lambda_hi);
-  vm.worst = vm.attained = kInf;
-  for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
-    if (mm.minimum[k].lo < vm.worst) {
-      vm.worst = mm.minimum[k].lo;
-      vm.attained = mm.minimum[k].hi;
-      vm.at = mm.argmin[k];
+  if (m <= kMaxMinorVertexArrays) {
+    const MinorBoxMinimum mm = leading_minor_box_minimum(in.scenario.B, in.K, box.lambda_lo, box.lambda_hi);
+    vm.worst = vm.attained = kInf;
+    for (std::size_t k = 0; k < mm.minimum.size(); ++k) {
+      if (mm.minimum[k].lo < vm.worst) {
+        vm.worst = mm.minimum[k].lo;
+        vm.attained = mm.minimum[k].hi;
+        vm.at = mm.argmin[k];
+      }
     }
+    vm.holds = vm.worst > 0.0;
+    vm.counterexample = vm.attained <= 0.0;
+    vm.undecided = !vm.holds && !vm.counterexample;
+    vm.evaluations = 1L << m;
+    vm.guarantee = "verified (Cauchy-Binet: multilinear minors, vertex minimum in interval arithmetic)";
+    return vm;
   }
+  MinorBounder f(in.scenario.B, in.K);
+  BranchAndBoundOptions o;
+  o.abs_tolerance = options.epsilon_tolerance;
+  o.rel_tolerance = 0.0;
+  o.max_boxes = std::max(1L, options.max_boxes / kBracketBudgetShare);
+  BounderPool<MinorBounder> pool(f, o.threads);
+  const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, o);
+  vm.worst = b.lower;
+  vm.attained = b.upper;
+  vm.at = b.point;
+  vm.evaluations = b.boxes;
+  // The minimum of a multilinear function is at a vertex: a descent over them may find a smaller
+  // attained value (evaluated rigorously) than the bracket's refinement did.
+  const Eigen::VectorXd v = descend_vertices([&](const double* x) { return f.upper_at(x); }, box.lambda_lo, box.lambda_hi);
+  if (const double at_v = f.upper_at(v.data()); at_v < vm.attained) {
+    vm.attained = at_v;
+    vm.at = v;
+  }
+  decide_at_zero(pool.workers, box, o, options.max_boxes, vm);
   vm.holds = vm.worst > 0.0;
   vm.counterexample = vm.attained <= 0.0;
   vm.undecided = !vm.holds && !vm.counterexample;
-  vm.evaluations = 1L << m;
-  vm.guarantee = "verified (Cauchy-Binet: multilinear minors, vertex minimum in interval arithmetic)";
+  vm.guarantee = fmt::format("verified (interval branch and bound of the minors, {} boxes; the Cauchy-Binet vertex "
+                             "minimum is skipped: 2^{} vertices)",
+                             vm.evaluations, m);
+  vm.message = fmt::format("min leading minor in [{:.9g}, {:.9g}] ({})", vm.worst, vm.attained, b.message);
+  return vm;
+}
+
+MethodResult verified(const MethodInputs& in, const ParameterBox& box, const BoxAnalysisOptions& options) {
+  BoxWorstCase vm = verified_minors(in, box, options);
 
   // ε: minimisation of F (−∞ where the minors fail).
   BoxWorstCase ve = make_worst(BoxQuantity::Epsilon, BoxMethod::Verified);
@@ -243,18 +301,7 @@ MethodResult verified(const MethodInputs& in, const ParameterBox& box, const Box
     ve.attained = b.upper;
     ve.at = b.point;
     ve.evaluations = b.boxes;
-    if (ve.worst <= 0.0 && ve.attained > 0.0) {  // bracket straddles 0: decide it
-      BranchAndBoundOptions od = o;
-      od.threshold = 0.0;
-      od.max_boxes = options.max_boxes;
-      const BranchAndBoundResult d = branch_and_bound_minimize(pool.workers, box.lambda_lo, box.lambda_hi, od);
-      ve.evaluations += d.boxes;
-      if (d.status == BranchAndBoundStatus::Proved) ve.worst = std::max(ve.worst, d.lower);
-      if (d.status == BranchAndBoundStatus::Counterexample) {
-        ve.attained = d.upper;
-        ve.at = d.point;
-      }
-    }
+    decide_at_zero(pool.workers, box, o, options.max_boxes, ve);
     ve.holds = ve.worst > 0.0;
     ve.counterexample = ve.attained <= 0.0;
     ve.undecided = !ve.holds && !ve.counterexample;
@@ -393,7 +440,8 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
       a.W.push_back(r.W);
     }
   };
-  if (options.corners) {
+  const bool corners_skipped = options.corners && box.lambda_lo.size() > kMaxCornerArrays;
+  if (options.corners && !corners_skipped) {
     c = corners(in, box, options, ev);
     add(*c);
   }
@@ -415,6 +463,11 @@ BoxAnalysis EnvelopeAnalyzer::analyze(const ParameterBox& box, const BoxAnalysis
                   ? "every condition is proven on the whole box with W > 0 in place of (46); (46) itself is not"
               : !options.beta || !options.ks ? "not certified: not every condition was analysed"
                                              : "not every condition is proven on the box";
+  if (corners_skipped) {
+    a.corners_skipped = fmt::format("the corners method is skipped: 2^{} vertices are too many (it runs up to {} arrays)",
+                                    box.lambda_lo.size(), kMaxCornerArrays);
+    a.message += "; " + a.corners_skipped;
+  }
   // The conditions are properties of the matrices; the proof that they imply convergence holds
   // for the convergent sign of mu1' only.
   if (scenario_.controller.mu1_sign != Mu1Sign::Convergent) {

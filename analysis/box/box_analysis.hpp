@@ -116,6 +116,8 @@ struct BoxAnalysis {
   bool certified_with_W = false;      ///< the same with W ≻ 0 in place of (46)
   bool controller_sign_ok = true;     ///< controller.mu1_sign = "convergent"
   std::string message;
+  /// Why the corners method was not run although asked for (2^m vertices are too many), or empty.
+  std::string corners_skipped;
 };
 
 }  // namespace sjacert

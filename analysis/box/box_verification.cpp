@@ -25,9 +25,8 @@ constexpr int kHintSearchEvaluations = 60;
 
 /// The vertex minimum of the minors runs before the branch and bound up to this many arrays
 /// (m = 12: 12·4096 operations per minor), and only to explain an undecided one up to
-/// kMinorVerticesMax (m = 20: about 2·10⁷).
+/// kMaxMinorVertexArrays.
 constexpr Eigen::Index kMinorVerticesFirst = 12;
-constexpr Eigen::Index kMinorVerticesMax = 20;
 
 /// The point value of ε for the searches: the midpoint of the thin enclosure; far below
 /// anything else where a pivot is proven non-positive, far above where the factorization
@@ -99,7 +98,7 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
   // Minors: the exact vertex minimum (Cauchy–Binet) in interval arithmetic, m·2^m operations
   // per minor.  Up to kMinorVerticesFirst arrays it is cheap and runs first; above, the branch
   // and bound (whose LDU enclosure proves the pivots, hence the minors, on every box) runs
-  // first, and the vertices only explain an undecided result, up to kMinorVerticesMax arrays.
+  // first, and the vertices only explain an undecided result, up to kMaxMinorVertexArrays arrays.
   auto minors_at_vertices = [&]() {
     const MinorBoxMinimum mm = leading_minor_box_minimum(B, K, lo, hi);
     double upper = kInf;
@@ -140,7 +139,7 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
   }
   if (b.status != BranchAndBoundStatus::Proved) {
     const long boxes = r.boxes;
-    if (m > kMinorVerticesFirst && m <= kMinorVerticesMax && minors_at_vertices()) {
+    if (m > kMinorVerticesFirst && m <= kMaxMinorVertexArrays && minors_at_vertices()) {
       r.boxes = boxes;
       return r;
     }

@@ -49,6 +49,11 @@ inline constexpr std::array<std::pair<VerifyStatus, std::string_view>, 3> kVerif
     {{VerifyStatus::Proved, "proved"}, {VerifyStatus::Counterexample, "counterexample"}, {VerifyStatus::Undecided, "undecided"}}};
 constexpr const auto& enum_names(VerifyStatus) { return kVerifyStatusNames; }
 
+/// The exact Cauchy–Binet vertex minimum of the minors (leading_minor_box_minimum) is used up to
+/// this many arrays: m·2^m interval operations per minor and 2^m intervals of memory (m = 20:
+/// about 2·10⁷ and 16 MB).  Beyond, the minors are decided by branch and bound only.
+inline constexpr Eigen::Index kMaxMinorVertexArrays = 20;
+
 struct VerifyResult {
   VerifyStatus status = VerifyStatus::Undecided;
   std::string message;

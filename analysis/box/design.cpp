@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "analysis/box/rigorous_bounders.hpp"
+#include "analysis/box/vertex_descent.hpp"
 #include "analysis/certificate/point_evaluator.hpp"
 #include "model/allocation.hpp"
 #include "model/input_error.hpp"
@@ -26,8 +27,20 @@ constexpr int kMaxBoundArrays = 12;
 
 /// The vertex test at deviation p: every leading minor > 0 and ε > 0 at all 2^m vertices, by
 /// the point evaluator of the corners method (the same factorization and pivot rule, so the
-/// two cannot disagree at a vertex).  Floating point; nothing allocates per vertex.
+/// two cannot disagree at a vertex).  Floating point; nothing allocates per vertex.  Beyond
+/// kMaxBoundArrays arrays, at the vertex a descent over them ends on (about 5m point values,
+/// analysis/box/vertex_descent.hpp) instead: the search's estimate grows linearly in m, not as
+/// 2^m.
 bool vertex_test(PointEvaluator& ev, int m, double p, Eigen::VectorXd& x) {
+  if (m > kMaxBoundArrays) {
+    const Eigen::VectorXd lo = Eigen::VectorXd::Constant(m, 1.0 - p), hi = Eigen::VectorXd::Constant(m, 1.0 + p);
+    auto value = [&](const double* z) {
+      const PointAnalysis& r = ev.evaluate(Eigen::Map<const Eigen::VectorXd>(z, m));
+      return r.dominance_passed() ? r.epsilon : -1e300;
+    };
+    x = descend_vertices(value, lo, hi);
+    return ev.evaluate(x).dominance_passed();
+  }
   const std::uint64_t count = 1ull << m;
   for (std::uint64_t v = 0; v < count; ++v) {
     for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? 1.0 + p : 1.0 - p;
@@ -77,15 +90,28 @@ double vertex_p_star_bound(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, c
   Eigen::VectorXd x(m);
   double bound = std::numeric_limits<double>::infinity();
   // The vertex test at p; a failing vertex refuted in interval arithmetic lowers the bound.
+  auto refuted = [&](double p) {
+    const LduBoxEnclosure& e = rigorous.at_point(x);
+    if (e.pivots == PivotStatus::NotPositive || (e.pivots == PivotStatus::Positive && e.epsilon.hi <= 0.0))
+      bound = std::min(bound, p);
+  };
   auto passes = [&](double p) {
     const LambdaBounds box = lambda_bounds(m, p, po.shape);
+    if (m > kMaxBoundArrays) {  // the vertex a descent ends on (vertex_test)
+      auto value = [&](const double* z) {
+        const PointAnalysis& r = ev.evaluate(Eigen::Map<const Eigen::VectorXd>(z, m));
+        return r.dominance_passed() ? r.epsilon : -1e300;
+      };
+      x = descend_vertices(value, box.lo, box.hi);
+      if (ev.evaluate(x).dominance_passed()) return true;
+      refuted(p);
+      return false;
+    }
     const std::uint64_t count = 1ull << m;
     for (std::uint64_t v = 0; v < count; ++v) {
       for (int j = 0; j < m; ++j) x(j) = (v >> j) & 1u ? box.hi(j) : box.lo(j);
       if (ev.evaluate(x).dominance_passed()) continue;
-      const LduBoxEnclosure& e = rigorous.at_point(x);
-      if (e.pivots == PivotStatus::NotPositive || (e.pivots == PivotStatus::Positive && e.epsilon.hi <= 0.0))
-        bound = std::min(bound, p);
+      refuted(p);
       return false;
     }
     return true;
@@ -161,8 +187,7 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
         [&](std::int64_t k, int) {
           OrderingResult& o = res.orderings[static_cast<std::size_t>(k)];
           o.order = orders[static_cast<std::size_t>(k)];
-          if (s.m() <= kMaxBoundArrays)
-            o.p_star_bound = vertex_p_star_bound(permute_rows(s.B, o.order), permute_columns(K0, o.order), po);
+          o.p_star_bound = vertex_p_star_bound(permute_rows(s.B, o.order), permute_columns(K0, o.order), po);
         },
         {threads, {}});
     std::vector<std::int64_t> rank(orders.size());
@@ -214,7 +239,9 @@ DesignResult design(const Scenario& s, const DesignOptions& options) {
     const std::string bounds =
         s.m() <= kMaxBoundArrays
             ? fmt::format("a vertex bound for each ({} vertices)", std::uint64_t{1} << s.m())
-            : fmt::format("no vertex bounds ({} arrays: 2^{} vertices per test), so in lexicographic order", s.m(), s.m());
+            : fmt::format("a vertex bound for each (at the vertex a descent finds, {} arrays being 2^{} vertices per "
+                          "test)",
+                          s.m(), s.m());
     res.orderings_message =
         res.orderings_budget_exhausted
             ? fmt::format("{} orderings: {}; {} proven, then the budget of {} proofs ran out with orderings whose "

@@ -144,14 +144,17 @@ struct DesignResult {
 
 /// Cheap, non-rigorous p*: bisection on p with the 2^m-vertex test of the minors and ε of
 /// X(λ) = B·diag(λ)·K (exact for the minors; optimistic for ε when its worst case is not at a
-/// vertex).  Used inside the allocation search only.
+/// vertex).  Beyond 12 arrays the test is at the vertex a descent over the vertices ends on
+/// (about 5m point values per test; more optimistic still).  Used inside the allocation search
+/// and the optimizer's estimate only; every reported p* is proven separately.
 double vertex_p_star(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, double max_deviation, double tolerance);
 
 /// The bisection of the vertex test on Θ(p) of `shape` (the vertices of lambda_bounds), and a
 /// proven upper bound of the rigorous p*: the smallest deviation tested at which a failing
 /// vertex is also refuted in interval arithmetic (a leading minor or ε ≤ 0 proven there), so
 /// that no proof can reach it; +∞ when no failing vertex was refuted.  Floating-point vertex
-/// values, 2^m per test.
+/// values, 2^m per test; beyond 12 arrays the vertex a descent ends on (about 5m values), whose
+/// refutation bounds p* as well.
 double vertex_p_star_bound(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options);
 
 /// The scenario as given is analysed in its `controller.state_order` (the identity when it

@@ -37,33 +37,56 @@ double search_value(double l, double u) {
 }  // namespace
 
 DominanceBounder::DominanceBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K)
-    : ldu_(B, K), m_(static_cast<int>(B.cols())) {
+    : ldu_(B, K), affine_(B, K), m_(static_cast<int>(B.cols())) {
   ldu_.enclose_dominance_pieces(true);
 }
 
 void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
+  // Two enclosures of the same pieces of ε: the centred forms (with gradient enclosures, for
+  // monotonicity) and affine arithmetic (solvers/interval_ldu_affine.hpp: it keeps the
+  // cancellations of T = L⁻ᵀU that interval arithmetic loses, so on wide boxes it is far
+  // tighter).  Each is a valid bound, so the larger lower bound is.
   const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Skip);
+  const int known = e.pivots == PivotStatus::Positive ? e.n : e.first_bad_pivot + 1;
+  const PivotStatus affine = affine_.enclose(lo, hi, e.D.data(), known);
+  const std::vector<AffinePiece>& apieces = affine_.pieces();
+  // The affine lower bound of the piece (row, negative); +∞ when affine arithmetic rules it out
+  // (T's sign proven: another piece of its row is smaller everywhere on the box).
+  auto affine_lower = [&](int row, std::uint32_t negative) {
+    for (const AffinePiece& a : apieces)
+      if (a.row == row && a.negative == negative) return a.value.lo;
+    return kInf;
+  };
   // Where the box's enclosure leaves room for a smaller value: a second point, the vertex the
-  // gradient of the weakest piece points to (ε's minimum is mostly at a vertex).
+  // slope of the weakest piece points to (ε's minimum is mostly at a vertex).
   bool guess = false;
-  if (e.pivots == PivotStatus::Positive) {
+  if (e.pivots == PivotStatus::NotPositive || affine == PivotStatus::NotPositive) {
+    out.lower = -kInf;  // a leading minor is proven ≤ 0 on the whole box
+  } else if (e.pivots == PivotStatus::Positive) {
     // ε = min(1, min over the pieces f_{i,s}) (IntervalLdu::dominance_pieces): each piece's
     // centred form bounds it, and only the pieces not proven above relevant_below decide
     // monotonicity (BoxBound::relevant_below); the constant 1 is monotone both ways.
     const std::vector<DominancePiece>& pieces = ldu_.dominance_pieces();
+    const bool with_affine = affine == PivotStatus::Positive;
     double lower = 1.0;
     const DominancePiece* weakest = nullptr;
+    double weakest_lower = kInf;
     for (const DominancePiece& f : pieces) {
-      lower = std::min(lower, f.value.lo);
-      if (!(f.value.lo > out.relevant_below) && (!weakest || f.value.lo < weakest->value.lo)) weakest = &f;
+      const double l = with_affine ? std::max(f.value.lo, affine_lower(f.row, f.negative)) : f.value.lo;
+      lower = std::min(lower, l);
+      if (!(l > out.relevant_below) && (!weakest || l < weakest_lower)) {
+        weakest = &f;
+        weakest_lower = l;
+      }
     }
-    out.lower = std::max(e.epsilon.lo, lower);  // both bound ε from below on the box
+    out.lower = with_affine ? lower : std::max(e.epsilon.lo, lower);  // both bound ε from below on the box
     for (int j = 0; j < m_; ++j) {
       const auto uj = static_cast<std::size_t>(j);
       bool up = true, down = true;
       double magnitude = 0.0;
       for (const DominancePiece& f : pieces) {
         if (f.value.lo > out.relevant_below) continue;
+        if (with_affine && affine_lower(f.row, f.negative) > out.relevant_below) continue;
         const Interval& g = f.gradient[uj];
         up = up && g.lo >= 0.0;
         down = down && g.hi <= 0.0;
@@ -73,6 +96,29 @@ void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& 
       out.influence[uj] = (hi[j] - lo[j]) * magnitude;
       if (weakest && lo[j] != hi[j]) {
         const double g = weakest->gradient[uj].mid();
+        vertex_[uj] = g > 0.0 ? lo[j] : g < 0.0 ? hi[j] : out.point[uj];
+        guess = true;
+      } else {
+        vertex_[uj] = out.point[uj];
+      }
+    }
+  } else if (affine == PivotStatus::Positive) {
+    // The centred forms cannot decide the pivots, affine arithmetic can: its pieces bound ε.
+    double lower = 1.0;
+    const AffinePiece* weakest = nullptr;
+    for (const AffinePiece& a : apieces) {
+      lower = std::min(lower, a.value.lo);
+      if (!weakest || a.value.lo < weakest->value.lo) weakest = &a;
+    }
+    out.lower = lower;
+    for (int j = 0; j < m_; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      double magnitude = 0.0;
+      for (const AffinePiece& a : apieces)
+        if (!(a.value.lo > out.relevant_below)) magnitude = std::max(magnitude, std::fabs(a.slope[uj]));
+      out.influence[uj] = (hi[j] - lo[j]) * magnitude;
+      if (weakest && lo[j] != hi[j]) {
+        const double g = weakest->slope[uj];
         vertex_[uj] = g > 0.0 ? lo[j] : g < 0.0 ? hi[j] : out.point[uj];
         guess = true;
       } else {
@@ -94,6 +140,30 @@ void DominanceBounder::operator()(const double* lo, const double* hi, BoxBound& 
       std::copy(vertex_.begin(), vertex_.begin() + m_, out.point.begin());
     }
   }
+}
+
+MinorBounder::MinorBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K)
+    : ldu_(B, K), m_(static_cast<int>(B.cols())) {}
+
+void MinorBounder::operator()(const double* lo, const double* hi, BoxBound& out) {
+  const LduBoxEnclosure& e = ldu_.enclose(lo, hi, SInverse::Skip);
+  // Every minor is enclosed only when every pivot is accepted; else the minors after the first
+  // pivot not accepted are not, and nothing bounds F from below.
+  double lower = -kInf;
+  if (e.pivots == PivotStatus::Positive) {
+    lower = kInf;
+    for (int k = 0; k < e.n; ++k) lower = std::min(lower, e.minors[static_cast<std::size_t>(k)].lo);
+  }
+  out.lower = lower;
+  out.upper = upper_at(out.point.data());
+}
+
+double MinorBounder::upper_at(const double* x) {
+  const LduBoxEnclosure& p = ldu_.enclose(x, x, SInverse::Skip);
+  const int valid = p.pivots == PivotStatus::Positive ? p.n : p.first_bad_pivot + 1;
+  double upper = kInf;
+  for (int k = 0; k < valid; ++k) upper = std::min(upper, p.minors[static_cast<std::size_t>(k)].hi);
+  return upper;
 }
 
 const LduBoxEnclosure& DominanceBounder::at_point(const Eigen::VectorXd& lambda) { return at_point(lambda.data()); }

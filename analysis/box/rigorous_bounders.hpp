@@ -40,6 +40,7 @@
 #include "solvers/branch_and_bound.hpp"
 #include "solvers/interval.hpp"
 #include "solvers/interval_ldu.hpp"
+#include "solvers/interval_ldu_affine.hpp"
 #include "solvers/parallel_for.hpp"
 
 namespace sjacert {
@@ -55,8 +56,25 @@ class DominanceBounder {
 
  private:
   IntervalLdu ldu_;
+  AffineLdu affine_;
   int m_;
   std::array<double, kMaxBranchDimension> vertex_{};
+};
+
+/// F(λ) = the smallest leading principal minor of X(λ), from the centred-form enclosures of the
+/// minors (IntervalLdu): where a pivot cannot be decided the minors after it are not enclosed,
+/// so the box's bound is −∞ (split further).  For scenarios with too many arrays for the exact
+/// Cauchy–Binet vertex minimum (leading_minor_box_minimum, 2^m vertices).
+class MinorBounder {
+ public:
+  MinorBounder(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K);
+  void operator()(const double* lo, const double* hi, BoxBound& out);
+  /// A rigorous upper bound of F at the point x (the smallest enclosed minor's upper end).
+  double upper_at(const double* x);
+
+ private:
+  IntervalLdu ldu_;
+  int m_;
 };
 
 class BetaBounder {

@@ -12,6 +12,7 @@
 #include "analysis/certificate/point_evaluator.hpp"
 #include "model/input_error.hpp"
 #include "model/allocation.hpp"
+#include "solvers/interval_ldu.hpp"
 #include "support/scenarios.hpp"
 
 using namespace sjacert;
@@ -188,14 +189,40 @@ TEST_CASE("the allocation search reaches the closed-form optimum and verifies it
 
 TEST_CASE("a scenario beyond the interval analysis's size is bad input before any work, naming plant.B",
           "[design][box]") {
-  // 17 arrays: one more than the interval LDU and the branch and bound take.
-  const Scenario wide = scenario_template(3, 17).scenario;
-  REQUIRE(wide.m() == 17);
+  // 33 arrays: one more than the interval LDU and the branch and bound take.
+  const int beyond = kMaxIntervalParameters + 1;
+  const Scenario wide = scenario_template(3, beyond).scenario;
+  REQUIRE(wide.m() == beyond);
   CHECK_THROWS_AS(require_box_analysis_size(wide), InputError);
-  CHECK_THROWS_WITH(design(wide, DesignOptions{}), Catch::Contains("plant.B") && Catch::Contains("17 arrays") &&
-                                                     Catch::Contains("m <= 16"));
+  CHECK_THROWS_WITH(design(wide, DesignOptions{}), Catch::Contains("plant.B") && Catch::Contains("33 arrays") &&
+                                                     Catch::Contains("m <= 32"));
   CHECK_THROWS_WITH(EnvelopeAnalyzer{wide}, Catch::Contains("plant.B"));
-  // 16 arrays and 6 states are inside.
-  CHECK_NOTHROW(require_box_analysis_size(scenario_template(6, 16).scenario));
+  // 32 arrays and 6 states are inside.
+  CHECK_NOTHROW(require_box_analysis_size(scenario_template(6, kMaxIntervalParameters).scenario));
   CHECK_THROWS_AS(require_box_analysis_size(scenario_template(7, 16).scenario), InputError);
+}
+
+TEST_CASE("design of a wide aircraft (17 arrays): vertex bounds from a descent, every p* proven", "[design][box]") {
+  // Beyond 12 arrays the vertex bounds and the search's estimate use the vertex a descent finds
+  // (2^17 vertices per test would be too many); the reported p* are proven as always.
+  Scenario s = testing::shaped_loop(3, 17);
+  DesignOptions o;
+  o.validate = false;
+  o.optimizer.global_max_evaluations = 40;
+  o.optimizer.local_max_evaluations = 20;
+  o.p_star.tolerance = 1e-2;
+  o.max_ordering_proofs = 3;
+  const DesignResult r = design(s, o);
+  REQUIRE(r.orderings.size() == 6);
+  CHECK(r.orderings_proven >= 1);
+  CHECK(r.orderings_proven <= 3);
+  CHECK_THAT(r.orderings_message, Catch::Contains("descent"));
+  // Second method: the certification of the scenario as given proves the same nominal p*.
+  const EnvelopeAnalyzer analyzer(s);
+  const PStarResult direct = analyzer.p_star(BoxCondition::Dominance, o.p_star);
+  CHECK(r.nominal_p_star == direct.p_star);
+  // A bound is proven: no ordering's proven p* reaches its bound.
+  for (const OrderingResult& ord : r.orderings)
+    if (ord.proven && ord.p_star.status == PStarStatus::Bracketed) CHECK(ord.p_star.p_star < ord.p_star_bound);
+  CHECK(r.best_p_star >= r.nominal_p_star);
 }

@@ -218,9 +218,9 @@ TEST_CASE("review verdicts: the optimization row is its validation verdict", "[r
 
 TEST_CASE("a scenario beyond the interval box analysis is reviewed without its box stages, which say why",
           "[review]") {
-  // 17 arrays, one more than the interval analysis takes: the point, step and Monte Carlo stages
+  // 33 arrays, one more than the interval analysis takes: the point, step and Monte Carlo stages
   // still run; the box, envelope, design and optimization stages are not run, with the reason.
-  Configuration c = scenario_template(1, 17);
+  Configuration c = scenario_template(1, 33);
   c.run.montecarlo.cases = 4;
   c.run.simulation.horizon = 2.0;
   ReviewOptions o;
@@ -233,7 +233,7 @@ TEST_CASE("a scenario beyond the interval box analysis is reviewed without its b
   CHECK_FALSE(r.design.has_value());
   for (ReviewStage st : {ReviewStage::Box, ReviewStage::Envelope, ReviewStage::Design, ReviewStage::Optimization}) {
     REQUIRE(r.not_run.count(st) == 1);
-    CHECK_THAT(r.not_run.at(st), Catch::Contains("plant.B") && Catch::Contains("m <= 16"));
+    CHECK_THAT(r.not_run.at(st), Catch::Contains("plant.B") && Catch::Contains("m <= 32"));
   }
   CHECK(r.not_run.count(ReviewStage::Region) == 0);  // skipped on request, not ruled out
   bool box_row = false;
@@ -241,7 +241,7 @@ TEST_CASE("a scenario beyond the interval box analysis is reviewed without its b
     if (v.condition == ReviewCondition::BoxDominance) {
       box_row = true;
       CHECK(v.status == VerdictStatus::NotCovered);
-      CHECK_THAT(v.message, Catch::Contains("17 arrays"));
+      CHECK_THAT(v.message, Catch::Contains("33 arrays"));
     }
   CHECK(box_row);
 }

@@ -78,7 +78,7 @@ void BM_CertifyShaped(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CertifyShaped)
-    ->ArgsProduct({{3}, {6, 8, 10, 12, 16}})
+    ->ArgsProduct({{3}, {6, 8, 10, 12, 16, 24}})
     ->ArgsProduct({{6}, {6, 8, 10, 12}})
     ->ArgNames({"n", "m"})
     ->Unit(benchmark::kSecond)

@@ -8,6 +8,7 @@
 
 #include "solvers/interval_ldu.hpp"
 #include "solvers/st_decomposition.hpp"
+#include "support/ldu_problem.hpp"
 
 using namespace sjacert;
 
@@ -17,20 +18,10 @@ Eigen::MatrixXd product(const Eigen::MatrixXd& B, const Eigen::VectorXd& lambda,
   return B * lambda.asDiagonal() * K;
 }
 
-struct Problem {
-  Eigen::MatrixXd B, K;
-};
+using Problem = testing::LduProblem;
 
 /// B near a well-conditioned matrix, K = B⁺: X(1) = I.
-Problem random_problem(std::mt19937_64& gen, int n, int m) {
-  std::normal_distribution<double> z(0.0, 1.0);
-  Problem p;
-  p.B = Eigen::MatrixXd::Zero(n, m);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) p.B(i, j) = (j % n == i ? 2.0 : 0.0) + 0.4 * z(gen);
-  p.K = p.B.completeOrthogonalDecomposition().pseudoInverse();
-  return p;
-}
+Problem random_problem(std::mt19937_64& gen, int n, int m) { return testing::random_ldu_problem(gen, n, m); }
 
 /// Point values by the point factorization (StWorkspace), margins (21) from its T.
 struct PointValues {

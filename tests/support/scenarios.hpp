@@ -191,7 +191,7 @@ theta2_deviation = 0.3
 x0 = {x0}
 )",
                                        fmt::arg("n", n), fmt::arg("m", m), fmt::arg("A", A), fmt::arg("B", B),
-                                       fmt::arg("Am", Am), fmt::arg("t1", vec(m, [](int j) { return 20.0 - j; })),
+                                       fmt::arg("Am", Am), fmt::arg("t1", vec(m, [](int j) { return j < 20 ? 20.0 - j : 0.8 - 0.02 * (j - 20); })),
                                        fmt::arg("t2", vec(m, [](int j) { return 9.0 - 0.25 * j; })),
                                        fmt::arg("bm", vec(n, [](int i) { return 1.0 - 0.2 * i; })),
                                        fmt::arg("g", vec(n, [&](int) { return u(gen); })),
