@@ -135,7 +135,8 @@ sjacert_cli_test(robustness_slow_computer CODE 1 ARGS robustness --config ${D}/s
   STDOUT "configured: sample period 0.05 s, delay 0 s: 0 of 2 cases converge")
 sjacert_cli_test(robustness_negative_delay CODE 2 ARGS simulate --config ${D}/sampled_negative.toml
   STDERR "controller.delay = -0.01: must be >= 0")
-# --- a wide aircraft (3 states, 17 arrays): designed, its certify says the corners are skipped,
+# --- a wide aircraft (3 states, 17 arrays): designed and optimized (a verdict, not an internal
+#     error), its certify says the corners are skipped,
 #     the region's box points say that no vertex is among them; 33 arrays are beyond the interval
 #     analysis, named before any work
 add_test(NAME cli.wide_aircraft
@@ -143,11 +144,12 @@ add_test(NAME cli.wide_aircraft
 '$<TARGET_FILE:sjacert>' design --config '${O}/wide.toml' --orderings --no-validate > '${O}/wide_design.txt'; \
 echo \"design exit $?\"; grep '^best:' '${O}/wide_design.txt'; \
 '$<TARGET_FILE:sjacert>' certify --config '${O}/wide.toml' | grep 'corners method'; \
+'$<TARGET_FILE:sjacert>' optimize --config '${O}/wide.toml' > '${O}/wide_optimize.txt' 2>&1; echo \"optimize exit $?\"; \
 '$<TARGET_FILE:sjacert>' region --config '${O}/wide.toml' --ks-scale 1:1:1 --no-basin | grep 'NO vertex' | head -1; \
 '$<TARGET_FILE:sjacert>' init --states 3 --arrays 33 > '${O}/wider.toml' && \
 '$<TARGET_FILE:sjacert>' design --config '${O}/wider.toml' --orderings --no-validate 2>&1; echo \"design exit $?\"")
 set_tests_properties(cli.wide_aircraft PROPERTIES LABELS cli TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "design exit 0\nbest: as given with p\\* = [0-9.]+ \\(verified\\), order 0,1,2\n\\(the corners method is skipped: 2\\^17 vertices are too many \\(it runs up to 16 arrays\\)\\)\nbox points: 256 uniform points and NO vertex[^\n]*\n[^\n]*plant.B: 3 states and 33 arrays: the rigorous box analysis supports n <= 6 states and m <= 32 arrays\ndesign exit 2")
+  PASS_REGULAR_EXPRESSION "design exit 0\nbest: as given with p\\* = [0-9.]+ \\(verified\\), order 0,1,2\n\\(the corners method is skipped: 2\\^17 vertices are too many \\(it runs up to 16 arrays\\)\\)\noptimize exit [01]\nbox points: 256 uniform points and NO vertex[^\n]*\n[^\n]*plant.B: 3 states and 33 arrays: the rigorous box analysis supports n <= 6 states and m <= 32 arrays\ndesign exit 2")
 # --- falsify: the worst case replays from its layer to the last bit, for every measure
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.falsify_replay COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/falsify_replay_check.py
