@@ -200,8 +200,13 @@ void box_verdicts(const ReviewResult& r, std::vector<ConditionVerdict>& out) {
   const BoxWorstCase* vw = verified_of(b.analysis.W);
   decide(ks, vk);
   if (vk) {
-    set_value(ks, "p_star_certificate", p_star_value(b.p_star_certificate),
-              fmt::format("{} vs box {:.4g}", p_star_text("p*_cert", b.p_star_certificate), p_box));
+    // p*_cert is the deviation up to which every condition holds: name the one that limits it
+    // when it is not (46), so that a row that holds on the box does not read as contradicted.
+    const PStarResult& pc = b.p_star_certificate;
+    const bool other = pc.status != PStarStatus::BeyondMaximum && pc.failing != BoxCheck::Ks && pc.failing != BoxCheck::None;
+    set_value(ks, "p_star_certificate", p_star_value(pc),
+              fmt::format("{}{} vs box {:.4g}", p_star_text("p*_cert", pc),
+                          other ? fmt::format(" (limited by {}, not (46))", to_string(pc.failing)) : std::string(), p_box));
     ks.message = fmt::format("worst (46) margin lambda0 - rho2^2/(4 lambda_min(k_s)) over the box >= {}; W > 0 over the "
                              "box: {}; {}",
                              format_number(vk->worst),

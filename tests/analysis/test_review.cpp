@@ -411,3 +411,22 @@ TEST_CASE("the review's stages side by side give the stages' own results, with o
   bo.analysis = r.plan.box;
   CHECK(r.box->p_star.p_star == certify(EnvelopeAnalyzer(s), bo).p_star.p_star);
 }
+
+TEST_CASE("the box row of (46) names the condition that limits p*_cert when it is not (46)", "[review]") {
+  // The template's gains: β = 1 below β_required = 2 already at θ̂, while (46) holds over the
+  // box.  The row's verdict is (46)'s; its value p*_cert is every condition's, so it says which
+  // one limits it.  Second method: the box stage's own results.
+  Configuration c = scenario_template(3, 4);
+  ReviewOptions o;
+  o.depth = ReviewDepth::Quick;
+  o.skip = {ReviewStage::Envelope, ReviewStage::Design, ReviewStage::MonteCarlo, ReviewStage::Region,
+            ReviewStage::Optimization, ReviewStage::Robustness, ReviewStage::Identification};
+  const ReviewResult r = run_review(c, o);
+  REQUIRE(r.box.has_value());
+  const ConditionVerdict v = row(r.verdicts, ReviewCondition::BoxKs);
+  const PStarResult& pc = r.box->p_star_certificate;
+  REQUIRE(pc.status == PStarStatus::FailsAtNominal);
+  REQUIRE(pc.failing == BoxCheck::Beta);
+  CHECK(v.status == VerdictStatus::Holds);
+  CHECK_THAT(v.value_text, Catch::Contains("p*_cert: none (fails at p = 0) (limited by beta, not (46))"));
+}
