@@ -152,25 +152,16 @@ using CentredArith = CentredArithmetic;
 
 /// Node storage of the recurrence (fixed capacity C, row-major) and what is computed after it.
 template <int C>
-struct NodesOf {
-  std::array<CNode, C * C> x, up, l, u, w, t, s_inv;
-  std::array<CNode, C> d, m, margins;
+struct NodesOf : LduStore<CNode, C> {
+  using Base = LduStore<CNode, C>;
+  std::array<CNode, C * C> s_inv;
+  std::array<CNode, C> margins;
   CNode eps, q;
-
-  static std::size_t at(int i, int j) { return static_cast<std::size_t>(i * C + j); }
-  const CNode& X(int i, int j) const { return x[at(i, j)]; }
-  CNode& Up(int i, int j) { return up[at(i, j)]; }
-  CNode& L(int i, int j) { return l[at(i, j)]; }
-  CNode& U(int i, int j) { return u[at(i, j)]; }
-  CNode& W(int i, int j) { return w[at(i, j)]; }
-  CNode& T(int i, int j) { return t[at(i, j)]; }
-  CNode& D(int k) { return d[static_cast<std::size_t>(k)]; }
-  CNode& minors(int k) { return m[static_cast<std::size_t>(k)]; }
 
   CNode& margin(int i) { return margins[static_cast<std::size_t>(i)]; }
   CNode& epsilon() { return eps; }
   CNode& Q() { return q; }
-  CNode& S_inv(int a, int b) { return s_inv[at(a, b)]; }
+  CNode& S_inv(int a, int b) { return s_inv[Base::at(a, b)]; }
 };
 using Nodes = NodesOf<NS>;
 

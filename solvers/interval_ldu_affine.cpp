@@ -28,20 +28,8 @@ struct ANode {
 double up_add(double a, double b) { return next_up(a + b); }
 double up_mul(double a, double b) { return next_up(a * b); }
 
-std::size_t at(int i, int j) { return static_cast<std::size_t>(i * NS + j); }
-
-struct Store {
-  std::array<ANode, NS * NS> x, up, l, u, w, t;
-  std::array<ANode, NS> d, m;
-  const ANode& X(int i, int j) const { return x[at(i, j)]; }
-  ANode& Up(int i, int j) { return up[at(i, j)]; }
-  ANode& L(int i, int j) { return l[at(i, j)]; }
-  ANode& U(int i, int j) { return u[at(i, j)]; }
-  ANode& W(int i, int j) { return w[at(i, j)]; }
-  ANode& T(int i, int j) { return t[at(i, j)]; }
-  ANode& D(int k) { return d[static_cast<std::size_t>(k)]; }
-  ANode& minors(int k) { return m[static_cast<std::size_t>(k)]; }
-};
+using Store = LduStore<ANode, NS>;
+std::size_t at(int i, int j) { return Store::at(i, j); }
 
 /// The affine policy of solvers/ldu_recurrence.hpp.
 struct AffineArithmetic {

@@ -22,6 +22,7 @@
 /// the unit diagonals and the zeros are the storage's.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 #include <utility>
@@ -40,6 +41,24 @@ constexpr const auto& enum_names(PivotStatus) { return kPivotStatusNames; }
 struct LduOutcome {
   PivotStatus pivots = PivotStatus::Positive;
   int failed = -1;  ///< the first pivot not accepted (−1 when all are)
+};
+
+/// The storage the recurrence needs, for any node type and a fixed capacity C (row-major, no
+/// allocation): the arithmetics' workspaces are this, or this plus what they compute after it.
+template <class Node, int C>
+struct LduStore {
+  std::array<Node, C * C> x, up, l, u, w, t;
+  std::array<Node, C> d, m;
+
+  static std::size_t at(int i, int j) { return static_cast<std::size_t>(i * C + j); }
+  const Node& X(int i, int j) const { return x[at(i, j)]; }
+  Node& Up(int i, int j) { return up[at(i, j)]; }
+  Node& L(int i, int j) { return l[at(i, j)]; }
+  Node& U(int i, int j) { return u[at(i, j)]; }
+  Node& W(int i, int j) { return w[at(i, j)]; }
+  Node& T(int i, int j) { return t[at(i, j)]; }
+  Node& D(int k) { return d[static_cast<std::size_t>(k)]; }
+  Node& minors(int k) { return m[static_cast<std::size_t>(k)]; }
 };
 
 /// Runs the recurrence on X (n×n) in `st`; stops at the first pivot not accepted (then only
