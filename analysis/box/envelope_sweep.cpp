@@ -91,9 +91,16 @@ EnvelopeResult EnvelopeAnalyzer::sweep(const EnvelopeOptions& options) const {
             }
             ++part.dominance;
             if (options.beta) {
-              const ZetaEvaluator::Values z = ev.zeta(zeta_blocks_);
-              part.time_samples_used = std::max(part.time_samples_used, z.visited);
-              const double b = beta_required(z.zeta_Nd1, z.zeta_Nd1_dot, scenario_.gains.gamma, p.epsilon);
+              // Only the block's maximum and the count below β_min are kept.  So β_required is
+              // needed exactly only where it may exceed the running maximum: below it, any value
+              // no larger than the point's own leaves the maximum unchanged, and one that is
+              // already at least β_min proves the point's own is too (ZetaEvaluator::
+              // beta_required_above).  Otherwise the point's value is computed in full.
+              long visited = 0;
+              bool exact = true;
+              double b = ev.beta_required_above(zeta_blocks_, part.max_beta, visited, exact);
+              if (!exact && b < beta_min_) b = ev.beta_required_above(zeta_blocks_, -kInf, visited, exact);
+              part.time_samples_used = std::max(part.time_samples_used, visited);
               part.max_beta = std::max(part.max_beta, b);
               if (b < beta_min_) ++part.beta;
             }

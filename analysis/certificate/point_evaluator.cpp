@@ -65,6 +65,14 @@ ZetaEvaluator::Values PointEvaluator::zeta(const ZetaBlocks& blocks) {
   return (*zeta_)(st_.S_inv());
 }
 
+double PointEvaluator::beta_required_above(const ZetaBlocks& blocks, double relevant_above, long& visited,
+                                           bool& exact) {
+  assert(result_.exists());
+  assert(!std::isnan(gamma_));  // needs the Scenario constructor
+  if (!zeta_ || &zeta_->blocks() != &blocks) zeta_.emplace(blocks);
+  return zeta_->beta_required_above(st_.S_inv(), gamma_, result_.epsilon, relevant_above, visited, exact);
+}
+
 double PointEvaluator::beta_required(const ZetaBlocks& blocks) {
   assert(!std::isnan(gamma_));  // needs the Scenario constructor
   if (!result_.dominance_passed()) return std::numeric_limits<double>::infinity();

@@ -53,6 +53,10 @@ class PointEvaluator {
   double beta_required(const ZetaBlocks& blocks);
   /// ζ_Nd1, ζ_Ṅd1 at the last evaluated point (requires exists).
   ZetaEvaluator::Values zeta(const ZetaBlocks& blocks);
+  /// β_required of the last evaluate() where it may exceed `relevant_above`
+  /// (ZetaEvaluator::beta_required_above: exact there, and where `exact` says so; a lower bound
+  /// of it elsewhere); the point's dominance must have passed.
+  double beta_required_above(const ZetaBlocks& blocks, double relevant_above, long& visited, bool& exact);
 
   const PointAnalysis& last() const { return result_; }
   const Eigen::MatrixXd& X() const { return X_; }

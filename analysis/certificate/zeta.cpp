@@ -218,21 +218,85 @@ ZetaEvaluator::Values ZetaEvaluator::operator()(const Eigen::MatrixXd& S_inv) {
     return v;
   }
   prepare(S_inv);
-  constexpr double up = 1.0 + kZetaRoundingAllowance, down = 1.0 - kZetaRoundingAllowance;
-  auto one = [&](const ZetaSignal& signal, double& lower) {
-    // The tail is part of ζ⁺ anyway: samples whose bound stays below it need not be scanned.
-    const double amplitude = periodic_amplitude(signal, S_inv);
-    const double tl = amplitude + norm_F_ * signal.tail_bound;
-    const double interpolation = sigma_ * signal.interpolation_bound;
-    const Scan s = scan(signal, S_inv, std::max(0.0, tl - interpolation), Track::ValueOnly);
-    v.visited = std::max(v.visited, s.visited);
-    const double sampled = std::sqrt(s.max_squared);
-    lower = std::max(sampled, amplitude) * down;
-    return std::max(sampled * up + interpolation, tl * up);
-  };
-  v.zeta_Nd1 = one(blocks_->Nd, v.zeta_Nd1_lower);
-  v.zeta_Nd1_dot = one(blocks_->Nd_dot, v.zeta_Nd1_dot_lower);
+  v.zeta_Nd1 = zeta_plus(blocks_->Nd, S_inv, 0.0, v.zeta_Nd1_lower, v.visited);
+  v.zeta_Nd1_dot = zeta_plus(blocks_->Nd_dot, S_inv, 0.0, v.zeta_Nd1_dot_lower, v.visited);
   return v;
+}
+
+double ZetaEvaluator::zeta_plus(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, double& lower,
+                                long& visited, bool* above_floor) {
+  constexpr double up = 1.0 + kZetaRoundingAllowance, down = 1.0 - kZetaRoundingAllowance;
+  // The tail is part of ζ⁺ anyway: samples whose bound stays below it need not be scanned.
+  // (Below that floor the scan's max may be short of the sampled max, but ζ⁺ is the tail's
+  // value either way: s·up + interpolation ≤ tl·up for every s ≤ tl − interpolation.)
+  const double amplitude = periodic_amplitude(signal, M);
+  const double tl = amplitude + norm_F_ * signal.tail_bound;
+  const double interpolation = sigma_ * signal.interpolation_bound;
+  const Scan s = scan(signal, M, std::max({0.0, tl - interpolation, floor}), Track::ValueOnly);
+  visited = std::max(visited, s.visited);
+  const double sampled = std::sqrt(s.max_squared);
+  if (above_floor) *above_floor = sampled > floor;
+  lower = std::max(sampled, amplitude) * down;
+  return std::max(sampled * up + interpolation, tl * up);
+}
+
+double ZetaEvaluator::sampled_bound(const ZetaSignal& signal, const Eigen::MatrixXd& M) {
+  const Eigen::Index ng = signal.group_radii.size();
+  if (ng == 0) return 0.0;
+  centre_products(M, signal.group_centres, 0, ng, MG_);
+  double bound = 0.0;
+  for (Eigen::Index g = 0; g < ng; ++g) bound = std::max(bound, MG_.col(g).norm() + sigma_ * signal.group_radii(g));
+  return bound;
+}
+
+double ZetaEvaluator::beta_required_above(const Eigen::MatrixXd& S_inv, double gamma, double epsilon,
+                                          double relevant_above, long& visited, bool& exact) {
+  exact = true;
+  if (blocks_->status != DisturbanceStatus::Bounded) return beta_required(kInf, kInf, gamma, epsilon);
+  if (!(epsilon > 0.0) || !(gamma > 0.0)) return beta_required(0.0, 0.0, gamma, epsilon);
+  prepare(S_inv);
+  constexpr double up = 1.0 + kZetaRoundingAllowance;
+  const bool prune = relevant_above > 0.0 && std::isfinite(relevant_above);
+  double lower = 0.0;
+  // First ζ_Nd1, against the most ζ⁺_Ṅd1 can be (its groups' bounds, or its tail): β > T needs
+  // ζ⁺_Nd1 > T ε − U/γ, so a scan floor F below that (as for ζ_Ṅd1 below) either finds ζ_Nd1
+  // exactly or shows that β ≤ T; then ζ_Ṅd1 is not scanned at all and its tail value, no larger
+  // than its ζ⁺, stands in for it.
+  double floor1 = 0.0, z2_low = 0.0, Z1 = 0.0;
+  if (prune) {
+    const ZetaSignal& d = blocks_->Nd_dot;
+    const double amplitude = periodic_amplitude(d, S_inv);
+    const double tl = amplitude + norm_F_ * d.tail_bound;
+    z2_low = tl * up;
+    const double U = std::max(sampled_bound(d, S_inv) * up + sigma_ * d.interpolation_bound, z2_low) * (1.0 + 1e-9);
+    Z1 = relevant_above * epsilon * (1.0 - 1e-9) - U / gamma;
+    if (Z1 > 0.0 && std::isfinite(Z1))
+      floor1 = std::max(0.0, (Z1 - sigma_ * blocks_->Nd.interpolation_bound) / up * (1.0 - 1e-9));
+  }
+  bool above1 = true;
+  const double z1 = zeta_plus(blocks_->Nd, S_inv, floor1, lower, visited, &above1);
+  // With the sampled max at most F, ζ⁺_Nd1 ≤ max(F·up + interpolation, tail·up), whose first
+  // term is below Z1: so ζ⁺_Nd1 < Z1 exactly when the tail's term is, i.e. when z1 (the
+  // larger of the scan's term and the tail's) is.  Otherwise the tail's term is ζ⁺_Nd1 itself.
+  if (floor1 > 0.0 && !above1 && z1 < Z1) {
+    exact = false;
+    return beta_required(z1, z2_low, gamma, epsilon);
+  }
+  // β > T needs ζ⁺_Ṅd1 > (T ε − ζ⁺_Nd1) γ =: Z, and ζ⁺_Ṅd1 = max(s·up + interpolation, tail·up)
+  // with s the sampled max; so a scan floor F with F·up + interpolation < Z leaves every point
+  // with s ≤ F below T (its β is then computed from a max no larger than s, so no larger than
+  // its own), while every point with s > F is scanned exactly.  The margins of 1e-9 absorb the
+  // rounding of Z and of β's own evaluation.
+  double floor = 0.0;
+  if (prune && std::isfinite(z1)) {
+    const double Z = (relevant_above * epsilon * (1.0 - 1e-9) - z1) * gamma;
+    const double interpolation = sigma_ * blocks_->Nd_dot.interpolation_bound;
+    if (Z > 0.0 && std::isfinite(Z)) floor = std::max(0.0, (Z - interpolation) / up * (1.0 - 1e-9));
+  }
+  bool above = true;
+  const double z2 = zeta_plus(blocks_->Nd_dot, S_inv, floor, lower, visited, &above);
+  exact = floor == 0.0 || above;
+  return beta_required(z1, z2, gamma, epsilon);
 }
 
 ZetaBound ZetaEvaluator::report_one(const ZetaSignal& signal, const Eigen::MatrixXd& S_inv) {

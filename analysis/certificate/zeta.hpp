@@ -113,6 +113,16 @@ class ZetaEvaluator {
   /// the proven lower bounds (the file comment).  No allocation.
   Values operator()(const Eigen::MatrixXd& S_inv);
 
+  /// The β bound (33), (ζ⁺_Nd1 + ζ⁺_Ṅd1/γ)/ε, where it matters: the same double as
+  /// beta_required() of operator()'s values wherever that exceeds `relevant_above`; elsewhere a
+  /// value no larger than it, hence at most `relevant_above`.  A running maximum over points is
+  /// therefore the same with it, while the scan of ζ_Ṅd1 skips every range whose bound shows
+  /// that the point cannot exceed the level.  `exact` says whether the value is that double
+  /// (when false it is a lower bound of it); `visited` gets the time samples scanned (max over
+  /// the signals).  No allocation.
+  double beta_required_above(const Eigen::MatrixXd& S_inv, double gamma, double epsilon, double relevant_above,
+                             long& visited, bool& exact);
+
   /// The same values with the full report (allocates: per-component vectors, one pass over
   /// every sample for the per-component sups and the max before the last refinement).
   ZetaBounds report(const Eigen::MatrixXd& S_inv);
@@ -130,6 +140,13 @@ class ZetaEvaluator {
       {{Track::ValueOnly, "value_only"}, {Track::Argmax, "argmax"}}};
   friend constexpr const auto& enum_names(Track) { return kTrackNames; }
   void prepare(const Eigen::MatrixXd& M);
+  /// ζ⁺ and ζ⁻ of one signal for the prepared M, scanning only where a sample may exceed
+  /// `floor` as well as the tail (operator()'s value whenever the sampled max exceeds `floor`).
+  /// max_k ‖M v_k‖ ≤ this (the largest of the groups' bounds; no sample is scanned).
+  double sampled_bound(const ZetaSignal& signal, const Eigen::MatrixXd& M);
+  /// `above_floor`: whether the scan's max exceeds `floor` (then the value is operator()'s).
+  double zeta_plus(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, double& lower, long& visited,
+                   bool* above_floor = nullptr);
   Scan scan(const ZetaSignal& signal, const Eigen::MatrixXd& M, double floor, Track track);
   template <int N>
   void block_squared_norms(const ZetaSignal& signal, const Eigen::MatrixXd& M, Eigen::Index k0, Eigen::Index len);

@@ -10,6 +10,11 @@
 /// or initial_radius·1e-6 (clipping at once: radius 0), then geometric bisection to
 /// relative_tolerance.  It assumes one crossing along the ray: sampled evidence, not a bound.
 /// The runs use the basin's step and integrator (basin_step).
+///
+/// Before any search, the run from e(0) = 0 (x(0) = x_m(0)): where the guard clips already
+/// there (the reference input and the gust alone drive u_d to the ceiling), s = 0 is the
+/// smallest s that clips, along every direction, so the radius is 0 by the definition above and
+/// no search is run.  That run counts in each direction's simulations.
 
 #include <limits>
 #include <span>
@@ -27,6 +32,7 @@ struct GuardClipDirection {
   double radius = std::numeric_limits<double>::infinity();  ///< smallest s found to clip (+∞: none up to max_radius)
   double below = 0.0;  ///< largest s found not to clip
   int simulations = 0;
+  bool at_origin = false;  ///< the run from e(0) = 0 clips (radius 0, no search)
 };
 
 /// The search of the file comment along one unit direction.

@@ -500,3 +500,57 @@ TEST_CASE("the region sweep on the batched kernel gives the reference path's res
   }
   CHECK(exponential);
 }
+
+TEST_CASE("where the run from e(0) = 0 clips, the guard-clip radius is 0 along every direction, without a search",
+          "[analysis][basin][batch]") {
+  // Bantam with its gust clips the guard with no initial error (the gust alone drives u_d to
+  // the ceiling); without the gust it does not.  Second method: simulate() from x(0) = x_m(0),
+  // and a run from a small radius along each direction, which clips too.
+  for (const bool gust : {true, false}) {
+    Scenario s = testing::bantam();
+    s.gust.enabled = gust;
+    BasinOptions o;
+    o.simulation.horizon = 6.0;
+    o.directions = 4;
+    o.max_radius = 64.0;
+    o.relative_tolerance = 0.05;
+    o.threads = 2;
+    const StableStep step = basin_step(s, s.theta_hat, o);
+    SimulationOptions so;
+    so.settings = o.simulation;
+    so.settings.step = step.step;
+    so.settings.integrator = step.method;
+    so.recording = SeriesRecording::Off;
+    Scenario at_origin = s;
+    at_origin.x0 = s.xm0;
+    const bool clips = simulate(at_origin, s.theta_hat, so).summary.clipped_time > 0.0;
+    INFO("gust " << gust);
+    CHECK(clips == gust);
+    const Eigen::MatrixXd D = basin_directions(s.n(), o.directions, o.seed);
+    std::vector<DirectionTask> tasks;
+    for (int k = 0; k < o.directions; ++k) tasks.push_back({&s, &s.theta_hat, D.col(k), step.step, step.method});
+    for (const bool batched : {true, false}) {
+      o.batched = batched;
+      const std::vector<GuardClipDirection> found = search_guard_clips(tasks, o);
+      REQUIRE(found.size() == tasks.size());
+      for (std::size_t k = 0; k < found.size(); ++k) {
+        const GuardClipDirection one = search_guard_clip(s, s.theta_hat, D.col(static_cast<Eigen::Index>(k)), o, step);
+        CHECK(found[k].at_origin == clips);
+        CHECK(one.at_origin == clips);
+        CHECK(found[k].radius == one.radius);
+        CHECK(found[k].below == one.below);
+        CHECK(found[k].simulations == one.simulations);
+        if (clips) {
+          CHECK(found[k].radius == 0.0);
+          CHECK(found[k].simulations == 1);
+          const Eigen::VectorXd e0 = 1e-3 * D.col(static_cast<Eigen::Index>(k));
+          CHECK(simulate_initial_error(s, s.theta_hat, e0, o, step.step, step.method).simulation.summary.clipped_time > 0.0);
+        } else {
+          CHECK(found[k].radius > 0.0);
+        }
+      }
+      const GuardClipResult r = summarize_guard_clip(found, o);
+      CHECK((r.message.find("e(0) = 0") != std::string::npos) == clips);
+    }
+  }
+}

@@ -1,13 +1,17 @@
 // The uncertainty envelope: closed-form worst cases, soundness of the verified bounds against
 // dense sampling, p* with known answers, the fast ζ against the reference evaluator, thread
 // independence of the sweep.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
 
 #include "analysis/box/envelope.hpp"
+#include "analysis/box/envelope_sweep.hpp"
+#include "solvers/random_stream.hpp"
 #include "analysis/box/rigorous_bounders.hpp"
 #include "analysis/box/vertex_descent.hpp"
 #include "solvers/branch_and_bound.hpp"
@@ -273,6 +277,64 @@ TEST_CASE("the sweep does not depend on the thread count", "[envelope]") {
     CHECK(one.levels[k].fraction_dominance == three.levels[k].fraction_dominance);
     CHECK(one.levels[k].sampled_min_epsilon == three.levels[k].sampled_min_epsilon);
     CHECK(one.levels[k].sampled_max_beta == three.levels[k].sampled_max_beta);
+  }
+}
+
+TEST_CASE("the sweep's sampled max of beta_required and its fraction below beta are those of every point in full",
+          "[envelope]") {
+  // The sweep evaluates β_required in full only where it may exceed its running maximum; the
+  // second method evaluates every sampled point in full (PointEvaluator::beta_required), from
+  // the same streams.  β is set between the smallest and the largest value, so that the count
+  // below it is neither empty nor everything.
+  for (const Scenario& base : {load_preset("bantam"), testing::shaped_loop(1, 2), testing::shaped_loop(4, 5)}) {
+    Scenario s = base;
+    EnvelopeOptions o;
+    o.max_deviation = 0.3;
+    o.steps = 2;
+    o.samples = 2 * kEnvelopeSampleBlock + 100;
+    o.verified = false;
+    o.corners = false;
+    o.seed = 5;
+    // Every point's β_required in full, per level.
+    auto full_values = [&](const EnvelopeAnalyzer& an, double p) {
+      const ParameterBox box = deviation_box(an.scenario(), p);
+      PointEvaluator ev(an.scenario());
+      std::vector<double> values;
+      const long blocks = (o.samples + kEnvelopeSampleBlock - 1) / kEnvelopeSampleBlock;
+      const Eigen::Index m = box.lambda_lo.size();
+      Eigen::VectorXd x(m);
+      for (long c = 0; c < blocks; ++c) {
+        RandomStream stream(o.seed, static_cast<std::uint64_t>(c));
+        for (long i = c * kEnvelopeSampleBlock; i < std::min<long>(o.samples, (c + 1) * kEnvelopeSampleBlock); ++i) {
+          for (Eigen::Index j = 0; j < m; ++j)
+            x(j) = box.lambda_lo(j) + stream.uniform01() * (box.lambda_hi(j) - box.lambda_lo(j));
+          const PointAnalysis& pa = ev.evaluate(x);
+          values.push_back(pa.dominance_passed() ? ev.beta_required(an.zeta_blocks())
+                                                 : std::numeric_limits<double>::infinity());
+        }
+      }
+      return values;
+    };
+    std::vector<double> v0 = full_values(EnvelopeAnalyzer(s), o.max_deviation);
+    std::sort(v0.begin(), v0.end());
+    REQUIRE(std::isfinite(v0.front()));
+    s.gains.beta = Eigen::VectorXd::Constant(s.gains.beta.size(), v0[v0.size() / 3]);
+    const EnvelopeAnalyzer an(s);
+    const EnvelopeResult r = an.sweep(o);
+    REQUIRE(r.levels.size() == 3);
+    for (const EnvelopeLevel& lv : r.levels) {
+      const std::vector<double> v = full_values(an, lv.p);
+      double max = -std::numeric_limits<double>::infinity();
+      long below = 0;
+      for (double b : v) {
+        max = std::max(max, b);
+        below += b < an.beta_given() ? 1 : 0;
+      }
+      INFO(s.name << " p = " << lv.p);
+      CHECK(lv.sampled_max_beta == max);
+      CHECK(lv.fraction_beta == static_cast<double>(below) / static_cast<double>(o.samples));
+      if (lv.p == o.max_deviation) CHECK((below > 0 && below < o.samples));
+    }
   }
 }
 

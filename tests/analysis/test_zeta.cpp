@@ -6,10 +6,13 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <limits>
 #include <utility>
+#include <vector>
 
 #include "analysis/certificate/zeta.hpp"
 #include "model/scenario_io.hpp"
+#include "support/scenarios.hpp"
 
 using namespace sjacert;
 
@@ -243,6 +246,59 @@ TEST_CASE("the branch and bound over blocks finds the max over every sample", "[
     CHECK(v.zeta_Nd1 == full.Nd1.value);
     CHECK(v.zeta_Nd1_dot == full.Nd1_dot.value);
   }
+}
+
+TEST_CASE("beta_required_above: the full value wherever it exceeds the level, never more than it below",
+          "[analysis][zeta]") {
+  // Second method: the full report (every sample, no floor) and beta_required() of its values,
+  // for random S⁻¹, ε, γ and levels on both sides of the value: n = 1 (scalar loop with a gust),
+  // n = 3 (bantam), n = 6 (a generated loop).
+  std::vector<Scenario> scenarios;
+  {
+    Scenario s = scalar_sine(-1.0, 2.0, 3.0, 0.5);
+    s.gust = Gust{true, 5.0, 10.0, 25.0, 1.0, Eigen::VectorXd::Constant(1, 3.0)};
+    scenarios.push_back(s);
+  }
+  scenarios.push_back(load_preset("bantam"));
+  scenarios.push_back(testing::shaped_loop(6, 6));
+  std::mt19937_64 gen(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> z(0.0, 1.0);
+  int exact_above = 0, pruned = 0;
+  for (const Scenario& s : scenarios) {
+    const ZetaBlocks blocks(sample_disturbances(s));
+    REQUIRE(blocks.status == DisturbanceStatus::Bounded);
+    ZetaEvaluator ev(blocks);
+    const auto n = static_cast<Eigen::Index>(s.n());
+    for (int trial = 0; trial < 40; ++trial) {
+      const double spread = 0.6 * u(gen);
+      const Eigen::MatrixXd G = Eigen::MatrixXd::Identity(n, n) + spread * Eigen::MatrixXd::NullaryExpr(n, n, [&] { return z(gen); });
+      const Eigen::MatrixXd M = std::pow(10.0, 2.0 * u(gen) - 1.0) * (G * G.transpose());
+      const double epsilon = std::pow(10.0, -3.0 * u(gen)), gamma = std::pow(10.0, 2.0 * u(gen) - 1.0);
+      const ZetaBounds full = ZetaEvaluator(blocks).report(M);
+      const double beta = beta_required(full.Nd1.value, full.Nd1_dot.value, gamma, epsilon);
+      REQUIRE(std::isfinite(beta));
+      for (double f : {-1.0, 0.0, 0.3, 0.9, 0.999999, 1.0, 1.000001, 1.2, 3.0, 1e6}) {
+        const double level = f < 0.0 ? -std::numeric_limits<double>::infinity() : f * beta;
+        long visited = 0;
+        bool exact = false;
+        const double b = ev.beta_required_above(M, gamma, epsilon, level, visited, exact);
+        INFO("n = " << n << ", trial " << trial << ", level " << f << " x beta");
+        if (beta > level) {
+          CHECK(b == beta);
+          CHECK(exact);
+          ++exact_above;
+        } else {
+          CHECK(b <= beta);
+          if (exact) CHECK(b == beta);
+          else ++pruned;
+        }
+        CHECK(visited <= blocks.samples());
+      }
+    }
+  }
+  CHECK(exact_above > 0);
+  CHECK(pruned > 0);  // the levels above the value do prune
 }
 
 TEST_CASE("the n = 3 sample products give the bits of Eigen's fixed-size product and norm", "[analysis][zeta]") {
