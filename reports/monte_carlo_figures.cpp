@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -75,6 +77,9 @@ struct MonteCarloFigureStream::State {
   std::vector<std::vector<double>> slots;
   std::size_t sample_limit = 0;  // set by the first completed case
   std::vector<double> scratch;
+  // Every signal's bands, computed once for the figures and the table together (add() drops them).
+  std::mutex bands_mutex;
+  std::optional<std::vector<MonteCarloBands>> bands;
 
   bool needed(std::int64_t index) const {
     if (cases <= options.trace_limit || index == first_index) return true;
@@ -120,6 +125,10 @@ void MonteCarloFigureStream::add(const MonteCarloCase& c) { add(std::span(&c, 1)
 
 void MonteCarloFigureStream::add(std::span<const MonteCarloCase> slice, int threads) {
   State& st = *state_;
+  {
+    const std::lock_guard<std::mutex> lock(st.bands_mutex);
+    st.bands.reset();
+  }
   const int signals = st.ids.count();
   // First, case by case: the kept runs, the worst, the grid and the quantile slot of each.
   constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
@@ -245,6 +254,20 @@ void MonteCarloFigureStream::add(std::span<const MonteCarloCase> slice, int thre
 
 
 MonteCarloBands MonteCarloFigureStream::bands(int id) const {
+  State& st = *state_;
+  const std::lock_guard<std::mutex> lock(st.bands_mutex);
+  if (!st.bands) {
+    // The signals side by side: each one's bands depend on the cases alone.
+    std::vector<MonteCarloBands> all(static_cast<std::size_t>(st.ids.count()));
+    parallel_for(
+        st.ids.count(), [&](std::int64_t k, int) { all[static_cast<std::size_t>(k)] = compute_bands(static_cast<int>(k)); },
+        {});
+    st.bands = std::move(all);
+  }
+  return (*st.bands)[static_cast<std::size_t>(id)];
+}
+
+MonteCarloBands MonteCarloFigureStream::compute_bands(int id) const {
   const State& st = *state_;
   Bands b;
   if (st.completed == 0) return b;

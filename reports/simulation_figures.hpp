@@ -85,7 +85,9 @@ class MonteCarloFigureStream {
 
  private:
   struct State;
+  /// The bands of one signal (every signal's computed at the first call after the last add()).
   MonteCarloBands bands(int signal) const;
+  MonteCarloBands compute_bands(int signal) const;
   std::unique_ptr<State> state_;
 };
 
