@@ -159,15 +159,22 @@ MarginPoint margins_at(const Scenario& s, const Eigen::VectorXd& lambda, const L
   auto mimo_at = [&](const Eigen::MatrixXcd& S) {
     return Eigen::JacobiSVD<Eigen::MatrixXcd>(S - 0.5 * Eigen::MatrixXcd::Identity(m, m)).singularValues()(0);
   };
-  // The grid maximum of σ_max(S − I/2) and its first index.  σ_max(X) ≤ √(‖X‖₁‖X‖_∞), so a
-  // grid point whose bound (with headroom for the SVD's rounding) is below the largest value
+  // The grid maximum of σ_max(S − I/2) and its first index.  σ_max(X) ≤ √(‖X‖₁‖X‖_∞), and
+  // σ_max(X)⁴ = λ_max(G)² = λ_max(G²) ≤ ‖G²‖_∞ with G = XᴴX (any induced norm bounds the
+  // spectral radius), which is much the sharper of the two near the peak; so a grid point whose
+  // bound (with headroom for the SVD's rounding and the bound's own) is below the largest value
   // found so far can neither exceed nor tie it: the points are taken in decreasing bound and
   // the scan stops there, with the maximum and the index of the full scan.
   std::vector<double> bound(r.size());
+  Eigen::MatrixXcd X(m, m), G(m, m), G2(m, m);
   for (std::size_t k = 0; k < r.size(); ++k) {
-    const Eigen::MatrixXcd X = r[k].S - 0.5 * Eigen::MatrixXcd::Identity(m, m);
+    X = r[k].S - 0.5 * Eigen::MatrixXcd::Identity(m, m);
     const Eigen::MatrixXd a = X.cwiseAbs();
-    bound[k] = std::sqrt(a.colwise().sum().maxCoeff() * a.rowwise().sum().maxCoeff()) * (1.0 + kNormBoundHeadroom) + 1e-300;
+    const double one_inf = std::sqrt(a.colwise().sum().maxCoeff() * a.rowwise().sum().maxCoeff());
+    G.noalias() = X.adjoint() * X;
+    G2.noalias() = G * G;
+    const double quartic = std::sqrt(std::sqrt(G2.cwiseAbs().rowwise().sum().maxCoeff()));
+    bound[k] = std::min(one_inf, quartic) * (1.0 + kNormBoundHeadroom) + 1e-300;
   }
   std::vector<std::size_t> order(r.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
