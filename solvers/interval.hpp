@@ -18,6 +18,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 namespace sjacert {
@@ -64,9 +65,24 @@ inline Interval outward(double lo, double hi) { return {next_down(lo), next_up(h
 inline Interval operator+(Interval a, Interval b) { return outward(a.lo + b.lo, a.hi + b.hi); }
 inline Interval operator-(Interval a, Interval b) { return outward(a.lo - b.hi, a.hi - b.lo); }
 inline Interval operator-(Interval a) { return {-a.hi, -a.lo}; }  // exact
-Interval operator*(Interval a, Interval b);
+// × and ÷ are inline (as + and −): the interval evaluators spend most of their time in them.
+inline Interval operator*(Interval a, Interval b) {
+  if (a.is_point() && b.is_point()) {
+    const double p = a.lo * b.lo;
+    return outward(p, p);
+  }
+  const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
+  // 0·∞ = NaN would poison the bounds; an infinite operand can only widen the result.
+  if (std::isnan(p1) || std::isnan(p2) || std::isnan(p3) || std::isnan(p4)) return Interval::entire();
+  return outward(std::min({p1, p2, p3, p4}), std::max({p1, p2, p3, p4}));
+}
 /// Whole line when b contains 0.
-Interval operator/(Interval a, Interval b);
+inline Interval operator/(Interval a, Interval b) {
+  if (b.contains_zero()) return Interval::entire();
+  const double q1 = a.lo / b.lo, q2 = a.lo / b.hi, q3 = a.hi / b.lo, q4 = a.hi / b.hi;
+  if (std::isnan(q1) || std::isnan(q2) || std::isnan(q3) || std::isnan(q4)) return Interval::entire();
+  return outward(std::min({q1, q2, q3, q4}), std::max({q1, q2, q3, q4}));
+}
 inline Interval& operator+=(Interval& a, Interval b) { return a = a + b; }
 inline Interval& operator-=(Interval& a, Interval b) { return a = a - b; }
 inline Interval& operator*=(Interval& a, Interval b) { return a = a * b; }
