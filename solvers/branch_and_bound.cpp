@@ -63,8 +63,8 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
   const bool decision = std::isfinite(options.threshold);
   const auto ud = static_cast<std::size_t>(d);
 
-  // Arena of boxes: slot s holds lo at [3 d s, 3 d s + d), hi after it and then the influences
-  // its bound reported; freed slots reused.
+  // Arena of boxes: slot s holds lo at [5 d s, 5 d s + d), hi after it, then the influences its
+  // bound reported, then the full extent (OpenBoxes) lo and hi; freed slots reused.
   std::vector<double> arena;
   std::vector<std::size_t> free_slots;
   auto alloc = [&]() -> std::size_t {
@@ -73,12 +73,23 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
       free_slots.pop_back();
       return s;
     }
-    arena.resize(arena.size() + 3 * ud);
-    return arena.size() / (3 * ud) - 1;
+    arena.resize(arena.size() + 5 * ud);
+    return arena.size() / (5 * ud) - 1;
   };
-  auto lo_of = [&](std::size_t s) { return &arena[3 * ud * s]; };
-  auto hi_of = [&](std::size_t s) { return &arena[3 * ud * s + ud]; };
-  auto influence_of = [&](std::size_t s) { return &arena[3 * ud * s + 2 * ud]; };
+  auto lo_of = [&](std::size_t s) { return &arena[5 * ud * s]; };
+  auto hi_of = [&](std::size_t s) { return &arena[5 * ud * s + ud]; };
+  auto influence_of = [&](std::size_t s) { return &arena[5 * ud * s + 2 * ud]; };
+  auto full_lo_of = [&](std::size_t s) { return &arena[5 * ud * s + 3 * ud]; };
+  auto full_hi_of = [&](std::size_t s) { return &arena[5 * ud * s + 4 * ud]; };
+  // A new box lo ≤ x ≤ hi, its own full extent.
+  auto new_box = [&](const double* lo, const double* hi) {
+    const std::size_t s = alloc();
+    std::copy(lo, lo + d, lo_of(s));
+    std::copy(hi, hi + d, hi_of(s));
+    std::copy(lo, lo + d, full_lo_of(s));
+    std::copy(hi, hi + d, full_hi_of(s));
+    return s;
+  };
 
   std::array<double, kMaxBranchDimension> root_width{};
   for (int j = 0; j < d; ++j) root_width[static_cast<std::size_t>(j)] = hi0(j) - lo0(j);
@@ -155,6 +166,23 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
     return result;
   };
   auto tolerance = [&] { return options.abs_tolerance + options.rel_tolerance * std::fabs(result.upper); };
+  // The live boxes' full extents, when the budget runs out (OpenBoxes).
+  auto keep_open = [&] {
+    if (!(decision && options.keep_open) || unsplittable) return;
+    auto open = std::make_shared<OpenBoxes>();
+    open->root_lo = lo0;
+    open->root_hi = hi0;
+    open->threshold = options.threshold;
+    open->proven_lower = discarded_lower;
+    open->boxes.reserve(2 * ud * queue.size());
+    while (!queue.empty()) {
+      const std::size_t s = queue.top().slot;
+      queue.pop();
+      open->boxes.insert(open->boxes.end(), full_lo_of(s), full_lo_of(s) + d);
+      open->boxes.insert(open->boxes.end(), full_hi_of(s), full_hi_of(s) + d);
+    }
+    result.open = std::move(open);
+  };
 
   // Offer a freshly bounded box to the queue (or drop it).
   auto offer = [&](std::size_t s, const Evaluation& ev) -> bool {  // true: stop (counterexample)
@@ -169,10 +197,72 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
     return false;
   };
 
-  {
-    const std::size_t s = alloc();
-    std::copy(lo0.data(), lo0.data() + d, lo_of(s));
-    std::copy(hi0.data(), hi0.data() + d, hi_of(s));
+  const int threads = std::max(1, std::min<int>(static_cast<int>(workers.size()), resolve_threads(options.threads)));
+  const int round_size = std::max(1, options.round_size);
+  std::vector<std::size_t> children;
+  std::vector<Evaluation> evaluations;
+  children.reserve(2 * static_cast<std::size_t>(round_size));
+  // Bound the boxes `children` side by side and account for them in order.
+  auto evaluate_children = [&] {
+    evaluations.assign(children.size(), Evaluation{});
+    const double relevant_below = decision ? options.threshold : result.upper;
+    const auto count = static_cast<std::int64_t>(children.size());
+    if (threads > 1 && count > 1)
+      parallel_for(
+          count,
+          [&](std::int64_t i, int w) {
+            evaluate(children[static_cast<std::size_t>(i)], w, relevant_below, evaluations[static_cast<std::size_t>(i)]);
+          },
+          {threads, {}});
+    else
+      for (std::size_t i = 0; i < children.size(); ++i) evaluate(children[i], 0, relevant_below, evaluations[i]);
+    for (std::size_t i = 0; i < children.size(); ++i) account(evaluations[i]);
+  };
+  // Offer the bounded `children` in order; true: a counterexample ended the decision.
+  auto offer_children = [&] {
+    for (std::size_t i = 0; i < children.size(); ++i)
+      if (offer(children[i], evaluations[i])) {
+        for (std::size_t k = i + 1; k < children.size(); ++k) free_slots.push_back(children[k]);
+        result.message = fmt::format("counterexample found after {} boxes", result.boxes);
+        double lower = evaluations[i].lower;
+        for (std::size_t k = i + 1; k < children.size(); ++k) lower = std::min(lower, evaluations[k].lower);
+        finish(BranchAndBoundStatus::Counterexample, std::min(lower, queue.empty() ? kInf : queue.top().lower));
+        return true;
+      }
+    return false;
+  };
+
+  const OpenBoxes* warm = options.warm_start;
+  if (warm && warm->root_lo.size() != d)
+    throw std::invalid_argument("branch_and_bound_minimize: the warm start's dimension differs from the box's");
+  result.warm_started = warm && decision && warm->threshold >= options.threshold && warm->root_hi.size() == d &&
+                        (warm->root_lo.array() <= lo0.array()).all() && (hi0.array() <= warm->root_hi.array()).all();
+  if (result.warm_started) {
+    // The earlier decision's open boxes that meet this root, clipped to it, in chunks.
+    discarded_lower = warm->proven_lower;
+    const long total = warm->count();
+    constexpr long kChunk = 4096;
+    std::array<double, kMaxBranchDimension> lo{}, hi{};
+    for (long first = 0; first < total; first += kChunk) {
+      children.clear();
+      for (long b = first; b < std::min(total, first + kChunk); ++b) {
+        const double* wlo = &warm->boxes[2 * ud * static_cast<std::size_t>(b)];
+        const double* whi = wlo + d;
+        bool meets = true;
+        for (int j = 0; j < d && meets; ++j) {
+          const auto uj = static_cast<std::size_t>(j);
+          lo[uj] = std::max(wlo[j], lo0(j));
+          hi[uj] = std::min(whi[j], hi0(j));
+          meets = lo[uj] <= hi[uj];
+        }
+        if (meets) children.push_back(new_box(lo.data(), hi.data()));
+      }
+      result.seeds += static_cast<long>(children.size());
+      evaluate_children();
+      if (offer_children()) return result;
+    }
+  } else {
+    const std::size_t s = new_box(lo0.data(), hi0.data());
     Evaluation ev;
     evaluate(s, 0, decision ? options.threshold : result.upper, ev);
     account(ev);
@@ -181,11 +271,6 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
       return finish(BranchAndBoundStatus::Counterexample, ev.lower);
     }
   }
-  const int threads = std::max(1, std::min<int>(static_cast<int>(workers.size()), resolve_threads(options.threads)));
-  const int round_size = std::max(1, options.round_size);
-  std::vector<std::size_t> children;
-  std::vector<Evaluation> evaluations;
-  children.reserve(2 * static_cast<std::size_t>(round_size));
   long last_progress = 0;
   while (!queue.empty()) {
     const Entry top = queue.top();
@@ -201,7 +286,9 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
     if (decision && top.lower > options.threshold) break;  // cannot happen (dropped on offer)
     if (result.boxes >= options.max_boxes) {
       result.message = fmt::format("box budget of {} exhausted", options.max_boxes);
-      return finish(BranchAndBoundStatus::BudgetExhausted, live_lower);
+      finish(BranchAndBoundStatus::BudgetExhausted, live_lower);
+      keep_open();
+      return result;
     }
     if (options.progress && result.boxes - last_progress >= options.progress_interval) {
       last_progress = result.boxes;
@@ -236,35 +323,18 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
         continue;
       }
       const std::size_t t = alloc();  // may reallocate the arena: take pointers afterwards
-      std::copy(lo_of(s), lo_of(s) + d, lo_of(t));
-      std::copy(hi_of(s), hi_of(s) + d, hi_of(t));
+      std::copy(lo_of(s), lo_of(s) + 5 * d, lo_of(t));
+      // Splits never cut a reduced side (its width is 0), so the full extent is cut alike.
       const double cut = 0.5 * lo_of(s)[split] + 0.5 * hi_of(s)[split];
       hi_of(s)[split] = cut;
       lo_of(t)[split] = cut;
+      full_hi_of(s)[split] = cut;
+      full_lo_of(t)[split] = cut;
       children.push_back(s);
       children.push_back(t);
     }
-    evaluations.assign(children.size(), Evaluation{});
-    const double relevant_below = decision ? options.threshold : result.upper;
-    const auto count = static_cast<std::int64_t>(children.size());
-    if (threads > 1 && count > 1)
-      parallel_for(
-          count,
-          [&](std::int64_t i, int w) {
-            evaluate(children[static_cast<std::size_t>(i)], w, relevant_below, evaluations[static_cast<std::size_t>(i)]);
-          },
-          {threads, {}});
-    else
-      for (std::size_t i = 0; i < children.size(); ++i) evaluate(children[i], 0, relevant_below, evaluations[i]);
-    for (std::size_t i = 0; i < children.size(); ++i) account(evaluations[i]);
-    for (std::size_t i = 0; i < children.size(); ++i)
-      if (offer(children[i], evaluations[i])) {
-        for (std::size_t k = i + 1; k < children.size(); ++k) free_slots.push_back(children[k]);
-        result.message = fmt::format("counterexample found after {} boxes", result.boxes);
-        double lower = evaluations[i].lower;
-        for (std::size_t k = i + 1; k < children.size(); ++k) lower = std::min(lower, evaluations[k].lower);
-        return finish(BranchAndBoundStatus::Counterexample, std::min(lower, queue.empty() ? kInf : queue.top().lower));
-      }
+    evaluate_children();
+    if (offer_children()) return result;
   }
   if (unsplittable) {
     result.message = fmt::format(
@@ -274,6 +344,9 @@ BranchAndBoundResult branch_and_bound_minimize(const std::vector<BoxBounder>& wo
   }
   if (decision) {
     result.message = fmt::format("proved f > {} on the whole box with {} boxes", options.threshold, result.boxes);
+    if (result.warm_started)
+      result.message += fmt::format(", starting from the {} boxes of an earlier decision over a larger box that meet it",
+                                    result.seeds);
     return finish(BranchAndBoundStatus::Proved, kInf);
   }
   result.message = fmt::format("converged after {} boxes (all boxes pruned)", result.boxes);

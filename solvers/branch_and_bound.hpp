@@ -23,6 +23,7 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -62,6 +63,28 @@ struct BoxBound {
 /// relevant_below set.
 using BoxBounder = std::function<void(const double* lo, const double* hi, BoxBound& out)>;
 
+/// What a decision left undecided when its budget ran out: the live boxes as full extents (a box
+/// that monotonicity reduced to a face is given as the box it was reduced from, with the sides
+/// its ancestors' splits cut).  Together with the boxes the decision proved, they cover its root
+/// box, and f > threshold on each proved one.  So a later decision of the same f over a sub-box
+/// of that root, with a threshold no larger, may start from these boxes clipped to its root: the
+/// rest of its root is proven already.
+///
+/// Why the full extents are sound: a box reduced to the face x_j = lo_j by monotonicity in x_j
+/// has, for every point x of the box it came from, a point of the face with the other coordinates
+/// unchanged and f no larger (with respect to the decision).  Splits never cut a reduced side, so
+/// the same holds for every child and the part of the full extent its cut keeps.
+struct OpenBoxes {
+  Eigen::VectorXd root_lo, root_hi;
+  double threshold = 0.0;
+  /// The smallest lower bound of the boxes the decision proved (≥ threshold): a later decision
+  /// reports its lower bound no larger.
+  double proven_lower = std::numeric_limits<double>::infinity();
+  /// 2·d doubles per box: lo, then hi.
+  std::vector<double> boxes;
+  long count() const { return root_lo.size() > 0 ? static_cast<long>(boxes.size() / (2 * static_cast<std::size_t>(root_lo.size()))) : 0; }
+};
+
 struct BranchAndBoundOptions {
   /// Decision mode when finite; see the header comment.
   double threshold = -std::numeric_limits<double>::infinity();
@@ -84,6 +107,13 @@ struct BranchAndBoundOptions {
   /// (boxes bounded so far, budget); called every `progress_interval` boxes.
   std::function<void(long, long)> progress;
   long progress_interval = 10'000;
+  /// Decision mode: keep the live boxes when the budget runs out (BranchAndBoundResult::open).
+  bool keep_open = false;
+  /// Decision mode: start from the boxes an earlier decision of the same f left open (clipped to
+  /// this root) instead of from the root.  Used only when its root contains this one and its
+  /// threshold is at least this one (BranchAndBoundResult::warm_started says whether it was);
+  /// the caller guarantees that f is the same function.  Not owned: it must outlive the call.
+  const OpenBoxes* warm_start = nullptr;
 
   /// Throws std::invalid_argument naming the first field out of its range.
   void validate() const;
@@ -112,6 +142,13 @@ struct BranchAndBoundResult {
   Eigen::VectorXd point;  ///< where the best upper bound was found
   long boxes = 0;         ///< boxes bounded
   long max_queue = 0;     ///< peak number of live boxes
+  /// With keep_open, when the budget ran out (and no box reached the rounding limit): the live
+  /// boxes, for a later decision's warm start.
+  std::shared_ptr<const OpenBoxes> open;
+  /// Whether the decision started from options.warm_start, and from how many boxes of it (those
+  /// that meet this root).
+  bool warm_started = false;
+  long seeds = 0;
 };
 
 /// Throws std::invalid_argument for a bad box (dimension 0 or > kMaxBranchDimension,

@@ -92,7 +92,8 @@ std::string_view describe(BoxCondition c) {
 }
 
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
-                              const Eigen::VectorXd& hi, long max_boxes, const Eigen::VectorXd* hint) {
+                              const Eigen::VectorXd& hi, long max_boxes, const Eigen::VectorXd* hint,
+                              const OpenBoxes* warm) {
   VerifyResult r;
   const Eigen::Index m = lo.size();
   // Minors: the exact vertex minimum (Cauchy–Binet) in interval arithmetic, m·2^m operations
@@ -126,6 +127,8 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
   BranchAndBoundOptions o;
   o.threshold = 0.0;
   o.max_boxes = max_boxes;
+  o.keep_open = true;
+  o.warm_start = warm;
   BounderPool<DominanceBounder> pool(f, o.threads);
   const BranchAndBoundResult b = branch_and_bound_minimize(pool.workers, lo, hi, o);
   r.boxes += b.boxes;
@@ -144,16 +147,22 @@ VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K
       return r;
     }
     set_undecided(r, b, BoxCheck::Dominance, "dominance");
+    r.open = b.open;
     return r;
   }
   r.status = VerifyStatus::Proved;
   r.message = fmt::format("minors > 0 and epsilon > 0 proven on the whole box ({} boxes)", r.boxes);
+  if (b.warm_started)
+    r.message += fmt::format("; the branch and bound started from the {} boxes a test over a larger box left undecided "
+                             "that meet this one, that test having proven the rest",
+                             b.seeds);
   return r;
 }
 
 VerifyResult EnvelopeAnalyzer::verify(const ParameterBox& box, BoxCondition condition, long max_boxes,
-                                      const Eigen::VectorXd* dominance_hint) const {
-  VerifyResult r = verify_dominance(scenario_.B, K_, box.lambda_lo, box.lambda_hi, max_boxes, dominance_hint);
+                                      const Eigen::VectorXd* dominance_hint, const OpenBoxes* dominance_warm) const {
+  VerifyResult r =
+      verify_dominance(scenario_.B, K_, box.lambda_lo, box.lambda_hi, max_boxes, dominance_hint, dominance_warm);
   if (r.status != VerifyStatus::Proved) return r;
   if (condition == BoxCondition::Dominance) return r;
   BranchAndBoundOptions o;

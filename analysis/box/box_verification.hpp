@@ -12,6 +12,7 @@
 ///               the last two.
 
 #include <array>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -19,6 +20,8 @@
 #include <Eigen/Dense>
 
 namespace sjacert {
+
+struct OpenBoxes;  // solvers/branch_and_bound.hpp
 
 /// The condition tested by p* and by verify().
 enum class BoxCondition {
@@ -63,6 +66,9 @@ struct VerifyResult {
   /// Undecided because the branch and bound used up its box budget (max_boxes), not because
   /// the boxes reached the rounding limit: a larger budget may still decide it.
   bool budget_exhausted = false;
+  /// When the budget ran out in the branch and bound of dominance: the boxes it left undecided
+  /// (OpenBoxes), from which a test over a smaller box may start.
+  std::shared_ptr<const OpenBoxes> open;
 };
 
 /// The rigorous test of minors and dominance for X(λ) = B·diag(λ)·K over lo ≤ λ ≤ hi (what
@@ -74,8 +80,13 @@ struct VerifyResult {
 /// branch and bound when ε ≤ 0 is proven there; otherwise the branch and bound runs as without
 /// a hint.  A hint never turns a box that would be proven into a failure: a counterexample is a
 /// proof either way.
+///
+/// `warm`, when given, is what the test of a larger box (containing this one) left undecided
+/// when its budget ran out (VerifyResult::open): the branch and bound then starts from those
+/// boxes, clipped to this one, since that test proved the rest.  The same B and K are the
+/// caller's guarantee.  A box it does not contain is tested from scratch.
 VerifyResult verify_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const Eigen::VectorXd& lo,
                               const Eigen::VectorXd& hi, long max_boxes = 400'000,
-                              const Eigen::VectorXd* hint = nullptr);
+                              const Eigen::VectorXd* hint = nullptr, const OpenBoxes* warm = nullptr);
 
 }  // namespace sjacert

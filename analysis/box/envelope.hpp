@@ -54,9 +54,10 @@ class EnvelopeAnalyzer {
   BoxAnalysis analyze(const ParameterBox& box, const BoxAnalysisOptions& options = {}) const;
 
   /// Rigorous decision: the condition holds on the whole box, or a proven counterexample
-  /// (analysis/box/box_verification.cpp).
+  /// (analysis/box/box_verification.cpp); the hint and the warm start of dominance as in
+  /// verify_dominance.
   VerifyResult verify(const ParameterBox& box, BoxCondition condition, long max_boxes = 400'000,
-                      const Eigen::VectorXd* dominance_hint = nullptr) const;
+                      const Eigen::VectorXd* dominance_hint = nullptr, const OpenBoxes* dominance_warm = nullptr) const;
 
   /// p* by bisection on p with verify() (analysis/box/p_star.cpp).
   PStarResult p_star(BoxCondition condition, const PStarOptions& options = {}) const;

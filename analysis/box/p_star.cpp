@@ -50,6 +50,7 @@ PStarResult bisect_p_star(BoxCondition condition, const PStarOptions& options,
       last.counterexample = r.counterexample;
       last.p = p;
     }
+    if (v.open) last.open = v.open;
   };
   const VerifyResult v0 = test(0.0);
   if (v0.status != VerifyStatus::Proved) {
@@ -105,20 +106,20 @@ Eigen::VectorXd PStarHint::mapped(const Eigen::VectorXd& lo_last, const Eigen::V
 PStarResult p_star_dominance(const Eigen::MatrixXd& B, const Eigen::MatrixXd& K, const PStarOptions& options) {
   return bisect_p_star(BoxCondition::Dominance, options, [&](double p, const PStarHint& last) {
     const LambdaBounds box = lambda_bounds(B.cols(), p, options.shape);
-    if (!last) return verify_dominance(B, K, box.lo, box.hi, options.max_boxes);
+    if (!last) return verify_dominance(B, K, box.lo, box.hi, options.max_boxes, nullptr, last.open.get());
     const LambdaBounds was = lambda_bounds(B.cols(), last.p, options.shape);
     const Eigen::VectorXd hint = last.mapped(was.lo, was.hi, box.lo, box.hi);
-    return verify_dominance(B, K, box.lo, box.hi, options.max_boxes, &hint);
+    return verify_dominance(B, K, box.lo, box.hi, options.max_boxes, &hint, last.open.get());
   });
 }
 
 PStarResult EnvelopeAnalyzer::p_star(BoxCondition condition, const PStarOptions& options) const {
   PStarResult r = bisect_p_star(condition, options, [&](double p, const PStarHint& last) {
     const ParameterBox box = deviation_box(scenario_, p, options.shape);
-    if (!last) return verify(box, condition, options.max_boxes);
+    if (!last) return verify(box, condition, options.max_boxes, nullptr, last.open.get());
     const ParameterBox was = deviation_box(scenario_, last.p, options.shape);
     const Eigen::VectorXd hint = last.mapped(was.lambda_lo, was.lambda_hi, box.lambda_lo, box.lambda_hi);
-    return verify(box, condition, options.max_boxes, &hint);
+    return verify(box, condition, options.max_boxes, &hint, last.open.get());
   });
   if (r.status == PStarStatus::FailsAtNominal && condition != BoxCondition::Dominance && beta_min_ <= 0.0)
     r.message += " (the configured beta is zero)";

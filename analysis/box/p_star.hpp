@@ -5,6 +5,7 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -65,6 +66,9 @@ struct PStarResult {
 struct PStarHint {
   Eigen::VectorXd counterexample;  ///< λ in Θ(p); empty before the first one
   double p = 0.0;
+  /// What the latest test whose budget ran out left undecided (VerifyResult::open), for a warm
+  /// start of the tests below it; null before the first such test.
+  std::shared_ptr<const OpenBoxes> open;
   explicit operator bool() const { return counterexample.size() > 0; }
   /// The point at the same relative place in [lo, hi] as the counterexample in [lo_last, hi_last].
   Eigen::VectorXd mapped(const Eigen::VectorXd& lo_last, const Eigen::VectorXd& hi_last, const Eigen::VectorXd& lo,

@@ -231,6 +231,45 @@ TEST_CASE("p* from counterexample hints equals p* from the branch and bound alon
   CHECK(hinted_refutations > 0);
 }
 
+TEST_CASE("a dominance test warm-started from a larger box's undecided test agrees with the test from scratch",
+          "[envelope]") {
+  // Second method: the same test from scratch with the full budget, and the point evaluator at
+  // every counterexample.  Random 2- and 3-state scenarios and a shaped 3x8 loop; the larger box
+  // just inside p* (a proof that a small budget leaves undecided) or beyond p_fail.
+  std::mt19937_64 gen(78);
+  int warm_proofs = 0;
+  for (int trial = 0; trial < 9; ++trial) {
+    const Scenario s = trial == 8 ? testing::shaped_loop(3, 8) : random_scenario(gen, trial % 2 == 0);
+    const EnvelopeAnalyzer an(s);
+    const PStarResult full = an.p_star(BoxCondition::Dominance);
+    if (full.status != PStarStatus::Bracketed) continue;
+    for (double p_big : {0.999 * full.p_star, std::min(0.95, full.p_fail + 0.05)}) {
+      for (long budget : {8L, 64L, 512L}) {
+        const VerifyResult big = an.verify(deviation_box(s, p_big), BoxCondition::Dominance, budget);
+        if (!big.open) continue;
+        CHECK(big.budget_exhausted);
+        for (double f : {0.3, 0.6, 0.9, 0.99}) {
+          const double p = f * p_big;
+          const ParameterBox box = deviation_box(s, p);
+          const VerifyResult warm = an.verify(box, BoxCondition::Dominance, 400'000, nullptr, big.open.get());
+          const VerifyResult scratch = an.verify(box, BoxCondition::Dominance);
+          INFO("trial " << trial << ", budget " << budget << ", p = " << p << ": " << warm.message);
+          if (scratch.status != VerifyStatus::Undecided) CHECK(warm.status == scratch.status);
+          if (warm.status == VerifyStatus::Proved && warm.message.find("left undecided") != std::string::npos)
+            ++warm_proofs;
+          if (warm.status == VerifyStatus::Counterexample) {
+            CHECK((warm.counterexample.array() >= box.lambda_lo.array()).all());
+            CHECK((warm.counterexample.array() <= box.lambda_hi.array()).all());
+            PointEvaluator ev(s);
+            CHECK_FALSE(ev.evaluate(warm.counterexample).dominance_passed());
+          }
+        }
+      }
+    }
+  }
+  CHECK(warm_proofs > 10);
+}
+
 TEST_CASE("p* with a box budget that runs out says so, and is below the p* of the full budget", "[envelope]") {
   const Scenario s = load_preset("bantam");
   const EnvelopeAnalyzer an(s);
