@@ -309,13 +309,46 @@ bool LyapunovBounder::proven_by_minors(const double* lo, const double* hi, BoxBo
     ks1[static_cast<std::size_t>(j)] = ldu_.constant(ks1_[static_cast<std::size_t>(j)]);
     ks[static_cast<std::size_t>(j)] = ldu_.constant(ks_[static_cast<std::size_t>(j)]);
   }
-  Mc_.resize(static_cast<std::size_t>(2 * n * n), one);
-  ntilde2_entries<CentredScalar>(
-      n, gamma, one, A, [&](int i, int j) { return ldu_.S_inv_scalar(i, j); },
-      [&](int i, int j) { return ldu_.T_scalar(i, j); }, ks1.data(),
-      [&](int i, int j, const CentredScalar& v) { Mc_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
   int r = 0;
-  if (which_ == LyapunovMargin::Paper) {
+  if (which_ == LyapunovMargin::W && gamma_.lo > 0.0) {
+    // W = [[γI, −½M_eᵀ], [−½M_e, I + k_s − ½(M_r + M_rᵀ)]] ≻ 0 ⇔ γ > 0 and its Schur complement
+    // Y = I + k_s − ½(M_r + M_rᵀ) − M_e M_eᵀ/(4γ) ≻ 0 (n×n): the first n pivots of W are the
+    // constant γ, so the recurrence of W itself would spend most of its work on the zeros of γI.
+    // With SA = S⁻¹(A + γI), M_e = I − γ SA and M_r = SA − T̄ diag(k_s + 1), Y expands to
+    //   Y = (1 − 1/(4γ)) I + k_s − ¼(SA + SAᵀ) − (γ/4) SA SAᵀ + ½(T̄K + (T̄K)ᵀ),  K = diag(k_s + 1),
+    // where the two terms in SA that M_r and M_e M_eᵀ contribute are merged into one.
+    r = n;
+    Yc_.resize(static_cast<std::size_t>(r * r), one);
+    Mc_.resize(static_cast<std::size_t>(n * n), one);  // SA here
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        CentredScalar sa = ldu_.S_inv_scalar(i, 0) * (j == 0 ? A(0, j) + gamma : A(0, j));
+        for (int p = 1; p < n; ++p) sa = sa + ldu_.S_inv_scalar(i, p) * (p == j ? A(p, j) + gamma : A(p, j));
+        Mc_[static_cast<std::size_t>(i * n + j)] = sa;
+      }
+    auto SA = [&](int i, int j) -> const CentredScalar& { return Mc_[static_cast<std::size_t>(i * n + j)]; };
+    const CentredScalar quarter = ldu_.constant(Interval(0.25)), half = ldu_.constant(Interval(0.5));
+    const CentredScalar gamma_quarter = ldu_.constant(Interval(0.25) * gamma_);
+    const CentredScalar diagonal = ldu_.constant(Interval(1.0) - Interval(0.25) / gamma_);
+    for (int i = 0; i < n; ++i)
+      for (int k = i; k < n; ++k) {
+        CentredScalar ss = SA(i, 0) * SA(k, 0);
+        for (int p = 1; p < n; ++p) ss = ss + SA(i, p) * SA(k, p);
+        CentredScalar y = ldu_.constant(Interval(0.0)) - quarter * (SA(i, k) + SA(k, i)) - gamma_quarter * ss;
+        if (i == k) y = y + diagonal + ks[static_cast<std::size_t>(i)];
+        else y = y + half * (ldu_.T_scalar(i, k) * ks1[static_cast<std::size_t>(k)]);  // ½(T̄K)_ik, (T̄K)_ki = 0
+        Yc_[static_cast<std::size_t>(i * r + k)] = y;
+        Yc_[static_cast<std::size_t>(k * r + i)] = y;
+      }
+  } else {
+    Mc_.resize(static_cast<std::size_t>(2 * n * n), one);
+    ntilde2_entries<CentredScalar>(
+        n, gamma, one, A, [&](int i, int j) { return ldu_.S_inv_scalar(i, j); },
+        [&](int i, int j) { return ldu_.T_scalar(i, j); }, ks1.data(),
+        [&](int i, int j, const CentredScalar& v) { Mc_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
+  }
+  if (r > 0) {
+  } else if (which_ == LyapunovMargin::Paper) {
     // φ > 0 ⇔ ‖M‖₂² < c = 4λ0λ_min(k_s) ⇔ c·I − M Mᵀ ≻ 0 (n×n).
     if (!(lambda_min_ks_.lo > 0.0) || !(lambda0_.lo > 0.0)) return false;
     const CentredScalar c = ldu_.constant(Interval(4.0) * lambda0_ * lambda_min_ks_);

@@ -18,6 +18,7 @@
 #include "analysis/region/basin.hpp"
 #include "analysis/certificate/certification.hpp"
 #include "analysis/box/envelope.hpp"
+#include "analysis/box/rigorous_bounders.hpp"
 #include "analysis/certificate/gain_conditions.hpp"
 #include "analysis/simulation/monte_carlo.hpp"
 #include "analysis/certificate/parameter_point.hpp"
@@ -25,6 +26,7 @@
 #include "analysis/simulation/simulation.hpp"
 #include "claims/random_scenarios.hpp"
 #include "model/enum_names.hpp"
+#include "solvers/branch_and_bound.hpp"
 
 using namespace sjacert;
 using sjacert::testing::ClaimShape;
@@ -140,6 +142,62 @@ TEST_CASE("claims: every verified bound bounds the point values at sampled point
   }
   CHECK(scenarios == 96);
   CHECK(compared > 96 * 150);
+}
+
+TEST_CASE("claims: W > 0 proven over a box holds at every sampled point, and a refuted W fails at its point",
+          "[claims]") {
+  // The decision of λ_min(W) > 0 (proofs by the leading minors of the Schur complement of W's γ
+  // block, or by the eigenvalue bound), at several γ and scalings of k_s so that W's margin
+  // crosses 0 over the boxes; second method: λ_min(W) of the point code at 200 uniform points
+  // and the vertices (m <= 8), and at each counterexample.
+  std::mt19937_64 gen(5151);
+  int proofs = 0, refutations = 0, points = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const Scenario s = random_claim_scenario(gen, kClaimShapes[trial % std::size(kClaimShapes)]);
+    const EnvelopeAnalyzer an(s);
+    const Scenario& sc = an.scenario();
+    const ParameterBox box = scenario_box(sc);
+    PointEvaluator ev(sc);
+    std::vector<Eigen::VectorXd> sample;
+    for (int k = 0; k < 200; ++k) sample.push_back(uniform_point(gen, box));
+    if (sc.m() <= 8)
+      for (unsigned long v = 0; v < (1ul << sc.m()); ++v) sample.push_back(vertex(box, v));
+    for (double gamma : {0.05, 0.3, 1.5}) {
+      for (double scale : {0.3, 1.0, 4.0}) {
+        const Eigen::VectorXd k_s = scale * sc.gains.k_s;
+        auto w_min_eig = [&](const Eigen::VectorXd& lambda) {
+          if (!ev.evaluate(lambda).exists()) return -kInf;
+          KsConditionOptions o;
+          o.compute_scalings = false;
+          return ks_condition(sc.A, gamma, k_s, ev.st().S_inv(), ev.st().T(), o).W_min_eig;
+        };
+        LyapunovBounder h(sc.B, an.K(), sc.A, gamma, k_s, LyapunovMargin::W);
+        BranchAndBoundOptions o;
+        o.threshold = 0.0;
+        o.max_boxes = 20'000;
+        const BranchAndBoundResult b =
+            branch_and_bound_minimize([&](const double* lo, const double* hi, BoxBound& out) { h(lo, hi, out); },
+                                      box.lambda_lo, box.lambda_hi, o);
+        INFO("trial " << trial << ": n = " << sc.n() << ", m = " << sc.m() << ", gamma = " << gamma
+                      << ", k_s scaled by " << scale << ": " << b.message);
+        if (b.status == BranchAndBoundStatus::Proved) {
+          ++proofs;
+          for (const Eigen::VectorXd& x : sample) {
+            const double w = w_min_eig(x);
+            CHECK(w > -1e-9 * (1.0 + std::abs(w)));
+            ++points;
+          }
+        } else if (b.status == BranchAndBoundStatus::Counterexample) {
+          ++refutations;
+          const double w = w_min_eig(b.point);
+          CHECK(w <= 1e-9 * (1.0 + std::abs(w)));
+        }
+      }
+    }
+  }
+  CHECK(proofs > 20);
+  CHECK(refutations > 20);
+  CHECK(points > 20 * 200);
 }
 
 TEST_CASE("claims: what certify proves over the box holds at every sampled point, and its counterexamples fail",
