@@ -18,7 +18,8 @@
 /// midpoint of its side of largest influence, BoxBound::influence, or else of its widest side
 /// relative to the root box; their children are bounded side by side and taken in order), so
 /// the work is deterministic: it depends on the box count budget and the round size, never on
-/// time or threads.
+/// time or threads.  A decision whose budget runs out can hand its undecided boxes to a later
+/// decision over a sub-box (OpenBoxes), which then starts from them.
 
 #include <array>
 #include <functional>
@@ -82,7 +83,10 @@ struct OpenBoxes {
   double proven_lower = std::numeric_limits<double>::infinity();
   /// 2·d doubles per box: lo, then hi.
   std::vector<double> boxes;
-  long count() const { return root_lo.size() > 0 ? static_cast<long>(boxes.size() / (2 * static_cast<std::size_t>(root_lo.size()))) : 0; }
+  long count() const {
+    const auto d = static_cast<std::size_t>(root_lo.size());
+    return d > 0 ? static_cast<long>(boxes.size() / (2 * d)) : 0;
+  }
 };
 
 struct BranchAndBoundOptions {
