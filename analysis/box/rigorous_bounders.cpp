@@ -309,7 +309,7 @@ bool LyapunovBounder::proven_by_minors(const double* lo, const double* hi, BoxBo
     ks1[static_cast<std::size_t>(j)] = ldu_.constant(ks1_[static_cast<std::size_t>(j)]);
     ks[static_cast<std::size_t>(j)] = ldu_.constant(ks_[static_cast<std::size_t>(j)]);
   }
-  int r = 0;
+  int r = 0;  // the size of the matrix whose leading minors decide
   if (which_ == LyapunovMargin::W && gamma_.lo > 0.0) {
     // W = [[γI, −½M_eᵀ], [−½M_e, I + k_s − ½(M_r + M_rᵀ)]] ≻ 0 ⇔ γ > 0 and its Schur complement
     // Y = I + k_s − ½(M_r + M_rᵀ) − M_e M_eᵀ/(4γ) ≻ 0 (n×n): the first n pivots of W are the
@@ -346,30 +346,29 @@ bool LyapunovBounder::proven_by_minors(const double* lo, const double* hi, BoxBo
         n, gamma, one, A, [&](int i, int j) { return ldu_.S_inv_scalar(i, j); },
         [&](int i, int j) { return ldu_.T_scalar(i, j); }, ks1.data(),
         [&](int i, int j, const CentredScalar& v) { Mc_[static_cast<std::size_t>(i * 2 * n + j)] = v; });
-  }
-  if (r > 0) {
-  } else if (which_ == LyapunovMargin::Paper) {
-    // φ > 0 ⇔ ‖M‖₂² < c = 4λ0λ_min(k_s) ⇔ c·I − M Mᵀ ≻ 0 (n×n).
-    if (!(lambda_min_ks_.lo > 0.0) || !(lambda0_.lo > 0.0)) return false;
-    const CentredScalar c = ldu_.constant(Interval(4.0) * lambda0_ * lambda_min_ks_);
-    r = n;
-    Yc_.resize(static_cast<std::size_t>(r * r), one);
-    for (int i = 0; i < n; ++i)
-      for (int j = i; j < n; ++j) {
-        CentredScalar s = Mc_[static_cast<std::size_t>(i * 2 * n)] * Mc_[static_cast<std::size_t>(j * 2 * n)];
-        for (int q = 1; q < 2 * n; ++q)
-          s = s + Mc_[static_cast<std::size_t>(i * 2 * n + q)] * Mc_[static_cast<std::size_t>(j * 2 * n + q)];
-        const CentredScalar y = i == j ? c - s : ldu_.constant(Interval(0.0)) - s;
-        Yc_[static_cast<std::size_t>(i * r + j)] = y;
-        Yc_[static_cast<std::size_t>(j * r + i)] = y;
-      }
-  } else {
-    r = 2 * n;
-    Yc_.resize(static_cast<std::size_t>(r * r), one);
-    lyapunov_derivative_entries<CentredScalar>(
-        n, gamma, one, ldu_.constant(Interval(0.5)),
-        [&](int i, int j) { return Mc_[static_cast<std::size_t>(i * 2 * n + j)]; }, ks.data(),
-        [&](int i, int j, const CentredScalar& v) { Yc_[static_cast<std::size_t>(i * r + j)] = v; });
+    if (which_ == LyapunovMargin::Paper) {
+      // φ > 0 ⇔ ‖M‖₂² < c = 4λ0λ_min(k_s) ⇔ c·I − M Mᵀ ≻ 0 (n×n).
+      if (!(lambda_min_ks_.lo > 0.0) || !(lambda0_.lo > 0.0)) return false;
+      const CentredScalar c = ldu_.constant(Interval(4.0) * lambda0_ * lambda_min_ks_);
+      r = n;
+      Yc_.resize(static_cast<std::size_t>(r * r), one);
+      for (int i = 0; i < n; ++i)
+        for (int j = i; j < n; ++j) {
+          CentredScalar s = Mc_[static_cast<std::size_t>(i * 2 * n)] * Mc_[static_cast<std::size_t>(j * 2 * n)];
+          for (int q = 1; q < 2 * n; ++q)
+            s = s + Mc_[static_cast<std::size_t>(i * 2 * n + q)] * Mc_[static_cast<std::size_t>(j * 2 * n + q)];
+          const CentredScalar y = i == j ? c - s : ldu_.constant(Interval(0.0)) - s;
+          Yc_[static_cast<std::size_t>(i * r + j)] = y;
+          Yc_[static_cast<std::size_t>(j * r + i)] = y;
+        }
+    } else {  // W with γ not proven positive: its own 2n×2n minors
+      r = 2 * n;
+      Yc_.resize(static_cast<std::size_t>(r * r), one);
+      lyapunov_derivative_entries<CentredScalar>(
+          n, gamma, one, ldu_.constant(Interval(0.5)),
+          [&](int i, int j) { return Mc_[static_cast<std::size_t>(i * 2 * n + j)]; }, ks.data(),
+          [&](int i, int j, const CentredScalar& v) { Yc_[static_cast<std::size_t>(i * r + j)] = v; });
+    }
   }
   const PivotStatus status = ldu_.minors_of(Yc_, r, minors_);
   if (status == PivotStatus::Positive) return true;
