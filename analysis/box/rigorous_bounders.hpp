@@ -27,7 +27,8 @@
 ///                      criterion: M and W formed in the centred arithmetic of the enclosure
 ///                      (IntervalLdu::T_scalar, S_inv_scalar), and W ≻ 0, or
 ///                      4λ0λ_min(k_s)·I − M Mᵀ ≻ 0 for (46), proven by its leading minors
-///                      (BoxBound::proved).  Decision mode only.
+///                      (BoxBound::proved); for W those of the n×n Schur complement of its γI
+///                      block, expanded (proven_by_minors).  Decision mode only.
 /// One instance per thread (each holds workspaces).
 
 #include <array>
